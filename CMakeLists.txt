@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.24)
+project(rmpbench VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(RMPBENCH_CUDA AUTO CACHE STRING "CUDA backend: AUTO (on when nvcc is found), ON, OFF")
+set_property(CACHE RMPBENCH_CUDA PROPERTY STRINGS AUTO ON OFF)
+option(RMPBENCH_WERROR "Treat warnings as errors" OFF)
+option(RMPBENCH_SANITIZE "Build with AddressSanitizer and UBSan (CPU code)" OFF)
+option(RMPBENCH_BENCHMARKS "Build Google Benchmark targets" ON)
+option(RMPBENCH_NATIVE "Tune for this CPU (-march=native); off for portable builds" OFF)
+
+include(cmake/Cuda.cmake)
+include(cmake/Warnings.cmake)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(PNG REQUIRED)
+find_package(fcl REQUIRED)
+find_package(ompl REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+find_package(GTest REQUIRED)
+
+# Version string baked into result files.
+execute_process(COMMAND git describe --always --dirty --abbrev=12
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE RMPBENCH_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT RMPBENCH_GIT)
+  set(RMPBENCH_GIT "unknown")
+endif()
+
+enable_testing()
+
+add_subdirectory(lib/core)
+add_subdirectory(worlds)
+add_subdirectory(lib/map)
+add_subdirectory(lib/policy)
+add_subdirectory(lib/sim)
+add_subdirectory(planners)
+add_subdirectory(lib/experiment)
+if(RMPBENCH_WITH_CUDA)
+  add_subdirectory(lib/cuda)
+endif()
+add_subdirectory(apps)
+add_subdirectory(tests)
+if(RMPBENCH_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,20 @@
+#pragma once
+/// Subcommands of the rmpbench CLI: each add*Command registers its options on `sub` and sets
+/// `action`, run after parsing. An action returns the process exit code; InputError and
+/// ResourceError escape to main, which prints one line and exits non-zero.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace rmpbench::cli {
+
+using Action = std::function<int()>;
+
+void addWorldCommand(CLI::App& sub, Action& action);    ///< rmpbench world
+void addMapCommand(CLI::App& sub, Action& action);      ///< rmpbench map
+void addPolicyCommand(CLI::App& sub, Action& action);   ///< rmpbench policy
+void addRunCommand(CLI::App& sub, Action& action);      ///< rmpbench run
+void addPlannersCommand(CLI::App& sub, Action& action); ///< rmpbench planners
+void addBenchCommand(CLI::App& sub, Action& action);    ///< rmpbench bench
+void addRenderCommand(CLI::App& sub, Action& action);   ///< rmpbench render
+
+}  // namespace rmpbench::cli

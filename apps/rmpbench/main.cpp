@@ -1,0 +1,62 @@
+// rmpbench: batch simulation and benchmarking of RMP raycasting obstacle avoidance.
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "rmpbench/core/error.h"
+#include "rmpbench/core/system.h"
+
+namespace {
+
+struct Entry {
+  const char* name;
+  const char* help;
+  void (*add)(CLI::App&, rmpbench::cli::Action&);
+};
+
+const std::vector<Entry>& entries() {
+  using namespace rmpbench::cli;
+  static const std::vector<Entry> list = {
+      {"world", "generate a random CSG world file", addWorldCommand},
+      {"map", "voxelize a world into occupancy / ESDF / TSDF", addMapCommand},
+      {"policy", "evaluate the ray policy once at a state", addPolicyCommand},
+      {"run", "run an experiment (trials of every planner)", addRunCommand},
+      {"planners", "list planners and their parameters", addPlannersCommand},
+      {"bench", "measure policy evaluation rates and map build times", addBenchCommand},
+      {"render", "render a world and trajectories to PNG (off-screen)", addRenderCommand},
+  };
+  return list;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rmpbench " + rmpbench::buildVersion() +
+               ": reactive obstacle avoidance with raycasting RMPs"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", rmpbench::buildVersion());
+  rmpbench::cli::Action action;
+  for (const auto& e : entries()) {
+    CLI::App* sub = app.add_subcommand(e.name, e.help);
+    e.add(*sub, action);
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    return action ? action() : 0;
+  } catch (const rmpbench::InputError& e) {
+    std::fprintf(stderr, "rmpbench: error: %s\n", e.what());
+    return 2;
+  } catch (const rmpbench::ResourceError& e) {
+    std::fprintf(stderr, "rmpbench: error: %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rmpbench: error: %s\n", e.what());
+    return 4;
+  }
+}

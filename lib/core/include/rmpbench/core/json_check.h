@@ -1,0 +1,47 @@
+#pragma once
+/// Strict JSON readers: every accessor names the JSON path (e.g. "geometry.children[2].radius")
+/// in its InputError, rejects wrong types, non-finite numbers and unknown keys.
+#include <Eigen/Core>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace rmpbench {
+
+/// A JSON value together with its path from the document root, for error messages.
+class JsonIn {
+ public:
+  JsonIn(const nlohmann::json& value, std::string path) : v_(&value), path_(std::move(path)) {}
+  const nlohmann::json& value() const { return *v_; }
+  const std::string& path() const { return path_; }
+
+  /// Throws unless this is an object whose keys are all in `allowed`.
+  void requireObject(std::initializer_list<const char*> allowed) const;
+  bool has(const char* key) const;
+  /// Child by key; throws if absent.
+  JsonIn at(const char* key) const;
+  /// Child by index of an array; throws if out of range.
+  JsonIn at(size_t index) const;
+  size_t arraySize() const;  ///< Throws unless an array.
+
+  double number() const;                         ///< Finite number.
+  double positive() const;                       ///< Finite and > 0.
+  double nonNegative() const;                    ///< Finite and >= 0.
+  long long integer(long long min, long long max) const;  ///< Integer within [min, max].
+  bool boolean() const;
+  std::string string() const;
+  Eigen::Vector3d vec3() const;  ///< Array of 3 finite numbers.
+
+  [[noreturn]] void fail(const std::string& what) const;  ///< InputError "PATH: what".
+
+ private:
+  const nlohmann::json* v_;
+  std::string path_;
+};
+
+/// Parses text as JSON; a syntax error is an InputError naming `source` and the byte offset.
+nlohmann::json parseJson(const std::string& text, const std::string& source);
+/// Reads and parses a JSON file; a missing file is an InputError naming it.
+nlohmann::json readJsonFile(const std::string& path);
+
+}  // namespace rmpbench

@@ -1,0 +1,10 @@
+# Each subfolder holds the tests of one module; helpers shared by tests live in common/.
+include(GoogleTest)
+add_library(rmpb_test_main INTERFACE)
+target_link_libraries(rmpb_test_main INTERFACE GTest::gtest GTest::gtest_main rmpb_options)
+file(GLOB RMPB_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${RMPB_TEST_DIRS})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

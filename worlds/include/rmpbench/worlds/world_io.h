@@ -1,0 +1,19 @@
+#pragma once
+/// World files (JSON, SPEC §2): strict reading (unknown keys, wrong types, non-finite numbers,
+/// non-positive sizes, inverted bounds are InputErrors naming the JSON path) and writing.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "rmpbench/worlds/world.h"
+
+namespace rmpbench {
+
+/// Parses a world document; `source` (a file name) prefixes error messages.
+World worldFromJson(const nlohmann::json& doc, const std::string& source = "world");
+/// Canonical JSON of a world (stable key order and number formatting: byte-identical output).
+nlohmann::json worldToJson(const World& world);
+World loadWorld(const std::string& path);
+/// Writes atomically (temp file + rename), 2-space indented, trailing newline.
+void saveWorld(const std::string& path, const World& world);
+
+}  // namespace rmpbench
