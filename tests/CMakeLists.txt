@@ -1,9 +1,15 @@
-# Each subfolder holds the tests of one module; helpers shared by tests live in common/.
+# Each subfolder holds the tests of one module. RMPBENCH_TEST_DIRS (e.g. "policy;sim") limits the
+# build to some of them while developing; empty = all.
 include(GoogleTest)
+set(RMPBENCH_TEST_DIRS "" CACHE STRING "Test subfolders to build (empty = all)")
 add_library(rmpb_test_main INTERFACE)
 target_link_libraries(rmpb_test_main INTERFACE GTest::gtest GTest::gtest_main rmpb_options)
 file(GLOB RMPB_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${RMPB_TEST_DIRS})
+  get_filename_component(name ${dir} NAME)
+  if(RMPBENCH_TEST_DIRS AND NOT name IN_LIST RMPBENCH_TEST_DIRS)
+    continue()
+  endif()
   if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

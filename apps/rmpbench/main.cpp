@@ -37,10 +37,11 @@ int main(int argc, char** argv) {
                ": reactive obstacle avoidance with raycasting RMPs"};
   app.require_subcommand(1);
   app.set_version_flag("--version", rmpbench::buildVersion());
-  rmpbench::cli::Action action;
-  for (const auto& e : entries()) {
-    CLI::App* sub = app.add_subcommand(e.name, e.help);
-    e.add(*sub, action);
+  std::vector<rmpbench::cli::Action> actions(entries().size());
+  std::vector<CLI::App*> subs;
+  for (size_t i = 0; i < entries().size(); ++i) {
+    subs.push_back(app.add_subcommand(entries()[i].name, entries()[i].help));
+    entries()[i].add(*subs.back(), actions[i]);
   }
   try {
     app.parse(argc, argv);
@@ -48,7 +49,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    return action ? action() : 0;
+    for (size_t i = 0; i < subs.size(); ++i)
+      if (subs[i]->parsed() && actions[i]) return actions[i]();
+    return 0;
   } catch (const rmpbench::InputError& e) {
     std::fprintf(stderr, "rmpbench: error: %s\n", e.what());
     return 2;

@@ -1,0 +1,98 @@
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "rmpbench/experiment/runner.h"
+#include "rmpbench/experiment/stats.h"
+
+namespace rmpbench {
+
+namespace {
+nlohmann::json quantiles(const std::vector<double>& v) {
+  if (v.empty()) return {{"median", nullptr}, {"p10", nullptr}, {"p90", nullptr}, {"n", 0}};
+  return {{"median", percentile(v, 0.5)}, {"p10", percentile(v, 0.1)},
+          {"p90", percentile(v, 0.9)}, {"n", v.size()}};
+}
+}  // namespace
+
+nlohmann::json summarizeTrials(const std::vector<nlohmann::json>& trials) {
+  struct Cell {
+    int n = 0, ok = 0;
+    std::map<std::string, int> outcomes;
+    std::vector<double> smooth_ok, time_all, time_ok, length_ok, step_time;
+  };
+  std::map<std::pair<std::string, int>, Cell> cells;
+  for (const auto& t : trials) {
+    Cell& c = cells[{t["planner"].get<std::string>(), t["obstacles"].get<int>()}];
+    ++c.n;
+    const bool ok = t["success"].get<bool>();
+    c.ok += ok ? 1 : 0;
+    ++c.outcomes[t["outcome"].get<std::string>()];
+    c.time_all.push_back(t["planning_time_s"].get<double>());
+    c.step_time.push_back(t["time_per_step_s"].get<double>());
+    if (ok) {
+      c.smooth_ok.push_back(t["smoothness"].get<double>());
+      c.time_ok.push_back(t["planning_time_s"].get<double>());
+      c.length_ok.push_back(t["path_length_m"].get<double>());
+    }
+  }
+  nlohmann::json out;
+  out["cells"] = nlohmann::json::array();
+  for (const auto& [key, c] : cells) {
+    const auto ci = wilson95(c.ok, c.n);
+    out["cells"].push_back({{"planner", key.first},
+                            {"obstacles", key.second},
+                            {"trials", c.n},
+                            {"successes", c.ok},
+                            {"success_rate", c.n ? static_cast<double>(c.ok) / c.n : 0.0},
+                            {"ci95", {ci.first, ci.second}},
+                            {"outcomes", c.outcomes},
+                            {"smoothness", quantiles(c.smooth_ok)},
+                            {"planning_time_s", quantiles(c.time_all)},
+                            {"planning_time_success_s", quantiles(c.time_ok)},
+                            {"time_per_step_s", quantiles(c.step_time)},
+                            {"path_length_m", quantiles(c.length_ok)}});
+  }
+  out["trials"] = trials.size();
+  return out;
+}
+
+std::string formatSummaryTable(const nlohmann::json& summary) {
+  std::vector<std::string> order;
+  if (summary.contains("planner_order")) order = summary["planner_order"].get<std::vector<std::string>>();
+  auto rank = [&](const std::string& name) {
+    auto it = std::find(order.begin(), order.end(), name);
+    return it == order.end() ? order.size() : static_cast<size_t>(it - order.begin());
+  };
+  std::vector<nlohmann::json> cells(summary["cells"].begin(), summary["cells"].end());
+  std::stable_sort(cells.begin(), cells.end(), [&](const auto& a, const auto& b) {
+    const auto ra = rank(a["planner"]), rb = rank(b["planner"]);
+    if (ra != rb) return ra < rb;
+    if (a["planner"] != b["planner"]) return a["planner"] < b["planner"];
+    return a["obstacles"] < b["obstacles"];
+  });
+  std::ostringstream ss;
+  char buf[512];
+  std::snprintf(buf, sizeof(buf), "%-16s %5s %6s %8s %15s %-32s %10s %12s\n", "planner", "obst",
+                "trials", "success", "ci95", "outcomes (col/stuck/time/none)", "smooth", "time_ms");
+  ss << buf;
+  for (const auto& c : cells) {
+    auto count = [&](const char* k) { return c["outcomes"].contains(k) ? c["outcomes"][k].get<int>() : 0; };
+    const auto& sm = c["smoothness"]["median"];
+    const auto& tm = c["planning_time_s"]["median"];
+    char outcomes[64];
+    std::snprintf(outcomes, sizeof(outcomes), "%d/%d/%d/%d", count("collision"), count("stuck"),
+                  count("timeout"), count("no_solution"));
+    std::snprintf(buf, sizeof(buf), "%-16s %5d %6d %7.1f%% [%5.1f,%5.1f]%% %-32s %10s %12s\n",
+                  c["planner"].get<std::string>().c_str(), c["obstacles"].get<int>(),
+                  c["trials"].get<int>(), 100 * c["success_rate"].get<double>(),
+                  100 * c["ci95"][0].get<double>(), 100 * c["ci95"][1].get<double>(), outcomes,
+                  sm.is_null() ? "-" : std::to_string(sm.get<double>()).substr(0, 6).c_str(),
+                  tm.is_null() ? "-" : std::to_string(1e3 * tm.get<double>()).substr(0, 8).c_str());
+    ss << buf;
+  }
+  return ss.str();
+}
+
+}  // namespace rmpbench

@@ -1,0 +1,3 @@
+add_library(rmpb_policy src/presets.cpp src/ray_policy.cpp)
+target_include_directories(rmpb_policy PUBLIC include)
+target_link_libraries(rmpb_policy PUBLIC rmpb_map rmpb_core)

@@ -1,0 +1,20 @@
+#pragma once
+/// Path metrics (SPEC §5).
+#include <Eigen/Core>
+#include <vector>
+
+namespace rmpbench {
+
+class World;
+
+/// Mean over consecutive segment pairs of 1 − atan2(‖a×b‖, a·b)/π (1 = straight). Zero-length
+/// segments are skipped; fewer than two segments gives 1.
+double smoothness(const std::vector<Eigen::Vector3d>& path_m);
+double pathLength(const std::vector<Eigen::Vector3d>& path_m);
+/// Minimum World::signedDistance over the path's points (metres; negative = penetration).
+double minClearance(const World& world, const std::vector<Eigen::Vector3d>& path_m);
+/// Index of the first segment the checker judges colliding, or -1.
+int firstCollidingSegment(const class CollisionChecker& checker,
+                          const std::vector<Eigen::Vector3d>& path_m, double robot_radius_m);
+
+}  // namespace rmpbench

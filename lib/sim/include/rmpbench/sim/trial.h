@@ -1,0 +1,42 @@
+#pragma once
+/// Types of one planning trial shared by every planner and the runner: the problem a planner
+/// sees, its outcome, and the path it produced.
+#include <Eigen/Core>
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "rmpbench/sim/sim_settings.h"
+
+namespace rmpbench {
+
+class World;
+struct VoxelMap;
+class CollisionChecker;
+
+/// Outcome of a trial. Success: reached the goal collision-free within the budget.
+enum class Outcome { Success, Collision, Stuck, Timeout, NoSolution };
+const char* outcomeName(Outcome o);  ///< "success", "collision", "stuck", "timeout", "no_solution"
+
+/// Everything a planner may read for one trial; owned by the runner, valid during plan().
+struct PlanningContext {
+  const World* world = nullptr;        ///< the true (analytic) world
+  const VoxelMap* map = nullptr;       ///< voxel map built from it (ESDF/TSDF)
+  const CollisionChecker* checker = nullptr;  ///< judge of collisions (analytic or FCL)
+  Eigen::Vector3d start_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d goal_m = Eigen::Vector3d::Zero();
+  uint64_t seed = 0;                   ///< trial seed for stochastic planners
+  SimSettings sim;                     ///< integrator, dt, budgets, robot radius
+};
+
+/// What a planner returns. The runner computes the common metrics from `path_m`.
+struct PlanResult {
+  Outcome outcome = Outcome::NoSolution;  ///< the planner's own verdict (runner re-checks)
+  std::vector<Eigen::Vector3d> path_m;    ///< positions, start first
+  double planning_time_s = 0;             ///< wall time spent planning (whole trial)
+  int steps = 0;                          ///< integration steps or optimizer iterations
+  nlohmann::json stats = nlohmann::json::object();  ///< planner-specific figures
+};
+
+}  // namespace rmpbench

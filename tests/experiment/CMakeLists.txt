@@ -1,0 +1,3 @@
+add_executable(test_experiment test_runner.cpp test_stats.cpp)
+target_link_libraries(test_experiment PRIVATE rmpb_experiment rmpb_test_main)
+gtest_discover_tests(test_experiment)

@@ -1,0 +1,3 @@
+add_executable(test_policy test_policy_math.cpp test_ray_policy.cpp test_presets.cpp)
+target_link_libraries(test_policy PRIVATE rmpb_policy rmpb_worlds rmpb_map rmpb_test_main)
+gtest_discover_tests(test_policy)

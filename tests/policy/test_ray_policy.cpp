@@ -1,0 +1,146 @@
+// Ray policy vs an independent computation: exact analytic ray hits (World::raycast) and the
+// SPEC §1 formulas re-derived here in double with Eigen, on a world of a few primitives at 0.05 m.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "rmpbench/map/voxel_map.h"
+#include "rmpbench/policy/halton.h"
+#include "rmpbench/policy/presets.h"
+#include "rmpbench/policy/ray_policy.h"
+#include "rmpbench/worlds/world.h"
+
+using namespace rmpbench;
+
+namespace {
+
+World fewPrimitives() {
+  World w;
+  w.bounds = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(8, 8, 8)};
+  w.wall_thickness_m = 0.2;
+  w.start_m = {1, 1, 1};
+  w.goal_m = {7, 7, 7};
+  w.geometry = CsgNode::combine(
+      CsgOp::Union, {CsgNode::sphere({4, 4, 4}, 1.0), CsgNode::box({4, 6.3, 4}, {2, 1, 3}),
+                     CsgNode::sphere({2.2, 4, 5}, 0.6)});
+  return w;
+}
+
+struct Ref {
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d Af = Eigen::Vector3d::Zero();
+  int hits = 0;
+};
+
+double softH(double z, double c) { return z + c * std::log(1 + std::exp(-2 * c * z)); }
+
+// Independent double-precision ray policy with exact hit distances.
+Ref referencePolicy(const World& w, const PolicyParams& p, int n, const Eigen::Vector3d& x,
+                    const Eigen::Vector3d& v) {
+  Ref r;
+  for (int i = 0; i < n; ++i) {
+    const double phi = std::acos(1 - 2 * radicalInverse(i, 2));
+    const double theta = 2 * M_PI * radicalInverse(i, 3);
+    const Eigen::Vector3d dir(std::sin(phi) * std::cos(theta), std::sin(phi) * std::sin(theta),
+                              std::cos(phi));
+    const auto hit = w.raycast(x, dir, p.radius_m);
+    if (!hit) continue;
+    const double d = *hit;
+    ++r.hits;
+    const Eigen::Vector3d grad = -dir;
+    const Eigen::Vector3d f_rep = p.eta_rep * std::exp(-d / p.nu_rep_m) * grad;
+    const double closing = std::max(0.0, -v.dot(grad));
+    const Eigen::Vector3d f_damp = p.eta_damp / (d / p.nu_damp_m + p.eps_damp) * closing * closing * grad;
+    const Eigen::Vector3d f = f_rep + f_damp;
+    const Eigen::Vector3d g = p.metric == MetricKind::Full ? f : f_damp;
+    const Eigen::Vector3d s = g / softH(g.norm(), p.c_obstacle);
+    const double q = d / p.radius_m, wr = d >= p.radius_m ? 0 : q * q - 2 * q + 1;
+    const Eigen::Matrix3d A = wr * s * s.transpose() / n;
+    r.A += A;
+    r.Af += A * f;
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST(RayPolicy, HitDistancesWithinTwoVoxelsOfExact) {
+  const World w = fewPrimitives();
+  MapOptions mo;
+  mo.voxel_size_m = 0.05;
+  const VoxelMap map = buildMap(w, mo);
+  const PolicyParams p = policyPreset("paper");
+  RaycastParams rp;
+  rp.max_length_m = p.radius_m;
+  rp.surface_eps_m = 0.005f;
+  rp.min_step_m = 0.005f;
+  const RayPolicyCpu rays(4096, p, rp);
+  std::vector<float> d;
+  const Eigen::Vector3d x(2.6, 4.2, 3.6);
+  rays.hitDistances(map.esdfView(), Vec3f{2.6f, 4.2f, 3.6f}, d);
+  int agree = 0, hits = 0;
+  for (int i = 0; i < rays.numRays(); ++i) {
+    const Vec3f df = rays.directions()[i];
+    const auto exact = w.raycast(x, Eigen::Vector3d(df.x, df.y, df.z), p.radius_m);
+    const bool traced = d[i] >= 0;
+    if (exact) ++hits;
+    // Acceptance (nvblox style): hit/miss agree and distance within 2 voxels, for ≥ 99 % of rays
+    // (rays grazing a surface within a voxel can legitimately disagree).
+    if (traced == exact.has_value() && (!traced || std::fabs(d[i] - *exact) <= 0.1)) ++agree;
+  }
+  EXPECT_GT(hits, 500);
+  EXPECT_GE(agree, 0.99 * rays.numRays());
+}
+
+TEST(RayPolicy, SummedRmpMatchesIndependentExactComputation) {
+  const World w = fewPrimitives();
+  MapOptions mo;
+  mo.voxel_size_m = 0.05;
+  const VoxelMap map = buildMap(w, mo);
+  ParamSchema schema;
+  declarePolicyParams(schema);
+  declareRaycastParams(schema);
+  const nlohmann::json cfg = {{"preset", "paper"}};
+  const ParamValues values = schema.parse(JsonIn(cfg, ""));
+  const PolicyParams p = policyParamsFrom(values);
+  const RayPolicyCpu rays(1024, p, raycastParamsFrom(values, p, 0.05));
+  const Eigen::Vector3d xs[] = {{2.6, 4.2, 3.6}, {4.0, 5.2, 2.3}, {5.6, 3.0, 5.0}, {1.2, 2.0, 4.4}};
+  const Eigen::Vector3d vs[] = {{0.5, 0, 0.1}, {0, 0.8, 0}, {-1, 0.2, 0}, {0.3, 0.3, 0.3}};
+  for (int k = 0; k < 4; ++k) {
+    const Vec3f xf{float(xs[k].x()), float(xs[k].y()), float(xs[k].z())};
+    const Vec3f vf{float(vs[k].x()), float(vs[k].y()), float(vs[k].z())};
+    const RayPolicyEval e = rays.evaluate(map.esdfView(), xf, vf);
+    const Ref ref = referencePolicy(w, p, 1024, xs[k], vs[k]);
+    ASSERT_GT(ref.hits, 0);
+    Eigen::Matrix3d A;
+    A << e.obstacles.A[0], e.obstacles.A[1], e.obstacles.A[2], e.obstacles.A[1], e.obstacles.A[3],
+        e.obstacles.A[4], e.obstacles.A[2], e.obstacles.A[4], e.obstacles.A[5];
+    const Eigen::Vector3d Af(e.obstacles.Af[0], e.obstacles.Af[1], e.obstacles.Af[2]);
+    // Tolerance: sphere tracing on a 0.05 m ESDF is within ~1 voxel of the exact hit; the terms
+    // vary like exp(−d/1.4) and w_r(d), ~4 %/voxel, so the sums agree within 10 % (relative,
+    // Frobenius / Euclidean norm), and the hit counts within 2 %.
+    EXPECT_LT((A - ref.A).norm(), 0.10 * ref.A.norm()) << "state " << k;
+    EXPECT_LT((Af - ref.Af).norm(), 0.10 * ref.Af.norm()) << "state " << k;
+    EXPECT_NEAR(e.rays_hit, ref.hits, 0.02 * 1024 + 2) << "state " << k;
+  }
+}
+
+TEST(RayPolicy, FarFromObstaclesEveryRayMisses) {
+  World w = fewPrimitives();
+  MapOptions mo;
+  mo.voxel_size_m = 0.1;
+  const VoxelMap map = buildMap(w, mo);
+  PolicyParams p = policyPreset("paper");
+  p.radius_m = 0.5f;
+  RaycastParams rp;
+  rp.max_length_m = 0.5f;
+  const RayPolicyCpu rays(256, p, rp);
+  const RayPolicyEval e = rays.evaluate(map.esdfView(), Vec3f{6.5f, 2.0f, 2.0f}, Vec3f{1, 0, 0});
+  EXPECT_EQ(e.rays_hit, 0);
+  EXPECT_TRUE(isZeroMetric(e.obstacles, 0.0));
+}
+
+TEST(RayPolicy, RejectsZeroRays) {
+  EXPECT_THROW(RayPolicyCpu(0, PolicyParams{}, RaycastParams{}), InputError);
+}

@@ -1,0 +1,6 @@
+add_executable(test_sim test_metrics.cpp test_reactive.cpp)
+target_link_libraries(test_sim PRIVATE rmpb_planners rmpb_sim rmpb_test_main)
+if(TARGET rmpb_collision)
+  target_link_libraries(test_sim PRIVATE rmpb_collision)
+endif()
+gtest_discover_tests(test_sim)

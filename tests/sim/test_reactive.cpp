@@ -1,0 +1,105 @@
+// Closed-loop behaviour of the reactive planners on hand-made worlds.
+#include <gtest/gtest.h>
+
+#include "rmpbench/map/voxel_map.h"
+#include "rmpbench/planners/planner.h"
+#include "rmpbench/sim/collision.h"
+#include "rmpbench/sim/metrics.h"
+#include "rmpbench/worlds/world.h"
+
+using namespace rmpbench;
+
+namespace {
+
+World emptyWorld() {
+  World w;
+  w.bounds = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(10.4, 10.4, 10.4)};
+  w.wall_thickness_m = 0.2;
+  w.geometry = CsgNode::combine(CsgOp::Union, {});
+  return w;
+}
+
+PlanResult planOnce(const std::string& type, const nlohmann::json& params, const World& w,
+                    double voxel_m = 0.2) {
+  const PlannerType& t = PlannerRegistry::instance().get(type);
+  auto planner = t.make(t.schema.parse(JsonIn(params, "planner")));
+  MapOptions mo;
+  mo.voxel_size_m = voxel_m;
+  const VoxelMap map = buildMap(w, mo);
+  AnalyticChecker checker(w);
+  PlanningContext ctx;
+  ctx.world = &w;
+  ctx.map = &map;
+  ctx.checker = &checker;
+  ctx.start_m = w.start_m;
+  ctx.goal_m = w.goal_m;
+  return planner->plan(ctx);
+}
+
+}  // namespace
+
+TEST(RmpRay, EmptyWorldGoesStraightToTheGoal) {
+  const World w = emptyWorld();
+  const PlanResult r = planOnce("rmp-ray", {{"rays", 1024}}, w);
+  ASSERT_EQ(r.outcome, Outcome::Success);
+  EXPECT_LE((r.path_m.back() - w.goal_m).norm(), 0.05);
+  // The walls are symmetric about the start–goal diagonal, so the path stays on it.
+  EXPECT_GT(smoothness(r.path_m), 0.999);
+  EXPECT_NEAR(pathLength(r.path_m), (w.goal_m - w.start_m).norm(), 0.01 * 13.86);
+}
+
+TEST(RmpRay, SphereOnTheLineIsAvoided) {
+  World w = emptyWorld();
+  // Slightly off the diagonal so the symmetric saddle is not hit exactly.
+  w.geometry = CsgNode::combine(CsgOp::Union, {CsgNode::sphere({5.2, 5.0, 4.8}, 1.2)});
+  const PlanResult r = planOnce("rmp-ray", {{"rays", 1024}}, w);
+  EXPECT_EQ(r.outcome, Outcome::Success) << outcomeName(r.outcome);
+  EXPECT_GT(minClearance(w, r.path_m), 0.0);
+  EXPECT_GT(pathLength(r.path_m), (w.goal_m - w.start_m).norm());  // it went around
+}
+
+TEST(Esdf, EmptyWorldSucceeds) {
+  const World w = emptyWorld();
+  const PlanResult r = planOnce("esdf", nlohmann::json::object(), w);
+  EXPECT_EQ(r.outcome, Outcome::Success);
+  EXPECT_GT(smoothness(r.path_m), 0.999);
+}
+
+TEST(Reactive, IntegratorsDifferButBothReachTheGoal) {
+  const World w = emptyWorld();
+  const PlannerType& t = PlannerRegistry::instance().get("rmp-ray");
+  for (auto integ : {Integrator::Trapezoidal, Integrator::Euler}) {
+    auto planner = t.make(t.schema.parse(JsonIn(nlohmann::json{{"rays", 256}}, "p")));
+    MapOptions mo;
+    const VoxelMap map = buildMap(w, mo);
+    AnalyticChecker checker(w);
+    PlanningContext ctx;
+    ctx.world = &w;
+    ctx.map = &map;
+    ctx.checker = &checker;
+    ctx.start_m = w.start_m;
+    ctx.goal_m = w.goal_m;
+    ctx.sim.integrator = integ;
+    const PlanResult r = planner->plan(ctx);
+    EXPECT_EQ(r.outcome, Outcome::Success);
+  }
+}
+
+TEST(Reactive, StepBudgetGivesTimeout) {
+  const World w = emptyWorld();
+  const PlannerType& t = PlannerRegistry::instance().get("rmp-ray");
+  auto planner = t.make(t.schema.parse(JsonIn(nlohmann::json{{"rays", 64}}, "p")));
+  const VoxelMap map = buildMap(w, MapOptions{});
+  AnalyticChecker checker(w);
+  PlanningContext ctx;
+  ctx.world = &w;
+  ctx.map = &map;
+  ctx.checker = &checker;
+  ctx.start_m = w.start_m;
+  ctx.goal_m = w.goal_m;
+  ctx.sim.max_steps = 10;
+  const PlanResult r = planner->plan(ctx);
+  EXPECT_EQ(r.outcome, Outcome::Timeout);
+  EXPECT_EQ(r.steps, 10);
+  EXPECT_EQ(r.path_m.size(), 11u);
+}
