@@ -1,0 +1,36 @@
+#pragma once
+/// The "chomp" planner: CHOMP (chomp_optimizer.h) on the trilinear ESDF of the trial's voxel map,
+/// judged by the trial's collision checker.
+#include <memory>
+
+#include "chomp/chomp_optimizer.h"
+#include "rmpbench/core/params.h"
+#include "rmpbench/map/field_view.h"
+#include "rmpbench/planners/planner.h"
+
+namespace rmpbench {
+namespace chomp {
+
+/// Declares the chomp parameters (waypoints, w_smooth, ..., init, gradient) with SPEC §6 defaults.
+void declareChompParams(ParamSchema& schema);
+/// Reads validated values back into options (robot_radius_m stays 0: it comes from the trial).
+ChompOptions chompOptionsFrom(const ParamValues& values);
+
+/// Distance callable on an ESDF view (metres): trilinear value and FieldView's central-difference
+/// gradient (one-voxel step). Outside the grid the field is clamped to its border (FieldView).
+DistanceFn esdfDistance(const FieldView& esdf);
+
+/// CHOMP planner; keeps the optimizer (and its buffers) between trials.
+class ChompPlanner final : public Planner {
+ public:
+  explicit ChompPlanner(const ChompOptions& options);
+  /// Optimizes a path from ctx.start_m to ctx.goal_m on ctx.map's ESDF; Success iff no segment
+  /// collides per ctx.checker (robot radius ctx.sim.robot_radius_m), else Collision.
+  PlanResult plan(const PlanningContext& ctx) override;
+
+ private:
+  ChompOptimizer optimizer_;
+};
+
+}  // namespace chomp
+}  // namespace rmpbench
