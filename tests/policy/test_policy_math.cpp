@@ -125,7 +125,7 @@ Eigen::Matrix3d full(const double a6[6]) {
 }
 }  // namespace
 
-TEST(Pinv, MatchesEigenSvdOnRandomPsdOfEveryRank) {
+TEST(Pinv, MatchesEigenSolverOnRandomPsdOfEveryRank) {
   std::mt19937 gen(7);
   std::normal_distribution<double> n01(0, 1);
   for (int rank = 0; rank <= 3; ++rank) {
@@ -139,9 +139,14 @@ TEST(Pinv, MatchesEigenSvdOnRandomPsdOfEveryRank) {
       const Eigen::Vector3d b(n01(gen), n01(gen), n01(gen));
       double out[3];
       pinvSymApply(a6, b.data(), out);
-      Eigen::JacobiSVD<Eigen::Matrix3d> svd(full(a6), Eigen::ComputeFullU | Eigen::ComputeFullV);
-      svd.setThreshold(1e-10);
-      const Eigen::Vector3d ref = svd.solve(b);  // minimum-norm least squares = pinv·b
+      // Reference: Eigen's symmetric eigensolver (tridiagonal QR), pinv = V·diag(1/λ⁺)·Vᵀ.
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(full(a6));
+      const Eigen::Vector3d lam = es.eigenvalues();
+      Eigen::Vector3d inv = Eigen::Vector3d::Zero();
+      for (int i = 0; i < 3; ++i)
+        if (lam[i] > 1e-10 * lam.cwiseAbs().maxCoeff()) inv[i] = 1.0 / lam[i];
+      const Eigen::Vector3d ref =
+          es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose() * b;
       for (int i = 0; i < 3; ++i)
         EXPECT_NEAR(out[i], ref[i], 1e-7 * (1 + ref.norm())) << "rank " << rank << " trial " << trial;
     }

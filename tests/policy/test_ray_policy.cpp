@@ -4,7 +4,10 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
+#include "rmpbench/core/error.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/policy/halton.h"
 #include "rmpbench/policy/presets.h"
@@ -65,32 +68,50 @@ Ref referencePolicy(const World& w, const PolicyParams& p, int n, const Eigen::V
 
 }  // namespace
 
-TEST(RayPolicy, HitDistancesWithinTwoVoxelsOfExact) {
+TEST(RayPolicy, TracedHitsLieOnTheTrueSurface) {
   const World w = fewPrimitives();
+  const double voxel_m = 0.05;
   MapOptions mo;
-  mo.voxel_size_m = 0.05;
+  mo.voxel_size_m = voxel_m;
   const VoxelMap map = buildMap(w, mo);
   const PolicyParams p = policyPreset("paper");
   RaycastParams rp;
   rp.max_length_m = p.radius_m;
-  rp.surface_eps_m = 0.005f;
-  rp.min_step_m = 0.005f;
+  rp.surface_eps_m = 0.1f * voxel_m;
+  rp.min_step_m = 0.1f * voxel_m;
   const RayPolicyCpu rays(4096, p, rp);
   std::vector<float> d;
   const Eigen::Vector3d x(2.6, 4.2, 3.6);
   rays.hitDistances(map.esdfView(), Vec3f{2.6f, 4.2f, 3.6f}, d);
-  int agree = 0, hits = 0;
+  // (1) Every traced hit point lies within the voxelization error of the true surface: its
+  //     signed distance is in [−2 voxels, one voxel diagonal]. (2) Every exact hit nearer than
+  //     r − 2 voxels, on a ray entering the obstacle deeper than half a voxel, is found no later
+  //     than 2 voxels after it (shallower, grazing rays may miss the voxelized surface).
+  //     Acceptance ≥ 99.5 % of the rays concerned (nvblox's sphere-tracer test threshold).
+  const double diag = std::sqrt(3.0) * voxel_m, tol = 2 * voxel_m;
+  int traced_hits = 0, on_surface = 0, exact_hits = 0, found = 0;
   for (int i = 0; i < rays.numRays(); ++i) {
     const Vec3f df = rays.directions()[i];
-    const auto exact = w.raycast(x, Eigen::Vector3d(df.x, df.y, df.z), p.radius_m);
-    const bool traced = d[i] >= 0;
-    if (exact) ++hits;
-    // Acceptance (nvblox style): hit/miss agree and distance within 2 voxels, for ≥ 99 % of rays
-    // (rays grazing a surface within a voxel can legitimately disagree).
-    if (traced == exact.has_value() && (!traced || std::fabs(d[i] - *exact) <= 0.1)) ++agree;
+    const Eigen::Vector3d dir(df.x, df.y, df.z);
+    const auto exact = w.raycast(x, dir, p.radius_m);
+    if (d[i] >= 0) {
+      ++traced_hits;
+      const double sd = w.signedDistance(x + d[i] * dir);
+      on_surface += (sd >= -tol && sd <= diag) ? 1 : 0;
+    }
+    if (exact && *exact < p.radius_m - tol) {
+      // How deep the ray enters the obstacle (1 mm sampling; signedDistance is exact here).
+      double deepest = 0;
+      for (double t = *exact; t < std::min<double>(p.radius_m, *exact + 0.5); t += 0.001)
+        deepest = std::min(deepest, w.signedDistance(x + t * dir));
+      if (deepest > -0.5 * voxel_m) continue;  // grazing: within half a voxel of the surface
+      ++exact_hits;
+      found += (d[i] >= 0 && d[i] <= *exact + tol) ? 1 : 0;
+    }
   }
-  EXPECT_GT(hits, 500);
-  EXPECT_GE(agree, 0.99 * rays.numRays());
+  EXPECT_GT(exact_hits, 500);
+  EXPECT_GE(on_surface, 0.995 * traced_hits) << on_surface << " of " << traced_hits;
+  EXPECT_GE(found, 0.995 * exact_hits) << found << " of " << exact_hits;
 }
 
 TEST(RayPolicy, SummedRmpMatchesIndependentExactComputation) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Geometry>
+
 #include "rmpbench/sim/collision.h"
 #include "rmpbench/worlds/world.h"
 

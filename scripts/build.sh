@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Configures and builds rmpbench into build/ (Release, warnings as errors). CUDA is built when
+# nvcc is found (RMPBENCH_CUDA=AUTO); pass CMake options through, e.g. -DRMPBENCH_CUDA=OFF.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD_DIR=${BUILD_DIR:-build}
+JOBS=${JOBS:-$(nproc)}
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRMPBENCH_WERROR=ON "$@" >"$BUILD_DIR.configure.log" 2>&1 \
+  || { cat "$BUILD_DIR.configure.log"; exit 1; }
+cmake --build "$BUILD_DIR" -j "$JOBS"

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# GPU verification and benchmarks in one device call.
+#
+#   scripts/gpu_run.sh prepare   # here (no GPU needed): build test_cuda + rmpbench into .gpu/,
+#                                # copy the binaries and the non-glibc shared libraries that ldd
+#                                # resolves under /usr/lib into .gpu/bin and .gpu/lib
+#   scripts/gpu_run.sh device    # on the device machine (the `run` tool, carry [".gpu/bin",
+#                                # ".gpu/lib"]): nvidia-smi -L, the GPU tests, compute-sanitizer
+#                                # memcheck on the test binary, the benchmarks; logs and JSON
+#                                # under $OUT
+#
+# BUILD_DIR overrides the build folder (default .gpu/build). QUICK=1 runs the quick benchmark.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+mode="${1:-}"
+case "$mode" in
+  prepare)
+    build="${BUILD_DIR:-.gpu/build}"
+    cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRMPBENCH_CUDA=ON \
+      -DCMAKE_CUDA_ARCHITECTURES="90-real;90-virtual" -DRMPBENCH_BENCHMARKS=OFF >/dev/null
+    ninja -C "$build" test_cuda rmpbench
+    rm -rf .gpu/bin .gpu/lib
+    mkdir -p .gpu/bin .gpu/lib
+    cp "$build/tests/cuda/test_cuda" "$build/apps/rmpbench" .gpu/bin/
+    for exe in .gpu/bin/*; do
+      ldd "$exe" | awk '/=> \/usr\/lib/ {print $3}' | while read -r lib; do
+        case "$(basename "$lib")" in
+          libc.so*|libm.so*|libpthread.so*|libdl.so*|librt.so*|ld-linux*|libgcc_s.so*) ;;
+          *) cp -L -n "$lib" .gpu/lib/ ;;
+        esac
+      done
+    done
+    strip .gpu/bin/* 2>/dev/null || true
+    du -sh .gpu/bin .gpu/lib
+    ;;
+  device)
+    : "${OUT:?OUT must be set (device machine)}"
+    export LD_LIBRARY_PATH="$PWD/.gpu/lib:${LD_LIBRARY_PATH:-}"
+    nvidia-smi -L | tee "$OUT/device.txt"
+    nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm,temperature.gpu,power.draw \
+      --format=csv >>"$OUT/device.txt" 2>&1 || true
+    rc=0
+    .gpu/bin/test_cuda --gtest_color=no 2>&1 | tee "$OUT/test_cuda.log" | grep -E "^\[ *(OK|FAILED|SKIPPED|PASSED|info) |tests ran|FAILED" || rc=1
+    compute-sanitizer --tool memcheck --leak-check full --error-exitcode 9 \
+      .gpu/bin/test_cuda --gtest_color=no --gtest_filter='-*Statistically*' >"$OUT/memcheck.log" 2>&1 \
+      && echo "memcheck: clean" || { echo "memcheck: FAILED (rc $?)"; rc=1; }
+    tail -n 4 "$OUT/memcheck.log"
+    q=""
+    [ "${QUICK:-0}" = 1 ] && q="--quick"
+    .gpu/bin/rmpbench bench --device gpu $q --protocol --json "$OUT/bench_gpu.json" 2>&1 | tee "$OUT/bench_gpu.log"
+    .gpu/bin/rmpbench bench --device cpu --quick --json "$OUT/bench_cpu.json" 2>&1 | tee "$OUT/bench_cpu.log"
+    exit $rc
+    ;;
+  *)
+    echo "usage: $0 prepare|device" >&2
+    exit 2
+    ;;
+esac
