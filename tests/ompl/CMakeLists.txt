@@ -1,0 +1,3 @@
+add_executable(test_ompl test_ompl_planner.cpp)
+target_link_libraries(test_ompl PRIVATE rmpb_planners rmpb_collision rmpb_test_main)
+gtest_discover_tests(test_ompl)
