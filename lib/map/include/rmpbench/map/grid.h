@@ -1,6 +1,7 @@
 #pragma once
-/// Dense voxel grid geometry: voxel (i, j, k) is centred at origin_m + (i+½, j+½, k+½)·voxel_size_m;
-/// linear index (i·ny + j)·nz + k (C order, so a NumPy array of shape (nx, ny, nz)).
+/// Dense voxel grid geometry: voxel (i, j, k) is centred at origin_m + (i+½, j+½,
+/// k+½)·voxel_size_m; linear index (i·ny + j)·nz + k (C order, so a NumPy array of shape (nx, ny,
+/// nz)).
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
@@ -18,9 +19,7 @@ struct GridSpec {
   /// non-finite, or the grid would exceed 2^31 voxels.
   static GridSpec covering(const Aabb& bounds, double voxel_size_m);
   size_t count() const { return static_cast<size_t>(nx) * ny * nz; }
-  size_t index(int i, int j, int k) const {
-    return (static_cast<size_t>(i) * ny + j) * nz + k;
-  }
+  size_t index(int i, int j, int k) const { return (static_cast<size_t>(i) * ny + j) * nz + k; }
   Eigen::Vector3d center(int i, int j, int k) const {
     return origin_m + (Eigen::Vector3d(i, j, k).array() + 0.5).matrix() * voxel_size_m;
   }

@@ -1,6 +1,7 @@
 #pragma once
 /// Voxel maps of a world: occupancy at voxel centres, exact signed ESDF and TSDF (metres).
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "rmpbench/map/field_view.h"
@@ -9,18 +10,24 @@
 
 namespace rmpbench {
 
+/// How to build a map; buildMap validates every field (InputError naming it).
 struct MapOptions {
-  double voxel_size_m = 0.2;
-  double robot_radius_m = 0.0;      ///< occupancy of the world inflated by this radius
-  double tsdf_truncation_vox = 1.0; ///< TSDF = clamp(ESDF, ±truncation·voxel)
-  int threads = 0;                  ///< 0 = all hardware threads
-  bool build_tsdf = true;
+  double voxel_size_m = 0.2;         ///< edge length of a cubic voxel, > 0
+  double robot_radius_m = 0.0;       ///< occupancy of the world inflated by this radius, >= 0
+  double tsdf_truncation_vox = 1.0;  ///< TSDF = clamp(ESDF, ±truncation·voxel), >= 0
+  int threads = 0;                   ///< 0 = all hardware threads
+  bool build_tsdf = true;            ///< false leaves VoxelMap::tsdf_m empty
 };
 
+/// Wall time of each build stage, seconds (monotonic clock).
 struct MapTimings {
   double occupancy_s = 0, esdf_s = 0, tsdf_s = 0, total_s = 0;
 };
 
+/// Magnitude that signedEdtSquaredVox stores where no site of the other class exists anywhere.
+constexpr int32_t kEdtNoSite = 1 << 30;
+
+/// A dense map over a GridSpec: occupancy, signed ESDF and TSDF, all C order.
 struct VoxelMap {
   GridSpec grid;
   std::vector<uint8_t> occupied;  ///< 1 = voxel centre inside an obstacle (or wall)
@@ -29,9 +36,13 @@ struct VoxelMap {
   std::vector<float> tsdf_m;      ///< ESDF clamped to ±truncation (empty if not built)
   float tsdf_truncation_m = 0.f;
 
+  /// Fraction of all voxels that are occupied (walls included).
   double occupiedFraction() const;
-  FieldView esdfView() const;
-  FieldView tsdfView() const;
+  /// Fraction of the voxels whose centre lies in `region` (e.g. World::interior()) that are
+  /// occupied; 0 if no centre lies in it.
+  double occupiedFraction(const Aabb& region) const;
+  FieldView esdfView() const;  ///< View of esdf_m (origin, voxel size, inverse voxel size filled).
+  FieldView tsdfView() const;  ///< View of tsdf_m (data is null if the TSDF was not built).
 };
 
 /// Builds occupancy, ESDF and (optionally) TSDF. Checks memory before allocating
@@ -42,12 +53,18 @@ VoxelMap buildMap(const World& world, const MapOptions& options, MapTimings* tim
 void computeOccupancy(const World& world, const GridSpec& grid, double robot_radius_m, int threads,
                       std::vector<uint8_t>& occupied);
 
-/// Exact signed Euclidean distance transform (separable, Felzenszwalb–Huttenlocher), metres.
-/// An all-free grid gets +inf... clamped to the grid diagonal; all-occupied gets −diagonal.
+/// Exact signed Euclidean distance transform (separable, Felzenszwalb–Huttenlocher), metres,
+/// between voxel centres. With no occupied voxel at all every value is +diagonal (the grid's
+/// diagonal length, nx·ny·nz box, metres: larger than any real distance); with no free voxel
+/// every value is −diagonal. Deterministic: identical for any thread count.
 void signedEdt(const GridSpec& grid, const std::vector<uint8_t>& occupied, int threads,
                std::vector<float>& esdf_m);
+/// The same transform in exact integers: +d² (free) / −d² (occupied), squared voxel units;
+/// ±kEdtNoSite where the other class is absent from the grid. InputError if nx²+ny²+nz² >= 2^30.
+void signedEdtSquaredVox(int nx, int ny, int nz, const std::vector<uint8_t>& occupied, int threads,
+                         std::vector<int32_t>& sq_vox);
 
-/// Writes a NumPy .npy file (C order) of shape (nx, ny, nz); atomic.
+/// Writes a NumPy .npy v1.0 file (C order, '<f4' or '|u1') of shape (nx, ny, nz); atomic.
 void writeNpy(const std::string& path, const GridSpec& grid, const std::vector<float>& values);
 void writeNpy(const std::string& path, const GridSpec& grid, const std::vector<uint8_t>& values);
 

@@ -1,0 +1,139 @@
+#include "rmpbench/map/voxel_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <thread>
+
+#include "rmpbench/core/error.h"
+#include "rmpbench/core/system.h"
+
+namespace rmpbench {
+namespace {
+
+void requireFinite(double v, const char* field, bool allow_zero_or_more) {
+  const bool ok = std::isfinite(v) && (allow_zero_or_more ? v >= 0.0 : v > 0.0);
+  if (!ok) {
+    std::ostringstream ss;
+    ss << field << " must be finite and " << (allow_zero_or_more ? ">= 0" : "> 0") << " (got " << v
+       << ")";
+    throw InputError(ss.str());
+  }
+}
+
+int resolveThreads(int threads) {
+  return threads > 0 ? threads : static_cast<int>(hardwareThreads());
+}
+
+FieldView makeView(const GridSpec& grid, const float* data) {
+  FieldView v;
+  v.data = data;
+  v.nx = grid.nx;
+  v.ny = grid.ny;
+  v.nz = grid.nz;
+  for (int a = 0; a < 3; ++a) v.origin_m[a] = static_cast<float>(grid.origin_m[a]);
+  v.voxel_size_m = static_cast<float>(grid.voxel_size_m);
+  v.inv_voxel_size = static_cast<float>(1.0 / grid.voxel_size_m);
+  return v;
+}
+
+}  // namespace
+
+double VoxelMap::occupiedFraction() const {
+  if (occupied.empty()) return 0.0;
+  size_t n = 0;
+  for (uint8_t o : occupied) n += o;
+  return static_cast<double>(n) / static_cast<double>(occupied.size());
+}
+
+double VoxelMap::occupiedFraction(const Aabb& region) const {
+  size_t inside = 0, occ = 0;
+  for (int i = 0; i < grid.nx; ++i)
+    for (int j = 0; j < grid.ny; ++j)
+      for (int k = 0; k < grid.nz; ++k) {
+        if (!region.contains(grid.center(i, j, k))) continue;
+        ++inside;
+        occ += occupied[grid.index(i, j, k)];
+      }
+  return inside == 0 ? 0.0 : static_cast<double>(occ) / static_cast<double>(inside);
+}
+
+FieldView VoxelMap::esdfView() const {
+  return makeView(grid, esdf_m.empty() ? nullptr : esdf_m.data());
+}
+
+FieldView VoxelMap::tsdfView() const {
+  return makeView(grid, tsdf_m.empty() ? nullptr : tsdf_m.data());
+}
+
+void computeOccupancy(const World& world, const GridSpec& grid, double robot_radius_m, int threads,
+                      std::vector<uint8_t>& occupied) {
+  requireFinite(robot_radius_m, "robot_radius_m", true);
+  occupied.assign(grid.count(), 0);
+  threads = std::max(1, std::min(resolveThreads(threads), grid.nx));
+  // Each thread owns a contiguous range of i-slabs: results never depend on the thread count.
+  auto work = [&](int i0, int i1) {
+    for (int i = i0; i < i1; ++i)
+      for (int j = 0; j < grid.ny; ++j)
+        for (int k = 0; k < grid.nz; ++k) {
+          const Eigen::Vector3d p = grid.center(i, j, k);
+          bool occ = world.isOccupied(p);
+          if (!occ && robot_radius_m > 0.0) occ = world.signedDistance(p) <= robot_radius_m;
+          occupied[grid.index(i, j, k)] = occ ? 1 : 0;
+        }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t)
+    pool.emplace_back(work, grid.nx * t / threads, grid.nx * (t + 1) / threads);
+  work(0, grid.nx / threads);
+  for (auto& th : pool) th.join();
+}
+
+VoxelMap buildMap(const World& world, const MapOptions& options, MapTimings* timings) {
+  const double t0 = monotonicSeconds();
+  requireFinite(options.voxel_size_m, "voxel_size_m", false);
+  requireFinite(options.robot_radius_m, "robot_radius_m", true);
+  requireFinite(options.tsdf_truncation_vox, "tsdf_truncation_vox", true);
+  if (options.threads < 0) throw InputError("threads must be >= 0 (0 = all hardware threads)");
+
+  // Memory check before GridSpec::covering, so that an absurd voxel size is reported as the
+  // resource problem it is (covering would refuse > 2^31 voxels as an InputError).
+  double n[3], voxels = 1.0;
+  for (int a = 0; a < 3; ++a) {
+    n[a] = std::max(1.0, std::ceil(world.bounds.extent()[a] / options.voxel_size_m - 1e-9));
+    voxels *= n[a];
+  }
+  // occupancy (1) + ESDF (4) + the EDT's int32 scratch (4) + TSDF (4) bytes per voxel.
+  const double per_voxel = 1 + 4 + 4 + (options.build_tsdf ? 4 : 0);
+  const double bytes = std::min(voxels * per_voxel, 1.8e19);
+  std::ostringstream what;
+  what << "map of " << n[0] << "x" << n[1] << "x" << n[2] << " voxels at " << options.voxel_size_m
+       << " m";
+  checkAllocation(static_cast<uint64_t>(bytes), what.str());
+
+  VoxelMap map;
+  map.grid = GridSpec::covering(world.bounds, options.voxel_size_m);
+  MapTimings t;
+  double s = monotonicSeconds();
+  computeOccupancy(world, map.grid, options.robot_radius_m, options.threads, map.occupied);
+  t.occupancy_s = monotonicSeconds() - s;
+
+  s = monotonicSeconds();
+  signedEdt(map.grid, map.occupied, options.threads, map.esdf_m);
+  t.esdf_s = monotonicSeconds() - s;
+
+  map.tsdf_truncation_m = static_cast<float>(options.tsdf_truncation_vox * options.voxel_size_m);
+  if (options.build_tsdf) {
+    s = monotonicSeconds();
+    const float tau = map.tsdf_truncation_m;
+    map.tsdf_m.resize(map.esdf_m.size());
+    std::transform(map.esdf_m.begin(), map.esdf_m.end(), map.tsdf_m.begin(),
+                   [tau](float d) { return std::clamp(d, -tau, tau); });
+    t.tsdf_s = monotonicSeconds() - s;
+  }
+  t.total_s = monotonicSeconds() - t0;
+  if (timings) *timings = t;
+  return map;
+}
+
+}  // namespace rmpbench
