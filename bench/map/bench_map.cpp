@@ -38,9 +38,9 @@ const std::vector<uint8_t>& occupancy(int n) {
 }
 
 void setPerVoxel(benchmark::State& state, size_t voxels) {
-  // kIsRate | kInvert of (iterations · voxels · 1e-9) = wall seconds per voxel, in ns.
-  state.counters["ns_per_voxel"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * voxels * 1e-9,
+  // kIsRate | kInvert of (iterations · voxels) = wall seconds per voxel (printed as "…ns").
+  state.counters["per_voxel"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * voxels,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["voxels"] = static_cast<double>(voxels);
 }

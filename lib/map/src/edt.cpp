@@ -4,7 +4,8 @@
 // Both signs share one int32 field: a free voxel holds +(squared distance to the nearest occupied
 // site), an occupied voxel −(squared distance to the nearest free site). This works because every
 // voxel is a zero of exactly one of the two functions through all three passes, so the other value
-// is the only one that needs storing. Each 1D pass builds both lower envelopes in one sweep.
+// is the only one that needs storing. Each 1D pass does both signs in one sweep, run by run (see
+// transformLine), so the signed transform costs about as much as one unsigned transform.
 //
 // Exactness: all arithmetic is integer. Envelope breakpoints are kept as fractions n/d and
 // compared by cross-multiplication in int64, so no rounding ever enters the decisions.
@@ -64,41 +65,43 @@ inline int32_t evalAt(const Envelope& e, int& k, int32_t x) {
 
 /// Per-thread scratch, allocated once per thread (no per-line allocation).
 struct Scratch {
-  std::vector<Parabola> free_env, occ_env;  // envelopes of g_occ (for free outputs) and g_free
-  std::vector<int32_t> lines;               // kBlock transposed lines
-  std::vector<int32_t> tile;                // kBlock columns × rows, row-major
-  std::vector<int32_t> slab;                // one x-slab (ny·nz) of the z and y passes
+  std::vector<Parabola> env;   // lower envelope of one run (plus its boundaries)
+  std::vector<int32_t> lines;  // kBlock transposed lines
+  std::vector<int32_t> tile;   // kBlock columns × rows, row-major
+  std::vector<int32_t> slab;   // one x-slab (ny·nz) of the z and y passes
 };
 
 constexpr int kBlock = 16;  // columns gathered per tile: 64 bytes of int32 per row
 
-/// One signed 1D pass over a contiguous line (in-place allowed). A voxel inside a run of its own
-/// class is a zero of that class's function but can never be the nearest one seen from a voxel of
-/// the other class (a run end is closer), so only run ends enter the own-class envelope: about
-/// one push per voxel instead of two.
-void transformLine(const int32_t* in, int32_t* out, int n, Scratch& s) {
-  Envelope to_occ{s.free_env.data()};  // g = distance² to an occupied site (free outputs)
-  Envelope to_free{s.occ_env.data()};  // g = distance² to a free site (occupied outputs)
-  for (int32_t q = 0; q < n; ++q) {
-    const int32_t a = in[q];
-    const int32_t q2 = q * q;
-    const bool occ = a < 0;
-    const bool run_end = (q > 0 && (in[q - 1] < 0) != occ) || (q + 1 < n && (in[q + 1] < 0) != occ);
-    if (occ) {
-      if (run_end) to_occ.push(q, q2);
-      if (a != -kEdtNoSite) to_free.push(q, q2 - a);
-    } else {
-      if (run_end) to_free.push(q, q2);
-      if (a != kEdtNoSite) to_occ.push(q, q2 + a);
+/// One signed 1D pass over a contiguous line (in-place allowed), run by run. For a voxel x in a
+/// run [s, e] of one class, the candidates are the voxels of the other class (value 0) and the
+/// voxels of x's own class carrying their distance so far. Any candidate outside [s, e] is beaten
+/// by the run's boundary voxel s − 1 or e + 1 (strictly closer, value 0), so each run needs only
+/// its own voxels plus its two boundary voxels: small, independent lower envelopes.
+void transformLine(const int32_t* in, int32_t* out, int n, Scratch& scratch) {
+  Envelope env{scratch.env.data()};
+  int32_t s = 0;
+  while (s < n) {
+    const bool occ = in[s] < 0;
+    int32_t e = s;
+    while (e + 1 < n && (in[e + 1] < 0) == occ) ++e;
+    env.top = -1;
+    if (s > 0) env.push(s - 1, (s - 1) * (s - 1));
+    for (int32_t q = s; q <= e; ++q) {
+      const int32_t a = occ ? -in[q] : in[q];
+      if (a != kEdtNoSite) env.push(q, q * q + a);
     }
-  }
-  int ko = 0, kf = 0;
-  for (int32_t x = 0; x < n; ++x) {
-    if (in[x] < 0) {
-      out[x] = to_free.top < 0 ? -kEdtNoSite : -evalAt(to_free, kf, x);
+    if (e + 1 < n) env.push(e + 1, (e + 1) * (e + 1));
+    if (env.top < 0) {
+      for (int32_t x = s; x <= e; ++x) out[x] = occ ? -kEdtNoSite : kEdtNoSite;
     } else {
-      out[x] = to_occ.top < 0 ? kEdtNoSite : evalAt(to_occ, ko, x);
+      int k = 0;
+      for (int32_t x = s; x <= e; ++x) {
+        const int32_t d = evalAt(env, k, x);
+        out[x] = occ ? -d : d;
+      }
     }
+    s = e + 1;
   }
 }
 
@@ -193,8 +196,7 @@ void parallelFor(int n, int threads, Fn fn) {
 
 Scratch makeScratch(int max_len) {
   Scratch s;
-  s.free_env.resize(max_len);
-  s.occ_env.resize(max_len);
+  s.env.resize(max_len);
   s.lines.resize(static_cast<size_t>(kBlock) * max_len);
   s.tile.resize(static_cast<size_t>(kBlock) * max_len);
   return s;

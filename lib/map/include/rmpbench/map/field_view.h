@@ -7,19 +7,22 @@
 
 namespace rmpbench {
 
+/// Plain data (copyable to a kernel by value); does not own `data`.
 struct FieldView {
-  const float* data = nullptr;  ///< nx·ny·nz values, C order
-  int nx = 0, ny = 0, nz = 0;
-  float origin_m[3] = {0, 0, 0};
-  float voxel_size_m = 0.2f;
-  float inv_voxel_size = 5.0f;  ///< 1 / voxel_size_m
+  const float* data = nullptr;    ///< nx·ny·nz values, C order
+  int nx = 0, ny = 0, nz = 0;     ///< voxels per axis
+  float origin_m[3] = {0, 0, 0};  ///< min corner of voxel (0,0,0)
+  float voxel_size_m = 0.2f;      ///< voxel edge length
+  float inv_voxel_size = 5.0f;    ///< 1 / voxel_size_m
 
+  /// True if p lies in the grid's box (half-open: the max faces are outside).
   RMPB_HD bool insideGrid(float x, float y, float z) const {
     const float gx = (x - origin_m[0]) * inv_voxel_size;
     const float gy = (y - origin_m[1]) * inv_voxel_size;
     const float gz = (z - origin_m[2]) * inv_voxel_size;
     return gx >= 0.f && gy >= 0.f && gz >= 0.f && gx < nx && gy < ny && gz < nz;
   }
+  /// Value of voxel (i, j, k); indices must be in range.
   RMPB_HD float at(int i, int j, int k) const {
     return data[(static_cast<long long>(i) * ny + j) * nz + k];
   }
