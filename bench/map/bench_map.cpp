@@ -1,8 +1,11 @@
 // Map build costs over the paper's 10.4 m arena: the signed EDT and occupancy, per voxel.
 // Occupancy comes from the reference world generator (100 obstacles, seed 0), so run lengths and
 // envelope sizes are realistic. Args: voxels per axis (52, 104, 208 = 0.2, 0.1, 0.05 m), threads.
+// Counters: per_voxel = wall time per voxel; cpu_ns_per_voxel = process CPU time (all threads) per
+// voxel, which stays meaningful on a shared, loaded machine (wall ≈ cpu / threads when idle).
 #include <benchmark/benchmark.h>
 
+#include <ctime>
 #include <map>
 #include <vector>
 
@@ -37,7 +40,15 @@ const std::vector<uint8_t>& occupancy(int n) {
   return it->second;
 }
 
-void setPerVoxel(benchmark::State& state, size_t voxels) {
+double processCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+void setPerVoxel(benchmark::State& state, size_t voxels, double cpu_s) {
+  state.counters["cpu_ns_per_voxel"] =
+      cpu_s / (static_cast<double>(state.iterations()) * static_cast<double>(voxels)) * 1e9;
   // kIsRate | kInvert of (iterations · voxels) = wall seconds per voxel (printed as "…ns").
   state.counters["per_voxel"] =
       benchmark::Counter(static_cast<double>(state.iterations()) * voxels,
@@ -53,12 +64,13 @@ void BM_SignedEdt(benchmark::State& state) {
   std::vector<float> esdf(g.count());  // reused, as a map rebuild would
   size_t occupied = 0;
   for (uint8_t o : occ) occupied += o;
+  const double cpu0 = processCpuSeconds();
   for (auto _ : state) {
     signedEdt(g, occ, threads, esdf);
     benchmark::DoNotOptimize(esdf.data());
     benchmark::ClobberMemory();
   }
-  setPerVoxel(state, g.count());
+  setPerVoxel(state, g.count(), processCpuSeconds() - cpu0);
   state.counters["occupied_fraction"] = static_cast<double>(occupied) / g.count();
 }
 BENCHMARK(BM_SignedEdt)
@@ -72,11 +84,13 @@ void BM_Occupancy(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(1));
   const GridSpec g = arenaGrid(n);
   std::vector<uint8_t> occ;
+  computeOccupancy(referenceWorld(), g, 0.0, threads, occ);  // builds the world's query cache
+  const double cpu0 = processCpuSeconds();
   for (auto _ : state) {
     computeOccupancy(referenceWorld(), g, 0.0, threads, occ);
     benchmark::DoNotOptimize(occ.data());
   }
-  setPerVoxel(state, g.count());
+  setPerVoxel(state, g.count(), processCpuSeconds() - cpu0);
 }
 BENCHMARK(BM_Occupancy)
     ->ArgsProduct({{52, 104, 208}, {1, 2}})
