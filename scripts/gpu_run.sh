@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # GPU verification and benchmarks in one device call.
 #
-#   scripts/gpu_run.sh prepare   # here (no GPU needed): build test_cuda + rmpbench into .gpu/,
+#   scripts/gpu_run.sh prepare   # here (no GPU needed): build test_cuda + rmpb_bench_cuda (= rmpbench bench) into .gpu/,
 #                                # copy the binaries and the non-glibc shared libraries that ldd
-#                                # resolves under /usr/lib into .gpu/bin and .gpu/lib
+#                                # resolves under /usr/lib (or /lib) into .gpu/bin and .gpu/lib
 #   scripts/gpu_run.sh device    # on the device machine (the `run` tool, carry [".gpu/bin",
 #                                # ".gpu/lib"]): nvidia-smi -L, the GPU tests, compute-sanitizer
 #                                # memcheck on the test binary, the benchmarks; logs and JSON
@@ -18,12 +18,12 @@ case "$mode" in
     build="${BUILD_DIR:-.gpu/build}"
     cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRMPBENCH_CUDA=ON \
       -DCMAKE_CUDA_ARCHITECTURES="90-real;90-virtual" -DRMPBENCH_BENCHMARKS=OFF >/dev/null
-    ninja -C "$build" test_cuda rmpbench
+    ninja -C "$build" test_cuda rmpb_bench_cuda
     rm -rf .gpu/bin .gpu/lib
     mkdir -p .gpu/bin .gpu/lib
-    cp "$build/tests/cuda/test_cuda" "$build/apps/rmpbench" .gpu/bin/
+    cp "$build/tests/cuda/test_cuda" "$build/tests/cuda/rmpb_bench_cuda" .gpu/bin/
     for exe in .gpu/bin/*; do
-      ldd "$exe" | awk '/=> \/usr\/lib/ {print $3}' | while read -r lib; do
+      ldd "$exe" | awk '$3 ~ /^\/(usr\/)?lib/ {print $3}' | while read -r lib; do
         case "$(basename "$lib")" in
           libc.so*|libm.so*|libpthread.so*|libdl.so*|librt.so*|ld-linux*|libgcc_s.so*) ;;
           *) cp -L -n "$lib" .gpu/lib/ ;;
@@ -40,15 +40,15 @@ case "$mode" in
     nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm,temperature.gpu,power.draw \
       --format=csv >>"$OUT/device.txt" 2>&1 || true
     rc=0
-    .gpu/bin/test_cuda --gtest_color=no 2>&1 | tee "$OUT/test_cuda.log" | grep -E "^\[ *(OK|FAILED|SKIPPED|PASSED|info) |tests ran|FAILED" || rc=1
-    compute-sanitizer --tool memcheck --leak-check full --error-exitcode 9 \
+    timeout "${TEST_TIMEOUT:-240}" .gpu/bin/test_cuda --gtest_color=no 2>&1 | tee "$OUT/test_cuda.log" | grep -E "^\[ *(OK|FAILED|SKIPPED|PASSED|info) |tests ran|FAILED" || rc=1
+    timeout "${MEMCHECK_TIMEOUT:-150}" compute-sanitizer --tool memcheck --leak-check full --error-exitcode 9 \
       .gpu/bin/test_cuda --gtest_color=no --gtest_filter='-*Statistically*' >"$OUT/memcheck.log" 2>&1 \
       && echo "memcheck: clean" || { echo "memcheck: FAILED (rc $?)"; rc=1; }
     tail -n 4 "$OUT/memcheck.log"
     q=""
     [ "${QUICK:-0}" = 1 ] && q="--quick"
-    .gpu/bin/rmpbench bench --device gpu $q --protocol --json "$OUT/bench_gpu.json" 2>&1 | tee "$OUT/bench_gpu.log"
-    .gpu/bin/rmpbench bench --device cpu --quick --json "$OUT/bench_cpu.json" 2>&1 | tee "$OUT/bench_cpu.log"
+    timeout "${BENCH_TIMEOUT:-240}" .gpu/bin/rmpb_bench_cuda --device gpu $q --protocol --json "$OUT/bench_gpu.json" 2>&1 | tee "$OUT/bench_gpu.log"
+    timeout 60 .gpu/bin/rmpb_bench_cuda --device cpu --quick --json "$OUT/bench_cpu.json" 2>&1 | tee "$OUT/bench_cpu.log"
     exit $rc
     ;;
   *)

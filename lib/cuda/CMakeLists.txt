@@ -1,0 +1,22 @@
+# rmpb_cuda: the CUDA backend (maps, ray policy, batched evaluation, whole trials on the device).
+# Public headers include no CUDA headers; kernels live in src/*.cu, host glue in src/*.cpp.
+add_library(rmpb_cuda
+  src/gpu.cpp
+  src/flat_world.cpp
+  src/gpu_map.cpp
+  src/gpu_ray_policy.cpp
+  src/gpu_trials.cpp
+  src/map_kernels.cu
+  src/policy_kernels.cu
+  src/trial_kernels.cu)
+target_include_directories(rmpb_cuda PUBLIC include PRIVATE src)
+target_link_libraries(rmpb_cuda PUBLIC rmpb_map rmpb_worlds rmpb_core PRIVATE CUDA::cudart_static
+                      rmpb_options)
+foreach(lib rmpb_policy rmpb_sim)
+  if(TARGET ${lib})
+    target_link_libraries(rmpb_cuda PUBLIC ${lib})
+  endif()
+endforeach()
+set_target_properties(rmpb_cuda PROPERTIES CUDA_SEPARABLE_COMPILATION OFF POSITION_INDEPENDENT_CODE ON)
+target_compile_options(rmpb_cuda PRIVATE
+  $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo -Xptxas=-warn-spills -fmad=false>)

@@ -1,0 +1,110 @@
+#pragma once
+/// Internal: host-callable launchers of the rmpb_cuda kernels (each checks its launch).
+#include <cuda_runtime_api.h>
+
+#include <cstdint>
+
+#include "flat_world.h"
+#include "rmpbench/map/field_view.h"
+#include "rmpbench/policy/raycast.h"
+#include "rmpbench/policy/rmp_math.h"
+
+namespace rmpbench::cuda_detail {
+
+/// Grid geometry as plain numbers (GridSpec without Eigen).
+struct GridDesc {
+  double origin_m[3] = {0, 0, 0};
+  double voxel_size_m = 0.2;
+  int nx = 0, ny = 0, nz = 0;
+  RMPB_HD long long count() const { return static_cast<long long>(nx) * ny * nz; }
+};
+
+/// occ[v] = World::isOccupied(centre of voxel v), bit for bit (point robot).
+void launchOccupancy(const FlatWorldView& world, const GridDesc& grid, uint8_t* occ,
+                     cudaStream_t stream);
+
+/// Exact signed EDT of `occ` (as signedEdt): esdf in metres; tsdf (if not null) clamped to
+/// ±tsdf_trunc_m. `sq_a`, `sq_b`: scratch of grid.count() int32 each. `sq_out` (optional)
+/// receives the signed squared voxel distances (as signedEdtSquaredVox).
+void launchSignedEdt(const uint8_t* occ, const GridDesc& grid, int32_t* sq_a, int32_t* sq_b,
+                     float* esdf, float* tsdf, float tsdf_trunc_m, int32_t* sq_out,
+                     cudaStream_t stream);
+
+/// Values reduced per evaluation: ΣA (6), ΣAf (3), rays hit (as a double).
+constexpr int kSumWidth = 10;
+
+/// Single query: N rays from one state, one launch; the last block writes kSumWidth doubles to
+/// `out` (device or mapped host memory). `partials`: ceil(N/kRayBlock)·kSumWidth doubles;
+/// `counter`: one zeroed unsigned (left zeroed).
+constexpr int kRayBlock = 256;
+void launchRayPolicySingle(const FieldView& esdf, const PolicyParams& p, const RaycastParams& rp,
+                           const Vec3f* dirs, int num_rays, float scale, Vec3f x, Vec3f v,
+                           double* partials, unsigned* counter, double* out, cudaStream_t stream);
+/// Kernel function pointer of the single-query kernel (for graph node updates).
+const void* rayPolicySingleKernel();
+
+/// Batched: states (B × 6 floats: x, v) × N rays. out: B × kSumWidth doubles. `partials`:
+/// B·blocks_per_state·kSumWidth doubles (unused when blocks_per_state == 1).
+void launchRayPolicyBatch(const FieldView& esdf, const PolicyParams& p, const RaycastParams& rp,
+                          const Vec3f* dirs, int num_rays, float scale, const float* states,
+                          int num_states, int blocks_per_state, double* partials, double* out,
+                          cudaStream_t stream);
+
+/// Per-ray hit distances (negative = none) at one state, for tests.
+void launchHitDistances(const FieldView& esdf, const RaycastParams& rp, const Vec3f* dirs,
+                        int num_rays, Vec3f x, float* out, cudaStream_t stream);
+
+/// Trials on the device.
+struct TrialWorldDev {
+  FieldView esdf;
+  FlatWorldView world;
+};
+struct TrialSpecDev {
+  PolicyParams policy;
+  RaycastParams raycast;
+  int num_rays = 0;
+  int world = 0;
+  float scale = 1.f;
+  double start_m[3] = {0, 0, 0}, goal_m[3] = {0, 0, 0};
+};
+/// Status codes of TrialStateDev::status.
+enum TrialStatus : int {
+  kRunning = 0,
+  kSuccess = 1,
+  kCollision = 2,
+  kStuck = 3,
+  kTimeout = 4,
+  kNonFinite = 5
+};
+struct TrialStateDev {
+  double x[3], v[3], a_prev[3];
+  double best_goal_dist_m;     ///< as simulateReactive: best goal distance so far
+  double window_start_best_m;  ///< best distance when the current stuck window began
+  int window_start_step;
+  int step;
+  int path_len;  ///< points written (start included)
+  int status;
+  int approx_collision;  ///< 1 if the collision test was sampled (not exact)
+};
+struct SimDev {
+  int trapezoidal = 1;
+  double dt_s = 0.06;
+  int max_steps = 2000;
+  double goal_tolerance_m = 0.05;
+  double robot_radius_m = 0;
+  int stuck_window_steps = 300;
+  double stuck_progress_m = 0.05;
+  double sample_m = 0.005;  ///< sampling step of approximate (non-union) collision tests
+};
+constexpr int kTrialBlock = 256;
+/// Initializes states (at rest at start, path[0] = start).
+void launchTrialInit(const TrialSpecDev* specs, int num_trials, TrialStateDev* states,
+                     double* paths, int path_stride, cudaStream_t stream);
+/// Advances every running trial by up to `steps` steps; increments *done for each trial that
+/// finishes. Block b runs trial order[b].
+void launchTrialSteps(const TrialSpecDev* specs, const TrialWorldDev* worlds, TrialStateDev* states,
+                      double* paths, int path_stride, const int* order, int num_trials,
+                      const Vec3f* dirs, SimDev sim, int steps, unsigned* done,
+                      cudaStream_t stream);
+
+}  // namespace rmpbench::cuda_detail

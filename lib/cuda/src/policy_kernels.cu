@@ -1,0 +1,133 @@
+// Ray-policy kernels: one thread per ray (Halton direction from a table identical to the CPU's),
+// sphereTrace and accumulateRay from the shared policy headers, block reduction by warp shuffles
+// in double. All math comes from rmpbench/policy/*.h; this file only schedules it.
+#include "cuda_util.h"
+#include "kernels.h"
+#include "reduce.cuh"
+#include "rmpbench/policy/ray_policy.h"
+
+namespace rmpbench::cuda_detail {
+namespace {
+
+/// Traces ray i (if i < n) and accumulates its contribution into `acc`.
+__device__ __forceinline__ void traceOne(const FieldView& esdf, const PolicyParams& p,
+                                         const RaycastParams& rp, const Vec3f* dirs, int i,
+                                         float scale, Vec3f x, Vec3f v, double acc[kSumWidth]) {
+  const Vec3f dir = dirs[i];
+  const float d = sphereTrace(esdf, rp, x, dir);
+  if (d >= 0.f && d < p.radius_m) {  // as RayPolicyCpu::evaluate
+    RmpSum s;
+    accumulateRay(p, dir, d, v, scale, &s);
+    for (int k = 0; k < 6; ++k) acc[k] += s.A[k];
+    for (int k = 0; k < 3; ++k) acc[6 + k] += s.Af[k];
+    acc[9] += 1.0;
+  }
+}
+
+__global__ void __launch_bounds__(kRayBlock)
+    rayPolicySingleKernelImpl(FieldView esdf, PolicyParams p, RaycastParams rp,
+                              const Vec3f* __restrict__ dirs, int n, float scale, Vec3f x, Vec3f v,
+                              double* __restrict__ partials, unsigned* counter, double* out) {
+  double acc[kSumWidth] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < n) traceOne(esdf, p, rp, dirs, i, scale, x, v, acc);
+  __shared__ double red[kRayBlock / 32][kSumWidth];
+  __shared__ bool last;
+  blockReduce<kRayBlock>(acc, red);  // thread 0 holds the block's sum
+  if (gridDim.x == 1) {
+    if (threadIdx.x == 0)
+      for (int k = 0; k < kSumWidth; ++k) out[k] = acc[k];
+    return;
+  }
+  if (threadIdx.x == 0) {
+    for (int k = 0; k < kSumWidth; ++k) partials[blockIdx.x * kSumWidth + k] = acc[k];
+    __threadfence();
+    last = atomicAdd(counter, 1u) == gridDim.x - 1;
+  }
+  __syncthreads();
+  if (!last) return;
+  // The last block sums the partials in a fixed order (deterministic result).
+  __threadfence();
+  double tot[kSumWidth] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  for (int b = threadIdx.x; b < gridDim.x; b += blockDim.x)
+    for (int k = 0; k < kSumWidth; ++k) tot[k] += __ldcg(&partials[b * kSumWidth + k]);
+  blockReduce<kRayBlock>(tot, red);
+  if (threadIdx.x == 0) {
+    for (int k = 0; k < kSumWidth; ++k) out[k] = tot[k];
+    *counter = 0;  // ready for the next launch (stream order)
+  }
+}
+
+__global__ void __launch_bounds__(kRayBlock)
+    rayPolicyBatchKernel(FieldView esdf, PolicyParams p, RaycastParams rp,
+                         const Vec3f* __restrict__ dirs, int n, float scale,
+                         const float* __restrict__ states, int bps, double* __restrict__ partials,
+                         double* __restrict__ out) {
+  const int b = blockIdx.x / bps, chunk = blockIdx.x % bps;
+  const float* st = states + 6 * static_cast<long long>(b);
+  const Vec3f x{st[0], st[1], st[2]}, v{st[3], st[4], st[5]};
+  const int per = (n + bps - 1) / bps;
+  const int r0 = chunk * per, r1 = min(n, r0 + per);
+  double acc[kSumWidth] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  for (int i = r0 + threadIdx.x; i < r1; i += blockDim.x)
+    traceOne(esdf, p, rp, dirs, i, scale, x, v, acc);
+  __shared__ double red[kRayBlock / 32][kSumWidth];
+  blockReduce<kRayBlock>(acc, red);
+  if (threadIdx.x == 0) {
+    double* dst = bps == 1 ? out + b * kSumWidth : partials + blockIdx.x * kSumWidth;
+    for (int k = 0; k < kSumWidth; ++k) dst[k] = acc[k];
+  }
+}
+
+__global__ void batchFinishKernel(const double* __restrict__ partials, int num_states, int bps,
+                                  double* __restrict__ out) {
+  const int t = blockIdx.x * blockDim.x + threadIdx.x;
+  if (t >= num_states * kSumWidth) return;
+  const int b = t / kSumWidth, k = t % kSumWidth;
+  double s = 0;
+  for (int c = 0; c < bps; ++c) s += partials[(b * bps + c) * kSumWidth + k];
+  out[t] = s;
+}
+
+__global__ void hitDistanceKernel(FieldView esdf, RaycastParams rp, const Vec3f* dirs, int n,
+                                  Vec3f x, float* out) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i < n) out[i] = sphereTrace(esdf, rp, x, dirs[i]);
+}
+
+}  // namespace
+
+const void* rayPolicySingleKernel() {
+  return reinterpret_cast<const void*>(&rayPolicySingleKernelImpl);
+}
+
+void launchRayPolicySingle(const FieldView& esdf, const PolicyParams& p, const RaycastParams& rp,
+                           const Vec3f* dirs, int num_rays, float scale, Vec3f x, Vec3f v,
+                           double* partials, unsigned* counter, double* out, cudaStream_t stream) {
+  const int blocks = (num_rays + kRayBlock - 1) / kRayBlock;
+  rayPolicySingleKernelImpl<<<blocks, kRayBlock, 0, stream>>>(esdf, p, rp, dirs, num_rays, scale, x,
+                                                              v, partials, counter, out);
+  RMPB_CHECK_LAUNCH("rayPolicySingleKernel");
+}
+
+void launchRayPolicyBatch(const FieldView& esdf, const PolicyParams& p, const RaycastParams& rp,
+                          const Vec3f* dirs, int num_rays, float scale, const float* states,
+                          int num_states, int bps, double* partials, double* out,
+                          cudaStream_t stream) {
+  rayPolicyBatchKernel<<<num_states * bps, kRayBlock, 0, stream>>>(
+      esdf, p, rp, dirs, num_rays, scale, states, bps, partials, out);
+  RMPB_CHECK_LAUNCH("rayPolicyBatchKernel");
+  if (bps > 1) {
+    const int n = num_states * kSumWidth;
+    batchFinishKernel<<<(n + 255) / 256, 256, 0, stream>>>(partials, num_states, bps, out);
+    RMPB_CHECK_LAUNCH("batchFinishKernel");
+  }
+}
+
+void launchHitDistances(const FieldView& esdf, const RaycastParams& rp, const Vec3f* dirs,
+                        int num_rays, Vec3f x, float* out, cudaStream_t stream) {
+  hitDistanceKernel<<<(num_rays + 255) / 256, 256, 0, stream>>>(esdf, rp, dirs, num_rays, x, out);
+  RMPB_CHECK_LAUNCH("hitDistanceKernel");
+}
+
+}  // namespace rmpbench::cuda_detail
