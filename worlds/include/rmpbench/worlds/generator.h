@@ -10,19 +10,19 @@
 namespace rmpbench {
 
 struct GeneratorConfig {
-  std::string kind = "reference";          ///< "reference" | "csg"
-  int obstacles = 50;                      ///< number of accepted obstacles (>= 0)
+  std::string kind = "reference";  ///< "reference" | "csg"
+  int obstacles = 50;              ///< number of accepted obstacles (>= 0)
   uint64_t seed = 0;
   Aabb bounds{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(10.4, 10.4, 10.4)};
-  double wall_thickness_m = 0.2;           ///< 0 = no walls
+  double wall_thickness_m = 0.2;  ///< 0 = no walls
   Eigen::Vector3d start_m{1, 1, 1};
   Eigen::Vector3d goal_m{9, 9, 9};
-  double p_sphere = 0.5;                   ///< probability an obstacle is a sphere
+  double p_sphere = 0.5;  ///< probability an obstacle is a sphere
   double sphere_radius_mean_m = 1.0, sphere_radius_std_m = 0.2;
   double box_side_mean_m = 2.0, box_side_std_m = 0.2;
-  double min_size_m = 0.05;                ///< draws below this are redrawn
-  double keepout_m = 1.0;                  ///< reject obstacles whose surface is this close to start/goal
-  double p_csg = 0.3;                      ///< csg only: probability an obstacle becomes a CSG node
+  double min_size_m = 0.05;  ///< draws below this are redrawn
+  double keepout_m = 1.0;    ///< reject obstacles whose surface is this close to start/goal
+  double p_csg = 0.3;        ///< csg only: probability an obstacle becomes a CSG node
 };
 
 /// Validates the config (InputError naming the field) and generates the world.

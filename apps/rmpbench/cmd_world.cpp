@@ -1,0 +1,60 @@
+// rmpbench world: generate a random world file (SPEC §2).
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "commands.h"
+#include "rmpbench/core/error.h"
+#include "rmpbench/core/system.h"
+#include "rmpbench/worlds/generator.h"
+#include "rmpbench/worlds/world_io.h"
+
+namespace rmpbench::cli {
+
+void addWorldCommand(CLI::App& sub, Action& action) {
+  struct Options {
+    GeneratorConfig config;
+    bool no_walls = false;
+    std::string output;
+  };
+  auto opt = std::make_shared<Options>();
+  GeneratorConfig& c = opt->config;
+  sub.add_option("--obstacles,-n", c.obstacles, "number of obstacles (accepted draws)")
+      ->check(CLI::Range(0, 1000000))
+      ->capture_default_str();
+  sub.add_option("--seed,-s", c.seed, "random seed (the world is a pure function of it)")
+      ->capture_default_str();
+  sub.add_option("--generator,-g", c.kind, "generator: reference (paper protocol) or csg")
+      ->check(CLI::IsMember({"reference", "csg"}))
+      ->capture_default_str();
+  sub.add_option("--keepout", c.keepout_m,
+                 "reject obstacles whose surface is closer than this to start/goal [m]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub.add_option("--p-sphere", c.p_sphere, "probability an obstacle is a sphere")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  sub.add_option("--p-csg", c.p_csg, "csg generator: probability an obstacle is a CSG node")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  sub.add_flag("--no-walls", opt->no_walls, "no floor, ceiling or walls");
+  sub.add_option("--output,-o", opt->output, "world file to write (JSON)")->required();
+  action = [opt]() -> int {
+    GeneratorConfig config = opt->config;
+    if (opt->no_walls) config.wall_thickness_m = 0.0;
+    GeneratorStats stats;
+    const double t0 = monotonicSeconds();
+    const World world = generateWorld(config, &stats);
+    const double gen_ms = 1e3 * (monotonicSeconds() - t0);
+    saveWorld(opt->output, world);
+    std::printf(
+        "wrote %s: %s world, seed %llu, %d obstacles (%d spheres, %d boxes, %d csg nodes), "
+        "%zu primitives, %d rejected draws, walls %s, generated in %.2f ms\n",
+        opt->output.c_str(), config.kind.c_str(), static_cast<unsigned long long>(config.seed),
+        config.obstacles, stats.spheres, stats.boxes, stats.csg_nodes,
+        world.geometry.primitiveCount(), stats.rejected, world.hasWalls() ? "on" : "off", gen_ms);
+    return 0;
+  };
+}
+
+}  // namespace rmpbench::cli

@@ -1,0 +1,8 @@
+add_executable(test_worlds
+  test_csg.cpp
+  test_world.cpp
+  test_world_io.cpp
+  test_rng.cpp
+  test_generator.cpp)
+target_link_libraries(test_worlds PRIVATE rmpb_worlds rmpb_test_main)
+gtest_discover_tests(test_worlds DISCOVERY_TIMEOUT 60)

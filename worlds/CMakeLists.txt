@@ -1,0 +1,11 @@
+# rmpb_worlds: CSG geometry, worlds (walls + geometry + start/goal), JSON IO, portable RNG and
+# the random world generators of SPEC §2.
+add_library(rmpb_worlds
+  src/csg.cpp
+  src/world.cpp
+  src/world_io.cpp
+  src/rng.cpp
+  src/generator.cpp)
+target_include_directories(rmpb_worlds PUBLIC include)
+target_link_libraries(rmpb_worlds PUBLIC rmpb_core Eigen3::Eigen nlohmann_json::nlohmann_json
+                      PRIVATE rmpb_options)

@@ -1,0 +1,189 @@
+#include "rmpbench/worlds/generator.h"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "rmpbench/core/error.h"
+#include "rmpbench/worlds/rng.h"
+
+namespace rmpbench {
+
+namespace {
+
+/// Redraws of one size draw before the config is declared unusable.
+constexpr int kMaxSizeRedraws = 1000;
+
+[[noreturn]] void bad(const std::string& field, const std::string& what) {
+  throw InputError("generator: " + field + ": " + what);
+}
+
+std::string num(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+void requireFinite(const std::string& field, double x) {
+  if (!std::isfinite(x)) bad(field, "must be finite, got " + num(x));
+}
+void requirePositive(const std::string& field, double x) {
+  requireFinite(field, x);
+  if (!(x > 0.0)) bad(field, "must be > 0, got " + num(x));
+}
+void requireNonNegative(const std::string& field, double x) {
+  requireFinite(field, x);
+  if (!(x >= 0.0)) bad(field, "must be >= 0, got " + num(x));
+}
+void requireProbability(const std::string& field, double x) {
+  requireFinite(field, x);
+  if (!(x >= 0.0 && x <= 1.0)) bad(field, "must be in [0, 1], got " + num(x));
+}
+
+void validate(const GeneratorConfig& c) {
+  if (c.kind != "reference" && c.kind != "csg")
+    bad("kind", "unknown generator \"" + c.kind + "\" (allowed: reference, csg)");
+  if (c.obstacles < 0) bad("obstacles", "must be >= 0, got " + std::to_string(c.obstacles));
+  if (!c.bounds.min.allFinite() || !c.bounds.max.allFinite()) bad("bounds", "must be finite");
+  for (int i = 0; i < 3; ++i)
+    if (!(c.bounds.min[i] < c.bounds.max[i])) bad("bounds", "max must exceed min on every axis");
+  requireNonNegative("wall_thickness_m", c.wall_thickness_m);
+  if (!(2.0 * c.wall_thickness_m < c.bounds.extent().minCoeff()))
+    bad("wall_thickness_m", "walls too thick for the bounds: " + num(c.wall_thickness_m));
+  if (!c.start_m.allFinite() || !c.bounds.contains(c.start_m))
+    bad("start_m", "must be finite and inside the bounds");
+  if (!c.goal_m.allFinite() || !c.bounds.contains(c.goal_m))
+    bad("goal_m", "must be finite and inside the bounds");
+  requireProbability("p_sphere", c.p_sphere);
+  requirePositive("sphere_radius_mean_m", c.sphere_radius_mean_m);
+  requireNonNegative("sphere_radius_std_m", c.sphere_radius_std_m);
+  requirePositive("box_side_mean_m", c.box_side_mean_m);
+  requireNonNegative("box_side_std_m", c.box_side_std_m);
+  requirePositive("min_size_m", c.min_size_m);
+  requireNonNegative("keepout_m", c.keepout_m);
+  requireProbability("p_csg", c.p_csg);
+}
+
+class Drawer {
+ public:
+  explicit Drawer(const GeneratorConfig& c) : c_(c), rng_(c.seed) {}
+  Rng& rng() { return rng_; }
+
+  /// N(mean, std) redrawn until >= min_size_m.
+  double size(double mean, double stddev, const char* field) {
+    for (int i = 0; i < kMaxSizeRedraws; ++i) {
+      const double x = rng_.normal(mean, stddev);
+      if (x >= c_.min_size_m) return x;
+    }
+    bad(field, "draws almost never reach min_size_m (" + num(c_.min_size_m) + ")");
+  }
+  Eigen::Vector3d centre() {
+    Eigen::Vector3d p;
+    for (int i = 0; i < 3; ++i) p[i] = rng_.uniform(c_.bounds.min[i], c_.bounds.max[i]);
+    return p;
+  }
+  /// A sphere or box (p_sphere) around `centre`, sizes scaled by `scale`.
+  CsgNode primitive(const Eigen::Vector3d& centre, double scale) {
+    if (rng_.uniform() < c_.p_sphere)
+      return CsgNode::sphere(
+          centre, scale * size(c_.sphere_radius_mean_m, c_.sphere_radius_std_m, "sphere_radius"));
+    Eigen::Vector3d s;
+    for (int i = 0; i < 3; ++i)
+      s[i] = scale * size(c_.box_side_mean_m, c_.box_side_std_m, "box_side");
+    return CsgNode::box(centre, s);
+  }
+  /// Half extents of a primitive's bounds.
+  static Eigen::Vector3d halfExtent(const CsgNode& n) {
+    return n.op == CsgOp::Sphere ? Eigen::Vector3d::Constant(n.radius_m)
+                                 : Eigen::Vector3d(0.5 * n.size_m);
+  }
+
+  /// A random intersection or difference of 2-3 primitives around one centre.
+  CsgNode csgNode() {
+    const Eigen::Vector3d c = centre();
+    CsgNode base = primitive(c, 1.0);
+    const Eigen::Vector3d h = halfExtent(base);
+    const int extra = 1 + static_cast<int>(rng_.below(2));
+    const bool difference = rng_.uniform() < 0.5;
+    std::vector<CsgNode> kids{base};
+    for (int k = 0; k < extra; ++k) {
+      Eigen::Vector3d off;
+      if (difference) {
+        // Carvers centred anywhere in the base's bounds, 0.6x size: notches, dents and holes.
+        for (int i = 0; i < 3; ++i) off[i] = rng_.uniform(-h[i], h[i]);
+        kids.push_back(primitive(c + off, 0.6));
+      } else {
+        // Overlapping partners close to the centre: lenses, rounded boxes, wedges.
+        for (int i = 0; i < 3; ++i) off[i] = rng_.uniform(-0.3 * h[i], 0.3 * h[i]);
+        kids.push_back(primitive(c + off, 1.0));
+      }
+    }
+    return CsgNode::combine(difference ? CsgOp::Difference : CsgOp::Intersection, std::move(kids));
+  }
+
+ private:
+  const GeneratorConfig& c_;
+  Rng rng_;
+};
+
+/// Cheap non-emptiness evidence: some axis line through the base centre crosses the node.
+bool looksNonEmpty(const CsgNode& n) {
+  const Eigen::Vector3d c = n.children.front().center_m;
+  const double big = 1e3;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d d = Eigen::Vector3d::Unit(i);
+    if (!n.rayIntervals(c - big * d, d, 2 * big).empty()) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+World generateWorld(const GeneratorConfig& config) { return generateWorld(config, nullptr); }
+
+World generateWorld(const GeneratorConfig& config, GeneratorStats* stats) {
+  validate(config);
+  GeneratorStats st;
+  Drawer draw(config);
+  const bool csg = config.kind == "csg";
+  const long long max_attempts = 1000LL * config.obstacles + 10000;
+  std::vector<CsgNode> obstacles;
+  obstacles.reserve(static_cast<size_t>(config.obstacles));
+  long long attempts = 0;
+  // Draw order per obstacle (part of the world format's reproducibility): [csg: uniform], then
+  // for a plain obstacle centre xyz, type uniform, sizes; rejected draws are simply discarded.
+  while (static_cast<int>(obstacles.size()) < config.obstacles) {
+    if (++attempts > max_attempts)
+      throw InputError("generator: cannot place " + std::to_string(config.obstacles) +
+                       " obstacles: " + std::to_string(obstacles.size()) + " accepted after " +
+                       std::to_string(max_attempts) +
+                       " attempts (keepout_m too large for the bounds?)");
+    const bool make_csg = csg && draw.rng().uniform() < config.p_csg;
+    CsgNode node = make_csg ? draw.csgNode() : draw.primitive(draw.centre(), 1.0);
+    // Keep-out on the whole node; for CSG nodes signedDistance is a lower bound (conservative).
+    if (node.signedDistance(config.start_m) < config.keepout_m ||
+        node.signedDistance(config.goal_m) < config.keepout_m ||
+        (make_csg && !looksNonEmpty(node))) {
+      ++st.rejected;
+      continue;
+    }
+    if (make_csg) {
+      ++st.csg_nodes;
+    } else if (node.op == CsgOp::Sphere) {
+      ++st.spheres;
+    } else {
+      ++st.boxes;
+    }
+    obstacles.push_back(std::move(node));
+  }
+  World w;
+  w.bounds = config.bounds;
+  w.wall_thickness_m = config.wall_thickness_m;
+  w.start_m = config.start_m;
+  w.goal_m = config.goal_m;
+  w.geometry = CsgNode::combine(CsgOp::Union, std::move(obstacles));
+  if (stats) *stats = st;
+  return w;
+}
+
+}  // namespace rmpbench

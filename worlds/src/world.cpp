@@ -1,0 +1,538 @@
+#include "rmpbench/worlds/world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+
+#include "rmpbench/core/error.h"
+
+namespace rmpbench {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kLeafSize = 2;    // primitives per BVH leaf
+constexpr int kStackSize = 64;  // BVH depth is ~log2(n / kLeafSize): 64 is ample
+/// Sphere tracing gives up (and reports a collision, conservatively) after this many steps.
+constexpr int kMaxTraceSteps = 100000;
+constexpr double kTraceTolerance_m = 1e-6;
+
+enum class LeafKind : int { Sphere, Box, Complex };
+
+/// One obstacle of the root union, flattened for fast queries.
+struct Leaf {
+  LeafKind kind = LeafKind::Sphere;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();  ///< centre
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();  ///< box half extents
+  double r = 0.0;                               ///< sphere radius
+  int complex = -1;                             ///< index into WorldAccel::complex
+  Aabb box;                                     ///< bounds, inflated slightly (culling only)
+};
+
+struct BvhNode {
+  Aabb box;
+  int first = 0, count = 0;  ///< leaf range when count > 0
+  int right = -1;            ///< inner node: left child is this + 1
+};
+
+double boxSdf(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Vector3d& h) {
+  const Eigen::Vector3d q = (p - c).cwiseAbs() - h;
+  return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+}
+
+/// Squared distance from p to box (0 inside).
+double outsideDistSq(const Aabb& b, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d e = (b.min - p).cwiseMax(p - b.max).cwiseMax(0.0);
+  return e.squaredNorm();
+}
+
+/// Slab test of the ray against box over [0, t_max]; conservative (NaN axes ignored).
+bool rayHitsBox(const Aabb& b, const Eigen::Vector3d& o, const Eigen::Vector3d& inv, double t_max) {
+  double t0 = 0.0, t1 = t_max;
+  for (int i = 0; i < 3; ++i) {
+    double a = (b.min[i] - o[i]) * inv[i], c = (b.max[i] - o[i]) * inv[i];
+    if (a > c) std::swap(a, c);
+    t0 = std::max(t0, a);  // NaN (0 * inf) leaves t0 unchanged
+    t1 = std::min(t1, c);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+namespace detail {
+
+struct WorldAccel {
+  // Fingerprint of the world this was built from (cheap staleness check).
+  Aabb bounds;
+  double wall_thickness_m = 0.0;
+  CsgOp root_op = CsgOp::Union;
+  size_t root_children = 0;
+  // Free interior box (bounds minus walls); `degenerate` = no free space at all.
+  Eigen::Vector3d in_lo, in_hi, in_c, in_h;
+  bool degenerate = false;
+  std::vector<Leaf> leaves;
+  std::vector<BvhNode> nodes;
+  std::vector<CsgNode> complex;
+
+  bool matches(const World& w) const {
+    return bounds.min == w.bounds.min && bounds.max == w.bounds.max &&
+           wall_thickness_m == w.wall_thickness_m && root_op == w.geometry.op &&
+           root_children == w.geometry.children.size();
+  }
+
+  void flatten(const CsgNode& n) {
+    if (n.op == CsgOp::Union) {
+      for (const CsgNode& c : n.children) flatten(c);
+      return;
+    }
+    Leaf leaf;
+    const Aabb b = n.bounds();
+    if ((b.min.array() > b.max.array()).any()) return;  // provably empty
+    const double eps =
+        1e-9 * (1.0 + std::max(b.min.cwiseAbs().maxCoeff(), b.max.cwiseAbs().maxCoeff()));
+    leaf.box = Aabb{b.min.array() - eps, b.max.array() + eps};
+    if (n.op == CsgOp::Sphere) {
+      leaf.kind = LeafKind::Sphere;
+      leaf.c = n.center_m;
+      leaf.r = n.radius_m;
+    } else if (n.op == CsgOp::Box) {
+      leaf.kind = LeafKind::Box;
+      leaf.c = n.center_m;
+      leaf.h = 0.5 * n.size_m;
+    } else {
+      leaf.kind = LeafKind::Complex;
+      leaf.complex = static_cast<int>(complex.size());
+      complex.push_back(n);
+    }
+    leaves.push_back(leaf);
+  }
+
+  int build(std::vector<int>& idx, int begin, int end) {
+    const int self = static_cast<int>(nodes.size());
+    nodes.emplace_back();
+    Aabb box{Eigen::Vector3d::Constant(kInf), Eigen::Vector3d::Constant(-kInf)};
+    Aabb cent = box;
+    for (int i = begin; i < end; ++i) {
+      const Aabb& b = leaves[idx[i]].box;
+      box.min = box.min.cwiseMin(b.min);
+      box.max = box.max.cwiseMax(b.max);
+      const Eigen::Vector3d m = 0.5 * (b.min + b.max);
+      cent.min = cent.min.cwiseMin(m);
+      cent.max = cent.max.cwiseMax(m);
+    }
+    nodes[self].box = box;
+    if (end - begin <= kLeafSize) {
+      nodes[self].first = begin;
+      nodes[self].count = end - begin;
+      return self;
+    }
+    int axis = 0;
+    (cent.max - cent.min).maxCoeff(&axis);
+    const int mid = begin + (end - begin) / 2;
+    std::nth_element(idx.begin() + begin, idx.begin() + mid, idx.begin() + end, [&](int a, int b) {
+      const double ca = leaves[a].box.min[axis] + leaves[a].box.max[axis];
+      const double cb = leaves[b].box.min[axis] + leaves[b].box.max[axis];
+      return ca < cb || (ca == cb && a < b);
+    });
+    build(idx, begin, mid);
+    const int right = build(idx, mid, end);
+    nodes[self].right = right;
+    return self;
+  }
+
+  explicit WorldAccel(const World& w)
+      : bounds(w.bounds),
+        wall_thickness_m(w.wall_thickness_m),
+        root_op(w.geometry.op),
+        root_children(w.geometry.children.size()) {
+    in_lo = w.bounds.min.array() + w.wall_thickness_m;
+    in_hi = w.bounds.max.array() - w.wall_thickness_m;
+    degenerate = !(in_lo.array() < in_hi.array()).all();
+    in_c = 0.5 * (in_lo + in_hi);
+    in_h = (0.5 * (in_hi - in_lo)).cwiseMax(0.0);
+    flatten(w.geometry);
+    if (leaves.empty()) return;
+    std::vector<int> idx(leaves.size());
+    std::iota(idx.begin(), idx.end(), 0);
+    build(idx, 0, static_cast<int>(idx.size()));
+    std::vector<Leaf> sorted;
+    sorted.reserve(leaves.size());
+    for (int i : idx) sorted.push_back(leaves[i]);
+    leaves.swap(sorted);
+    if (!degenerate) buildGrid();
+  }
+
+  // Uniform grid over the bounds (the hot path for per-voxel and per-step queries). Per cell:
+  //  - full: the cell lies inside one primitive (by a 1e-9 m margin) -> occupied;
+  //  - occ list: leaves whose box overlaps the cell (contains() tests only these);
+  //  - sd list: leaves that can be the minimum anywhere in the cell. signedDistance is
+  //    1-Lipschitz, so with centre value d_i and half-diagonal r, leaf i ranges over
+  //    [d_i - r, d_i + r]; leaves with d_i - r > U = min_k (d_k + r) never win -> exact result.
+  bool grid = false;
+  Eigen::Vector3d g_origin, g_inv_cell, g_cell;
+  int g_n[3] = {1, 1, 1};
+  std::vector<uint8_t> g_full;
+  std::vector<uint32_t> g_occ_begin, g_occ, g_sd_begin, g_sd;
+
+  int cellOf(const Eigen::Vector3d& p) const {
+    int idx[3];
+    for (int i = 0; i < 3; ++i) {
+      // p lies in the bounds (callers check), so the index is within [0, n] before clamping.
+      const int k = static_cast<int>((p[i] - g_origin[i]) * g_inv_cell[i]);
+      idx[i] = std::min(std::max(k, 0), g_n[i] - 1);
+    }
+    return (idx[2] * g_n[1] + idx[1]) * g_n[0] + idx[0];
+  }
+
+  Aabb cellBox(int x, int y, int z) const {
+    const Eigen::Vector3d lo = g_origin + Eigen::Vector3d(x, y, z).cwiseProduct(g_cell);
+    const Eigen::Vector3d hi = lo + g_cell;
+    const double eps = 1e-9 * (1.0 + std::max(lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()));
+    return Aabb{lo.array() - eps, hi.array() + eps};
+  }
+
+  static bool overlaps(const Aabb& a, const Aabb& b) {
+    return (a.min.array() <= b.max.array()).all() && (b.min.array() <= a.max.array()).all();
+  }
+
+  bool leafCoversBox(const Leaf& l, const Aabb& b) const {
+    constexpr double margin = 1e-9;
+    if (l.kind == LeafKind::Box)
+      return ((b.min - l.c).array() >= -(l.h.array() - margin)).all() &&
+             ((b.max - l.c).array() <= l.h.array() - margin).all();
+    if (l.kind == LeafKind::Sphere) {
+      // Convex: the box is inside if its farthest corner is.
+      const Eigen::Vector3d far = (b.min - l.c).cwiseAbs().cwiseMax((b.max - l.c).cwiseAbs());
+      return far.norm() <= l.r - margin;
+    }
+    return false;
+  }
+
+  /// Appends to `out` every leaf whose value can be <= bound somewhere within r of q.
+  void collectCandidates(const Eigen::Vector3d& q, double r, double bound,
+                         std::vector<uint32_t>& out) const {
+    int stack[kStackSize];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const int ni = stack[--top];
+      const BvhNode& n = nodes[ni];
+      // Leaves never go below the distance to their box; inside a box they may be negative.
+      const double d2 = outsideDistSq(n.box, q);
+      if (d2 > 0.0 && std::sqrt(d2) - r > bound) continue;
+      if (n.count > 0) {
+        for (int i = n.first; i < n.first + n.count; ++i)
+          if (leafDistance(leaves[i], q) - r <= bound) out.push_back(static_cast<uint32_t>(i));
+      } else {
+        stack[top++] = n.right;
+        stack[top++] = ni + 1;
+      }
+    }
+  }
+
+  void buildGrid() {
+    constexpr int kCellsPerAxis = 24;
+    constexpr size_t kMaxItems = size_t{1} << 24;  // memory guard: fall back to the BVH
+    const Eigen::Vector3d ext = bounds.extent();
+    const double target = ext.maxCoeff() / kCellsPerAxis;
+    for (int i = 0; i < 3; ++i) {
+      g_n[i] = std::min(64, std::max(1, static_cast<int>(std::ceil(ext[i] / target))));
+      g_cell[i] = ext[i] / g_n[i];
+      g_inv_cell[i] = 1.0 / g_cell[i];
+    }
+    g_origin = bounds.min;
+    const size_t cells = static_cast<size_t>(g_n[0]) * g_n[1] * g_n[2];
+    g_full.assign(cells, 0);
+    // Overlap lists, filled leaf by leaf over the cells its box covers.
+    std::vector<std::vector<uint32_t>> occ(cells);
+    size_t items = 0;
+    for (size_t li = 0; li < leaves.size(); ++li) {
+      const Aabb& b = leaves[li].box;
+      int lo[3], hi[3];
+      for (int i = 0; i < 3; ++i) {
+        // Clamp in floating point first: boxes far outside the bounds must not overflow int.
+        const double a = std::floor((b.min[i] - g_origin[i]) * g_inv_cell[i]) - 1;
+        const double z = std::floor((b.max[i] - g_origin[i]) * g_inv_cell[i]) + 1;
+        lo[i] = static_cast<int>(std::min(std::max(a, 0.0), static_cast<double>(g_n[i])));
+        hi[i] = static_cast<int>(std::min(std::max(z, -1.0), static_cast<double>(g_n[i] - 1)));
+      }
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+          for (int x = lo[0]; x <= hi[0]; ++x) {
+            const Aabb cb = cellBox(x, y, z);
+            if (!overlaps(cb, b)) continue;
+            const size_t c = (static_cast<size_t>(z) * g_n[1] + y) * g_n[0] + x;
+            if (leafCoversBox(leaves[li], cb)) g_full[c] = 1;
+            occ[c].push_back(static_cast<uint32_t>(li));
+            if (++items > kMaxItems) return;
+          }
+    }
+    g_occ_begin.assign(1, 0);
+    for (size_t c = 0; c < cells; ++c) {
+      if (!g_full[c]) g_occ.insert(g_occ.end(), occ[c].begin(), occ[c].end());
+      g_occ_begin.push_back(static_cast<uint32_t>(g_occ.size()));
+    }
+    // Distance candidate lists.
+    g_sd_begin.assign(1, 0);
+    for (int z = 0; z < g_n[2]; ++z)
+      for (int y = 0; y < g_n[1]; ++y)
+        for (int x = 0; x < g_n[0]; ++x) {
+          const Aabb cb = cellBox(x, y, z);
+          const Eigen::Vector3d q = 0.5 * (cb.min + cb.max);
+          const double r = 0.5 * (cb.max - cb.min).norm() * (1.0 + 1e-12) + 1e-12;
+          const double bound = signedDistanceBvh(q) + r + 1e-9;
+          collectCandidates(q, r, bound, g_sd);
+          if (g_sd.size() > kMaxItems) return;
+          g_sd_begin.push_back(static_cast<uint32_t>(g_sd.size()));
+        }
+    grid = true;
+  }
+
+  bool strictlyInInterior(const Eigen::Vector3d& p) const {
+    return !degenerate && (p.array() > in_lo.array()).all() && (p.array() < in_hi.array()).all();
+  }
+
+  bool leafContains(const Leaf& l, const Eigen::Vector3d& p) const {
+    switch (l.kind) {
+      case LeafKind::Sphere:
+        return (p - l.c).squaredNorm() <= l.r * l.r;
+      case LeafKind::Box:
+        return ((p - l.c).cwiseAbs().array() <= l.h.array()).all();
+      case LeafKind::Complex:
+        return complex[l.complex].contains(p);
+    }
+    return false;
+  }
+
+  double leafDistance(const Leaf& l, const Eigen::Vector3d& p) const {
+    switch (l.kind) {
+      case LeafKind::Sphere:
+        return (p - l.c).norm() - l.r;
+      case LeafKind::Box:
+        return boxSdf(p, l.c, l.h);
+      case LeafKind::Complex: {
+        // The node's bound, tightened by its bounding box (a valid lower bound outside it).
+        const double d = complex[l.complex].signedDistance(p);
+        const double out2 = outsideDistSq(l.box, p);
+        return out2 > 0.0 ? std::max(d, std::sqrt(out2)) : d;
+      }
+    }
+    return kInf;
+  }
+
+  /// First t in [0, t_max] where the ray enters leaf l, or a negative value if none.
+  double leafFirstHit(const Leaf& l, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                      double t_max) const {
+    switch (l.kind) {
+      case LeafKind::Sphere: {
+        const Eigen::Vector3d oc = o - l.c;
+        const double a = d.squaredNorm();
+        const double b = oc.dot(d);
+        const double disc = b * b - a * (oc.squaredNorm() - l.r * l.r);
+        if (disc < 0.0) return -1.0;
+        const double s = std::sqrt(disc);
+        const double t1 = (-b + s) / a;
+        if (t1 < 0.0) return -1.0;
+        const double t = std::max((-b - s) / a, 0.0);
+        return t <= t_max ? t : -1.0;
+      }
+      case LeafKind::Box: {
+        double tin = 0.0, tout = t_max;
+        for (int i = 0; i < 3; ++i) {
+          const double lo = l.c[i] - l.h[i], hi = l.c[i] + l.h[i];
+          if (d[i] == 0.0) {
+            if (o[i] < lo || o[i] > hi) return -1.0;
+            continue;
+          }
+          double t0 = (lo - o[i]) / d[i], t1 = (hi - o[i]) / d[i];
+          if (t0 > t1) std::swap(t0, t1);
+          tin = std::max(tin, t0);
+          tout = std::min(tout, t1);
+          if (tin > tout) return -1.0;
+        }
+        return tin;
+      }
+      case LeafKind::Complex: {
+        const auto iv = complex[l.complex].rayIntervals(o, d, t_max);
+        return iv.empty() ? -1.0 : iv.front().first;
+      }
+    }
+    return -1.0;
+  }
+
+  bool contains(const Eigen::Vector3d& p) const {
+    if (!strictlyInInterior(p)) return true;
+    if (grid) {
+      const int c = cellOf(p);
+      if (g_full[c]) return true;
+      for (uint32_t k = g_occ_begin[c]; k < g_occ_begin[c + 1]; ++k)
+        if (leafContains(leaves[g_occ[k]], p)) return true;
+      return false;
+    }
+    if (nodes.empty()) return false;
+    int stack[kStackSize];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const BvhNode& n = nodes[stack[--top]];
+      if (!n.box.contains(p)) continue;
+      if (n.count > 0) {
+        for (int i = n.first; i < n.first + n.count; ++i)
+          if (leaves[i].box.contains(p) && leafContains(leaves[i], p)) return true;
+      } else {
+        stack[top++] = n.right;
+        stack[top++] = static_cast<int>(&n - nodes.data()) + 1;
+      }
+    }
+    return false;
+  }
+
+  double signedDistance(const Eigen::Vector3d& p) const {
+    if (grid && bounds.contains(p)) {
+      const int c = cellOf(p);
+      double best = -boxSdf(p, in_c, in_h);
+      for (uint32_t k = g_sd_begin[c]; k < g_sd_begin[c + 1]; ++k)
+        best = std::min(best, leafDistance(leaves[g_sd[k]], p));
+      return best;
+    }
+    return signedDistanceBvh(p);
+  }
+
+  double signedDistanceBvh(const Eigen::Vector3d& p) const {
+    // Walls: the occupied set is the complement of the open interior box.
+    double best = -boxSdf(p, in_c, in_h);
+    if (nodes.empty()) return best;
+    // A subtree is skipped when its box is farther than the best value so far; leaves never
+    // return less than the distance to their box, so the result equals the plain minimum.
+    auto pruned = [&](const Aabb& b) {
+      const double d2 = outsideDistSq(b, p);
+      return d2 > 0.0 && (best <= 0.0 || d2 >= best * best);
+    };
+    int stack[kStackSize];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const int ni = stack[--top];
+      const BvhNode& n = nodes[ni];
+      if (pruned(n.box)) continue;
+      if (n.count > 0) {
+        for (int i = n.first; i < n.first + n.count; ++i)
+          best = std::min(best, leafDistance(leaves[i], p));
+      } else {
+        const int l = ni + 1, r = n.right;
+        const bool left_first = outsideDistSq(nodes[l].box, p) <= outsideDistSq(nodes[r].box, p);
+        stack[top++] = left_first ? r : l;  // farther one waits
+        stack[top++] = left_first ? l : r;
+      }
+    }
+    return best;
+  }
+
+  std::optional<double> raycast(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                double t_max) const {
+    if (contains(o)) return 0.0;
+    // Exit of the open interior box = first wall point.
+    double wall_t = kInf;
+    for (int i = 0; i < 3; ++i) {
+      if (d[i] > 0.0) wall_t = std::min(wall_t, (in_hi[i] - o[i]) / d[i]);
+      if (d[i] < 0.0) wall_t = std::min(wall_t, (in_lo[i] - o[i]) / d[i]);
+    }
+    bool hit = wall_t <= t_max;
+    double best = hit ? wall_t : t_max;
+    if (!nodes.empty()) {
+      const Eigen::Vector3d inv = d.cwiseInverse();
+      int stack[kStackSize];
+      int top = 0;
+      stack[top++] = 0;
+      while (top > 0) {
+        const BvhNode& n = nodes[stack[--top]];
+        if (!rayHitsBox(n.box, o, inv, best)) continue;
+        if (n.count > 0) {
+          for (int i = n.first; i < n.first + n.count; ++i) {
+            const double t = leafFirstHit(leaves[i], o, d, best);
+            if (t >= 0.0 && (!hit || t < best)) {
+              best = t;
+              hit = true;
+            }
+          }
+        } else {
+          stack[top++] = n.right;
+          stack[top++] = static_cast<int>(&n - nodes.data()) + 1;
+        }
+      }
+    }
+    if (!hit) return std::nullopt;
+    return best;
+  }
+};
+
+WorldAccelCache::WorldAccelCache() = default;
+WorldAccelCache::~WorldAccelCache() = default;
+WorldAccelCache::WorldAccelCache(const WorldAccelCache&) {}
+WorldAccelCache& WorldAccelCache::operator=(const WorldAccelCache& other) {
+  if (this != &other) reset();
+  return *this;
+}
+
+const WorldAccel& WorldAccelCache::get(const World& w) const {
+  if (!ready_.load(std::memory_order_acquire)) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!ready_.load(std::memory_order_relaxed)) {
+      accel_ = std::make_unique<WorldAccel>(w);
+      ready_.store(true, std::memory_order_release);
+    }
+  }
+  RMPB_CHECK(accel_->matches(w) && "World edited after a query: call invalidateQueryCache()");
+  return *accel_;
+}
+
+void WorldAccelCache::reset() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  accel_.reset();
+  ready_.store(false, std::memory_order_release);
+}
+
+}  // namespace detail
+
+bool World::isOccupied(const Eigen::Vector3d& p) const { return cache_.get(*this).contains(p); }
+
+double World::signedDistance(const Eigen::Vector3d& p) const {
+  return cache_.get(*this).signedDistance(p);
+}
+
+std::optional<double> World::raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                                     double max_length_m) const {
+  return cache_.get(*this).raycast(origin, dir, max_length_m);
+}
+
+bool World::segmentCollides(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                            double robot_radius_m) const {
+  const detail::WorldAccel& acc = cache_.get(*this);
+  const Eigen::Vector3d ab = b - a;
+  const double len = ab.norm();
+  if (robot_radius_m <= 0.0) {
+    if (len == 0.0) return acc.contains(a);
+    return acc.raycast(a, ab / len, len).has_value();
+  }
+  // Sphere tracing: signedDistance is 1-Lipschitz and never exceeds the true distance, so a
+  // step of (d - radius) stays in the free space of the robot centre.
+  const Eigen::Vector3d dir = len > 0.0 ? Eigen::Vector3d(ab / len) : Eigen::Vector3d::Zero();
+  double t = 0.0;
+  for (int step = 0; step < kMaxTraceSteps; ++step) {
+    const double clearance = acc.signedDistance(a + t * dir) - robot_radius_m;
+    if (clearance < kTraceTolerance_m) return true;
+    if (t >= len) return false;
+    t = std::min(len, t + clearance);
+  }
+  return true;  // pathological grazing: report a collision (conservative)
+}
+
+Aabb World::interior() const {
+  return Aabb{bounds.min.array() + wall_thickness_m, bounds.max.array() - wall_thickness_m};
+}
+
+}  // namespace rmpbench
