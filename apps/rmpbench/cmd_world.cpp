@@ -29,7 +29,7 @@ void addWorldCommand(CLI::App& sub, Action& action) {
       ->capture_default_str();
   sub.add_option("--keepout", c.keepout_m,
                  "reject obstacles whose surface is closer than this to start/goal [m]")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
   sub.add_option("--p-sphere", c.p_sphere, "probability an obstacle is a sphere")
       ->check(CLI::Range(0.0, 1.0))
