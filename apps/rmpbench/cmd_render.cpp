@@ -1,10 +1,195 @@
-// PLACEHOLDER until its owner lands the real command.
+// rmpbench render: off-screen render of a world (obstacles, start, goal) and the trajectories of
+// the requested planners, re-planned here (trials.jsonl holds no paths), to PNG (SPEC §8.5).
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
 #include "commands.h"
+#include "rmpbench/core/atomic_file.h"
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/system.h"
+#include "rmpbench/map/voxel_map.h"
+#include "rmpbench/planners/planner.h"
+#include "rmpbench/render/image.h"
+#include "rmpbench/render/renderer.h"
+#include "rmpbench/render/world_scene.h"
+#include "rmpbench/sim/collision.h"
+#include "rmpbench/sim/metrics.h"
+#include "rmpbench/sim/sim_settings.h"
+#include "rmpbench/worlds/world_io.h"
 
 namespace rmpbench::cli {
-void addRenderCommand(CLI::App& sub, Action& action) {
-  sub.allow_extras();
-  action = [] () -> int { throw InputError("'render' is not implemented in this build yet"); };
+
+namespace {
+
+/// "TYPE", "TYPE:N" (N rays) or "TYPE:key=value,key=value" → type and parameter assignments.
+std::pair<std::string, std::vector<std::string>> parsePlannerSpec(const std::string& spec) {
+  const size_t colon = spec.find(':');
+  const std::string type = spec.substr(0, colon);
+  std::vector<std::string> assignments;
+  if (colon == std::string::npos) return {type, assignments};
+  const std::string rest = spec.substr(colon + 1);
+  if (rest.empty()) throw InputError("--planner " + spec + ": nothing after ':'");
+  if (rest.find('=') == std::string::npos) {
+    if (rest.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError("--planner " + spec + ": expected TYPE:RAYS or TYPE:key=value,...");
+    assignments.push_back("rays=" + rest);
+    return {type, assignments};
+  }
+  size_t start = 0;
+  while (start <= rest.size()) {
+    const size_t comma = rest.find(',', start);
+    const std::string a = rest.substr(start, comma - start);
+    if (!a.empty()) assignments.push_back(a);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return {type, assignments};
 }
+
+}  // namespace
+
+void addRenderCommand(CLI::App& sub, Action& action) {
+  struct Options {
+    std::string world, output;
+    std::vector<std::string> planners;
+    bool no_paths = false;
+    double voxel_size_m = 0.2;
+    std::vector<int> size = {1024, 1024};
+    std::vector<double> camera;  // az el dist; empty = default view
+    std::vector<double> target;  // x y z; empty = interior centre
+    double fov_deg = 40.0;
+    int samples = 4;
+    int sphere_level = 3;
+    double fallback_voxel_m = 0.05;
+    bool cull = false;
+    uint64_t seed = 0;
+    std::vector<std::string> sim;
+  };
+  auto opt = std::make_shared<Options>();
+  sub.add_option("world", opt->world, "world file (JSON)")->required();
+  sub.add_option("-o,--output", opt->output, "PNG file to write (atomically)")->required();
+  sub.add_option("--planner", opt->planners,
+                 "planner whose path to draw: TYPE, TYPE:RAYS or TYPE:key=value,... (repeatable; "
+                 "default rmp-ray:4096, the paper's 64² rays)")
+      ->allow_extra_args(false);
+  sub.add_flag("--no-paths", opt->no_paths, "draw the world only");
+  sub.add_option("--voxel-size", opt->voxel_size_m, "voxel size of the planners' map [m]")
+      ->capture_default_str();
+  sub.add_option("--size", opt->size, "image width and height [px]")
+      ->expected(2)
+      ->capture_default_str();
+  sub.add_option("--camera", opt->camera,
+                 "orbit camera: azimuth [deg], elevation [deg], distance [m] (default: the "
+                 "paper-like view of the arena)")
+      ->expected(3);
+  sub.add_option("--target", opt->target, "point the camera looks at [m] (default: arena centre)")
+      ->expected(3);
+  sub.add_option("--fov", opt->fov_deg, "vertical field of view [deg]")->capture_default_str();
+  sub.add_option("--samples", opt->samples, "MSAA samples per pixel (1 = none)")
+      ->capture_default_str();
+  sub.add_option("--sphere-level", opt->sphere_level,
+                 "icosphere subdivisions of sphere obstacles (20·4^L triangles)")
+      ->capture_default_str();
+  sub.add_option("--fallback-voxel", opt->fallback_voxel_m,
+                 "grid spacing when a CSG boolean falls back to marching tetrahedra [m]")
+      ->capture_default_str();
+  sub.add_flag("--cull-backfaces", opt->cull, "cull back faces (as the paper's Fig. 5)");
+  sub.add_option("--seed", opt->seed, "trial seed passed to stochastic planners")
+      ->capture_default_str();
+  sub.add_option("--sim", opt->sim, "simulation override key=value (repeatable), e.g. dt_s=0.05")
+      ->allow_extra_args(false);
+  action = [opt]() -> int {
+    const double t0 = monotonicSeconds();
+    const World world = loadWorld(opt->world);
+    if (opt->size.size() != 2 || opt->size[0] < 1 || opt->size[1] < 1 || opt->size[0] > 8192 ||
+        opt->size[1] > 8192)
+      throw InputError("--size: width and height must be within 1..8192");
+    if (!(opt->fov_deg > 1.0 && opt->fov_deg < 170.0))
+      throw InputError("--fov: must be within (1, 170) degrees");
+    Camera cam = defaultCamera(world);
+    if (opt->camera.empty()) {  // keep the arena filling the frame at any field of view
+      cam.distance_m *= std::sin(0.5 * cam.fov_y_deg * M_PI / 180.0) /
+                        std::sin(0.5 * opt->fov_deg * M_PI / 180.0);
+    } else {
+      cam.azimuth_deg = opt->camera[0];
+      cam.elevation_deg = opt->camera[1];
+      cam.distance_m = opt->camera[2];
+    }
+    cam.fov_y_deg = opt->fov_deg;
+    if (!opt->target.empty())
+      cam.target_m = Eigen::Vector3d(opt->target[0], opt->target[1], opt->target[2]);
+    cam.validate();
+
+    std::vector<Trajectory> paths;
+    std::vector<std::string> specs = opt->planners;
+    if (specs.empty() && !opt->no_paths) specs.push_back("rmp-ray:4096");
+    if (!specs.empty()) {
+      ParamSchema sim_schema;
+      declareSimParams(sim_schema);
+      const nlohmann::json empty = nlohmann::json::object();
+      const SimSettings sim =
+          simSettingsFrom(sim_schema.override(sim_schema.parse(JsonIn(empty, "sim")), opt->sim));
+      MapOptions mo;
+      mo.voxel_size_m = opt->voxel_size_m;
+      const VoxelMap map = buildMap(world, mo);
+      const AnalyticChecker checker(world);
+      for (const std::string& spec : specs) {
+        const auto [type, assignments] = parsePlannerSpec(spec);
+        const PlannerType& pt = PlannerRegistry::instance().get(type);
+        const ParamValues values =
+            pt.schema.override(pt.schema.parse(JsonIn(empty, "planner")), assignments);
+        const std::unique_ptr<Planner> planner = pt.make(values);
+        PlanningContext ctx;
+        ctx.world = &world;
+        ctx.map = &map;
+        ctx.checker = &checker;
+        ctx.start_m = world.start_m;
+        ctx.goal_m = world.goal_m;
+        ctx.seed = opt->seed;
+        ctx.sim = sim;
+        const PlanResult r = planner->plan(ctx);
+        const int bad = firstCollidingSegment(checker, r.path_m, sim.robot_radius_m);
+        Trajectory t;
+        t.label = spec;
+        t.path_m = r.path_m;
+        t.color = trajectoryColor(paths.size());
+        std::printf(
+            "%-24s %s%s, %d steps, %zu points, length %.2f m, smoothness %.4f, "
+            "planning %.3f s, colour rgb(%d,%d,%d)\n",
+            spec.c_str(), outcomeName(r.outcome), bad >= 0 ? " (path collides)" : "", r.steps,
+            r.path_m.size(), pathLength(r.path_m), smoothness(r.path_m), r.planning_time_s,
+            static_cast<int>(255 * t.color.x()), static_cast<int>(255 * t.color.y()),
+            static_cast<int>(255 * t.color.z()));
+        paths.push_back(std::move(t));
+      }
+    }
+
+    WorldSceneOptions so;
+    so.mesh.sphere_subdivisions = opt->sphere_level;
+    so.mesh.fallback_voxel_m = opt->fallback_voxel_m;
+    CsgMeshReport report;
+    Scene scene = buildWorldScene(world, paths, so, &report);
+    scene.cull_backfaces = opt->cull;
+    for (const std::string& m : report.messages) std::fprintf(stderr, "render: %s\n", m.c_str());
+    size_t triangles = 0;
+    for (const DrawItem& d : scene.items) triangles += d.mesh.triangles.size();
+
+    OffscreenRenderer renderer(opt->size[0], opt->size[1], opt->samples);
+    const Image img = renderer.render(scene, cam);
+    const std::string png = encodePng(img);
+    writeFileAtomic(opt->output, png);
+    std::printf(
+        "wrote %s: %dx%d, %.0f KB, %zu triangles (%d CGAL booleans, %d grid fallbacks), "
+        "%s, %d samples, %.2f s\n",
+        opt->output.c_str(), img.width, img.height, png.size() / 1024.0, triangles,
+        report.cgal_nodes, report.fallback_nodes, renderer.glRenderer().c_str(), renderer.samples(),
+        monotonicSeconds() - t0);
+    return 0;
+  };
+}
+
 }  // namespace rmpbench::cli
