@@ -176,3 +176,32 @@ TEST(Combine, HandDerivedAndZeroThreshold) {
   combineWithAttractor(tiny, make3(0, 1, 0), 1e-12, f);  // kept under the paper threshold
   EXPECT_NEAR(f[0], 5e-4 * 100 / (1 + 5e-4), 1e-6);
 }
+
+#include "rmpbench/policy/ray_policy.h"
+
+TEST(AccumulateRay, ScalarFormEqualsGeneralObstacleRmp) {
+  // accumulateRay's scalar form vs obstacleRmp(∇d = −dir) + RmpSum::add, random rays and states,
+  // both metric variants; float evaluation order differs, so relative 1e-5.
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<float> u(-1, 1), ud(0, 2.6f);
+  for (MetricKind m : {MetricKind::Full, MetricKind::Damp}) {
+    PolicyParams p;
+    p.metric = m;
+    for (int trial = 0; trial < 2000; ++trial) {
+      Vec3f dir{u(gen), u(gen), u(gen)};
+      dir = (1.f / norm(dir)) * dir;
+      const Vec3f vel{2 * u(gen), 2 * u(gen), 2 * u(gen)};
+      const float d = ud(gen), scale = 1.f / 1024;
+      RmpSum fast, general;
+      accumulateRay(p, dir, d, vel, scale, &fast);
+      Vec3f f;
+      Sym3f A;
+      obstacleRmp(p, -dir, d, vel, &f, &A);
+      general.add(A, f, scale);
+      for (int k = 0; k < 6; ++k)
+        ASSERT_NEAR(fast.A[k], general.A[k], 1e-5 * (1e-6 + std::fabs(general.A[k]))) << trial;
+      for (int k = 0; k < 3; ++k)
+        ASSERT_NEAR(fast.Af[k], general.Af[k], 1e-5 * (1e-6 + std::fabs(general.Af[k]))) << trial;
+    }
+  }
+}

@@ -165,3 +165,36 @@ TEST(RayPolicy, FarFromObstaclesEveryRayMisses) {
 TEST(RayPolicy, RejectsZeroRays) {
   EXPECT_THROW(RayPolicyCpu(0, PolicyParams{}, RaycastParams{}), InputError);
 }
+
+TEST(RayPolicy, InterleavedEvaluationEqualsPerRaySphereTrace) {
+  // evaluate() keeps 8 rays in flight; it must equal tracing each ray with sphereTrace() and
+  // summing in ray order up to float summation order (relative 1e-5).
+  const World w = fewPrimitives();
+  MapOptions mo;
+  mo.voxel_size_m = 0.1;
+  const VoxelMap map = buildMap(w, mo);
+  for (int max_steps : {1, 3, 100}) {
+    const PolicyParams p = policyPreset("paper");
+    RaycastParams rp;
+    rp.max_length_m = p.radius_m;
+    rp.max_steps = max_steps;
+    for (int n : {1, 7, 9, 1000}) {
+      const RayPolicyCpu rays(n, p, rp);
+      const Vec3f x{2.6f, 4.2f, 3.6f}, v{0.3f, -0.2f, 0.5f};
+      const RayPolicyEval e = rays.evaluate(map.esdfView(), x, v);
+      RmpSum ref;
+      int hits = 0;
+      for (int i = 0; i < n; ++i) {
+        const float d = sphereTrace(map.esdfView(), rp, x, rays.directions()[i]);
+        if (d < 0 || d >= p.radius_m) continue;
+        ++hits;
+        accumulateRay(p, rays.directions()[i], d, v, 1.f / n, &ref);
+      }
+      EXPECT_EQ(e.rays_hit, hits) << n << " rays, " << max_steps << " steps";
+      for (int k = 0; k < 6; ++k)
+        EXPECT_NEAR(e.obstacles.A[k], ref.A[k], 1e-5 * (1e-3 + std::fabs(ref.A[k])));
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(e.obstacles.Af[k], ref.Af[k], 1e-5 * (1e-3 + std::fabs(ref.Af[k])));
+    }
+  }
+}

@@ -50,6 +50,25 @@ struct FieldView {
     const float c0 = c00 * (1 - ty) + c10 * ty, c1 = c01 * (1 - ty) + c11 * ty;
     return c0 * (1 - tz) + c1 * tz;
   }
+  /// Grid coordinates (voxel units, voxel (i,j,k) spans [i, i+1)) of a point in metres.
+  RMPB_HD void toGrid(float x, float y, float z, float g[3]) const {
+    g[0] = (x - origin_m[0]) * inv_voxel_size;
+    g[1] = (y - origin_m[1]) * inv_voxel_size;
+    g[2] = (z - origin_m[2]) * inv_voxel_size;
+  }
+  /// insideGrid for grid coordinates.
+  RMPB_HD bool insideGridG(float gx, float gy, float gz) const {
+    return gx >= 0.f && gy >= 0.f && gz >= 0.f && gx < nx && gy < ny && gz < nz;
+  }
+  /// Value of the voxel containing grid point g; caller ensures insideGridG(g) (no clamping).
+  RMPB_HD float nearestG(float gx, float gy, float gz) const {
+    return at(static_cast<int>(gx), static_cast<int>(gy), static_cast<int>(gz));
+  }
+  /// Trilinear value at grid point g (clamped at the border).
+  RMPB_HD float trilinearG(float gx, float gy, float gz) const {
+    return trilinear(origin_m[0] + gx * voxel_size_m, origin_m[1] + gy * voxel_size_m,
+                     origin_m[2] + gz * voxel_size_m);
+  }
   /// Central-difference gradient of the trilinear field (metres per metre), step = one voxel.
   RMPB_HD void gradient(float x, float y, float z, float g[3]) const {
     const float h = voxel_size_m;

@@ -16,13 +16,29 @@ struct RayPolicyEval {
 };
 
 /// Per-ray obstacle contribution of a ray of direction `dir` hitting at distance d (shared with
-/// the GPU kernel): ∇d = −dir. `scale` = 1/N when normalizing by ray count.
+/// the GPU kernels); `scale` = 1/N when normalizing by ray count. Same value as obstacleRmp with
+/// ∇d = −dir, in scalar form: ∇d is a unit vector, so f = f_mag·∇d and g = g_mag·∇d (g_mag ≥ 0),
+/// s(g)s(g)ᵀ = (g_mag / h(g_mag))²·dir dirᵀ and A·f = −a·f_mag·dir.
 RMPB_HD void accumulateRay(const PolicyParams& p, Vec3f dir, float d_m, Vec3f vel, float scale,
                            RmpSum* sum) {
-  Vec3f f;
-  Sym3f A;
-  obstacleRmp(p, -dir, d_m, vel, &f, &A);
-  sum->add(A, f, scale);
+  const float f_rep = p.eta_rep * expf(-d_m / p.nu_rep_m);
+  const float closing = fmaxf(0.f, dot(vel, dir));  // = max(0, −ẋᵀ∇d)
+  const float d_pos = fmaxf(d_m, 0.f);
+  const float f_damp = p.eta_damp / (d_pos / p.nu_damp_m + p.eps_damp) * closing * closing;
+  const float f_mag = f_rep + f_damp;
+  const float g = p.metric == MetricKind::Full ? f_mag : f_damp;
+  const float q = g / softNormH(g, p.c_obstacle);
+  const float a = weightWr(d_m, p.radius_m) * q * q * scale;
+  const float ax = a * dir.x, ay = a * dir.y, az = a * dir.z;
+  sum->A[0] += ax * dir.x;
+  sum->A[1] += ax * dir.y;
+  sum->A[2] += ax * dir.z;
+  sum->A[3] += ay * dir.y;
+  sum->A[4] += ay * dir.z;
+  sum->A[5] += az * dir.z;
+  sum->Af[0] -= f_mag * ax;
+  sum->Af[1] -= f_mag * ay;
+  sum->Af[2] -= f_mag * az;
 }
 
 class RayPolicyCpu {

@@ -1,5 +1,7 @@
 #pragma once
-/// Sphere tracing through a voxel distance field (SPEC §4), shared by host and device.
+/// Sphere tracing through a voxel distance field (SPEC §4), shared by host and device. Tracing
+/// runs in grid coordinates (voxel units): the per-step cost is a multiply-add per axis, the
+/// bounds test and one load. The field value (metres) advances the ray parameter t (metres).
 #include "rmpbench/map/field_view.h"
 #include "rmpbench/policy/vec3.h"
 
@@ -13,17 +15,49 @@ struct RaycastParams {
   bool trilinear = false;         ///< nearest-voxel lookup (nvblox, reference) or trilinear
 };
 
+/// A ray in grid coordinates: origin (voxel units) and direction scaled to voxels per metre.
+struct GridRay {
+  float ox, oy, oz, dx, dy, dz;
+};
+
+/// The grid ray of a world ray (origin in metres, unit direction).
+RMPB_HD GridRay toGridRay(const FieldView& field, Vec3f origin_m, Vec3f dir) {
+  float g[3];
+  field.toGrid(origin_m.x, origin_m.y, origin_m.z, g);
+  const float s = field.inv_voxel_size;
+  return GridRay{g[0], g[1], g[2], dir.x * s, dir.y * s, dir.z * s};
+}
+
+/// One sphere-tracing step at parameter t (metres): returns true when the ray is finished, with
+/// *t_out = hit distance (the field is below ε, or the point left the map) or −1 (no hit within
+/// max_length_m); otherwise *t_out is the next parameter.
+RMPB_HD bool sphereTraceStep(const FieldView& field, const RaycastParams& rp, const GridRay& ray,
+                             float t, float* t_out) {
+  const float gx = ray.ox + t * ray.dx, gy = ray.oy + t * ray.dy, gz = ray.oz + t * ray.dz;
+  if (!field.insideGridG(gx, gy, gz)) {
+    *t_out = t;
+    return true;
+  }
+  const float v = rp.trilinear ? field.trilinearG(gx, gy, gz) : field.nearestG(gx, gy, gz);
+  if (v < rp.surface_eps_m) {
+    *t_out = t;
+    return true;
+  }
+  const float next = t + (v > rp.min_step_m ? v : rp.min_step_m);
+  *t_out = next >= rp.max_length_m ? -1.f : next;
+  return next >= rp.max_length_m;
+}
+
 /// Distance along unit `dir` from `origin` to the first surface within max_length_m, or a
-/// negative value if none. Leaving the map counts as a hit at the exit point.
+/// negative value if none. Leaving the map counts as a hit at the exit point; a ray that runs out
+/// of steps counts as a hit at its current length (as the reference code does).
 RMPB_HD float sphereTrace(const FieldView& field, const RaycastParams& rp, Vec3f origin, Vec3f dir) {
+  const GridRay ray = toGridRay(field, origin, dir);
   float t = 0.f;
   for (int step = 0; step < rp.max_steps; ++step) {
-    const float px = origin.x + t * dir.x, py = origin.y + t * dir.y, pz = origin.z + t * dir.z;
-    if (!field.insideGrid(px, py, pz)) return t;
-    const float v = rp.trilinear ? field.trilinear(px, py, pz) : field.nearest(px, py, pz);
-    if (v < rp.surface_eps_m) return t;
-    t += v > rp.min_step_m ? v : rp.min_step_m;
-    if (t >= rp.max_length_m) return -1.f;
+    float next;
+    if (sphereTraceStep(field, rp, ray, t, &next)) return next;
+    t = next;
   }
   return t;
 }

@@ -29,8 +29,12 @@ struct PolicyParams {
   double zero_threshold = 1e-12;  ///< ΣA with every |entry| ≤ this is treated as zero
 };
 
-/// h(z) = z + c·log(1 + exp(−2cz)) for z = ‖v‖ ≥ 0.
-RMPB_HD float softNormH(float z, float c) { return z + c * log1pf(expf(-2.f * c * z)); }
+/// h(z) = z + c·log(1 + exp(−2cz)) for z = ‖v‖ ≥ 0. For exp(−2cz) = e < 1e-3 the series
+/// log1p(e) = e − e²/2 (error < e³/3 < 4e-10 relative) replaces the library call.
+RMPB_HD float softNormH(float z, float c) {
+  const float e = expf(-2.f * c * z);
+  return z + c * (e < 1e-3f ? e - 0.5f * e * e : log1pf(e));
+}
 
 /// s(v) = v / h(‖v‖).
 RMPB_HD Vec3f softNormalize(Vec3f v, float c) { return (1.f / softNormH(norm(v), c)) * v; }
@@ -49,7 +53,11 @@ RMPB_HD void obstacleRmp(const PolicyParams& p, Vec3f grad_d, float d_m, Vec3f v
                          Sym3f* A_out) {
   const Vec3f f_rep = (p.eta_rep * expf(-d_m / p.nu_rep_m)) * grad_d;
   const float closing = fmaxf(0.f, -dot(vel, grad_d));
-  const Vec3f f_damp = (p.eta_damp / (d_m / p.nu_damp_m + p.eps_damp) * closing * closing) * grad_d;
+  // Inside an obstacle (signed ESDF < 0) the damping denominator is held at its d = 0 value
+  // instead of changing sign; rays always have d ≥ 0.
+  const float d_pos = fmaxf(d_m, 0.f);
+  const Vec3f f_damp =
+      (p.eta_damp / (d_pos / p.nu_damp_m + p.eps_damp) * closing * closing) * grad_d;
   const Vec3f f = f_rep + f_damp;
   const Vec3f g = p.metric == MetricKind::Full ? f : f_damp;
   *f_out = f;
