@@ -16,12 +16,14 @@ mode="${1:-}"
 case "$mode" in
   prepare)
     build="${BUILD_DIR:-.gpu/build}"
+    # The renderer is left out: OSMesa drags in libLLVM (~100 MB), over the carry limit.
     cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRMPBENCH_CUDA=ON \
-      -DCMAKE_CUDA_ARCHITECTURES="90-real;90-virtual" -DRMPBENCH_BENCHMARKS=OFF >/dev/null
-    ninja -C "$build" test_cuda rmpb_bench_cuda
+      -DCMAKE_CUDA_ARCHITECTURES="90-real;90-virtual" -DRMPBENCH_BENCHMARKS=OFF \
+      -DRMPBENCH_RENDER=OFF "-DRMPBENCH_TEST_DIRS=cuda" >/dev/null
+    ninja -C "$build" test_cuda rmpb_bench_cuda rmpbench
     rm -rf .gpu/bin .gpu/lib
     mkdir -p .gpu/bin .gpu/lib
-    cp "$build/tests/cuda/test_cuda" "$build/tests/cuda/rmpb_bench_cuda" .gpu/bin/
+    cp "$build/tests/cuda/test_cuda" "$build/tests/cuda/rmpb_bench_cuda" "$build/apps/rmpbench" .gpu/bin/
     for exe in .gpu/bin/*; do
       ldd "$exe" | awk '$3 ~ /^\/(usr\/)?lib/ {print $3}' | while read -r lib; do
         case "$(basename "$lib")" in
@@ -48,7 +50,18 @@ case "$mode" in
     q=""
     [ "${QUICK:-0}" = 1 ] && q="--quick"
     timeout "${BENCH_TIMEOUT:-240}" .gpu/bin/rmpb_bench_cuda --device gpu $q --protocol --json "$OUT/bench_gpu.json" 2>&1 | tee "$OUT/bench_gpu.log"
-    timeout 60 .gpu/bin/rmpb_bench_cuda --device cpu --quick --json "$OUT/bench_cpu.json" 2>&1 | tee "$OUT/bench_cpu.log"
+    # Whole experiments through the CLI: rmp-ray trials as GPU batches, other planners on CPU
+    # threads; every path re-checked on the host. Results: summary + trials of each.
+    if [ "${EXPERIMENTS:-1}" = 1 ]; then
+      for exp in ${GPU_EXPERIMENTS:-experiments/paper_protocol.json experiments/rmp_vs_esdf.json}; do
+        name=$(basename "$exp" .json)
+        /usr/bin/time -v .gpu/bin/rmpbench run "$exp" -o "/tmp/gpu_$name" --device gpu --force \
+          --threads "$(nproc)" 2>"/tmp/gpu_$name.err" | tail -n 60 || rc=1
+        grep -E "Elapsed|Maximum resident" "/tmp/gpu_$name.err" || tail -n 3 "/tmp/gpu_$name.err"
+        cp "/tmp/gpu_$name/summary.json" "$OUT/${name}_gpu_summary.json"
+        cp "/tmp/gpu_$name/trials.jsonl" "$OUT/${name}_gpu_trials.jsonl"
+      done
+    fi
     exit $rc
     ;;
   *)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Set-up, build and the whole test suite: the Release build (CUDA compiled when nvcc is present;
-# GPU tests skip without a GPU), then an ASan/UBSan build of the CPU code and its tests.
+# GPU tests skip without a GPU), then an ASan/UBSan build of the CPU code and its tests (the
+# renderer, which is OpenGL/CGAL glue tested in the Release build, is left out there).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -8,7 +9,7 @@ bash scripts/build.sh
 ctest --test-dir build --output-on-failure -j "$(nproc)" --timeout 900
 if [ "${RMPBENCH_SKIP_SANITIZERS:-0}" != "1" ]; then
   BUILD_DIR=build-asan bash scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRMPBENCH_SANITIZE=ON \
-    -DRMPBENCH_CUDA=OFF -DRMPBENCH_BENCHMARKS=OFF
+    -DRMPBENCH_CUDA=OFF -DRMPBENCH_BENCHMARKS=OFF -DRMPBENCH_RENDER=OFF
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan --output-on-failure -j "$(nproc)" --timeout 1800 -LE slow
 fi

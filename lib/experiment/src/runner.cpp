@@ -18,7 +18,13 @@
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/sim/collision.h"
 #include "rmpbench/sim/metrics.h"
+#include "rmpbench/policy/presets.h"
 #include "rmpbench/worlds/rng.h"
+
+#ifdef RMPBENCH_WITH_CUDA
+#include "rmpbench/cuda/gpu.h"
+#include "rmpbench/cuda/gpu_trials.h"
+#endif
 
 namespace rmpbench {
 
@@ -112,15 +118,19 @@ std::vector<nlohmann::json> readTrials(const std::string& path) {
 }
 
 nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt) {
-  if (opt.device == "gpu") {
-#ifdef RMPBENCH_WITH_CUDA
-    throw ResourceError("--device gpu: whole-trial GPU execution is not wired into run yet");
-#else
-    throw ResourceError("--device gpu: this build has no CUDA backend (configure with RMPBENCH_CUDA=ON)");
-#endif
-  }
   if (opt.device != "cpu" && opt.device != "auto" && opt.device != "gpu")
     throw InputError("--device: expected cpu|gpu|auto, got '" + opt.device + "'");
+  bool use_gpu = false;
+#ifdef RMPBENCH_WITH_CUDA
+  if (opt.device == "gpu") requireGpu("--device gpu");
+  use_gpu = opt.device == "gpu" || (opt.device == "auto" && gpuAvailable());
+#else
+  if (opt.device == "gpu")
+    throw ResourceError("--device gpu: this build has no CUDA backend (configure with RMPBENCH_CUDA=ON)");
+#endif
+  // rmp-ray trials run as whole-trial batches on the GPU; every other planner on CPU threads.
+  std::vector<bool> on_gpu(cfg.planners.size(), false);
+  for (size_t i = 0; i < cfg.planners.size(); ++i) on_gpu[i] = use_gpu && cfg.planners[i].type == "rmp-ray";
   makeDirectories(opt.out_dir);
   const std::string trials_path = opt.out_dir + "/trials.jsonl";
   std::vector<nlohmann::json> previous;
@@ -147,9 +157,9 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   const int threads = std::max(1, std::min<int>(opt.threads > 0 ? opt.threads : hardwareThreads(),
                                                 static_cast<int>(cfg.worlds.size())));
   if (opt.progress)
-    std::fprintf(stderr, "[run] %s: %zu worlds x %zu planners, %zu trials to run (%zu done), %d threads\n",
+    std::fprintf(stderr, "[run] %s: %zu worlds x %zu planners, %zu trials to run (%zu done), %d threads%s\n",
                  cfg.name.c_str(), cfg.worlds.size(), cfg.planners.size(), todo,
-                 previous.size(), threads);
+                 previous.size(), threads, use_gpu ? ", rmp-ray on the GPU" : "");
 
   LineAppender out(trials_path);
   std::mutex out_mu;
@@ -161,6 +171,90 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   std::string first_error;
   bool error_is_input = true;
 
+#ifdef RMPBENCH_WITH_CUDA
+  if (use_gpu) {
+    // Chunks of worlds: maps built on CPU threads, all rmp-ray trials of the chunk in one GPU
+    // batch, then every path re-checked on the host by the world's collision checker.
+    const size_t kChunk = 64;
+    for (size_t c0 = 0; c0 < cfg.worlds.size() && budget.load() > 0; c0 += kChunk) {
+      const size_t c1 = std::min(cfg.worlds.size(), c0 + kChunk);
+      struct Item {
+        World world;
+        VoxelMap map;
+        std::unique_ptr<CollisionChecker> checker;
+      };
+      std::vector<Item> items(c1 - c0);
+      std::atomic<size_t> next{c0};
+      auto build = [&]() {
+        try {
+          for (size_t w; (w = next.fetch_add(1)) < c1;) {
+            Item& it = items[w - c0];
+            it.world = materializeWorld(cfg, cfg.worlds[w]);
+            MapOptions mo = cfg.map;
+            mo.threads = 1;
+            it.map = buildMap(it.world, mo);
+            it.checker = makeCollisionChecker(it.world, cfg.checker);
+          }
+        } catch (const std::exception& e) {
+          std::lock_guard<std::mutex> lock(err_mu);
+          if (first_error.empty()) {
+            first_error = e.what();
+            error_is_input = dynamic_cast<const InputError*>(&e) != nullptr;
+          }
+          next.store(c1);
+        }
+      };
+      {
+        std::vector<std::thread> ts;
+        for (int t = 0; t < threads; ++t) ts.emplace_back(build);
+        for (auto& t : ts) t.join();
+      }
+      if (!first_error.empty()) {
+        if (error_is_input) throw InputError(first_error);
+        throw ResourceError(first_error);
+      }
+      std::vector<GpuTrialWorld> gworlds;
+      for (auto& it : items) gworlds.push_back({&it.world, &it.map, nullptr});
+      std::vector<GpuTrialSpec> specs;
+      std::vector<std::pair<size_t, size_t>> owners;  // (world index, planner index)
+      for (size_t w = c0; w < c1; ++w)
+        for (size_t pi = 0; pi < cfg.planners.size(); ++pi) {
+          const PlannerConfig& pc = cfg.planners[pi];
+          if (!on_gpu[pi] || done.count(trialKey(pc.name, cfg.worlds[w].id))) continue;
+          if (budget.fetch_sub(1) <= 0) break;
+          GpuTrialSpec spec;
+          spec.num_rays = static_cast<int>(pc.params.getInt("rays"));
+          spec.policy = policyParamsFrom(pc.params);
+          spec.raycast = raycastParamsFrom(pc.params, spec.policy, cfg.map.voxel_size_m);
+          spec.start_m = items[w - c0].world.start_m;
+          spec.goal_m = items[w - c0].world.goal_m;
+          spec.world = static_cast<int>(w - c0);
+          specs.push_back(spec);
+          owners.push_back({w, pi});
+        }
+      if (specs.empty()) continue;
+      const std::vector<PlanResult> results = runTrialsGpuMulti(gworlds, specs, cfg.sim);
+      std::atomic<size_t> next_rec{0};
+      auto record = [&]() {
+        for (size_t k; (k = next_rec.fetch_add(1)) < results.size();) {
+          const auto [w, pi] = owners[k];
+          const Item& it = items[w - c0];
+          nlohmann::json rec = trialRecord(cfg, cfg.planners[pi], cfg.worlds[w], it.world,
+                                           *it.checker, results[k]);
+          rec["device"] = "gpu";
+          std::lock_guard<std::mutex> lock(out_mu);
+          out.append(rec.dump());
+          records.push_back(std::move(rec));
+          progress.tick();
+        }
+      };
+      std::vector<std::thread> ts;
+      for (int t = 0; t < threads; ++t) ts.emplace_back(record);
+      for (auto& t : ts) t.join();
+    }
+  }
+#endif
+
   auto worker = [&]() {
     std::vector<std::unique_ptr<Planner>> planners(cfg.planners.size());
     for (;;) {
@@ -168,7 +262,8 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
       if (wi >= cfg.worlds.size() || budget.load() <= 0) return;
       const WorldSpec& spec = cfg.worlds[wi];
       bool any = false;
-      for (const auto& p : cfg.planners) any = any || !done.count(trialKey(p.name, spec.id));
+      for (size_t pi = 0; pi < cfg.planners.size(); ++pi)
+        any = any || (!on_gpu[pi] && !done.count(trialKey(cfg.planners[pi].name, spec.id)));
       if (!any) continue;
       try {
         const World world = materializeWorld(cfg, spec);
@@ -178,7 +273,7 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
         const auto checker = makeCollisionChecker(world, cfg.checker);
         for (size_t pi = 0; pi < cfg.planners.size(); ++pi) {
           const PlannerConfig& pc = cfg.planners[pi];
-          if (done.count(trialKey(pc.name, spec.id))) continue;
+          if (on_gpu[pi] || done.count(trialKey(pc.name, spec.id))) continue;
           if (budget.fetch_sub(1) <= 0) return;
           if (!planners[pi]) planners[pi] = PlannerRegistry::instance().get(pc.type).make(pc.params);
           PlanningContext ctx;
@@ -230,7 +325,14 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
     planners.push_back({{"name", p.name}, {"type", p.type}, {"params", p.params.json()}});
   summary["planners"] = planners;
   summary["build"] = {{"version", buildVersion()}, {"host", hostName()}, {"date", utcNowIso8601()},
-                      {"threads", threads}, {"device", "cpu"}};
+                      {"threads", threads}, {"device", use_gpu ? "gpu" : "cpu"}};
+#ifdef RMPBENCH_WITH_CUDA
+  if (use_gpu) {
+    const GpuInfo info = gpuInfo();
+    summary["build"]["gpu"] = {{"name", info.name}, {"driver", info.nvidia_driver},
+                               {"cuda_driver_api", info.driver_version}};
+  }
+#endif
   writeFileAtomic(opt.out_dir + "/summary.json", summary.dump(2) + "\n");
   return summary;
 }

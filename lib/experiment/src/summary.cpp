@@ -74,7 +74,7 @@ std::string formatSummaryTable(const nlohmann::json& summary) {
   });
   std::ostringstream ss;
   char buf[512];
-  std::snprintf(buf, sizeof(buf), "%-16s %5s %6s %8s %15s %-32s %10s %12s\n", "planner", "obst",
+  std::snprintf(buf, sizeof(buf), "%-22s %5s %6s %8s %15s %-32s %10s %12s\n", "planner", "obst",
                 "trials", "success", "ci95", "outcomes (col/stuck/time/none)", "smooth", "time_ms");
   ss << buf;
   for (const auto& c : cells) {
@@ -84,7 +84,7 @@ std::string formatSummaryTable(const nlohmann::json& summary) {
     char outcomes[64];
     std::snprintf(outcomes, sizeof(outcomes), "%d/%d/%d/%d", count("collision"), count("stuck"),
                   count("timeout"), count("no_solution"));
-    std::snprintf(buf, sizeof(buf), "%-16s %5d %6d %7.1f%% [%5.1f,%5.1f]%% %-32s %10s %12s\n",
+    std::snprintf(buf, sizeof(buf), "%-22s %5d %6d %7.1f%% [%5.1f,%5.1f]%% %-32s %10s %12s\n",
                   c["planner"].get<std::string>().c_str(), c["obstacles"].get<int>(),
                   c["trials"].get<int>(), 100 * c["success_rate"].get<double>(),
                   100 * c["ci95"][0].get<double>(), 100 * c["ci95"][1].get<double>(), outcomes,
