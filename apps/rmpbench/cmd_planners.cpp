@@ -18,7 +18,8 @@ void addPlannersCommand(CLI::App& sub, Action& action) {
     ParamSchema sim;
     declareSimParams(sim);
     if (*json) {
-      std::printf("%s\n", nlohmann::json{{"planners", all}, {"sim", sim.describe()}}.dump(2).c_str());
+      std::printf("%s\n",
+                  nlohmann::json{{"planners", all}, {"sim", sim.describe()}}.dump(2).c_str());
       return 0;
     }
     auto print = [](const nlohmann::json& params) {
@@ -29,7 +30,8 @@ void addPlannersCommand(CLI::App& sub, Action& action) {
                     p["doc"].get<std::string>().c_str());
     };
     for (const auto& t : all) {
-      std::printf("%s: %s\n", t["type"].get<std::string>().c_str(), t["doc"].get<std::string>().c_str());
+      std::printf("%s: %s\n", t["type"].get<std::string>().c_str(),
+                  t["doc"].get<std::string>().c_str());
       print(t["params"]);
     }
     std::printf("sim (experiment \"sim\" block):\n");

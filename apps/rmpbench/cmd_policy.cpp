@@ -53,8 +53,7 @@ void addPolicyCommand(CLI::App& sub, Action& action) {
     declarePolicyParams(schema);
     declareRaycastParams(schema);
     nlohmann::json base = {{"preset", a->preset}};
-    const ParamValues values =
-        schema.override(schema.parse(JsonIn(base, "policy")), a->overrides);
+    const ParamValues values = schema.override(schema.parse(JsonIn(base, "policy")), a->overrides);
     const PolicyParams p = policyParamsFrom(values);
     const RayPolicyCpu rays(a->rays, p, raycastParamsFrom(values, p, a->voxel_m));
     const Vec3f x{static_cast<float>(a->position[0]), static_cast<float>(a->position[1]),

@@ -9,12 +9,12 @@ namespace rmpbench::cli {
 
 using Action = std::function<int()>;
 
-void addWorldCommand(CLI::App& sub, Action& action);    ///< rmpbench world
-void addMapCommand(CLI::App& sub, Action& action);      ///< rmpbench map
-void addPolicyCommand(CLI::App& sub, Action& action);   ///< rmpbench policy
-void addRunCommand(CLI::App& sub, Action& action);      ///< rmpbench run
-void addPlannersCommand(CLI::App& sub, Action& action); ///< rmpbench planners
-void addBenchCommand(CLI::App& sub, Action& action);    ///< rmpbench bench
-void addRenderCommand(CLI::App& sub, Action& action);   ///< rmpbench render
+void addWorldCommand(CLI::App& sub, Action& action);     ///< rmpbench world
+void addMapCommand(CLI::App& sub, Action& action);       ///< rmpbench map
+void addPolicyCommand(CLI::App& sub, Action& action);    ///< rmpbench policy
+void addRunCommand(CLI::App& sub, Action& action);       ///< rmpbench run
+void addPlannersCommand(CLI::App& sub, Action& action);  ///< rmpbench planners
+void addBenchCommand(CLI::App& sub, Action& action);     ///< rmpbench bench
+void addRenderCommand(CLI::App& sub, Action& action);    ///< rmpbench render
 
 }  // namespace rmpbench::cli

@@ -38,11 +38,13 @@ const Scene& scene(double voxel_m) {
     Rng rng(42);
     const FieldView f = s->map.esdfView();
     while (s->x.size() < 256) {
-      const Vec3f p{float(rng.uniform(0.5, 9.9)), float(rng.uniform(0.5, 9.9)), float(rng.uniform(0.5, 9.9))};
+      const Vec3f p{float(rng.uniform(0.5, 9.9)), float(rng.uniform(0.5, 9.9)),
+                    float(rng.uniform(0.5, 9.9))};
       const float d = f.nearest(p.x, p.y, p.z);
       if (d <= 0.1f || d >= 2.4f) continue;
       s->x.push_back(p);
-      s->v.push_back(Vec3f{float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1))});
+      s->v.push_back(
+          Vec3f{float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1)), float(rng.uniform(-1, 1))});
     }
   }
   return *s;
@@ -67,10 +69,12 @@ void BM_RayPolicy(benchmark::State& state) {
     benchmark::DoNotOptimize(e.obstacles.A[0]);
     k = (k + 1) % s.x.size();
   }
-  state.counters["eval_Hz"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["ray_policies_per_s"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * rays, benchmark::Counter::kIsRate);
-  state.counters["hit_fraction"] = static_cast<double>(hits) / (static_cast<double>(state.iterations()) * rays);
+  state.counters["eval_Hz"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["ray_policies_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * rays, benchmark::Counter::kIsRate);
+  state.counters["hit_fraction"] =
+      static_cast<double>(hits) / (static_cast<double>(state.iterations()) * rays);
 }
 
 }  // namespace

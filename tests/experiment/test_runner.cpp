@@ -26,7 +26,8 @@ nlohmann::json smallExperiment() {
 }
 
 std::string tempDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("rmpbench_test_" + name + "_" + std::to_string(::getpid()));
+  const fs::path p =
+      fs::temp_directory_path() / ("rmpbench_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p.string();
 }

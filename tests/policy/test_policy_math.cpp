@@ -148,7 +148,8 @@ TEST(Pinv, MatchesEigenSolverOnRandomPsdOfEveryRank) {
       const Eigen::Vector3d ref =
           es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose() * b;
       for (int i = 0; i < 3; ++i)
-        EXPECT_NEAR(out[i], ref[i], 1e-7 * (1 + ref.norm())) << "rank " << rank << " trial " << trial;
+        EXPECT_NEAR(out[i], ref[i], 1e-7 * (1 + ref.norm()))
+            << "rank " << rank << " trial " << trial;
     }
   }
 }

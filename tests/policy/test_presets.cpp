@@ -56,5 +56,6 @@ TEST(Presets, BadInputNamesTheField) {
   }
   const nlohmann::json neg = {{"radius_m", -1}};
   EXPECT_THROW(s.parse(JsonIn(neg, "p")), InputError);
-  EXPECT_THROW(s.override(s.parse(JsonIn(nlohmann::json::object(), "p")), {"beta=abc"}), InputError);
+  EXPECT_THROW(s.override(s.parse(JsonIn(nlohmann::json::object(), "p")), {"beta=abc"}),
+               InputError);
 }

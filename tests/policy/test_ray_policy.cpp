@@ -54,7 +54,8 @@ Ref referencePolicy(const World& w, const PolicyParams& p, int n, const Eigen::V
     const Eigen::Vector3d grad = -dir;
     const Eigen::Vector3d f_rep = p.eta_rep * std::exp(-d / p.nu_rep_m) * grad;
     const double closing = std::max(0.0, -v.dot(grad));
-    const Eigen::Vector3d f_damp = p.eta_damp / (d / p.nu_damp_m + p.eps_damp) * closing * closing * grad;
+    const Eigen::Vector3d f_damp =
+        p.eta_damp / (d / p.nu_damp_m + p.eps_damp) * closing * closing * grad;
     const Eigen::Vector3d f = f_rep + f_damp;
     const Eigen::Vector3d g = p.metric == MetricKind::Full ? f : f_damp;
     const Eigen::Vector3d s = g / softH(g.norm(), p.c_obstacle);

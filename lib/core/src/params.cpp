@@ -15,11 +15,16 @@ const nlohmann::json& getOrThrow(const nlohmann::json& v, const std::string& nam
 }
 const char* typeName(ParamType t) {
   switch (t) {
-    case ParamType::Bool: return "bool";
-    case ParamType::Int: return "int";
-    case ParamType::Double: return "double";
-    case ParamType::String: return "string";
-    case ParamType::Choice: return "choice";
+    case ParamType::Bool:
+      return "bool";
+    case ParamType::Int:
+      return "int";
+    case ParamType::Double:
+      return "double";
+    case ParamType::String:
+      return "string";
+    case ParamType::Choice:
+      return "choice";
   }
   return "?";
 }
@@ -35,7 +40,9 @@ double ParamValues::getDouble(const std::string& name) const {
 long long ParamValues::getInt(const std::string& name) const {
   return getOrThrow(v_, name).get<long long>();
 }
-bool ParamValues::getBool(const std::string& name) const { return getOrThrow(v_, name).get<bool>(); }
+bool ParamValues::getBool(const std::string& name) const {
+  return getOrThrow(v_, name).get<bool>();
+}
 std::string ParamValues::getString(const std::string& name) const {
   return getOrThrow(v_, name).get<std::string>();
 }
@@ -51,8 +58,13 @@ ParamSchema& ParamSchema::addDouble(const std::string& name, nlohmann::json def,
 }
 ParamSchema& ParamSchema::addInt(const std::string& name, nlohmann::json def, long long min,
                                  long long max, const std::string& doc) {
-  return add({name, ParamType::Int, std::move(def), static_cast<double>(min),
-              static_cast<double>(max), {}, doc});
+  return add({name,
+              ParamType::Int,
+              std::move(def),
+              static_cast<double>(min),
+              static_cast<double>(max),
+              {},
+              doc});
 }
 ParamSchema& ParamSchema::addBool(const std::string& name, bool def, const std::string& doc) {
   return add({name, ParamType::Bool, def, 0, 1, {}, doc});
@@ -74,7 +86,8 @@ const ParamDecl* ParamSchema::find(const std::string& name) const {
 
 nlohmann::json ParamSchema::check(const ParamDecl& d, const JsonIn& value) const {
   switch (d.type) {
-    case ParamType::Bool: return value.boolean();
+    case ParamType::Bool:
+      return value.boolean();
     case ParamType::Int:
       return value.integer(static_cast<long long>(d.min), static_cast<long long>(d.max));
     case ParamType::Double: {
@@ -86,7 +99,8 @@ nlohmann::json ParamSchema::check(const ParamDecl& d, const JsonIn& value) const
       }
       return x;
     }
-    case ParamType::String: return value.string();
+    case ParamType::String:
+      return value.string();
     case ParamType::Choice: {
       const std::string s = value.string();
       for (const auto& c : d.choices)
@@ -148,8 +162,8 @@ ParamValues ParamSchema::override(const ParamValues& base,
 nlohmann::json ParamSchema::describe() const {
   nlohmann::json arr = nlohmann::json::array();
   for (const auto& d : decls_) {
-    nlohmann::json j = {{"name", d.name}, {"type", typeName(d.type)}, {"default", d.default_value},
-                        {"doc", d.doc}};
+    nlohmann::json j = {
+        {"name", d.name}, {"type", typeName(d.type)}, {"default", d.default_value}, {"doc", d.doc}};
     if (d.type == ParamType::Int || d.type == ParamType::Double) {
       j["min"] = d.min;
       j["max"] = d.max;

@@ -86,7 +86,8 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
       const JsonIn m = root.at("map");
       m.requireObject({"voxel_size", "tsdf_truncation_vox"});
       if (m.has("voxel_size")) cfg.map.voxel_size_m = m.at("voxel_size").positive();
-      if (m.has("tsdf_truncation_vox")) cfg.map.tsdf_truncation_vox = m.at("tsdf_truncation_vox").positive();
+      if (m.has("tsdf_truncation_vox"))
+        cfg.map.tsdf_truncation_vox = m.at("tsdf_truncation_vox").positive();
     }
     ParamSchema sim_schema;
     declareSimParams(sim_schema);

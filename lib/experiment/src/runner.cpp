@@ -16,9 +16,9 @@
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/planners/planner.h"
+#include "rmpbench/policy/presets.h"
 #include "rmpbench/sim/collision.h"
 #include "rmpbench/sim/metrics.h"
-#include "rmpbench/policy/presets.h"
 #include "rmpbench/worlds/rng.h"
 
 #ifdef RMPBENCH_WITH_CUDA
@@ -76,8 +76,10 @@ nlohmann::json trialRecord(const ExperimentConfig& cfg, const PlannerConfig& pc,
                        (path.back() - world.goal_m).norm() <= cfg.sim.goal_tolerance_m + 1e-9 &&
                        (path.front() - world.start_m).norm() <= 1e-9;
   Outcome outcome = r.outcome;
-  if (bad_segment >= 0) outcome = Outcome::Collision;
-  else if (outcome == Outcome::Success && !reached) outcome = Outcome::NoSolution;
+  if (bad_segment >= 0)
+    outcome = Outcome::Collision;
+  else if (outcome == Outcome::Success && !reached)
+    outcome = Outcome::NoSolution;
   const bool success = outcome == Outcome::Success;
   nlohmann::json j;
   j["planner"] = pc.name;
@@ -111,7 +113,8 @@ std::vector<nlohmann::json> readTrials(const std::string& path) {
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     auto j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
-    if (j.is_discarded() || !j.is_object() || !j.contains("planner") || !j.contains("world")) continue;
+    if (j.is_discarded() || !j.is_object() || !j.contains("planner") || !j.contains("world"))
+      continue;
     out.push_back(std::move(j));
   }
   return out;
@@ -126,11 +129,13 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   use_gpu = opt.device == "gpu" || (opt.device == "auto" && gpuAvailable());
 #else
   if (opt.device == "gpu")
-    throw ResourceError("--device gpu: this build has no CUDA backend (configure with RMPBENCH_CUDA=ON)");
+    throw ResourceError(
+        "--device gpu: this build has no CUDA backend (configure with RMPBENCH_CUDA=ON)");
 #endif
   // rmp-ray trials run as whole-trial batches on the GPU; every other planner on CPU threads.
   std::vector<bool> on_gpu(cfg.planners.size(), false);
-  for (size_t i = 0; i < cfg.planners.size(); ++i) on_gpu[i] = use_gpu && cfg.planners[i].type == "rmp-ray";
+  for (size_t i = 0; i < cfg.planners.size(); ++i)
+    on_gpu[i] = use_gpu && cfg.planners[i].type == "rmp-ray";
   makeDirectories(opt.out_dir);
   const std::string trials_path = opt.out_dir + "/trials.jsonl";
   std::vector<nlohmann::json> previous;
@@ -143,7 +148,8 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
     } else if (opt.force) {
       std::filesystem::remove(trials_path);
     } else {
-      throw InputError(trials_path + ": exists (use --resume to continue it or --force to overwrite)");
+      throw InputError(trials_path +
+                       ": exists (use --resume to continue it or --force to overwrite)");
     }
   }
   std::set<std::string> done;
@@ -157,9 +163,10 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   const int threads = std::max(1, std::min<int>(opt.threads > 0 ? opt.threads : hardwareThreads(),
                                                 static_cast<int>(cfg.worlds.size())));
   if (opt.progress)
-    std::fprintf(stderr, "[run] %s: %zu worlds x %zu planners, %zu trials to run (%zu done), %d threads%s\n",
-                 cfg.name.c_str(), cfg.worlds.size(), cfg.planners.size(), todo,
-                 previous.size(), threads, use_gpu ? ", rmp-ray on the GPU" : "");
+    std::fprintf(
+        stderr, "[run] %s: %zu worlds x %zu planners, %zu trials to run (%zu done), %d threads%s\n",
+        cfg.name.c_str(), cfg.worlds.size(), cfg.planners.size(), todo, previous.size(), threads,
+        use_gpu ? ", rmp-ray on the GPU" : "");
 
   LineAppender out(trials_path);
   std::mutex out_mu;
@@ -239,8 +246,8 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
         for (size_t k; (k = next_rec.fetch_add(1)) < results.size();) {
           const auto [w, pi] = owners[k];
           const Item& it = items[w - c0];
-          nlohmann::json rec = trialRecord(cfg, cfg.planners[pi], cfg.worlds[w], it.world,
-                                           *it.checker, results[k]);
+          nlohmann::json rec =
+              trialRecord(cfg, cfg.planners[pi], cfg.worlds[w], it.world, *it.checker, results[k]);
           rec["device"] = "gpu";
           std::lock_guard<std::mutex> lock(out_mu);
           out.append(rec.dump());
@@ -275,14 +282,16 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
           const PlannerConfig& pc = cfg.planners[pi];
           if (on_gpu[pi] || done.count(trialKey(pc.name, spec.id))) continue;
           if (budget.fetch_sub(1) <= 0) return;
-          if (!planners[pi]) planners[pi] = PlannerRegistry::instance().get(pc.type).make(pc.params);
+          if (!planners[pi])
+            planners[pi] = PlannerRegistry::instance().get(pc.type).make(pc.params);
           PlanningContext ctx;
           ctx.world = &world;
           ctx.map = &map;
           ctx.checker = checker.get();
           ctx.start_m = world.start_m;
           ctx.goal_m = world.goal_m;
-          ctx.seed = Rng::derive(spec.seed ^ nameHash(pc.name), static_cast<uint64_t>(spec.obstacles + 1));
+          ctx.seed =
+              Rng::derive(spec.seed ^ nameHash(pc.name), static_cast<uint64_t>(spec.obstacles + 1));
           ctx.sim = cfg.sim;
           const PlanResult r = planners[pi]->plan(ctx);
           nlohmann::json rec = trialRecord(cfg, pc, spec, world, *checker, r);
@@ -324,12 +333,16 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   for (const auto& p : cfg.planners)
     planners.push_back({{"name", p.name}, {"type", p.type}, {"params", p.params.json()}});
   summary["planners"] = planners;
-  summary["build"] = {{"version", buildVersion()}, {"host", hostName()}, {"date", utcNowIso8601()},
-                      {"threads", threads}, {"device", use_gpu ? "gpu" : "cpu"}};
+  summary["build"] = {{"version", buildVersion()},
+                      {"host", hostName()},
+                      {"date", utcNowIso8601()},
+                      {"threads", threads},
+                      {"device", use_gpu ? "gpu" : "cpu"}};
 #ifdef RMPBENCH_WITH_CUDA
   if (use_gpu) {
     const GpuInfo info = gpuInfo();
-    summary["build"]["gpu"] = {{"name", info.name}, {"driver", info.nvidia_driver},
+    summary["build"]["gpu"] = {{"name", info.name},
+                               {"driver", info.nvidia_driver},
                                {"cuda_driver_api", info.driver_version}};
   }
 #endif

@@ -11,8 +11,10 @@ namespace rmpbench {
 namespace {
 nlohmann::json quantiles(const std::vector<double>& v) {
   if (v.empty()) return {{"median", nullptr}, {"p10", nullptr}, {"p90", nullptr}, {"n", 0}};
-  return {{"median", percentile(v, 0.5)}, {"p10", percentile(v, 0.1)},
-          {"p90", percentile(v, 0.9)}, {"n", v.size()}};
+  return {{"median", percentile(v, 0.5)},
+          {"p10", percentile(v, 0.1)},
+          {"p90", percentile(v, 0.9)},
+          {"n", v.size()}};
 }
 }  // namespace
 
@@ -60,7 +62,8 @@ nlohmann::json summarizeTrials(const std::vector<nlohmann::json>& trials) {
 
 std::string formatSummaryTable(const nlohmann::json& summary) {
   std::vector<std::string> order;
-  if (summary.contains("planner_order")) order = summary["planner_order"].get<std::vector<std::string>>();
+  if (summary.contains("planner_order"))
+    order = summary["planner_order"].get<std::vector<std::string>>();
   auto rank = [&](const std::string& name) {
     auto it = std::find(order.begin(), order.end(), name);
     return it == order.end() ? order.size() : static_cast<size_t>(it - order.begin());
@@ -78,7 +81,9 @@ std::string formatSummaryTable(const nlohmann::json& summary) {
                 "trials", "success", "ci95", "outcomes (col/stuck/time/none)", "smooth", "time_ms");
   ss << buf;
   for (const auto& c : cells) {
-    auto count = [&](const char* k) { return c["outcomes"].contains(k) ? c["outcomes"][k].get<int>() : 0; };
+    auto count = [&](const char* k) {
+      return c["outcomes"].contains(k) ? c["outcomes"][k].get<int>() : 0;
+    };
     const auto& sm = c["smoothness"]["median"];
     const auto& tm = c["planning_time_s"]["median"];
     char outcomes[64];

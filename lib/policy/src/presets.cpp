@@ -79,7 +79,12 @@ void declarePolicyParams(ParamSchema& s, const std::string& default_preset) {
   s.addDouble("nu_damp_m", unset, 1e-6, 1e3, "obstacle damping length scale ν_damp (m)");
   s.addDouble("eps_damp", unset, 1e-9, 1e3, "ε of the damping denominator");
   s.addDouble("radius_m", unset, 1e-3, 100, "policy radius r (m); also the max ray length");
-  s.add({"metric", ParamType::Choice, unset, 0, 0, {"damp", "full"},
+  s.add({"metric",
+         ParamType::Choice,
+         unset,
+         0,
+         0,
+         {"damp", "full"},
          "obstacle metric vector: damp = s(f_damp) (printed), full = s(f_rep+f_damp) (code)"});
   s.add({"normalize_by_rays", ParamType::Bool, unset, 0, 1, {}, "divide each A_obs by N"});
   s.addDouble("zero_threshold", unset, 0, 1, "ΣA entries all below this → zero policy");
@@ -100,7 +105,8 @@ PolicyParams policyParamsFrom(const ParamValues& v) {
   setf("nu_damp_m", p.nu_damp_m);
   setf("eps_damp", p.eps_damp);
   setf("radius_m", p.radius_m);
-  if (v.isSet("metric")) p.metric = v.getString("metric") == "damp" ? MetricKind::Damp : MetricKind::Full;
+  if (v.isSet("metric"))
+    p.metric = v.getString("metric") == "damp" ? MetricKind::Damp : MetricKind::Full;
   if (v.isSet("normalize_by_rays")) p.normalize_by_rays = v.getBool("normalize_by_rays");
   if (v.isSet("zero_threshold")) p.zero_threshold = v.getDouble("zero_threshold");
   return p;

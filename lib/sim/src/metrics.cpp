@@ -45,7 +45,8 @@ double minClearance(const World& world, const std::vector<Eigen::Vector3d>& path
 int firstCollidingSegment(const CollisionChecker& checker, const std::vector<Eigen::Vector3d>& path,
                           double robot_radius_m) {
   for (size_t i = 1; i < path.size(); ++i)
-    if (checker.segmentCollides(path[i - 1], path[i], robot_radius_m)) return static_cast<int>(i - 1);
+    if (checker.segmentCollides(path[i - 1], path[i], robot_radius_m))
+      return static_cast<int>(i - 1);
   return -1;
 }
 

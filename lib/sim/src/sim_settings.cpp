@@ -9,8 +9,9 @@ void declareSimParams(ParamSchema& s) {
   s.addInt("max_steps", 2000, 1, 10000000, "step budget; exhausted = timeout");
   s.addDouble("goal_tolerance_m", 0.05, 1e-6, 100, "success radius around the goal (m)");
   s.addDouble("robot_radius_m", 0.0, 0, 10, "robot sphere radius (m); 0 = point robot");
-  s.addInt("stuck_window_steps", 300, 1, 10000000,
-           "stuck if the best goal distance improves less than stuck_progress_m in this many steps");
+  s.addInt(
+      "stuck_window_steps", 300, 1, 10000000,
+      "stuck if the best goal distance improves less than stuck_progress_m in this many steps");
   s.addDouble("stuck_progress_m", 0.05, 0, 100, "progress required per stuck window (m)");
 }
 

@@ -5,7 +5,8 @@
 
 namespace rmpbench {
 
-/// Writes `content` to `path` atomically (temp file + fsync + rename). Throws InputError on failure.
+/// Writes `content` to `path` atomically (temp file + fsync + rename). Throws InputError on
+/// failure.
 void writeFileAtomic(const std::string& path, const std::string& content);
 /// Appends one line (newline added) and flushes it to disk; used for streamed JSONL results.
 class LineAppender {

@@ -24,9 +24,9 @@ class JsonIn {
   JsonIn at(size_t index) const;
   size_t arraySize() const;  ///< Throws unless an array.
 
-  double number() const;                         ///< Finite number.
-  double positive() const;                       ///< Finite and > 0.
-  double nonNegative() const;                    ///< Finite and >= 0.
+  double number() const;                                  ///< Finite number.
+  double positive() const;                                ///< Finite and > 0.
+  double nonNegative() const;                             ///< Finite and >= 0.
   long long integer(long long min, long long max) const;  ///< Integer within [min, max].
   bool boolean() const;
   std::string string() const;

@@ -21,22 +21,22 @@ struct PlannerConfig {
 
 /// One world of an experiment: generated (obstacles, seed) or loaded from a file.
 struct WorldSpec {
-  std::string id;           ///< "o100-s7" or the file path; part of every trial key
-  int obstacles = -1;       ///< generated: obstacle count; file: primitive count
-  uint64_t seed = 0;        ///< generated: world seed; file: index in the list
-  std::string file;         ///< empty for generated worlds
+  std::string id;      ///< "o100-s7" or the file path; part of every trial key
+  int obstacles = -1;  ///< generated: obstacle count; file: primitive count
+  uint64_t seed = 0;   ///< generated: world seed; file: index in the list
+  std::string file;    ///< empty for generated worlds
 };
 
 struct ExperimentConfig {
   std::string name = "experiment";
-  GeneratorConfig generator;          ///< base config for generated worlds
-  std::vector<WorldSpec> worlds;      ///< every world, in a fixed order
+  GeneratorConfig generator;      ///< base config for generated worlds
+  std::vector<WorldSpec> worlds;  ///< every world, in a fixed order
   MapOptions map;
   SimSettings sim;
-  nlohmann::json sim_values;          ///< the sim parameters as declared, for result files
-  std::string checker = "auto";       ///< collision judge: auto | analytic | fcl
+  nlohmann::json sim_values;     ///< the sim parameters as declared, for result files
+  std::string checker = "auto";  ///< collision judge: auto | analytic | fcl
   std::vector<PlannerConfig> planners;
-  nlohmann::json document;            ///< the experiment file as read
+  nlohmann::json document;  ///< the experiment file as read
 };
 
 /// Parses an experiment document. Relative world files are resolved against `base_dir`.

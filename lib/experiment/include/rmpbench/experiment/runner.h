@@ -12,12 +12,12 @@ namespace rmpbench {
 
 struct RunOptions {
   std::string out_dir;
-  int threads = 0;          ///< 0 = all hardware threads
-  bool resume = false;      ///< keep finished trials of OUTDIR/trials.jsonl and run the rest
-  bool force = false;       ///< overwrite an existing OUTDIR/trials.jsonl
+  int threads = 0;             ///< 0 = all hardware threads
+  bool resume = false;         ///< keep finished trials of OUTDIR/trials.jsonl and run the rest
+  bool force = false;          ///< overwrite an existing OUTDIR/trials.jsonl
   std::string device = "cpu";  ///< cpu | gpu | auto
-  bool progress = true;     ///< progress line on stderr
-  int limit_trials = -1;    ///< stop after this many new trials (testing interruption); -1 = all
+  bool progress = true;        ///< progress line on stderr
+  int limit_trials = -1;       ///< stop after this many new trials (testing interruption); -1 = all
 };
 
 /// Runs the experiment; returns the summary document (also written to OUTDIR/summary.json).

@@ -66,7 +66,8 @@ RMPB_HD RmpSum esdfObstacleSum(const FieldView& esdf, const PolicyParams& p, boo
                                Vec3f x_m, Vec3f v_mps) {
   RmpSum sum;
   if (!esdf.insideGrid(x_m.x, x_m.y, x_m.z)) return sum;
-  const float d = trilinear ? esdf.trilinear(x_m.x, x_m.y, x_m.z) : esdf.nearest(x_m.x, x_m.y, x_m.z);
+  const float d =
+      trilinear ? esdf.trilinear(x_m.x, x_m.y, x_m.z) : esdf.nearest(x_m.x, x_m.y, x_m.z);
   if (d >= p.radius_m) return sum;
   float g[3];
   esdf.gradient(x_m.x, x_m.y, x_m.z, g);

@@ -8,11 +8,11 @@
 namespace rmpbench {
 
 struct RaycastParams {
-  float max_length_m = 2.4f;      ///< rays stop here (the policy radius): no hit
-  float surface_eps_m = 0.02f;    ///< hit when the field value drops below this (0.1 voxel)
-  float min_step_m = 0.01f;       ///< step floor, so tracing never stalls
-  int max_steps = 100;            ///< a ray out of steps counts as a hit at its current length
-  bool trilinear = false;         ///< nearest-voxel lookup (nvblox, reference) or trilinear
+  float max_length_m = 2.4f;    ///< rays stop here (the policy radius): no hit
+  float surface_eps_m = 0.02f;  ///< hit when the field value drops below this (0.1 voxel)
+  float min_step_m = 0.01f;     ///< step floor, so tracing never stalls
+  int max_steps = 100;          ///< a ray out of steps counts as a hit at its current length
+  bool trilinear = false;       ///< nearest-voxel lookup (nvblox, reference) or trilinear
 };
 
 /// A ray in grid coordinates: origin (voxel units) and direction scaled to voxels per metre.
@@ -51,7 +51,8 @@ RMPB_HD bool sphereTraceStep(const FieldView& field, const RaycastParams& rp, co
 /// Distance along unit `dir` from `origin` to the first surface within max_length_m, or a
 /// negative value if none. Leaving the map counts as a hit at the exit point; a ray that runs out
 /// of steps counts as a hit at its current length (as the reference code does).
-RMPB_HD float sphereTrace(const FieldView& field, const RaycastParams& rp, Vec3f origin, Vec3f dir) {
+RMPB_HD float sphereTrace(const FieldView& field, const RaycastParams& rp, Vec3f origin,
+                          Vec3f dir) {
   const GridRay ray = toGridRay(field, origin, dir);
   float t = 0.f;
   for (int step = 0; step < rp.max_steps; ++step) {

@@ -14,16 +14,16 @@ enum class MetricKind : int { Damp = 0, Full = 1 };
 
 /// Parameters of one obstacle policy and the attractor (SPEC §1). Plain floats: device-copyable.
 struct PolicyParams {
-  float alpha = 10.f;          ///< attractor gain
-  float beta = 15.f;           ///< attractor damping
-  float c_attractor = 0.2f;    ///< soft-normalization c of the attractor
-  float c_obstacle = 0.2f;     ///< soft-normalization c of the obstacle metric
-  float eta_rep = 88.f;        ///< repulsive gain
-  float nu_rep_m = 1.4f;       ///< repulsive length scale
-  float eta_damp = 140.f;      ///< damping gain
-  float nu_damp_m = 1.2f;      ///< damping length scale
-  float eps_damp = 0.1f;       ///< ε in η_damp / (d/ν_damp + ε)
-  float radius_m = 2.4f;       ///< policy radius r (w_r = 0 beyond; also max ray length)
+  float alpha = 10.f;        ///< attractor gain
+  float beta = 15.f;         ///< attractor damping
+  float c_attractor = 0.2f;  ///< soft-normalization c of the attractor
+  float c_obstacle = 0.2f;   ///< soft-normalization c of the obstacle metric
+  float eta_rep = 88.f;      ///< repulsive gain
+  float nu_rep_m = 1.4f;     ///< repulsive length scale
+  float eta_damp = 140.f;    ///< damping gain
+  float nu_damp_m = 1.2f;    ///< damping length scale
+  float eps_damp = 0.1f;     ///< ε in η_damp / (d/ν_damp + ε)
+  float radius_m = 2.4f;     ///< policy radius r (w_r = 0 beyond; also max ray length)
   MetricKind metric = MetricKind::Full;
   bool normalize_by_rays = true;  ///< divide each A_obs (and its force term) by the ray count
   double zero_threshold = 1e-12;  ///< ΣA with every |entry| ≤ this is treated as zero
@@ -75,9 +75,15 @@ struct RmpSum {
   double Af[3] = {0, 0, 0};
   RMPB_HD void add(const Sym3f& a, Vec3f f, float scale = 1.f) {
     const Vec3f af = a * f;
-    A[0] += scale * a.xx; A[1] += scale * a.xy; A[2] += scale * a.xz;
-    A[3] += scale * a.yy; A[4] += scale * a.yz; A[5] += scale * a.zz;
-    Af[0] += scale * af.x; Af[1] += scale * af.y; Af[2] += scale * af.z;
+    A[0] += scale * a.xx;
+    A[1] += scale * a.xy;
+    A[2] += scale * a.xz;
+    A[3] += scale * a.yy;
+    A[4] += scale * a.yz;
+    A[5] += scale * a.zz;
+    Af[0] += scale * af.x;
+    Af[1] += scale * af.y;
+    Af[2] += scale * af.z;
   }
   RMPB_HD void addRaw(const double a6[6], const double af3[3]) {
     for (int i = 0; i < 6; ++i) A[i] += a6[i];
@@ -147,8 +153,8 @@ RMPB_HD void combine(const RmpSum& s, double zero_threshold, double f_out[3]) {
 
 /// Final acceleration: attractor (f_a, I) combined with the obstacle sum (ΣA, ΣAf):
 /// f = pinv(I + ΣA)·(f_a + ΣAf); an obstacle sum below the zero threshold is dropped.
-RMPB_HD void combineWithAttractor(const RmpSum& obstacles, Vec3f f_attractor,
-                                  double zero_threshold, double f_out[3]) {
+RMPB_HD void combineWithAttractor(const RmpSum& obstacles, Vec3f f_attractor, double zero_threshold,
+                                  double f_out[3]) {
   RmpSum total;
   if (!isZeroMetric(obstacles, zero_threshold)) total = obstacles;
   total.A[0] += 1.0;

@@ -13,9 +13,9 @@ struct SimSettings {
   double dt_s = 0.06;
   int max_steps = 2000;
   double goal_tolerance_m = 0.05;
-  double robot_radius_m = 0.0;        ///< 0 = point robot (as the paper)
-  int stuck_window_steps = 300;       ///< stuck if the best goal distance improves less than
-  double stuck_progress_m = 0.05;     ///< this within the window
+  double robot_radius_m = 0.0;     ///< 0 = point robot (as the paper)
+  int stuck_window_steps = 300;    ///< stuck if the best goal distance improves less than
+  double stuck_progress_m = 0.05;  ///< this within the window
 };
 
 /// Declares the simulation parameters (integrator, dt_s, max_steps, ...).

@@ -21,13 +21,13 @@ const char* outcomeName(Outcome o);  ///< "success", "collision", "stuck", "time
 
 /// Everything a planner may read for one trial; owned by the runner, valid during plan().
 struct PlanningContext {
-  const World* world = nullptr;        ///< the true (analytic) world
-  const VoxelMap* map = nullptr;       ///< voxel map built from it (ESDF/TSDF)
+  const World* world = nullptr;               ///< the true (analytic) world
+  const VoxelMap* map = nullptr;              ///< voxel map built from it (ESDF/TSDF)
   const CollisionChecker* checker = nullptr;  ///< judge of collisions (analytic or FCL)
   Eigen::Vector3d start_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d goal_m = Eigen::Vector3d::Zero();
-  uint64_t seed = 0;                   ///< trial seed for stochastic planners
-  SimSettings sim;                     ///< integrator, dt, budgets, robot radius
+  uint64_t seed = 0;  ///< trial seed for stochastic planners
+  SimSettings sim;    ///< integrator, dt, budgets, robot radius
 };
 
 /// What a planner returns. The runner computes the common metrics from `path_m`.
