@@ -113,7 +113,7 @@ def plot_success(summary, planners, styles, path):
         lo = np.array([c["ci95"][0] for c in cells])
         hi = np.array([c["ci95"][1] for c in cells])
         color, marker = styles[p]
-        ax.errorbar(x, 100 * y, yerr=[100 * (y - lo), 100 * (hi - y)], color=color, marker=marker,
+        ax.errorbar(x, 100 * y, yerr=[100 * np.clip(y - lo, 0, None), 100 * np.clip(hi - y, 0, None)], color=color, marker=marker,
                     ms=5, capsize=3, lw=1.5, label=p)
     n = sorted({c["trials"] for c in summary["cells"]})
     ax.set_xlabel("number of obstacles")
@@ -163,7 +163,8 @@ def plot_smoothness(summary, trials, planners, styles, path):
                 continue
             tm, t10, t90, sm, s10, s90, n = pt
             color, marker = styles[p]
-            ax.errorbar([tm], [sm], xerr=[[tm - t10], [t90 - tm]], yerr=[[sm - s10], [s90 - sm]],
+            ax.errorbar([tm], [sm], xerr=[[max(0.0, tm - t10)], [max(0.0, t90 - tm)]],
+                        yerr=[[max(0.0, sm - s10)], [max(0.0, s90 - sm)]],
                         color=color, marker=marker, ms=6, capsize=3, lw=1.2, label=f"{p} (n={n})")
             any_point = True
         ax.set_xscale("log")
