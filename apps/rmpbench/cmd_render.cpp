@@ -143,14 +143,7 @@ void addRenderCommand(CLI::App& sub, Action& action) {
         const ParamValues values =
             pt.schema.override(pt.schema.parse(JsonIn(empty, "planner")), assignments);
         const std::unique_ptr<Planner> planner = pt.make(values);
-        PlanningContext ctx;
-        ctx.world = &world;
-        ctx.map = &map;
-        ctx.checker = &checker;
-        ctx.start_m = world.start_m;
-        ctx.goal_m = world.goal_m;
-        ctx.seed = opt->seed;
-        ctx.sim = sim;
+        const PlanningContext ctx = makePlanningContext(world, map, checker, sim, opt->seed);
         const PlanResult r = planner->plan(ctx);
         const int bad = firstCollidingSegment(checker, r.path_m, sim.robot_radius_m);
         Trajectory t;

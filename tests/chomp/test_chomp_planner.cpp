@@ -25,12 +25,7 @@ PlanResult planOn(const World& world, double voxel_m, const std::vector<std::str
   mo.build_tsdf = false;
   const VoxelMap map = buildMap(world, mo);
   const AnalyticChecker checker(world);
-  PlanningContext ctx;
-  ctx.world = &world;
-  ctx.map = &map;
-  ctx.checker = &checker;
-  ctx.start_m = world.start_m;
-  ctx.goal_m = world.goal_m;
+  PlanningContext ctx = makePlanningContext(world, map, checker);
   ctx.sim.robot_radius_m = robot_radius_m;
   const PlannerType& type = PlannerRegistry::instance().get("chomp");
   const nlohmann::json empty = nlohmann::json::object();

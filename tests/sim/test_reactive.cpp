@@ -27,13 +27,7 @@ PlanResult planOnce(const std::string& type, const nlohmann::json& params, const
   mo.voxel_size_m = voxel_m;
   const VoxelMap map = buildMap(w, mo);
   AnalyticChecker checker(w);
-  PlanningContext ctx;
-  ctx.world = &w;
-  ctx.map = &map;
-  ctx.checker = &checker;
-  ctx.start_m = w.start_m;
-  ctx.goal_m = w.goal_m;
-  return planner->plan(ctx);
+  return planner->plan(makePlanningContext(w, map, checker));
 }
 
 }  // namespace
@@ -76,12 +70,7 @@ TEST(Reactive, IntegratorsDifferButBothReachTheGoal) {
     MapOptions mo;
     const VoxelMap map = buildMap(w, mo);
     AnalyticChecker checker(w);
-    PlanningContext ctx;
-    ctx.world = &w;
-    ctx.map = &map;
-    ctx.checker = &checker;
-    ctx.start_m = w.start_m;
-    ctx.goal_m = w.goal_m;
+    PlanningContext ctx = makePlanningContext(w, map, checker);
     ctx.sim.integrator = integ;
     const PlanResult r = planner->plan(ctx);
     EXPECT_EQ(r.outcome, Outcome::Success);
@@ -94,12 +83,7 @@ TEST(Reactive, StepBudgetGivesTimeout) {
   auto planner = t.make(t.schema.parse(JsonIn(nlohmann::json{{"rays", 64}}, "p")));
   const VoxelMap map = buildMap(w, MapOptions{});
   AnalyticChecker checker(w);
-  PlanningContext ctx;
-  ctx.world = &w;
-  ctx.map = &map;
-  ctx.checker = &checker;
-  ctx.start_m = w.start_m;
-  ctx.goal_m = w.goal_m;
+  PlanningContext ctx = makePlanningContext(w, map, checker);
   ctx.sim.max_steps = 10;
   const PlanResult r = planner->plan(ctx);
   EXPECT_EQ(r.outcome, Outcome::Timeout);

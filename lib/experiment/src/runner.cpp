@@ -284,15 +284,10 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
           if (budget.fetch_sub(1) <= 0) return;
           if (!planners[pi])
             planners[pi] = PlannerRegistry::instance().get(pc.type).make(pc.params);
-          PlanningContext ctx;
-          ctx.world = &world;
-          ctx.map = &map;
-          ctx.checker = checker.get();
-          ctx.start_m = world.start_m;
-          ctx.goal_m = world.goal_m;
-          ctx.seed =
-              Rng::derive(spec.seed ^ nameHash(pc.name), static_cast<uint64_t>(spec.obstacles + 1));
-          ctx.sim = cfg.sim;
+          const PlanningContext ctx =
+              makePlanningContext(world, map, *checker, cfg.sim,
+                                  Rng::derive(spec.seed ^ nameHash(pc.name),
+                                              static_cast<uint64_t>(spec.obstacles + 1)));
           const PlanResult r = planners[pi]->plan(ctx);
           nlohmann::json rec = trialRecord(cfg, pc, spec, world, *checker, r);
           rec["device"] = "cpu";

@@ -25,7 +25,9 @@ int resolveThreads(int threads) {
   return threads > 0 ? threads : static_cast<int>(hardwareThreads());
 }
 
-FieldView makeView(const GridSpec& grid, const float* data) {
+}  // namespace
+
+FieldView makeFieldView(const GridSpec& grid, const float* data) {
   FieldView v;
   v.data = data;
   v.nx = grid.nx;
@@ -36,8 +38,6 @@ FieldView makeView(const GridSpec& grid, const float* data) {
   v.inv_voxel_size = static_cast<float>(1.0 / grid.voxel_size_m);
   return v;
 }
-
-}  // namespace
 
 double VoxelMap::occupiedFraction() const {
   if (occupied.empty()) return 0.0;
@@ -59,11 +59,11 @@ double VoxelMap::occupiedFraction(const Aabb& region) const {
 }
 
 FieldView VoxelMap::esdfView() const {
-  return makeView(grid, esdf_m.empty() ? nullptr : esdf_m.data());
+  return makeFieldView(grid, esdf_m.empty() ? nullptr : esdf_m.data());
 }
 
 FieldView VoxelMap::tsdfView() const {
-  return makeView(grid, tsdf_m.empty() ? nullptr : tsdf_m.data());
+  return makeFieldView(grid, tsdf_m.empty() ? nullptr : tsdf_m.data());
 }
 
 void computeOccupancy(const World& world, const GridSpec& grid, double robot_radius_m, int threads,

@@ -1,6 +1,22 @@
 #include "rmpbench/sim/trial.h"
 
+#include "rmpbench/worlds/world.h"
+
 namespace rmpbench {
+
+PlanningContext makePlanningContext(const World& world, const VoxelMap& map,
+                                    const CollisionChecker& checker, const SimSettings& sim,
+                                    uint64_t seed) {
+  PlanningContext ctx;
+  ctx.world = &world;
+  ctx.map = &map;
+  ctx.checker = &checker;
+  ctx.start_m = world.start_m;
+  ctx.goal_m = world.goal_m;
+  ctx.seed = seed;
+  ctx.sim = sim;
+  return ctx;
+}
 
 const char* outcomeName(Outcome o) {
   switch (o) {

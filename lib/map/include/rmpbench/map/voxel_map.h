@@ -45,6 +45,9 @@ struct VoxelMap {
   FieldView tsdfView() const;  ///< View of tsdf_m (data is null if the TSDF was not built).
 };
 
+/// A FieldView of `data` (nx·ny·nz floats, host or device memory) laid out as `grid`.
+FieldView makeFieldView(const GridSpec& grid, const float* data);
+
 /// Builds occupancy, ESDF and (optionally) TSDF. Checks memory before allocating
 /// (ResourceError if the grid does not fit), validates options (InputError naming the field).
 VoxelMap buildMap(const World& world, const MapOptions& options, MapTimings* timings = nullptr);

@@ -30,6 +30,11 @@ struct PlanningContext {
   SimSettings sim;    ///< integrator, dt, budgets, robot radius
 };
 
+/// The context of a trial from world.start_m to world.goal_m on `map`, judged by `checker`.
+PlanningContext makePlanningContext(const World& world, const VoxelMap& map,
+                                    const CollisionChecker& checker, const SimSettings& sim = {},
+                                    uint64_t seed = 0);
+
 /// What a planner returns. The runner computes the common metrics from `path_m`.
 struct PlanResult {
   Outcome outcome = Outcome::NoSolution;  ///< the planner's own verdict (runner re-checks)
