@@ -231,9 +231,9 @@ RayPolicyEval RayPolicyCpu::evaluate(const FieldView& esdf, Vec3f x, Vec3f v) co
   if (raycast_.trilinear || voxels > kMaxGridVoxels)
     return evaluateScalar(dirs_, policy_, raycast_, esdf, x, v, t0, scale);
 
-  // Phase 1: sphere tracing, 4 rays per SSE2 vector and kGroups vectors in flight (the steps are
-  // latency-bound: each waits for its field lookup). A finished lane takes the next ray; hits go
-  // to a buffer as (ray index, distance).
+  // Phase 1: sphere tracing, 4 rays per SSE2 vector, kGroups vectors in flight, branch-free: a
+  // finished lane takes the next ray; hits go to a buffer as (ray index, distance). Phase 2
+  // (HitAccumulator::run) sums their RMP terms whenever the buffer fills, and at the end.
   HitAccumulator hits_acc{dirs_.data(), policy_, v, scale, {}};
   hits_acc.init();
   alignas(16) int hit_idx[kHitCap];
