@@ -12,7 +12,6 @@
 //   lanes: broadcast loads, no divergence). Data-independent O(L) work per line.
 #include <algorithm>
 #include <climits>
-#include <cstdlib>
 
 #include "cuda_util.h"
 #include "kernels.h"
@@ -39,9 +38,6 @@ __global__ void occupancyKernel(FlatWorldView w, GridDesc g, uint8_t* occ) {
   }
 }
 
-/// Pass kinds: from occupancy bytes to int32, int32 to int32, int32 to float metres.
-enum PassMode { kFromOcc = 0, kMiddle = 1, kFinal = 2 };
-
 struct PassDesc {
   int L;   ///< line length
   int Lp;  ///< padded row length in shared memory
@@ -52,82 +48,6 @@ struct PassDesc {
   float diag_m;
   float trunc_m;
 };
-
-template <int kMode>
-__global__ void edtPassKernel(const void* __restrict__ in_v, int32_t* __restrict__ out_sq,
-                              float* __restrict__ out_esdf, float* __restrict__ out_tsdf,
-                              int32_t* __restrict__ out_sq_copy, PassDesc d) {
-  extern __shared__ int32_t smem[];
-  int32_t* g_occ = smem;                  // [TW][Lp] squared distance to an occupied site
-  int32_t* g_free = smem + d.TW * d.Lp;   // [TW][Lp] squared distance to a free site
-  int32_t* res = smem + 2 * d.TW * d.Lp;  // [TW][Lp] signed result
-  const int w0 = blockIdx.x * d.TW;
-  const int tw = min(d.TW, d.nw - w0);
-  const long long base = blockIdx.y * d.Su + w0 * d.Sw;
-  const int total = tw * d.L;
-  const bool q_fast = d.Sq == 1;
-  for (int idx = threadIdx.x; idx < total; idx += blockDim.x) {
-    const int w = q_fast ? idx / d.L : idx % tw;
-    const int q = q_fast ? idx % d.L : idx / tw;
-    const long long a = base + w * d.Sw + q * d.Sq;
-    int32_t go, gf;
-    if (kMode == kFromOcc) {
-      const bool o = static_cast<const uint8_t*>(in_v)[a] != 0;
-      go = o ? 0 : kInf;
-      gf = o ? kInf : 0;
-    } else {
-      const int32_t s = static_cast<const int32_t*>(in_v)[a];
-      if (s < 0) {
-        go = 0;
-        gf = -s;  // -(-kEdtNoSite) = kInf: stays "no site"
-      } else {
-        gf = 0;
-        go = s;
-      }
-    }
-    g_occ[w * d.Lp + q] = go;
-    g_free[w * d.Lp + q] = gf;
-  }
-  __syncthreads();
-  for (int idx = threadIdx.x; idx < total; idx += blockDim.x) {
-    const int w = idx / d.L, x = idx % d.L;
-    const bool occupied = g_occ[w * d.Lp + x] == 0;
-    const int32_t* g = (occupied ? g_free : g_occ) + w * d.Lp;
-    int32_t m = g[x];
-    for (int off = 1; off < d.L; ++off) {
-      const int32_t off2 = off * off;
-      if (off2 >= m) break;
-      const int lo = x - off, hi = x + off;
-      if (lo < 0 && hi >= d.L) break;
-      int32_t v = kInf;
-      if (lo >= 0) v = g[lo];
-      if (hi < d.L) v = min(v, g[hi]);
-      m = min(m, off2 + v);
-    }
-    if (m >= kInf) m = kInf;
-    res[w * d.Lp + x] = occupied ? -m : m;
-  }
-  __syncthreads();
-  for (int idx = threadIdx.x; idx < total; idx += blockDim.x) {
-    const int w = q_fast ? idx / d.L : idx % tw;
-    const int q = q_fast ? idx % d.L : idx / tw;
-    const long long a = base + w * d.Sw + q * d.Sq;
-    const int32_t s = res[w * d.Lp + q];
-    if (kMode == kFinal) {
-      const int32_t mag = s < 0 ? -s : s;
-      // As signedEdt: sqrt in double times the voxel size, rounded once to float.
-      const float dist =
-          mag == kInf ? d.diag_m
-                      : static_cast<float>(__dmul_rn(sqrt(static_cast<double>(mag)), d.voxel_m));
-      const float e = s < 0 ? -dist : dist;
-      out_esdf[a] = e;
-      if (out_tsdf) out_tsdf[a] = fminf(fmaxf(e, -d.trunc_m), d.trunc_m);
-      if (out_sq_copy) out_sq_copy[a] = s;
-    } else {
-      out_sq[a] = s;
-    }
-  }
-}
 
 constexpr unsigned kFull = 0xffffffffu;
 
@@ -337,17 +257,15 @@ __global__ void edtLineKernel(const int32_t* __restrict__ in, int32_t* __restric
   }
 }
 
-/// Shared memory of one block: `arrays` int32 rows of Lp per line, plus (line kernel) the
-/// per-warp sample argmins.
-size_t passSmem(const PassDesc& d, int arrays, int warps) {
+/// Shared memory of one block: input and result rows of Lp per line, the per-warp argmins.
+size_t passSmem(const PassDesc& d, int warps) {
   const int S = (d.L + 31) / 32;
-  return (static_cast<size_t>(arrays) * d.TW * d.Lp + (arrays == 2 ? 2ull * warps * (S + 1) : 0)) *
-         sizeof(int32_t);
+  return (2ull * d.TW * d.Lp + 2ull * warps * (S + 1)) * sizeof(int32_t);
 }
 
 constexpr int kLineThreads = 512;  // edtLineKernel: 16 warps, each a line at a time
 
-PassDesc makePass(int L, int nw, long long Su, long long Sw, long long Sq, int arrays) {
+PassDesc makePass(int L, int nw, long long Su, long long Sw, long long Sq) {
   PassDesc d{};
   d.L = L;
   d.Lp = (L + 3) / 4 * 4 + 1;  // +1 word: rows start in different banks
@@ -357,27 +275,16 @@ PassDesc makePass(int L, int nw, long long Su, long long Sw, long long Sq, int a
   d.Sq = Sq;
   const size_t max_bytes = 96 * 1024;
   d.TW = 32;
-  while (d.TW > 1 && passSmem(d, arrays, kLineThreads / 32) > max_bytes) d.TW /= 2;
-  if (passSmem(d, arrays, kLineThreads / 32) > 200 * 1024)
-    throw InputError("voxel_size_m: grid axis too long for the GPU EDT (> 17000 voxels)");
+  while (d.TW > 1 && passSmem(d, kLineThreads / 32) > max_bytes) d.TW /= 2;
+  if (passSmem(d, kLineThreads / 32) > 200 * 1024)
+    throw InputError("voxel_size_m: grid axis too long for the GPU EDT (> 25000 voxels)");
   return d;
-}
-
-template <int kMode>
-void runPass(const void* in, int32_t* out_sq, float* esdf, float* tsdf, int32_t* sq_copy,
-             const PassDesc& d, int outer, cudaStream_t s) {
-  const size_t smem = passSmem(d, 3, 0);
-  CUDA_CHECK(cudaFuncSetAttribute(edtPassKernel<kMode>, cudaFuncAttributeMaxDynamicSharedMemorySize,
-                                  static_cast<int>(smem)));
-  const dim3 grid((d.nw + d.TW - 1) / d.TW, outer);
-  edtPassKernel<kMode><<<grid, 256, smem, s>>>(in, out_sq, esdf, tsdf, sq_copy, d);
-  RMPB_CHECK_LAUNCH("edtPassKernel");
 }
 
 template <bool kLast>
 void runLinePass(const int32_t* in, int32_t* out_sq, float* esdf, float* tsdf, int32_t* sq_copy,
                  const PassDesc& d, int outer, cudaStream_t s) {
-  const size_t smem = passSmem(d, 2, kLineThreads / 32);
+  const size_t smem = passSmem(d, kLineThreads / 32);
   CUDA_CHECK(cudaFuncSetAttribute(edtLineKernel<kLast>, cudaFuncAttributeMaxDynamicSharedMemorySize,
                                   static_cast<int>(smem)));
   const dim3 grid((d.nw + d.TW - 1) / d.TW, outer);
@@ -401,35 +308,18 @@ void launchSignedEdt(const uint8_t* occ, const GridDesc& g, int32_t* sq_a, int32
   const long long nx = g.nx, ny = g.ny, nz = g.nz;
   if (nx > 65535 || ny > 65535) throw InputError("voxel_size_m: grid too large for the GPU EDT");
   // z: lines (i, j) contiguous; y: lines (i, k), stride nz; x: lines (j, k), stride ny·nz.
-  // RMPB_EDT_VARIANT (A/B on the device only): 2 = old outward scans in all passes, 1 = new z
-  // pass + old outward scans in y and x, unset / 0 = new passes throughout.
-  static const int variant = [] {
-    const char* v = std::getenv("RMPB_EDT_VARIANT");
-    return v ? std::atoi(v) : 0;
-  }();
-  const int arrays = variant == 0 ? 2 : 3;
-  PassDesc py = makePass(g.ny, g.nz, ny * nz, 1, nz, arrays);
-  PassDesc px = makePass(g.nx, g.nz, nz, 1, ny * nz, arrays);
+  PassDesc py = makePass(g.ny, g.nz, ny * nz, 1, nz);
+  PassDesc px = makePass(g.nx, g.nz, nz, 1, ny * nz);
   px.voxel_m = g.voxel_size_m;
   px.diag_m = static_cast<float>(std::sqrt(static_cast<double>(nx * nx + ny * ny + nz * nz)) *
                                  g.voxel_size_m);
   px.trunc_m = tsdf_trunc_m;
-  if (variant == 2) {
-    const PassDesc pz = makePass(g.nz, g.nx * g.ny, 0, nz, 1, 3);
-    runPass<kFromOcc>(occ, sq_a, nullptr, nullptr, nullptr, pz, 1, stream);
-  } else {
-    const long long lines = nx * ny;
-    const long long blocks = (lines + 7) / 8;  // 8 warps (lines) per block
-    edtFirstPassKernel<<<static_cast<unsigned>(blocks), 256, 0, stream>>>(occ, sq_a, g.nz, lines);
-    RMPB_CHECK_LAUNCH("edtFirstPassKernel");
-  }
-  if (variant == 0) {
-    runLinePass<false>(sq_a, sq_b, nullptr, nullptr, nullptr, py, g.nx, stream);
-    runLinePass<true>(sq_b, nullptr, esdf, tsdf, sq_out, px, g.ny, stream);
-  } else {
-    runPass<kMiddle>(sq_a, sq_b, nullptr, nullptr, nullptr, py, g.nx, stream);
-    runPass<kFinal>(sq_b, nullptr, esdf, tsdf, sq_out, px, g.ny, stream);
-  }
+  const long long lines = nx * ny;
+  const long long blocks = (lines + 7) / 8;  // 8 warps (lines) per block
+  edtFirstPassKernel<<<static_cast<unsigned>(blocks), 256, 0, stream>>>(occ, sq_a, g.nz, lines);
+  RMPB_CHECK_LAUNCH("edtFirstPassKernel");
+  runLinePass<false>(sq_a, sq_b, nullptr, nullptr, nullptr, py, g.nx, stream);
+  runLinePass<true>(sq_b, nullptr, esdf, tsdf, sq_out, px, g.ny, stream);
 }
 
 }  // namespace rmpbench::cuda_detail
