@@ -7,6 +7,7 @@
 #include "flat_world.h"
 #include "kernels.h"
 #include "rmpbench/core/system.h"
+#include "rmpbench/map/voxel_map.h"
 #include "rmpbench/worlds/world.h"
 
 namespace rmpbench {
@@ -179,23 +180,9 @@ std::vector<int32_t> GpuMap::downloadSquaredVox() const {
 
 const GridSpec& GpuMap::grid() const { return impl_->grid; }
 
-namespace {
-FieldView makeView(const GridSpec& g, const float* data) {
-  FieldView v;
-  v.data = data;
-  v.nx = g.nx;
-  v.ny = g.ny;
-  v.nz = g.nz;
-  for (int a = 0; a < 3; ++a) v.origin_m[a] = static_cast<float>(g.origin_m[a]);
-  v.voxel_size_m = static_cast<float>(g.voxel_size_m);
-  v.inv_voxel_size = static_cast<float>(1.0 / g.voxel_size_m);
-  return v;
-}
-}  // namespace
-
-FieldView GpuMap::deviceEsdfView() const { return makeView(impl_->grid, impl_->esdf.get()); }
+FieldView GpuMap::deviceEsdfView() const { return makeFieldView(impl_->grid, impl_->esdf.get()); }
 FieldView GpuMap::deviceTsdfView() const {
-  return makeView(impl_->grid, impl_->has_tsdf ? impl_->tsdf.get() : nullptr);
+  return makeFieldView(impl_->grid, impl_->has_tsdf ? impl_->tsdf.get() : nullptr);
 }
 GpuStream& GpuMap::stream() const { return *impl_->stream; }
 
