@@ -8,8 +8,12 @@ bash scripts/setup.sh
 bash scripts/build.sh
 ctest --test-dir build --output-on-failure -j "$(nproc)" --timeout 900
 if [ "${RMPBENCH_SKIP_SANITIZERS:-0}" != "1" ]; then
+  # The CPU numerics and the trial engine under ASan/UBSan (OMPL glue, the renderer and the
+  # CUDA host code are covered by the Release run above).
+  dirs="worlds;map;policy;sim;experiment;chomp;collision"
+  TARGETS="test_worlds test_map test_policy test_sim test_experiment test_chomp test_collision" \
   BUILD_DIR=build-asan bash scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRMPBENCH_SANITIZE=ON \
-    -DRMPBENCH_CUDA=OFF -DRMPBENCH_BENCHMARKS=OFF -DRMPBENCH_RENDER=OFF
+    -DRMPBENCH_CUDA=OFF -DRMPBENCH_BENCHMARKS=OFF -DRMPBENCH_RENDER=OFF "-DRMPBENCH_TEST_DIRS=$dirs"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-asan --output-on-failure -j "$(nproc)" --timeout 1800 -LE slow
+    ctest --test-dir build-asan --output-on-failure -j "$(nproc)" --timeout 1800
 fi
