@@ -52,12 +52,7 @@ double nowS() {
 }
 
 RaycastParams raycastFor(const PolicyParams& p, double voxel_m) {
-  RaycastParams r;
-  r.max_length_m = p.radius_m;
-  r.surface_eps_m = static_cast<float>(0.1 * voxel_m);
-  r.min_step_m = static_cast<float>(0.1 * voxel_m);
-  r.max_steps = 100;
-  return r;
+  return defaultRaycastParams(p, voxel_m);
 }
 
 /// States in free space whose clearance is below the policy radius (every ray is traced: the

@@ -55,11 +55,7 @@ void BM_RayPolicy(benchmark::State& state) {
   const double voxel_m = state.range(1) / 100.0;
   const Scene& s = scene(voxel_m);
   const PolicyParams p = policyPreset("paper");
-  RaycastParams rp;
-  rp.max_length_m = p.radius_m;
-  rp.surface_eps_m = 0.1f * voxel_m;
-  rp.min_step_m = 0.1f * voxel_m;
-  const RayPolicyCpu policy(rays, p, rp);
+  const RayPolicyCpu policy(rays, p, defaultRaycastParams(p, voxel_m));
   const FieldView f = s.map.esdfView();
   size_t k = 0;
   int hits = 0;

@@ -47,12 +47,7 @@ World referenceWorld(int obstacles, uint64_t seed, const std::string& kind = "re
 }
 
 RaycastParams raycastFor(const PolicyParams& p, double voxel_m) {
-  RaycastParams r;
-  r.max_length_m = p.radius_m;
-  r.surface_eps_m = static_cast<float>(0.1 * voxel_m);
-  r.min_step_m = static_cast<float>(0.1 * voxel_m);
-  r.max_steps = 100;
-  return r;
+  return defaultRaycastParams(p, voxel_m);
 }
 
 Vec3f toF(const Eigen::Vector3d& v) {
@@ -259,13 +254,7 @@ TEST(GpuTrials, SingleTrialStepsMatchCpu) {
     const RaycastParams rp = raycastFor(p, mo.voxel_size_m);
     SimSettings sim;
     AnalyticChecker checker(w);
-    PlanningContext ctx;
-    ctx.world = &w;
-    ctx.map = &map;
-    ctx.checker = &checker;
-    ctx.start_m = w.start_m;
-    ctx.goal_m = w.goal_m;
-    ctx.sim = sim;
+    const PlanningContext ctx = makePlanningContext(w, map, checker, sim);
     CpuRayReactive pol(map, 256, p, rp);
     const PlanResult c = simulateReactive(pol, ctx);
     GpuTrialSpec spec;
@@ -328,13 +317,7 @@ TEST(GpuTrials, SuccessRatesMatchCpuStatistically) {
   for (size_t t = 0; t < specs.size(); ++t) {
     const World& w = worlds[specs[t].world];
     AnalyticChecker checker(w);
-    PlanningContext ctx;
-    ctx.world = &w;
-    ctx.map = &maps[specs[t].world];
-    ctx.checker = &checker;
-    ctx.start_m = w.start_m;
-    ctx.goal_m = w.goal_m;
-    ctx.sim = sim;
+    const PlanningContext ctx = makePlanningContext(w, maps[specs[t].world], checker, sim);
     CpuRayReactive pol(maps[specs[t].world], specs[t].num_rays, p, specs[t].raycast);
     const PlanResult c = simulateReactive(pol, ctx);
     cpu_ok += c.outcome == Outcome::Success;

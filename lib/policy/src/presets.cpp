@@ -120,6 +120,13 @@ void declareRaycastParams(ParamSchema& s) {
   s.addInt("max_steps", 100, 1, 100000, "sphere-tracing steps; out of steps counts as a hit");
 }
 
+RaycastParams defaultRaycastParams(const PolicyParams& policy, double voxel_size_m) {
+  ParamSchema schema;
+  declareRaycastParams(schema);
+  const nlohmann::json none = nlohmann::json::object();
+  return raycastParamsFrom(schema.parse(JsonIn(none, "raycast")), policy, voxel_size_m);
+}
+
 RaycastParams raycastParamsFrom(const ParamValues& v, const PolicyParams& policy,
                                 double voxel_size_m) {
   RaycastParams r;

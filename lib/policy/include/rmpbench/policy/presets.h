@@ -22,6 +22,9 @@ void declarePolicyParams(ParamSchema& schema, const std::string& default_preset 
 PolicyParams policyParamsFrom(const ParamValues& values);
 /// Declares the raycast settings (lookup, surface_eps_vox, min_step_vox, max_steps).
 void declareRaycastParams(ParamSchema& schema);
+/// The declared default raycast settings for a map of the given voxel size (max length =
+/// policy radius): what a planner without raycast overrides uses.
+RaycastParams defaultRaycastParams(const PolicyParams& policy, double voxel_size_m);
 /// Raycast settings for a map of the given voxel size; max length = policy radius.
 RaycastParams raycastParamsFrom(const ParamValues& values, const PolicyParams& policy,
                                 double voxel_size_m);
