@@ -1,7 +1,9 @@
 // Ray-policy evaluation rate on one CPU core vs ray count, at 0.2 m and 0.05 m voxels, on a
 // 100-obstacle reference world. States: fixed pseudo-random free positions whose ESDF is below
 // the policy radius (so no evaluation is skipped by the "no ray can hit" shortcut), random
-// velocities. Run: ./bench_policy --benchmark_counters_tabular=true
+// velocities. BM_RayPolicy uses the best SIMD build for this CPU (AVX2 if present);
+// BM_RayPolicyIsa compares the SSE2 and AVX2 builds (bitwise-identical results) on the same states.
+// Run: ./bench_policy --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
 
 #include <map>
@@ -50,9 +52,11 @@ const Scene& scene(double voxel_m) {
   return *s;
 }
 
-void BM_RayPolicy(benchmark::State& state) {
-  const int rays = static_cast<int>(state.range(0));
-  const double voxel_m = state.range(1) / 100.0;
+void runRayPolicy(benchmark::State& state, int rays, double voxel_m, CpuSimd simd) {
+  if (simd == CpuSimd::Avx2 && !cpuHasAvx2()) {
+    state.SkipWithError("this CPU has no AVX2");
+    return;
+  }
   const Scene& s = scene(voxel_m);
   const PolicyParams p = policyPreset("paper");
   const RayPolicyCpu policy(rays, p, defaultRaycastParams(p, voxel_m));
@@ -60,7 +64,7 @@ void BM_RayPolicy(benchmark::State& state) {
   size_t k = 0;
   int hits = 0;
   for (auto _ : state) {
-    const RayPolicyEval e = policy.evaluate(f, s.x[k], s.v[k]);
+    const RayPolicyEval e = policy.evaluate(f, s.x[k], s.v[k], simd);
     hits += e.rays_hit;
     benchmark::DoNotOptimize(e.obstacles.A[0]);
     k = (k + 1) % s.x.size();
@@ -73,8 +77,22 @@ void BM_RayPolicy(benchmark::State& state) {
       static_cast<double>(hits) / (static_cast<double>(state.iterations()) * rays);
 }
 
+void BM_RayPolicy(benchmark::State& state) {
+  runRayPolicy(state, static_cast<int>(state.range(0)), state.range(1) / 100.0, CpuSimd::Auto);
+}
+
+void BM_RayPolicyIsa(benchmark::State& state) {
+  runRayPolicy(state, static_cast<int>(state.range(0)), 0.2,
+               state.range(1) == 2 ? CpuSimd::Avx2 : CpuSimd::Sse2);
+  state.SetLabel(state.range(1) == 2 ? "avx2" : "sse2");
+}
+
 }  // namespace
 
+BENCHMARK(BM_RayPolicyIsa)
+    ->ArgsProduct({{64, 1024, 65536}, {1, 2}})
+    ->ArgNames({"rays", "isa"})
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RayPolicy)
     ->ArgsProduct({{16, 64, 256, 1024, 4096, 16384, 65536}, {20, 5}})
     ->ArgNames({"rays", "voxel_cm"})

@@ -1,11 +1,13 @@
 // Ray policy vs an independent computation: exact analytic ray hits (World::raycast) and the
 // SPEC §1 formulas re-derived here in double with Eigen, on a world of a few primitives at 0.05 m.
 #include <gtest/gtest.h>
+#include <xmmintrin.h>
 
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include "rmpbench/core/error.h"
 #include "rmpbench/map/voxel_map.h"
@@ -197,5 +199,60 @@ TEST(RayPolicy, InterleavedEvaluationEqualsPerRaySphereTrace) {
       for (int k = 0; k < 3; ++k)
         EXPECT_NEAR(e.obstacles.Af[k], ref.Af[k], 1e-5 * (1e-3 + std::fabs(ref.Af[k])));
     }
+  }
+}
+
+TEST(RayPolicySimd, Avx2EqualsSse2Bitwise) {
+  // The AVX2 and SSE2 builds of the ray kernels run one schedule with the same IEEE operations:
+  // sums and hit counts must be identical bits, whatever the ray count, step budget or metric.
+  if (!cpuHasAvx2()) GTEST_SKIP() << "this CPU has no AVX2: only the SSE2 build can run";
+  const World w = fewPrimitives();
+  for (double voxel_m : {0.05, 0.2}) {
+    MapOptions mo;
+    mo.voxel_size_m = voxel_m;
+    const VoxelMap map = buildMap(w, mo);
+    int compared = 0, with_hits = 0;
+    for (const char* preset : {"paper", "reference"}) {
+      for (int max_steps : {2, 3, 100}) {
+        for (int n : {1, 7, 9, 23, 24, 25, 257, 1000, 4096}) {
+          PolicyParams p = policyPreset(preset);
+          p.normalize_by_rays = n % 2 == 1;
+          RaycastParams rp;
+          rp.max_length_m = p.radius_m;
+          rp.max_steps = max_steps;
+          const RayPolicyCpu rays(n, p, rp);
+          for (const Vec3f x : {Vec3f{2.6f, 4.2f, 3.6f}, Vec3f{4.f, 4.f, 2.7f},
+                                Vec3f{3.f, 5.5f, 5.f}, Vec3f{0.3f, 0.3f, 7.7f}}) {
+            const Vec3f v{0.3f, -0.2f, 0.5f};
+            const RayPolicyEval a = rays.evaluate(map.esdfView(), x, v, CpuSimd::Sse2);
+            const RayPolicyEval b = rays.evaluate(map.esdfView(), x, v, CpuSimd::Avx2);
+            ASSERT_EQ(a.rays_hit, b.rays_hit) << n << " rays at " << voxel_m << " m";
+            for (int k = 0; k < 6; ++k)
+              ASSERT_EQ(std::memcmp(&a.obstacles.A[k], &b.obstacles.A[k], sizeof(double)), 0)
+                  << "A[" << k << "] " << a.obstacles.A[k] << " vs " << b.obstacles.A[k];
+            for (int k = 0; k < 3; ++k)
+              ASSERT_EQ(std::memcmp(&a.obstacles.Af[k], &b.obstacles.Af[k], sizeof(double)), 0)
+                  << "Af[" << k << "] " << a.obstacles.Af[k] << " vs " << b.obstacles.Af[k];
+            ++compared;
+            with_hits += a.rays_hit > 0;
+          }
+        }
+      }
+    }
+    EXPECT_GT(with_hits, compared / 2) << "the states must exercise the hit path";
+  }
+}
+
+TEST(RayPolicySimd, EvaluationRestoresTheFloatingPointMode) {
+  // The kernels flush denormals for their own duration only.
+  const World w = fewPrimitives();
+  const VoxelMap map = buildMap(w, MapOptions{});
+  const PolicyParams p = policyPreset("paper");
+  const RayPolicyCpu rays(64, p, RaycastParams{});
+  const unsigned before = _mm_getcsr();
+  for (CpuSimd simd : {CpuSimd::Sse2, CpuSimd::Auto}) {
+    const RayPolicyEval e = rays.evaluate(map.esdfView(), Vec3f{2.6f, 4.2f, 3.6f}, Vec3f{}, simd);
+    EXPECT_GT(e.rays_hit, 0);
+    EXPECT_EQ(_mm_getcsr(), before);
   }
 }

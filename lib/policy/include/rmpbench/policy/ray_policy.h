@@ -41,14 +41,23 @@ RMPB_HD void accumulateRay(const PolicyParams& p, Vec3f dir, float d_m, Vec3f ve
   sum->Af[2] -= f_mag * az;
 }
 
+/// Instruction set of RayPolicyCpu's tracer. All give bitwise-identical results; Auto takes AVX2
+/// when the CPU has it (cpuHasAvx2()), SSE2 otherwise.
+enum class CpuSimd { Auto, Sse2, Avx2 };
+
+/// True if this CPU can run the AVX2 tracer.
+bool cpuHasAvx2();
+
 class RayPolicyCpu {
  public:
   /// N ≥ 1 rays (InputError otherwise).
   RayPolicyCpu(int num_rays, const PolicyParams& policy, const RaycastParams& raycast);
   int numRays() const { return static_cast<int>(dirs_.size()); }
   const std::vector<Vec3f>& directions() const { return dirs_; }
-  /// Sums the obstacle RMPs of all rays at (x, ẋ). No allocation.
-  RayPolicyEval evaluate(const FieldView& esdf, Vec3f x_m, Vec3f v_mps) const;
+  /// Sums the obstacle RMPs of all rays at (x, ẋ). No allocation. CpuSimd::Avx2 on a CPU without
+  /// it is a ResourceError.
+  RayPolicyEval evaluate(const FieldView& esdf, Vec3f x_m, Vec3f v_mps,
+                         CpuSimd simd = CpuSimd::Auto) const;
   /// Per-ray hit distances (negative = no hit within r), for tests and figures.
   void hitDistances(const FieldView& esdf, Vec3f x_m, std::vector<float>& out) const;
   const PolicyParams& policy() const { return policy_; }
@@ -56,6 +65,8 @@ class RayPolicyCpu {
 
  private:
   std::vector<Vec3f> dirs_;
+  std::vector<float> dirs_soa_;  // x, y, z blocks of dirs_soa_stride_ floats (n + zero padding)
+  int dirs_soa_stride_ = 0;
   PolicyParams policy_;
   RaycastParams raycast_;
 };

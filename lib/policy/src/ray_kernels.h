@@ -1,0 +1,275 @@
+#pragma once
+/// Internal to rmpb_policy: the ray policy on SIMD lanes, written once over a lane type V (V4:
+/// SSE2, V8: AVX2; simd_v4.h) and compiled in ray_simd_sse2.cpp and ray_simd_avx2.cpp. The
+/// including file defines RMPB_SIMD_FN (empty, or the AVX2 target attribute) and includes this
+/// header's dependencies first. Everything has internal linkage: the two builds never mix.
+///
+/// Phase 1 traces kRaysInFlight rays at once, as kRaysInFlight / V::kWidth vectors stepped in
+/// turn; a finished lane takes the next ray in lane order, and hits go to a buffer in lane order
+/// (branch-free). Phase 2 (HitTerms) sums the RMP terms of the buffered hits whenever it fills and
+/// at the end. Both phases perform exactly the float operations of sphereTraceStep() and
+/// accumulateRay() (same operands, same order, IEEE-rounded, no FMA) except e^x and ln(1 + x)
+/// (simd_math.h);
+/// the schedule and the double sums (4 slots, item i into slot i mod 4) do not depend on V, so
+/// V4 and V8 give the same bits.
+#include <xmmintrin.h>
+
+#include "ray_simd.h"
+#include "simd_math.h"
+
+namespace rmpbench::detail {
+namespace {
+
+constexpr int kRaysInFlight = 24;  // memory-level parallelism for the ESDF loads
+constexpr int kHitCap = 256;       // hit buffer entries
+constexpr int kHitFlushAt = kHitCap - kRaysInFlight - 4;  // ≤ 252 after a round; 256 padded
+
+/// Phase 2: the accumulateRay() terms of buffered hits (ray index, distance), V lanes at a time.
+template <class V>
+struct HitTerms {
+  using F = typename V::F;
+  const RayJob& job;
+  typename V::D acc[9];  // A[0..5], Af[0..2]
+
+  RMPB_SIMD_FN explicit HitTerms(const RayJob& j) : job(j) {
+    for (auto& a : acc) a = V::dzero();
+  }
+
+  /// Sums `count` hits; pads idx/d up to a multiple of V::kWidth (within kHitCap). Three passes
+  /// over the buffer, so the long exp/log chains of many hits overlap in the CPU.
+  RMPB_SIMD_FN void run(int* idx, float* d, int count) {
+    if (count == 0) return;
+    const int padded = (count + V::kWidth - 1) / V::kWidth * V::kWidth;
+    for (int i = count; i < padded; ++i) {
+      idx[i] = idx[count - 1];
+      d[i] = d[count - 1];
+    }
+    alignas(32) float ux_s[kHitCap], uy_s[kHitCap], uz_s[kHitCap], fm_s[kHitCap], gq_s[kHitCap];
+    const PolicyParams& p = job.policy;
+    const F zero = V::zero();
+    {  // pass 1: directions, f_rep, f_damp, f = f_rep + f_damp, g (the metric's argument)
+      const F nu_rep = V::set1(p.nu_rep_m), sign = V::set1(-0.f), eta_rep = V::set1(p.eta_rep);
+      const F eta_damp = V::set1(p.eta_damp), nu_damp = V::set1(p.nu_damp_m);
+      const F eps_damp = V::set1(p.eps_damp);
+      const F vx = V::set1(job.vel_mps.x), vy = V::set1(job.vel_mps.y);
+      const F vz = V::set1(job.vel_mps.z);
+      const bool full = p.metric == MetricKind::Full;
+      for (int i = 0; i < padded; i += V::kWidth) {
+        const F dm = V::load(d + i);
+        const typename V::I ri = V::asI(V::load(reinterpret_cast<const float*>(idx + i)));
+        const F ux = V::gather(job.ux, ri), uy = V::gather(job.uy, ri), uz = V::gather(job.uz, ri);
+        const F f_rep = V::mul(eta_rep, expLanes<V>(V::div(V::xor_(dm, sign), nu_rep)));
+        const F dt = V::add(V::add(V::mul(vx, ux), V::mul(vy, uy)), V::mul(vz, uz));
+        const F closing = V::and_(V::gt(dt, zero), dt);  // fmaxf(0, dot)
+        const F d_pos = V::and_(V::gt(dm, zero), dm);    // fmaxf(d, 0)
+        const F den = V::add(V::div(d_pos, nu_damp), eps_damp);
+        const F f_damp = V::mul(V::mul(V::div(eta_damp, den), closing), closing);
+        const F fm = V::add(f_rep, f_damp);
+        V::store(ux_s + i, ux);
+        V::store(uy_s + i, uy);
+        V::store(uz_s + i, uz);
+        V::store(fm_s + i, fm);
+        V::store(gq_s + i, full ? fm : f_damp);
+      }
+    }
+    {  // pass 2: q = g / h(g), softNormH: e − e²/2 for e < 1e-3, ln(1 + e) otherwise
+      const F m2c = V::set1(-2.f * p.c_obstacle), c = V::set1(p.c_obstacle);
+      const F half = V::set1(0.5f), small = V::set1(1e-3f);
+      for (int i = 0; i < padded; i += V::kWidth) {
+        const F gg = V::load(gq_s + i);
+        const F e = expLanes<V>(V::mul(m2c, gg));
+        const F hs = V::select(V::lt(e, small), V::sub(e, V::mul(V::mul(half, e), e)),
+                               log1pLanes<V>(V::max(e, small)));  // in its domain
+        V::store(gq_s + i, V::div(gg, V::add(gg, V::mul(c, hs))));
+      }
+    }
+    // pass 3: a = w_r·q²·scale, the A and A·f terms
+    const F r = V::set1(p.radius_m), two = V::set1(2.f), one = V::set1(1.f);
+    const F sc = V::set1(job.scale);
+    typename V::D acc_l[9];
+    for (int k = 0; k < 9; ++k) acc_l[k] = acc[k];
+    for (int i = 0; i < padded; i += V::kWidth) {
+      const F dm = V::load(d + i), q = V::load(gq_s + i), fm = V::load(fm_s + i);
+      const F ux = V::load(ux_s + i), uy = V::load(uy_s + i), uz = V::load(uz_s + i);
+      const F qd = V::div(dm, r);  // weightWr
+      const F wv = V::add(V::sub(V::mul(qd, qd), V::mul(two, qd)), one);
+      F w = V::select(V::le(dm, zero), one, wv);
+      w = V::andnot(V::ge(dm, r), w);
+      F a = V::mul(V::mul(V::mul(w, q), q), sc);
+      if (i + V::kWidth > count) a = V::and_(a, V::firstLanes(count - i));  // padding: nothing
+      const F ax = V::mul(a, ux), ay = V::mul(a, uy), az = V::mul(a, uz);
+      const bool upper = i + 4 < count;  // V8: lanes 4–7 hold a hit
+      V::accAdd(acc_l[0], V::mul(ax, ux), upper);
+      V::accAdd(acc_l[1], V::mul(ax, uy), upper);
+      V::accAdd(acc_l[2], V::mul(ax, uz), upper);
+      V::accAdd(acc_l[3], V::mul(ay, uy), upper);
+      V::accAdd(acc_l[4], V::mul(ay, uz), upper);
+      V::accAdd(acc_l[5], V::mul(az, uz), upper);
+      V::accSub(acc_l[6], V::mul(fm, ax), upper);
+      V::accSub(acc_l[7], V::mul(fm, ay), upper);
+      V::accSub(acc_l[8], V::mul(fm, az), upper);
+    }
+    for (int k = 0; k < 9; ++k) acc[k] = acc_l[k];
+  }
+
+  /// Adds the sums to *sum (slots in a fixed order).
+  RMPB_SIMD_FN void finish(RmpSum* sum) const {
+    for (int k = 0; k < 9; ++k) {
+      double v[4];
+      V::accStore(v, acc[k]);
+      const double s = (v[0] + v[1]) + (v[2] + v[3]);
+      if (k < 6)
+        sum->A[k] += s;
+      else
+        sum->Af[k - 6] += s;
+    }
+  }
+
+ private:
+};
+
+/// Phase 1, per lane: the ray parameter t (metres), the direction in voxels per metre, the ray
+/// index (≥ n: no ray) and the steps taken.
+template <class V>
+struct Lanes {
+  typename V::F t, dx, dy, dz;
+  typename V::I idx, steps;
+};
+
+/// Phase 1: constants of the tracing loop, and one step of V::kWidth lanes.
+template <class V>
+struct Tracer {
+  using F = typename V::F;
+  using I = typename V::I;
+  const float *ux, *uy, *uz;
+  const float* data;
+  F ox, oy, oz, s, zero, nxf, nyf, nzf, stride_i, stride_j, eps, min_step, max_len, radius;
+  F minus_one, t0v;
+  I nv, onei, last_step;
+
+  RMPB_SIMD_FN explicit Tracer(const RayJob& j)
+      : ux(j.ux),
+        uy(j.uy),
+        uz(j.uz),
+        data(j.data),
+        ox(V::set1(j.ox)),
+        oy(V::set1(j.oy)),
+        oz(V::set1(j.oz)),
+        s(V::set1(j.inv_voxel_size)),
+        zero(V::zero()),
+        nxf(V::set1(static_cast<float>(j.nx))),
+        nyf(V::set1(static_cast<float>(j.ny))),
+        nzf(V::set1(static_cast<float>(j.nz))),
+        stride_i(V::set1(static_cast<float>(j.ny * j.nz))),
+        stride_j(V::set1(static_cast<float>(j.nz))),
+        eps(V::set1(j.surface_eps_m)),
+        min_step(V::set1(j.min_step_m)),
+        max_len(V::set1(j.max_length_m)),
+        radius(V::set1(j.policy.radius_m)),
+        minus_one(V::set1(-1.f)),
+        t0v(V::set1(j.t0_m)),
+        nv(V::iset1(j.n)),
+        onei(V::iset1(1)),
+        last_step(V::iset1(j.max_steps - 1)) {}
+
+  /// Lanes holding rays first .. first + kWidth − 1 at their first step.
+  RMPB_SIMD_FN Lanes<V> start(int first) const {
+    const I lane = V::iota(0);
+    return Lanes<V>{t0v,
+                    V::mul(V::loadPermuted(ux + first, lane), s),
+                    V::mul(V::loadPermuted(uy + first, lane), s),
+                    V::mul(V::loadPermuted(uz + first, lane), s),
+                    V::iota(first),
+                    onei};
+  }
+
+  /// One sphereTraceStep() of each lane; a finished lane takes ray next_ray (in lane order) and a
+  /// hit is appended to hit_idx/hit_d. Returns a non-zero mask while any lane holds a ray.
+  RMPB_SIMD_FN inline __attribute__((always_inline)) int step(Lanes<V>& l, int& next_ray,
+                                                              int& num_hits, int* hit_idx,
+                                                              float* hit_d) const {
+    const I alive = V::igt(nv, l.idx);
+    const F gx = V::add(ox, V::mul(l.t, l.dx));
+    const F gy = V::add(oy, V::mul(l.t, l.dy));
+    const F gz = V::add(oz, V::mul(l.t, l.dz));
+    const F inside = V::and_(V::and_(V::and_(V::ge(gx, zero), V::ge(gy, zero)),
+                                     V::and_(V::ge(gz, zero), V::lt(gx, nxf))),
+                             V::and_(V::lt(gy, nyf), V::lt(gz, nzf)));
+    const F fi = V::toFloat(V::truncToInt(gx));
+    const F fj = V::toFloat(V::truncToInt(gy));
+    const F fk = V::toFloat(V::truncToInt(gz));
+    const F fidx = V::add(V::add(V::mul(fi, stride_i), V::mul(fj, stride_j)), fk);
+    const F val = V::gather(data, V::truncToInt(V::and_(fidx, inside)));
+    const F at_t =
+        V::or_(V::andnot(inside, V::asF(alive)), V::lt(val, eps));  // left the map or on a surface
+    const F nt = V::add(l.t, V::max(val, min_step));  // val > min_step ? val : min_step
+    const F miss = V::ge(nt, max_len);
+    const I steps1 = V::iadd(l.steps, onei);
+    const F out_of_steps = V::asF(V::igt(steps1, last_step));
+    const F done = V::and_(V::or_(V::or_(at_t, miss), out_of_steps), V::asF(alive));
+    const F res = V::select(at_t, l.t, V::select(miss, minus_one, nt));
+    const F hit = V::and_(done, V::and_(V::ge(res, zero), V::lt(res, radius)));
+    num_hits += V::compact(hit_idx + num_hits, hit_d + num_hits, l.idx, res, V::movemask(hit));
+    // Refill: lane l, if done, takes ray next_ray + (done lanes below l).
+    int started;
+    const I below = V::prefix(V::movemask(done), &started);
+    const F fresh_dx = V::mul(V::loadPermuted(ux + next_ray, below), s);
+    const F fresh_dy = V::mul(V::loadPermuted(uy + next_ray, below), s);
+    const F fresh_dz = V::mul(V::loadPermuted(uz + next_ray, below), s);
+    const I fresh = V::iadd(V::iset1(next_ray), below);
+    next_ray += started;
+    l.idx = V::iselect(done, fresh, l.idx);
+    l.t = V::select(done, t0v, nt);
+    l.steps = V::iselect(done, onei, steps1);
+    l.dx = V::select(done, fresh_dx, l.dx);
+    l.dy = V::select(done, fresh_dy, l.dy);
+    l.dz = V::select(done, fresh_dz, l.dz);
+    return V::movemask(V::asF(alive));
+  }
+};
+
+/// Flush-to-zero and denormals-are-zero for the scope: results below 1.2e-38 become 0 instead
+/// of taking the CPU's slow denormal path (tiny q², e² of far hits). Restores the caller's mode.
+class FlushDenormals {
+ public:
+  FlushDenormals() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040u); }  // FTZ | DAZ
+  ~FlushDenormals() { _mm_setcsr(saved_); }
+  FlushDenormals(const FlushDenormals&) = delete;
+  FlushDenormals& operator=(const FlushDenormals&) = delete;
+
+ private:
+  unsigned saved_;
+};
+
+template <class V>
+RMPB_SIMD_FN int evaluateRays(const RayJob& job, RmpSum* sum) {
+  const FlushDenormals ftz;
+  constexpr int kGroups = kRaysInFlight / V::kWidth;
+  static_assert(kGroups * V::kWidth == kRaysInFlight, "whole vectors of lanes");
+  const Tracer<V> tr(job);
+  HitTerms<V> terms(job);
+  alignas(32) int hit_idx[kHitCap];
+  alignas(32) float hit_d[kHitCap];
+  int total = 0, num_hits = 0, next_ray = kRaysInFlight;
+  Lanes<V> lanes[kGroups];
+  for (int g = 0; g < kGroups; ++g) lanes[g] = tr.start(g * V::kWidth);
+  for (;;) {
+    int alive_any = 0;
+#pragma GCC unroll 8
+    for (int g = 0; g < kGroups; ++g)
+      alive_any |= tr.step(lanes[g], next_ray, num_hits, hit_idx, hit_d);
+    if (num_hits > kHitFlushAt) {
+      total += num_hits;
+      terms.run(hit_idx, hit_d, num_hits);
+      num_hits = 0;
+    }
+    if (alive_any == 0) break;
+  }
+  total += num_hits;
+  terms.run(hit_idx, hit_d, num_hits);
+  terms.finish(sum);
+  return total;
+}
+
+}  // namespace
+}  // namespace rmpbench::detail

@@ -1,0 +1,35 @@
+#pragma once
+/// Internal to rmpb_policy: the vectorized evaluation behind RayPolicyCpu::evaluate, in an SSE2
+/// and an AVX2 build of one implementation (ray_kernels.h). Both give bitwise-identical results.
+#include "rmpbench/policy/rmp_math.h"
+#include "rmpbench/policy/vec3.h"
+
+namespace rmpbench::detail {
+
+constexpr int kMaxSimdVoxels = 1 << 24;  ///< voxel indices are formed exactly in float below
+constexpr int kSoaPadding = 64;  ///< zeros after the n directions: refills read past the end
+
+/// One evaluation: the traced rays (grid units as GridRay) and their RMP terms.
+struct RayJob {
+  const float *ux, *uy, *uz;  ///< n unit directions by component, each kSoaPadding zeros after
+  int n;                      ///< ray count
+  const float* data;          ///< ESDF (metres), C order, nx·ny·nz ≤ kMaxSimdVoxels values
+  int nx, ny, nz;             ///< voxels per axis
+  float ox, oy, oz;           ///< ray origin in grid units
+  float inv_voxel_size;       ///< voxels per metre
+  float surface_eps_m, min_step_m, max_length_m;
+  int max_steps;        ///< ≥ 2 (the caller handles max_steps ≤ 1)
+  float t0_m;           ///< every ray's parameter after the shared first step
+  PolicyParams policy;  ///< its radius_m bounds the hits
+  Vec3f vel_mps;        ///< ẋ
+  float scale;          ///< 1/N or 1
+};
+
+/// Traces all rays and adds the RMP terms of the hits to *sum; returns the number of hits.
+int evaluateSse2(const RayJob& job, RmpSum* sum);
+/// The same with AVX2; call only when cpuHasAvx2().
+int evaluateAvx2(const RayJob& job, RmpSum* sum);
+/// True if this CPU runs evaluateAvx2 (AVX2 and POPCNT).
+bool cpuHasAvx2();
+
+}  // namespace rmpbench::detail

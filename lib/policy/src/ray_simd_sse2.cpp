@@ -1,0 +1,14 @@
+// The SSE2 build of the ray kernels (ray_kernels.h): four lanes per vector, any x86-64.
+#include <math.h>
+
+#include "ray_simd.h"
+#include "simd_v4.h"
+
+#define RMPB_SIMD_FN
+#include "ray_kernels.h"
+
+namespace rmpbench::detail {
+
+int evaluateSse2(const RayJob& job, RmpSum* sum) { return evaluateRays<V4>(job, sum); }
+
+}  // namespace rmpbench::detail
