@@ -4,14 +4,13 @@
 /// including file defines RMPB_SIMD_FN (empty, or the AVX2 target attribute) and includes this
 /// header's dependencies first. Everything has internal linkage: the two builds never mix.
 ///
-/// Phase 1 traces kRaysInFlight rays at once, as kRaysInFlight / V::kWidth vectors stepped in
-/// turn; a finished lane takes the next ray in lane order, and hits go to a buffer in lane order
-/// (branch-free). Phase 2 (HitTerms) sums the RMP terms of the buffered hits whenever it fills and
-/// at the end. Both phases perform exactly the float operations of sphereTraceStep() and
-/// accumulateRay() (same operands, same order, IEEE-rounded, no FMA) except e^x and ln(1 + x)
-/// (simd_math.h);
-/// the schedule and the double sums (4 slots, item i into slot i mod 4) do not depend on V, so
-/// V4 and V8 give the same bits.
+/// Phase 1 traces up to kMaxRaysInFlight rays at once (fewer for small N; the count depends on
+/// N only), as vectors of V::kWidth lanes stepped in turn; a finished lane takes the next ray in
+/// lane order, and hits go to a buffer in lane order (branch-free). Phase 2 (HitTerms) sums the RMP
+/// terms of the buffered hits whenever it fills and at the end. Both phases perform exactly the
+/// float operations of sphereTraceStep() and accumulateRay() (same operands, same order,
+/// IEEE-rounded, no FMA) except e^x and ln(1 + x) (simd_math.h); the schedule and the double sums
+/// (4 slots, item i into slot i mod 4) do not depend on V, so V4 and V8 give the same bits.
 #include <xmmintrin.h>
 
 #include "ray_simd.h"
@@ -20,9 +19,9 @@
 namespace rmpbench::detail {
 namespace {
 
-constexpr int kRaysInFlight = 24;  // memory-level parallelism for the ESDF loads
-constexpr int kHitCap = 256;       // hit buffer entries
-constexpr int kHitFlushAt = kHitCap - kRaysInFlight - 4;  // ≤ 252 after a round; 256 padded
+constexpr int kMaxRaysInFlight = 24;  // memory-level parallelism for the ESDF loads
+constexpr int kHitCap = 256;          // hit buffer entries
+constexpr int kHitFlushAt = kHitCap - kMaxRaysInFlight - 4;  // ≤ 252 after a round; 256 padded
 
 /// Phase 2: the accumulateRay() terms of buffered hits (ray index, distance), V lanes at a time.
 template <class V>
@@ -241,16 +240,16 @@ class FlushDenormals {
   unsigned saved_;
 };
 
-template <class V>
-RMPB_SIMD_FN int evaluateRays(const RayJob& job, RmpSum* sum) {
-  const FlushDenormals ftz;
-  constexpr int kGroups = kRaysInFlight / V::kWidth;
-  static_assert(kGroups * V::kWidth == kRaysInFlight, "whole vectors of lanes");
+/// Phases 1 and 2 with kRays rays in flight.
+template <class V, int kRays>
+RMPB_SIMD_FN int traceAndSum(const RayJob& job, RmpSum* sum) {
+  constexpr int kGroups = kRays / V::kWidth;
+  static_assert(kGroups * V::kWidth == kRays && kRays <= kMaxRaysInFlight, "whole vectors");
   const Tracer<V> tr(job);
   HitTerms<V> terms(job);
   alignas(32) int hit_idx[kHitCap];
   alignas(32) float hit_d[kHitCap];
-  int total = 0, num_hits = 0, next_ray = kRaysInFlight;
+  int total = 0, num_hits = 0, next_ray = kRays;
   Lanes<V> lanes[kGroups];
   for (int g = 0; g < kGroups; ++g) lanes[g] = tr.start(g * V::kWidth);
   for (;;) {
@@ -269,6 +268,17 @@ RMPB_SIMD_FN int evaluateRays(const RayJob& job, RmpSum* sum) {
   terms.run(hit_idx, hit_d, num_hits);
   terms.finish(sum);
   return total;
+}
+
+/// The ray policy of job into *sum; returns the number of hits.
+template <class V>
+RMPB_SIMD_FN int evaluateRays(const RayJob& job, RmpSum* sum) {
+  const FlushDenormals ftz;
+  // 24 rays in flight hide the latency of the ESDF loads; fewer when N is small, so that no
+  // vector idles. The count depends on N only: both builds run the same schedule.
+  if (job.n <= 8) return traceAndSum<V, 8>(job, sum);
+  if (job.n <= 16) return traceAndSum<V, 16>(job, sum);
+  return traceAndSum<V, kMaxRaysInFlight>(job, sum);
 }
 
 }  // namespace
