@@ -188,6 +188,11 @@ struct Tracer {
                                                               int& num_hits, int* hit_idx,
                                                               float* hit_d) const {
     const I alive = V::igt(nv, l.idx);
+    if constexpr (!V::kKeepDirections) {  // reload by ray index (idx < n + kSoaPadding)
+      l.dx = V::mul(V::gather(ux, l.idx), s);
+      l.dy = V::mul(V::gather(uy, l.idx), s);
+      l.dz = V::mul(V::gather(uz, l.idx), s);
+    }
     const F gx = V::add(ox, V::mul(l.t, l.dx));
     const F gy = V::add(oy, V::mul(l.t, l.dy));
     const F gz = V::add(oz, V::mul(l.t, l.dz));
@@ -212,17 +217,17 @@ struct Tracer {
     // Refill: lane l, if done, takes ray next_ray + (done lanes below l).
     int started;
     const I below = V::prefix(V::movemask(done), &started);
-    const F fresh_dx = V::mul(V::loadPermuted(ux + next_ray, below), s);
-    const F fresh_dy = V::mul(V::loadPermuted(uy + next_ray, below), s);
-    const F fresh_dz = V::mul(V::loadPermuted(uz + next_ray, below), s);
-    const I fresh = V::iadd(V::iset1(next_ray), below);
+    const int first = next_ray;
     next_ray += started;
+    const I fresh = V::iadd(V::iset1(first), below);
     l.idx = V::iselect(done, fresh, l.idx);
     l.t = V::select(done, t0v, nt);
     l.steps = V::iselect(done, onei, steps1);
-    l.dx = V::select(done, fresh_dx, l.dx);
-    l.dy = V::select(done, fresh_dy, l.dy);
-    l.dz = V::select(done, fresh_dz, l.dz);
+    if constexpr (V::kKeepDirections) {  // the fresh rays' directions, permuted into place
+      l.dx = V::select(done, V::mul(V::loadPermuted(ux + first, below), s), l.dx);
+      l.dy = V::select(done, V::mul(V::loadPermuted(uy + first, below), s), l.dy);
+      l.dz = V::select(done, V::mul(V::loadPermuted(uz + first, below), s), l.dz);
+    }
     return V::movemask(V::asF(alive));
   }
 };

@@ -15,6 +15,8 @@ struct V4 {
   struct D {
     __m128d lo, hi;
   };
+  /// Tracer: reload ray directions by index every step (SSE2 has no lane permute).
+  static constexpr bool kKeepDirections = false;
   static constexpr int kWidth = 4;
 
   static F set1(float v) { return _mm_set1_ps(v); }

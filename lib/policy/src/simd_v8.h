@@ -15,6 +15,8 @@ struct V8 {
   using F = __m256;
   using I = __m256i;
   using D = __m256d;  ///< slot j of lanes j and j + 4
+  /// Tracer: directions stay in the lanes; a refill permutes the fresh ones into place.
+  static constexpr bool kKeepDirections = true;
   static constexpr int kWidth = 8;
 
   RMPB_V8 F set1(float v) { return _mm256_set1_ps(v); }
