@@ -9,11 +9,11 @@ namespace rmpbench {
 namespace {
 
 // The vectorized path (ray_simd.h, ray_kernels.h: SSE2 or AVX2) evaluates the float operations
-// of sphereTraceStep() and accumulateRay() (same operands, same order, no FMA) with its own e^x;
-// the order of the double sums differs from a per-ray loop.
+// of sphereTraceStep() and accumulateRay() (same operands, same order, no FMA) with its own e^x
+// and ln(1 + x); the order of the double sums differs from a per-ray loop.
 
 /// The reference schedule (8 scalar rays in flight), for trilinear lookups and grids too large
-/// for the float voxel indices of the SSE2 path.
+/// for the float voxel indices of the SIMD path.
 RayPolicyEval evaluateScalar(const std::vector<Vec3f>& dirs, const PolicyParams& policy,
                              const RaycastParams& raycast, const FieldView& esdf, Vec3f x, Vec3f v,
                              float t0, float scale) {
