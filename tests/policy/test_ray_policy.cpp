@@ -170,8 +170,8 @@ TEST(RayPolicy, RejectsZeroRays) {
 }
 
 TEST(RayPolicy, InterleavedEvaluationEqualsPerRaySphereTrace) {
-  // evaluate() keeps 8 rays in flight; it must equal tracing each ray with sphereTrace() and
-  // summing in ray order up to float summation order (relative 1e-5).
+  // evaluate() keeps up to 24 rays in flight and has its own e^x / ln(1 + x); it must equal
+  // tracing each ray with sphereTrace() and summing in ray order within relative 1e-5.
   const World w = fewPrimitives();
   MapOptions mo;
   mo.voxel_size_m = 0.1;
@@ -211,7 +211,7 @@ TEST(RayPolicySimd, Avx2EqualsSse2Bitwise) {
     MapOptions mo;
     mo.voxel_size_m = voxel_m;
     const VoxelMap map = buildMap(w, mo);
-    int compared = 0, with_hits = 0;
+    int compared = 0, simd_path = 0, flushed = 0;
     for (const char* preset : {"paper", "reference"}) {
       for (int max_steps : {2, 3, 100}) {
         for (int n : {1, 7, 9, 23, 24, 25, 257, 1000, 4096}) {
@@ -234,25 +234,46 @@ TEST(RayPolicySimd, Avx2EqualsSse2Bitwise) {
               ASSERT_EQ(std::memcmp(&a.obstacles.Af[k], &b.obstacles.Af[k], sizeof(double)), 0)
                   << "Af[" << k << "] " << a.obstacles.Af[k] << " vs " << b.obstacles.Af[k];
             ++compared;
-            with_hits += a.rays_hit > 0;
+            simd_path += a.rays_hit > 0 && a.rays_hit < n;  // not decided by the first step
+            flushed += a.rays_hit > 228;                    // the hit buffer filled mid-trace
           }
         }
       }
     }
-    EXPECT_GT(with_hits, compared / 2) << "the states must exercise the hit path";
+    EXPECT_GT(simd_path, compared / 3) << "the states must exercise the traced path";
+    EXPECT_GT(flushed, 0) << "some evaluation must flush the hit buffer";
   }
 }
 
-TEST(RayPolicySimd, EvaluationRestoresTheFloatingPointMode) {
-  // The kernels flush denormals for their own duration only.
+TEST(RayPolicySimd, EvaluationIgnoresAndRestoresTheCallersFloatingPointMode) {
+  // evaluate() rounds to nearest with denormals flushed whatever the caller set, and gives the
+  // caller its mode back: the same bits under every mode, the mode unchanged afterwards.
   const World w = fewPrimitives();
   const VoxelMap map = buildMap(w, MapOptions{});
   const PolicyParams p = policyPreset("paper");
-  const RayPolicyCpu rays(64, p, RaycastParams{});
-  const unsigned before = _mm_getcsr();
-  for (CpuSimd simd : {CpuSimd::Sse2, CpuSimd::Auto}) {
-    const RayPolicyEval e = rays.evaluate(map.esdfView(), Vec3f{2.6f, 4.2f, 3.6f}, Vec3f{}, simd);
-    EXPECT_GT(e.rays_hit, 0);
-    EXPECT_EQ(_mm_getcsr(), before);
+  RaycastParams rp;
+  rp.max_length_m = p.radius_m;
+  const RayPolicyCpu rays(1000, p, rp);
+  const Vec3f x{2.6f, 4.2f, 3.6f}, v{0.3f, -0.2f, 0.5f};
+  const FieldView esdf = map.esdfView();  // its scale factors computed in the default mode
+  const unsigned saved = _mm_getcsr();
+  const unsigned base = saved & ~0xE07Fu;  // nearest, no FTZ/DAZ, flags clear
+  _mm_setcsr(base);
+  const RayPolicyEval ref = rays.evaluate(esdf, x, v);
+  ASSERT_GT(ref.rays_hit, 0);
+  ASSERT_LT(ref.rays_hit, 1000);
+  for (const unsigned mode : {base, base | 0x6000u /*toward zero*/, base | 0x2000u /*down*/,
+                              base | 0x4000u /*up*/, base | 0x8040u /*FTZ, DAZ*/}) {
+    for (CpuSimd simd : {CpuSimd::Sse2, CpuSimd::Auto}) {
+      _mm_setcsr(mode);
+      const RayPolicyEval e = rays.evaluate(esdf, x, v, simd);
+      const unsigned after = _mm_getcsr();
+      _mm_setcsr(saved);
+      EXPECT_EQ(after & ~0x3Fu, mode) << std::hex << "mode 0x" << mode;
+      EXPECT_EQ(e.rays_hit, ref.rays_hit);
+      EXPECT_EQ(std::memcmp(&e.obstacles, &ref.obstacles, sizeof(RmpSum)), 0)
+          << std::hex << "mode 0x" << mode;
+    }
   }
+  _mm_setcsr(saved);
 }

@@ -26,7 +26,7 @@ double ulpError(float y, double exact) {
 template <class Fn>
 std::vector<float> lanes4(const std::vector<float>& x, Fn fn) {
   std::vector<float> y(x.size());
-  for (size_t i = 0; i + 4 <= x.size(); i += 4) V4::store(&y[i], fn(_mm_loadu_ps(&x[i])));
+  for (size_t i = 0; i + 4 <= x.size(); i += 4) _mm_storeu_ps(&y[i], fn(_mm_loadu_ps(&x[i])));
   return y;
 }
 
@@ -38,8 +38,8 @@ std::vector<float> grid(double lo, double hi, int n) {
 
 }  // namespace
 
-TEST(SimdMath, ExpWithinTwoUlpOverTheNormalRange) {
-  std::vector<float> x = grid(-87.0, 88.0, 1 << 20);
+TEST(SimdMath, ExpWithinTwoUlpOverTheNormalRange) {  // −87.33654: e^x = FLT_MIN
+  std::vector<float> x = grid(-87.33654, 88.0, 1 << 20);
   for (float v : {0.f, -0.f, 1e-8f, -1e-8f, -1e-30f, 0.5f, -0.5f, -87.f, 88.f}) x.push_back(v);
   while (x.size() % 4) x.push_back(0.f);
   const std::vector<float> y = lanes4(x, [](__m128 v) { return expLanes<V4>(v); });
@@ -47,7 +47,7 @@ TEST(SimdMath, ExpWithinTwoUlpOverTheNormalRange) {
   float worst_x = 0;
   for (size_t i = 0; i < x.size(); ++i) {
     const double err = ulpError(y[i], std::exp(static_cast<double>(x[i])));
-    if (err > worst) worst = err, worst_x = x[i];
+    if (!(err <= worst)) worst = err, worst_x = x[i];  // a NaN result sticks
   }
   std::printf("expLanes: max error %.3f ulp (at x = %.9g)\n", worst, worst_x);
   EXPECT_LE(worst, 2.0);
@@ -68,7 +68,7 @@ TEST(SimdMath, Log1pWithinTwoUlpOnZeroToOne) {
   float worst_x = 0;
   for (size_t i = 1; i < x.size(); ++i) {  // x[0] = 0: exact 0, checked below
     const double err = ulpError(y[i], std::log1p(static_cast<double>(x[i])));
-    if (err > worst) worst = err, worst_x = x[i];
+    if (!(err <= worst)) worst = err, worst_x = x[i];  // a NaN result sticks
   }
   std::printf("log1pLanes: max error %.3f ulp (at x = %.9g)\n", worst, worst_x);
   EXPECT_LE(worst, 2.0);

@@ -9,10 +9,10 @@
 /// lane order, and hits go to a buffer in lane order (branch-free). Phase 2 (HitTerms) sums the RMP
 /// terms of the buffered hits whenever it fills and at the end. Both phases perform exactly the
 /// float operations of sphereTraceStep() and accumulateRay() (same operands, same order,
-/// IEEE-rounded, no FMA) except e^x and ln(1 + x) (simd_math.h); the schedule and the double sums
-/// (4 slots, item i into slot i mod 4) do not depend on V, so V4 and V8 give the same bits.
-#include <xmmintrin.h>
-
+/// IEEE-rounded, no FMA: the library builds with -ffp-contract=off) except e^x and ln(1 + x)
+/// (simd_math.h) and the flush-to-zero mode (fp_mode.h); the schedule and the double sums (4
+/// slots: the i-th hit of a buffer flush into slot i mod 4) do not depend on V, so V4 and V8
+/// give the same bits.
 #include "ray_simd.h"
 #include "simd_math.h"
 
@@ -55,7 +55,7 @@ struct HitTerms {
       const bool full = p.metric == MetricKind::Full;
       for (int i = 0; i < padded; i += V::kWidth) {
         const F dm = V::load(d + i);
-        const typename V::I ri = V::asI(V::load(reinterpret_cast<const float*>(idx + i)));
+        const typename V::I ri = V::loadi(idx + i);
         const F ux = V::gather(job.ux, ri), uy = V::gather(job.uy, ri), uz = V::gather(job.uz, ri);
         const F f_rep = V::mul(eta_rep, expLanes<V>(V::div(V::xor_(dm, sign), nu_rep)));
         const F dt = V::add(V::add(V::mul(vx, ux), V::mul(vy, uy)), V::mul(vz, uz));
@@ -113,18 +113,16 @@ struct HitTerms {
 
   /// Adds the sums to *sum (slots in a fixed order).
   RMPB_SIMD_FN void finish(RmpSum* sum) const {
-    for (int k = 0; k < 9; ++k) {
-      double v[4];
-      V::accStore(v, acc[k]);
-      const double s = (v[0] + v[1]) + (v[2] + v[3]);
-      if (k < 6)
-        sum->A[k] += s;
-      else
-        sum->Af[k - 6] += s;
-    }
+    for (int k = 0; k < 6; ++k) sum->A[k] += slotSum(acc[k]);
+    for (int k = 0; k < 3; ++k) sum->Af[k] += slotSum(acc[6 + k]);
   }
 
  private:
+  RMPB_SIMD_FN static double slotSum(const typename V::D& a) {
+    double v[4];
+    V::accStore(v, a);
+    return (v[0] + v[1]) + (v[2] + v[3]);
+  }
 };
 
 /// Phase 1, per lane: the ray parameter t (metres), the direction in voxels per metre, the ray
@@ -173,13 +171,14 @@ struct Tracer {
 
   /// Lanes holding rays first .. first + kWidth − 1 at their first step.
   RMPB_SIMD_FN Lanes<V> start(int first) const {
-    const I lane = V::iota(0);
-    return Lanes<V>{t0v,
-                    V::mul(V::loadPermuted(ux + first, lane), s),
-                    V::mul(V::loadPermuted(uy + first, lane), s),
-                    V::mul(V::loadPermuted(uz + first, lane), s),
-                    V::iota(first),
-                    onei};
+    Lanes<V> l{t0v, zero, zero, zero, V::iota(first), onei};
+    if constexpr (V::kKeepDirections) {
+      const I lane = V::iota(0);
+      l.dx = V::mul(V::loadPermuted(ux + first, lane), s);
+      l.dy = V::mul(V::loadPermuted(uy + first, lane), s);
+      l.dz = V::mul(V::loadPermuted(uz + first, lane), s);
+    }
+    return l;
   }
 
   /// One sphereTraceStep() of each lane; a finished lane takes ray next_ray (in lane order) and a
@@ -232,19 +231,6 @@ struct Tracer {
   }
 };
 
-/// Flush-to-zero and denormals-are-zero for the scope: results below 1.2e-38 become 0 instead
-/// of taking the CPU's slow denormal path (tiny q², e² of far hits). Restores the caller's mode.
-class FlushDenormals {
- public:
-  FlushDenormals() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040u); }  // FTZ | DAZ
-  ~FlushDenormals() { _mm_setcsr(saved_); }
-  FlushDenormals(const FlushDenormals&) = delete;
-  FlushDenormals& operator=(const FlushDenormals&) = delete;
-
- private:
-  unsigned saved_;
-};
-
 /// Phases 1 and 2 with kRays rays in flight.
 template <class V, int kRays>
 RMPB_SIMD_FN int traceAndSum(const RayJob& job, RmpSum* sum) {
@@ -275,10 +261,9 @@ RMPB_SIMD_FN int traceAndSum(const RayJob& job, RmpSum* sum) {
   return total;
 }
 
-/// The ray policy of job into *sum; returns the number of hits.
+/// The ray policy of job into *sum; returns the number of hits. Runs under FixedFpMode.
 template <class V>
 RMPB_SIMD_FN int evaluateRays(const RayJob& job, RmpSum* sum) {
-  const FlushDenormals ftz;
   // 24 rays in flight hide the latency of the ESDF loads; fewer when N is small, so that no
   // vector idles. The count depends on N only: both builds run the same schedule.
   if (job.n <= 8) return traceAndSum<V, 8>(job, sum);

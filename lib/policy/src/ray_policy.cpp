@@ -1,5 +1,6 @@
 #include "rmpbench/policy/ray_policy.h"
 
+#include "fp_mode.h"
 #include "ray_simd.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/policy/halton.h"
@@ -78,6 +79,15 @@ RayPolicyCpu::RayPolicyCpu(int num_rays, const PolicyParams& policy, const Rayca
 RayPolicyEval RayPolicyCpu::evaluate(const FieldView& esdf, Vec3f x, Vec3f v, CpuSimd simd) const {
   if (simd == CpuSimd::Avx2 && !detail::cpuHasAvx2())
     throw ResourceError("CpuSimd::Avx2 requested, but this CPU has no AVX2");
+  // The same rounding whatever the caller set. The work is in a function the compiler may not
+  // inline, so none of its arithmetic can be scheduled before the mode switch.
+  const detail::FixedFpMode fp_mode;
+  return evaluateInFixedMode(esdf, x, v, simd);
+}
+
+__attribute__((noinline)) RayPolicyEval RayPolicyCpu::evaluateInFixedMode(const FieldView& esdf,
+                                                                          Vec3f x, Vec3f v,
+                                                                          CpuSimd simd) const {
   RayPolicyEval out;
   const int n = numRays();
   const float scale = policy_.normalize_by_rays ? 1.f / static_cast<float>(n) : 1.f;

@@ -25,7 +25,8 @@ struct RayJob {
   float scale;          ///< 1/N or 1
 };
 
-/// Traces all rays and adds the RMP terms of the hits to *sum; returns the number of hits.
+/// Traces all rays and adds the RMP terms of the hits to *sum; returns the number of hits. Call
+/// under FixedFpMode (fp_mode.h).
 int evaluateSse2(const RayJob& job, RmpSum* sum);
 /// The same with AVX2; call only when cpuHasAvx2().
 int evaluateAvx2(const RayJob& job, RmpSum* sum);

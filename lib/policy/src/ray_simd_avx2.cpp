@@ -1,8 +1,7 @@
 // The AVX2 build of the ray kernels (ray_kernels.h): eight lanes per vector, hardware gathers
-// and lane permutes. Only the functions below carry the AVX2 target, so nothing from the shared
-// headers (included first) is compiled for AVX2 and the library stays baseline x86-64.
-#include <math.h>
-
+// and lane permutes. Only the kernels (RMPB_SIMD_FN), V8's functions and evaluateAvx2 carry the
+// AVX2 target; everything else, the shared headers included first among it, stays baseline
+// x86-64, and the kernels run only after cpuHasAvx2().
 #include "ray_simd.h"
 #include "simd_v8.h"
 

@@ -1,6 +1,4 @@
 // The SSE2 build of the ray kernels (ray_kernels.h): four lanes per vector, any x86-64.
-#include <math.h>
-
 #include "ray_simd.h"
 #include "simd_v4.h"
 

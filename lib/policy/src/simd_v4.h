@@ -4,9 +4,24 @@
 /// operation is the same IEEE operation in both, so the kernels give the same bits with either.
 #include <emmintrin.h>
 
-#include <cstdint>
-
 namespace rmpbench::detail {
+
+/// Per 4-lane mask m: how many lanes below l are in m, and how many are in m.
+struct alignas(16) V4PrefixTable {
+  int prefix[16][4] = {};
+  int count[16] = {};
+  constexpr V4PrefixTable() {
+    for (int m = 0; m < 16; ++m) {
+      int c = 0;
+      for (int l = 0; l < 4; ++l) {
+        prefix[m][l] = c;
+        c += (m >> l) & 1;
+      }
+      count[m] = c;
+    }
+  }
+};
+inline constexpr V4PrefixTable kV4Prefix{};  // built at compile time
 
 struct V4 {
   using F = __m128;   ///< float lanes
@@ -22,6 +37,7 @@ struct V4 {
   static F set1(float v) { return _mm_set1_ps(v); }
   static F zero() { return _mm_setzero_ps(); }
   static F load(const float* p) { return _mm_load_ps(p); }
+  static I loadi(const int* p) { return _mm_load_si128(reinterpret_cast<const __m128i*>(p)); }
   static void store(float* p, F v) { _mm_store_ps(p, v); }
   static F add(F a, F b) { return _mm_add_ps(a, b); }
   static F sub(F a, F b) { return _mm_sub_ps(a, b); }
@@ -40,13 +56,12 @@ struct V4 {
   static F select(F m, F a, F b) { return _mm_or_ps(_mm_and_ps(m, a), _mm_andnot_ps(m, b)); }
   static int movemask(F m) { return _mm_movemask_ps(m); }
   static I truncToInt(F v) { return _mm_cvttps_epi32(v); }
-  static I roundToInt(F v) { return _mm_cvtps_epi32(v); }  ///< current mode: nearest-even
+  static I roundToInt(F v) { return _mm_cvtps_epi32(v); }  ///< nearest-even (FixedFpMode)
   static F toFloat(I v) { return _mm_cvtepi32_ps(v); }
 
   static I iset1(int v) { return _mm_set1_epi32(v); }
   static I iota(int base) { return _mm_setr_epi32(base, base + 1, base + 2, base + 3); }
   static I iadd(I a, I b) { return _mm_add_epi32(a, b); }
-  static I iand(I a, I b) { return _mm_and_si128(a, b); }
   static I igt(I a, I b) { return _mm_cmpgt_epi32(a, b); }
   static I shl23(I a) { return _mm_slli_epi32(a, 23); }
   static F asF(I a) { return _mm_castsi128_ps(a); }
@@ -80,8 +95,8 @@ struct V4 {
   }
   /// Per lane l: how many lanes below l are in `mask`; *count = lanes in mask.
   static I prefix(int mask, int* count) {
-    *count = kPrefix.count[mask];
-    return _mm_load_si128(reinterpret_cast<const __m128i*>(kPrefix.prefix[mask]));
+    *count = kV4Prefix.count[mask];
+    return _mm_load_si128(reinterpret_cast<const __m128i*>(kV4Prefix.prefix[mask]));
   }
 
   static D dzero() { return D{_mm_setzero_pd(), _mm_setzero_pd()}; }
@@ -98,23 +113,6 @@ struct V4 {
     _mm_storeu_pd(out4, acc.lo);
     _mm_storeu_pd(out4 + 2, acc.hi);
   }
-
- private:
-  struct alignas(16) PrefixTable {
-    int prefix[16][4];
-    int count[16];
-    PrefixTable() {
-      for (int m = 0; m < 16; ++m) {
-        int c = 0;
-        for (int l = 0; l < 4; ++l) {
-          prefix[m][l] = c;
-          c += (m >> l) & 1;
-        }
-        count[m] = c;
-      }
-    }
-  };
-  static inline const PrefixTable kPrefix{};
 };
 
 }  // namespace rmpbench::detail

@@ -11,6 +11,25 @@
 
 namespace rmpbench::detail {
 
+/// Per 8-lane mask m, eight 4-bit fields: compact = the lane of the j-th set bit (j below the
+/// popcount), prefix = the number of set bits below lane l.
+struct V8Tables {
+  uint32_t compact[256] = {};
+  uint32_t prefix[256] = {};
+  constexpr V8Tables() {
+    for (uint32_t m = 0; m < 256; ++m) {
+      uint32_t c = 0, p = 0, below = 0;
+      for (uint32_t l = 0; l < 8; ++l) {
+        p |= below << (4 * l);
+        if ((m >> l) & 1) c |= l << (4 * below++);
+      }
+      compact[m] = c;
+      prefix[m] = p;
+    }
+  }
+};
+inline constexpr V8Tables kV8Tables{};  // built at compile time
+
 struct V8 {
   using F = __m256;
   using I = __m256i;
@@ -22,6 +41,7 @@ struct V8 {
   RMPB_V8 F set1(float v) { return _mm256_set1_ps(v); }
   RMPB_V8 F zero() { return _mm256_setzero_ps(); }
   RMPB_V8 F load(const float* p) { return _mm256_load_ps(p); }
+  RMPB_V8 I loadi(const int* p) { return _mm256_load_si256(reinterpret_cast<const __m256i*>(p)); }
   RMPB_V8 void store(float* p, F v) { _mm256_store_ps(p, v); }
   RMPB_V8 F add(F a, F b) { return _mm256_add_ps(a, b); }
   RMPB_V8 F sub(F a, F b) { return _mm256_sub_ps(a, b); }
@@ -48,7 +68,6 @@ struct V8 {
     return _mm256_setr_epi32(b, b + 1, b + 2, b + 3, b + 4, b + 5, b + 6, b + 7);
   }
   RMPB_V8 I iadd(I a, I b) { return _mm256_add_epi32(a, b); }
-  RMPB_V8 I iand(I a, I b) { return _mm256_and_si256(a, b); }
   RMPB_V8 I igt(I a, I b) { return _mm256_cmpgt_epi32(a, b); }
   RMPB_V8 I shl23(I a) { return _mm256_slli_epi32(a, 23); }
   RMPB_V8 F asF(I a) { return _mm256_castsi256_ps(a); }
@@ -61,7 +80,7 @@ struct V8 {
   }
   RMPB_V8 F firstLanes(int k) { return asF(_mm256_cmpgt_epi32(iset1(k), iota(0))); }
   RMPB_V8 int compact(int* out_idx, float* out_d, I idx, F d, int mask) {
-    const I perm = nibbles(kTables.compact[mask]);  // lanes of mask first, in lane order
+    const I perm = nibbles(kV8Tables.compact[mask]);  // lanes of mask first, in lane order
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(out_idx),
                         _mm256_permutevar8x32_epi32(idx, perm));
     _mm256_storeu_ps(out_d, _mm256_permutevar8x32_ps(d, perm));
@@ -69,7 +88,7 @@ struct V8 {
   }
   RMPB_V8 I prefix(int mask, int* count) {
     *count = __builtin_popcount(static_cast<unsigned>(mask));
-    return nibbles(kTables.prefix[mask]);
+    return nibbles(kV8Tables.prefix[mask]);
   }
 
   RMPB_V8 D dzero() { return _mm256_setzero_pd(); }
@@ -84,25 +103,6 @@ struct V8 {
   RMPB_V8 void accStore(double* out4, const D& acc) { _mm256_storeu_pd(out4, acc); }
 
  private:
-  /// Per 8-lane mask m, eight 4-bit fields: compact = the lane of the j-th set bit (j below the
-  /// popcount), prefix = the number of set bits below lane l.
-  struct Tables {
-    uint32_t compact[256];
-    uint32_t prefix[256];
-    Tables() {
-      for (uint32_t m = 0; m < 256; ++m) {
-        uint32_t c = 0, p = 0, below = 0;
-        for (uint32_t l = 0; l < 8; ++l) {
-          p |= below << (4 * l);
-          if ((m >> l) & 1) c |= l << (4 * below++);
-        }
-        compact[m] = c;
-        prefix[m] = p;
-      }
-    }
-  };
-  static inline const Tables kTables{};
-
   /// The eight 4-bit fields of `packed`, one per lane.
   RMPB_V8 I nibbles(uint32_t packed) {
     return _mm256_and_si256(_mm256_srlv_epi32(_mm256_set1_epi32(static_cast<int>(packed)),

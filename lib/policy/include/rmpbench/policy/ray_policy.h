@@ -54,8 +54,9 @@ class RayPolicyCpu {
   RayPolicyCpu(int num_rays, const PolicyParams& policy, const RaycastParams& raycast);
   int numRays() const { return static_cast<int>(dirs_.size()); }
   const std::vector<Vec3f>& directions() const { return dirs_; }
-  /// Sums the obstacle RMPs of all rays at (x, ẋ). No allocation. CpuSimd::Avx2 on a CPU without
-  /// it is a ResourceError.
+  /// Sums the obstacle RMPs of all rays at (x, ẋ). No allocation. Runs round-to-nearest with
+  /// denormals flushed, whatever the caller's mode (restored on return). CpuSimd::Avx2 on a CPU
+  /// without it is a ResourceError.
   RayPolicyEval evaluate(const FieldView& esdf, Vec3f x_m, Vec3f v_mps,
                          CpuSimd simd = CpuSimd::Auto) const;
   /// Per-ray hit distances (negative = no hit within r), for tests and figures.
@@ -64,6 +65,8 @@ class RayPolicyCpu {
   const RaycastParams& raycast() const { return raycast_; }
 
  private:
+  RayPolicyEval evaluateInFixedMode(const FieldView& esdf, Vec3f x_m, Vec3f v_mps,
+                                    CpuSimd simd) const;
   std::vector<Vec3f> dirs_;
   std::vector<float> dirs_soa_;  // x, y, z blocks of dirs_soa_stride_ floats (n + zero padding)
   int dirs_soa_stride_ = 0;
