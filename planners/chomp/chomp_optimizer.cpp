@@ -20,7 +20,63 @@ void requireRange(bool ok, const char* field, double value, const char* what) {
     throw InputError(std::string("chomp: ") + field + " = " + std::to_string(value) + " " + what);
 }
 
+/// The obstacle potential c(D) of docs/method.md §6; writes c'(D) to *dc when non-null.
+double potential(double d, double eps, double* dc = nullptr) {
+  double c = 0.0, slope = 0.0;
+  if (d < 0.0) {
+    c = -d + 0.5 * eps;
+    slope = -1.0;
+  } else if (d <= eps) {
+    c = (d - eps) * (d - eps) / (2.0 * eps);
+    slope = (d - eps) / eps;
+  }
+  if (dc) *dc = slope;
+  return c;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + mid, v.end());
+  if (v.size() % 2 == 1) return v[mid];
+  return 0.5 * (v[mid] + *std::max_element(v.begin(), v.begin() + mid));
+}
+
 }  // namespace
+
+const char* solverName(Solver s) { return s == Solver::Dense ? "dense" : "banded"; }
+
+ChompOptions chompPreset(const std::string& name) {
+  ChompOptions o;
+  if (name == "ours") return o;
+  if (name != "reference")
+    throw InputError("chomp: preset '" + name + "' unknown (known: ours, reference)");
+  // rmp_dl chomp.yml: N = 200 points with start and goal; the other values equal ours.
+  o.waypoints = 198;
+  o.objective = Objective::Reference;
+  o.stop_rule = StopRule::Reference;
+  o.lookup = DistanceLookup::Nearest;
+  o.solver = Solver::Dense;
+  return o;
+}
+
+nlohmann::json iterationStats(const ChompSummary& s) {
+  return {{"solver", solverName(s.solver)},
+          {"iteration_time_median_s", s.iteration_time_median_s},
+          {"iteration_time_total_s", s.iteration_time_total_s},
+          {"timers", {{"chomp/iteration", s.iteration_time_total_s}}}};
+}
+
+ReferenceStopRule::ReferenceStopRule(double tolerance, double initial_cost)
+    : tolerance_(tolerance), checked_cost_(initial_cost) {}
+
+bool ReferenceStopRule::stopAfter(int i, double cost_before) {
+  if (i <= 5) return false;  // the authors' minimum of iterations (checked from i = 6)
+  // |ΔU|/(U + 1): the authors' guard against U near 0 (U >= 0 here).
+  const bool stop = std::abs(cost_before - checked_cost_) / (checked_cost_ + 1.0) < tolerance_;
+  checked_cost_ = cost_before;
+  return stop;
+}
 
 const char* stopReasonName(StopReason r) {
   switch (r) {
@@ -93,7 +149,16 @@ void ChompOptimizer::setOptions(const ChompOptions& o) {
   requireRange(o.time_limit_s > 0.0, "time_limit_s", o.time_limit_s, "must be > 0");
   requireRange(o.max_step_m >= 0.0, "max_step_m", o.max_step_m, "must be >= 0 (0 = unlimited)");
   requireRange(o.robot_radius_m >= 0.0, "robot_radius_m", o.robot_radius_m, "must be >= 0");
-  const bool resized = o.waypoints != options_.waypoints || xi_.cols() != o.waypoints;
+  requireRange(o.fd_step_m >= 0.0 && std::isfinite(o.fd_step_m), "fd_step_m", o.fd_step_m,
+               "must be finite and >= 0");
+  if (o.objective == Objective::Reference) {
+    requireRange(o.fd_step_m > 0.0, "fd_step_m", o.fd_step_m,
+                 "must be > 0 for objective=reference (the planner uses the voxel size for 0)");
+    if (o.gradient != GradientKind::Functional)
+      throw InputError("chomp: gradient=exact needs objective=ours (reference has its own)");
+  }
+  const bool resized = o.waypoints != options_.waypoints || xi_.cols() != o.waypoints ||
+                       (o.solver == Solver::Dense) != (dense_a_.rows() == o.waypoints);
   options_ = o;
   if (resized) resize(o.waypoints);
 }
@@ -105,6 +170,18 @@ void ChompOptimizer::resize(int n) {
   d_.setZero(n);
   cu_.setZero(3, n);
   step_.setZero(3, n);
+  if (options_.solver == Solver::Dense) {
+    dense_a_.setZero(n, n);
+    for (int i = 0; i < n; ++i) {
+      dense_a_(i, i) = 2.0;
+      if (i + 1 < n) dense_a_(i, i + 1) = dense_a_(i + 1, i) = -1.0;
+    }
+    dense_rhs_.setZero(n, 3);
+    dense_ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(n);
+  } else {
+    dense_a_.resize(0, 0);
+    dense_rhs_.resize(0, 0);
+  }
 }
 
 void ChompOptimizer::initialize(const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m) {
@@ -154,14 +231,8 @@ ChompCost ChompOptimizer::evaluate(Eigen::Matrix3Xd* grad) {
 
     // Obstacle cost c(D) and its derivative c'(D).
     const double d = d_[i];
-    double c = 0.0, dc = 0.0;
-    if (d < 0.0) {
-      c = -d + 0.5 * eps;
-      dc = -1.0;
-    } else if (d <= eps) {
-      c = (d - eps) * (d - eps) / (2.0 * eps);
-      dc = (d - eps) / eps;
-    }
+    double dc = 0.0;
+    const double c = potential(d, eps, &dc);
     const Eigen::Vector3d vel = 0.5 * (next - prev);
     const double speed = vel.norm();
     f_obs += c * speed;
@@ -203,7 +274,56 @@ ChompCost ChompOptimizer::evaluate(Eigen::Matrix3Xd* grad) {
   return cost;
 }
 
+ChompCost ChompOptimizer::evaluateReference(const DistanceFn& distance, Eigen::Matrix3Xd* grad) {
+  const Eigen::Index n = xi_.cols();
+  const double points = static_cast<double>(n + 2);  // N of the authors' code
+  const double eps = options_.epsilon_m, h = options_.fd_step_m;
+  const double ws = options_.w_smooth, wc = options_.w_collision;
+  auto c_at = [&](const Eigen::Vector3d& p) {
+    return potential(distance(p, nullptr) - options_.robot_radius_m, eps);
+  };
+  double f_smooth = 0.0, f_obs = 0.0;
+  double c_prev = c_at(start_m_);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d q = xi_.col(i);
+    const Eigen::Vector3d prev = i == 0 ? start_m_ : Eigen::Vector3d(xi_.col(i - 1));
+    const Eigen::Vector3d next = i == n - 1 ? goal_m_ : Eigen::Vector3d(xi_.col(i + 1));
+    f_smooth += (q - prev).squaredNorm();
+    const double c = c_at(q);
+    const Eigen::Vector3d vel = 0.5 * (next - prev);  // per interval; the authors' v = N·vel
+    const double speed = vel.norm();
+    // ½/(N−1)·‖N·vel‖·(c_i + c_{i−1}).
+    f_obs += 0.5 / (points - 1.0) * points * speed * (c + c_prev);
+    c_prev = c;
+    if (!grad) continue;
+
+    Eigen::Vector3d g = ws * (points - 1.0) * (2.0 * q - prev - next);  // w_s (N−1)(Aξ + b)
+    // Central differences of the potential (all six neighbours, as the authors do).
+    Eigen::Vector3d gc;
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d e = Eigen::Vector3d::Zero();
+      e[k] = h;
+      gc[k] = (c_at(q + e) - c_at(q - e)) / (2.0 * h);
+    }
+    if (speed > kMinSpeed_m) {  // (the authors divide by 0 here: NaN)
+      const Eigen::Vector3d u = vel / speed;
+      const Eigen::Vector3d acc = next - 2.0 * q + prev;
+      const Eigen::Vector3d kappa = (acc - u * u.dot(acc)) / (speed * speed);
+      g += wc * speed * (gc - u * u.dot(gc) - c * kappa);
+    }
+    grad->col(i) = g;
+  }
+  f_smooth += (goal_m_ - xi_.col(n - 1)).squaredNorm();
+  f_smooth *= 0.5 * (points - 1.0);
+  ChompCost cost;
+  cost.smooth = f_smooth;
+  cost.obstacle = f_obs;
+  cost.total = ws * f_smooth + wc * f_obs;
+  return cost;
+}
+
 ChompCost ChompOptimizer::cost(const DistanceFn& distance) {
+  if (options_.objective == Objective::Reference) return evaluateReference(distance, nullptr);
   sampleDistances(distance);
   return evaluate(nullptr);
 }
@@ -211,29 +331,48 @@ ChompCost ChompOptimizer::cost(const DistanceFn& distance) {
 ChompCost ChompOptimizer::costAndGradient(const DistanceFn& distance, Eigen::Matrix3Xd* gradient) {
   RMPB_CHECK(gradient != nullptr);
   gradient->resize(3, xi_.cols());
+  if (options_.objective == Objective::Reference) return evaluateReference(distance, gradient);
   sampleDistances(distance);
   return evaluate(gradient);
+}
+
+void ChompOptimizer::applyMetricInverse() {
+  if (options_.solver == Solver::Banded) {
+    metric_.solveInPlace(step_);
+    return;
+  }
+  // The authors' M.ldlt().solve(∇U): a dense factorization of A every update, kept on purpose
+  // (it is their per-iteration cost); the buffers are reused, so nothing is allocated.
+  dense_ldlt_.compute(dense_a_);
+  dense_rhs_ = step_.transpose();
+  dense_ldlt_.solveInPlace(dense_rhs_);
+  step_ = dense_rhs_.transpose();
 }
 
 ChompSummary ChompOptimizer::optimize(const DistanceFn& distance) {
   const double t0_s = monotonicSeconds();
   ChompSummary summary;
+  summary.solver = options_.solver;
   cost_history_.clear();
   cost_history_.reserve(static_cast<size_t>(options_.max_iterations) + 1);
+  iteration_times_s_.clear();
+  iteration_times_s_.reserve(static_cast<size_t>(options_.max_iterations));
+  const bool reference = options_.objective == Objective::Reference;
 
-  sampleDistances(distance);
-  ChompCost current = evaluate(&step_);
+  ChompCost current = costAndGradient(distance, &step_);
   summary.initial_cost = current;
   cost_history_.push_back(current.total);
   summary.stop_reason = StopReason::MaxIterations;
+  ReferenceStopRule reference_stop(options_.tolerance, current.total);
 
   for (int it = 1; it <= options_.max_iterations; ++it) {
-    if (monotonicSeconds() - t0_s >= options_.time_limit_s) {
+    const double iteration_t0_s = monotonicSeconds();
+    if (iteration_t0_s - t0_s >= options_.time_limit_s) {
       summary.stop_reason = StopReason::TimeLimit;
       break;
     }
     // Covariant step: δ = (1/η) A⁻¹ ∇U, η = λ √it.
-    metric_.solveInPlace(step_);
+    applyMetricInverse();
     double scale = 1.0 / (options_.lambda * std::sqrt(static_cast<double>(it)));
     if (options_.max_step_m > 0.0) {
       const double largest_m = scale * std::sqrt(step_.colwise().squaredNorm().maxCoeff());
@@ -243,16 +382,30 @@ ChompSummary ChompOptimizer::optimize(const DistanceFn& distance) {
     summary.iterations = it;
 
     const double previous = current.total;
-    sampleDistances(distance);
-    current = evaluate(&step_);
+    // The authors test the cost before this update, once it is applied (0-based update it − 1);
+    // when they stop, the new waypoints need only their cost (for the summary), not ∇U.
+    const bool reference_stops =
+        options_.stop_rule == StopRule::Reference && reference_stop.stopAfter(it - 1, previous);
+    if (reference)
+      current = evaluateReference(distance, reference_stops ? nullptr : &step_);
+    else {
+      sampleDistances(distance);
+      current = evaluate(reference_stops ? nullptr : &step_);
+    }
     cost_history_.push_back(current.total);
-    if (std::abs(previous - current.total) < options_.tolerance * std::abs(previous)) {
+    iteration_times_s_.push_back(monotonicSeconds() - iteration_t0_s);
+    const bool relative_stops =
+        options_.stop_rule == StopRule::Relative &&
+        std::abs(previous - current.total) < options_.tolerance * std::abs(previous);
+    if (reference_stops || relative_stops) {
       summary.stop_reason = StopReason::Converged;
       break;
     }
   }
   summary.final_cost = current;
   summary.wall_time_s = monotonicSeconds() - t0_s;
+  for (double t : iteration_times_s_) summary.iteration_time_total_s += t;
+  summary.iteration_time_median_s = median(iteration_times_s_);
   return summary;
 }
 

@@ -9,7 +9,11 @@ namespace rmpbench {
 namespace chomp {
 
 void declareChompParams(ParamSchema& s) {
-  s.addInt("waypoints", 200, 1, 100000, "interior waypoints n (start and goal fixed)");
+  const nlohmann::json unset;  // null: the preset's value
+  s.addChoice("preset", "ours", {"ours", "reference"},
+              "ours, or reference (the paper authors' optimizer); sets the fields marked preset");
+  s.addInt("waypoints", unset, 1, 100000,
+           "interior waypoints n (start and goal fixed); preset: ours 200, reference 198");
   s.addDouble("w_smooth", 0.1, 0.0, 1e12, "weight of f_smooth = 1/2 |K xi + e|^2 (unscaled K)");
   s.addDouble("w_collision", 40.0, 0.0, 1e12, "weight of f_obs = sum c(D) |q'| (arc-length)");
   s.addDouble("epsilon_m", 0.1, 1e-9, 1e6, "clearance epsilon where the obstacle cost starts, m");
@@ -22,11 +26,42 @@ void declareChompParams(ParamSchema& s) {
               "initial path: straight line, or the line with minimum-jerk (quintic) timing");
   s.addChoice("gradient", "functional", {"functional", "exact"},
               "obstacle gradient: Zucker's functional gradient, or the exact discrete one");
+  s.add({"objective",
+         ParamType::Choice,
+         unset,
+         0,
+         0,
+         {"ours", "reference"},
+         "cost and gradient: ours, or the authors' ((N-1)-scaled smoothness, potential gradient "
+         "by central differences); preset"});
+  s.add({"stop_rule",
+         ParamType::Choice,
+         unset,
+         0,
+         0,
+         {"relative", "reference"},
+         "convergence: |dU| < tolerance |U|, or the authors' |dU|/(U+1) from update 7; preset"});
+  s.add({"solver",
+         ParamType::Choice,
+         unset,
+         0,
+         0,
+         {"banded", "dense"},
+         "A^-1 by a tridiagonal Cholesky, or the authors' dense LDLT every update; preset"});
+  s.add({"lookup",
+         ParamType::Choice,
+         unset,
+         0,
+         0,
+         {"trilinear", "nearest"},
+         "ESDF lookup: trilinear between voxel centres, or the containing voxel; preset"});
+  s.addDouble("fd_step_m", 0.0, 0.0, 1e6,
+              "central-difference step of the reference potential gradient, m; 0 = voxel size");
 }
 
 ChompOptions chompOptionsFrom(const ParamValues& v) {
-  ChompOptions o;
-  o.waypoints = static_cast<int>(v.getInt("waypoints"));
+  ChompOptions o = chompPreset(v.getString("preset"));
+  if (v.isSet("waypoints")) o.waypoints = static_cast<int>(v.getInt("waypoints"));
   o.w_smooth = v.getDouble("w_smooth");
   o.w_collision = v.getDouble("w_collision");
   o.epsilon_m = v.getDouble("epsilon_m");
@@ -37,29 +72,67 @@ ChompOptions chompOptionsFrom(const ParamValues& v) {
   o.max_step_m = v.getDouble("max_step_m");
   o.init = v.getString("init") == "quintic" ? InitKind::Quintic : InitKind::Straight;
   o.gradient = v.getString("gradient") == "exact" ? GradientKind::Exact : GradientKind::Functional;
+  if (v.isSet("objective"))
+    o.objective = v.getString("objective") == "reference" ? Objective::Reference : Objective::Ours;
+  if (v.isSet("stop_rule"))
+    o.stop_rule =
+        v.getString("stop_rule") == "reference" ? StopRule::Reference : StopRule::Relative;
+  if (v.isSet("solver"))
+    o.solver = v.getString("solver") == "dense" ? Solver::Dense : Solver::Banded;
+  if (v.isSet("lookup"))
+    o.lookup =
+        v.getString("lookup") == "nearest" ? DistanceLookup::Nearest : DistanceLookup::Trilinear;
+  o.fd_step_m = v.getDouble("fd_step_m");
   return o;
 }
 
-DistanceFn esdfDistance(const FieldView& esdf) {
+DistanceFn esdfDistance(const FieldView& esdf, DistanceLookup lookup) {
+  if (lookup == DistanceLookup::Nearest) {
+    return [esdf](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
+      const float x = static_cast<float>(p.x()), y = static_cast<float>(p.y()),
+                  z = static_cast<float>(p.z());
+      if (grad) {
+        const float h = esdf.voxel_size_m;
+        *grad = Eigen::Vector3d(esdf.nearest(x + h, y, z) - esdf.nearest(x - h, y, z),
+                                esdf.nearest(x, y + h, z) - esdf.nearest(x, y - h, z),
+                                esdf.nearest(x, y, z + h) - esdf.nearest(x, y, z - h)) /
+                (2.0 * h);
+      }
+      return static_cast<double>(esdf.nearest(x, y, z));
+    };
+  }
   return [esdf](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
     const float x = static_cast<float>(p.x()), y = static_cast<float>(p.y()),
                 z = static_cast<float>(p.z());
-    float g[3];
-    esdf.gradient(x, y, z, g);
-    *grad = Eigen::Vector3d(g[0], g[1], g[2]);
+    if (grad) {
+      float g[3];
+      esdf.gradient(x, y, z, g);
+      *grad = Eigen::Vector3d(g[0], g[1], g[2]);
+    }
     return static_cast<double>(esdf.trilinear(x, y, z));
   };
 }
 
-ChompPlanner::ChompPlanner(const ChompOptions& options) : optimizer_(options) {}
+namespace {
+/// Options as the optimizer takes them: fd_step_m 0 means `voxel_m`.
+ChompOptions resolved(ChompOptions o, double voxel_m) {
+  if (o.fd_step_m == 0.0) o.fd_step_m = voxel_m;
+  return o;
+}
+}  // namespace
+
+// 0.2: any positive step, to validate the options now; plan() sets the map's voxel size.
+ChompPlanner::ChompPlanner(const ChompOptions& options)
+    : options_(options), optimizer_(resolved(options, 0.2)) {}
 
 PlanResult ChompPlanner::plan(const PlanningContext& ctx) {
   RMPB_CHECK(ctx.map != nullptr && ctx.checker != nullptr);
-  ChompOptions options = optimizer_.options();
+  const FieldView esdf = ctx.map->esdfView();
+  ChompOptions options = resolved(options_, esdf.voxel_size_m);
   options.robot_radius_m = ctx.sim.robot_radius_m;
   optimizer_.setOptions(options);
   optimizer_.initialize(ctx.start_m, ctx.goal_m);
-  const DistanceFn distance = esdfDistance(ctx.map->esdfView());
+  const DistanceFn distance = esdfDistance(esdf, options.lookup);
   const ChompSummary summary = optimizer_.optimize(distance);
 
   PlanResult result;
@@ -91,6 +164,7 @@ PlanResult ChompPlanner::plan(const PlanningContext& ctx) {
                   {"collision_check_s", check_s},
                   {"iterations_per_s",
                    summary.wall_time_s > 0 ? summary.iterations / summary.wall_time_s : 0.0}};
+  result.stats.update(iterationStats(summary));
   return result;
 }
 

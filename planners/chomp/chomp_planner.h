@@ -11,14 +11,17 @@
 namespace rmpbench {
 namespace chomp {
 
-/// Declares the chomp parameters (waypoints, w_smooth, ..., init, gradient) with SPEC §6 defaults.
+/// Declares the chomp parameters (preset, waypoints, w_smooth, ..., init, gradient, objective,
+/// stop_rule, solver, lookup, fd_step_m) with docs/method.md §6 defaults.
 void declareChompParams(ParamSchema& schema);
 /// Reads validated values back into options (robot_radius_m stays 0: it comes from the trial).
 ChompOptions chompOptionsFrom(const ParamValues& values);
 
-/// Distance callable on an ESDF view (metres): trilinear value and FieldView's central-difference
-/// gradient (one-voxel step). Outside the grid the field is clamped to its border (FieldView).
-DistanceFn esdfDistance(const FieldView& esdf);
+/// Distance callable on an ESDF view (metres). Trilinear: trilinear value and FieldView's
+/// central-difference gradient (one-voxel step). Nearest: the value of the voxel containing p
+/// (as the authors read theirs) and the central difference of the neighbour voxels. Outside the
+/// grid the field is clamped to its border (FieldView).
+DistanceFn esdfDistance(const FieldView& esdf, DistanceLookup lookup = DistanceLookup::Trilinear);
 
 /// CHOMP planner; keeps the optimizer (and its buffers) between trials.
 class ChompPlanner final : public Planner {
@@ -29,6 +32,7 @@ class ChompPlanner final : public Planner {
   PlanResult plan(const PlanningContext& ctx) override;
 
  private:
+  ChompOptions options_;  ///< as given (fd_step_m 0 = the map's voxel size)
   ChompOptimizer optimizer_;
 };
 

@@ -1,5 +1,6 @@
 add_executable(test_chomp
   test_chomp_optimizer.cpp
-  test_chomp_planner.cpp)
+  test_chomp_planner.cpp
+  test_chomp_reference.cpp)
 target_link_libraries(test_chomp PRIVATE rmpb_planners rmpb_test_main)
 gtest_discover_tests(test_chomp)

@@ -17,14 +17,14 @@ DistanceFn sphereDistance(const Eigen::Vector3d& center_m, double radius_m) {
   return [center_m, radius_m](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
     const Eigen::Vector3d r = p - center_m;
     const double norm = r.norm();
-    *grad = norm > 0 ? Eigen::Vector3d(r / norm) : Eigen::Vector3d::UnitX();
+    if (grad) *grad = norm > 0 ? Eigen::Vector3d(r / norm) : Eigen::Vector3d::UnitX();
     return norm - radius_m;
   };
 }
 
 DistanceFn emptyDistance() {
   return [](const Eigen::Vector3d&, Eigen::Vector3d* grad) {
-    grad->setZero();
+    if (grad) grad->setZero();
     return 100.0;
   };
 }

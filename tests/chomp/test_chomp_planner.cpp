@@ -42,10 +42,12 @@ void expectCollisionFree(const World& world, const PlanResult& r, double radius_
 
 TEST(ChompPlanner, RegisteredWithEveryParameter) {
   const PlannerType& type = PlannerRegistry::instance().get("chomp");
-  for (const char* name : {"waypoints", "w_smooth", "w_collision", "epsilon_m", "lambda",
-                           "max_iterations", "tolerance", "time_limit_s", "max_step_m", "init"})
+  for (const char* name : {"preset", "waypoints", "w_smooth", "w_collision", "epsilon_m", "lambda",
+                           "max_iterations", "tolerance", "time_limit_s", "max_step_m", "init",
+                           "gradient", "objective", "stop_rule", "solver", "lookup", "fd_step_m"})
     EXPECT_NE(type.schema.find(name), nullptr) << name;
-  EXPECT_EQ(type.schema.find("waypoints")->default_value, 200);
+  EXPECT_EQ(type.schema.find("preset")->default_value, "ours");
+  EXPECT_TRUE(type.schema.find("waypoints")->default_value.is_null());  // from the preset
   EXPECT_EQ(type.schema.find("max_iterations")->default_value, 250);
   EXPECT_EQ(type.schema.find("lambda")->default_value, 1000.0);
 }
