@@ -19,42 +19,26 @@ void declareChompParams(ParamSchema& s) {
   s.addDouble("epsilon_m", 0.1, 1e-9, 1e6, "clearance epsilon where the obstacle cost starts, m");
   s.addDouble("lambda", 1000.0, 1e-12, 1e12, "step 1/eta with eta = lambda * sqrt(iteration)");
   s.addInt("max_iterations", 250, 0, 100000000, "iteration cap (the swept CHOMP variant label)");
-  s.addDouble("tolerance", 1e-4, 0.0, 1.0, "converged when |dU| <= tolerance * |U|");
+  s.addDouble("tolerance", 1e-4, 0.0, 1.0, "convergence tolerance of stop_rule");
   s.addDouble("time_limit_s", 10.0, 1e-9, 1e9, "wall-time limit of the optimizer, s");
   s.addDouble("max_step_m", 0.0, 0.0, 1e6, "largest waypoint move per update, m; 0 = unlimited");
   s.addChoice("init", "straight", {"straight", "quintic"},
               "initial path: straight line, or the line with minimum-jerk (quintic) timing");
   s.addChoice("gradient", "functional", {"functional", "exact"},
               "obstacle gradient: Zucker's functional gradient, or the exact discrete one");
-  s.add({"objective",
-         ParamType::Choice,
-         unset,
-         0,
-         0,
-         {"ours", "reference"},
-         "cost and gradient: ours, or the authors' ((N-1)-scaled smoothness, potential gradient "
-         "by central differences); preset"});
-  s.add({"stop_rule",
-         ParamType::Choice,
-         unset,
-         0,
-         0,
-         {"relative", "reference"},
-         "convergence: |dU| < tolerance |U|, or the authors' |dU|/(U+1) from update 7; preset"});
-  s.add({"solver",
-         ParamType::Choice,
-         unset,
-         0,
-         0,
-         {"banded", "dense"},
-         "A^-1 by a tridiagonal Cholesky, or the authors' dense LDLT every update; preset"});
-  s.add({"lookup",
-         ParamType::Choice,
-         unset,
-         0,
-         0,
-         {"trilinear", "nearest"},
-         "ESDF lookup: trilinear between voxel centres, or the containing voxel; preset"});
+  auto preset_choice = [&](const char* name, std::vector<std::string> choices, const char* doc) {
+    s.add({name, ParamType::Choice, unset, 0, 0, std::move(choices), doc});
+  };
+  preset_choice("objective", {"ours", "reference"},
+                "cost and gradient: ours, or the authors' ((N-1)-scaled smoothness, potential "
+                "gradient by central differences); preset");
+  preset_choice("stop_rule", {"relative", "reference"},
+                "convergence: |dU| < tolerance |U|, or the authors' |dU|/(U+1) from update 7; "
+                "preset");
+  preset_choice("solver", {"banded", "dense"},
+                "A^-1 by a tridiagonal Cholesky, or the authors' dense LDLT every update; preset");
+  preset_choice("lookup", {"trilinear", "nearest"},
+                "ESDF lookup: trilinear between voxel centres, or the containing voxel; preset");
   s.addDouble("fd_step_m", 0.0, 0.0, 1e6,
               "central-difference step of the reference potential gradient, m; 0 = voxel size");
 }

@@ -288,6 +288,43 @@ TEST(ChompPreset, NearestLookupReadsTheContainingVoxel) {
   EXPECT_NE(trilinear(Eigen::Vector3d(1.51, 2.99, 3.6), nullptr), 111.0);
 }
 
+PlanResult planOn(const World& world, const std::vector<std::string>& overrides) {
+  MapOptions mo;
+  mo.voxel_size_m = 0.2;
+  mo.build_tsdf = false;
+  const VoxelMap map = buildMap(world, mo);
+  const AnalyticChecker checker(world);
+  const PlanningContext ctx = makePlanningContext(world, map, checker);
+  const PlannerType& type = PlannerRegistry::instance().get("chomp");
+  return type.make(chompValues(overrides))->plan(ctx);
+}
+
+TEST(ChompPreset, ReferenceIteratesWhereOursStopsEarly) {
+  // 25-obstacle reference worlds, 0.2 m voxels. Measured (seeds 0 and 7): ours converges after 2
+  // and 4 updates, the reference after 247 and 78 (dense and banded alike). Bounds: ours < 10,
+  // reference > 10, and the two reference solvers take the same number of updates.
+  for (uint64_t seed : {0u, 7u}) {
+    GeneratorConfig gc;
+    gc.obstacles = 25;
+    gc.seed = seed;
+    const World world = generateWorld(gc);
+    const PlanResult ours = planOn(world, {});
+    const PlanResult dense = planOn(world, {"preset=reference"});
+    const PlanResult banded = planOn(world, {"preset=reference", "solver=banded"});
+    EXPECT_LT(ours.steps, 10) << "seed " << seed;
+    EXPECT_GT(dense.steps, 10) << "seed " << seed;
+    EXPECT_EQ(banded.steps, dense.steps) << "seed " << seed;
+    EXPECT_EQ(ours.stats.at("solver"), "banded");
+    EXPECT_EQ(dense.stats.at("solver"), "dense");
+    for (const PlanResult* r : {&ours, &dense, &banded}) {
+      EXPECT_EQ(r->stats.at("iterations").get<int>(), r->steps);
+      EXPECT_GT(r->stats.at("iteration_time_median_s").get<double>(), 0.0);
+      EXPECT_LE(r->stats.at("iteration_time_total_s").get<double>(), r->planning_time_s);
+      EXPECT_EQ(r->stats.at("timers").at("chomp/iteration"), r->stats.at("iteration_time_total_s"));
+    }
+  }
+}
+
 }  // namespace
 }  // namespace chomp
 }  // namespace rmpbench
