@@ -1,7 +1,8 @@
-// CHOMP iteration rate at n = 200 waypoints on the trilinear ESDF of 0.2 m voxel maps:
-// an empty arena (walls only) and a cluttered reference world of 100 obstacles.
-// Each benchmark iteration runs a fixed number of CHOMP updates (tolerance 0, no convergence
-// stop); the counter `chomp_iterations_per_s` is the rate of updates on one core.
+// CHOMP iteration rate on the ESDF of 0.2 m voxel maps: an empty arena (walls only) and a
+// cluttered reference world of 100 obstacles, for preset ours (n = 200, trilinear, banded solve)
+// and preset reference (n = 198, nearest, the authors' objective) with the dense LDLT of every
+// update or the banded solve. Each benchmark iteration runs 250 CHOMP updates (tolerance 0, no
+// convergence stop); the counter `chomp_iterations_per_s` is the rate of updates on one core.
 #include <benchmark/benchmark.h>
 
 #include <memory>
@@ -36,16 +37,23 @@ const Scene& scene(int obstacles) {
   return *s;
 }
 
+/// Variant: 0 = preset ours, 1 = preset reference (dense), 2 = preset reference, solver banded.
+chomp::ChompOptions variant(int v) {
+  chomp::ChompOptions o = chomp::chompPreset(v == 0 ? "ours" : "reference");
+  if (v == 2) o.solver = chomp::Solver::Banded;
+  o.fd_step_m = 0.2;  // the voxel size, as the planner sets it
+  return o;
+}
+
 void BM_ChompIterations(benchmark::State& state) {
   const int obstacles = static_cast<int>(state.range(0));
-  const int waypoints = static_cast<int>(state.range(1));
   const Scene& sc = scene(obstacles);
-  chomp::ChompOptions o;
-  o.waypoints = waypoints;
+  chomp::ChompOptions o = variant(static_cast<int>(state.range(1)));
+  const int waypoints = o.waypoints;
   o.max_iterations = 250;
   o.tolerance = 0.0;  // always run the full cap
   chomp::ChompOptimizer opt(o);
-  const chomp::DistanceFn dist = chomp::esdfDistance(sc.map.esdfView());
+  const chomp::DistanceFn dist = chomp::esdfDistance(sc.map.esdfView(), o.lookup);
   int64_t updates = 0;
   double obstacle_cost = 0;
   for (auto _ : state) {
@@ -62,8 +70,8 @@ void BM_ChompIterations(benchmark::State& state) {
   state.counters["final_obstacle_cost"] = obstacle_cost;
 }
 BENCHMARK(BM_ChompIterations)
-    ->ArgNames({"obstacles", "waypoints"})
-    ->ArgsProduct({{0, 100}, {200}})
+    ->ArgNames({"obstacles", "variant"})  // variant 0 ours, 1 reference dense, 2 reference banded
+    ->ArgsProduct({{0, 100}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
