@@ -1,6 +1,6 @@
 #pragma once
-/// The "chomp" planner: CHOMP (chomp_optimizer.h) on the trilinear ESDF of the trial's voxel map,
-/// judged by the trial's collision checker.
+/// The "chomp" planner: CHOMP (chomp_optimizer.h) on the ESDF of the trial's voxel map (trilinear
+/// or nearest lookup), judged by the trial's collision checker.
 #include <memory>
 
 #include "chomp/chomp_optimizer.h"
