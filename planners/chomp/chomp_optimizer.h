@@ -1,7 +1,7 @@
 #pragma once
 /// CHOMP trajectory optimizer core (Zucker et al., IJRR 2013) for a point/sphere robot in R³,
 /// independent of maps and worlds: the obstacle term reads a distance+gradient callable, so tests
-/// can inject an analytic signed distance and the planner the trilinear ESDF.
+/// can inject an analytic signed distance and the planner its ESDF lookup.
 ///
 /// Conventions (one time unit per waypoint interval, i.e. Δt = 1, K unscaled):
 /// - ξ = (q_1..q_n) interior waypoints, q_0 = start and q_{n+1} = goal fixed.
@@ -11,9 +11,8 @@
 ///   arc-length integral in metres², independent of n); D = distance − robot_radius_m and
 ///   c(D) = −D + ε/2 (D < 0), (D − ε)²/(2ε) (0 ≤ D ≤ ε), 0 otherwise.
 /// - U = w_smooth·f_smooth + w_collision·f_obs. (docs/method.md §6 writes U = f_smooth + λ f_obs
-/// and uses λ
-///   for the step; here the two weights set the objective and λ only the step, as in rmp_dl's
-///   chomp.yml where both weights and λ appear.)
+///   and uses λ for the step; here the two weights set the objective and λ only the step, as in
+///   rmp_dl's chomp.yml where both weights and λ appear.)
 /// - Obstacle gradient, `functional` (default, Zucker eq. 10–12):
 ///   ∇f_obs(q_i) = ‖q̇_i‖ [(I − q̂̇q̂̇ᵀ) c'(D) ∇D − c κ_i], κ_i = ‖q̇_i‖⁻² (I − q̂̇q̂̇ᵀ) q̈_i with
 ///   q̈_i = q_{i+1} − 2q_i + q_{i−1}. It approximates the exact gradient of the discrete f_obs to
