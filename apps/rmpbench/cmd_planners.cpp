@@ -1,12 +1,50 @@
-// rmpbench planners: every planner type with its declared parameters.
+// rmpbench planners: every planner type, the simulation settings and the map block, with each
+// parameter's resolved default, unit, range and doc, and a table of every preset's values.
 #include <cstdio>
 #include <memory>
+#include <string>
 
 #include "commands.h"
+#include "rmpbench/core/param_archive.h"
+#include "rmpbench/map/voxel_map.h"
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/sim/sim_settings.h"
 
 namespace rmpbench::cli {
+
+namespace {
+
+/// A described value as printed: strings bare, numbers as JSON.
+std::string show(const nlohmann::json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
+
+void printParams(const nlohmann::json& params) {
+  for (const auto& p : params) {
+    std::string value = show(p["default"]);
+    if (p.contains("unit")) value += " " + p["unit"].get<std::string>();
+    std::string domain;
+    if (p.contains("range")) domain = p["range"].get<std::string>();
+    if (p.contains("choices"))
+      for (const auto& c : p["choices"]) domain += (domain.empty() ? "" : "|") + show(c);
+    std::printf("    %-20s %-7s %-14s %-22s %s\n", p["name"].get<std::string>().c_str(),
+                p["type"].get<std::string>().c_str(), value.c_str(), domain.c_str(),
+                p["doc"].get<std::string>().c_str());
+  }
+  for (const auto& p : params) {
+    if (!p.contains("presets")) continue;
+    const auto& presets = p["presets"];
+    std::printf("    values of each %s:\n      %-18s", p["name"].get<std::string>().c_str(), "");
+    for (const auto& name : p["choices"]) std::printf(" %-16s", name.get<std::string>().c_str());
+    std::printf("\n");
+    for (auto field = presets.begin()->begin(); field != presets.begin()->end(); ++field) {
+      std::printf("      %-18s", field.key().c_str());
+      for (const auto& name : p["choices"])
+        std::printf(" %-16s", show(presets[name.get<std::string>()][field.key()]).c_str());
+      std::printf("\n");
+    }
+  }
+}
+
+}  // namespace
 
 void addPlannersCommand(CLI::App& sub, Action& action) {
   auto json = std::make_shared<bool>(false);
@@ -17,25 +55,24 @@ void addPlannersCommand(CLI::App& sub, Action& action) {
       all.push_back({{"type", t.type}, {"doc", t.doc}, {"params", t.schema.describe()}});
     ParamSchema sim;
     declareSimParams(sim);
+    const nlohmann::json map = schemaOf(MapOptions{}).describe();
     if (*json) {
-      std::printf("%s\n",
-                  nlohmann::json{{"planners", all}, {"sim", sim.describe()}}.dump(2).c_str());
+      std::printf(
+          "%s\n",
+          nlohmann::json{{"planners", all}, {"sim", sim.describe()}, {"map", map}}.dump(2).c_str());
       return 0;
     }
-    auto print = [](const nlohmann::json& params) {
-      for (const auto& p : params)
-        std::printf("    %-20s %-7s default %-14s %s\n", p["name"].get<std::string>().c_str(),
-                    p["type"].get<std::string>().c_str(),
-                    p["default"].is_null() ? "(preset)" : p["default"].dump().c_str(),
-                    p["doc"].get<std::string>().c_str());
-    };
+    std::printf("    %-20s %-7s %-14s %-22s %s\n", "parameter", "type", "default", "range",
+                "doc");
     for (const auto& t : all) {
       std::printf("%s: %s\n", t["type"].get<std::string>().c_str(),
                   t["doc"].get<std::string>().c_str());
-      print(t["params"]);
+      printParams(t["params"]);
     }
     std::printf("sim (experiment \"sim\" block):\n");
-    print(sim.describe());
+    printParams(sim.describe());
+    std::printf("map (experiment \"map\" block):\n");
+    printParams(map);
     return 0;
   };
 }

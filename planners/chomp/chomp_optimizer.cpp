@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "chomp/chomp_params.h"
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/param_archive.h"
 #include "rmpbench/core/system.h"
 
 namespace rmpbench {
@@ -79,19 +81,7 @@ void TridiagonalCholesky::solveInPlace(Eigen::Matrix3Xd& x) const {
 ChompOptimizer::ChompOptimizer(const ChompOptions& options) { setOptions(options); }
 
 void ChompOptimizer::setOptions(const ChompOptions& o) {
-  requireRange(o.waypoints >= 1, "waypoints", o.waypoints, "must be >= 1");
-  requireRange(o.w_smooth >= 0.0 && std::isfinite(o.w_smooth), "w_smooth", o.w_smooth,
-               "must be finite and >= 0");
-  requireRange(o.w_collision >= 0.0 && std::isfinite(o.w_collision), "w_collision", o.w_collision,
-               "must be finite and >= 0");
-  requireRange(o.epsilon_m > 0.0 && std::isfinite(o.epsilon_m), "epsilon_m", o.epsilon_m,
-               "must be finite and > 0");
-  requireRange(o.lambda > 0.0 && std::isfinite(o.lambda), "lambda", o.lambda,
-               "must be finite and > 0");
-  requireRange(o.max_iterations >= 0, "max_iterations", o.max_iterations, "must be >= 0");
-  requireRange(o.tolerance >= 0.0, "tolerance", o.tolerance, "must be >= 0");
-  requireRange(o.time_limit_s > 0.0, "time_limit_s", o.time_limit_s, "must be > 0");
-  requireRange(o.max_step_m >= 0.0, "max_step_m", o.max_step_m, "must be >= 0 (0 = unlimited)");
+  validateParams(o, "chomp.");  // the declared ranges (chomp_params.h), as the schema
   requireRange(o.robot_radius_m >= 0.0, "robot_radius_m", o.robot_radius_m, "must be >= 0");
   const bool resized = o.waypoints != options_.waypoints || xi_.cols() != o.waypoints;
   options_ = o;

@@ -1,6 +1,8 @@
 #include "chomp/chomp_planner.h"
 
+#include "chomp/chomp_params.h"
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/param_archive.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/sim/collision.h"
@@ -8,37 +10,9 @@
 namespace rmpbench {
 namespace chomp {
 
-void declareChompParams(ParamSchema& s) {
-  s.addInt("waypoints", 200, 1, 100000, "interior waypoints n (start and goal fixed)");
-  s.addDouble("w_smooth", 0.1, 0.0, 1e12, "weight of f_smooth = 1/2 |K xi + e|^2 (unscaled K)");
-  s.addDouble("w_collision", 40.0, 0.0, 1e12, "weight of f_obs = sum c(D) |q'| (arc-length)");
-  s.addDouble("epsilon_m", 0.1, 1e-9, 1e6, "clearance epsilon where the obstacle cost starts, m");
-  s.addDouble("lambda", 1000.0, 1e-12, 1e12, "step 1/eta with eta = lambda * sqrt(iteration)");
-  s.addInt("max_iterations", 250, 0, 100000000, "iteration cap (the swept CHOMP variant label)");
-  s.addDouble("tolerance", 1e-4, 0.0, 1.0, "converged when |dU| <= tolerance * |U|");
-  s.addDouble("time_limit_s", 10.0, 1e-9, 1e9, "wall-time limit of the optimizer, s");
-  s.addDouble("max_step_m", 0.0, 0.0, 1e6, "largest waypoint move per update, m; 0 = unlimited");
-  s.addChoice("init", "straight", {"straight", "quintic"},
-              "initial path: straight line, or the line with minimum-jerk (quintic) timing");
-  s.addChoice("gradient", "functional", {"functional", "exact"},
-              "obstacle gradient: Zucker's functional gradient, or the exact discrete one");
-}
+void declareChompParams(ParamSchema& s) { declareParams(s, ChompOptions{}); }
 
-ChompOptions chompOptionsFrom(const ParamValues& v) {
-  ChompOptions o;
-  o.waypoints = static_cast<int>(v.getInt("waypoints"));
-  o.w_smooth = v.getDouble("w_smooth");
-  o.w_collision = v.getDouble("w_collision");
-  o.epsilon_m = v.getDouble("epsilon_m");
-  o.lambda = v.getDouble("lambda");
-  o.max_iterations = static_cast<int>(v.getInt("max_iterations"));
-  o.tolerance = v.getDouble("tolerance");
-  o.time_limit_s = v.getDouble("time_limit_s");
-  o.max_step_m = v.getDouble("max_step_m");
-  o.init = v.getString("init") == "quintic" ? InitKind::Quintic : InitKind::Straight;
-  o.gradient = v.getString("gradient") == "exact" ? GradientKind::Exact : GradientKind::Functional;
-  return o;
-}
+ChompOptions chompOptionsFrom(const ParamValues& v) { return paramsFrom<ChompOptions>(v); }
 
 DistanceFn esdfDistance(const FieldView& esdf) {
   return [esdf](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {

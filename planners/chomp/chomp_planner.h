@@ -11,7 +11,8 @@
 namespace rmpbench {
 namespace chomp {
 
-/// Declares the chomp parameters (waypoints, w_smooth, ..., init, gradient) with SPEC §6 defaults.
+/// Declares the chomp parameters (waypoints, w_smooth, ..., init, gradient; chomp_params.h) with
+/// the ChompOptions defaults (docs/method.md §6).
 void declareChompParams(ParamSchema& schema);
 /// Reads validated values back into options (robot_radius_m stays 0: it comes from the trial).
 ChompOptions chompOptionsFrom(const ParamValues& values);

@@ -2,6 +2,7 @@
 // signed) and its normalized gradient, combined with the goal attractor.
 #include <memory>
 
+#include "rmpbench/core/param_archive.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/policy/presets.h"
@@ -49,6 +50,16 @@ class EsdfPlanner final : public Planner {
   bool trilinear_;
 };
 
+/// esdf's own parameter (the policy ones are declared in presets.h).
+struct EsdfOptions {
+  bool trilinear = true;
+};
+template <class V>
+void visitParams(V& v, EsdfOptions& o) {
+  v.choice("lookup", o.trilinear, {{"nearest", false}, {"trilinear", true}},
+           "ESDF distance lookup (the gradient is always trilinear central differences)");
+}
+
 }  // namespace
 
 void registerEsdfPlanner(PlannerRegistry& registry) {
@@ -56,8 +67,7 @@ void registerEsdfPlanner(PlannerRegistry& registry) {
   t.type = "esdf";
   t.doc = "ESDF-gradient RMP baseline: one obstacle policy from the ESDF distance and gradient";
   declarePolicyParams(t.schema);
-  t.schema.addChoice("lookup", "trilinear", {"nearest", "trilinear"},
-                     "ESDF distance lookup (the gradient is always trilinear central differences)");
+  declareParams(t.schema, EsdfOptions{});
   t.make = [](const ParamValues& v) { return std::make_unique<EsdfPlanner>(v); };
   registry.add(std::move(t));
 }

@@ -25,6 +25,7 @@
 #include <utility>
 
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/param_archive.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/sim/collision.h"
@@ -140,24 +141,46 @@ class CheckerMotionValidator final : public ob::MotionValidator {
 
 enum class Algorithm { RRTConnect, RRTstar, InformedRRTstar, PRM };
 
-Algorithm parseAlgorithm(const std::string& name) {
-  if (name == "RRTConnect") return Algorithm::RRTConnect;
-  if (name == "RRTstar") return Algorithm::RRTstar;
-  if (name == "InformedRRTstar") return Algorithm::InformedRRTstar;
-  if (name == "PRM") return Algorithm::PRM;
-  throw InputError("algorithm: unknown value '" + name +
-                   "' (expected RRTConnect|RRTstar|InformedRRTstar|PRM)");
+/// The ompl planner's parameters, declared once (the algorithm list lives only here).
+struct OmplOptions {
+  Algorithm algorithm = Algorithm::RRTConnect;
+  double time_limit_s = 1.0;
+  bool simplify = false;
+  double range_m = 0.0;
+  double resolution = 0.01;
+};
+
+template <class V>
+void visitParams(V& v, OmplOptions& o) {
+  v.choice("algorithm", o.algorithm,
+           {{"RRTConnect", Algorithm::RRTConnect},
+            {"RRTstar", Algorithm::RRTstar},
+            {"InformedRRTstar", Algorithm::InformedRRTstar},
+            {"PRM", Algorithm::PRM}},
+           "OMPL planner. RRTConnect stops at its first solution (deterministic for a seed); "
+           "RRTstar, InformedRRTstar and PRM refine until time_limit_s");
+  v.field("time_limit_s", o.time_limit_s, Range{1e-3, 3600.0}, "s",
+          "wall-time budget of solve(), and separately of the simplifier");
+  v.flag("simplify", o.simplify, "shorten and smooth an exact solution with OMPL's PathSimplifier");
+  v.field("range_m", o.range_m, Range{0.0, 1e3}, "m",
+          "longest tree extension (RRT family; PRM ignores it); 0 = OMPL's default, 0.2 of the "
+          "space's maximum extent");
+  v.field("resolution", o.resolution, Range{1e-6, 1.0}, "",
+          "OMPL state-validity-checking resolution, a fraction of the space's maximum extent "
+          "(OMPL's default 0.01). Motions are checked exactly, so this only tunes OMPL internals "
+          "that count segments along a motion");
 }
 
 class OmplPlanner final : public Planner {
  public:
-  explicit OmplPlanner(const ParamValues& v)
-      : algorithm_name_(v.getString("algorithm")),
-        algorithm_(parseAlgorithm(algorithm_name_)),
-        time_limit_s_(v.getDouble("time_limit_s")),
-        simplify_(v.getBool("simplify")),
-        range_m_(v.getDouble("range_m")),
-        resolution_(v.getDouble("resolution")) {
+  explicit OmplPlanner(const ParamValues& v) : OmplPlanner(paramsFrom<OmplOptions>(v)) {}
+  explicit OmplPlanner(const OmplOptions& o)
+      : algorithm_name_(toJson(o).at("algorithm").get<std::string>()),
+        algorithm_(o.algorithm),
+        time_limit_s_(o.time_limit_s),
+        simplify_(o.simplify),
+        range_m_(o.range_m),
+        resolution_(o.resolution) {
     static std::once_flag quiet;  // OMPL's log level is process-wide
     std::call_once(quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); });
   }
@@ -303,20 +326,7 @@ void registerOmplPlanner(PlannerRegistry& registry) {
   t.doc =
       "OMPL 1.5 sampling-based planners in the free interior; states checked against the true "
       "world, motions exactly by the trial's collision checker";
-  t.schema.addChoice("algorithm", "RRTConnect", {"RRTConnect", "RRTstar", "InformedRRTstar", "PRM"},
-                     "OMPL planner. RRTConnect stops at its first solution (deterministic for a "
-                     "seed); RRTstar, InformedRRTstar and PRM refine until time_limit_s");
-  t.schema.addDouble("time_limit_s", 1.0, 1e-3, 3600.0,
-                     "wall-time budget of solve(), and separately of the simplifier");
-  t.schema.addBool("simplify", false,
-                   "shorten and smooth an exact solution with OMPL's PathSimplifier");
-  t.schema.addDouble("range_m", 0.0, 0.0, 1e3,
-                     "longest tree extension (RRT family; PRM ignores it); 0 = OMPL's default, "
-                     "0.2 of the space's maximum extent");
-  t.schema.addDouble("resolution", 0.01, 1e-6, 1.0,
-                     "OMPL state-validity-checking resolution, a fraction of the space's maximum "
-                     "extent (OMPL's default 0.01). Motions are checked exactly, so this only "
-                     "tunes OMPL internals that count segments along a motion");
+  declareParams(t.schema, OmplOptions{});
   t.make = [](const ParamValues& v) -> std::unique_ptr<Planner> {
     return std::make_unique<OmplPlanner>(v);
   };

@@ -2,6 +2,7 @@
 // ray, combined with the goal attractor and integrated in closed loop.
 #include <memory>
 
+#include "rmpbench/core/param_archive.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/policy/presets.h"
@@ -59,13 +60,22 @@ class RmpRayPlanner final : public Planner {
   double cpu_voxel_m_ = 0;
 };
 
+/// rmp-ray's own parameter (the policy and raycast ones are declared in presets.h, raycast.h).
+struct RmpRayOptions {
+  int rays = 1024;
+};
+template <class V>
+void visitParams(V& v, RmpRayOptions& o) {
+  v.field("rays", o.rays, Range{1, 1 << 24}, "", "number of Halton rays N (paper: n², n = 4…256)");
+}
+
 }  // namespace
 
 void registerRmpRayPlanner(PlannerRegistry& registry) {
   PlannerType t;
   t.type = "rmp-ray";
   t.doc = "raycasting RMP planner (paper): N Halton rays through the ESDF, one RMP per ray";
-  t.schema.addInt("rays", 1024, 1, 1 << 24, "number of Halton rays N (paper: n², n = 4…256)");
+  declareParams(t.schema, RmpRayOptions{});
   declarePolicyParams(t.schema);
   declareRaycastParams(t.schema);
   t.make = [](const ParamValues& v) { return std::make_unique<RmpRayPlanner>(v); };

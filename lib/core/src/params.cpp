@@ -1,9 +1,12 @@
 #include "rmpbench/core/params.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/param_archive.h"
 
 namespace rmpbench {
 
@@ -28,7 +31,50 @@ const char* typeName(ParamType t) {
   }
   return "?";
 }
+ParamType typeFromName(const std::string& s) {
+  for (ParamType t : {ParamType::Bool, ParamType::Int, ParamType::Double, ParamType::String,
+                      ParamType::Choice})
+    if (s == typeName(t)) return t;
+  throw InputError("type: unknown parameter type '" + s + "'");
+}
+std::string number(double x) {
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[32];
+  for (int precision = 6; precision <= 17; ++precision) {  // the shortest exact form
+    std::snprintf(buf, sizeof buf, "%.*g", precision, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
+std::string joinKey(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
 }  // namespace
+
+namespace param_detail {
+double floatForJson(float x) {
+  if (!std::isfinite(x)) return static_cast<double>(x);
+  char buf[32];
+  for (int precision = 6; precision < 9; ++precision) {
+    std::snprintf(buf, sizeof buf, "%.*g", precision, static_cast<double>(x));
+    const double d = std::strtod(buf, nullptr);
+    if (static_cast<float>(d) == x) return d;
+  }
+  return static_cast<double>(x);  // 9 digits always round-trip
+}
+}  // namespace param_detail
+
+std::string formatRange(const Range& r) {
+  // An infinite bound is never reached by a finite value: printed open.
+  return std::string(r.min_open || std::isinf(r.min) ? "(" : "[") + number(r.min) + ", " +
+         number(r.max) + (r.max_open || std::isinf(r.max) ? ")" : "]");
+}
+
+void checkInRange(const std::string& path, double x, const Range& r) {
+  if (!std::isfinite(x)) throw InputError(path + ": expected a finite number, got " + number(x));
+  if (!r.contains(x))
+    throw InputError(path + ": must be in " + formatRange(r) + ", got " + number(x));
+}
 
 bool ParamValues::isSet(const std::string& name) const {
   auto it = v_.find(name);
@@ -54,28 +100,74 @@ ParamSchema& ParamSchema::add(ParamDecl decl) {
 }
 ParamSchema& ParamSchema::addDouble(const std::string& name, nlohmann::json def, double min,
                                     double max, const std::string& doc) {
-  return add({name, ParamType::Double, std::move(def), min, max, {}, doc});
+  ParamDecl d;
+  d.name = name;
+  d.type = ParamType::Double;
+  d.default_value = std::move(def);
+  d.min = min;
+  d.max = max;
+  d.doc = doc;
+  return add(std::move(d));
 }
 ParamSchema& ParamSchema::addInt(const std::string& name, nlohmann::json def, long long min,
                                  long long max, const std::string& doc) {
-  return add({name,
-              ParamType::Int,
-              std::move(def),
-              static_cast<double>(min),
-              static_cast<double>(max),
-              {},
-              doc});
+  ParamDecl d;
+  d.name = name;
+  d.type = ParamType::Int;
+  d.default_value = std::move(def);
+  d.min = static_cast<double>(min);
+  d.max = static_cast<double>(max);
+  d.doc = doc;
+  return add(std::move(d));
 }
 ParamSchema& ParamSchema::addBool(const std::string& name, bool def, const std::string& doc) {
-  return add({name, ParamType::Bool, def, 0, 1, {}, doc});
+  ParamDecl d;
+  d.name = name;
+  d.type = ParamType::Bool;
+  d.default_value = def;
+  d.min = 0;
+  d.max = 1;
+  d.doc = doc;
+  return add(std::move(d));
 }
 ParamSchema& ParamSchema::addString(const std::string& name, nlohmann::json def,
                                     const std::string& doc) {
-  return add({name, ParamType::String, std::move(def), 0, 0, {}, doc});
+  ParamDecl d;
+  d.name = name;
+  d.type = ParamType::String;
+  d.default_value = std::move(def);
+  d.min = d.max = 0;
+  d.doc = doc;
+  return add(std::move(d));
 }
 ParamSchema& ParamSchema::addChoice(const std::string& name, const std::string& def,
                                     std::vector<std::string> choices, const std::string& doc) {
-  return add({name, ParamType::Choice, def, 0, 0, std::move(choices), doc});
+  ParamDecl d;
+  d.name = name;
+  d.type = ParamType::Choice;
+  d.default_value = def;
+  d.min = d.max = 0;
+  d.choices = std::move(choices);
+  d.doc = doc;
+  return add(std::move(d));
+}
+ParamSchema& ParamSchema::addPresets(const std::string& name, const std::string& def,
+                                     std::vector<std::pair<std::string, nlohmann::json>> presets,
+                                     const std::string& doc) {
+  ParamDecl d;
+  d.name = name;
+  d.type = ParamType::Choice;
+  d.default_value = def;
+  d.min = d.max = 0;
+  d.doc = doc;
+  d.presets = nlohmann::json::object();
+  for (auto& [preset, values] : presets) {
+    RMPB_CHECK(values.is_object() && !values.contains(name));
+    d.choices.push_back(preset);
+    d.presets[preset] = std::move(values);
+  }
+  RMPB_CHECK(d.presets.contains(def));
+  return add(std::move(d));
 }
 
 const ParamDecl* ParamSchema::find(const std::string& name) const {
@@ -88,15 +180,14 @@ nlohmann::json ParamSchema::check(const ParamDecl& d, const JsonIn& value) const
   switch (d.type) {
     case ParamType::Bool:
       return value.boolean();
-    case ParamType::Int:
-      return value.integer(static_cast<long long>(d.min), static_cast<long long>(d.max));
+    case ParamType::Int: {
+      const long long i = value.integer(-(1LL << 62), 1LL << 62);
+      checkInRange(value.path(), static_cast<double>(i), d.range());
+      return i;
+    }
     case ParamType::Double: {
       const double x = value.number();
-      if (x < d.min || x > d.max) {
-        std::ostringstream ss;
-        ss << "must be in [" << d.min << ", " << d.max << "], got " << x;
-        value.fail(ss.str());
-      }
+      checkInRange(value.path(), x, d.range());
       return x;
     }
     case ParamType::String:
@@ -113,9 +204,24 @@ nlohmann::json ParamSchema::check(const ParamDecl& d, const JsonIn& value) const
   return nullptr;
 }
 
+ParamValues ParamSchema::resolve(nlohmann::json given) const {
+  nlohmann::json out = given;
+  // Presets first: each chosen preset fills the parameters that were not given.
+  for (const auto& d : decls_) {
+    if (d.presets.is_null()) continue;
+    if (!out.contains(d.name)) out[d.name] = d.default_value;
+    const auto& set = d.presets.at(out[d.name].get<std::string>());
+    for (auto it = set.begin(); it != set.end(); ++it)
+      if (!out.contains(it.key()) && find(it.key()) != nullptr) out[it.key()] = it.value();
+  }
+  for (const auto& d : decls_)
+    if (!out.contains(d.name)) out[d.name] = d.default_value;
+  return ParamValues(std::move(out), std::move(given));
+}
+
 ParamValues ParamSchema::parse(const JsonIn& obj, const std::vector<std::string>& extra) const {
   if (!obj.value().is_object()) obj.fail("expected an object");
-  nlohmann::json out = nlohmann::json::object();
+  nlohmann::json given = nlohmann::json::object();
   for (auto it = obj.value().begin(); it != obj.value().end(); ++it) {
     const ParamDecl* d = find(it.key());
     if (d == nullptr) {
@@ -124,19 +230,17 @@ ParamValues ParamSchema::parse(const JsonIn& obj, const std::vector<std::string>
       if (skip) continue;
       std::string list;
       for (const auto& dd : decls_) list += (list.empty() ? "" : ", ") + dd.name;
-      throw InputError((obj.path().empty() ? "" : obj.path() + ".") + it.key() +
-                       ": unknown parameter (known: " + list + ")");
+      throw InputError(joinKey(obj.path(), it.key()) + ": unknown parameter (known: " + list +
+                       ")");
     }
-    out[d->name] = check(*d, obj.at(it.key().c_str()));
+    given[d->name] = check(*d, obj.at(it.key().c_str()));
   }
-  for (const auto& d : decls_)
-    if (!out.contains(d.name)) out[d.name] = d.default_value;
-  return ParamValues(std::move(out));
+  return resolve(std::move(given));
 }
 
 ParamValues ParamSchema::override(const ParamValues& base,
                                   const std::vector<std::string>& assignments) const {
-  nlohmann::json out = base.json();
+  nlohmann::json given = base.given();
   for (const auto& a : assignments) {
     const auto eq = a.find('=');
     if (eq == std::string::npos || eq == 0)
@@ -154,9 +258,9 @@ ParamValues ParamSchema::override(const ParamValues& base,
         throw InputError(name + ": cannot parse value '" + text + "' as " + typeName(d->type));
       }
     }
-    out[name] = check(*d, JsonIn(raw, name));
+    given[name] = check(*d, JsonIn(raw, name));
   }
-  return ParamValues(std::move(out));
+  return resolve(std::move(given));
 }
 
 nlohmann::json ParamSchema::describe() const {
@@ -165,13 +269,72 @@ nlohmann::json ParamSchema::describe() const {
     nlohmann::json j = {
         {"name", d.name}, {"type", typeName(d.type)}, {"default", d.default_value}, {"doc", d.doc}};
     if (d.type == ParamType::Int || d.type == ParamType::Double) {
-      j["min"] = d.min;
-      j["max"] = d.max;
+      // Infinite bounds are left out (JSON has no infinity).
+      if (std::isfinite(d.min)) j["min"] = d.min;
+      if (std::isfinite(d.max)) j["max"] = d.max;
+      if (d.min_open) j["min_exclusive"] = true;
+      if (d.max_open) j["max_exclusive"] = true;
+      j["range"] = formatRange(d.range());
     }
+    if (!d.unit.empty()) j["unit"] = d.unit;
     if (d.type == ParamType::Choice) j["choices"] = d.choices;
+    if (!d.presets.is_null()) j["presets"] = d.presets;
     arr.push_back(j);
   }
   return arr;
+}
+
+ParamSchema ParamSchema::fromDescription(const nlohmann::json& description) {
+  ParamSchema s;
+  const JsonIn arr(description, "");
+  for (size_t i = 0; i < arr.arraySize(); ++i) {
+    const JsonIn e = arr.at(i);
+    e.requireObject({"name", "type", "default", "doc", "min", "max", "min_exclusive",
+                     "max_exclusive", "range", "unit", "choices", "presets"});
+    ParamDecl d;
+    d.name = e.at("name").string();
+    d.type = typeFromName(e.at("type").string());
+    d.default_value = e.at("default").value();
+    d.doc = e.at("doc").string();
+    if (d.type == ParamType::Bool) {
+      d.min = 0;
+      d.max = 1;
+    } else if (d.type != ParamType::Int && d.type != ParamType::Double) {
+      d.min = d.max = 0;
+    }
+    if (e.has("min")) d.min = e.at("min").number();
+    if (e.has("max")) d.max = e.at("max").number();
+    if (e.has("min_exclusive")) d.min_open = e.at("min_exclusive").boolean();
+    if (e.has("max_exclusive")) d.max_open = e.at("max_exclusive").boolean();
+    if (e.has("unit")) d.unit = e.at("unit").string();
+    if (e.has("choices"))
+      for (size_t c = 0; c < e.at("choices").arraySize(); ++c)
+        d.choices.push_back(e.at("choices").at(c).string());
+    if (e.has("presets")) d.presets = e.at("presets").value();
+    s.add(std::move(d));
+  }
+  return s;
+}
+
+ParamRef findParam(const std::vector<ParamSection>& sections, const std::string& dotted) {
+  const auto dot = dotted.rfind('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == dotted.size())
+    throw InputError(dotted + ": expected section.parameter (e.g. sim.dt_s)");
+  const std::string section = dotted.substr(0, dot), name = dotted.substr(dot + 1);
+  std::string known;
+  for (const auto& s : sections) {
+    known += (known.empty() ? "" : ", ") + s.name;
+    if (s.name != section) continue;
+    RMPB_CHECK(s.schema != nullptr);
+    const ParamDecl* d = s.schema->find(name);
+    if (d == nullptr) {
+      std::string names;
+      for (const auto& dd : s.schema->decls()) names += (names.empty() ? "" : ", ") + dd.name;
+      throw InputError(dotted + ": unknown parameter of " + section + " (known: " + names + ")");
+    }
+    return ParamRef{section, s.schema, d};
+  }
+  throw InputError(dotted + ": unknown section '" + section + "' (known: " + known + ")");
 }
 
 }  // namespace rmpbench

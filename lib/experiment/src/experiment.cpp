@@ -5,6 +5,7 @@
 
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/json_check.h"
+#include "rmpbench/core/param_archive.h"
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/worlds/world_io.h"
 
@@ -82,16 +83,13 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
     if (root.has("name")) cfg.name = root.at("name").string();
     if (root.has("description")) (void)root.at("description").string();
     parseWorlds(root.at("world"), base_dir, cfg);
-    if (root.has("map")) {
-      const JsonIn m = root.at("map");
-      m.requireObject({"voxel_size", "tsdf_truncation_vox"});
-      if (m.has("voxel_size")) cfg.map.voxel_size_m = m.at("voxel_size").positive();
-      if (m.has("tsdf_truncation_vox"))
-        cfg.map.tsdf_truncation_vox = m.at("tsdf_truncation_vox").positive();
-    }
+    const nlohmann::json empty = nlohmann::json::object();
+    const ParamSchema map_schema = schemaOf(cfg.map);  // the "map" block (voxel_map.h)
+    const ParamValues map = map_schema.parse(root.has("map") ? root.at("map") : JsonIn(empty, "map"));
+    cfg.map = paramsFrom(map, cfg.map);
+    cfg.map_values = map.json();
     ParamSchema sim_schema;
     declareSimParams(sim_schema);
-    const nlohmann::json empty = nlohmann::json::object();
     const ParamValues sim =
         root.has("sim") ? sim_schema.parse(root.at("sim")) : sim_schema.parse(JsonIn(empty, "sim"));
     cfg.sim = simSettingsFrom(sim);

@@ -1,6 +1,7 @@
 #include "rmpbench/policy/presets.h"
 
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/param_archive.h"
 
 namespace rmpbench {
 
@@ -66,76 +67,27 @@ std::vector<std::string> policyPresetNames() {
 }
 
 void declarePolicyParams(ParamSchema& s, const std::string& default_preset) {
-  const nlohmann::json unset;  // null: take the preset's value
-  s.addChoice("preset", default_preset, policyPresetNames(),
-              "parameter preset; every field below overrides it");
-  s.addDouble("alpha", unset, 0, 1e6, "attractor gain α");
-  s.addDouble("beta", unset, 0, 1e6, "attractor damping β");
-  s.addDouble("c_attractor", unset, 1e-6, 1e3, "soft-normalization c of the attractor");
-  s.addDouble("c_obstacle", unset, 1e-6, 1e3, "soft-normalization c of the obstacle metric");
-  s.addDouble("eta_rep", unset, 0, 1e6, "obstacle repulsive gain η_rep");
-  s.addDouble("nu_rep_m", unset, 1e-6, 1e3, "obstacle repulsive length scale ν_rep (m)");
-  s.addDouble("eta_damp", unset, 0, 1e6, "obstacle damping gain η_damp");
-  s.addDouble("nu_damp_m", unset, 1e-6, 1e3, "obstacle damping length scale ν_damp (m)");
-  s.addDouble("eps_damp", unset, 1e-9, 1e3, "ε of the damping denominator");
-  s.addDouble("radius_m", unset, 1e-3, 100, "policy radius r (m); also the max ray length");
-  s.add({"metric",
-         ParamType::Choice,
-         unset,
-         0,
-         0,
-         {"damp", "full"},
-         "obstacle metric vector: damp = s(f_damp) (printed), full = s(f_rep+f_damp) (code)"});
-  s.add({"normalize_by_rays", ParamType::Bool, unset, 0, 1, {}, "divide each A_obs by N"});
-  s.addDouble("zero_threshold", unset, 0, 1, "ΣA entries all below this → zero policy");
+  std::vector<std::pair<std::string, nlohmann::json>> table;
+  for (const auto& p : presets()) table.emplace_back(p.name, toJson(p.params));
+  s.addPresets("preset", default_preset, std::move(table),
+               "parameter preset: gives every field below; a field given overrides it");
+  declareParams(s, policyPreset(default_preset));
 }
 
 PolicyParams policyParamsFrom(const ParamValues& v) {
-  PolicyParams p = policyPreset(v.getString("preset"));
-  auto setf = [&](const char* name, float& field) {
-    if (v.isSet(name)) field = static_cast<float>(v.getDouble(name));
-  };
-  setf("alpha", p.alpha);
-  setf("beta", p.beta);
-  setf("c_attractor", p.c_attractor);
-  setf("c_obstacle", p.c_obstacle);
-  setf("eta_rep", p.eta_rep);
-  setf("nu_rep_m", p.nu_rep_m);
-  setf("eta_damp", p.eta_damp);
-  setf("nu_damp_m", p.nu_damp_m);
-  setf("eps_damp", p.eps_damp);
-  setf("radius_m", p.radius_m);
-  if (v.isSet("metric"))
-    p.metric = v.getString("metric") == "damp" ? MetricKind::Damp : MetricKind::Full;
-  if (v.isSet("normalize_by_rays")) p.normalize_by_rays = v.getBool("normalize_by_rays");
-  if (v.isSet("zero_threshold")) p.zero_threshold = v.getDouble("zero_threshold");
-  return p;
+  const PolicyParams base = v.isSet("preset") ? policyPreset(v.getString("preset")) : PolicyParams{};
+  return paramsFrom(v, base);
 }
 
-void declareRaycastParams(ParamSchema& s) {
-  s.addChoice("lookup", "nearest", {"nearest", "trilinear"},
-              "ESDF lookup during sphere tracing (nvblox and the reference use nearest)");
-  s.addDouble("surface_eps_vox", 0.1, 0, 10, "hit when the field is below this (voxels)");
-  s.addDouble("min_step_vox", 0.1, 1e-4, 10, "sphere-tracing step floor (voxels)");
-  s.addInt("max_steps", 100, 1, 100000, "sphere-tracing steps; out of steps counts as a hit");
-}
+void declareRaycastParams(ParamSchema& s) { declareParams(s, RaycastSettings{}); }
 
 RaycastParams defaultRaycastParams(const PolicyParams& policy, double voxel_size_m) {
-  ParamSchema schema;
-  declareRaycastParams(schema);
-  const nlohmann::json none = nlohmann::json::object();
-  return raycastParamsFrom(schema.parse(JsonIn(none, "raycast")), policy, voxel_size_m);
+  return toRaycastParams(RaycastSettings{}, policy.radius_m, voxel_size_m);
 }
 
 RaycastParams raycastParamsFrom(const ParamValues& v, const PolicyParams& policy,
                                 double voxel_size_m) {
-  RaycastParams r;
-  r.max_length_m = policy.radius_m;
-  r.trilinear = v.getString("lookup") == "trilinear";
-  r.surface_eps_m = static_cast<float>(v.getDouble("surface_eps_vox") * voxel_size_m);
-  r.min_step_m = static_cast<float>(v.getDouble("min_step_vox") * voxel_size_m);
-  r.max_steps = static_cast<int>(v.getInt("max_steps"));
-  return r;
+  return toRaycastParams(paramsFrom<RaycastSettings>(v), policy.radius_m, voxel_size_m);
 }
 
 }  // namespace rmpbench

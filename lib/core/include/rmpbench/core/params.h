@@ -1,44 +1,68 @@
 #pragma once
-/// Parameters declared by name once (type, default, range, doc), then read from experiment JSON
-/// or CLI "key=value" strings, validated, and dumped into result files — one declaration feeds
-/// the CLI, experiment files, sweeps and logs.
+/// Parameters declared by name once (type, default, range, unit, doc), then read from experiment
+/// JSON or CLI "key=value" strings, validated, and dumped into result files — one declaration
+/// feeds the CLI, experiment files, sweeps and logs. Options structs declare their parameters
+/// with a visitor (declare.h); param_archive.h turns that into ParamDecls here.
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "rmpbench/core/declare.h"
 #include "rmpbench/core/json_check.h"
 
 namespace rmpbench {
 
 enum class ParamType { Bool, Int, Double, String, Choice };
 
-/// One declared parameter. A null default means "optional: unset unless given" (e.g. a preset
-/// field override).
+/// One declared parameter. A null default means "optional: unset unless given"; declarations
+/// made from a struct always have a value.
 struct ParamDecl {
   std::string name;
   ParamType type = ParamType::Double;
   nlohmann::json default_value;  ///< null = optional, no default
-  double min = -1e300;           ///< inclusive range for Int/Double
-  double max = 1e300;
+  double min = -std::numeric_limits<double>::infinity();  ///< range for Int/Double
+  double max = std::numeric_limits<double>::infinity();
   std::vector<std::string> choices;  ///< for Choice
   std::string doc;
+  bool min_open = false;  ///< min excluded
+  bool max_open = false;  ///< max excluded
+  std::string unit;       ///< "m", "s", "vox", ... or empty
+  /// For a preset choice: {preset name: {parameter: value, ...}}; parse() fills every parameter
+  /// that is not given from the chosen preset. Null for ordinary parameters.
+  nlohmann::json presets;
+
+  Range range() const { return Range{min, max, min_open, max_open}; }
 };
 
-/// Validated parameter values (every declared name present, possibly null if optional).
+/// Validated parameter values: every declared name present and resolved (a preset's values
+/// filled in), plus the subset that was given explicitly (so an override of the preset
+/// re-resolves).
 class ParamValues {
  public:
   ParamValues() = default;
-  explicit ParamValues(nlohmann::json values) : v_(std::move(values)) {}
+  /// Values taken as given (all of them explicit).
+  explicit ParamValues(nlohmann::json values) : v_(values), given_(std::move(values)) {}
+  ParamValues(nlohmann::json values, nlohmann::json given)
+      : v_(std::move(values)), given_(std::move(given)) {}
   bool isSet(const std::string& name) const;  ///< present and not null
   double getDouble(const std::string& name) const;
   long long getInt(const std::string& name) const;
   bool getBool(const std::string& name) const;
   std::string getString(const std::string& name) const;
   const nlohmann::json& json() const { return v_; }  ///< all values, for result files
+  const nlohmann::json& given() const { return given_; }  ///< the explicitly given subset
 
  private:
   nlohmann::json v_ = nlohmann::json::object();
+  nlohmann::json given_ = nlohmann::json::object();
 };
+
+/// "[0, 10]", "(0, inf]", ... as printed in range errors and `rmpbench planners`.
+std::string formatRange(const Range& range);
+/// InputError "PATH: must be in RANGE, got X" unless x is finite and inside the range: the one
+/// range check of schema parsing and of struct validation (validateParams).
+void checkInRange(const std::string& path, double x, const Range& range);
 
 /// The declared parameters of one component (a planner, the simulator, a map).
 class ParamSchema {
@@ -53,21 +77,48 @@ class ParamSchema {
   ParamSchema& addString(const std::string& name, nlohmann::json def, const std::string& doc);
   ParamSchema& addChoice(const std::string& name, const std::string& def,
                          std::vector<std::string> choices, const std::string& doc);
+  /// A preset choice: `presets` maps each preset name to a full value set ({param: value}) of
+  /// parameters declared in this schema (before or after); `def` is the default preset.
+  ParamSchema& addPresets(const std::string& name, const std::string& def,
+                          std::vector<std::pair<std::string, nlohmann::json>> presets,
+                          const std::string& doc);
 
   const std::vector<ParamDecl>& decls() const { return decls_; }
   const ParamDecl* find(const std::string& name) const;
 
   /// Reads an object: every key must be declared or listed in `extra_allowed` (which are skipped);
-  /// values are type- and range-checked with the JSON path in the error; defaults fill the rest.
+  /// values are type- and range-checked with the JSON path in the error; the chosen presets and
+  /// then the defaults fill the rest, so every value is resolved.
   ParamValues parse(const JsonIn& obj, const std::vector<std::string>& extra_allowed = {}) const;
-  /// Applies "name=value" overrides (CLI) on top of `base`; errors name the parameter.
+  /// Applies "name=value" overrides (CLI) on top of `base`; errors name the parameter. A new
+  /// preset re-resolves every parameter that was not given explicitly.
   ParamValues override(const ParamValues& base, const std::vector<std::string>& assignments) const;
-  /// Declarations as JSON (for `rmpbench planners --json` and docs).
+  /// Resolves explicitly given, already checked values: presets, then defaults.
+  ParamValues resolve(nlohmann::json given) const;
+  /// Declarations as JSON (for `rmpbench planners --json` and docs): name, type, default, range,
+  /// unit, doc, choices, presets.
   nlohmann::json describe() const;
+  /// The schema a describe() output describes (describe() of the result equals the input).
+  static ParamSchema fromDescription(const nlohmann::json& description);
 
  private:
   nlohmann::json check(const ParamDecl& d, const JsonIn& value) const;
   std::vector<ParamDecl> decls_;
 };
+
+/// A named group of parameters that dotted names address: "sim", "map", a planner type.
+struct ParamSection {
+  std::string name;
+  const ParamSchema* schema = nullptr;
+};
+/// Where a dotted name ("rmp-ray.eta_rep", "sim.dt_s", "map.voxel_size") is declared.
+struct ParamRef {
+  std::string section;
+  const ParamSchema* schema = nullptr;
+  const ParamDecl* decl = nullptr;
+};
+/// Finds the declaration of `dotted` (split at its last '.', so section names may contain dots);
+/// InputError naming the unknown section or parameter and what is known.
+ParamRef findParam(const std::vector<ParamSection>& sections, const std::string& dotted);
 
 }  // namespace rmpbench

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "rmpbench/core/declare.h"
 #include "rmpbench/map/field_view.h"
 #include "rmpbench/map/grid.h"
 #include "rmpbench/worlds/world.h"
@@ -18,6 +19,15 @@ struct MapOptions {
   int threads = 0;                   ///< 0 = all hardware threads
   bool build_tsdf = true;            ///< false leaves VoxelMap::tsdf_m empty
 };
+
+/// The declaration of the map options an experiment sets (its "map" block; the robot radius
+/// comes from the simulation settings, threads and the TSDF switch from the command).
+template <class V>
+void visitParams(V& v, MapOptions& o) {
+  v.field("voxel_size", o.voxel_size_m, Range::above(0), "m", "edge length of a cubic voxel");
+  v.field("tsdf_truncation_vox", o.tsdf_truncation_vox, Range::above(0), "vox",
+          "TSDF = clamp(ESDF, ±truncation·voxel)");
+}
 
 /// Wall time of each build stage, seconds (monotonic clock).
 struct MapTimings {

@@ -1,7 +1,8 @@
 #pragma once
-/// Sphere tracing through a voxel distance field (SPEC §4), shared by host and device. Tracing
+/// Sphere tracing through a voxel distance field (docs/method.md §4), shared by host and device. Tracing
 /// runs in grid coordinates (voxel units): the per-step cost is a multiply-add per axis, the
 /// bounds test and one load. The field value (metres) advances the ray parameter t (metres).
+#include "rmpbench/core/declare.h"
 #include "rmpbench/map/field_view.h"
 #include "rmpbench/policy/vec3.h"
 
@@ -14,6 +15,39 @@ struct RaycastParams {
   int max_steps = 100;          ///< a ray out of steps counts as a hit at its current length
   bool trilinear = false;       ///< nearest-voxel lookup (nvblox, reference) or trilinear
 };
+
+/// The declared raycast settings, in voxel units of the map they run on (RaycastParams holds
+/// them in metres for one voxel size: toRaycastParams).
+struct RaycastSettings {
+  bool trilinear = false;         ///< lookup: nearest voxel (nvblox, reference) or trilinear
+  double surface_eps_vox = 0.1;   ///< hit when the field is below this
+  double min_step_vox = 0.1;      ///< sphere-tracing step floor
+  int max_steps = 100;            ///< out of steps counts as a hit
+};
+
+/// The one declaration of the raycast parameters (rmp-ray planner, `rmpbench policy`).
+template <class V>
+void visitParams(V& v, RaycastSettings& r) {
+  v.choice("lookup", r.trilinear, {{"nearest", false}, {"trilinear", true}},
+           "ESDF lookup during sphere tracing (nvblox and the reference use nearest)");
+  v.field("surface_eps_vox", r.surface_eps_vox, Range{0, 10}, "vox",
+          "hit when the field is below this");
+  v.field("min_step_vox", r.min_step_vox, Range{1e-4, 10}, "vox", "sphere-tracing step floor");
+  v.field("max_steps", r.max_steps, Range{1, 100000}, "",
+          "sphere-tracing steps; out of steps counts as a hit");
+}
+
+/// The settings in metres for a map of voxel size `voxel_size_m`; rays end at max_length_m.
+inline RaycastParams toRaycastParams(const RaycastSettings& s, float max_length_m,
+                                     double voxel_size_m) {
+  RaycastParams r;
+  r.max_length_m = max_length_m;
+  r.trilinear = s.trilinear;
+  r.surface_eps_m = static_cast<float>(s.surface_eps_vox * voxel_size_m);
+  r.min_step_m = static_cast<float>(s.min_step_vox * voxel_size_m);
+  r.max_steps = s.max_steps;
+  return r;
+}
 
 /// A ray in grid coordinates: origin (voxel units) and direction scaled to voxels per metre.
 struct GridRay {

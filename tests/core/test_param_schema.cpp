@@ -1,0 +1,202 @@
+// ParamSchema: the printed description round-trips, errors name the JSON path, experiment files
+// parse to fully resolved values, and dotted names find their declaration.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "rmpbench/core/error.h"
+#include "rmpbench/core/param_archive.h"
+#include "rmpbench/experiment/experiment.h"
+#include "rmpbench/map/voxel_map.h"
+#include "rmpbench/planners/planner.h"
+#include "rmpbench/sim/sim_settings.h"
+
+namespace rmpbench {
+namespace {
+
+using nlohmann::json;
+
+ParamSchema simSchema() {
+  ParamSchema s;
+  declareSimParams(s);
+  return s;
+}
+
+/// Every schema a user can address: each planner type, "sim", "map".
+struct AllSchemas {
+  ParamSchema sim = simSchema();
+  ParamSchema map = schemaOf(MapOptions{});
+  std::vector<ParamSection> sections() const {
+    std::vector<ParamSection> out;
+    for (const auto& t : PlannerRegistry::instance().types()) out.push_back({t.type, &t.schema});
+    out.push_back({"sim", &sim});
+    out.push_back({"map", &map});
+    return out;
+  }
+};
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(ParamSchema, PrintedDescriptionRoundTrips) {
+  const AllSchemas all;
+  for (const ParamSection& s : all.sections()) {
+    // As `rmpbench planners --json` prints it, and read back.
+    const json printed = json::parse(s.schema->describe().dump(2));
+    const ParamSchema back = ParamSchema::fromDescription(printed);
+    EXPECT_EQ(back.describe(), s.schema->describe()) << s.name;
+    // The printed defaults, given explicitly, parse to the schema's own resolved defaults.
+    json defaults = json::object();
+    for (const auto& p : printed) {
+      ASSERT_FALSE(p.at("default").is_null()) << s.name << "." << p.at("name");
+      defaults[p.at("name").get<std::string>()] = p.at("default");
+    }
+    const json resolved = s.schema->parse(JsonIn(json::object(), s.name)).json();
+    EXPECT_EQ(s.schema->parse(JsonIn(defaults, s.name)).json(), resolved) << s.name;
+    EXPECT_EQ(back.parse(JsonIn(json::object(), s.name)).json(), resolved) << s.name;
+  }
+}
+
+TEST(ParamSchema, DescriptionCarriesUnitRangeAndPresets) {
+  const json d = PlannerRegistry::instance().get("rmp-ray").schema.describe();
+  const auto field = [&](const std::string& name) {
+    for (const auto& p : d)
+      if (p.at("name") == name) return p;
+    return json();
+  };
+  EXPECT_EQ(field("nu_rep_m").at("unit"), "m");
+  EXPECT_EQ(field("nu_rep_m").at("default"), 1.4);
+  EXPECT_EQ(field("rays").at("range"), "[1, 16777216]");
+  EXPECT_EQ(field("preset").at("presets").size(), 5u);
+  EXPECT_EQ(field("preset").at("presets").at("reference").at("nu_rep_m"), 1.2);
+  const json map = schemaOf(MapOptions{}).describe();
+  EXPECT_EQ(map.at(0).at("range"), "(0, inf)");
+  EXPECT_TRUE(map.at(0).at("min_exclusive").get<bool>());
+}
+
+TEST(ParamSchema, ErrorsNameThePath) {
+  const ParamSchema& rmp = PlannerRegistry::instance().get("rmp-ray").schema;
+  std::string e = errorOf([&] { rmp.parse(JsonIn(json{{"alhpa", 1}}, "planners[0]")); });
+  EXPECT_NE(e.find("planners[0].alhpa: unknown parameter"), std::string::npos) << e;
+  e = errorOf([&] { rmp.parse(JsonIn(json{{"rays", "many"}}, "planners[0]")); });
+  EXPECT_NE(e.find("planners[0].rays: expected an integer"), std::string::npos) << e;
+  e = errorOf([&] { rmp.parse(JsonIn(json{{"metric", 3}}, "planners[0]")); });
+  EXPECT_NE(e.find("planners[0].metric: expected a string"), std::string::npos) << e;
+  e = errorOf([&] { rmp.parse(JsonIn(json{{"rays", 0}}, "planners[0]")); });
+  EXPECT_NE(e.find("planners[0].rays: must be in [1, 16777216], got 0"), std::string::npos) << e;
+  const ParamSchema sim = simSchema();
+  for (double bad : {std::numeric_limits<double>::quiet_NaN(),
+                     std::numeric_limits<double>::infinity()}) {
+    e = errorOf([&] { sim.parse(JsonIn(json{{"dt_s", bad}}, "sim")); });
+    EXPECT_NE(e.find("sim.dt_s: expected a finite number"), std::string::npos) << e;
+  }
+  e = errorOf([&] { sim.override(sim.parse(JsonIn(json::object(), "sim")), {"dt_s=nan"}); });
+  EXPECT_NE(e.find("dt_s"), std::string::npos) << e;
+  e = errorOf([&] { sim.override(sim.parse(JsonIn(json::object(), "sim")), {"dt_s=20"}); });
+  EXPECT_NE(e.find("dt_s: must be in [1e-05, 10], got 20"), std::string::npos) << e;
+}
+
+TEST(ParamSchema, ExperimentErrorsNameThePath) {
+  const json base = {{"world", {{"obstacles", 10}, {"seeds", 1}}},
+                     {"planners", {{{"type", "rmp-ray"}}}}};
+  json doc = base;
+  doc["map"] = {{"voxle_size", 0.1}};
+  std::string e = errorOf([&] { parseExperiment(doc, "x.json"); });
+  EXPECT_NE(e.find("x.json: map.voxle_size: unknown parameter"), std::string::npos) << e;
+  doc["map"] = {{"voxel_size", 0}};
+  e = errorOf([&] { parseExperiment(doc, "x.json"); });
+  EXPECT_NE(e.find("map.voxel_size: must be in (0, inf]"), std::string::npos) << e;
+  doc = base;
+  doc["planners"][0]["eta_rep"] = std::numeric_limits<double>::quiet_NaN();
+  e = errorOf([&] { parseExperiment(doc, "x.json"); });
+  EXPECT_NE(e.find("planners[0].eta_rep: expected a finite number"), std::string::npos) << e;
+  doc = base;
+  doc["sim"] = {{"dt", 0.1}};
+  e = errorOf([&] { parseExperiment(doc, "x.json"); });
+  EXPECT_NE(e.find("sim.dt: unknown parameter"), std::string::npos) << e;
+}
+
+TEST(ParamSchema, EveryExperimentFileParsesFullyResolved) {
+  int files = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(RMPBENCH_SOURCE_DIR) + "/experiments")) {
+    if (entry.path().extension() != ".json") continue;
+    ++files;
+    const ExperimentConfig cfg = loadExperiment(entry.path().string());
+    const auto noNull = [&](const json& values, const std::string& what) {
+      ASSERT_TRUE(values.is_object()) << what;
+      for (auto it = values.begin(); it != values.end(); ++it)
+        EXPECT_FALSE(it.value().is_null()) << entry.path() << " " << what << "." << it.key();
+    };
+    noNull(cfg.sim_values, "sim");
+    noNull(cfg.map_values, "map");
+    EXPECT_EQ(cfg.map_values.at("voxel_size"), cfg.map.voxel_size_m);
+    for (const auto& p : cfg.planners) {
+      noNull(p.params.json(), p.name);
+      EXPECT_EQ(p.params.json().size(),
+                PlannerRegistry::instance().get(p.type).schema.decls().size())
+          << p.name;
+    }
+  }
+  EXPECT_GE(files, 4);
+}
+
+TEST(ParamSchema, RmpVsEsdfResolvesToItsPresets) {
+  const ExperimentConfig cfg =
+      loadExperiment(std::string(RMPBENCH_SOURCE_DIR) + "/experiments/rmp_vs_esdf.json");
+  for (const auto& p : cfg.planners) {
+    if (p.name == "rmp-32-reference") {
+      EXPECT_EQ(p.params.json().at("nu_rep_m"), 1.2);
+    }
+    if (p.name == "rmp-32-printed") {
+      EXPECT_EQ(p.params.json().at("metric"), "damp");
+    }
+    if (p.name == "rmp-8") {
+      EXPECT_EQ(p.params.json().at("rays"), 64);
+      EXPECT_EQ(p.params.json().at("eta_rep"), 88.0);
+      EXPECT_EQ(p.params.given(), (json{{"rays", 64}}));
+    }
+    if (p.name == "esdf") {
+      EXPECT_EQ(p.params.json().at("lookup"), "trilinear");
+    }
+  }
+  EXPECT_EQ(cfg.map_values.at("voxel_size"), 0.2);
+}
+
+TEST(ParamSchema, DottedNamesFindTheirDeclaration) {
+  const AllSchemas all;
+  const auto sections = all.sections();
+  ParamRef r = findParam(sections, "rmp-ray.eta_rep");
+  EXPECT_EQ(r.section, "rmp-ray");
+  EXPECT_EQ(r.decl->name, "eta_rep");
+  EXPECT_EQ(r.decl->default_value, 88.0);
+  EXPECT_EQ(r.schema, &PlannerRegistry::instance().get("rmp-ray").schema);
+  r = findParam(sections, "sim.dt_s");
+  EXPECT_EQ(r.decl->unit, "s");
+  EXPECT_EQ(r.schema, &all.sim);
+  EXPECT_EQ(findParam(sections, "map.voxel_size").decl->default_value, 0.2);
+  EXPECT_EQ(findParam(sections, "chomp.lambda").decl->default_value, 1000.0);
+  // Section names may contain dots: the parameter is what follows the last one.
+  const ParamSchema sim = simSchema();
+  const std::vector<ParamSection> dotted = {{"rmp.32", &sim}, {"rmp", &all.map}};
+  EXPECT_EQ(findParam(dotted, "rmp.32.dt_s").section, "rmp.32");
+  std::string e = errorOf([&] { findParam(sections, "sim.dt"); });
+  EXPECT_NE(e.find("sim.dt: unknown parameter of sim (known: integrator, dt_s"), std::string::npos)
+      << e;
+  e = errorOf([&] { findParam(sections, "rmp.eta_rep"); });
+  EXPECT_NE(e.find("unknown section 'rmp'"), std::string::npos) << e;
+  EXPECT_NE(e.find("rmp-ray"), std::string::npos) << e;
+  EXPECT_THROW(findParam(sections, "dt_s"), InputError);
+  EXPECT_THROW(findParam(sections, "sim."), InputError);
+}
+
+}  // namespace
+}  // namespace rmpbench
