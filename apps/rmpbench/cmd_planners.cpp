@@ -15,7 +15,9 @@ namespace rmpbench::cli {
 namespace {
 
 /// A described value as printed: strings bare, numbers as JSON.
-std::string show(const nlohmann::json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
+std::string show(const nlohmann::json& v) {
+  return v.is_string() ? v.get<std::string>() : v.dump();
+}
 
 void printParams(const nlohmann::json& params) {
   for (const auto& p : params) {
@@ -48,22 +50,41 @@ void printParams(const nlohmann::json& params) {
 
 void addPlannersCommand(CLI::App& sub, Action& action) {
   auto json = std::make_shared<bool>(false);
+  auto param = std::make_shared<std::string>();
   sub.add_flag("--json", *json, "print the declarations as JSON");
-  action = [json]() {
+  sub.add_option(
+      "--param", *param,
+      "print one declaration by dotted name (rmp-ray.eta_rep, sim.dt_s, map.voxel_size)");
+  action = [json, param]() {
     nlohmann::json all = nlohmann::json::array();
     for (const auto& t : PlannerRegistry::instance().types())
       all.push_back({{"type", t.type}, {"doc", t.doc}, {"params", t.schema.describe()}});
     ParamSchema sim;
     declareSimParams(sim);
-    const nlohmann::json map = schemaOf(MapOptions{}).describe();
+    const ParamSchema map_schema = schemaOf(MapOptions{});
+    const nlohmann::json map = map_schema.describe();
+    if (!param->empty()) {
+      std::vector<ParamSection> sections;
+      for (const auto& t : PlannerRegistry::instance().types())
+        sections.push_back({t.type, &t.schema});
+      sections.push_back({"sim", &sim});
+      sections.push_back({"map", &map_schema});
+      const ParamRef ref = findParam(sections, *param);
+      ParamSchema one;
+      one.add(*ref.decl);
+      if (*json)
+        std::printf("%s\n", one.describe().at(0).dump(2).c_str());
+      else
+        printParams(one.describe());
+      return 0;
+    }
     if (*json) {
       std::printf(
           "%s\n",
           nlohmann::json{{"planners", all}, {"sim", sim.describe()}, {"map", map}}.dump(2).c_str());
       return 0;
     }
-    std::printf("    %-20s %-7s %-14s %-22s %s\n", "parameter", "type", "default", "range",
-                "doc");
+    std::printf("    %-20s %-7s %-14s %-22s %s\n", "parameter", "type", "default", "range", "doc");
     for (const auto& t : all) {
       std::printf("%s: %s\n", t["type"].get<std::string>().c_str(),
                   t["doc"].get<std::string>().c_str());

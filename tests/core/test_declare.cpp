@@ -90,8 +90,8 @@ TEST(Declare, StructFieldsLandInTheirMembers) {
   EXPECT_EQ(m.voxel_size_m, 0.1);
   const RaycastSettings r = fromJson<RaycastSettings>({{"lookup", "trilinear"}}, "");
   EXPECT_TRUE(r.trilinear);
-  const RaycastParams rp = toRaycastParams(fromJson<RaycastSettings>({{"surface_eps_vox", 0.5}}),
-                                           2.f, 0.2);
+  const RaycastParams rp =
+      toRaycastParams(fromJson<RaycastSettings>({{"surface_eps_vox", 0.5}}), 2.f, 0.2);
   EXPECT_FLOAT_EQ(rp.surface_eps_m, 0.1f);
   EXPECT_FLOAT_EQ(rp.min_step_m, 0.02f);
   EXPECT_FLOAT_EQ(rp.max_length_m, 2.f);
@@ -186,8 +186,9 @@ TEST(Declare, ChompSchemaAndSetOptionsShareOneRangeSet) {
   for (const auto& d : schema.decls()) {
     if (d.type != ParamType::Int && d.type != ParamType::Double) continue;
     for (const Probe& p : probes(d)) {
-      const json inside = {{d.name, d.type == ParamType::Int ? json(static_cast<long long>(p.inside))
-                                                              : json(p.inside)}};
+      const json inside = {{d.name, d.type == ParamType::Int
+                                        ? json(static_cast<long long>(p.inside))
+                                        : json(p.inside)}};
       const json outside = {{d.name, d.type == ParamType::Int
                                          ? json(static_cast<long long>(p.outside))
                                          : json(p.outside)}};

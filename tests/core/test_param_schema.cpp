@@ -93,8 +93,8 @@ TEST(ParamSchema, ErrorsNameThePath) {
   e = errorOf([&] { rmp.parse(JsonIn(json{{"rays", 0}}, "planners[0]")); });
   EXPECT_NE(e.find("planners[0].rays: must be in [1, 16777216], got 0"), std::string::npos) << e;
   const ParamSchema sim = simSchema();
-  for (double bad : {std::numeric_limits<double>::quiet_NaN(),
-                     std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     e = errorOf([&] { sim.parse(JsonIn(json{{"dt_s", bad}}, "sim")); });
     EXPECT_NE(e.find("sim.dt_s: expected a finite number"), std::string::npos) << e;
   }
@@ -113,7 +113,7 @@ TEST(ParamSchema, ExperimentErrorsNameThePath) {
   EXPECT_NE(e.find("x.json: map.voxle_size: unknown parameter"), std::string::npos) << e;
   doc["map"] = {{"voxel_size", 0}};
   e = errorOf([&] { parseExperiment(doc, "x.json"); });
-  EXPECT_NE(e.find("map.voxel_size: must be in (0, inf]"), std::string::npos) << e;
+  EXPECT_NE(e.find("map.voxel_size: must be in (0, inf)"), std::string::npos) << e;
   doc = base;
   doc["planners"][0]["eta_rep"] = std::numeric_limits<double>::quiet_NaN();
   e = errorOf([&] { parseExperiment(doc, "x.json"); });

@@ -32,8 +32,8 @@ const char* typeName(ParamType t) {
   return "?";
 }
 ParamType typeFromName(const std::string& s) {
-  for (ParamType t : {ParamType::Bool, ParamType::Int, ParamType::Double, ParamType::String,
-                      ParamType::Choice})
+  for (ParamType t :
+       {ParamType::Bool, ParamType::Int, ParamType::Double, ParamType::String, ParamType::Choice})
     if (s == typeName(t)) return t;
   throw InputError("type: unknown parameter type '" + s + "'");
 }
@@ -230,8 +230,7 @@ ParamValues ParamSchema::parse(const JsonIn& obj, const std::vector<std::string>
       if (skip) continue;
       std::string list;
       for (const auto& dd : decls_) list += (list.empty() ? "" : ", ") + dd.name;
-      throw InputError(joinKey(obj.path(), it.key()) + ": unknown parameter (known: " + list +
-                       ")");
+      throw InputError(joinKey(obj.path(), it.key()) + ": unknown parameter (known: " + list + ")");
     }
     given[d->name] = check(*d, obj.at(it.key().c_str()));
   }

@@ -85,7 +85,8 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
     parseWorlds(root.at("world"), base_dir, cfg);
     const nlohmann::json empty = nlohmann::json::object();
     const ParamSchema map_schema = schemaOf(cfg.map);  // the "map" block (voxel_map.h)
-    const ParamValues map = map_schema.parse(root.has("map") ? root.at("map") : JsonIn(empty, "map"));
+    const ParamValues map =
+        map_schema.parse(root.has("map") ? root.at("map") : JsonIn(empty, "map"));
     cfg.map = paramsFrom(map, cfg.map);
     cfg.map_values = map.json();
     ParamSchema sim_schema;

@@ -75,7 +75,8 @@ void declarePolicyParams(ParamSchema& s, const std::string& default_preset) {
 }
 
 PolicyParams policyParamsFrom(const ParamValues& v) {
-  const PolicyParams base = v.isSet("preset") ? policyPreset(v.getString("preset")) : PolicyParams{};
+  const PolicyParams base =
+      v.isSet("preset") ? policyPreset(v.getString("preset")) : PolicyParams{};
   return paramsFrom(v, base);
 }
 

@@ -25,13 +25,11 @@ struct Range {
   bool max_open = false;  ///< max itself is outside the range
 
   /// (lo, hi]: strictly above lo (e.g. a length that must be > 0).
-  static constexpr Range above(double lo,
-                               double hi = std::numeric_limits<double>::infinity()) {
+  static constexpr Range above(double lo, double hi = std::numeric_limits<double>::infinity()) {
     return Range{lo, hi, true, false};
   }
   /// [lo, hi].
-  static constexpr Range atLeast(double lo,
-                                 double hi = std::numeric_limits<double>::infinity()) {
+  static constexpr Range atLeast(double lo, double hi = std::numeric_limits<double>::infinity()) {
     return Range{lo, hi, false, false};
   }
   /// The one range test used by schema parsing and struct validation alike (NaN is outside).

@@ -20,7 +20,7 @@ enum class ParamType { Bool, Int, Double, String, Choice };
 struct ParamDecl {
   std::string name;
   ParamType type = ParamType::Double;
-  nlohmann::json default_value;  ///< null = optional, no default
+  nlohmann::json default_value;                           ///< null = optional, no default
   double min = -std::numeric_limits<double>::infinity();  ///< range for Int/Double
   double max = std::numeric_limits<double>::infinity();
   std::vector<std::string> choices;  ///< for Choice
@@ -50,7 +50,7 @@ class ParamValues {
   long long getInt(const std::string& name) const;
   bool getBool(const std::string& name) const;
   std::string getString(const std::string& name) const;
-  const nlohmann::json& json() const { return v_; }  ///< all values, for result files
+  const nlohmann::json& json() const { return v_; }       ///< all values, for result files
   const nlohmann::json& given() const { return given_; }  ///< the explicitly given subset
 
  private:

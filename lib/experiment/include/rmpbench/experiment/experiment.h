@@ -32,7 +32,7 @@ struct ExperimentConfig {
   GeneratorConfig generator;      ///< base config for generated worlds
   std::vector<WorldSpec> worlds;  ///< every world, in a fixed order
   MapOptions map;
-  nlohmann::json map_values;     ///< the "map" parameters, resolved, for result files
+  nlohmann::json map_values;  ///< the "map" parameters, resolved, for result files
   SimSettings sim;
   nlohmann::json sim_values;     ///< the sim parameters as declared, for result files
   std::string checker = "auto";  ///< collision judge: auto | analytic | fcl

@@ -1,7 +1,7 @@
 #pragma once
-/// Sphere tracing through a voxel distance field (docs/method.md §4), shared by host and device. Tracing
-/// runs in grid coordinates (voxel units): the per-step cost is a multiply-add per axis, the
-/// bounds test and one load. The field value (metres) advances the ray parameter t (metres).
+/// Sphere tracing through a voxel distance field (docs/method.md §4), shared by host and device.
+/// Tracing runs in grid coordinates (voxel units): the per-step cost is a multiply-add per axis,
+/// the bounds test and one load. The field value (metres) advances the ray parameter t (metres).
 #include "rmpbench/core/declare.h"
 #include "rmpbench/map/field_view.h"
 #include "rmpbench/policy/vec3.h"
@@ -19,10 +19,10 @@ struct RaycastParams {
 /// The declared raycast settings, in voxel units of the map they run on (RaycastParams holds
 /// them in metres for one voxel size: toRaycastParams).
 struct RaycastSettings {
-  bool trilinear = false;         ///< lookup: nearest voxel (nvblox, reference) or trilinear
-  double surface_eps_vox = 0.1;   ///< hit when the field is below this
-  double min_step_vox = 0.1;      ///< sphere-tracing step floor
-  int max_steps = 100;            ///< out of steps counts as a hit
+  bool trilinear = false;        ///< lookup: nearest voxel (nvblox, reference) or trilinear
+  double surface_eps_vox = 0.1;  ///< hit when the field is below this
+  double min_step_vox = 0.1;     ///< sphere-tracing step floor
+  int max_steps = 100;           ///< out of steps counts as a hit
 };
 
 /// The one declaration of the raycast parameters (rmp-ray planner, `rmpbench policy`).
