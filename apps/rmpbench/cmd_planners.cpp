@@ -46,16 +46,49 @@ void printParams(const nlohmann::json& params) {
   }
 }
 
+/// The parameters as a Markdown table (for docs), then the preset table if any.
+void printMarkdown(const std::string& title, const nlohmann::json& params) {
+  std::printf(
+      "\n### %s\n\n| parameter | type | default | unit | range | doc |\n"
+      "|---|---|---|---|---|---|\n",
+      title.c_str());
+  for (const auto& p : params) {
+    std::string domain = p.value("range", "");
+    if (p.contains("choices"))
+      for (const auto& c : p["choices"]) domain += (domain.empty() ? "" : " \\| ") + show(c);
+    std::printf("| `%s` | %s | %s | %s | %s | %s |\n", p["name"].get<std::string>().c_str(),
+                p["type"].get<std::string>().c_str(), show(p["default"]).c_str(),
+                p.value("unit", "").c_str(), domain.c_str(), p["doc"].get<std::string>().c_str());
+  }
+  for (const auto& p : params) {
+    if (!p.contains("presets")) continue;
+    const auto& presets = p["presets"];
+    std::printf("\n| %s |", p["name"].get<std::string>().c_str());
+    for (const auto& name : p["choices"]) std::printf(" `%s` |", name.get<std::string>().c_str());
+    std::printf("\n|---|");
+    for (size_t i = 0; i < p["choices"].size(); ++i) std::printf("---|");
+    std::printf("\n");
+    for (auto field = presets.begin()->begin(); field != presets.begin()->end(); ++field) {
+      std::printf("| `%s` |", field.key().c_str());
+      for (const auto& name : p["choices"])
+        std::printf(" %s |", show(presets[name.get<std::string>()][field.key()]).c_str());
+      std::printf("\n");
+    }
+  }
+}
+
 }  // namespace
 
 void addPlannersCommand(CLI::App& sub, Action& action) {
   auto json = std::make_shared<bool>(false);
   auto param = std::make_shared<std::string>();
+  auto markdown = std::make_shared<bool>(false);
   sub.add_flag("--json", *json, "print the declarations as JSON");
+  sub.add_flag("--markdown", *markdown, "print the declarations as Markdown tables (docs)");
   sub.add_option(
       "--param", *param,
       "print one declaration by dotted name (rmp-ray.eta_rep, sim.dt_s, map.voxel_size)");
-  action = [json, param]() {
+  action = [json, param, markdown]() {
     nlohmann::json all = nlohmann::json::array();
     for (const auto& t : PlannerRegistry::instance().types())
       all.push_back({{"type", t.type}, {"doc", t.doc}, {"params", t.schema.describe()}});
@@ -82,6 +115,14 @@ void addPlannersCommand(CLI::App& sub, Action& action) {
       std::printf(
           "%s\n",
           nlohmann::json{{"planners", all}, {"sim", sim.describe()}, {"map", map}}.dump(2).c_str());
+      return 0;
+    }
+    if (*markdown) {
+      for (const auto& t : all)
+        printMarkdown("`" + t["type"].get<std::string>() + "`: " + t["doc"].get<std::string>(),
+                      t["params"]);
+      printMarkdown("`sim` (experiment \"sim\" block)", sim.describe());
+      printMarkdown("`map` (experiment \"map\" block)", map);
       return 0;
     }
     std::printf("    %-20s %-7s %-14s %-22s %s\n", "parameter", "type", "default", "range", "doc");
