@@ -1,6 +1,8 @@
 #include "chomp/chomp_planner.h"
 
+#include "chomp/chomp_params.h"
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/param_archive.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/sim/collision.h"
@@ -9,65 +11,17 @@ namespace rmpbench {
 namespace chomp {
 
 void declareChompParams(ParamSchema& s) {
-  const nlohmann::json unset;  // null: the preset's value
-  s.addChoice("preset", "ours", {"ours", "reference"},
-              "ours, or reference (the paper authors' optimizer); sets the fields marked preset");
-  s.addInt("waypoints", unset, 1, 100000,
-           "interior waypoints n (start and goal fixed); preset: ours 200, reference 198");
-  s.addDouble("w_smooth", 0.1, 0.0, 1e12, "weight of f_smooth = 1/2 |K xi + e|^2 (unscaled K)");
-  s.addDouble("w_collision", 40.0, 0.0, 1e12, "weight of f_obs = sum c(D) |q'| (arc-length)");
-  s.addDouble("epsilon_m", 0.1, 1e-9, 1e6, "clearance epsilon where the obstacle cost starts, m");
-  s.addDouble("lambda", 1000.0, 1e-12, 1e12, "step 1/eta with eta = lambda * sqrt(iteration)");
-  s.addInt("max_iterations", 250, 0, 100000000, "iteration cap (the swept CHOMP variant label)");
-  s.addDouble("tolerance", 1e-4, 0.0, 1.0, "convergence tolerance of stop_rule");
-  s.addDouble("time_limit_s", 10.0, 1e-9, 1e9, "wall-time limit of the optimizer, s");
-  s.addDouble("max_step_m", 0.0, 0.0, 1e6, "largest waypoint move per update, m; 0 = unlimited");
-  s.addChoice("init", "straight", {"straight", "quintic"},
-              "initial path: straight line, or the line with minimum-jerk (quintic) timing");
-  s.addChoice("gradient", "functional", {"functional", "exact"},
-              "obstacle gradient: Zucker's functional gradient, or the exact discrete one");
-  auto preset_choice = [&](const char* name, std::vector<std::string> choices, const char* doc) {
-    s.add({name, ParamType::Choice, unset, 0, 0, std::move(choices), doc});
-  };
-  preset_choice("objective", {"ours", "reference"},
-                "cost and gradient: ours, or the authors' ((N-1)-scaled smoothness, potential "
-                "gradient by central differences); preset");
-  preset_choice("stop_rule", {"relative", "reference"},
-                "convergence: |dU| < tolerance |U|, or the authors' |dU|/(U+1) from update 7; "
-                "preset");
-  preset_choice("solver", {"banded", "dense"},
-                "A^-1 by a tridiagonal Cholesky, or the authors' dense LDLT every update; preset");
-  preset_choice("lookup", {"trilinear", "nearest"},
-                "ESDF lookup: trilinear between voxel centres, or the containing voxel; preset");
-  s.addDouble("fd_step_m", 0.0, 0.0, 1e6,
-              "central-difference step of the reference potential gradient, m; 0 = voxel size");
+  std::vector<std::pair<std::string, nlohmann::json>> table;
+  for (const char* name : {"ours", "reference"}) table.emplace_back(name, toJson(chompPreset(name)));
+  s.addPresets("preset", "ours", std::move(table),
+               "ours, or reference (the paper authors' optimizer): gives every field below; a "
+               "field given overrides it");
+  declareParams(s, chompPreset("ours"));
 }
 
 ChompOptions chompOptionsFrom(const ParamValues& v) {
-  ChompOptions o = chompPreset(v.getString("preset"));
-  if (v.isSet("waypoints")) o.waypoints = static_cast<int>(v.getInt("waypoints"));
-  o.w_smooth = v.getDouble("w_smooth");
-  o.w_collision = v.getDouble("w_collision");
-  o.epsilon_m = v.getDouble("epsilon_m");
-  o.lambda = v.getDouble("lambda");
-  o.max_iterations = static_cast<int>(v.getInt("max_iterations"));
-  o.tolerance = v.getDouble("tolerance");
-  o.time_limit_s = v.getDouble("time_limit_s");
-  o.max_step_m = v.getDouble("max_step_m");
-  o.init = v.getString("init") == "quintic" ? InitKind::Quintic : InitKind::Straight;
-  o.gradient = v.getString("gradient") == "exact" ? GradientKind::Exact : GradientKind::Functional;
-  if (v.isSet("objective"))
-    o.objective = v.getString("objective") == "reference" ? Objective::Reference : Objective::Ours;
-  if (v.isSet("stop_rule"))
-    o.stop_rule =
-        v.getString("stop_rule") == "reference" ? StopRule::Reference : StopRule::Relative;
-  if (v.isSet("solver"))
-    o.solver = v.getString("solver") == "dense" ? Solver::Dense : Solver::Banded;
-  if (v.isSet("lookup"))
-    o.lookup =
-        v.getString("lookup") == "nearest" ? DistanceLookup::Nearest : DistanceLookup::Trilinear;
-  o.fd_step_m = v.getDouble("fd_step_m");
-  return o;
+  const ChompOptions base = v.isSet("preset") ? chompPreset(v.getString("preset")) : ChompOptions{};
+  return paramsFrom(v, base);
 }
 
 DistanceFn esdfDistance(const FieldView& esdf, DistanceLookup lookup) {

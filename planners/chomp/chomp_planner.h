@@ -11,8 +11,8 @@
 namespace rmpbench {
 namespace chomp {
 
-/// Declares the chomp parameters (preset, waypoints, w_smooth, ..., init, gradient, objective,
-/// stop_rule, solver, lookup, fd_step_m) with docs/method.md §6 defaults.
+/// Declares the chomp parameters (preset, then every ChompOptions field of chomp_params.h) with
+/// the `ours` preset's values as defaults (docs/method.md §6).
 void declareChompParams(ParamSchema& schema);
 /// Reads validated values back into options (robot_radius_m stays 0: it comes from the trial).
 ChompOptions chompOptionsFrom(const ParamValues& values);
