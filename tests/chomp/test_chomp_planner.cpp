@@ -47,7 +47,7 @@ TEST(ChompPlanner, RegisteredWithEveryParameter) {
                            "gradient", "objective", "stop_rule", "solver", "lookup", "fd_step_m"})
     EXPECT_NE(type.schema.find(name), nullptr) << name;
   EXPECT_EQ(type.schema.find("preset")->default_value, "ours");
-  EXPECT_TRUE(type.schema.find("waypoints")->default_value.is_null());  // from the preset
+  EXPECT_EQ(type.schema.find("waypoints")->default_value, 200);  // the `ours` preset value
   EXPECT_EQ(type.schema.find("max_iterations")->default_value, 250);
   EXPECT_EQ(type.schema.find("lambda")->default_value, 1000.0);
 }
