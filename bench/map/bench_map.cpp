@@ -1,6 +1,9 @@
 // Map build costs over the paper's 10.4 m arena: the signed EDT and occupancy, per voxel.
 // Occupancy comes from the reference world generator (100 obstacles, seed 0), so run lengths and
 // envelope sizes are realistic. Args: voxels per axis (52, 104, 208 = 0.2, 0.1, 0.05 m), threads.
+// BM_BuildMap: the whole build (occupancy + signed ESDF, no TSDF) on one thread, over reference
+// worlds of 100 and 200 obstacles (seed 0), the figure of issue 13 (52³, ≤ 2 ms on one core);
+// time it with cpu_time on a shared machine (taskset -c 1; min of repetitions).
 // Counters: per_voxel = wall time per voxel; cpu_ns_per_voxel = process CPU time (all threads) per
 // voxel, which stays meaningful on a shared, loaded machine (wall ≈ cpu / threads when idle).
 #include <benchmark/benchmark.h>
@@ -15,15 +18,17 @@
 namespace rmpbench {
 namespace {
 
-const World& referenceWorld() {
-  static const World w = [] {
+const World& referenceWorld(int obstacles = 100) {
+  static std::map<int, World> cache;
+  auto it = cache.find(obstacles);
+  if (it == cache.end()) {
     GeneratorConfig c;
     c.kind = "reference";
-    c.obstacles = 100;
+    c.obstacles = obstacles;
     c.seed = 0;
-    return generateWorld(c);
-  }();
-  return w;
+    it = cache.emplace(obstacles, generateWorld(c)).first;
+  }
+  return it->second;
 }
 
 GridSpec arenaGrid(int n) { return GridSpec::covering(referenceWorld().bounds, 10.4 / n); }
@@ -96,6 +101,30 @@ BENCHMARK(BM_Occupancy)
     ->ArgsProduct({{52, 104, 208}, {1, 2}})
     ->ArgNames({"n", "threads"})
     ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+
+void BM_BuildMap(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const World& w = referenceWorld(static_cast<int>(state.range(1)));
+  MapOptions o;
+  o.voxel_size_m = 10.4 / n;
+  o.threads = 1;
+  o.build_tsdf = false;
+  w.isOccupied(w.start_m);  // the world's own query cache is built once, outside the timing
+  MapTimings t, sum;
+  for (auto _ : state) {
+    const VoxelMap m = buildMap(w, o, &t);
+    benchmark::DoNotOptimize(m.esdf_m.data());
+    sum.occupancy_s += t.occupancy_s;
+    sum.esdf_s += t.esdf_s;
+  }
+  const double it = static_cast<double>(state.iterations());
+  state.counters["occupancy_ms"] = sum.occupancy_s / it * 1e3;
+  state.counters["esdf_ms"] = sum.esdf_s / it * 1e3;
+}
+BENCHMARK(BM_BuildMap)
+    ->ArgsProduct({{52, 104}, {100, 200}})
+    ->ArgNames({"n", "obstacles"})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
