@@ -3,6 +3,7 @@ add_library(rmpb_map
   src/grid.cpp
   src/edt.cpp
   src/npy.cpp
+  src/occupancy.cpp
   src/voxel_map.cpp)
 target_include_directories(rmpb_map PUBLIC include)
 target_link_libraries(rmpb_map PUBLIC rmpb_worlds rmpb_core Threads::Threads PRIVATE rmpb_options)

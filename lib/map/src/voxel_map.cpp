@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
-#include <thread>
 
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
@@ -19,10 +18,6 @@ void requireFinite(double v, const char* field, bool allow_zero_or_more) {
        << ")";
     throw InputError(ss.str());
   }
-}
-
-int resolveThreads(int threads) {
-  return threads > 0 ? threads : static_cast<int>(hardwareThreads());
 }
 
 }  // namespace
@@ -64,29 +59,6 @@ FieldView VoxelMap::esdfView() const {
 
 FieldView VoxelMap::tsdfView() const {
   return makeFieldView(grid, tsdf_m.empty() ? nullptr : tsdf_m.data());
-}
-
-void computeOccupancy(const World& world, const GridSpec& grid, double robot_radius_m, int threads,
-                      std::vector<uint8_t>& occupied) {
-  requireFinite(robot_radius_m, "robot_radius_m", true);
-  occupied.assign(grid.count(), 0);
-  threads = std::max(1, std::min(resolveThreads(threads), grid.nx));
-  // Each thread owns a contiguous range of i-slabs: results never depend on the thread count.
-  auto work = [&](int i0, int i1) {
-    for (int i = i0; i < i1; ++i)
-      for (int j = 0; j < grid.ny; ++j)
-        for (int k = 0; k < grid.nz; ++k) {
-          const Eigen::Vector3d p = grid.center(i, j, k);
-          bool occ = world.isOccupied(p);
-          if (!occ && robot_radius_m > 0.0) occ = world.signedDistance(p) <= robot_radius_m;
-          occupied[grid.index(i, j, k)] = occ ? 1 : 0;
-        }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t)
-    pool.emplace_back(work, grid.nx * t / threads, grid.nx * (t + 1) / threads);
-  work(0, grid.nx / threads);
-  for (auto& th : pool) th.join();
 }
 
 VoxelMap buildMap(const World& world, const MapOptions& options, MapTimings* timings) {

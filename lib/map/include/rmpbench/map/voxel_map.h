@@ -52,9 +52,15 @@ FieldView makeFieldView(const GridSpec& grid, const float* data);
 /// (ResourceError if the grid does not fit), validates options (InputError naming the field).
 VoxelMap buildMap(const World& world, const MapOptions& options, MapTimings* timings = nullptr);
 
-/// Occupancy of voxel centres (exact CSG inside test, inflated by robot_radius_m), multi-threaded.
+/// Occupancy of voxel centres (exact CSG inside test, inflated by robot_radius_m), multi-threaded:
+/// World::isOccupied (or signedDistance <= robot_radius_m) at every centre, bit for bit, computed
+/// by rasterizing each obstacle over its own bounding box.
 void computeOccupancy(const World& world, const GridSpec& grid, double robot_radius_m, int threads,
                       std::vector<uint8_t>& occupied);
+/// The same occupancy by the per-voxel World queries (the reference computeOccupancy is tested
+/// against; slow: every centre asks the world).
+void computeOccupancyReference(const World& world, const GridSpec& grid, double robot_radius_m,
+                               int threads, std::vector<uint8_t>& occupied);
 
 /// Exact signed Euclidean distance transform (separable, Felzenszwalb–Huttenlocher), metres,
 /// between voxel centres. With no occupied voxel at all every value is +diagonal (the grid's
