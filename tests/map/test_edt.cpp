@@ -86,6 +86,38 @@ TEST(SignedEdt, MatchesBruteForceSingleThreaded) {
   for (const Dims& d : shapes()) expectMatchesBruteForce(d, randomOccupancy(d, 0.3, seed++), 1);
 }
 
+/// Columns longer than the scan limit (24 rows): open runs whose nearest site is farther than that
+/// force the envelope fallback (a grid with one site at one end of a 60-row column needs d = 59).
+std::vector<std::pair<Dims, std::vector<uint8_t>>> longGrids() {
+  std::vector<std::pair<Dims, std::vector<uint8_t>>> g;
+  uint32_t seed = 500;
+  for (const Dims& d : {Dims{3, 60, 9}, Dims{60, 2, 11}, Dims{2, 3, 70}, Dims{30, 30, 3}})
+    for (double p : {0.01, 0.1, 0.5, 0.99}) g.emplace_back(d, randomOccupancy(d, p, seed++));
+  for (const Dims& d : {Dims{60, 3, 9}, Dims{9, 60, 3}, Dims{3, 9, 60}}) {
+    std::vector<uint8_t> one_site(static_cast<size_t>(d.nx) * d.ny * d.nz, 0), one_hole;
+    one_site[0] = 1;
+    one_hole.assign(one_site.size(), 1);
+    one_hole[0] = 0;
+    g.emplace_back(d, one_site);
+    g.emplace_back(d, one_hole);
+  }
+  return g;
+}
+
+TEST(SignedEdt, MatchesBruteForceOnColumnsLongerThanTheScan) {
+  for (const auto& [d, occ] : longGrids()) expectMatchesBruteForce(d, occ, 2);
+}
+
+TEST(SignedEdt, PortableScanMatchesBruteForce) {
+  // The AVX2 scan is the default where the CPU has it; the portable one must give the same.
+  detail::setEdtPortableScan(true);
+  uint32_t seed = 900;
+  for (const Dims& d : shapes())
+    for (double p : {0.05, 0.5, 0.95}) expectMatchesBruteForce(d, randomOccupancy(d, p, seed++), 1);
+  for (const auto& [d, occ] : longGrids()) expectMatchesBruteForce(d, occ, 1);
+  detail::setEdtPortableScan(false);
+}
+
 TEST(SignedEdt, SingleOccupiedSiteGivesExactDistances) {
   const Dims d{7, 5, 9};
   std::vector<uint8_t> occ(7 * 5 * 9, 0);

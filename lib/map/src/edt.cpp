@@ -10,12 +10,17 @@
 // Exactness: all arithmetic is integer. Envelope breakpoints are kept as fractions n/d and
 // compared by cross-multiplication in int64, so no rounding ever enters the decisions.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <sstream>
 #include <thread>
 #include <vector>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
@@ -66,12 +71,10 @@ inline int32_t evalAt(const Envelope& e, int& k, int32_t x) {
 /// Per-thread scratch, allocated once per thread (no per-line allocation).
 struct Scratch {
   std::vector<Parabola> env;   // lower envelope of one run (plus its boundaries)
-  std::vector<int32_t> lines;  // kBlock transposed lines
-  std::vector<int32_t> tile;   // kBlock columns × rows, row-major
+  std::vector<int32_t> lines;  // one gathered column (envelope fallback)
+  std::vector<int32_t> tile;   // envelope results of one block of columns: kLanes × rows
   std::vector<int32_t> slab;   // one x-slab (ny·nz) of the z and y passes
 };
-
-constexpr int kBlock = 16;  // columns gathered per tile: 64 bytes of int32 per row
 
 /// One signed 1D pass over a contiguous line (in-place allowed), run by run. For a voxel x in a
 /// run [s, e] of one class, the candidates are the voxels of the other class (value 0) and the
@@ -134,44 +137,135 @@ void firstPass(const uint8_t* occ, int32_t* out, int n) {
   }
 }
 
-/// Transforms the `cols` columns of a rows × cols int32 matrix with row stride `stride`
-/// (in place), kBlock columns at a time through contiguous transposed lines.
-void transformColumns(int32_t* m, int rows, int cols, size_t stride, Scratch& s) {
-  int32_t* lines = s.lines.data();
-  for (int c0 = 0; c0 < cols; c0 += kBlock) {
-    const int w = std::min(kBlock, cols - c0);
-    for (int r = 0; r < rows; ++r) {
-      const int32_t* src = m + r * stride + c0;
-      for (int c = 0; c < w; ++c) lines[c * rows + r] = src[c];
-    }
-    for (int c = 0; c < w; ++c) transformLine(lines + c * rows, lines + c * rows, rows, s);
-    for (int r = 0; r < rows; ++r) {
-      int32_t* dst = m + r * stride + c0;
-      for (int c = 0; c < w; ++c) dst[c] = lines[c * rows + r];
-    }
+constexpr int kLanes = 8;     // columns scanned together (one or two SIMD registers)
+constexpr int kMaxScan = 24;  // outward scan length before a block falls back to the envelope
+
+/// Rounds a column count up to whole lanes (the padding columns hold 0 and never matter).
+int padded(int cols) { return (cols + kLanes - 1) / kLanes * kLanes; }
+
+/// Splits signed values into the two candidate fields of a pass: F = the value where free (the
+/// squared distance to occupied so far), 0 where occupied (a site); O the other way round.
+inline void split(const int32_t* v, int n, int32_t* f, int32_t* o) {
+  for (int c = 0; c < n; ++c) {
+    f[c] = v[c] > 0 ? v[c] : 0;
+    o[c] = v[c] < 0 ? -v[c] : 0;
   }
 }
 
-/// Last (x) pass over the (i, k) plane of one y-row: `rows` = nx rows of `cols` = nz values with
-/// row stride `stride`, read as int32 bit patterns from `field` and overwritten with
-/// convert(squared distance) of type Out (4 bytes, so the caller's output array doubles as the
-/// intermediate field and no extra memory is needed). Every block is read fully before it is
-/// written, so working in place is safe.
-template <class Out, class Convert>
-void lastPass(Out* field, int rows, int cols, size_t stride, Scratch& s, Convert convert) {
-  static_assert(sizeof(Out) == sizeof(int32_t), "the output doubles as the int32 field");
-  int32_t* lines = s.lines.data();
-  int32_t* tile = s.tile.data();
-  for (int c0 = 0; c0 < cols; c0 += kBlock) {
-    const int w = std::min(kBlock, cols - c0);
-    for (int r = 0; r < rows; ++r) std::memcpy(tile + r * kBlock, field + r * stride + c0, w * 4);
-    for (int r = 0; r < rows; ++r)
-      for (int c = 0; c < w; ++c) lines[c * rows + r] = tile[r * kBlock + c];
-    for (int c = 0; c < w; ++c)
-      if (rows > 1) transformLine(lines + c * rows, lines + c * rows, rows, s);
+/// The outward scan of one block of kLanes columns at row r (see scanColumns): true and
+/// res[l] = signed d² when every lane settled within kMaxScan rows, false otherwise.
+bool scanBlockPortable(const int32_t* f, const int32_t* o, int r, int rows, size_t stride,
+                       int32_t* res) {
+  int32_t bf[kLanes], bo[kLanes];
+  int32_t mx = 0;
+  for (int l = 0; l < kLanes; ++l) {
+    bf[l] = f[l];
+    bo[l] = o[l];
+    mx = std::max(mx, bf[l] + bo[l]);  // one of the two is 0
+  }
+  for (int d = 1; d * d < mx; ++d) {
+    if (d > kMaxScan) return false;
+    const bool up = r - d >= 0, down = r + d < rows;
+    if (!up && !down) break;
+    const int32_t d2 = d * d;
+    for (int side = 0; side < 2; ++side) {
+      if (!(side ? down : up)) continue;
+      const ptrdiff_t off = (side ? 1 : -1) * static_cast<ptrdiff_t>(d) * stride;
+      for (int l = 0; l < kLanes; ++l) {
+        bf[l] = std::min(bf[l], f[off + l] + d2);
+        bo[l] = std::min(bo[l], o[off + l] + d2);
+      }
+    }
+    mx = 0;
+    for (int l = 0; l < kLanes; ++l) mx = std::max(mx, bf[l] + bo[l]);
+  }
+  for (int l = 0; l < kLanes; ++l) res[l] = bf[l] - bo[l];
+  return true;
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+/// scanBlockPortable in AVX2 (8 lanes = one register); integer arithmetic, so the same bits.
+__attribute__((target("avx2"))) bool scanBlockAvx2(const int32_t* f, const int32_t* o, int r,
+                                                   int rows, size_t stride, int32_t* res) {
+  static_assert(kLanes == 8, "one AVX2 register per block");
+  __m256i bf = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(f));
+  __m256i bo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(o));
+  for (int d = 1;; ++d) {
+    const __m256i d2 = _mm256_set1_epi32(d * d);
+    const __m256i open = _mm256_cmpgt_epi32(_mm256_add_epi32(bf, bo), d2);
+    if (_mm256_testz_si256(open, open)) break;  // every lane <= d²: settled
+    if (d > kMaxScan) return false;
+    const bool up = r - d >= 0, down = r + d < rows;
+    if (!up && !down) break;
+    const ptrdiff_t off = static_cast<ptrdiff_t>(d) * stride;
+    if (up) {
+      bf = _mm256_min_epi32(
+          bf, _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(f - off)), d2));
+      bo = _mm256_min_epi32(
+          bo, _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(o - off)), d2));
+    }
+    if (down) {
+      bf = _mm256_min_epi32(
+          bf, _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(f + off)), d2));
+      bo = _mm256_min_epi32(
+          bo, _mm256_add_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(o + off)), d2));
+    }
+  }
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(res), _mm256_sub_epi32(bf, bo));
+  return true;
+}
+#endif
+
+using ScanBlockFn = bool (*)(const int32_t*, const int32_t*, int, int, size_t, int32_t*);
+
+std::atomic<bool> g_force_portable{false};
+
+ScanBlockFn scanBlock() {
+#if defined(__x86_64__) || defined(__i386__)
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  return avx2 && !g_force_portable.load(std::memory_order_relaxed) ? scanBlockAvx2
+                                                                   : scanBlockPortable;
+#else
+  return scanBlockPortable;
+#endif
+}
+
+/// One signed 1D pass along the rows of a rows × padded(cols) pair of fields (row-major), every
+/// column independently: out(r, c) = min over r' of (r − r')² + F(r', c) for free voxels (O = 0),
+/// the same over O, negated, for occupied ones (F = 0). kLanes columns go together, scanning
+/// outward from r until d² reaches the largest value found in the block (no farther candidate can
+/// win): exact integers, the envelope's result bit for bit. A block still scanning after kMaxScan
+/// rows (long open runs at fine voxels) takes the envelope's value per column (transformLine),
+/// which bounds the work at O(rows · kMaxScan) per column. emit(r, c, signed d²) receives every
+/// real column.
+template <class Emit>
+void scanColumns(const int32_t* F, const int32_t* O, int rows, int cols, Scratch& s, Emit emit) {
+  const size_t stride = static_cast<size_t>(padded(cols));
+  const ScanBlockFn scan = scanBlock();
+  std::vector<int32_t>& env_out = s.tile;  // envelope results of a block: kLanes × rows
+  alignas(32) int32_t res[kLanes];
+  for (int c0 = 0; c0 < cols; c0 += kLanes) {
+    const int w = std::min(kLanes, cols - c0);
+    bool have_env = false;
     for (int r = 0; r < rows; ++r) {
-      Out* dst = field + r * stride + c0;
-      for (int c = 0; c < w; ++c) dst[c] = convert(lines[c * rows + r]);
+      const size_t at = static_cast<size_t>(r) * stride + c0;
+      if (scan(F + at, O + at, r, rows, stride, res)) {
+        for (int l = 0; l < w; ++l) emit(r, c0 + l, res[l]);
+        continue;
+      }
+      // Not settled within kMaxScan: the envelope over each column of the block, once.
+      if (!have_env) {
+        int32_t* line = s.lines.data();
+        for (int l = 0; l < w; ++l) {
+          for (int q = 0; q < rows; ++q) {
+            const size_t a = static_cast<size_t>(q) * stride + c0 + l;
+            line[q] = F[a] - O[a];
+          }
+          transformLine(line, env_out.data() + static_cast<size_t>(l) * rows, rows, s);
+        }
+        have_env = true;
+      }
+      for (int l = 0; l < w; ++l) emit(r, c0 + l, env_out[static_cast<size_t>(l) * rows + r]);
     }
   }
 }
@@ -197,8 +291,8 @@ void parallelFor(int n, int threads, Fn fn) {
 Scratch makeScratch(int max_len) {
   Scratch s;
   s.env.resize(max_len);
-  s.lines.resize(static_cast<size_t>(kBlock) * max_len);
-  s.tile.resize(static_cast<size_t>(kBlock) * max_len);
+  s.lines.resize(max_len);
+  s.tile.resize(static_cast<size_t>(kLanes) * max_len);
   return s;
 }
 
@@ -227,28 +321,48 @@ void runEdt(int nx, int ny, int nz, const std::vector<uint8_t>& occupied, int th
   if (threads <= 0) threads = static_cast<int>(hardwareThreads());
   const size_t plane = static_cast<size_t>(ny) * nz;
   const int max_len = std::max({nx, ny, nz});
-  // z and y passes per x-slab in a per-thread buffer that stays in cache between the two; the
+  const int stride = padded(nz);
+  // z and y passes per x-slab in per-thread buffers that stay in cache between the two; the
   // slab's int32 bits are then parked in the output array until the x pass.
   parallelFor(nx, threads, [&](int i0, int i1) {
     Scratch s = makeScratch(max_len);
     s.slab.resize(plane);
+    std::vector<int32_t> F(static_cast<size_t>(ny) * stride, 0), O(F.size(), 0);
     int32_t* slab = s.slab.data();
     for (int i = i0; i < i1; ++i) {
       const uint8_t* occ = occupied.data() + i * plane;
-      for (int j = 0; j < ny; ++j) firstPass(occ + static_cast<size_t>(j) * nz, slab + j * nz, nz);
-      if (ny > 1) transformColumns(slab, ny, nz, nz, s);
+      for (int j = 0; j < ny; ++j) {
+        firstPass(occ + static_cast<size_t>(j) * nz, slab + j * nz, nz);
+        split(slab + j * nz, nz, F.data() + static_cast<size_t>(j) * stride,
+              O.data() + static_cast<size_t>(j) * stride);
+      }
+      scanColumns(F.data(), O.data(), ny, nz, s,
+                  [&](int r, int c, int32_t v) { slab[r * nz + c] = v; });
       std::memcpy(out + i * plane, slab, plane * sizeof(int32_t));
     }
   });
   // x pass per y-row j: the (i, k) plane of row j has nx rows of nz contiguous values.
   parallelFor(ny, threads, [&](int j0, int j1) {
     Scratch s = makeScratch(max_len);
-    for (int j = j0; j < j1; ++j)
-      lastPass(out + static_cast<size_t>(j) * nz, nx, nz, plane, s, convert);
+    std::vector<int32_t> row(nz), F(static_cast<size_t>(nx) * stride, 0), O(F.size(), 0);
+    for (int j = j0; j < j1; ++j) {
+      Out* base = out + static_cast<size_t>(j) * nz;
+      for (int i = 0; i < nx; ++i) {
+        std::memcpy(row.data(), base + i * plane, nz * sizeof(int32_t));
+        split(row.data(), nz, F.data() + static_cast<size_t>(i) * stride,
+              O.data() + static_cast<size_t>(i) * stride);
+      }
+      scanColumns(F.data(), O.data(), nx, nz, s,
+                  [&](int r, int c, int32_t v) { base[r * plane + c] = convert(v); });
+    }
   });
 }
 
 }  // namespace
+
+namespace detail {
+void setEdtPortableScan(bool on) { g_force_portable.store(on); }
+}  // namespace detail
 
 void signedEdtSquaredVox(int nx, int ny, int nz, const std::vector<uint8_t>& occupied, int threads,
                          std::vector<int32_t>& sq_vox) {

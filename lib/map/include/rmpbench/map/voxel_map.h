@@ -73,6 +73,13 @@ void signedEdt(const GridSpec& grid, const std::vector<uint8_t>& occupied, int t
 void signedEdtSquaredVox(int nx, int ny, int nz, const std::vector<uint8_t>& occupied, int threads,
                          std::vector<int32_t>& sq_vox);
 
+namespace detail {
+/// Tests only: run the EDT's column scans on the portable path even where AVX2 is available (the
+/// results are the same integers; this lets the tests prove it). Not thread-safe with a running
+/// transform.
+void setEdtPortableScan(bool on);
+}  // namespace detail
+
 /// Writes a NumPy .npy v1.0 file (C order, '<f4' or '|u1') of shape (nx, ny, nz); atomic.
 void writeNpy(const std::string& path, const GridSpec& grid, const std::vector<float>& values);
 void writeNpy(const std::string& path, const GridSpec& grid, const std::vector<uint8_t>& values);
