@@ -108,32 +108,28 @@ void transformLine(const int32_t* in, int32_t* out, int n, Scratch& scratch) {
   }
 }
 
-/// First pass along a contiguous z line, straight from occupancy: 1D distance to the nearest
-/// voxel of the other class, squared and signed.
-void firstPass(const uint8_t* occ, int32_t* out, int n) {
+/// First pass along a contiguous z line, straight from occupancy: 1D squared distance to the
+/// nearest voxel of the other class (kEdtNoSite if none), written as the two candidate fields of
+/// the next pass (see split): f = it where free, 0 where occupied; o the other way round.
+/// Branch-free (the class changes unpredictably along a line).
+void firstPass(const uint8_t* occ, int32_t* f, int32_t* o, int n) {
   constexpr int32_t kFar = 1 << 20;  // > any axis length allowed (see the size check)
   int32_t last_occ = -kFar, last_free = -kFar;
   for (int32_t k = 0; k < n; ++k) {
-    if (occ[k]) {
-      last_occ = k;
-      out[k] = k - last_free;  // distance to the previous free voxel (positive for now)
-    } else {
-      last_free = k;
-      out[k] = k - last_occ;
-    }
+    const bool oc = occ[k] != 0;
+    last_occ = oc ? k : last_occ;
+    last_free = oc ? last_free : k;
+    f[k] = k - (oc ? last_free : last_occ);  // distance to the previous voxel of the other class
   }
   int32_t next_occ = n - 1 + kFar, next_free = n - 1 + kFar;
   for (int32_t k = n - 1; k >= 0; --k) {
-    int32_t d;
-    if (occ[k]) {
-      next_occ = k;
-      d = std::min(out[k], next_free - k);
-      out[k] = d >= kFar ? -kEdtNoSite : -(d * d);
-    } else {
-      next_free = k;
-      d = std::min(out[k], next_occ - k);
-      out[k] = d >= kFar ? kEdtNoSite : d * d;
-    }
+    const bool oc = occ[k] != 0;
+    next_occ = oc ? k : next_occ;
+    next_free = oc ? next_free : k;
+    const int32_t d = std::min(f[k], (oc ? next_free : next_occ) - k);
+    const int32_t v = d >= kFar ? kEdtNoSite : d * d;
+    f[k] = oc ? 0 : v;
+    o[k] = oc ? v : 0;
   }
 }
 
@@ -331,11 +327,9 @@ void runEdt(int nx, int ny, int nz, const std::vector<uint8_t>& occupied, int th
     int32_t* slab = s.slab.data();
     for (int i = i0; i < i1; ++i) {
       const uint8_t* occ = occupied.data() + i * plane;
-      for (int j = 0; j < ny; ++j) {
-        firstPass(occ + static_cast<size_t>(j) * nz, slab + j * nz, nz);
-        split(slab + j * nz, nz, F.data() + static_cast<size_t>(j) * stride,
-              O.data() + static_cast<size_t>(j) * stride);
-      }
+      for (int j = 0; j < ny; ++j)
+        firstPass(occ + static_cast<size_t>(j) * nz, F.data() + static_cast<size_t>(j) * stride,
+                  O.data() + static_cast<size_t>(j) * stride, nz);
       scanColumns(F.data(), O.data(), ny, nz, s,
                   [&](int r, int c, int32_t v) { slab[r * nz + c] = v; });
       std::memcpy(out + i * plane, slab, plane * sizeof(int32_t));
@@ -380,10 +374,23 @@ void signedEdt(const GridSpec& grid, const std::vector<uint8_t>& occupied, int t
                                                     static_cast<double>(grid.ny) * grid.ny +
                                                     static_cast<double>(grid.nz) * grid.nz) *
                                           voxel);
+  // Metres of every squared distance up to the grid's diagonal² (the largest one possible), by
+  // the same expression as beyond the table: the table changes no bit, only the sqrt count.
+  const int64_t diag2 = static_cast<int64_t>(grid.nx) * grid.nx +
+                        static_cast<int64_t>(grid.ny) * grid.ny +
+                        static_cast<int64_t>(grid.nz) * grid.nz;
+  constexpr int64_t kMaxTable = 1 << 16;
+  std::vector<float> metres(static_cast<size_t>(std::min(diag2, kMaxTable) + 1));
+  for (size_t m = 0; m < metres.size(); ++m)
+    metres[m] = static_cast<float>(std::sqrt(static_cast<double>(m)) * voxel);
+  const float* table = metres.data();
+  const int32_t table_size = static_cast<int32_t>(metres.size());
   runEdt(grid.nx, grid.ny, grid.nz, occupied, threads, esdf_m.data(), [=](int32_t a) {
     const int32_t m = a < 0 ? -a : a;
-    const float d =
-        m == kEdtNoSite ? diag_m : static_cast<float>(std::sqrt(static_cast<double>(m)) * voxel);
+    const float d = m < table_size ? table[m]
+                    : m == kEdtNoSite
+                        ? diag_m
+                        : static_cast<float>(std::sqrt(static_cast<double>(m)) * voxel);
     return a < 0 ? -d : d;
   });
 }
