@@ -113,23 +113,27 @@ void transformLine(const int32_t* in, int32_t* out, int n, Scratch& scratch) {
 /// the next pass (see split): f = it where free, 0 where occupied; o the other way round.
 /// Branch-free (the class changes unpredictably along a line).
 void firstPass(const uint8_t* occ, int32_t* f, int32_t* o, int n) {
+  // The nearest voxel of the other class is just outside the run of equal voxels holding k: one
+  // run-start (run-end) index carried through each sweep keeps the dependency chain short.
   constexpr int32_t kFar = 1 << 20;  // > any axis length allowed (see the size check)
-  int32_t last_occ = -kFar, last_free = -kFar;
+  uint8_t prev = occ[0] != 0;
+  int32_t start = 0;  // first index of k's run
   for (int32_t k = 0; k < n; ++k) {
-    const bool oc = occ[k] != 0;
-    last_occ = oc ? k : last_occ;
-    last_free = oc ? last_free : k;
-    f[k] = k - (oc ? last_free : last_occ);  // distance to the previous voxel of the other class
+    const uint8_t c = occ[k] != 0;
+    start = c != prev ? k : start;
+    prev = c;
+    f[k] = start == 0 ? kFar : k - start + 1;
   }
-  int32_t next_occ = n - 1 + kFar, next_free = n - 1 + kFar;
+  prev = occ[n - 1] != 0;
+  int32_t end = n - 1;  // last index of k's run
   for (int32_t k = n - 1; k >= 0; --k) {
-    const bool oc = occ[k] != 0;
-    next_occ = oc ? k : next_occ;
-    next_free = oc ? next_free : k;
-    const int32_t d = std::min(f[k], (oc ? next_free : next_occ) - k);
+    const uint8_t c = occ[k] != 0;
+    end = c != prev ? k : end;
+    prev = c;
+    const int32_t d = std::min(f[k], end == n - 1 ? kFar : end + 1 - k);
     const int32_t v = d >= kFar ? kEdtNoSite : d * d;
-    f[k] = oc ? 0 : v;
-    o[k] = oc ? v : 0;
+    f[k] = c ? 0 : v;
+    o[k] = c ? v : 0;
   }
 }
 
