@@ -70,10 +70,12 @@ inline int32_t evalAt(const Envelope& e, int& k, int32_t x) {
 
 /// Per-thread scratch, allocated once per thread (no per-line allocation).
 struct Scratch {
-  std::vector<Parabola> env;   // lower envelope of one run (plus its boundaries)
-  std::vector<int32_t> lines;  // one gathered column (envelope fallback)
-  std::vector<int32_t> tile;   // envelope results of one block of columns: kLanes × rows
-  std::vector<int32_t> slab;   // one x-slab (ny·nz) of the z and y passes
+  std::vector<Parabola> env;       // lower envelope of one run (plus its boundaries)
+  std::vector<int32_t> lines;      // one gathered column (envelope fallback)
+  std::vector<int32_t> tile;       // envelope results of one block of columns: kLanes × rows
+  std::vector<int32_t> slab;       // one x-slab (ny·nz) of the z and y passes
+  std::vector<int32_t> block;      // scan results of one block of columns: rows × kLanes
+  std::vector<uint8_t> unsettled;  // rows of that block left to the envelope
 };
 
 /// One signed 1D pass over a contiguous line (in-place allowed), run by run. For a voxel x in a
@@ -154,8 +156,8 @@ inline void split(const int32_t* v, int n, int32_t* f, int32_t* o) {
 
 /// The outward scan of one block of kLanes columns at row r (see scanColumns): true and
 /// res[l] = signed d² when every lane settled within kMaxScan rows, false otherwise.
-bool scanBlockPortable(const int32_t* f, const int32_t* o, int r, int rows, size_t stride,
-                       int32_t* res) {
+inline bool scanBlockPortable(const int32_t* f, const int32_t* o, int r, int rows, size_t stride,
+                              int32_t* res) {
   int32_t bf[kLanes], bo[kLanes];
   int32_t mx = 0;
   for (int l = 0; l < kLanes; ++l) {
@@ -185,8 +187,8 @@ bool scanBlockPortable(const int32_t* f, const int32_t* o, int r, int rows, size
 
 #if defined(__x86_64__) || defined(__i386__)
 /// scanBlockPortable in AVX2 (8 lanes = one register); integer arithmetic, so the same bits.
-__attribute__((target("avx2"))) bool scanBlockAvx2(const int32_t* f, const int32_t* o, int r,
-                                                   int rows, size_t stride, int32_t* res) {
+__attribute__((target("avx2"))) inline bool scanBlockAvx2(const int32_t* f, const int32_t* o, int r,
+                                                          int rows, size_t stride, int32_t* res) {
   static_assert(kLanes == 8, "one AVX2 register per block");
   __m256i bf = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(f));
   __m256i bo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(o));
@@ -216,17 +218,44 @@ __attribute__((target("avx2"))) bool scanBlockAvx2(const int32_t* f, const int32
 }
 #endif
 
-using ScanBlockFn = bool (*)(const int32_t*, const int32_t*, int, int, size_t, int32_t*);
+/// Scans rows [0, rows) of one block of kLanes columns: res (rows × kLanes) gets the settled
+/// values, unsettled[r] = 1 where row r needs the envelope. Returns whether any row does.
+bool scanBlockColumnPortable(const int32_t* f, const int32_t* o, int rows, size_t stride,
+                             int32_t* res, uint8_t* unsettled) {
+  bool any = false;
+  for (int r = 0; r < rows; ++r) {
+    const size_t at = static_cast<size_t>(r) * stride;
+    unsettled[r] = !scanBlockPortable(f + at, o + at, r, rows, stride, res + r * kLanes);
+    any |= unsettled[r] != 0;
+  }
+  return any;
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+__attribute__((target("avx2"))) bool scanBlockColumnAvx2(const int32_t* f, const int32_t* o,
+                                                         int rows, size_t stride, int32_t* res,
+                                                         uint8_t* unsettled) {
+  bool any = false;
+  for (int r = 0; r < rows; ++r) {
+    const size_t at = static_cast<size_t>(r) * stride;
+    unsettled[r] = !scanBlockAvx2(f + at, o + at, r, rows, stride, res + r * kLanes);
+    any |= unsettled[r] != 0;
+  }
+  return any;
+}
+#endif
+
+using ScanBlockFn = bool (*)(const int32_t*, const int32_t*, int, size_t, int32_t*, uint8_t*);
 
 std::atomic<bool> g_force_portable{false};
 
 ScanBlockFn scanBlock() {
 #if defined(__x86_64__) || defined(__i386__)
   static const bool avx2 = __builtin_cpu_supports("avx2");
-  return avx2 && !g_force_portable.load(std::memory_order_relaxed) ? scanBlockAvx2
-                                                                   : scanBlockPortable;
+  return avx2 && !g_force_portable.load(std::memory_order_relaxed) ? scanBlockColumnAvx2
+                                                                   : scanBlockColumnPortable;
 #else
-  return scanBlockPortable;
+  return scanBlockColumnPortable;
 #endif
 }
 
@@ -243,30 +272,27 @@ void scanColumns(const int32_t* F, const int32_t* O, int rows, int cols, Scratch
   const size_t stride = static_cast<size_t>(padded(cols));
   const ScanBlockFn scan = scanBlock();
   std::vector<int32_t>& env_out = s.tile;  // envelope results of a block: kLanes × rows
-  alignas(32) int32_t res[kLanes];
+  int32_t* res = s.block.data();           // scan results of a block: rows × kLanes
+  uint8_t* unsettled = s.unsettled.data();
   for (int c0 = 0; c0 < cols; c0 += kLanes) {
     const int w = std::min(kLanes, cols - c0);
-    bool have_env = false;
-    for (int r = 0; r < rows; ++r) {
-      const size_t at = static_cast<size_t>(r) * stride + c0;
-      if (scan(F + at, O + at, r, rows, stride, res)) {
-        for (int l = 0; l < w; ++l) emit(r, c0 + l, res[l]);
-        continue;
-      }
-      // Not settled within kMaxScan: the envelope over each column of the block, once.
-      if (!have_env) {
-        int32_t* line = s.lines.data();
-        for (int l = 0; l < w; ++l) {
-          for (int q = 0; q < rows; ++q) {
-            const size_t a = static_cast<size_t>(q) * stride + c0 + l;
-            line[q] = F[a] - O[a];
-          }
-          transformLine(line, env_out.data() + static_cast<size_t>(l) * rows, rows, s);
+    if (scan(F + c0, O + c0, rows, stride, res, unsettled)) {
+      // Rows not settled within kMaxScan: the envelope over each column of the block.
+      int32_t* line = s.lines.data();
+      for (int l = 0; l < w; ++l) {
+        for (int q = 0; q < rows; ++q) {
+          const size_t a = static_cast<size_t>(q) * stride + c0 + l;
+          line[q] = F[a] - O[a];
         }
-        have_env = true;
+        transformLine(line, env_out.data() + static_cast<size_t>(l) * rows, rows, s);
       }
-      for (int l = 0; l < w; ++l) emit(r, c0 + l, env_out[static_cast<size_t>(l) * rows + r]);
+      for (int r = 0; r < rows; ++r)
+        if (unsettled[r])
+          for (int l = 0; l < w; ++l)
+            res[r * kLanes + l] = env_out[static_cast<size_t>(l) * rows + r];
     }
+    for (int r = 0; r < rows; ++r)
+      for (int l = 0; l < w; ++l) emit(r, c0 + l, res[r * kLanes + l]);
   }
 }
 
@@ -293,6 +319,8 @@ Scratch makeScratch(int max_len) {
   s.env.resize(max_len);
   s.lines.resize(max_len);
   s.tile.resize(static_cast<size_t>(kLanes) * max_len);
+  s.block.resize(static_cast<size_t>(kLanes) * max_len);
+  s.unsettled.resize(max_len);
   return s;
 }
 
