@@ -1,14 +1,21 @@
-// Exact signed Euclidean distance transform (Felzenszwalb & Huttenlocher 2012, "Distance
-// Transforms of Sampled Functions"), separable over z, y, x.
+// Exact signed Euclidean distance transform, separable over z, y, x (docs/method.md §3).
 //
 // Both signs share one int32 field: a free voxel holds +(squared distance to the nearest occupied
 // site), an occupied voxel −(squared distance to the nearest free site). This works because every
 // voxel is a zero of exactly one of the two functions through all three passes, so the other value
-// is the only one that needs storing. Each 1D pass does both signs in one sweep, run by run (see
-// transformLine), so the signed transform costs about as much as one unsigned transform.
+// is the only one that needs storing. Each pass after the first reads it as two fields (F: the
+// value where free, 0 where occupied; O the other way round), so both signs go in one sweep.
 //
-// Exactness: all arithmetic is integer. Envelope breakpoints are kept as fractions n/d and
-// compared by cross-multiplication in int64, so no rounding ever enters the decisions.
+// The z pass is a run-length sweep straight from occupancy. The y and x passes scan outward from
+// each voxel over its column, 8 columns at once (AVX2 when the CPU has it, the same loop portably
+// otherwise), and stop as soon as d² reaches the largest value found so far in the block: the
+// distances at 0.2 m are a few voxels, so this is a handful of vector steps per voxel, with no
+// transposes. A block still open after kMaxScan rows (long free runs at fine voxels) takes the
+// Felzenszwalb–Huttenlocher lower envelope of its columns ("Distance Transforms of Sampled
+// Functions", 2012; transformLine), so the work per column stays O(rows · kMaxScan).
+//
+// Exactness: all arithmetic is integer, so every path gives the same bits. Envelope breakpoints
+// are kept as fractions n/d and compared by cross-multiplication in int64.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
