@@ -277,3 +277,56 @@ TEST(RayPolicySimd, EvaluationIgnoresAndRestoresTheCallersFloatingPointMode) {
   }
   _mm_setcsr(saved);
 }
+
+TEST(RayPolicySimd, GridsAboveTwoToTheTwentyFourVoxelsStayExact) {
+  // Above 2^24 voxels the SIMD tracer forms voxel indices in int32 lanes (float would round odd
+  // indices): every hit must be the per-ray sphereTrace() hit (counts equal, sums within the
+  // 1e-5 of InterleavedEvaluationEqualsPerRaySphereTrace), and SSE2 must equal AVX2 bitwise.
+  // 100 × 440 × 440 voxels at 0.1 m; the obstacles sit at i ≥ 87, where indices exceed 2^24.
+  World w;
+  w.bounds = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(10, 44, 44)};
+  w.wall_thickness_m = 0.2;
+  w.geometry = CsgNode::combine(CsgOp::Union, {CsgNode::sphere({9.2, 41.0, 41.2}, 0.45),
+                                               CsgNode::box({9.0, 40.1, 40.4}, {0.5, 0.7, 0.3}),
+                                               CsgNode::sphere({9.4, 40.3, 41.7}, 0.25)});
+  MapOptions mo;
+  mo.voxel_size_m = 0.1;
+  mo.build_tsdf = false;
+  const VoxelMap map = buildMap(w, mo);
+  const FieldView esdf = map.esdfView();
+  ASSERT_GT(static_cast<long long>(esdf.nx) * esdf.ny * esdf.nz, 1LL << 24);
+  const PolicyParams p = policyPreset("paper");
+  RaycastParams rp;
+  rp.max_length_m = p.radius_m;
+  int traced = 0;
+  for (int n : {7, 24, 1000}) {
+    const RayPolicyCpu rays(n, p, rp);
+    for (const Vec3f x :
+         {Vec3f{9.2f, 40.6f, 40.7f}, Vec3f{8.7f, 41.0f, 41.9f}, Vec3f{9.5f, 40.0f, 41.1f}}) {
+      const Vec3f v{0.3f, -0.2f, 0.5f};
+      const RayPolicyEval e = rays.evaluate(esdf, x, v, CpuSimd::Sse2);
+      RmpSum ref;
+      int hits = 0;
+      for (int i = 0; i < n; ++i) {
+        const float d = sphereTrace(esdf, rp, x, rays.directions()[i]);
+        if (d < 0 || d >= p.radius_m) continue;
+        ++hits;
+        accumulateRay(p, rays.directions()[i], d, v, 1.f / n, &ref);
+      }
+      EXPECT_EQ(e.rays_hit, hits) << n << " rays";
+      for (int k = 0; k < 6; ++k)
+        EXPECT_NEAR(e.obstacles.A[k], ref.A[k], 1e-5 * (1e-3 + std::fabs(ref.A[k])));
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(e.obstacles.Af[k], ref.Af[k], 1e-5 * (1e-3 + std::fabs(ref.Af[k])));
+      traced += hits > 0 && hits < n;
+      if (!cpuHasAvx2()) continue;
+      const RayPolicyEval b = rays.evaluate(esdf, x, v, CpuSimd::Avx2);
+      ASSERT_EQ(e.rays_hit, b.rays_hit);
+      for (int k = 0; k < 6; ++k)
+        EXPECT_EQ(std::memcmp(&e.obstacles.A[k], &b.obstacles.A[k], sizeof(double)), 0) << k;
+      for (int k = 0; k < 3; ++k)
+        EXPECT_EQ(std::memcmp(&e.obstacles.Af[k], &b.obstacles.Af[k], sizeof(double)), 0) << k;
+    }
+  }
+  EXPECT_GT(traced, 4) << "the states must exercise the traced path";
+}

@@ -133,8 +133,10 @@ struct Lanes {
   typename V::I idx, steps;
 };
 
-/// Phase 1: constants of the tracing loop, and one step of V::kWidth lanes.
-template <class V>
+/// Phase 1: constants of the tracing loop, and one step of V::kWidth lanes. kIntIndex: voxel
+/// indices in int32 lanes (grids above kMaxFloatIndexVoxels), else in float (cheaper); the same
+/// index either way.
+template <class V, bool kIntIndex>
 struct Tracer {
   using F = typename V::F;
   using I = typename V::I;
@@ -142,7 +144,7 @@ struct Tracer {
   const float* data;
   F ox, oy, oz, s, zero, nxf, nyf, nzf, stride_i, stride_j, eps, min_step, max_len, radius;
   F minus_one, t0v;
-  I nv, onei, last_step;
+  I nv, onei, last_step, nyi, nzi;
 
   RMPB_SIMD_FN explicit Tracer(const RayJob& j)
       : ux(j.ux),
@@ -167,7 +169,9 @@ struct Tracer {
         t0v(V::set1(j.t0_m)),
         nv(V::iset1(j.n)),
         onei(V::iset1(1)),
-        last_step(V::iset1(j.max_steps - 1)) {}
+        last_step(V::iset1(j.max_steps - 1)),
+        nyi(V::iset1(j.ny)),
+        nzi(V::iset1(j.nz)) {}
 
   /// Lanes holding rays first .. first + kWidth − 1 at their first step.
   RMPB_SIMD_FN Lanes<V> start(int first) const {
@@ -198,11 +202,19 @@ struct Tracer {
     const F inside = V::and_(V::and_(V::and_(V::ge(gx, zero), V::ge(gy, zero)),
                                      V::and_(V::ge(gz, zero), V::lt(gx, nxf))),
                              V::and_(V::lt(gy, nyf), V::lt(gz, nzf)));
-    const F fi = V::toFloat(V::truncToInt(gx));
-    const F fj = V::toFloat(V::truncToInt(gy));
-    const F fk = V::toFloat(V::truncToInt(gz));
-    const F fidx = V::add(V::add(V::mul(fi, stride_i), V::mul(fj, stride_j)), fk);
-    const F val = V::gather(data, V::truncToInt(V::and_(fidx, inside)));
+    F val;
+    if constexpr (kIntIndex) {  // (i·ny + j)·nz + k < 2^31 in int32; outside lanes read voxel 0
+      const I idx =
+          V::iadd(V::imul(V::iadd(V::imul(V::truncToInt(gx), nyi), V::truncToInt(gy)), nzi),
+                  V::truncToInt(gz));
+      val = V::gather(data, V::iand(idx, V::asI(inside)));
+    } else {
+      const F fi = V::toFloat(V::truncToInt(gx));
+      const F fj = V::toFloat(V::truncToInt(gy));
+      const F fk = V::toFloat(V::truncToInt(gz));
+      const F fidx = V::add(V::add(V::mul(fi, stride_i), V::mul(fj, stride_j)), fk);
+      val = V::gather(data, V::truncToInt(V::and_(fidx, inside)));
+    }
     const F at_t =
         V::or_(V::andnot(inside, V::asF(alive)), V::lt(val, eps));  // left the map or on a surface
     const F nt = V::add(l.t, V::max(val, min_step));  // val > min_step ? val : min_step
@@ -232,11 +244,11 @@ struct Tracer {
 };
 
 /// Phases 1 and 2 with kRays rays in flight.
-template <class V, int kRays>
+template <class V, int kRays, bool kIntIndex>
 RMPB_SIMD_FN int traceAndSum(const RayJob& job, RmpSum* sum) {
   constexpr int kGroups = kRays / V::kWidth;
   static_assert(kGroups * V::kWidth == kRays && kRays <= kMaxRaysInFlight, "whole vectors");
-  const Tracer<V> tr(job);
+  const Tracer<V, kIntIndex> tr(job);
   HitTerms<V> terms(job);
   alignas(32) int hit_idx[kHitCap];
   alignas(32) float hit_d[kHitCap];
@@ -261,14 +273,22 @@ RMPB_SIMD_FN int traceAndSum(const RayJob& job, RmpSum* sum) {
   return total;
 }
 
+/// evaluateRays with the index arithmetic chosen.
+template <class V, bool kIntIndex>
+RMPB_SIMD_FN int evaluateRaysIndexed(const RayJob& job, RmpSum* sum) {
+  // 24 rays in flight hide the latency of the ESDF loads; fewer when N is small, so that no
+  // vector idles. The count depends on N only: both builds run the same schedule.
+  if (job.n <= 8) return traceAndSum<V, 8, kIntIndex>(job, sum);
+  if (job.n <= 16) return traceAndSum<V, 16, kIntIndex>(job, sum);
+  return traceAndSum<V, kMaxRaysInFlight, kIntIndex>(job, sum);
+}
+
 /// The ray policy of job into *sum; returns the number of hits. Runs under FixedFpMode.
 template <class V>
 RMPB_SIMD_FN int evaluateRays(const RayJob& job, RmpSum* sum) {
-  // 24 rays in flight hide the latency of the ESDF loads; fewer when N is small, so that no
-  // vector idles. The count depends on N only: both builds run the same schedule.
-  if (job.n <= 8) return traceAndSum<V, 8>(job, sum);
-  if (job.n <= 16) return traceAndSum<V, 16>(job, sum);
-  return traceAndSum<V, kMaxRaysInFlight>(job, sum);
+  const long long voxels = static_cast<long long>(job.nx) * job.ny * job.nz;
+  return voxels > kMaxFloatIndexVoxels ? evaluateRaysIndexed<V, true>(job, sum)
+                                       : evaluateRaysIndexed<V, false>(job, sum);
 }
 
 }  // namespace

@@ -14,7 +14,7 @@ namespace {
 // and ln(1 + x); the order of the double sums differs from a per-ray loop.
 
 /// The reference schedule (8 scalar rays in flight), for trilinear lookups and grids too large
-/// for the float voxel indices of the SIMD path.
+/// for the int32 voxel indices of the SIMD path (above 2^31 voxels).
 RayPolicyEval evaluateScalar(const std::vector<Vec3f>& dirs, const PolicyParams& policy,
                              const RaycastParams& raycast, const FieldView& esdf, Vec3f x, Vec3f v,
                              float t0, float scale) {

@@ -6,7 +6,10 @@
 
 namespace rmpbench::detail {
 
-constexpr int kMaxSimdVoxels = 1 << 24;  ///< voxel indices are formed exactly in float below
+/// Up to this many voxels the tracer forms voxel indices in float (exact below 2^24); above, in
+/// int32 lanes (exact below 2^31: kMaxSimdVoxels). Both give the same index, so the same bits.
+constexpr long long kMaxFloatIndexVoxels = 1 << 24;
+constexpr long long kMaxSimdVoxels = 1LL << 31;  ///< larger grids take the scalar reference
 constexpr int kSoaPadding = 64;  ///< zeros after the n directions: refills read past the end
 
 /// One evaluation: the traced rays (grid units as GridRay) and their RMP terms.

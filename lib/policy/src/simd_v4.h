@@ -63,6 +63,15 @@ struct V4 {
   static I iota(int base) { return _mm_setr_epi32(base, base + 1, base + 2, base + 3); }
   static I iadd(I a, I b) { return _mm_add_epi32(a, b); }
   static I igt(I a, I b) { return _mm_cmpgt_epi32(a, b); }
+  /// Low 32 bits of a·b per lane (SSE2 has no pmulld: two 32×32→64 products of the even and the
+  /// odd lanes, their low halves interleaved back).
+  static I imul(I a, I b) {
+    const __m128i even = _mm_mul_epu32(a, b);
+    const __m128i odd = _mm_mul_epu32(_mm_srli_si128(a, 4), _mm_srli_si128(b, 4));
+    return _mm_unpacklo_epi32(_mm_shuffle_epi32(even, _MM_SHUFFLE(0, 0, 2, 0)),
+                              _mm_shuffle_epi32(odd, _MM_SHUFFLE(0, 0, 2, 0)));
+  }
+  static I iand(I a, I b) { return _mm_and_si128(a, b); }
   static I shl23(I a) { return _mm_slli_epi32(a, 23); }
   static F asF(I a) { return _mm_castsi128_ps(a); }
   static I asI(F a) { return _mm_castps_si128(a); }

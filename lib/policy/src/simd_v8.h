@@ -69,6 +69,8 @@ struct V8 {
   }
   RMPB_V8 I iadd(I a, I b) { return _mm256_add_epi32(a, b); }
   RMPB_V8 I igt(I a, I b) { return _mm256_cmpgt_epi32(a, b); }
+  RMPB_V8 I imul(I a, I b) { return _mm256_mullo_epi32(a, b); }  ///< low 32 bits of a·b
+  RMPB_V8 I iand(I a, I b) { return _mm256_and_si256(a, b); }
   RMPB_V8 I shl23(I a) { return _mm256_slli_epi32(a, 23); }
   RMPB_V8 F asF(I a) { return _mm256_castsi256_ps(a); }
   RMPB_V8 I asI(F a) { return _mm256_castps_si256(a); }
