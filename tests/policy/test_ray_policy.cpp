@@ -330,3 +330,66 @@ TEST(RayPolicySimd, GridsAboveTwoToTheTwentyFourVoxelsStayExact) {
   }
   EXPECT_GT(traced, 4) << "the states must exercise the traced path";
 }
+
+TEST(RayPolicySimd, TrilinearLookupsEqualPerRaySphereTraceAndAcrossBuilds) {
+  // Trilinear lookups run on the SIMD path with FieldView::trilinearG's float operations: the
+  // hits must be sphereTrace()'s (counts equal, sums within 1e-5 as in
+  // InterleavedEvaluationEqualsPerRaySphereTrace), SSE2 = AVX2 bitwise, and differ from the
+  // nearest-voxel lookup (so the option is honoured). Without walls, rays near the min faces
+  // sample the half voxel below the first centre (floor, not truncation, and the clamp).
+  int traced = 0, differs = 0;
+  for (double voxel_m : {0.05, 0.2, 0.13}) {
+    World w = fewPrimitives();
+    if (voxel_m == 0.2) {  // no walls, and a sphere near the y = z = 0 edge
+      w.wall_thickness_m = 0.0;
+      std::vector<CsgNode> kids = w.geometry.children;
+      kids.push_back(CsgNode::sphere({1.0, 0.6, 0.6}, 0.4));
+      w.geometry = CsgNode::combine(CsgOp::Union, std::move(kids));
+    }
+    MapOptions mo;
+    mo.voxel_size_m = voxel_m;
+    const VoxelMap map = buildMap(w, mo);
+    for (int max_steps : {2, 3, 100}) {
+      const PolicyParams p = policyPreset("paper");
+      RaycastParams rp;
+      rp.max_length_m = p.radius_m;
+      rp.max_steps = max_steps;
+      rp.trilinear = true;
+      RaycastParams nearest = rp;
+      nearest.trilinear = false;
+      for (int n : {1, 7, 9, 25, 1000}) {
+        const RayPolicyCpu rays(n, p, rp), rays_nearest(n, p, nearest);
+        for (const Vec3f x : {Vec3f{2.6f, 4.2f, 3.6f}, Vec3f{4.f, 4.f, 2.7f}, Vec3f{3.f, 5.5f, 5.f},
+                              Vec3f{0.3f, 0.3f, 7.7f}, Vec3f{1.0f, 0.05f, 0.05f}}) {
+          const Vec3f v{0.3f, -0.2f, 0.5f};
+          const RayPolicyEval e = rays.evaluate(map.esdfView(), x, v, CpuSimd::Sse2);
+          RmpSum ref;
+          int hits = 0;
+          for (int i = 0; i < n; ++i) {
+            const float d = sphereTrace(map.esdfView(), rp, x, rays.directions()[i]);
+            if (d < 0 || d >= p.radius_m) continue;
+            ++hits;
+            accumulateRay(p, rays.directions()[i], d, v, 1.f / n, &ref);
+          }
+          ASSERT_EQ(e.rays_hit, hits) << n << " rays at " << voxel_m << " m";
+          for (int k = 0; k < 6; ++k)
+            EXPECT_NEAR(e.obstacles.A[k], ref.A[k], 1e-5 * (1e-3 + std::fabs(ref.A[k])));
+          for (int k = 0; k < 3; ++k)
+            EXPECT_NEAR(e.obstacles.Af[k], ref.Af[k], 1e-5 * (1e-3 + std::fabs(ref.Af[k])));
+          traced += hits > 0 && hits < n;
+          const RayPolicyEval near = rays_nearest.evaluate(map.esdfView(), x, v, CpuSimd::Sse2);
+          differs += std::memcmp(&near.obstacles.A[0], &e.obstacles.A[0], sizeof(double)) != 0;
+          if (!cpuHasAvx2()) continue;
+          const RayPolicyEval b = rays.evaluate(map.esdfView(), x, v, CpuSimd::Avx2);
+          ASSERT_EQ(e.rays_hit, b.rays_hit);
+          for (int k = 0; k < 6; ++k)
+            ASSERT_EQ(std::memcmp(&e.obstacles.A[k], &b.obstacles.A[k], sizeof(double)), 0) << k;
+          for (int k = 0; k < 3; ++k)
+            ASSERT_EQ(std::memcmp(&e.obstacles.Af[k], &b.obstacles.Af[k], sizeof(double)), 0) << k;
+        }
+      }
+    }
+  }
+  EXPECT_GT(traced, 50) << "the states must exercise the traced path";
+  EXPECT_GT(differs, 50) << "trilinear and nearest lookups must differ";
+}

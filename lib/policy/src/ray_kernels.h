@@ -133,10 +133,14 @@ struct Lanes {
   typename V::I idx, steps;
 };
 
-/// Phase 1: constants of the tracing loop, and one step of V::kWidth lanes. kIntIndex: voxel
-/// indices in int32 lanes (grids above kMaxFloatIndexVoxels), else in float (cheaper); the same
-/// index either way.
-template <class V, bool kIntIndex>
+/// How the tracer reads the field: the voxel containing the point with its index formed in float
+/// (exact up to kMaxFloatIndexVoxels, the cheapest) or in int32 lanes (up to kMaxSimdVoxels), or
+/// FieldView::trilinearG's interpolation (int32 indices), the same float operations in the same
+/// order.
+enum class Lookup { FloatIndex, IntIndex, Trilinear };
+
+/// Phase 1: constants of the tracing loop, and one step of V::kWidth lanes.
+template <class V, Lookup kLookup>
 struct Tracer {
   using F = typename V::F;
   using I = typename V::I;
@@ -145,6 +149,8 @@ struct Tracer {
   F ox, oy, oz, s, zero, nxf, nyf, nzf, stride_i, stride_j, eps, min_step, max_len, radius;
   F minus_one, t0v;
   I nv, onei, last_step, nyi, nzi;
+  F org_x, org_y, org_z, voxel, half, one;
+  I nx_last, ny_last, nz_last;
 
   RMPB_SIMD_FN explicit Tracer(const RayJob& j)
       : ux(j.ux),
@@ -171,7 +177,61 @@ struct Tracer {
         onei(V::iset1(1)),
         last_step(V::iset1(j.max_steps - 1)),
         nyi(V::iset1(j.ny)),
-        nzi(V::iset1(j.nz)) {}
+        nzi(V::iset1(j.nz)),
+        org_x(V::set1(j.origin_m[0])),
+        org_y(V::set1(j.origin_m[1])),
+        org_z(V::set1(j.origin_m[2])),
+        voxel(V::set1(j.voxel_size_m)),
+        half(V::set1(0.5f)),
+        one(V::set1(1.f)),
+        nx_last(V::iset1(j.nx - 1)),
+        ny_last(V::iset1(j.ny - 1)),
+        nz_last(V::iset1(j.nz - 1)) {}
+
+  /// floorf per lane, for |g| < 2^31 (truncation, minus one where it rounded up).
+  RMPB_SIMD_FN static F floorLanes(F g, F one_f) {
+    const F t = V::toFloat(V::truncToInt(g));
+    return V::sub(t, V::and_(V::gt(t, g), one_f));
+  }
+  /// FieldView::clampi per lane: 0 below 0, last above last.
+  RMPB_SIMD_FN static I clampLanes(I v, I last) {
+    const I zero_i = V::iset1(0);
+    v = V::iselect(V::asF(V::igt(zero_i, v)), zero_i, v);
+    return V::iselect(V::asF(V::igt(v, last)), last, v);
+  }
+
+  /// The field at row + k per lane; lanes outside `in` read voxel 0.
+  RMPB_SIMD_FN inline __attribute__((always_inline)) F at(I row, I k, I in) const {
+    return V::gather(data, V::iand(V::iadd(row, k), in));
+  }
+
+  /// FieldView::trilinearG(gx, gy, gz) per lane (lanes outside `inside` read voxel 0).
+  RMPB_SIMD_FN inline __attribute__((always_inline)) F trilinear(F gx, F gy, F gz, F inside) const {
+    // trilinearG: back to metres, then trilinear(): grid coordinates of the voxel centres.
+    const F px = V::sub(V::mul(V::sub(V::add(org_x, V::mul(gx, voxel)), org_x), s), half);
+    const F py = V::sub(V::mul(V::sub(V::add(org_y, V::mul(gy, voxel)), org_y), s), half);
+    const F pz = V::sub(V::mul(V::sub(V::add(org_z, V::mul(gz, voxel)), org_z), s), half);
+    const F fx = floorLanes(px, one), fy = floorLanes(py, one), fz = floorLanes(pz, one);
+    const F tx = V::sub(px, fx), ty = V::sub(py, fy), tz = V::sub(pz, fz);
+    const I ix = V::truncToInt(fx), iy = V::truncToInt(fy), iz = V::truncToInt(fz);
+    const I onei1 = V::iset1(1);
+    const I i0 = clampLanes(ix, nx_last), i1 = clampLanes(V::iadd(ix, onei1), nx_last);
+    const I j0 = clampLanes(iy, ny_last), j1 = clampLanes(V::iadd(iy, onei1), ny_last);
+    const I k0 = clampLanes(iz, nz_last), k1 = clampLanes(V::iadd(iz, onei1), nz_last);
+    const I in = V::asI(inside);
+    const I r00 = V::imul(V::iadd(V::imul(i0, nyi), j0), nzi);  // rows (i, j) · nz
+    const I r10 = V::imul(V::iadd(V::imul(i1, nyi), j0), nzi);
+    const I r01 = V::imul(V::iadd(V::imul(i0, nyi), j1), nzi);
+    const I r11 = V::imul(V::iadd(V::imul(i1, nyi), j1), nzi);
+    const F ux_ = V::sub(one, tx), uy_ = V::sub(one, ty), uz_ = V::sub(one, tz);
+    const F c00 = V::add(V::mul(at(r00, k0, in), ux_), V::mul(at(r10, k0, in), tx));
+    const F c10 = V::add(V::mul(at(r01, k0, in), ux_), V::mul(at(r11, k0, in), tx));
+    const F c01 = V::add(V::mul(at(r00, k1, in), ux_), V::mul(at(r10, k1, in), tx));
+    const F c11 = V::add(V::mul(at(r01, k1, in), ux_), V::mul(at(r11, k1, in), tx));
+    const F c0 = V::add(V::mul(c00, uy_), V::mul(c10, ty));
+    const F c1 = V::add(V::mul(c01, uy_), V::mul(c11, ty));
+    return V::add(V::mul(c0, uz_), V::mul(c1, tz));
+  }
 
   /// Lanes holding rays first .. first + kWidth − 1 at their first step.
   RMPB_SIMD_FN Lanes<V> start(int first) const {
@@ -203,7 +263,10 @@ struct Tracer {
                                      V::and_(V::ge(gz, zero), V::lt(gx, nxf))),
                              V::and_(V::lt(gy, nyf), V::lt(gz, nzf)));
     F val;
-    if constexpr (kIntIndex) {  // (i·ny + j)·nz + k < 2^31 in int32; outside lanes read voxel 0
+    if constexpr (kLookup == Lookup::Trilinear) {
+      val = trilinear(gx, gy, gz, inside);
+    } else if constexpr (kLookup == Lookup::IntIndex) {  // (i·ny + j)·nz + k < 2^31 in int32;
+                                                         // outside lanes read voxel 0
       const I idx =
           V::iadd(V::imul(V::iadd(V::imul(V::truncToInt(gx), nyi), V::truncToInt(gy)), nzi),
                   V::truncToInt(gz));
@@ -244,11 +307,11 @@ struct Tracer {
 };
 
 /// Phases 1 and 2 with kRays rays in flight.
-template <class V, int kRays, bool kIntIndex>
+template <class V, int kRays, Lookup kLookup>
 RMPB_SIMD_FN int traceAndSum(const RayJob& job, RmpSum* sum) {
   constexpr int kGroups = kRays / V::kWidth;
   static_assert(kGroups * V::kWidth == kRays && kRays <= kMaxRaysInFlight, "whole vectors");
-  const Tracer<V, kIntIndex> tr(job);
+  const Tracer<V, kLookup> tr(job);
   HitTerms<V> terms(job);
   alignas(32) int hit_idx[kHitCap];
   alignas(32) float hit_d[kHitCap];
@@ -273,22 +336,23 @@ RMPB_SIMD_FN int traceAndSum(const RayJob& job, RmpSum* sum) {
   return total;
 }
 
-/// evaluateRays with the index arithmetic chosen.
-template <class V, bool kIntIndex>
-RMPB_SIMD_FN int evaluateRaysIndexed(const RayJob& job, RmpSum* sum) {
+/// evaluateRays with the field lookup chosen.
+template <class V, Lookup kLookup>
+RMPB_SIMD_FN int evaluateRaysWith(const RayJob& job, RmpSum* sum) {
   // 24 rays in flight hide the latency of the ESDF loads; fewer when N is small, so that no
   // vector idles. The count depends on N only: both builds run the same schedule.
-  if (job.n <= 8) return traceAndSum<V, 8, kIntIndex>(job, sum);
-  if (job.n <= 16) return traceAndSum<V, 16, kIntIndex>(job, sum);
-  return traceAndSum<V, kMaxRaysInFlight, kIntIndex>(job, sum);
+  if (job.n <= 8) return traceAndSum<V, 8, kLookup>(job, sum);
+  if (job.n <= 16) return traceAndSum<V, 16, kLookup>(job, sum);
+  return traceAndSum<V, kMaxRaysInFlight, kLookup>(job, sum);
 }
 
 /// The ray policy of job into *sum; returns the number of hits. Runs under FixedFpMode.
 template <class V>
 RMPB_SIMD_FN int evaluateRays(const RayJob& job, RmpSum* sum) {
   const long long voxels = static_cast<long long>(job.nx) * job.ny * job.nz;
-  return voxels > kMaxFloatIndexVoxels ? evaluateRaysIndexed<V, true>(job, sum)
-                                       : evaluateRaysIndexed<V, false>(job, sum);
+  if (job.trilinear) return evaluateRaysWith<V, Lookup::Trilinear>(job, sum);
+  return voxels > kMaxFloatIndexVoxels ? evaluateRaysWith<V, Lookup::IntIndex>(job, sum)
+                                       : evaluateRaysWith<V, Lookup::FloatIndex>(job, sum);
 }
 
 }  // namespace

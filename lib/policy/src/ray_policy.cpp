@@ -13,8 +13,8 @@ namespace {
 // of sphereTraceStep() and accumulateRay() (same operands, same order, no FMA) with its own e^x
 // and ln(1 + x); the order of the double sums differs from a per-ray loop.
 
-/// The reference schedule (8 scalar rays in flight), for trilinear lookups and grids too large
-/// for the int32 voxel indices of the SIMD path (above 2^31 voxels).
+/// The reference schedule (8 scalar rays in flight), for grids too large for the int32 voxel
+/// indices of the SIMD path (above 2^31 voxels).
 RayPolicyEval evaluateScalar(const std::vector<Vec3f>& dirs, const PolicyParams& policy,
                              const RaycastParams& raycast, const FieldView& esdf, Vec3f x, Vec3f v,
                              float t0, float scale) {
@@ -106,7 +106,7 @@ __attribute__((noinline)) RayPolicyEval RayPolicyCpu::evaluateInFixedMode(const 
     return out;
   }
   const long long voxels = static_cast<long long>(esdf.nx) * esdf.ny * esdf.nz;
-  if (raycast_.trilinear || voxels > detail::kMaxSimdVoxels)
+  if (voxels > detail::kMaxSimdVoxels)
     return evaluateScalar(dirs_, policy_, raycast_, esdf, x, v, t0, scale);
 
   detail::RayJob job{};
@@ -122,6 +122,9 @@ __attribute__((noinline)) RayPolicyEval RayPolicyCpu::evaluateInFixedMode(const 
   job.oy = ray0.oy;
   job.oz = ray0.oz;
   job.inv_voxel_size = esdf.inv_voxel_size;
+  for (int a = 0; a < 3; ++a) job.origin_m[a] = esdf.origin_m[a];
+  job.voxel_size_m = esdf.voxel_size_m;
+  job.trilinear = raycast_.trilinear;
   job.surface_eps_m = raycast_.surface_eps_m;
   job.min_step_m = raycast_.min_step_m;
   job.max_length_m = raycast_.max_length_m;

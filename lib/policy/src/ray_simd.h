@@ -20,6 +20,9 @@ struct RayJob {
   int nx, ny, nz;             ///< voxels per axis
   float ox, oy, oz;           ///< ray origin in grid units
   float inv_voxel_size;       ///< voxels per metre
+  float origin_m[3];          ///< the field's origin (trilinear lookups go back to metres)
+  float voxel_size_m;         ///< the field's voxel size
+  bool trilinear;             ///< FieldView::trilinearG lookups instead of the voxel's value
   float surface_eps_m, min_step_m, max_length_m;
   int max_steps;        ///< ≥ 2 (the caller handles max_steps ≤ 1)
   float t0_m;           ///< every ray's parameter after the shared first step
