@@ -1,5 +1,6 @@
 // Ray policy vs an independent computation: exact analytic ray hits (World::raycast) and the
-// docs/method.md §1 formulas re-derived here in double with Eigen, on a world of a few primitives at 0.05 m.
+// docs/method.md §1 formulas re-derived here in double with Eigen, on a world of a few primitives
+// at 0.05 m.
 #include <gtest/gtest.h>
 #include <xmmintrin.h>
 
