@@ -6,7 +6,10 @@
 
 namespace rmpbench::detail {
 
-constexpr int kMaxSimdVoxels = 1 << 24;  ///< voxel indices are formed exactly in float below
+/// Up to this many voxels the tracer forms voxel indices in float (exact below 2^24); above, in
+/// int32 lanes (exact below 2^31: kMaxSimdVoxels). Both give the same index, so the same bits.
+constexpr long long kMaxFloatIndexVoxels = 1 << 24;
+constexpr long long kMaxSimdVoxels = 1LL << 31;  ///< larger grids take the scalar reference
 constexpr int kSoaPadding = 64;  ///< zeros after the n directions: refills read past the end
 
 /// One evaluation: the traced rays (grid units as GridRay) and their RMP terms.
@@ -17,6 +20,9 @@ struct RayJob {
   int nx, ny, nz;             ///< voxels per axis
   float ox, oy, oz;           ///< ray origin in grid units
   float inv_voxel_size;       ///< voxels per metre
+  float origin_m[3];          ///< the field's origin (trilinear lookups go back to metres)
+  float voxel_size_m;         ///< the field's voxel size
+  bool trilinear;             ///< FieldView::trilinearG lookups instead of the voxel's value
   float surface_eps_m, min_step_m, max_length_m;
   int max_steps;        ///< ≥ 2 (the caller handles max_steps ≤ 1)
   float t0_m;           ///< every ray's parameter after the shared first step

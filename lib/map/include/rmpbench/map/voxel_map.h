@@ -62,9 +62,15 @@ FieldView makeFieldView(const GridSpec& grid, const float* data);
 /// (ResourceError if the grid does not fit), validates options (InputError naming the field).
 VoxelMap buildMap(const World& world, const MapOptions& options, MapTimings* timings = nullptr);
 
-/// Occupancy of voxel centres (exact CSG inside test, inflated by robot_radius_m), multi-threaded.
+/// Occupancy of voxel centres (exact CSG inside test, inflated by robot_radius_m), multi-threaded:
+/// World::isOccupied (or signedDistance <= robot_radius_m) at every centre, bit for bit, computed
+/// by rasterizing each obstacle over its own bounding box.
 void computeOccupancy(const World& world, const GridSpec& grid, double robot_radius_m, int threads,
                       std::vector<uint8_t>& occupied);
+/// The same occupancy by the per-voxel World queries (the reference computeOccupancy is tested
+/// against; slow: every centre asks the world).
+void computeOccupancyReference(const World& world, const GridSpec& grid, double robot_radius_m,
+                               int threads, std::vector<uint8_t>& occupied);
 
 /// Exact signed Euclidean distance transform (separable, Felzenszwalb–Huttenlocher), metres,
 /// between voxel centres. With no occupied voxel at all every value is +diagonal (the grid's
@@ -76,6 +82,13 @@ void signedEdt(const GridSpec& grid, const std::vector<uint8_t>& occupied, int t
 /// ±kEdtNoSite where the other class is absent from the grid. InputError if nx²+ny²+nz² >= 2^30.
 void signedEdtSquaredVox(int nx, int ny, int nz, const std::vector<uint8_t>& occupied, int threads,
                          std::vector<int32_t>& sq_vox);
+
+namespace detail {
+/// Tests only: run the EDT's column scans on the portable path even where AVX2 is available (the
+/// results are the same integers; this lets the tests prove it). Not thread-safe with a running
+/// transform.
+void setEdtPortableScan(bool on);
+}  // namespace detail
 
 /// Writes a NumPy .npy v1.0 file (C order, '<f4' or '|u1') of shape (nx, ny, nz); atomic.
 void writeNpy(const std::string& path, const GridSpec& grid, const std::vector<float>& values);
