@@ -2,7 +2,6 @@
 # Public headers include no CUDA headers; kernels live in src/*.cu, host glue in src/*.cpp.
 add_library(rmpb_cuda
   src/gpu.cpp
-  src/flat_world.cpp
   src/gpu_map.cpp
   src/gpu_ray_policy.cpp
   src/gpu_trials.cpp

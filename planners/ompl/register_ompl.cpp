@@ -78,7 +78,7 @@ class SeededSampler final : public ob::RealVectorStateSampler {
 class WorldValidityChecker final : public ob::StateValidityChecker {
  public:
   WorldValidityChecker(const ob::SpaceInformationPtr& si, const World& world, double radius_m)
-      : ob::StateValidityChecker(si), world_(world), radius_m_(radius_m) {
+      : ob::StateValidityChecker(si), world_(world.queries()), radius_m_(radius_m) {
     specs_.clearanceComputationType = world.geometry.isUnionOfPrimitives()
                                           ? ob::StateValidityCheckerSpecs::EXACT
                                           : ob::StateValidityCheckerSpecs::BOUNDED_APPROXIMATE;
@@ -92,7 +92,7 @@ class WorldValidityChecker final : public ob::StateValidityChecker {
   }
 
  private:
-  const World& world_;
+  const WorldQueries world_;  // checked once, not per state
   double radius_m_;
 };
 

@@ -34,7 +34,7 @@ V randomDir(Rng& rng) {
   return d.normalized();
 }
 
-/// Naive definitions straight from the SPEC (no acceleration).
+/// Naive definitions straight from docs/method.md §2 (no acceleration).
 bool naiveOccupied(const World& w, const V& p) {
   const Aabb in = w.interior();
   const bool free_box = (p.array() > in.min.array()).all() && (p.array() < in.max.array()).all();
@@ -289,6 +289,83 @@ TEST(World, CopiesRebuildTheirQueryStructure) {
   copy.geometry.children.push_back(CsgNode::sphere(p, 0.5));
   EXPECT_TRUE(copy.isOccupied(p));
   EXPECT_EQ(w.isOccupied(p), before);
+}
+
+/// A union world whose root holds a sphere, a box and a nested union (sphere inside), so that an
+/// edit changes neither the bounds, the walls, the root op nor the root's child count (today's
+/// fingerprint before the fix).
+World editableWorld() {
+  World w;
+  w.bounds = Aabb{V(0, 0, 0), V(10, 10, 10)};
+  w.wall_thickness_m = 0.2;
+  w.geometry = CsgNode::combine(
+      CsgOp::Union, {CsgNode::sphere(V(3, 3, 3), 0.5), CsgNode::box(V(7, 3, 3), V(1, 1, 1)),
+                     CsgNode::combine(CsgOp::Union, {CsgNode::sphere(V(5, 7, 5), 0.5)})});
+  return w;
+}
+
+TEST(WorldQueryCache, EditsAfterAQueryGiveTheNewAnswers) {
+  // Each edit keeps bounds, walls, root op and root child count: a cache keyed by those alone
+  // answers from the old geometry (the mutant these checks kill).
+  World w = editableWorld();
+  const V near_sphere(3.9, 3, 3), near_box(7.9, 3, 3), near_nested(5, 7, 5.9);
+  for (const V& p : {near_sphere, near_box, near_nested}) {
+    ASSERT_FALSE(w.isOccupied(p));
+    ASSERT_GT(w.signedDistance(p), 0.3);
+    ASSERT_FALSE(w.segmentCollides(p - V(0.01, 0, 0), p + V(0.01, 0, 0)));
+  }
+  ASSERT_FALSE(w.raycast(V(3, 3, 4.5), V(0, 0, -1), 0.9).has_value());
+
+  w.geometry.children[0].radius_m = 1.0;  // a sphere's radius
+  EXPECT_TRUE(w.isOccupied(near_sphere));
+  EXPECT_NEAR(w.signedDistance(near_sphere), -0.1, 1e-12);
+  EXPECT_TRUE(w.segmentCollides(near_sphere - V(0.01, 0, 0), near_sphere + V(0.01, 0, 0)));
+  EXPECT_NEAR(*w.raycast(V(3, 3, 4.5), V(0, 0, -1), 0.9), 0.5, 1e-12);
+
+  w.geometry.children[1].size_m = V(2, 1, 1);  // a box's size
+  EXPECT_TRUE(w.isOccupied(near_box));
+  EXPECT_NEAR(w.signedDistance(near_box), -0.1, 1e-12);
+  EXPECT_TRUE(w.segmentCollides(near_box, near_box + V(0, 0.01, 0)));
+
+  w.geometry.children[2].children[0].center_m = V(5, 7, 5.5);  // a nested child
+  EXPECT_TRUE(w.isOccupied(near_nested));
+  EXPECT_NEAR(w.signedDistance(near_nested), -0.1, 1e-12);
+
+  // And back: the old answers return (a cache that only ever grows stale would fail here too).
+  w.geometry.children[0].radius_m = 0.5;
+  EXPECT_FALSE(w.isOccupied(near_sphere));
+  // A primitive turned into another kind, and walls thickened, are edits as well.
+  w.geometry.children[1] = CsgNode::sphere(V(7, 3, 3), 0.95);
+  EXPECT_TRUE(w.isOccupied(V(7.9, 3, 3)));
+  EXPECT_FALSE(w.isOccupied(V(7.9, 3.45, 3.45)));  // in the old box, outside the sphere
+  w.wall_thickness_m = 0.5;
+  EXPECT_TRUE(w.isOccupied(V(0.4, 5, 5)));
+}
+
+TEST(WorldQueryCache, SnapshotsKeepTheWorldTheyWereTakenFrom) {
+  // WorldQueries answers for the world at the time it was taken; the World itself follows edits.
+  World w = editableWorld();
+  const V p(3.9, 3, 3);
+  const WorldQueries before = w.queries();
+  w.geometry.children[0].radius_m = 1.0;
+  EXPECT_TRUE(w.isOccupied(p));
+  const WorldQueries after = w.queries();
+  w.geometry.children[0].radius_m = 2.0;
+  EXPECT_TRUE(w.isOccupied(V(3, 3, 4.9)));  // two rebuilds: `before` must still be alive
+  EXPECT_FALSE(before.isOccupied(p));
+  EXPECT_TRUE(after.isOccupied(p));
+  EXPECT_FALSE(after.isOccupied(V(3, 3, 4.9)));
+  // Same answers as the World's methods on an unedited world.
+  const World g = makeWorld("csg", 60, 43);
+  const WorldQueries q = g.queries();
+  Rng rng(47);
+  for (int i = 0; i < 2000; ++i) {
+    const V a = randomPoint(rng, g.bounds), d = randomDir(rng);
+    ASSERT_EQ(q.isOccupied(a), g.isOccupied(a));
+    ASSERT_EQ(q.signedDistance(a), g.signedDistance(a));
+    ASSERT_EQ(q.raycast(a, d, 2.0), g.raycast(a, d, 2.0));
+    ASSERT_EQ(q.segmentCollides(a, a + d, 0.1), g.segmentCollides(a, a + d, 0.1));
+  }
 }
 
 }  // namespace

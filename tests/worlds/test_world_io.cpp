@@ -95,6 +95,31 @@ TEST(WorldIo, RoundTripIsExactAndCanonical) {
   EXPECT_EQ(worldToJson(loadWorld(path)).dump(2), text);
 }
 
+TEST(WorldIo, FormatVersionIsWrittenAndOptionalOnInput) {
+  // Written: every saved world says which format it is in (mutant: the writer drops the key).
+  const World w = worldFromJson(spec(), "w");
+  const json out = worldToJson(w);
+  ASSERT_TRUE(out.contains("format_version"));
+  EXPECT_EQ(out["format_version"], 1);
+  EXPECT_TRUE(out["format_version"].is_number_integer());
+  // Read: absent (files written before the field existed) and 1 give the same world.
+  json with = spec();
+  with["format_version"] = 1;
+  EXPECT_EQ(worldToJson(worldFromJson(with, "w")).dump(), out.dump());
+  EXPECT_EQ(worldToJson(worldFromJson(out, "w")).dump(), out.dump());
+}
+
+TEST(WorldIoErrors, OtherFormatVersions) {
+  // Mutants: a reader that ignores the key, or accepts any number / the float 1.0.
+  for (const json& v : {json(2), json(0), json(-1), json(1.0), json(1.5), json("1"), json(nullptr),
+                        json::array({1})}) {
+    json doc = spec();
+    doc["format_version"] = v;
+    EXPECT_EQ(errorOf(doc), "w.json: format_version: unsupported world format version " + v.dump() +
+                                " (this rmpbench reads 1)");
+  }
+}
+
 TEST(WorldIo, NoWallsRoundTrip) {
   json doc = spec();
   doc.erase("walls");

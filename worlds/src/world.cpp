@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numeric>
 
 #include "rmpbench/core/error.h"
+#include "rmpbench/worlds/flat_world.h"
 
 namespace rmpbench {
 
@@ -29,7 +31,81 @@ struct Leaf {
   double r = 0.0;                               ///< sphere radius
   int complex = -1;                             ///< index into WorldAccel::complex
   Aabb box;                                     ///< bounds, inflated slightly (culling only)
+  /// Inside and segment tests run the shared flat_world.h code (the device's): a primitive is
+  /// one closed leaf instruction; a complex node is a postfix program in WorldAccel::programs
+  /// (prog_begin < 0: too deep for the 64-bit stack, CsgNode::contains answers instead).
+  flat::FlatNode prim;
+  int prog_begin = -1, prog_size = 0;
 };
+
+/// The geometry key: every number the World's answers depend on, as raw bit patterns (so -0.0,
+/// +0.0 and NaNs compare as edits too). Three words of bounds/walls, then the tree in pre-order,
+/// kNodeWords words per node: op and child count, centre, radius, size.
+constexpr size_t kNodeWords = 8;
+
+uint64_t bits(double x) {
+  uint64_t u;
+  static_assert(sizeof(u) == sizeof(x));
+  std::memcpy(&u, &x, sizeof(u));
+  return u;
+}
+
+void nodeWords(const CsgNode& n, uint64_t* k) {
+  k[0] = (static_cast<uint64_t>(n.op) << 56) ^ static_cast<uint64_t>(n.children.size());
+  k[1] = bits(n.center_m[0]);
+  k[2] = bits(n.center_m[1]);
+  k[3] = bits(n.center_m[2]);
+  k[4] = bits(n.radius_m);
+  k[5] = bits(n.size_m[0]);
+  k[6] = bits(n.size_m[1]);
+  k[7] = bits(n.size_m[2]);
+}
+
+void appendNodeKey(const CsgNode& n, std::vector<uint64_t>& key) {
+  key.resize(key.size() + kNodeWords);
+  nodeWords(n, key.data() + key.size() - kNodeWords);
+  for (const CsgNode& c : n.children) appendNodeKey(c, key);
+}
+
+/// Compares n's subtree with the key from k on (advancing k); false at the first difference.
+bool sameNodeKey(const CsgNode& n, const uint64_t*& k, const uint64_t* end) {
+  if (static_cast<size_t>(end - k) < kNodeWords) return false;
+  // Word by word from the node (no temporary: a store-to-load round trip would stall).
+  const uint64_t diff =
+      (k[0] ^ ((static_cast<uint64_t>(n.op) << 56) ^ static_cast<uint64_t>(n.children.size()))) |
+      (k[1] ^ bits(n.center_m[0])) | (k[2] ^ bits(n.center_m[1])) | (k[3] ^ bits(n.center_m[2])) |
+      (k[4] ^ bits(n.radius_m)) | (k[5] ^ bits(n.size_m[0])) | (k[6] ^ bits(n.size_m[1])) |
+      (k[7] ^ bits(n.size_m[2]));
+  if (diff != 0) return false;
+  k += kNodeWords;
+  for (const CsgNode& c : n.children)
+    if (!sameNodeKey(c, k, end)) return false;
+  return true;
+}
+
+std::vector<uint64_t> worldKey(const World& w) {
+  std::vector<uint64_t> key;
+  for (int a = 0; a < 3; ++a) {
+    key.push_back(bits(w.bounds.min[a]));
+    key.push_back(bits(w.bounds.max[a]));
+  }
+  key.push_back(bits(w.wall_thickness_m));
+  appendNodeKey(w.geometry, key);
+  return key;
+}
+
+bool sameWorldKey(const World& w, const std::vector<uint64_t>& key) {
+  constexpr size_t kHead = 7;
+  if (key.size() < kHead) return false;
+  uint64_t diff = 0;
+  for (int a = 0; a < 3; ++a)
+    diff |= (key[2 * a] ^ bits(w.bounds.min[a])) | (key[2 * a + 1] ^ bits(w.bounds.max[a]));
+  diff |= key[6] ^ bits(w.wall_thickness_m);
+  if (diff != 0) return false;
+  const uint64_t* k = key.data() + kHead;
+  const uint64_t* end = key.data() + key.size();
+  return sameNodeKey(w.geometry, k, end) && k == end;
+}
 
 struct BvhNode {
   Aabb box;
@@ -66,23 +142,21 @@ bool rayHitsBox(const Aabb& b, const Eigen::Vector3d& o, const Eigen::Vector3d& 
 namespace detail {
 
 struct WorldAccel {
-  // Fingerprint of the world this was built from (cheap staleness check).
+  /// The key of the world this was built from (worldKey), compared exactly on every query, so
+  /// any edit of the world rebuilds the structure.
+  std::vector<uint64_t> key;
   Aabb bounds;
-  double wall_thickness_m = 0.0;
-  CsgOp root_op = CsgOp::Union;
-  size_t root_children = 0;
   // Free interior box (bounds minus walls); `degenerate` = no free space at all.
   Eigen::Vector3d in_lo, in_hi, in_c, in_h;
   bool degenerate = false;
+  flat::FlatWorldView walls;  ///< the same interior for the shared flat_world.h tests
+  bool union_only = true;     ///< geometry is a union of primitives (flat segment test exact)
   std::vector<Leaf> leaves;
   std::vector<BvhNode> nodes;
   std::vector<CsgNode> complex;
+  std::vector<flat::FlatNode> programs;  ///< postfix programs of the complex leaves
 
-  bool matches(const World& w) const {
-    return bounds.min == w.bounds.min && bounds.max == w.bounds.max &&
-           wall_thickness_m == w.wall_thickness_m && root_op == w.geometry.op &&
-           root_children == w.geometry.children.size();
-  }
+  bool matches(const World& w) const { return sameWorldKey(w, key); }
 
   void flatten(const CsgNode& n) {
     if (n.op == CsgOp::Union) {
@@ -99,14 +173,22 @@ struct WorldAccel {
       leaf.kind = LeafKind::Sphere;
       leaf.c = n.center_m;
       leaf.r = n.radius_m;
+      leaf.prim = flat::flatLeaf(n, false);
     } else if (n.op == CsgOp::Box) {
       leaf.kind = LeafKind::Box;
       leaf.c = n.center_m;
       leaf.h = 0.5 * n.size_m;
+      leaf.prim = flat::flatLeaf(n, false);
     } else {
       leaf.kind = LeafKind::Complex;
       leaf.complex = static_cast<int>(complex.size());
       complex.push_back(n);
+      const flat::FlatProgram prog = flat::flattenNode(n);
+      if (prog.max_stack <= flat::kMaxFlatStack) {
+        leaf.prog_begin = static_cast<int>(programs.size());
+        leaf.prog_size = static_cast<int>(prog.nodes.size());
+        programs.insert(programs.end(), prog.nodes.begin(), prog.nodes.end());
+      }
     }
     leaves.push_back(leaf);
   }
@@ -144,11 +226,9 @@ struct WorldAccel {
     return self;
   }
 
-  explicit WorldAccel(const World& w)
-      : bounds(w.bounds),
-        wall_thickness_m(w.wall_thickness_m),
-        root_op(w.geometry.op),
-        root_children(w.geometry.children.size()) {
+  explicit WorldAccel(const World& w) : key(worldKey(w)), bounds(w.bounds) {
+    walls = flat::wallsView(w);
+    union_only = w.geometry.isUnionOfPrimitives();
     in_lo = w.bounds.min.array() + w.wall_thickness_m;
     in_hi = w.bounds.max.array() - w.wall_thickness_m;
     degenerate = !(in_lo.array() < in_hi.array()).all();
@@ -292,17 +372,15 @@ struct WorldAccel {
     grid = true;
   }
 
-  bool strictlyInInterior(const Eigen::Vector3d& p) const {
-    return !degenerate && (p.array() > in_lo.array()).all() && (p.array() < in_hi.array()).all();
-  }
-
+  /// The leaf's inside test: the device's code (flat_world.h) for every leaf whose program fits.
   bool leafContains(const Leaf& l, const Eigen::Vector3d& p) const {
     switch (l.kind) {
       case LeafKind::Sphere:
-        return (p - l.c).squaredNorm() <= l.r * l.r;
       case LeafKind::Box:
-        return ((p - l.c).cwiseAbs().array() <= l.h.array()).all();
+        return flat::leafInside(l.prim, p.data());
       case LeafKind::Complex:
+        if (l.prog_begin >= 0)
+          return flat::programContains(programs.data() + l.prog_begin, l.prog_size, p.data());
         return complex[l.complex].contains(p);
     }
     return false;
@@ -364,8 +442,10 @@ struct WorldAccel {
     return -1.0;
   }
 
+  /// World::isOccupied: flat::worldOccupied with the BVH/grid culling leaves that cannot contain
+  /// p (the root union is the OR of its leaves, so skipping false ones keeps the answer).
   bool contains(const Eigen::Vector3d& p) const {
-    if (!strictlyInInterior(p)) return true;
+    if (flat::wallsContain(walls, p.data(), 0.0)) return true;
     if (grid) {
       const int c = cellOf(p);
       if (g_full[c]) return true;
@@ -432,6 +512,33 @@ struct WorldAccel {
     return best;
   }
 
+  /// flat::segmentCollides of a union-of-primitives world: the primitives whose (slightly
+  /// inflated) boxes miss the segment's box by more than rho are culled, the rest run the
+  /// device's exact per-primitive test.
+  bool segmentHitsUnion(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double rho) const {
+    if (flat::segmentLeavesInterior(walls, a.data(), b.data(), rho)) return true;
+    if (nodes.empty()) return false;
+    const Aabb seg{a.cwiseMin(b).array() - rho, a.cwiseMax(b).array() + rho};
+    int stack[kStackSize];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const int ni = stack[--top];
+      const BvhNode& n = nodes[ni];
+      if (!overlaps(n.box, seg)) continue;
+      if (n.count > 0) {
+        for (int i = n.first; i < n.first + n.count; ++i)
+          if (overlaps(leaves[i].box, seg) &&
+              flat::segmentHitsPrim(leaves[i].prim, a.data(), b.data(), rho))
+            return true;
+      } else {
+        stack[top++] = n.right;
+        stack[top++] = ni + 1;
+      }
+    }
+    return false;
+  }
+
   std::optional<double> raycast(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                                 double t_max) const {
     if (contains(o)) return 0.0;
@@ -479,39 +586,39 @@ WorldAccelCache& WorldAccelCache::operator=(const WorldAccelCache& other) {
 }
 
 const WorldAccel& WorldAccelCache::get(const World& w) const {
-  if (!ready_.load(std::memory_order_acquire)) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (!ready_.load(std::memory_order_relaxed)) {
-      accel_ = std::make_unique<WorldAccel>(w);
-      ready_.store(true, std::memory_order_release);
-    }
-  }
-  RMPB_CHECK(accel_->matches(w) && "World edited after a query: call invalidateQueryCache()");
-  return *accel_;
+  const WorldAccel* a = current_.load(std::memory_order_acquire);
+  if (a != nullptr && a->matches(w)) return *a;
+  return *share(w);
+}
+
+std::shared_ptr<const WorldAccel> WorldAccelCache::share(const World& w) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (accel_ && accel_->matches(w)) return accel_;
+  // The world was edited (or never queried). Edits never overlap queries, so no query of the
+  // World can still use the structure retired by the previous rebuild: drop it, and retire the
+  // current one (a thread that loaded it before this rebuild may still be comparing its key).
+  // WorldQueries snapshots hold their own references.
+  retired_ = std::move(accel_);
+  accel_ = std::make_shared<const WorldAccel>(w);
+  current_.store(accel_.get(), std::memory_order_release);
+  return accel_;
 }
 
 void WorldAccelCache::reset() {
   std::lock_guard<std::mutex> lock(mutex_);
+  current_.store(nullptr, std::memory_order_release);
   accel_.reset();
-  ready_.store(false, std::memory_order_release);
+  retired_.reset();
 }
 
 }  // namespace detail
 
-bool World::isOccupied(const Eigen::Vector3d& p) const { return cache_.get(*this).contains(p); }
+namespace {
 
-double World::signedDistance(const Eigen::Vector3d& p) const {
-  return cache_.get(*this).signedDistance(p);
-}
-
-std::optional<double> World::raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
-                                     double max_length_m) const {
-  return cache_.get(*this).raycast(origin, dir, max_length_m);
-}
-
-bool World::segmentCollides(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                            double robot_radius_m) const {
-  const detail::WorldAccel& acc = cache_.get(*this);
+bool segmentCollidesWith(const detail::WorldAccel& acc, const Eigen::Vector3d& a,
+                         const Eigen::Vector3d& b, double robot_radius_m) {
+  // Point robot in a union of primitives: the device's exact test (flat_world.h), same lines.
+  if (robot_radius_m <= 0.0 && acc.union_only) return acc.segmentHitsUnion(a, b, 0.0);
   const Eigen::Vector3d ab = b - a;
   const double len = ab.norm();
   if (robot_radius_m <= 0.0) {
@@ -529,6 +636,45 @@ bool World::segmentCollides(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
     t = std::min(len, t + clearance);
   }
   return true;  // pathological grazing: report a collision (conservative)
+}
+
+}  // namespace
+
+bool World::isOccupied(const Eigen::Vector3d& p) const { return cache_.get(*this).contains(p); }
+
+double World::signedDistance(const Eigen::Vector3d& p) const {
+  return cache_.get(*this).signedDistance(p);
+}
+
+std::optional<double> World::raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                                     double max_length_m) const {
+  return cache_.get(*this).raycast(origin, dir, max_length_m);
+}
+
+bool World::segmentCollides(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                            double robot_radius_m) const {
+  return segmentCollidesWith(cache_.get(*this), a, b, robot_radius_m);
+}
+
+WorldQueries World::queries() const { return WorldQueries(cache_.share(*this)); }
+
+WorldQueries::WorldQueries(std::shared_ptr<const detail::WorldAccel> accel)
+    : accel_(std::move(accel)) {}
+
+bool WorldQueries::isOccupied(const Eigen::Vector3d& p) const { return accel_->contains(p); }
+
+double WorldQueries::signedDistance(const Eigen::Vector3d& p) const {
+  return accel_->signedDistance(p);
+}
+
+std::optional<double> WorldQueries::raycast(const Eigen::Vector3d& origin,
+                                            const Eigen::Vector3d& dir, double max_length_m) const {
+  return accel_->raycast(origin, dir, max_length_m);
+}
+
+bool WorldQueries::segmentCollides(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                   double robot_radius_m) const {
+  return segmentCollidesWith(*accel_, a, b, robot_radius_m);
 }
 
 Aabb World::interior() const {

@@ -12,6 +12,9 @@ namespace {
 
 using nlohmann::json;
 
+/// The world file format this code reads and writes (docs/formats.md).
+constexpr int kWorldFormatVersion = 1;
+
 std::string axisName(int i) { return std::string(1, "xyz"[i]); }
 
 std::string num(double x) { return json(x).dump(); }
@@ -57,7 +60,14 @@ CsgNode parseNode(const JsonIn& in) {
 }
 
 World parseWorld(const JsonIn& root) {
-  root.requireObject({"bounds", "walls", "start", "goal", "geometry"});
+  root.requireObject({"format_version", "bounds", "walls", "start", "goal", "geometry"});
+  if (root.has("format_version")) {
+    const JsonIn v = root.at("format_version");
+    // Only the integer 1: a file of another version may mean something else by the same keys.
+    if (!(v.value().is_number_integer() && v.value() == kWorldFormatVersion))
+      v.fail("unsupported world format version " + v.value().dump() + " (this rmpbench reads " +
+             std::to_string(kWorldFormatVersion) + ")");
+  }
   World w;
   const JsonIn b = root.at("bounds");
   b.requireObject({"min", "max"});
@@ -131,6 +141,7 @@ nlohmann::json worldToJson(const World& world) {
   // nlohmann::json keeps object keys sorted and prints doubles in the shortest form that reads
   // back to the same value, so equal worlds give byte-identical text and round trips are exact.
   json j;
+  j["format_version"] = kWorldFormatVersion;
   j["bounds"] = {{"min", vec(world.bounds.min)}, {"max", vec(world.bounds.max)}};
   if (world.hasWalls()) j["walls"] = {{"thickness", world.wall_thickness_m}};
   j["start"] = vec(world.start_m);

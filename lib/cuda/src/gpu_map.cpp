@@ -4,7 +4,6 @@
 #include <sstream>
 
 #include "cuda_util.h"
-#include "flat_world.h"
 #include "kernels.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/map/voxel_map.h"

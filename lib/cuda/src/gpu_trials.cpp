@@ -5,7 +5,6 @@
 #include <sstream>
 
 #include "cuda_util.h"
-#include "flat_world.h"
 #include "kernels.h"
 #include "rmpbench/cuda/gpu.h"
 #include "rmpbench/cuda/gpu_map.h"

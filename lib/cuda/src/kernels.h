@@ -4,12 +4,15 @@
 
 #include <cstdint>
 
-#include "flat_world.h"
 #include "rmpbench/map/field_view.h"
 #include "rmpbench/policy/raycast.h"
 #include "rmpbench/policy/rmp_math.h"
+#include "rmpbench/worlds/flat_world.h"
 
 namespace rmpbench::cuda_detail {
+
+// The flattened world and its queries are shared with the host World (worlds/flat_world.h).
+using namespace ::rmpbench::flat;  // NOLINT(google-build-using-namespace)
 
 /// Grid geometry as plain numbers (GridSpec without Eigen).
 struct GridDesc {

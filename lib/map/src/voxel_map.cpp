@@ -71,14 +71,15 @@ void computeOccupancy(const World& world, const GridSpec& grid, double robot_rad
   requireFinite(robot_radius_m, "robot_radius_m", true);
   occupied.assign(grid.count(), 0);
   threads = std::max(1, std::min(resolveThreads(threads), grid.nx));
+  const WorldQueries queries = world.queries();  // checked once, not per voxel
   // Each thread owns a contiguous range of i-slabs: results never depend on the thread count.
   auto work = [&](int i0, int i1) {
     for (int i = i0; i < i1; ++i)
       for (int j = 0; j < grid.ny; ++j)
         for (int k = 0; k < grid.nz; ++k) {
           const Eigen::Vector3d p = grid.center(i, j, k);
-          bool occ = world.isOccupied(p);
-          if (!occ && robot_radius_m > 0.0) occ = world.signedDistance(p) <= robot_radius_m;
+          bool occ = queries.isOccupied(p);
+          if (!occ && robot_radius_m > 0.0) occ = queries.signedDistance(p) <= robot_radius_m;
           occupied[grid.index(i, j, k)] = occ ? 1 : 0;
         }
   };

@@ -6,7 +6,7 @@ namespace rmpbench {
 
 bool AnalyticChecker::segmentCollides(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                       double robot_radius_m) const {
-  return world_.segmentCollides(a, b, robot_radius_m);
+  return queries_.segmentCollides(a, b, robot_radius_m);
 }
 
 }  // namespace rmpbench

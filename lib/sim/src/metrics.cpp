@@ -38,7 +38,8 @@ double pathLength(const std::vector<Eigen::Vector3d>& path) {
 
 double minClearance(const World& world, const std::vector<Eigen::Vector3d>& path) {
   double best = std::numeric_limits<double>::infinity();
-  for (const auto& p : path) best = std::min(best, world.signedDistance(p));
+  const WorldQueries queries = world.queries();  // checked once, not per point
+  for (const auto& p : path) best = std::min(best, queries.signedDistance(p));
   return best;
 }
 

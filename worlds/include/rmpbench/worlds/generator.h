@@ -1,5 +1,5 @@
 #pragma once
-/// Random world generators (SPEC §2). `reference`: the paper protocol (spheres/boxes, union).
+/// Random world generators (docs/method.md §2). `reference`: the paper protocol (spheres/boxes, union).
 /// `csg`: the same plus random intersection/difference nodes. A world is a pure function of
 /// (config, seed).
 #include <cstdint>

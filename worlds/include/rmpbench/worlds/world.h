@@ -15,24 +15,52 @@ class World;
 namespace detail {
 struct WorldAccel;
 /// Lazily built query acceleration (a BVH over the leaves of the root union), thread-safe.
-/// NOTE: copies and moves start empty, so an edited copy never sees a stale structure.
+/// Keyed by the whole world: every query compares the structure's key (bounds, walls, the tree's
+/// ops and child counts, every primitive parameter) with the world, and rebuilds on any
+/// difference, so an edit after a query never gives stale answers. Copies start empty.
 class WorldAccelCache {
  public:
   WorldAccelCache();
   ~WorldAccelCache();
   WorldAccelCache(const WorldAccelCache&);
   WorldAccelCache& operator=(const WorldAccelCache&);
-  /// Returns the structure for `w`, building it on first use (under a mutex).
+  /// Returns the structure for `w`, (re)building it under a mutex when `w` differs from it.
   const WorldAccel& get(const World& w) const;
+  /// As get(), shared: the structure outlives later edits and rebuilds.
+  std::shared_ptr<const WorldAccel> share(const World& w) const;
   /// Drops the structure (not thread-safe: call only while no query runs).
   void reset();
 
  private:
   mutable std::mutex mutex_;
-  mutable std::atomic<bool> ready_{false};
-  mutable std::unique_ptr<WorldAccel> accel_;
+  mutable std::atomic<const WorldAccel*> current_{nullptr};
+  mutable std::shared_ptr<const WorldAccel> accel_;
+  mutable std::shared_ptr<const WorldAccel> retired_;  ///< the previous one (see get())
 };
 }  // namespace detail
+
+/// The queries of a world as it was when World::queries() was taken: the same answers as the
+/// World's methods, without their per-call key check (O(size of the tree)), and unaffected by
+/// later edits of the world (take a new one after editing). For hot loops over a world that
+/// does not change (voxel maps, collision checkers, planners). Cheap to copy; thread-safe.
+class WorldQueries {
+ public:
+  /// World::isOccupied.
+  bool isOccupied(const Eigen::Vector3d& p) const;
+  /// World::signedDistance.
+  double signedDistance(const Eigen::Vector3d& p) const;
+  /// World::raycast.
+  std::optional<double> raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                                double max_length_m) const;
+  /// World::segmentCollides.
+  bool segmentCollides(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                       double robot_radius_m = 0.0) const;
+
+ private:
+  friend class World;
+  explicit WorldQueries(std::shared_ptr<const detail::WorldAccel> accel);
+  std::shared_ptr<const detail::WorldAccel> accel_;
+};
 
 class World {
  public:
@@ -53,13 +81,18 @@ class World {
   std::optional<double> raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
                                 double max_length_m) const;
   /// True if the segment a→b touches the obstacles inflated by robot_radius_m. Exact for a point
-  /// robot; for a sphere robot, conservative sphere tracing on signedDistance (tolerance 1e-6 m).
+  /// robot (a union of primitives runs the device's per-primitive test of flat_world.h, other
+  /// CSG the interval raycast); for a sphere robot, conservative sphere tracing on
+  /// signedDistance (tolerance 1e-6 m).
   bool segmentCollides(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                        double robot_radius_m = 0.0) const;
   /// Interior free region: bounds shrunk by the walls.
   Aabb interior() const;
-  /// Queries build an acceleration structure on first use; call this after editing the fields
-  /// of a world that was already queried (editing is never allowed concurrently with queries).
+  /// A snapshot of the queries for hot loops (see WorldQueries).
+  WorldQueries queries() const;
+  /// Queries build an acceleration structure on first use; each query compares its key with
+  /// the fields and rebuilds it after any edit (edits are never allowed concurrently with
+  /// queries). This only frees it early.
   void invalidateQueryCache() { cache_.reset(); }
 
  private:

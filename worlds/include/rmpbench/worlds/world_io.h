@@ -1,6 +1,7 @@
 #pragma once
-/// World files (JSON, SPEC §2): strict reading (unknown keys, wrong types, non-finite numbers,
-/// non-positive sizes, inverted bounds are InputErrors naming the JSON path) and writing.
+/// World files (JSON, docs/method.md §2, docs/formats.md): strict reading (unknown keys, wrong
+/// types, non-finite numbers, non-positive sizes, inverted bounds, a `format_version` other than
+/// 1 are InputErrors naming the JSON path) and writing (with `"format_version": 1`).
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -10,7 +11,8 @@ namespace rmpbench {
 
 /// Parses a world document; `source` (a file name) prefixes error messages.
 World worldFromJson(const nlohmann::json& doc, const std::string& source = "world");
-/// Canonical JSON of a world (stable key order and number formatting: byte-identical output).
+/// Canonical JSON of a world (stable key order and number formatting: byte-identical output),
+/// with `"format_version": 1`.
 nlohmann::json worldToJson(const World& world);
 World loadWorld(const std::string& path);
 /// Writes atomically (temp file + rename), 2-space indented, trailing newline.

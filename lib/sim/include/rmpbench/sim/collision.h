@@ -4,9 +4,9 @@
 #include <memory>
 #include <string>
 
-namespace rmpbench {
+#include "rmpbench/worlds/world.h"
 
-class World;
+namespace rmpbench {
 
 /// Decides whether a robot sphere swept along a segment touches an obstacle. Thread-safe.
 class CollisionChecker {
@@ -18,16 +18,17 @@ class CollisionChecker {
   virtual std::string name() const = 0;  ///< recorded in trials.jsonl ("analytic", "fcl")
 };
 
-/// Exact CSG checker (World::segmentCollides).
+/// Exact CSG checker (World::segmentCollides of the world as it was at construction, as every
+/// checker judges).
 class AnalyticChecker final : public CollisionChecker {
  public:
-  explicit AnalyticChecker(const World& world) : world_(world) {}
+  explicit AnalyticChecker(const World& world) : queries_(world.queries()) {}
   bool segmentCollides(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                        double robot_radius_m) const override;
   std::string name() const override { return "analytic"; }
 
  private:
-  const World& world_;
+  WorldQueries queries_;
 };
 
 /// The best checker for a world: FCL for unions of primitives when built with FCL, else analytic.
