@@ -67,8 +67,7 @@ TEST(World, WallsAndInterior) {
   EXPECT_NEAR(*w.raycast(V(5, 5, 5), V(0, 0, -1), 100), 4.8, 1e-12);
   EXPECT_FALSE(w.raycast(V(5, 5, 5), V(1, 0, 0), 4.9).has_value());
   EXPECT_EQ(*w.raycast(V(0.1, 5, 5), V(1, 0, 0), 100), 0.0);  // origin occupied
-  w.invalidateQueryCache();
-  w.wall_thickness_m = 0.0;  // no walls: outside the bounds is still occupied
+  w.wall_thickness_m = 0.0;  // an edit after queries; no walls: outside the bounds is occupied
   EXPECT_FALSE(w.isOccupied(V(0.1, 5, 5)));
   EXPECT_NEAR(*w.raycast(V(5, 5, 5), V(1, 0, 0), 100), 5.4, 1e-12);
 }
