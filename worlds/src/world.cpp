@@ -39,8 +39,8 @@ struct Leaf {
 };
 
 /// The geometry key: every number the World's answers depend on, as raw bit patterns (so -0.0,
-/// +0.0 and NaNs compare as edits too). Three words of bounds/walls, then the tree in pre-order,
-/// kNodeWords words per node: op and child count, centre, radius, size.
+/// +0.0 and NaNs compare as edits too). Seven words of bounds and walls, then the tree in
+/// pre-order, kNodeWords words per node: op and child count, centre, radius, size.
 constexpr size_t kNodeWords = 8;
 
 uint64_t bits(double x) {
