@@ -32,11 +32,19 @@ V randomPoint(Rng& rng, const Aabb& b) {
            rng.uniform(b.min.z(), b.max.z()));
 }
 
+/// x moved by up to `ulps` representable doubles either way.
+double nudge(Rng& rng, double x, int ulps) {
+  const int k = static_cast<int>(rng.below(2 * ulps + 1)) - ulps;
+  for (int i = 0; i < std::abs(k); ++i) x = std::nextafter(x, k > 0 ? 1e300 : -1e300);
+  return x;
+}
+
 TEST(FlatWorld, DevicePathEqualsHostIsOccupied) {
-  // Every leaf and the walls, on random points and on points of a 0.1 m lattice (which lie on
-  // the walls' faces): the device runs the whole program, the host only the leaves its grid or
-  // BVH does not cull. Mutants: a culling that drops a leaf containing p, an inside test that
-  // differs between the two (e.g. < for <=).
+  // The device runs the whole program, the host only the leaves its grid or BVH does not cull.
+  // Random points, and points within 2 ulps of every primitive's surface and of the walls'
+  // faces, where two implementations that round differently disagree. Mutants: a culling that
+  // drops a leaf containing p; a host inside test of its own (e.g. Eigen's norm() <= r, or a
+  // closed interior box for the walls).
   Rng rng(5);
   for (const char* kind : {"reference", "csg"}) {
     for (uint64_t seed : {1, 2}) {
@@ -53,20 +61,49 @@ TEST(FlatWorld, DevicePathEqualsHostIsOccupied) {
         occupied += occ;
       }
       EXPECT_GT(occupied, 10000) << kind;
-      for (int i = 0; i <= 104; i += 4)
-        for (int j = 0; j <= 104; j += 4)
-          for (int k = 0; k <= 104; k += 4) {
-            const V p(0.1 * i, 0.1 * j, 0.1 * k);
-            ASSERT_EQ(flat::worldOccupied(view, p.data()), w.isOccupied(p)) << p.transpose();
+      std::vector<V> surface;
+      for (const flat::FlatNode& n : f.nodes) {
+        if (n.op != flat::FlatOp::Sphere && n.op != flat::FlatOp::Box) continue;
+        for (int r = 0; r < 20; ++r) {
+          V p;
+          if (n.op == flat::FlatOp::Sphere) {
+            V d(rng.normal(0, 1), rng.normal(0, 1), rng.normal(0, 1));
+            p = V(n.c[0], n.c[1], n.c[2]) + n.h[0] * d.normalized();
+          } else {  // a corner, an edge or a face point
+            for (int a = 0; a < 3; ++a) {
+              const double u = rng.uniform(0, 1);
+              p[a] = u < 0.3 ? n.c[a] - n.h[a] : u < 0.6 ? n.c[a] + n.h[a] : n.c[a];
+            }
           }
+          for (int a = 0; a < 3; ++a) p[a] = nudge(rng, p[a], 2);
+          surface.push_back(p);
+        }
+      }
+      for (int r = 0; r < 2000; ++r) {
+        V p = randomPoint(rng, w.bounds);
+        const int a = static_cast<int>(rng.below(3));
+        p[a] = nudge(rng, rng.uniform(0, 1) < 0.5 ? view.in_lo[a] : view.in_hi[a], 2);
+        surface.push_back(p);
+      }
+      int surface_occupied = 0;
+      for (const V& p : surface) {
+        const bool occ = w.isOccupied(p);
+        ASSERT_EQ(flat::worldOccupied(view, p.data()), occ) << kind << " " << p.transpose();
+        surface_occupied += occ;
+      }
+      // Both answers occur near the surfaces (the points are where the decision is close).
+      EXPECT_GT(surface_occupied, static_cast<int>(surface.size()) / 5) << kind;
+      EXPECT_LT(surface_occupied, static_cast<int>(surface.size()) * 4 / 5) << kind;
     }
   }
 }
 
 TEST(FlatWorld, DevicePathEqualsHostSegmentTestOfUnions) {
   // Point robot, union of primitives: the device loops over every primitive, the host over
-  // those its BVH keeps; the answers must be the same (mutant: a culling box that misses a
-  // primitive the segment touches, or a host test other than flat::segmentHitsPrim).
+  // those its BVH keeps; the answers must be the same. Mutant: a culling that drops a primitive
+  // the segment touches (a traversal that skips a child, a culling box missing the segment's
+  // extent). A host test of its own that is exact too (the old interval raycast) differs only on
+  // grazing segments, which random segments do not find: the shared code is what rules it out.
   Rng rng(7);
   const World w = makeWorld("reference", 150, 3);
   ASSERT_TRUE(w.geometry.isUnionOfPrimitives());
