@@ -1,6 +1,6 @@
 #pragma once
-/// Random world generators (docs/method.md §2). `reference`: the paper protocol (spheres/boxes, union).
-/// `csg`: the same plus random intersection/difference nodes. A world is a pure function of
+/// Random world generators (docs/method.md §2). `reference`: the paper protocol (spheres/boxes,
+/// union). `csg`: the same plus random intersection/difference nodes. A world is a pure function of
 /// (config, seed).
 #include <cstdint>
 #include <string>
