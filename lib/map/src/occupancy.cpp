@@ -219,12 +219,13 @@ struct Raster {
       bmin[a] = hi[a];
       mark(Aabb{bmin, bmax});
     }
+    const WorldQueries queries = world.queries();  // checked once, not per voxel
     for (int i = i0; i < i1; ++i)
       for (int j = 0; j < grid.ny; ++j)
         for (int k = 0; k < grid.nz; ++k) {
           uint8_t& o = occ[index(i, j, k)];
           if (o || !cand[(static_cast<size_t>(i - i0) * grid.ny + j) * grid.nz + k]) continue;
-          o = world.signedDistance(Eigen::Vector3d(c[0][i], c[1][j], c[2][k])) <= robot_radius_m;
+          o = queries.signedDistance(Eigen::Vector3d(c[0][i], c[1][j], c[2][k])) <= robot_radius_m;
         }
   }
 
@@ -264,13 +265,14 @@ void computeOccupancy(const World& world, const GridSpec& grid, double robot_rad
 void computeOccupancyReference(const World& world, const GridSpec& grid, double robot_radius_m,
                                int threads, std::vector<uint8_t>& occupied) {
   occupied.assign(grid.count(), 0);
+  const WorldQueries queries = world.queries();  // checked once, not per voxel
   forSlabs(grid.nx, threads, [&](int i0, int i1) {
     for (int i = i0; i < i1; ++i)
       for (int j = 0; j < grid.ny; ++j)
         for (int k = 0; k < grid.nz; ++k) {
           const Eigen::Vector3d p = grid.center(i, j, k);
-          bool occ = world.isOccupied(p);
-          if (!occ && robot_radius_m > 0.0) occ = world.signedDistance(p) <= robot_radius_m;
+          bool occ = queries.isOccupied(p);
+          if (!occ && robot_radius_m > 0.0) occ = queries.signedDistance(p) <= robot_radius_m;
           occupied[grid.index(i, j, k)] = occ ? 1 : 0;
         }
   });
