@@ -1,4 +1,7 @@
 // rmpbench run EXPERIMENT.json -o OUTDIR: every planner on every world, results streamed.
+// Exit codes: 0 done; 1 some trials errored (recorded with outcome "error"); 2 bad input;
+// 3 missing resource (e.g. --device gpu without a GPU); 130 interrupted (SIGINT/SIGTERM).
+#include <csignal>
 #include <cstdio>
 #include <memory>
 
@@ -6,6 +9,24 @@
 #include "rmpbench/experiment/runner.h"
 
 namespace rmpbench::cli {
+
+namespace {
+
+std::atomic<bool> g_stop{false};  // lock-free, so the signal handler may set it
+
+extern "C" void onStopSignal(int) { g_stop.store(true); }
+
+/// First SIGINT/SIGTERM: stop taking trials and finish cleanly; a second one kills (SA_RESETHAND).
+void installStopHandlers() {
+  struct sigaction sa = {};
+  sa.sa_handler = onStopSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+}  // namespace
 
 void addRunCommand(CLI::App& sub, Action& action) {
   auto file = std::make_shared<std::string>();
@@ -15,8 +36,9 @@ void addRunCommand(CLI::App& sub, Action& action) {
   sub.add_option("-o,--out", opt->out_dir, "output directory")->required();
   sub.add_option("--threads", opt->threads, "worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
-  sub.add_flag("--resume", opt->resume, "keep finished trials of OUTDIR and run the rest");
-  sub.add_flag("--force", opt->force, "overwrite an existing OUTDIR/trials.jsonl");
+  sub.add_flag("--resume", opt->resume,
+               "continue OUTDIR: keep its finished trials and run the rest (same experiment only)");
+  sub.add_flag("--force", opt->force, "start over in an OUTDIR that holds trials");
   sub.add_option("--device", opt->device, "cpu | gpu | auto")
       ->check(CLI::IsMember({"cpu", "gpu", "auto"}));
   sub.add_option("--limit-trials", opt->limit_trials,
@@ -25,10 +47,28 @@ void addRunCommand(CLI::App& sub, Action& action) {
   action = [file, opt, quiet]() {
     const ExperimentConfig cfg = loadExperiment(*file);
     opt->progress = !*quiet;
+    opt->stop = &g_stop;
+    installStopHandlers();
     const nlohmann::json summary = runExperiment(cfg, *opt);
     std::printf("%s", formatSummaryTable(summary).c_str());
     std::printf("results: %s/trials.jsonl, %s/summary.json%s\n", opt->out_dir.c_str(),
                 opt->out_dir.c_str(), summary["complete"].get<bool>() ? "" : " (incomplete)");
+    std::fflush(stdout);
+    const size_t saved = summary["trials_saved"], total = summary["trials_total"];
+    if (summary["interrupted"].get<bool>()) {
+      std::fprintf(stderr,
+                   "rmpbench: interrupted: %zu of %zu trials saved; continue with --resume\n",
+                   saved, total);
+      return 130;
+    }
+    const size_t errors = summary["errors"];
+    if (errors > 0) {
+      std::fprintf(stderr,
+                   "rmpbench: error: %zu of %zu trials errored (outcome \"error\" with its message "
+                   "in %s/trials.jsonl; --resume redoes them)\n",
+                   errors, total, opt->out_dir.c_str());
+      return 1;
+    }
     return 0;
   };
 }

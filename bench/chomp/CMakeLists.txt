@@ -1,2 +1,2 @@
 add_executable(bench_chomp bench_chomp.cpp)
-target_link_libraries(bench_chomp PRIVATE rmpb_planners benchmark::benchmark rmpb_options)
+target_link_libraries(bench_chomp PRIVATE rmpb_planners_internal benchmark::benchmark rmpb_options)

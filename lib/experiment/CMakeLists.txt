@@ -1,4 +1,15 @@
-add_library(rmpb_experiment src/experiment.cpp src/runner.cpp src/summary.cpp src/stats.cpp)
+add_library(rmpb_experiment
+  src/experiment.cpp
+  src/resolved.cpp
+  src/trial_world.cpp
+  src/preflight.cpp
+  src/output.cpp
+  src/record.cpp
+  src/schedule.cpp
+  src/run_summary.cpp
+  src/runner.cpp
+  src/summary.cpp
+  src/stats.cpp)
 target_include_directories(rmpb_experiment PUBLIC include)
 target_link_libraries(rmpb_experiment PUBLIC rmpb_planners rmpb_sim rmpb_map rmpb_worlds rmpb_core)
 if(TARGET rmpb_collision)

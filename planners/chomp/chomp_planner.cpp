@@ -54,7 +54,7 @@ DistanceFn esdfDistance(const FieldView& esdf) {
 ChompPlanner::ChompPlanner(const ChompOptions& options) : optimizer_(options) {}
 
 PlanResult ChompPlanner::plan(const PlanningContext& ctx) {
-  RMPB_CHECK(ctx.map != nullptr && ctx.checker != nullptr);
+  RMPB_CHECK(ctx.map != nullptr);
   ChompOptions options = optimizer_.options();
   options.robot_radius_m = ctx.sim.robot_radius_m;
   optimizer_.setOptions(options);
@@ -69,15 +69,9 @@ PlanResult ChompPlanner::plan(const PlanningContext& ctx) {
   for (Eigen::Index i = 0; i < xi.cols(); ++i) result.path_m.push_back(xi.col(i));
   result.path_m.push_back(ctx.goal_m);
 
-  const double check_t0_s = monotonicSeconds();
-  int colliding_segments = 0;
-  for (size_t i = 0; i + 1 < result.path_m.size(); ++i)
-    if (ctx.checker->segmentCollides(result.path_m[i], result.path_m[i + 1],
-                                     ctx.sim.robot_radius_m))
-      ++colliding_segments;
-  const double check_s = monotonicSeconds() - check_t0_s;
-
-  result.outcome = colliding_segments == 0 ? Outcome::Success : Outcome::Collision;
+  // The optimizer's own verdict is its path; the runner judges collisions and the goal once
+  // (docs/method.md §5), so no re-check here (it would also bias the planning time).
+  result.outcome = Outcome::Success;
   result.planning_time_s = summary.wall_time_s;
   result.steps = summary.iterations;
   result.stats = {{"iterations", summary.iterations},
@@ -87,8 +81,6 @@ PlanResult ChompPlanner::plan(const PlanningContext& ctx) {
                   {"final_smooth_cost", summary.final_cost.smooth},
                   {"final_obstacle_cost", summary.final_cost.obstacle},
                   {"final_total_cost", summary.final_cost.total},
-                  {"colliding_segments", colliding_segments},
-                  {"collision_check_s", check_s},
                   {"iterations_per_s",
                    summary.wall_time_s > 0 ? summary.iterations / summary.wall_time_s : 0.0}};
   return result;

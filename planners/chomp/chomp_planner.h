@@ -24,8 +24,8 @@ DistanceFn esdfDistance(const FieldView& esdf);
 class ChompPlanner final : public Planner {
  public:
   explicit ChompPlanner(const ChompOptions& options);
-  /// Optimizes a path from ctx.start_m to ctx.goal_m on ctx.map's ESDF; Success iff no segment
-  /// collides per ctx.checker (robot radius ctx.sim.robot_radius_m), else Collision.
+  /// Optimizes a path from ctx.start_m to ctx.goal_m on ctx.map's ESDF and claims Success; the
+  /// runner judges the path (collisions per ctx.checker, the goal) once.
   PlanResult plan(const PlanningContext& ctx) override;
 
  private:

@@ -165,12 +165,8 @@ class OmplPlanner final : public Planner {
   PlanResult plan(const PlanningContext& ctx) override {
     RMPB_CHECK(ctx.world != nullptr);
     const World& world = *ctx.world;
-    std::unique_ptr<AnalyticChecker> own_checker;
+    RMPB_CHECK(ctx.checker != nullptr);  // the runner always provides it (planner.h)
     const CollisionChecker* checker = ctx.checker;
-    if (checker == nullptr) {
-      own_checker = std::make_unique<AnalyticChecker>(world);
-      checker = own_checker.get();
-    }
     const double radius_m = ctx.sim.robot_radius_m;
 
     PlanResult result;
@@ -235,14 +231,9 @@ class OmplPlanner final : public Planner {
     }
     result.planning_time_s = (t1 - t0) + simplify_s;
 
-    // Own verdict: an exact solution that connects start and goal and is collision-free.
-    bool collision_free = !result.path_m.empty();
-    for (std::size_t i = 1; i < result.path_m.size() && collision_free; ++i)
-      collision_free = !checker->segmentCollides(result.path_m[i - 1], result.path_m[i], radius_m);
-    const bool connects = !result.path_m.empty() &&
-                          (result.path_m.front() - ctx.start_m).norm() <= 1e-9 &&
-                          (result.path_m.back() - ctx.goal_m).norm() <= ctx.sim.goal_tolerance_m;
-    result.outcome = exact && collision_free && connects ? Outcome::Success : Outcome::NoSolution;
+    // Own verdict: OMPL found an exact solution. The runner judges the path once (collisions,
+    // start, goal); planning_time_s is solve + simplify only (docs/method.md §5).
+    result.outcome = exact ? Outcome::Success : Outcome::NoSolution;
 
     ob::PlannerData data(si);
     planner->getPlannerData(data);
@@ -252,7 +243,6 @@ class OmplPlanner final : public Planner {
       length_m += (result.path_m[i] - result.path_m[i - 1]).norm();
     result.stats["status"] = status.asString();
     result.stats["exact_solution"] = exact;
-    result.stats["collision_free"] = collision_free;
     result.stats["states"] = data.numVertices();
     result.stats["motion_checks"] = motion_validator->checks();
     result.stats["solve_time_s"] = t1 - t0;

@@ -2,6 +2,7 @@
 // ray, combined with the goal attractor and integrated in closed loop.
 #include <memory>
 
+#include "rmp_ray/rmp_ray_gpu.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/policy/presets.h"
@@ -69,6 +70,7 @@ void registerRmpRayPlanner(PlannerRegistry& registry) {
   declarePolicyParams(t.schema);
   declareRaycastParams(t.schema);
   t.make = [](const ParamValues& v) { return std::make_unique<RmpRayPlanner>(v); };
+  t.make_batch = rmpRayBatchFactory();
   registry.add(std::move(t));
 }
 

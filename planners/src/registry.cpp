@@ -3,20 +3,23 @@
 
 namespace rmpbench {
 
+PlannerRegistry PlannerRegistry::builtins() {
+  PlannerRegistry r;
+  registerRmpRayPlanner(r);
+  registerEsdfPlanner(r);
+  registerChompPlanner(r);
+  registerOmplPlanner(r);
+  return r;
+}
+
 const PlannerRegistry& PlannerRegistry::instance() {
-  static const PlannerRegistry registry = [] {
-    PlannerRegistry r;
-    registerRmpRayPlanner(r);
-    registerEsdfPlanner(r);
-    registerChompPlanner(r);
-    registerOmplPlanner(r);
-    return r;
-  }();
+  static const PlannerRegistry registry = builtins();
   return registry;
 }
 
 void PlannerRegistry::add(PlannerType type) {
   for (const auto& t : types_) RMPB_CHECK(t.type != type.type);
+  RMPB_CHECK(static_cast<bool>(type.make));
   types_.push_back(std::move(type));
 }
 

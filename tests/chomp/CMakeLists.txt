@@ -1,5 +1,5 @@
 add_executable(test_chomp
   test_chomp_optimizer.cpp
   test_chomp_planner.cpp)
-target_link_libraries(test_chomp PRIVATE rmpb_planners rmpb_test_main)
+target_link_libraries(test_chomp PRIVATE rmpb_planners_internal rmpb_test_main)
 gtest_discover_tests(test_chomp)

@@ -85,18 +85,19 @@ TEST(ChompPlanner, SphereRobotKeepsItsRadiusClear) {
   expectCollisionFree(world, r, 0.2);
 }
 
-TEST(ChompPlanner, VerdictAgreesWithTheAnalyticWorld) {
-  // Random reference worlds: whatever CHOMP returns, its verdict must match an independent check.
+TEST(ChompPlanner, ClaimsItsPathAndLeavesTheVerdictToTheRunner) {
+  // Random reference worlds: CHOMP returns start..goal and claims it; the runner judges
+  // collisions once (tests/experiment: a claimed path through a sphere is recorded `collision`).
   for (uint64_t seed = 0; seed < 5; ++seed) {
     GeneratorConfig gc;
     gc.obstacles = 60;
     gc.seed = seed;
     const World world = generateWorld(gc);
     const PlanResult r = planOn(world, 0.2, {"max_iterations=100"});
-    bool collides = false;
-    for (size_t i = 0; i + 1 < r.path_m.size(); ++i)
-      collides |= world.segmentCollides(r.path_m[i], r.path_m[i + 1], 0.0);
-    EXPECT_EQ(r.outcome, collides ? Outcome::Collision : Outcome::Success) << "seed " << seed;
+    ASSERT_GE(r.path_m.size(), 2u);
+    EXPECT_EQ(r.path_m.front(), world.start_m);
+    EXPECT_EQ(r.path_m.back(), world.goal_m);
+    EXPECT_EQ(r.outcome, Outcome::Success) << "seed " << seed;
     EXPECT_LE(r.steps, 100);
     EXPECT_GT(r.planning_time_s, 0.0);
   }

@@ -1,7 +1,9 @@
 #include "rmpbench/experiment/experiment.h"
 
 #include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/json_check.h"
@@ -11,6 +13,30 @@
 namespace rmpbench {
 
 namespace {
+
+uint64_t fnv1a(const std::string& bytes) {
+  uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ULL;
+  return h;
+}
+
+std::string hex16(uint64_t h) {
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+/// Reads a world file once at parse time: its primitive count is the trial's obstacle count (so
+/// file worlds of different sizes land in different summary cells) and its bytes' hash is part
+/// of the resolved experiment (an edited world file is a different experiment).
+void describeWorldFile(const JsonIn& where, WorldSpec& spec) {
+  std::ifstream in(spec.file, std::ios::binary);
+  if (!in) where.fail("cannot read world file '" + spec.file + "'");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  spec.file_hash = hex16(fnv1a(bytes.str()));
+  spec.obstacles = static_cast<int>(loadWorld(spec.file).geometry.primitiveCount());
+}
 
 std::vector<long long> intList(const JsonIn& j, long long min, long long max) {
   std::vector<long long> out;
@@ -35,6 +61,7 @@ void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig&
       spec.id = files.at(i).string();
       spec.file = f;
       spec.seed = i;
+      describeWorldFile(files.at(i), spec);
       cfg.worlds.push_back(spec);
     }
     return;
@@ -73,12 +100,16 @@ void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig&
 }  // namespace
 
 ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& source,
-                                 const std::string& base_dir) {
+                                 const std::string& base_dir, const PlannerRegistry* registry) {
   ExperimentConfig cfg;
   cfg.document = doc;
+  cfg.registry = registry != nullptr ? registry : &PlannerRegistry::instance();
   try {
     const JsonIn root(doc, "");
-    root.requireObject({"name", "description", "world", "map", "sim", "planners", "checker"});
+    root.requireObject(
+        {"format_version", "name", "description", "world", "map", "sim", "planners", "checker"});
+    if (root.has("format_version") && root.at("format_version").integer(0, 1000) != 1)
+      root.at("format_version").fail("unsupported (this build reads format_version 1)");
     if (root.has("name")) cfg.name = root.at("name").string();
     if (root.has("description")) (void)root.at("description").string();
     parseWorlds(root.at("world"), base_dir, cfg);
@@ -110,7 +141,7 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
       pc.type = p.at("type").string();
       const PlannerType* type = nullptr;
       try {
-        type = &PlannerRegistry::instance().get(pc.type);
+        type = &cfg.registry->get(pc.type);
       } catch (const InputError& e) {
         p.at("type").fail(e.what());
       }
@@ -125,9 +156,9 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
   return cfg;
 }
 
-ExperimentConfig loadExperiment(const std::string& path) {
+ExperimentConfig loadExperiment(const std::string& path, const PlannerRegistry* registry) {
   const auto dir = std::filesystem::path(path).parent_path().string();
-  return parseExperiment(readJsonFile(path), path, dir.empty() ? "." : dir);
+  return parseExperiment(readJsonFile(path), path, dir.empty() ? "." : dir, registry);
 }
 
 World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {
@@ -144,14 +175,17 @@ World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {
     label = "world " + spec.id;
   }
   const double rho = cfg.sim.robot_radius_m;
-  if (world.signedDistance(world.start_m) <= rho)
-    throw InputError(label + ": start (" + std::to_string(world.start_m.x()) + ", " +
-                     std::to_string(world.start_m.y()) + ", " + std::to_string(world.start_m.z()) +
-                     ") is inside an obstacle");
-  if (world.signedDistance(world.goal_m) <= rho)
-    throw InputError(label + ": goal (" + std::to_string(world.goal_m.x()) + ", " +
-                     std::to_string(world.goal_m.y()) + ", " + std::to_string(world.goal_m.z()) +
-                     ") is inside an obstacle");
+  auto point = [](const Eigen::Vector3d& p) {
+    return "(" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
+           std::to_string(p.z()) + ")";
+  };
+  for (const auto& [what, p] :
+       {std::make_pair("start", world.start_m), std::make_pair("goal", world.goal_m)}) {
+    if (!world.interior().contains(p))
+      throw InputError(label + ": " + what + " " + point(p) + " is outside the arena");
+    if (world.signedDistance(p) <= rho)
+      throw InputError(label + ": " + what + " " + point(p) + " is inside an obstacle");
+  }
   return world;
 }
 

@@ -23,6 +23,7 @@ nlohmann::json summarizeTrials(const std::vector<nlohmann::json>& trials) {
     int n = 0, ok = 0;
     std::map<std::string, int> outcomes;
     std::vector<double> smooth_ok, time_all, time_ok, length_ok, step_time;
+    std::map<std::string, std::vector<double>> timers;  // stats.timers.<name>, seconds
   };
   std::map<std::pair<std::string, int>, Cell> cells;
   for (const auto& t : trials) {
@@ -31,6 +32,7 @@ nlohmann::json summarizeTrials(const std::vector<nlohmann::json>& trials) {
     const bool ok = t["success"].get<bool>();
     c.ok += ok ? 1 : 0;
     ++c.outcomes[t["outcome"].get<std::string>()];
+    if (t["outcome"] == "error") continue;  // counted (a failed trial), but has no figures
     c.time_all.push_back(t["planning_time_s"].get<double>());
     c.step_time.push_back(t["time_per_step_s"].get<double>());
     if (ok) {
@@ -38,11 +40,18 @@ nlohmann::json summarizeTrials(const std::vector<nlohmann::json>& trials) {
       c.time_ok.push_back(t["planning_time_s"].get<double>());
       c.length_ok.push_back(t["path_length_m"].get<double>());
     }
+    const auto stats = t.find("stats");
+    if (stats != t.end() && stats->is_object() && stats->contains("timers") &&
+        (*stats)["timers"].is_object())
+      for (const auto& [name, v] : (*stats)["timers"].items())
+        if (v.is_number()) c.timers[name].push_back(v.get<double>());
   }
   nlohmann::json out;
   out["cells"] = nlohmann::json::array();
   for (const auto& [key, c] : cells) {
     const auto ci = wilson95(c.ok, c.n);
+    nlohmann::json timers = nlohmann::json::object();
+    for (const auto& [name, v] : c.timers) timers[name] = quantiles(v);
     out["cells"].push_back({{"planner", key.first},
                             {"obstacles", key.second},
                             {"trials", c.n},
@@ -54,7 +63,8 @@ nlohmann::json summarizeTrials(const std::vector<nlohmann::json>& trials) {
                             {"planning_time_s", quantiles(c.time_all)},
                             {"planning_time_success_s", quantiles(c.time_ok)},
                             {"time_per_step_s", quantiles(c.step_time)},
-                            {"path_length_m", quantiles(c.length_ok)}});
+                            {"path_length_m", quantiles(c.length_ok)},
+                            {"timers_s", timers}});
   }
   out["trials"] = trials.size();
   return out;
@@ -78,7 +88,8 @@ std::string formatSummaryTable(const nlohmann::json& summary) {
   std::ostringstream ss;
   char buf[512];
   std::snprintf(buf, sizeof(buf), "%-22s %5s %6s %8s %15s %-32s %10s %12s\n", "planner", "obst",
-                "trials", "success", "ci95", "outcomes (col/stuck/time/none)", "smooth", "time_ms");
+                "trials", "success", "ci95", "outcomes (col/stuck/time/none/err)", "smooth",
+                "time_ms");
   ss << buf;
   for (const auto& c : cells) {
     auto count = [&](const char* k) {
@@ -87,8 +98,8 @@ std::string formatSummaryTable(const nlohmann::json& summary) {
     const auto& sm = c["smoothness"]["median"];
     const auto& tm = c["planning_time_s"]["median"];
     char outcomes[64];
-    std::snprintf(outcomes, sizeof(outcomes), "%d/%d/%d/%d", count("collision"), count("stuck"),
-                  count("timeout"), count("no_solution"));
+    std::snprintf(outcomes, sizeof(outcomes), "%d/%d/%d/%d/%d", count("collision"), count("stuck"),
+                  count("timeout"), count("no_solution"), count("error"));
     std::snprintf(buf, sizeof(buf), "%-22s %5d %6d %7.1f%% [%5.1f,%5.1f]%% %-32s %10s %12s\n",
                   c["planner"].get<std::string>().c_str(), c["obstacles"].get<int>(),
                   c["trials"].get<int>(), 100 * c["success_rate"].get<double>(),

@@ -30,6 +30,8 @@ const char* outcomeName(Outcome o) {
       return "timeout";
     case Outcome::NoSolution:
       return "no_solution";
+    case Outcome::Error:
+      return "error";
   }
   return "unknown";
 }

@@ -1,10 +1,14 @@
 #pragma once
-/// Runs an experiment: every planner on every world, in parallel over worlds, streaming one JSON
-/// line per trial to OUTDIR/trials.jsonl (flushed as it finishes) and writing OUTDIR/summary.json
-/// atomically at the end. A killed run loses nothing finished; --resume skips finished trials.
-#include <functional>
+/// Runs an experiment: every planner on every world, in parallel over worlds (planners that can
+/// batch on the GPU run as device batches), streaming one JSON line per trial to
+/// OUTDIR/trials.jsonl (flushed as it finishes) and writing OUTDIR/summary.json atomically at the
+/// end. Every world is checked before the first trial; a trial that throws is recorded with
+/// outcome "error"; a stop request (SIGINT) finishes the trials in flight and writes the summary
+/// of what is done; --resume continues a run of the same resolved experiment only.
+#include <atomic>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "rmpbench/experiment/experiment.h"
 
@@ -14,19 +18,30 @@ struct RunOptions {
   std::string out_dir;
   int threads = 0;             ///< 0 = all hardware threads
   bool resume = false;         ///< keep finished trials of OUTDIR/trials.jsonl and run the rest
-  bool force = false;          ///< overwrite an existing OUTDIR/trials.jsonl
+  bool force = false;          ///< start over in an OUTDIR that holds trials
   std::string device = "cpu";  ///< cpu | gpu | auto
   bool progress = true;        ///< progress line on stderr
   int limit_trials = -1;       ///< stop after this many new trials (testing interruption); -1 = all
+  /// Set (e.g. by a signal handler) to stop taking new trials; null = never.
+  const std::atomic<bool>* stop = nullptr;
 };
 
-/// Runs the experiment; returns the summary document (also written to OUTDIR/summary.json).
+/// Runs the experiment; returns the summary document (also written to OUTDIR/summary.json). Its
+/// "trials_total", "trials_saved", "errors" and "interrupted" tell the caller how it ended.
 nlohmann::json runExperiment(const ExperimentConfig& config, const RunOptions& options);
 /// Summary of trial records (cells per planner × obstacle count), deterministic order.
 nlohmann::json summarizeTrials(const std::vector<nlohmann::json>& trials);
 /// Human-readable table of a summary.
 std::string formatSummaryTable(const nlohmann::json& summary);
-/// Reads a trials.jsonl, skipping lines that do not parse (a write cut off by a kill).
+
+/// A trials.jsonl as read: the records, and the 1-based numbers of lines that are not records
+/// (cut off by a kill, or corrupted).
+struct TrialFile {
+  std::vector<nlohmann::json> records;
+  std::vector<size_t> bad_lines;
+};
+TrialFile readTrialFile(const std::string& path);
+/// The records of a trials.jsonl (bad lines skipped).
 std::vector<nlohmann::json> readTrials(const std::string& path);
 
 }  // namespace rmpbench

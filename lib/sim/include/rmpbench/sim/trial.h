@@ -15,15 +15,19 @@ class World;
 struct VoxelMap;
 class CollisionChecker;
 
-/// Outcome of a trial. Success: reached the goal collision-free within the budget.
-enum class Outcome { Success, Collision, Stuck, Timeout, NoSolution };
-const char* outcomeName(Outcome o);  ///< "success", "collision", "stuck", "timeout", "no_solution"
+/// Outcome of a trial. Success: reached the goal collision-free within the budget. Error: the
+/// trial threw (the runner records the message and goes on); never a planner's own verdict.
+enum class Outcome { Success, Collision, Stuck, Timeout, NoSolution, Error };
+/// "success", "collision", "stuck", "timeout", "no_solution", "error"
+const char* outcomeName(Outcome o);
 
 /// Everything a planner may read for one trial; owned by the runner, valid during plan().
 struct PlanningContext {
-  const World* world = nullptr;               ///< the true (analytic) world
-  const VoxelMap* map = nullptr;              ///< voxel map built from it (ESDF/TSDF)
-  const CollisionChecker* checker = nullptr;  ///< judge of collisions (analytic or FCL)
+  const World* world = nullptr;   ///< the true (analytic) world
+  const VoxelMap* map = nullptr;  ///< voxel map built from it (ESDF/TSDF)
+  /// Judge of collisions (analytic or FCL). Never null in a trial: the runner always provides
+  /// it; a planner may use it in its loop but the runner judges the returned path once.
+  const CollisionChecker* checker = nullptr;
   Eigen::Vector3d start_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d goal_m = Eigen::Vector3d::Zero();
   uint64_t seed = 0;  ///< trial seed for stochastic planners

@@ -1,0 +1,124 @@
+// The output directory: a fresh run, --force (start over) or --resume (same resolved experiment
+// only; unreadable lines, errored trials and lines of another experiment are redone).
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "rmpbench/core/atomic_file.h"
+#include "rmpbench/core/error.h"
+#include "rmpbench/core/json_check.h"
+#include "run_parts.h"
+
+namespace rmpbench {
+
+TrialFile readTrialFile(const std::string& path) {
+  TrialFile out;
+  std::ifstream in(path);
+  std::string line;
+  for (size_t n = 1; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    auto j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("planner") || !j.contains("world") ||
+        !j["planner"].is_string() || !j["world"].is_string() || !j.contains("outcome") ||
+        !j["outcome"].is_string()) {
+      out.bad_lines.push_back(n);
+      continue;
+    }
+    out.records.push_back(std::move(j));
+  }
+  return out;
+}
+
+std::vector<nlohmann::json> readTrials(const std::string& path) {
+  return readTrialFile(path).records;
+}
+
+namespace run {
+
+namespace {
+
+std::string lineList(const std::vector<size_t>& lines) {
+  std::string s;
+  for (size_t i = 0; i < lines.size() && i < 10; ++i)
+    s += (i ? ", " : "") + std::to_string(lines[i]);
+  return lines.size() > 10 ? s + ", ..." : s;
+}
+
+/// The stored experiment of OUTDIR, checked against the one to run.
+std::string storedHash(const std::string& out_dir, const nlohmann::json& resolved) {
+  const std::string path = out_dir + "/experiment.json";
+  if (!std::filesystem::exists(path))
+    throw InputError(path + ": missing, so --resume cannot tell which experiment " + out_dir +
+                     " holds (use --force to start over)");
+  const nlohmann::json stored = readJsonFile(path);
+  if (!stored.is_object() || stored.value("format_version", 0) != kFormatVersion ||
+      !stored.contains("resolved") || !stored.contains("experiment_hash"))
+    throw InputError(path + ": not an experiment record of this version (format_version " +
+                     std::to_string(kFormatVersion) + "); use --force to start over");
+  const std::string why = resumeIncompatibility(stored["resolved"], resolved);
+  if (!why.empty())
+    throw InputError("--resume: " + out_dir + " holds a different experiment (" + why +
+                     "); run it into another directory, or use --force to start over");
+  return stored["experiment_hash"].get<std::string>();
+}
+
+}  // namespace
+
+OutputPlan planOutput(const ExperimentConfig& cfg, const RunOptions& opt,
+                      const nlohmann::json& resolved) {
+  (void)cfg;
+  if (opt.resume && opt.force)
+    throw InputError("--resume and --force exclude each other (continue a run, or start over)");
+  OutputPlan plan;
+  plan.trials_path = opt.out_dir + "/trials.jsonl";
+  plan.hash = experimentHash(resolved);
+  if (!std::filesystem::exists(plan.trials_path) || opt.force) return plan;
+  if (!opt.resume)
+    throw InputError(plan.trials_path +
+                     ": exists (use --resume to continue it or --force to start over)");
+  plan.hash = storedHash(opt.out_dir, resolved);
+  plan.write_experiment = false;
+  const TrialFile file = readTrialFile(plan.trials_path);
+  if (!file.bad_lines.empty())
+    plan.notes.push_back(std::to_string(file.bad_lines.size()) + " unreadable line(s) in " +
+                         plan.trials_path + " (line " + lineList(file.bad_lines) +
+                         "): dropped, their trials are redone");
+  size_t errored = 0, foreign = 0;
+  for (const auto& r : file.records) {
+    const std::string key =
+        trialKey(r["planner"].get<std::string>(), r["world"].get<std::string>());
+    if (r.value("experiment_hash", std::string()) != plan.hash) {
+      ++foreign;
+    } else if (r["outcome"] == "error") {
+      ++errored;
+    } else if (plan.done.insert(key).second) {
+      plan.kept.push_back(r);
+    }
+  }
+  if (errored > 0) plan.notes.push_back(std::to_string(errored) + " errored trial(s) are redone");
+  if (foreign > 0)
+    plan.notes.push_back(std::to_string(foreign) +
+                         " line(s) of another experiment (hash) dropped and redone");
+  return plan;
+}
+
+void createOutput(const ExperimentConfig& cfg, const RunOptions& opt, const OutputPlan& plan,
+                  const nlohmann::json& resolved) {
+  makeDirectories(opt.out_dir);
+  if (opt.force) std::filesystem::remove(opt.out_dir + "/summary.json");
+  // The file as kept: dropped lines go now, so appends never follow a cut-off line.
+  std::string text;
+  for (const auto& r : plan.kept) text += r.dump() + "\n";
+  writeFileAtomic(plan.trials_path, text);
+  if (plan.write_experiment)
+    writeFileAtomic(opt.out_dir + "/experiment.json",
+                    nlohmann::json{{"format_version", kFormatVersion},
+                                   {"experiment_hash", plan.hash},
+                                   {"resolved", resolved},
+                                   {"document", cfg.document}}
+                            .dump(2) +
+                        "\n");
+}
+
+}  // namespace run
+}  // namespace rmpbench

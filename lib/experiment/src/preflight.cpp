@@ -1,0 +1,88 @@
+// Preflight: the device, every world (generated or loaded, start and goal checked) and every
+// planner's factory, before anything is written, so a bad experiment fails at once.
+#include <thread>
+
+#include "rmpbench/core/error.h"
+#include "rmpbench/core/system.h"
+#include "run_parts.h"
+
+#ifdef RMPBENCH_WITH_CUDA
+#include "rmpbench/cuda/gpu.h"
+#endif
+
+namespace rmpbench::run {
+
+namespace {
+
+bool gpuRequested(const std::string& device) {
+  if (device != "cpu" && device != "auto" && device != "gpu")
+    throw InputError("--device: expected cpu|gpu|auto, got '" + device + "'");
+#ifdef RMPBENCH_WITH_CUDA
+  if (device == "gpu") requireGpu("--device gpu");
+  return device == "gpu" || (device == "auto" && gpuAvailable());
+#else
+  if (device == "gpu")
+    throw ResourceError(
+        "--device gpu: this build has no CUDA backend (configure with RMPBENCH_CUDA=ON)");
+  return false;
+#endif
+}
+
+}  // namespace
+
+void parallelFor(size_t n, int threads, const std::function<void(size_t, int)>& body) {
+  std::atomic<size_t> next{0};
+  std::mutex mu;
+  std::exception_ptr first;
+  auto work = [&](int t) {
+    try {
+      for (size_t i; (i = next.fetch_add(1)) < n;) body(i, t);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mu);
+      if (!first) first = std::current_exception();
+      next.store(n);
+    }
+  };
+  const int k = std::max(1, std::min<int>(threads, static_cast<int>(n)));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < k; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& t : pool) t.join();
+  if (first) std::rethrow_exception(first);
+}
+
+Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt) {
+  RMPB_CHECK(cfg.registry != nullptr);
+  Preflight pre;
+  pre.use_gpu = gpuRequested(opt.device);
+  pre.threads = std::max(1, std::min<int>(opt.threads > 0 ? opt.threads : hardwareThreads(),
+                                          static_cast<int>(cfg.worlds.size())));
+  for (const auto& pc : cfg.planners) {
+    const PlannerType& type = cfg.registry->get(pc.type);
+    pre.types.push_back(&type);
+    (void)type.make(pc.params);  // a factory that rejects its values fails here, not mid-run
+    pre.batches.push_back(pre.use_gpu && type.make_batch ? type.make_batch(pc.params, Device::Gpu)
+                                                         : nullptr);
+  }
+  // Every world, in parallel; the first failing world in experiment order is reported.
+  pre.worlds.resize(cfg.worlds.size());
+  std::vector<std::string> errors(cfg.worlds.size());
+  std::vector<char> is_input(cfg.worlds.size(), 1);
+  parallelFor(cfg.worlds.size(), pre.threads, [&](size_t i, int) {
+    try {
+      pre.worlds[i] = materializeWorld(cfg, cfg.worlds[i]);
+    } catch (const std::exception& e) {
+      errors[i] = e.what();
+      is_input[i] = dynamic_cast<const InputError*>(&e) != nullptr;
+    }
+  });
+  for (size_t i = 0; i < errors.size(); ++i) {
+    if (errors[i].empty()) continue;
+    if (is_input[i]) throw InputError(errors[i]);
+    throw ResourceError(errors[i]);
+  }
+  pre.resolved = resolvedExperiment(cfg);
+  return pre;
+}
+
+}  // namespace rmpbench::run

@@ -1,0 +1,114 @@
+// The resolved form of an experiment, its canonical hash, and what makes a stored run not
+// resumable with an edited experiment.
+#include <cstdio>
+#include <map>
+
+#include "rmpbench/experiment/experiment.h"
+
+namespace rmpbench {
+
+namespace {
+
+std::string shortDump(const nlohmann::json& j) {
+  std::string s = j.dump();
+  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+}
+
+/// Differences between two JSON values, as "path: stored A, now B", at most `limit`.
+void diff(const nlohmann::json& a, const nlohmann::json& b, const std::string& path,
+          std::vector<std::string>& out, size_t limit) {
+  if (out.size() >= limit || a == b) return;
+  if (a.is_object() && b.is_object()) {
+    for (const auto& [k, v] : a.items()) {
+      const std::string p = path.empty() ? k : path + "." + k;
+      if (!b.contains(k))
+        out.push_back(p + ": stored " + shortDump(v) + ", now absent");
+      else
+        diff(v, b[k], p, out, limit);
+      if (out.size() >= limit) return;
+    }
+    for (const auto& [k, v] : b.items())
+      if (!a.contains(k) && out.size() < limit)
+        out.push_back((path.empty() ? k : path + "." + k) + ": absent when stored, now " +
+                      shortDump(v));
+    return;
+  }
+  if (a.is_array() && b.is_array()) {
+    if (a.size() != b.size()) {
+      out.push_back(path + ": " + std::to_string(a.size()) + " entries stored, " +
+                    std::to_string(b.size()) + " now");
+      return;
+    }
+    for (size_t i = 0; i < a.size() && out.size() < limit; ++i)
+      diff(a[i], b[i], path + "[" + std::to_string(i) + "]", out, limit);
+    return;
+  }
+  out.push_back(path + ": stored " + shortDump(a) + ", now " + shortDump(b));
+}
+
+}  // namespace
+
+nlohmann::json resolvedExperiment(const ExperimentConfig& cfg) {
+  nlohmann::json worlds = nlohmann::json::array();
+  bool generated = false;
+  for (const auto& w : cfg.worlds) {
+    if (w.file.empty()) {
+      worlds.push_back(w.id);
+      generated = true;
+    } else {
+      worlds.push_back({{"file", w.id}, {"hash", w.file_hash}, {"obstacles", w.obstacles}});
+    }
+  }
+  nlohmann::json world = {{"worlds", worlds}};
+  if (generated) {
+    const GeneratorConfig& g = cfg.generator;
+    world["generator"] = {{"kind", g.kind},
+                          {"keepout_m", g.keepout_m},
+                          {"wall_thickness_m", g.wall_thickness_m},
+                          {"p_csg", g.p_csg}};
+  }
+  nlohmann::json planners = nlohmann::json::object();  // keyed by name: diffs name the planner
+  for (const auto& p : cfg.planners)
+    planners[p.name] = {{"type", p.type}, {"params", p.params.json()}};
+  return {{"format_version", 1},
+          {"name", cfg.name},
+          {"world", world},
+          {"map",
+           {{"voxel_size_m", cfg.map.voxel_size_m},
+            {"tsdf_truncation_vox", cfg.map.tsdf_truncation_vox}}},
+          {"sim", cfg.sim_values},
+          {"checker", cfg.checker},
+          {"planners", planners}};
+}
+
+std::string experimentHash(const nlohmann::json& resolved) {
+  uint64_t h = 1469598103934665603ULL;  // FNV-1a 64; nlohmann::json sorts object keys
+  for (unsigned char c : resolved.dump()) h = (h ^ c) * 1099511628211ULL;
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string resumeIncompatibility(const nlohmann::json& stored, const nlohmann::json& now) {
+  constexpr size_t kLimit = 3;
+  std::vector<std::string> out;
+  nlohmann::json a = stored, b = now;
+  const nlohmann::json pa = a.value("planners", nlohmann::json::object());
+  const nlohmann::json pb = b.value("planners", nlohmann::json::object());
+  a.erase("planners");
+  b.erase("planners");
+  diff(a, b, "", out, kLimit);
+  // Planners: one removed is fine (its records stay out of the summary); added or changed is not.
+  for (const auto& [name, p] : pb.items()) {
+    if (out.size() >= kLimit) break;
+    if (!pa.contains(name))
+      out.push_back("planner '" + name + "' added");
+    else
+      diff(pa[name], p, "planners[" + name + "]", out, kLimit);
+  }
+  std::string msg;
+  for (const auto& d : out) msg += (msg.empty() ? "" : "; ") + d;
+  return msg;
+}
+
+}  // namespace rmpbench

@@ -1,0 +1,105 @@
+#pragma once
+// The parts of runExperiment, one file each: preflight (everything checked before any output),
+// output (fresh, --force or --resume), scheduling (CPU workers and device batches), recording
+// (one JSON line per trial) and the run summary.
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "rmpbench/core/atomic_file.h"
+#include "rmpbench/experiment/experiment.h"
+#include "rmpbench/experiment/runner.h"
+#include "rmpbench/experiment/trial_world.h"
+#include "rmpbench/planners/planner.h"
+
+namespace rmpbench::run {
+
+constexpr int kFormatVersion = 1;
+
+/// "planner|world": the identity of a trial in trials.jsonl.
+std::string trialKey(const std::string& planner, const std::string& world_id);
+/// The trial seed: independent of planner order, thread and device.
+uint64_t trialSeed(const PlannerConfig& planner, const WorldSpec& world);
+
+/// Everything checked before the first trial (and before the output directory is touched).
+struct Preflight {
+  bool use_gpu = false;
+  int threads = 1;
+  std::vector<World> worlds;              ///< every world of the experiment, start and goal checked
+  std::vector<const PlannerType*> types;  ///< per planner
+  std::vector<std::unique_ptr<BatchPlanner>> batches;  ///< per planner; null = CPU trials
+  nlohmann::json resolved;                             ///< resolvedExperiment(config)
+};
+Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt);
+
+/// What the output directory holds and what is left to run. Read-only until createOutput.
+struct OutputPlan {
+  std::string trials_path;
+  std::string hash;                  ///< experiment hash stamped on every trial line
+  bool write_experiment = true;      ///< false on resume: experiment.json stays as stored
+  std::vector<nlohmann::json> kept;  ///< finished records kept from a previous run
+  std::set<std::string> done;        ///< their keys
+  std::vector<std::string> notes;    ///< what resume dropped (printed once)
+};
+OutputPlan planOutput(const ExperimentConfig& cfg, const RunOptions& opt,
+                      const nlohmann::json& resolved);
+void createOutput(const ExperimentConfig& cfg, const RunOptions& opt, const OutputPlan& plan,
+                  const nlohmann::json& resolved);
+
+/// Progress on stderr: done/total, rate, ETA; redrawn in place on a terminal, else every 10 s.
+class Progress {
+ public:
+  Progress(size_t total, bool enabled);
+  void tick();
+
+ private:
+  std::mutex mu_;
+  size_t total_, done_ = 0;
+  bool enabled_, tty_;
+  double t0_, last_ = -1e9;
+};
+
+/// Appends stamped trial lines to trials.jsonl (thread-safe) and keeps every record.
+class Recorder {
+ public:
+  Recorder(const std::string& trials_path, std::string hash, std::vector<nlohmann::json> kept,
+           size_t todo, bool progress);
+  void add(nlohmann::json record);
+  std::vector<nlohmann::json> records() const;
+  size_t added() const;
+
+ private:
+  mutable std::mutex mu_;
+  std::string hash_;
+  std::unique_ptr<LineAppender> out_;
+  std::vector<nlohmann::json> records_;
+  size_t added_ = 0;
+  Progress progress_;
+};
+
+/// The record of a judged trial.
+nlohmann::json trialRecord(const ExperimentConfig& cfg, const PlannerConfig& pc,
+                           const WorldSpec& spec, const TrialWorld& tw, const PlanResult& r,
+                           const char* device);
+/// The record of a trial that threw: outcome "error" and the message.
+nlohmann::json errorRecord(const PlannerConfig& pc, const WorldSpec& spec, const std::string& what,
+                           const char* device);
+
+/// Runs every trial not in `done`, until finished, stopped (opt.stop) or out of opt.limit_trials.
+void runTrials(const ExperimentConfig& cfg, const Preflight& pre, const std::set<std::string>& done,
+               const RunOptions& opt, Recorder& recorder);
+
+/// summary.json: cells of the current planners, totals, every resolved parameter, the build.
+nlohmann::json runSummary(const ExperimentConfig& cfg, const Preflight& pre,
+                          const std::vector<nlohmann::json>& records, const std::string& hash,
+                          bool interrupted);
+
+/// Runs body(i, thread) for i in [0, n) on `threads` threads; rethrows the first exception.
+void parallelFor(size_t n, int threads, const std::function<void(size_t, int)>& body);
+
+}  // namespace rmpbench::run

@@ -1,0 +1,146 @@
+// Scheduling: worlds in chunks; per world one TrialWorld shared by every planner; CPU planners
+// run on worker threads (one planner instance per thread and type), then each batch planner
+// plans the chunk's trials at once. Every trial is claimed first (stop request, trial limit)
+// and any exception becomes that trial's "error" record: one error capture for CPU and device.
+#include "rmpbench/core/error.h"
+#include "run_parts.h"
+
+namespace rmpbench::run {
+
+namespace {
+
+/// The trials left on one world: CPU planners and batch planners (indices into cfg.planners).
+struct WorldJob {
+  size_t world = 0;
+  std::vector<size_t> cpu, batch;
+};
+
+class Scheduler {
+ public:
+  Scheduler(const ExperimentConfig& cfg, const Preflight& pre, const RunOptions& opt,
+            Recorder& recorder)
+      : cfg_(cfg),
+        pre_(pre),
+        opt_(opt),
+        recorder_(recorder),
+        budget_(opt.limit_trials < 0 ? (1LL << 62) : opt.limit_trials),
+        instances_(pre.threads) {
+    for (auto& v : instances_) v.resize(cfg.planners.size());
+  }
+
+  void run(const std::vector<WorldJob>& jobs) {
+    bool any_batch = false;
+    for (const auto& j : jobs) any_batch = any_batch || !j.batch.empty();
+    // Batches keep a chunk's worlds and maps alive; CPU-only runs need no chunking.
+    const size_t chunk = any_batch ? 64 : std::max<size_t>(1, jobs.size());
+    for (size_t c0 = 0; c0 < jobs.size() && !stopped(); c0 += chunk)
+      runChunk(std::vector<WorldJob>(jobs.begin() + c0,
+                                     jobs.begin() + std::min(jobs.size(), c0 + chunk)));
+  }
+
+ private:
+  bool stopped() const {
+    return (opt_.stop != nullptr && opt_.stop->load()) || budget_.load() <= 0;
+  }
+  /// Takes one trial from the budget; false once stopped.
+  bool claim() { return !(opt_.stop != nullptr && opt_.stop->load()) && budget_.fetch_sub(1) > 0; }
+
+  void runChunk(const std::vector<WorldJob>& jobs) {
+    std::vector<std::unique_ptr<TrialWorld>> kept(jobs.size());
+    std::vector<std::string> build_error(jobs.size());
+    parallelFor(jobs.size(), pre_.threads, [&](size_t k, int thread) {
+      const WorldJob& job = jobs[k];
+      if (stopped()) return;
+      std::unique_ptr<TrialWorld> tw;
+      try {
+        tw = buildTrialWorld(pre_.worlds[job.world], cfg_);
+      } catch (const std::exception& e) {
+        build_error[k] = e.what();
+      }
+      for (size_t pi : job.cpu) {
+        if (!claim()) break;
+        recorder_.add(cpuTrial(pi, job.world, tw.get(), build_error[k], thread));
+      }
+      if (!job.batch.empty()) kept[k] = std::move(tw);
+    });
+    for (size_t pi = 0; pi < cfg_.planners.size(); ++pi) batchTrials(pi, jobs, kept, build_error);
+  }
+
+  nlohmann::json cpuTrial(size_t pi, size_t wi, const TrialWorld* tw,
+                          const std::string& build_error, int thread) {
+    const PlannerConfig& pc = cfg_.planners[pi];
+    const WorldSpec& spec = cfg_.worlds[wi];
+    if (tw == nullptr) return errorRecord(pc, spec, build_error, "cpu");
+    try {
+      auto& planner = instances_[thread][pi];
+      if (!planner) planner = pre_.types[pi]->make(pc.params);
+      const PlanResult r = planner->plan(tw->context(cfg_.sim, trialSeed(pc, spec)));
+      return trialRecord(cfg_, pc, spec, *tw, r, "cpu");
+    } catch (const std::exception& e) {
+      instances_[thread][pi].reset();  // its scratch state is suspect after a throw
+      return errorRecord(pc, spec, e.what(), "cpu");
+    }
+  }
+
+  void batchTrials(size_t pi, const std::vector<WorldJob>& jobs,
+                   const std::vector<std::unique_ptr<TrialWorld>>& worlds,
+                   const std::vector<std::string>& build_error) {
+    const PlannerConfig& pc = cfg_.planners[pi];
+    std::vector<PlanningContext> ctxs;
+    std::vector<size_t> owners;  // job index of each context
+    for (size_t k = 0; k < jobs.size(); ++k) {
+      if (std::find(jobs[k].batch.begin(), jobs[k].batch.end(), pi) == jobs[k].batch.end())
+        continue;
+      if (!claim()) break;
+      if (!worlds[k]) {
+        recorder_.add(errorRecord(pc, cfg_.worlds[jobs[k].world], build_error[k], "gpu"));
+        continue;
+      }
+      ctxs.push_back(worlds[k]->context(cfg_.sim, trialSeed(pc, cfg_.worlds[jobs[k].world])));
+      owners.push_back(k);
+    }
+    if (ctxs.empty()) return;
+    std::vector<const PlanningContext*> ptrs;
+    for (const auto& c : ctxs) ptrs.push_back(&c);
+    std::vector<PlanResult> results;
+    std::string error;
+    try {
+      results = pre_.batches[pi]->planBatch(ptrs);
+      RMPB_CHECK(results.size() == ptrs.size());
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    parallelFor(owners.size(), pre_.threads, [&](size_t i, int) {
+      const size_t k = owners[i];
+      const WorldSpec& spec = cfg_.worlds[jobs[k].world];
+      recorder_.add(error.empty() ? trialRecord(cfg_, pc, spec, *worlds[k], results[i], "gpu")
+                                  : errorRecord(pc, spec, error, "gpu"));
+    });
+  }
+
+  const ExperimentConfig& cfg_;
+  const Preflight& pre_;
+  const RunOptions& opt_;
+  Recorder& recorder_;
+  std::atomic<long long> budget_;
+  std::vector<std::vector<std::unique_ptr<Planner>>> instances_;  // [thread][planner]
+};
+
+}  // namespace
+
+void runTrials(const ExperimentConfig& cfg, const Preflight& pre, const std::set<std::string>& done,
+               const RunOptions& opt, Recorder& recorder) {
+  std::vector<WorldJob> jobs;
+  for (size_t w = 0; w < cfg.worlds.size(); ++w) {
+    WorldJob job;
+    job.world = w;
+    for (size_t pi = 0; pi < cfg.planners.size(); ++pi) {
+      if (done.count(trialKey(cfg.planners[pi].name, cfg.worlds[w].id))) continue;
+      (pre.batches[pi] ? job.batch : job.cpu).push_back(pi);
+    }
+    if (!job.cpu.empty() || !job.batch.empty()) jobs.push_back(std::move(job));
+  }
+  Scheduler(cfg, pre, opt, recorder).run(jobs);
+}
+
+}  // namespace rmpbench::run
