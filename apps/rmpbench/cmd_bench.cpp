@@ -355,6 +355,7 @@ int runBench(const BenchOptions& o) {
     cases.push_back(std::move(c));
   }
   nlohmann::json j;
+  j["format_version"] = 1;
   j["command"] = "rmpbench bench";
   j["commit"] = buildVersion();
   j["date"] = utcNowIso8601();

@@ -6,11 +6,13 @@
 #include <fstream>
 #include <set>
 
+#include "helpers.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/experiment/runner.h"
 #include "rmpbench/worlds/world_io.h"
 
 using namespace rmpbench;
+using namespace rmpbench::test_support;
 namespace fs = std::filesystem;
 
 namespace {
@@ -23,23 +25,6 @@ nlohmann::json smallExperiment() {
     "sim": {"max_steps": 600},
     "planners": [{"name": "rmp-64", "type": "rmp-ray", "rays": 64},
                  {"name": "esdf", "type": "esdf"}]})");
-}
-
-std::string tempDir(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("rmpbench_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p.string();
-}
-
-// Deterministic fields of a trial (wall-clock times excluded).
-std::set<std::string> deterministicView(const std::vector<nlohmann::json>& trials) {
-  std::set<std::string> out;
-  for (auto t : trials) {
-    for (const char* k : {"planning_time_s", "time_per_step_s"}) t.erase(k);
-    out.insert(t.dump());
-  }
-  return out;
 }
 
 std::string errorOf(const nlohmann::json& doc) {
@@ -137,4 +122,32 @@ TEST(Experiment, ErrorsNameTheField) {
 
 TEST(Experiment, MissingFileIsAnInputError) {
   EXPECT_THROW(loadExperiment("/nonexistent/exp.json"), InputError);
+}
+
+// Kills: a trial seed (or any trial input) that depends on the worker thread or on the order in
+// which threads take worlds: OMPL's RRTConnect paths are a function of the trial seed only.
+TEST(Runner, ThreadCountDoesNotChangeTrials) {
+  const nlohmann::json doc = nlohmann::json::parse(R"({
+    "world": {"generator": "reference", "obstacles": [20], "seeds": {"first": 0, "count": 6}},
+    "map": {"voxel_size": 0.4},
+    "planners": [{"name": "rrt", "type": "ompl", "algorithm": "RRTConnect", "time_limit_s": 5}]})");
+  const ExperimentConfig cfg = parseExperiment(doc, "exp.json");
+  RunOptions one;
+  one.out_dir = tempDir("threads1");
+  one.threads = 1;
+  one.progress = false;
+  RunOptions two = one;
+  two.out_dir = tempDir("threads2");
+  two.threads = 2;
+  runExperiment(cfg, one);
+  runExperiment(cfg, two);
+  const auto a = readTrials(one.out_dir + "/trials.jsonl");
+  const auto b = readTrials(two.out_dir + "/trials.jsonl");
+  ASSERT_EQ(a.size(), 6u);
+  int solved = 0;
+  for (const auto& t : a) solved += t["success"].get<bool>() ? 1 : 0;
+  EXPECT_GE(solved, 3);  // the paths compared are real paths
+  EXPECT_EQ(deterministicView(a), deterministicView(b));
+  fs::remove_all(one.out_dir);
+  fs::remove_all(two.out_dir);
 }

@@ -1,0 +1,81 @@
+// summarizeTrials on hand-built trials: every figure computed here by hand.
+#include <gtest/gtest.h>
+
+#include "rmpbench/experiment/runner.h"
+
+using namespace rmpbench;
+
+namespace {
+
+nlohmann::json trial(const std::string& outcome, double smooth, double time_s, double length_m,
+                     double policy_timer_s) {
+  nlohmann::json t = {{"planner", "p"},
+                      {"obstacles", 10},
+                      {"outcome", outcome},
+                      {"success", outcome == "success"},
+                      {"smoothness", smooth},
+                      {"planning_time_s", time_s},
+                      {"time_per_step_s", time_s / 10},
+                      {"path_length_m", length_m},
+                      {"stats", {{"timers", {{"policy", policy_timer_s}}}}}};
+  return t;
+}
+
+const nlohmann::json& cell(const nlohmann::json& s, const std::string& planner, int obstacles) {
+  for (const auto& c : s["cells"])
+    if (c["planner"] == planner && c["obstacles"] == obstacles) return c;
+  static const nlohmann::json none;
+  ADD_FAILURE() << "no cell " << planner << " " << obstacles;
+  return none;
+}
+
+}  // namespace
+
+// Kills: rates over the wrong denominator, smoothness over failures too, percentiles that round
+// to an order statistic instead of interpolating, errors counted as figures, cells mixed.
+TEST(Summary, HandBuiltTrials) {
+  std::vector<nlohmann::json> trials = {
+      trial("success", 0.9, 1.0, 10.0, 0.1), trial("success", 0.7, 3.0, 12.0, 0.3),
+      trial("success", 0.8, 2.0, 11.0, 0.2), trial("collision", 0.1, 4.0, 5.0, 0.4),
+      trial("stuck", 0.2, 5.0, 6.0, 0.5)};
+  nlohmann::json err = {{"planner", "p"},
+                        {"obstacles", 10},
+                        {"outcome", "error"},
+                        {"success", false},
+                        {"error", "boom"}};
+  trials.push_back(err);
+  nlohmann::json other = trial("success", 0.5, 9.0, 1.0, 9.0);
+  other["obstacles"] = 20;
+  trials.push_back(other);
+
+  const nlohmann::json s = summarizeTrials(trials);
+  ASSERT_EQ(s["cells"].size(), 2u);
+  const auto& c = cell(s, "p", 10);
+  EXPECT_EQ(c["trials"], 6);
+  EXPECT_EQ(c["successes"], 3);
+  EXPECT_DOUBLE_EQ(c["success_rate"].get<double>(), 0.5);
+  // Wilson 95 % for 3 of 6: centre (p + z²/2n)/(1 + z²/n), half-width z√(p(1−p)/n +
+  // z²/4n²)/(1+z²/n).
+  EXPECT_NEAR(c["ci95"][0].get<double>(), 0.187616, 1e-6);
+  EXPECT_NEAR(c["ci95"][1].get<double>(), 0.812384, 1e-6);
+  EXPECT_EQ(c["outcomes"],
+            (nlohmann::json{{"success", 3}, {"collision", 1}, {"stuck", 1}, {"error", 1}}));
+  // Smoothness of successes only {0.7, 0.8, 0.9}: p10 at rank 0.2 → 0.72, p90 at 1.8 → 0.88.
+  EXPECT_NEAR(c["smoothness"]["median"].get<double>(), 0.8, 1e-12);
+  EXPECT_NEAR(c["smoothness"]["p10"].get<double>(), 0.72, 1e-12);
+  EXPECT_NEAR(c["smoothness"]["p90"].get<double>(), 0.88, 1e-12);
+  EXPECT_EQ(c["smoothness"]["n"], 3);
+  // Planning time of every trial with figures {1..5} (the error has none): p90 at rank 3.6 → 4.6.
+  EXPECT_EQ(c["planning_time_s"]["n"], 5);
+  EXPECT_NEAR(c["planning_time_s"]["median"].get<double>(), 3.0, 1e-12);
+  EXPECT_NEAR(c["planning_time_s"]["p90"].get<double>(), 4.6, 1e-12);
+  EXPECT_NEAR(c["planning_time_s"]["p10"].get<double>(), 1.4, 1e-12);
+  EXPECT_NEAR(c["planning_time_success_s"]["median"].get<double>(), 2.0, 1e-12);
+  EXPECT_NEAR(c["path_length_m"]["p90"].get<double>(), 11.8, 1e-12);
+  // Per-stage timers: median per cell.
+  EXPECT_NEAR(c["timers_s"]["policy"]["median"].get<double>(), 0.3, 1e-12);
+  const auto& o = cell(s, "p", 20);
+  EXPECT_EQ(o["trials"], 1);
+  EXPECT_DOUBLE_EQ(o["smoothness"]["median"].get<double>(), 0.5);
+  EXPECT_EQ(s["trials"], 7);
+}
