@@ -1,0 +1,8 @@
+# The rmpbench binary as a user runs it: exit codes and one-line messages.
+if(TARGET rmpbench)
+  add_executable(test_cli test_cli.cpp)
+  target_link_libraries(test_cli PRIVATE rmpb_worlds rmpb_test_main)
+  target_compile_definitions(test_cli PRIVATE RMPBENCH_BIN="$<TARGET_FILE:rmpbench>")
+  add_dependencies(test_cli rmpbench)
+  gtest_discover_tests(test_cli)
+endif()

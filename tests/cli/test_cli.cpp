@@ -1,0 +1,200 @@
+// rmpbench run through the built binary: exit code and a one-line message for each way a run
+// can go wrong, and Ctrl-C then --resume giving the same trials as an uninterrupted run.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "rmpbench/worlds/world_io.h"
+
+namespace fs = std::filesystem;
+using namespace rmpbench;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = (fs::temp_directory_path() /
+            ("rmpbench_cli_" + std::to_string(::getpid()) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name()))
+               .string();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const nlohmann::json& doc) const {
+    const std::string p = dir_ + "/" + name;
+    std::ofstream(p) << doc.dump(2);
+    return p;
+  }
+
+  /// Starts `rmpbench args...` with stdout/stderr to files; returns the child's pid.
+  pid_t start(const std::vector<std::string>& args) const {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      const std::string out = dir_ + "/stdout", err = dir_ + "/stderr";
+      if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr))
+        ::_exit(127);
+      std::vector<char*> argv = {const_cast<char*>(RMPBENCH_BIN)};
+      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      ::execv(RMPBENCH_BIN, argv.data());
+      ::_exit(127);
+    }
+    return pid;
+  }
+  Result wait(pid_t pid) const {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    Result r;
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.out = slurp(dir_ + "/stdout");
+    r.err = slurp(dir_ + "/stderr");
+    return r;
+  }
+  Result run(const std::vector<std::string>& args) const { return wait(start(args)); }
+
+  std::string dir_;
+};
+
+/// A quick experiment: esdf on `seeds` small reference worlds.
+nlohmann::json experiment(int seeds) {
+  return {{"name", "cli"},
+          {"world",
+           {{"generator", "reference"},
+            {"obstacles", 20},
+            {"seeds", {{"first", 0}, {"count", seeds}}}}},
+          {"map", {{"voxel_size", 0.25}}},
+          {"sim", {{"max_steps", 800}}},
+          {"planners", {{{"type", "esdf"}}}}};
+}
+
+/// stderr is exactly one line containing `what`.
+void expectOneLine(const Result& r, const std::string& what) {
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(what), std::string::npos) << r.err;
+}
+
+size_t lineCount(const std::string& path) {
+  const std::string s = slurp(path);
+  return static_cast<size_t>(std::count(s.begin(), s.end(), '\n'));
+}
+
+std::set<std::string> deterministicTrials(const std::string& path) {
+  std::set<std::string> out;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    auto t = nlohmann::json::parse(line);
+    t.erase("planning_time_s");
+    t.erase("time_per_step_s");
+    t["stats"].erase("timers");
+    out.insert(t.dump());
+  }
+  return out;
+}
+
+World worldWithStartInSphere() {
+  World w;
+  w.bounds = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(10, 10, 10)};
+  w.start_m = {2, 2, 2};
+  w.goal_m = {8, 8, 8};
+  w.geometry = CsgNode::combine(CsgOp::Union, {CsgNode::sphere({2, 2, 2}, 0.5)});
+  return w;
+}
+
+}  // namespace
+
+TEST_F(Cli, UnknownExperimentKey) {
+  nlohmann::json doc = experiment(1);
+  doc["colour"] = "blue";
+  const Result r = run({"run", write("e.json", doc), "-o", dir_ + "/out", "-q"});
+  EXPECT_EQ(r.code, 2);
+  expectOneLine(r, "colour");
+  EXPECT_FALSE(fs::exists(dir_ + "/out"));
+}
+
+TEST_F(Cli, MissingWorldFile) {
+  nlohmann::json doc = experiment(1);
+  doc["world"] = {{"files", {"nowhere.json"}}};
+  const Result r = run({"run", write("e.json", doc), "-o", dir_ + "/out", "-q"});
+  EXPECT_EQ(r.code, 2);
+  expectOneLine(r, "nowhere.json");
+  EXPECT_FALSE(fs::exists(dir_ + "/out"));
+}
+
+TEST_F(Cli, StartInsideAnObstacle) {
+  saveWorld(dir_ + "/bad.json", worldWithStartInSphere());
+  nlohmann::json doc = experiment(1);
+  doc["world"] = {{"files", {"bad.json"}}};
+  const Result r = run({"run", write("e.json", doc), "-o", dir_ + "/out", "-q"});
+  EXPECT_EQ(r.code, 2);
+  expectOneLine(r, "bad.json: start");
+  EXPECT_NE(r.err.find("inside an obstacle"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ + "/out"));
+}
+
+TEST_F(Cli, ResumeAndForceTogether) {
+  const Result r = run(
+      {"run", write("e.json", experiment(1)), "-o", dir_ + "/out", "-q", "--resume", "--force"});
+  EXPECT_EQ(r.code, 2);
+  expectOneLine(r, "--resume and --force");
+}
+
+TEST_F(Cli, DeviceGpuWithoutAGpu) {
+  const Result r =
+      run({"run", write("e.json", experiment(1)), "-o", dir_ + "/out", "-q", "--device", "gpu"});
+  if (r.code == 0) GTEST_SKIP() << "a GPU is present";
+  EXPECT_EQ(r.code, 3);
+  expectOneLine(r, "--device gpu");
+  EXPECT_FALSE(fs::exists(dir_ + "/out"));
+}
+
+// Kills: a run that dies on SIGINT without its summary, exits 0, or loses or duplicates trials
+// on resume.
+TEST_F(Cli, InterruptThenResumeEqualsAnUninterruptedRun) {
+  const std::string exp = write("e.json", experiment(30));
+  const Result full = run({"run", exp, "-o", dir_ + "/full", "-q", "--threads", "1"});
+  ASSERT_EQ(full.code, 0) << full.err;
+
+  const std::string part = dir_ + "/part";
+  const pid_t pid = start({"run", exp, "-o", part, "-q", "--threads", "1"});
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (lineCount(part + "/trials.jsonl") < 2 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ::kill(pid, SIGINT);
+  const Result r = wait(pid);
+  ASSERT_EQ(r.code, 130) << r.err;
+  const size_t saved = lineCount(part + "/trials.jsonl");
+  EXPECT_LT(saved, 30u);
+  expectOneLine(r, std::to_string(saved) + " of 30 trials saved; continue with --resume");
+  const auto summary = nlohmann::json::parse(slurp(part + "/summary.json"));
+  EXPECT_EQ(summary["trials_saved"], saved);
+  EXPECT_TRUE(summary["interrupted"].get<bool>());
+
+  const Result resumed = run({"run", exp, "-o", part, "-q", "--threads", "2", "--resume"});
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  EXPECT_EQ(deterministicTrials(part + "/trials.jsonl"),
+            deterministicTrials(dir_ + "/full/trials.jsonl"));
+}
