@@ -90,7 +90,7 @@ std::string experimentHash(const nlohmann::json& resolved) {
 }
 
 std::string resumeIncompatibility(const nlohmann::json& stored, const nlohmann::json& now) {
-  constexpr size_t kLimit = 3;
+  constexpr size_t kLimit = 6;
   std::vector<std::string> out;
   nlohmann::json a = stored, b = now;
   const nlohmann::json pa = a.value("planners", nlohmann::json::object());
