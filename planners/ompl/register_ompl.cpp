@@ -211,8 +211,8 @@ class OmplPlanner final : public Planner {
     ob::PlannerPtr planner = makePlanner(si, streamSeed(seed, 0));
     planner->setProblemDefinition(pdef);
 
-    const double t0 = monotonicSeconds();
     planner->setup();
+    const double t0 = monotonicSeconds();  // planning time = solve + simplify (docs/method.md §5)
     const ob::PlannerStatus status = planner->solve(time_limit_s_);
     const double t1 = monotonicSeconds();
     const bool exact = status == ob::PlannerStatus::EXACT_SOLUTION;
