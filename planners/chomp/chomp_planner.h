@@ -11,7 +11,8 @@
 namespace rmpbench {
 namespace chomp {
 
-/// Declares the chomp parameters (waypoints, w_smooth, ..., init, gradient) with docs/method.md §6 defaults.
+/// Declares the chomp parameters (waypoints, w_smooth, ..., init, gradient) with docs/method.md §6
+/// defaults.
 void declareChompParams(ParamSchema& schema);
 /// Reads validated values back into options (robot_radius_m stays 0: it comes from the trial).
 ChompOptions chompOptionsFrom(const ParamValues& values);
