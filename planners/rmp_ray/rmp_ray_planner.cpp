@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "rmpbench/core/param_archive.h"
+#include "rmp_ray/rmp_ray_gpu.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/policy/presets.h"
@@ -79,6 +80,7 @@ void registerRmpRayPlanner(PlannerRegistry& registry) {
   declarePolicyParams(t.schema);
   declareRaycastParams(t.schema);
   t.make = [](const ParamValues& v) { return std::make_unique<RmpRayPlanner>(v); };
+  t.make_batch = rmpRayBatchFactory();
   registry.add(std::move(t));
 }
 
