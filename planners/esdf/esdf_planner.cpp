@@ -1,52 +1,36 @@
-// esdf: the baseline of the paper (§III-C): one obstacle RMP per step from the ESDF distance (m,
-// signed) and its normalized gradient, combined with the goal attractor.
+// esdf: the baseline of the paper (§III-C): one obstacle RMP per step from the ESDF pair
+// (EsdfPairSource: distance d, direction −∇d̂), combined with the goal attractor
+// (ObstacleReactivePolicy) and integrated in closed loop (simulateReactive).
 #include <memory>
 
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/policy/presets.h"
-#include "rmpbench/policy/ray_policy.h"
+#include "rmpbench/sim/field_sources.h"
 #include "rmpbench/sim/reactive.h"
 
 namespace rmpbench {
 
 namespace {
 
-Vec3f toVec3f(const Eigen::Vector3d& v) {
-  return Vec3f{static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
-}
-
-class EsdfReactivePolicy final : public ReactivePolicy {
- public:
-  EsdfReactivePolicy(const PolicyParams& p, bool trilinear, FieldView esdf)
-      : p_(p), trilinear_(trilinear), esdf_(esdf) {}
-  Eigen::Vector3d acceleration(const Eigen::Vector3d& x, const Eigen::Vector3d& v,
-                               const Eigen::Vector3d& goal) override {
-    const Vec3f xf = toVec3f(x), vf = toVec3f(v);
-    const RmpSum obs = esdfObstacleSum(esdf_, p_, trilinear_, xf, vf);
-    double f[3];
-    combineWithAttractor(obs, attractorForce(p_, xf, toVec3f(goal), vf), p_.zero_threshold, f);
-    return Eigen::Vector3d(f[0], f[1], f[2]);
-  }
-
- private:
-  PolicyParams p_;
-  bool trilinear_;
-  FieldView esdf_;
-};
-
 class EsdfPlanner final : public Planner {
  public:
   explicit EsdfPlanner(const ParamValues& v)
-      : policy_(policyParamsFrom(v)), trilinear_(v.getString("lookup") == "trilinear") {}
+      : policy_(policyParamsFrom(v)),
+        trilinear_(v.getString("lookup") == "trilinear"),
+        observation_period_s_(v.getDouble("observation_period_s")) {}
   PlanResult plan(const PlanningContext& ctx) override {
-    EsdfReactivePolicy policy(policy_, trilinear_, ctx.map->esdfView());
-    return simulateReactive(policy, ctx);
+    EsdfPairSource source(policy_, trilinear_, ctx.map->esdfView());
+    ObstacleReactivePolicy policy(policy_, source, observation_period_s_);
+    PlanResult r = simulateReactive(policy, ctx);
+    if (observation_period_s_ > 0) r.stats["observations"] = policy.observations();
+    return r;
   }
 
  private:
   PolicyParams policy_;
   bool trilinear_;
+  double observation_period_s_;
 };
 
 }  // namespace
@@ -58,6 +42,9 @@ void registerEsdfPlanner(PlannerRegistry& registry) {
   declarePolicyParams(t.schema);
   t.schema.addChoice("lookup", "trilinear", {"nearest", "trilinear"},
                      "ESDF distance lookup (the gradient is always trilinear central differences)");
+  t.schema.addDouble("observation_period_s", 0.0, 0.0, 1e3,
+                     "time between observations (s; the last ESDF pair is held in between); "
+                     "0 = observe every control step");
   t.make = [](const ParamValues& v) { return std::make_unique<EsdfPlanner>(v); };
   registry.add(std::move(t));
 }

@@ -1,43 +1,26 @@
-// rmp-ray: the paper's planner. N Halton rays sphere-traced through the ESDF, one obstacle RMP per
-// ray, combined with the goal attractor and integrated in closed loop.
+// rmp-ray: the paper's planner. N Halton rays sphere-traced through the ESDF (FieldRaySource), one
+// obstacle RMP per ray, combined with the goal attractor (ObstacleReactivePolicy) and integrated in
+// closed loop (simulateReactive).
 #include <memory>
 
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/policy/presets.h"
 #include "rmpbench/policy/ray_policy.h"
+#include "rmpbench/sim/field_sources.h"
 #include "rmpbench/sim/reactive.h"
 
 namespace rmpbench {
 
 namespace {
 
-Vec3f toVec3f(const Eigen::Vector3d& v) {
-  return Vec3f{static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
-}
-
-class RayReactivePolicy final : public ReactivePolicy {
- public:
-  RayReactivePolicy(const RayPolicyCpu& rays, FieldView esdf) : rays_(rays), esdf_(esdf) {}
-  Eigen::Vector3d acceleration(const Eigen::Vector3d& x, const Eigen::Vector3d& v,
-                               const Eigen::Vector3d& goal) override {
-    const Vec3f xf = toVec3f(x), vf = toVec3f(v);
-    const RayPolicyEval e = rays_.evaluate(esdf_, xf, vf);
-    const Vec3f fa = attractorForce(rays_.policy(), xf, toVec3f(goal), vf);
-    double f[3];
-    combineWithAttractor(e.obstacles, fa, rays_.policy().zero_threshold, f);
-    return Eigen::Vector3d(f[0], f[1], f[2]);
-  }
-
- private:
-  const RayPolicyCpu& rays_;
-  FieldView esdf_;
-};
-
 class RmpRayPlanner final : public Planner {
  public:
   explicit RmpRayPlanner(const ParamValues& v)
-      : values_(v), policy_(policyParamsFrom(v)), rays_(static_cast<int>(v.getInt("rays"))) {}
+      : values_(v),
+        policy_(policyParamsFrom(v)),
+        rays_(static_cast<int>(v.getInt("rays"))),
+        observation_period_s_(v.getDouble("observation_period_s")) {}
 
   PlanResult plan(const PlanningContext& ctx) override {
     const RaycastParams rp = raycastParamsFrom(values_, policy_, ctx.map->grid.voxel_size_m);
@@ -45,9 +28,11 @@ class RmpRayPlanner final : public Planner {
       cpu_ = std::make_unique<RayPolicyCpu>(rays_, policy_, rp);  // once per map resolution
       cpu_voxel_m_ = ctx.map->grid.voxel_size_m;
     }
-    RayReactivePolicy policy(*cpu_, ctx.map->esdfView());
+    FieldRaySource source(*cpu_, ctx.map->esdfView());
+    ObstacleReactivePolicy policy(policy_, source, observation_period_s_);
     PlanResult r = simulateReactive(policy, ctx);
     r.stats["rays"] = rays_;
+    if (observation_period_s_ > 0) r.stats["observations"] = policy.observations();
     return r;
   }
 
@@ -55,6 +40,7 @@ class RmpRayPlanner final : public Planner {
   ParamValues values_;
   PolicyParams policy_;
   int rays_;
+  double observation_period_s_;
   std::unique_ptr<RayPolicyCpu> cpu_;
   double cpu_voxel_m_ = 0;
 };
@@ -68,6 +54,9 @@ void registerRmpRayPlanner(PlannerRegistry& registry) {
   t.schema.addInt("rays", 1024, 1, 1 << 24, "number of Halton rays N (paper: n², n = 4…256)");
   declarePolicyParams(t.schema);
   declareRaycastParams(t.schema);
+  t.schema.addDouble("observation_period_s", 0.0, 0.0, 1e3,
+                     "time between observations (s; rays traced from the latest observation's "
+                     "origin in between); 0 = observe every control step");
   t.make = [](const ParamValues& v) { return std::make_unique<RmpRayPlanner>(v); };
   registry.add(std::move(t));
 }
