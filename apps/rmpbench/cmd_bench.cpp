@@ -295,7 +295,7 @@ nlohmann::json benchGpu(const BenchOptions& o, std::vector<MapCase>& cases, cons
     const double t0 = nowS();
     const std::vector<PlanResult> res = runTrialsGpuMulti(gw, specs, SimSettings{});
     const double wall = nowS() - t0;
-    const double gpu_s = res.empty() ? 0 : res[0].stats.at("gpu_batch_time_s").get<double>();
+    const double gpu_s = res.empty() ? 0 : res[0].stats.at("batch_time_s").get<double>();
     nlohmann::json per = nlohmann::json::array();
     long long steps = 0, ray_policies = 0;
     for (size_t k = 0; k < ns.size(); ++k) {

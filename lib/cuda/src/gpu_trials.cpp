@@ -11,28 +11,15 @@
 #include "rmpbench/cuda/gpu_map.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/policy/halton.h"
+#include "rmpbench/sim/reactive.h"
 #include "rmpbench/worlds/world.h"
+#include "trial_kernels.h"
 
 namespace rmpbench {
 
 using namespace cuda_detail;
 
 namespace {
-
-Outcome toOutcome(int status) {
-  switch (status) {
-    case kSuccess:
-      return Outcome::Success;
-    case kCollision:
-      return Outcome::Collision;
-    case kStuck:
-      return Outcome::Stuck;
-    case kNonFinite:
-      return Outcome::NoSolution;
-    default:
-      return Outcome::Timeout;
-  }
-}
 
 void validate(const std::vector<GpuTrialWorld>& worlds, const std::vector<GpuTrialSpec>& specs,
               const SimSettings& sim, const GpuTrialOptions& opt) {
@@ -43,6 +30,8 @@ void validate(const std::vector<GpuTrialWorld>& worlds, const std::vector<GpuTri
     if (specs[i].num_rays < 1) throw InputError("num_rays must be >= 1");
     if (specs[i].world < 0 || specs[i].world >= static_cast<int>(worlds.size()))
       throw InputError("runTrialsGpu: spec world index out of range");
+    if (!(specs[i].observation_period_s >= 0))
+      throw InputError("observation_period_s must be >= 0");
   }
   if (!(sim.dt_s > 0)) throw InputError("dt_s must be > 0");
   if (sim.max_steps < 1) throw InputError("max_steps must be >= 1");
@@ -100,6 +89,7 @@ std::vector<PlanResult> runTrialsGpuMulti(const std::vector<GpuTrialWorld>& worl
     sdev[t].num_rays = g.num_rays;
     sdev[t].world = g.world;
     sdev[t].scale = g.policy.normalize_by_rays ? 1.f / static_cast<float>(g.num_rays) : 1.f;
+    sdev[t].observation_period_s = g.observation_period_s;
     for (int a = 0; a < 3; ++a) {
       sdev[t].start_m[a] = g.start_m[a];
       sdev[t].goal_m[a] = g.goal_m[a];
@@ -142,24 +132,15 @@ std::vector<PlanResult> runTrialsGpuMulti(const std::vector<GpuTrialWorld>& worl
   CUDA_CHECK(cudaMemcpyAsync(d_dirs.get(), dirs_host.data(), max_rays * sizeof(Vec3f),
                              cudaMemcpyHostToDevice, s));
 
-  SimDev sd;
-  sd.trapezoidal = sim.integrator == Integrator::Trapezoidal ? 1 : 0;
-  sd.dt_s = sim.dt_s;
-  sd.max_steps = sim.max_steps;
-  sd.goal_tolerance_m = sim.goal_tolerance_m;
-  sd.robot_radius_m = sim.robot_radius_m;
-  sd.stuck_window_steps = sim.stuck_window_steps;
-  sd.stuck_progress_m = sim.stuck_progress_m;
-  sd.sample_m = opt.collision_sample_m;
-
   CudaEvent e0, e1;
   e0.record(s);
-  launchTrialInit(d_specs.get(), n, d_states.get(), d_paths.get(), stride, s);
+  launchTrialInit(d_specs.get(), n, sim, d_states.get(), d_paths.get(), stride, s);
   int launched_steps = 0, launches = 0;
   while (launched_steps < sim.max_steps) {
     const int k = std::min(opt.check_every_steps, sim.max_steps - launched_steps);
     launchTrialSteps(d_specs.get(), d_worlds.get(), d_states.get(), d_paths.get(), stride,
-                     d_order.get(), n, d_dirs.get(), sd, k, done.devicePtr(), s);
+                     d_order.get(), n, d_dirs.get(), sim, opt.collision_sample_m, k,
+                     done.devicePtr(), s);
     launched_steps += k;
     ++launches;
     CUDA_CHECK(cudaStreamSynchronize(s));
@@ -177,20 +158,24 @@ std::vector<PlanResult> runTrialsGpuMulti(const std::vector<GpuTrialWorld>& worl
   for (int t = 0; t < n; ++t) {
     PlanResult& r = results[t];
     const TrialStateDev& st = states[t];
-    r.outcome = st.status == kRunning ? Outcome::Timeout : toOutcome(st.status);
-    r.steps = st.step;
+    r.outcome = loopOutcome(st.loop.status);
+    r.steps = st.loop.step;
     r.path_m.resize(st.path_len);
     const double* p = path_host.data() + static_cast<size_t>(t) * stride * 3;
     for (int i = 0; i < st.path_len; ++i)
       r.path_m[i] = Eigen::Vector3d(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
-    r.planning_time_s = batch_s / n;
+    // This trial's own device time (docs/method.md §5); the batch's wall time is another figure.
+    const double policy_s = st.policy_ns * 1e-9, integrate_s = st.integrate_ns * 1e-9;
+    r.planning_time_s = policy_s + integrate_s;
+    r.stats["timers"] = {
+        {"policy", policy_s}, {"integrate", integrate_s}, {"collision", st.collision_ns * 1e-9}};
     r.stats["device"] = "gpu";
-    r.stats["gpu_batch_time_s"] = batch_s;
-    r.stats["gpu_batch_trials"] = n;
-    r.stats["planning_time_attribution"] = "gpu batch time / trials in batch";
+    r.stats["batch_time_s"] = batch_s;
+    r.stats["batch_trials"] = n;
     r.stats["needs_host_check"] = wdev[specs[t].world].world.union_only == 0;
     r.stats["gpu_launches"] = launches;
-    if (st.status == kNonFinite) r.stats["error"] = "non-finite state";
+    if (specs[t].observation_period_s > 0) r.stats["observations"] = st.observations;
+    if (st.loop.status == kLoopNonFinite) r.stats["error"] = "non-finite state";
   }
   return results;
 }

@@ -1,68 +1,77 @@
-// Whole reactive trials on the device: one block per trial; per step the block traces the
-// trial's rays, reduces (ΣA, ΣAf), and thread 0 combines with the attractor (shared
-// combineWithAttractor: 3×3 pinv in double), integrates, checks the step segment against the
-// true world and the goal/stuck/timeout conditions. No host round trip per step.
+// Whole reactive trials on the device: one block per trial. Per step, as simulateReactive on the
+// host: the observation clock decides whether the rays start from the current position; the block
+// traces the trial's rays from the held observation's origin and reduces (ΣA, ΣAf); thread 0
+// combines with the attractor (combineWithAttractor), integrates (loopIntegrate), checks the
+// step's segment against the true world and judges it (loopJudge). The loop arithmetic is
+// closed_loop.h's, the same source lines as the host's. No host round trip per step.
 #include "cuda_util.h"
 #include "kernels.h"
 #include "reduce.cuh"
-#include "rmpbench/policy/ray_policy.h"
+#include "rmpbench/policy/observation.h"
+#include "trial_kernels.h"
 
 namespace rmpbench::cuda_detail {
 namespace {
 
-__global__ void trialInitKernel(const TrialSpecDev* specs, int n, TrialStateDev* states,
-                                double* paths, int stride) {
+/// Nanoseconds of the device's global timer.
+__device__ __forceinline__ unsigned long long globalTimerNs() {
+  unsigned long long t;
+  asm volatile("mov.u64 %0, %%globaltimer;" : "=l"(t));
+  return t;
+}
+
+__device__ __forceinline__ Vec3f toVec3f(const double v[3]) {
+  return Vec3f{static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
+}
+
+__global__ void trialInitKernel(const TrialSpecDev* specs, int n, SimSettings sim,
+                                TrialStateDev* states, double* paths, int stride) {
   const int t = blockIdx.x * blockDim.x + threadIdx.x;
   if (t >= n) return;
   TrialStateDev s{};
-  for (int a = 0; a < 3; ++a) {
-    s.x[a] = specs[t].start_m[a];
-    s.v[a] = 0;
-    s.a_prev[a] = 0;
-  }
-  const double dx = s.x[0] - specs[t].goal_m[0], dy = s.x[1] - specs[t].goal_m[1],
-               dz = s.x[2] - specs[t].goal_m[2];
-  s.best_goal_dist_m = sqrt(addRn(addRn(mulRn(dx, dx), mulRn(dy, dy)), mulRn(dz, dz)));
-  s.window_start_best_m = s.best_goal_dist_m;
-  s.window_start_step = 0;
-  s.step = 0;
+  loopStart(sim, specs[t].start_m, specs[t].goal_m, &s.loop);
+  s.clock.period_s = specs[t].observation_period_s;
   s.path_len = 1;
-  s.status = kRunning;
-  s.approx_collision = 0;
   states[t] = s;
   double* p = paths + static_cast<long long>(t) * stride * 3;
-  for (int a = 0; a < 3; ++a) p[a] = s.x[a];
+  for (int a = 0; a < 3; ++a) p[a] = s.loop.x_m[a];
 }
 
 __global__ void __launch_bounds__(kTrialBlock)
     trialStepKernel(const TrialSpecDev* __restrict__ specs,
                     const TrialWorldDev* __restrict__ worlds, TrialStateDev* states, double* paths,
-                    int stride, const int* order, const Vec3f* __restrict__ dirs, SimDev sim,
-                    int steps, unsigned* done) {
+                    int stride, const int* order, const Vec3f* __restrict__ dirs, SimSettings sim,
+                    double collision_sample_m, int steps, unsigned* done) {
   const int t = order[blockIdx.x];
   __shared__ TrialStateDev st;
   __shared__ double red[kTrialBlock / 32][kSumWidth];
   if (threadIdx.x == 0) st = states[t];
   __syncthreads();
-  if (st.status != kRunning) return;
+  if (st.loop.status != kLoopRunning) return;
   const TrialSpecDev& spec = specs[t];
   const PolicyParams p = spec.policy;
   const RaycastParams rp = spec.raycast;
   const TrialWorldDev w = worlds[spec.world];
   const int n = spec.num_rays;
   double* path = paths + static_cast<long long>(t) * stride * 3;
-  const Vec3f goal_f{static_cast<float>(spec.goal_m[0]), static_cast<float>(spec.goal_m[1]),
-                     static_cast<float>(spec.goal_m[2])};
+  const Vec3f goal_f = toVec3f(spec.goal_m);
   for (int s = 0; s < steps; ++s) {
-    const Vec3f x{static_cast<float>(st.x[0]), static_cast<float>(st.x[1]),
-                  static_cast<float>(st.x[2])};
-    const Vec3f v{static_cast<float>(st.v[0]), static_cast<float>(st.v[1]),
-                  static_cast<float>(st.v[2])};
+    unsigned long long t_start = 0;
+    if (threadIdx.x == 0) {
+      t_start = globalTimerNs();
+      if (st.clock.due(loopTime(sim, st.loop.step))) {
+        st.x_obs_m = toVec3f(st.loop.x_m);
+        st.observations += 1;
+      }
+    }
+    __syncthreads();
+    const Vec3f x = toVec3f(st.loop.x_m), v = toVec3f(st.loop.v_mps), x_obs = st.x_obs_m;
+    // The held observation's pairs are the rays' hits from x_obs (as FieldRaySource).
     double acc[kSumWidth] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
     for (int i = threadIdx.x; i < n; i += kTrialBlock) {
       const Vec3f dir = dirs[i];
-      const float d = sphereTrace(w.esdf, rp, x, dir);
-      if (d >= 0.f && d < p.radius_m) {  // as RayPolicyCpu::evaluate
+      const float d = sphereTrace(w.esdf, rp, x_obs, dir);
+      if (d >= 0.f && d < p.radius_m) {  // the hit rule of RayPolicyCpu::evaluate
         RmpSum r;
         accumulateRay(p, dir, d, v, spec.scale, &r);
         for (int k = 0; k < 6; ++k) acc[k] += r.A[k];
@@ -77,80 +86,47 @@ __global__ void __launch_bounds__(kTrialBlock)
       const Vec3f fa = attractorForce(p, x, goal_f, v);
       double a[3];
       combineWithAttractor(obs, fa, p.zero_threshold, a);
-      // As simulateReactive, operation by operation (no FMA contraction).
-      double xn[3], vn[3];
-      const double half_dt = sim.dt_s * 0.5;
-      bool finite = true;
-      for (int k = 0; k < 3; ++k) {
-        if (sim.trapezoidal) {
-          vn[k] = addRn(st.v[k], mulRn(half_dt, addRn(st.a_prev[k], a[k])));
-          xn[k] = addRn(st.x[k], mulRn(half_dt, addRn(st.v[k], vn[k])));
-        } else {
-          vn[k] = addRn(st.v[k], mulRn(sim.dt_s, a[k]));
-          xn[k] = addRn(st.x[k], mulRn(sim.dt_s, vn[k]));
-        }
-        finite = finite && isfinite(xn[k]) && isfinite(vn[k]);
-      }
-      st.step += 1;
-      if (!finite) {
-        st.status = kNonFinite;
-      } else {
-        for (int k = 0; k < 3; ++k) path[st.path_len * 3 + k] = xn[k];
+      const unsigned long long t_policy = globalTimerNs();
+      const LoopProposal prop = loopIntegrate(sim, st.loop, a);
+      const unsigned long long t_integrate = globalTimerNs();
+      bool hit = false;
+      if (prop.finite) {
+        for (int k = 0; k < 3; ++k) path[st.path_len * 3 + k] = prop.x_m[k];
         st.path_len += 1;
-        const bool hit = segmentCollides(w.world, st.x, xn, sim.robot_radius_m, sim.sample_m);
+        hit =
+            segmentCollides(w.world, st.loop.x_m, prop.x_m, sim.robot_radius_m, collision_sample_m);
         if (!w.world.union_only) st.approx_collision = 1;
-        if (hit) {
-          st.status = kCollision;
-        } else {
-          for (int k = 0; k < 3; ++k) {
-            st.x[k] = xn[k];
-            st.v[k] = vn[k];
-            st.a_prev[k] = a[k];
-          }
-          const double gx = xn[0] - spec.goal_m[0], gy = xn[1] - spec.goal_m[1],
-                       gz = xn[2] - spec.goal_m[2];
-          const double gd = sqrt(addRn(addRn(mulRn(gx, gx), mulRn(gy, gy)), mulRn(gz, gz)));
-          if (gd <= sim.goal_tolerance_m) {
-            st.status = kSuccess;
-          } else {
-            if (gd < st.best_goal_dist_m) st.best_goal_dist_m = gd;
-            if (st.step - st.window_start_step >= sim.stuck_window_steps) {
-              if (st.window_start_best_m - st.best_goal_dist_m < sim.stuck_progress_m) {
-                st.status = kStuck;
-              } else {
-                st.window_start_step = st.step;
-                st.window_start_best_m = st.best_goal_dist_m;
-              }
-            }
-            if (st.status == kRunning && st.step >= sim.max_steps) st.status = kTimeout;
-          }
-        }
       }
+      loopJudge(sim, spec.goal_m, prop, hit, &st.loop);
+      const unsigned long long t_judge = globalTimerNs();
+      st.policy_ns += t_policy - t_start;
+      st.integrate_ns += t_integrate - t_policy;
+      st.collision_ns += t_judge - t_integrate;
     }
     __syncthreads();
-    if (st.status != kRunning) break;
+    if (st.loop.status != kLoopRunning) break;
   }
   if (threadIdx.x == 0) {
     states[t] = st;
-    if (st.status != kRunning) atomicAdd(done, 1u);
+    if (st.loop.status != kLoopRunning) atomicAdd(done, 1u);
   }
 }
 
 }  // namespace
 
-void launchTrialInit(const TrialSpecDev* specs, int num_trials, TrialStateDev* states,
-                     double* paths, int path_stride, cudaStream_t stream) {
-  trialInitKernel<<<(num_trials + 127) / 128, 128, 0, stream>>>(specs, num_trials, states, paths,
-                                                                path_stride);
+void launchTrialInit(const TrialSpecDev* specs, int num_trials, const SimSettings& sim,
+                     TrialStateDev* states, double* paths, int path_stride, cudaStream_t stream) {
+  trialInitKernel<<<(num_trials + 127) / 128, 128, 0, stream>>>(specs, num_trials, sim, states,
+                                                                paths, path_stride);
   RMPB_CHECK_LAUNCH("trialInitKernel");
 }
 
 void launchTrialSteps(const TrialSpecDev* specs, const TrialWorldDev* worlds, TrialStateDev* states,
                       double* paths, int path_stride, const int* order, int num_trials,
-                      const Vec3f* dirs, SimDev sim, int steps, unsigned* done,
-                      cudaStream_t stream) {
-  trialStepKernel<<<num_trials, kTrialBlock, 0, stream>>>(specs, worlds, states, paths, path_stride,
-                                                          order, dirs, sim, steps, done);
+                      const Vec3f* dirs, const SimSettings& sim, double collision_sample_m,
+                      int steps, unsigned* done, cudaStream_t stream) {
+  trialStepKernel<<<num_trials, kTrialBlock, 0, stream>>>(
+      specs, worlds, states, paths, path_stride, order, dirs, sim, collision_sample_m, steps, done);
   RMPB_CHECK_LAUNCH("trialStepKernel");
 }
 
