@@ -90,3 +90,55 @@ TEST(Reactive, StepBudgetGivesTimeout) {
   EXPECT_EQ(r.steps, 10);
   EXPECT_EQ(r.path_m.size(), 11u);
 }
+
+namespace {
+
+/// A cup open toward the start, its bottom between the start and the goal: the attractor pulls
+/// the robot into it and the obstacle terms hold it off the bottom, a local minimum.
+World cupWorld() {
+  World w = emptyWorld();
+  const double lo = 3.2, hi = 7.2, t = 0.4, c = 0.5 * (lo + hi);
+  const double x0 = 3.8, x1 = 6.4;  // the cup's extent along x; bottom at x1 − t … x1
+  using V = Eigen::Vector3d;
+  w.geometry = CsgNode::combine(
+      CsgOp::Union,
+      {CsgNode::box(V(x1 - 0.5 * t, c, c), V(t, hi - lo, hi - lo)),                // bottom
+       CsgNode::box(V(0.5 * (x0 + x1), lo + 0.5 * t, c), V(x1 - x0, t, hi - lo)),  // y sides
+       CsgNode::box(V(0.5 * (x0 + x1), hi - 0.5 * t, c), V(x1 - x0, t, hi - lo)),
+       CsgNode::box(V(0.5 * (x0 + x1), c, lo + 0.5 * t), V(x1 - x0, hi - lo, t)),  // z sides
+       CsgNode::box(V(0.5 * (x0 + x1), c, hi - 0.5 * t), V(x1 - x0, hi - lo, t))});
+  w.start_m = V(1.5, c + 0.05, c - 0.03);
+  w.goal_m = V(9.0, c, c);
+  return w;
+}
+
+}  // namespace
+
+TEST(Reactive, CupTrapEndsStuck) {
+  // The local minimum of a purely reactive policy: neither a collision nor a timeout but stuck,
+  // within the step budget, in front of the cup's bottom.
+  const World w = cupWorld();
+  for (const char* type : {"rmp-ray", "esdf"}) {
+    SCOPED_TRACE(type);
+    const nlohmann::json params =
+        std::string(type) == "rmp-ray" ? nlohmann::json{{"rays", 1024}} : nlohmann::json::object();
+    const PlanResult r = planOnce(type, params, w);
+    EXPECT_EQ(r.outcome, Outcome::Stuck) << outcomeName(r.outcome) << " after " << r.steps;
+    EXPECT_LT(r.steps, 2000);
+    EXPECT_GT(minClearance(w, r.path_m), 0.0);
+    EXPECT_GT(r.path_m.back().x(), 3.8);  // inside the cup
+    EXPECT_LT(r.path_m.back().x(), 6.0);
+  }
+}
+
+TEST(Esdf, ClosedLoopPassesOneSphere) {
+  // One sphere near the start–goal line, no walls (see EmptyWorldWithoutWallsSucceeds): the ESDF
+  // pair pushes the robot around it. With the gradient's sign flipped it would be pulled in.
+  World w = emptyWorld();
+  w.wall_thickness_m = 0.0;
+  w.geometry = CsgNode::combine(CsgOp::Union, {CsgNode::sphere({5.4, 5.0, 4.9}, 1.0)});
+  const PlanResult r = planOnce("esdf", nlohmann::json::object(), w);
+  EXPECT_EQ(r.outcome, Outcome::Success) << outcomeName(r.outcome) << " after " << r.steps;
+  EXPECT_GT(minClearance(w, r.path_m), 0.1);
+  EXPECT_GT(pathLength(r.path_m), (w.goal_m - w.start_m).norm() + 0.01);  // it went around
+}
