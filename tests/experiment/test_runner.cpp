@@ -37,6 +37,7 @@ std::set<std::string> deterministicView(const std::vector<nlohmann::json>& trial
   std::set<std::string> out;
   for (auto t : trials) {
     for (const char* k : {"planning_time_s", "time_per_step_s"}) t.erase(k);
+    if (t.contains("stats")) t["stats"].erase("timers");
     out.insert(t.dump());
   }
   return out;
