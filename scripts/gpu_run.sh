@@ -42,9 +42,10 @@ case "$mode" in
     nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm,temperature.gpu,power.draw \
       --format=csv >>"$OUT/device.txt" 2>&1 || true
     rc=0
-    timeout "${TEST_TIMEOUT:-240}" .gpu/bin/test_cuda --gtest_color=no 2>&1 | tee "$OUT/test_cuda.log" | grep -E "^\[ *(OK|FAILED|SKIPPED|PASSED|info) |tests ran|FAILED" || rc=1
+    # RMPBENCH_REQUIRE_GPU=1: a GPU test that finds no GPU fails instead of skipping.
+    timeout "${TEST_TIMEOUT:-240}" env RMPBENCH_REQUIRE_GPU=1 .gpu/bin/test_cuda --gtest_color=no 2>&1 | tee "$OUT/test_cuda.log" | grep -E "^\[ *(OK|FAILED|SKIPPED|PASSED|info) |tests ran|FAILED" || rc=1
     timeout "${MEMCHECK_TIMEOUT:-150}" compute-sanitizer --tool memcheck --leak-check full --error-exitcode 9 \
-      .gpu/bin/test_cuda --gtest_color=no --gtest_filter='-*Statistically*' >"$OUT/memcheck.log" 2>&1 \
+      .gpu/bin/test_cuda --gtest_color=no --gtest_filter='-*Of120*' >"$OUT/memcheck.log" 2>&1 \
       && echo "memcheck: clean" || { echo "memcheck: FAILED (rc $?)"; rc=1; }
     tail -n 4 "$OUT/memcheck.log"
     q=""

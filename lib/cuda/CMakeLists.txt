@@ -18,5 +18,8 @@ foreach(lib rmpb_policy rmpb_sim)
   endif()
 endforeach()
 set_target_properties(rmpb_cuda PROPERTIES CUDA_SEPARABLE_COMPILATION OFF POSITION_INDEPENDENT_CODE ON)
+# No fused multiply-add on either side: the shared RMPB_HD headers (closed_loop.h, the policy
+# math, the flattened world) must round on the device as on the host.
 target_compile_options(rmpb_cuda PRIVATE
-  $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo -Xptxas=-warn-spills -fmad=false>)
+  $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo -Xptxas=-warn-spills -fmad=false>
+  $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
