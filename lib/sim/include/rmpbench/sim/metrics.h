@@ -1,5 +1,5 @@
 #pragma once
-/// Path metrics (SPEC §5).
+/// Path metrics (docs/method.md §5).
 #include <Eigen/Core>
 #include <vector>
 

@@ -39,8 +39,13 @@ PlanningContext makePlanningContext(const World& world, const VoxelMap& map,
 struct PlanResult {
   Outcome outcome = Outcome::NoSolution;  ///< the planner's own verdict (runner re-checks)
   std::vector<Eigen::Vector3d> path_m;    ///< positions, start first
-  double planning_time_s = 0;             ///< wall time spent planning (whole trial)
-  int steps = 0;                          ///< integration steps or optimizer iterations
+  /// Planning time, one definition for every planner (docs/method.md §5): the compute the
+  /// planner spends producing its path (reactive: observation, obstacle sum, combination and
+  /// integration of every step; CHOMP: the optimizer; OMPL: solve + simplify), never what the
+  /// simulator or the runner does to judge it (collision checks, goal tests). Per-stage seconds
+  /// go in stats["timers"] (e.g. "policy", "integrate", "collision").
+  double planning_time_s = 0;
+  int steps = 0;                                    ///< integration steps or optimizer iterations
   nlohmann::json stats = nlohmann::json::object();  ///< planner-specific figures
 };
 
