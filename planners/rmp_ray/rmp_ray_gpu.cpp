@@ -39,6 +39,7 @@ class RmpRayGpuBatch final : public BatchPlanner {
       spec.start_m = ctx->start_m;
       spec.goal_m = ctx->goal_m;
       spec.world = it->second;
+      spec.observation_period_s = values_.getDouble("observation_period_s");
       specs.push_back(spec);
     }
     // NOTE: one launch shares one SimSettings; the runner gives every context of a batch the

@@ -39,8 +39,9 @@ inline World arena(bool sphere) {
 inline nlohmann::json deterministicPart(nlohmann::json t) {
   for (const char* k : {"planning_time_s", "time_per_step_s"}) t.erase(k);
   if (t.contains("stats") && t["stats"].is_object())
-    for (const char* k : {"timers", "solve_time_s", "simplify_time_s", "iterations_per_s",
-                          "batch_time_s", "collision_check_s"})
+    for (const char* k :
+         {"timers", "solve_time_s", "simplify_time_s", "iterations_per_s", "batch_time_s",
+          "collision_check_s", "iteration_time_median_s", "iteration_time_total_s"})
       t["stats"].erase(k);
   return t;
 }
