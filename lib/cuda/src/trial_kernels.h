@@ -3,14 +3,16 @@
 /// host's (closed_loop.h LoopState), advanced by the same loopIntegrate / loopJudge source lines.
 #include <cuda_runtime_api.h>
 
-#include "flat_world.h"
 #include "rmpbench/map/field_view.h"
 #include "rmpbench/policy/observation.h"
 #include "rmpbench/policy/raycast.h"
 #include "rmpbench/policy/rmp_math.h"
 #include "rmpbench/sim/closed_loop.h"
+#include "rmpbench/worlds/flat_world.h"
 
 namespace rmpbench::cuda_detail {
+
+using namespace ::rmpbench::flat;  // NOLINT(google-build-using-namespace)
 
 /// A world of a trial batch: its ESDF on the device and its flattened geometry.
 struct TrialWorldDev {
