@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Figures and a table from the results of `rmpbench run ... -o OUTDIR` (SPEC §8.1, §8.2).
+"""Figures and a table from the results of `rmpbench run ... -o OUTDIR` (docs/method.md §8.1, §8.2).
 
   (a) success_rate.png        success rate vs number of obstacles per planner, with the Wilson
                               95 % intervals of summary.json as error bars (paper Fig. 3);

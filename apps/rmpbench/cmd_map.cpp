@@ -1,5 +1,5 @@
-// rmpbench map: voxelize a world into occupancy / signed ESDF / TSDF (SPEC §3), report statistics
-// and timings, optionally export the grids as .npy.
+// rmpbench map: voxelize a world into occupancy / signed ESDF / TSDF (docs/method.md §3), report
+// statistics and timings, optionally export the grids as .npy.
 #include <algorithm>
 #include <cstdio>
 #include <memory>

@@ -1,5 +1,6 @@
 // rmpbench render: off-screen render of a world (obstacles, start, goal) and the trajectories of
-// the requested planners, re-planned here (trials.jsonl holds no paths), to PNG (SPEC §8.5).
+// the requested planners, re-planned here (trials.jsonl holds no paths), to PNG (docs/method.md
+// §8.5).
 #include <cmath>
 #include <cstdio>
 #include <memory>

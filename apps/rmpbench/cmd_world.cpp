@@ -1,4 +1,4 @@
-// rmpbench world: generate a random world file (SPEC §2).
+// rmpbench world: generate a random world file (docs/method.md §2).
 #include <cstdio>
 #include <memory>
 #include <string>

@@ -1,4 +1,4 @@
-# rmpb_render: off-screen OSMesa rendering of worlds and trajectories to PNG (SPEC §8.5).
+# rmpb_render: off-screen OSMesa rendering of worlds and trajectories to PNG (docs/method.md §8.5).
 # CGAL is confined to one translation unit in its own static library, so its headers and flags
 # (-frounding-math) touch nothing else.
 if(NOT TARGET PkgConfig::OSMESA)

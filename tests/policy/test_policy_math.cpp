@@ -1,5 +1,5 @@
-// Policy math against hand-derived numbers (computed independently in double with the SPEC §1
-// formulas; float tolerances as stated per assertion).
+// Policy math against hand-derived numbers (computed independently in double with the
+// docs/method.md §1 formulas; float tolerances as stated per assertion).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>

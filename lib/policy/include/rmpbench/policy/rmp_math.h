@@ -1,7 +1,7 @@
 #pragma once
-/// The RMP policy math of SPEC §1, shared by host and device: soft normalization, attractor,
-/// per-obstacle-direction policy (repulsion + damping, w_r, metric variants), and the 3×3
-/// pseudo-inverse combination (double precision).
+/// The RMP policy math of docs/method.md §1, shared by host and device: soft normalization,
+/// attractor, per-obstacle-direction policy (repulsion + damping, w_r, metric variants), and the
+/// 3×3 pseudo-inverse combination (double precision).
 #include <math.h>
 
 #include "rmpbench/policy/vec3.h"
@@ -12,7 +12,8 @@ namespace rmpbench {
 /// `Full` = s(f_rep + f_damp) as the authors' code does.
 enum class MetricKind : int { Damp = 0, Full = 1 };
 
-/// Parameters of one obstacle policy and the attractor (SPEC §1). Plain floats: device-copyable.
+/// Parameters of one obstacle policy and the attractor (docs/method.md §1). Plain floats:
+/// device-copyable.
 struct PolicyParams {
   float alpha = 10.f;        ///< attractor gain
   float beta = 15.f;         ///< attractor damping
