@@ -1,14 +1,21 @@
 #include "rmpbench/core/error.h"
 #include "rmpbench/planners/planner.h"
 
+// The built-in planners: one entry per planner folder, whose register<Name>Planner(registry)
+// adds its type. A new planner is its folder plus one entry here; nothing else names it.
+#define RMPB_BUILTIN_PLANNERS(X) X(RmpRay) X(Esdf) X(Chomp) X(Ompl)
+
 namespace rmpbench {
+
+#define RMPB_DECLARE_REGISTER(Name) void register##Name##Planner(PlannerRegistry& registry);
+RMPB_BUILTIN_PLANNERS(RMPB_DECLARE_REGISTER)
+#undef RMPB_DECLARE_REGISTER
 
 PlannerRegistry PlannerRegistry::builtins() {
   PlannerRegistry r;
-  registerRmpRayPlanner(r);
-  registerEsdfPlanner(r);
-  registerChompPlanner(r);
-  registerOmplPlanner(r);
+#define RMPB_CALL_REGISTER(Name) register##Name##Planner(r);
+  RMPB_BUILTIN_PLANNERS(RMPB_CALL_REGISTER)
+#undef RMPB_CALL_REGISTER
   return r;
 }
 

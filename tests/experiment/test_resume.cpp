@@ -72,7 +72,7 @@ TEST(Resume, RefusesAnEditedExperimentAndAcceptsARemovedPlanner) {
   nlohmann::json voxel = experiment();
   voxel["map"]["voxel_size"] = 0.1;
   const std::string e2 = resumeError(voxel, dir);
-  EXPECT_NE(e2.find("map.voxel_size_m: stored 0.2, now 0.1"), std::string::npos) << e2;
+  EXPECT_NE(e2.find("map.voxel_size: stored 0.2, now 0.1"), std::string::npos) << e2;
 
   nlohmann::json added = experiment();
   added["planners"].push_back({{"name", "esdf-2"}, {"type", "esdf"}});

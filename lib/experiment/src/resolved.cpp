@@ -73,9 +73,7 @@ nlohmann::json resolvedExperiment(const ExperimentConfig& cfg) {
   return {{"format_version", 1},
           {"name", cfg.name},
           {"world", world},
-          {"map",
-           {{"voxel_size_m", cfg.map.voxel_size_m},
-            {"tsdf_truncation_vox", cfg.map.tsdf_truncation_vox}}},
+          {"map", cfg.map_values},  // every declared map parameter, by its declared name
           {"sim", cfg.sim_values},
           {"checker", cfg.checker},
           {"planners", planners}};

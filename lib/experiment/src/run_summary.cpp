@@ -36,7 +36,8 @@ nlohmann::json runSummary(const ExperimentConfig& cfg, const Preflight& pre,
   summary["trials_total"] = total;
   summary["trials_saved"] = current.size();
   summary["errors"] = errors;
-  summary["interrupted"] = interrupted;
+  // A stop request that came after the last trial interrupted nothing (exit 0, not 130).
+  summary["interrupted"] = interrupted && current.size() < total;
   summary["complete"] = current.size() == total;
   summary["experiment"] = cfg.document;
   summary["resolved"] = pre.resolved;

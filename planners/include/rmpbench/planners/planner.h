@@ -69,10 +69,4 @@ class PlannerRegistry {
   std::vector<PlannerType> types_;
 };
 
-/// Registration functions of the built-in planners (one per planner folder).
-void registerRmpRayPlanner(PlannerRegistry& registry);
-void registerEsdfPlanner(PlannerRegistry& registry);
-void registerChompPlanner(PlannerRegistry& registry);
-void registerOmplPlanner(PlannerRegistry& registry);
-
 }  // namespace rmpbench
