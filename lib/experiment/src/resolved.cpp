@@ -70,13 +70,9 @@ nlohmann::json resolvedExperiment(const ExperimentConfig& cfg) {
   nlohmann::json planners = nlohmann::json::object();  // keyed by name: diffs name the planner
   for (const auto& p : cfg.planners)
     planners[p.name] = {{"type", p.type}, {"params", p.params.json()}};
-  return {{"format_version", 1},
-          {"name", cfg.name},
-          {"world", world},
+  return {{"format_version", 1},   {"name", cfg.name},       {"world", world},
           {"map", cfg.map_values},  // every declared map parameter, by its declared name
-          {"sim", cfg.sim_values},
-          {"checker", cfg.checker},
-          {"planners", planners}};
+          {"sim", cfg.sim_values}, {"checker", cfg.checker}, {"planners", planners}};
 }
 
 std::string experimentHash(const nlohmann::json& resolved) {
