@@ -2,10 +2,10 @@
 // Occupancy comes from the reference world generator (100 obstacles, seed 0), so run lengths and
 // envelope sizes are realistic. Args: voxels per axis (52, 104, 208 = 0.2, 0.1, 0.05 m), threads.
 // BM_BuildMap: the whole build (occupancy + signed ESDF, no TSDF) on one thread, over reference
-// worlds of 100 and 200 obstacles (seed 0), the figure of issue 13 (52³, ≤ 2 ms on one core);
-// time it with cpu_time on a shared machine (taskset -c 1; min of repetitions).
-// Counters: per_voxel = wall time per voxel; cpu_ns_per_voxel = process CPU time (all threads) per
-// voxel, which stays meaningful on a shared, loaded machine (wall ≈ cpu / threads when idle).
+// worlds of 100 and 200 obstacles (seed 0), the project's map-build target (52³, ≤ 2 ms on one
+// core); time it with cpu_time on a shared machine (taskset -c 1; min of repetitions). Counters:
+// per_voxel = wall time per voxel; cpu_ns_per_voxel = process CPU time (all threads) per voxel,
+// which stays meaningful on a shared, loaded machine (wall ≈ cpu / threads when idle).
 #include <benchmark/benchmark.h>
 
 #include <ctime>
