@@ -70,8 +70,11 @@ TEST_P(Conformance, DefaultsParseAndRoundTripThroughTheDescription) {
   }
   // The values as written to a summary read back to the same values.
   nlohmann::json written = nlohmann::json::object();
-  for (const auto& [k, x] : v.json().items())
+  // Every value is resolved (kills a preset that leaves its fields null in the summary).
+  for (const auto& [k, x] : v.json().items()) {
+    EXPECT_FALSE(x.is_null()) << k;
     if (!x.is_null()) written[k] = x;
+  }
   EXPECT_EQ(type().schema.parse(JsonIn(written, GetParam())).json(), v.json());
   EXPECT_NE(make(), nullptr);
 }
