@@ -49,15 +49,4 @@ class RayPolicyCpu {
   RaycastParams raycast_;
 };
 
-/// ESDF policy (baseline, docs/method.md §1): the obstacle sum of the one ESDF pair (esdfPair:
-/// d = ESDF(x), direction = −∇d̂) through the accumulator; zero when there is no pair.
-RMPB_HD RmpSum esdfObstacleSum(const FieldView& esdf, const PolicyParams& p, bool trilinear,
-                               Vec3f x_m, Vec3f v_mps) {
-  RmpSum sum;
-  Vec3f dir;
-  float d;
-  if (esdfPair(esdf, p, trilinear, x_m, &dir, &d)) accumulateRay(p, dir, d, v_mps, 1.f, &sum);
-  return sum;
-}
-
 }  // namespace rmpbench
