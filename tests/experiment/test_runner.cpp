@@ -2,6 +2,7 @@
 // worlds give one-line errors naming the field or file.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -68,6 +69,29 @@ TEST(Runner, ResumeAfterInterruptionEqualsUninterrupted) {
   EXPECT_EQ(s_res["cells"].size(), s_full["cells"].size());
   fs::remove_all(full.out_dir);
   fs::remove_all(part.out_dir);
+}
+
+// Kills: a stop request that interrupts nothing reported as an interruption (exit 130 after a
+// complete run), and a stop request that does not stop taking trials.
+TEST(Runner, StopRequestStopsTakingTrialsAndIsAnInterruptionOnlyIfTrialsAreLeft) {
+  const ExperimentConfig cfg = parseExperiment(smallExperiment(), "test");
+  std::atomic<bool> stop{true};
+  RunOptions opt;
+  opt.out_dir = tempDir("stop");
+  opt.threads = 2;
+  opt.progress = false;
+  opt.stop = &stop;
+  const nlohmann::json s_stopped = runExperiment(cfg, opt);  // stopped before the first trial
+  EXPECT_TRUE(s_stopped["interrupted"].get<bool>());
+  EXPECT_EQ(s_stopped["trials_saved"], 0);
+  stop = false;
+  opt.resume = true;
+  EXPECT_TRUE(runExperiment(cfg, opt)["complete"].get<bool>());
+  stop = true;  // e.g. SIGINT while the last trial was being recorded
+  const nlohmann::json s_done = runExperiment(cfg, opt);
+  EXPECT_TRUE(s_done["complete"].get<bool>());
+  EXPECT_FALSE(s_done["interrupted"].get<bool>());
+  fs::remove_all(opt.out_dir);
 }
 
 TEST(Runner, StartInsideObstacleNamesTheFile) {
