@@ -14,26 +14,6 @@ namespace rmpbench {
 
 namespace {
 
-class EsdfPlanner final : public Planner {
- public:
-  explicit EsdfPlanner(const ParamValues& v)
-      : policy_(policyParamsFrom(v)),
-        trilinear_(v.getString("lookup") == "trilinear"),
-        observation_period_s_(v.getDouble("observation_period_s")) {}
-  PlanResult plan(const PlanningContext& ctx) override {
-    EsdfPairSource source(policy_, trilinear_, ctx.map->esdfView());
-    ObstacleReactivePolicy policy(policy_, source, observation_period_s_);
-    PlanResult r = simulateReactive(policy, ctx);
-    if (observation_period_s_ > 0) r.stats["observations"] = policy.observations();
-    return r;
-  }
-
- private:
-  PolicyParams policy_;
-  bool trilinear_;
-  double observation_period_s_;
-};
-
 /// esdf's own parameter (the policy ones are declared in presets.h).
 struct EsdfOptions {
   bool trilinear = true;
@@ -47,6 +27,23 @@ void visitParams(V& v, EsdfOptions& o) {
           "time between observations (the last ESDF pair is held in between); 0 = observe every "
           "control step");
 }
+
+class EsdfPlanner final : public Planner {
+ public:
+  explicit EsdfPlanner(const ParamValues& v)
+      : policy_(policyParamsFrom(v)), options_(paramsFrom<EsdfOptions>(v)) {}
+  PlanResult plan(const PlanningContext& ctx) override {
+    EsdfPairSource source(policy_, options_.trilinear, ctx.map->esdfView());
+    ObstacleReactivePolicy policy(policy_, source, options_.observation_period_s);
+    PlanResult r = simulateReactive(policy, ctx);
+    if (options_.observation_period_s > 0) r.stats["observations"] = policy.observations();
+    return r;
+  }
+
+ private:
+  PolicyParams policy_;
+  EsdfOptions options_;
+};
 
 }  // namespace
 

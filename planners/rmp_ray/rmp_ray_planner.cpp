@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "rmp_ray/rmp_ray_gpu.h"
+#include "rmp_ray/rmp_ray_options.h"
 #include "rmpbench/core/param_archive.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/planners/planner.h"
@@ -19,46 +20,29 @@ namespace {
 class RmpRayPlanner final : public Planner {
  public:
   explicit RmpRayPlanner(const ParamValues& v)
-      : values_(v),
-        policy_(policyParamsFrom(v)),
-        rays_(static_cast<int>(v.getInt("rays"))),
-        observation_period_s_(v.getDouble("observation_period_s")) {}
+      : values_(v), policy_(policyParamsFrom(v)), options_(paramsFrom<RmpRayOptions>(v)) {}
 
   PlanResult plan(const PlanningContext& ctx) override {
     const RaycastParams rp = raycastParamsFrom(values_, policy_, ctx.map->grid.voxel_size_m);
     if (!cpu_ || cpu_voxel_m_ != ctx.map->grid.voxel_size_m) {
-      cpu_ = std::make_unique<RayPolicyCpu>(rays_, policy_, rp);  // once per map resolution
+      cpu_ = std::make_unique<RayPolicyCpu>(options_.rays, policy_, rp);  // once per map resolution
       cpu_voxel_m_ = ctx.map->grid.voxel_size_m;
     }
     FieldRaySource source(*cpu_, ctx.map->esdfView());
-    ObstacleReactivePolicy policy(policy_, source, observation_period_s_);
+    ObstacleReactivePolicy policy(policy_, source, options_.observation_period_s);
     PlanResult r = simulateReactive(policy, ctx);
-    r.stats["rays"] = rays_;
-    if (observation_period_s_ > 0) r.stats["observations"] = policy.observations();
+    r.stats["rays"] = options_.rays;
+    if (options_.observation_period_s > 0) r.stats["observations"] = policy.observations();
     return r;
   }
 
  private:
   ParamValues values_;
   PolicyParams policy_;
-  int rays_;
-  double observation_period_s_;
+  RmpRayOptions options_;
   std::unique_ptr<RayPolicyCpu> cpu_;
   double cpu_voxel_m_ = 0;
 };
-
-/// rmp-ray's own parameter (the policy and raycast ones are declared in presets.h, raycast.h).
-struct RmpRayOptions {
-  int rays = 1024;
-  double observation_period_s = 0.0;
-};
-template <class V>
-void visitParams(V& v, RmpRayOptions& o) {
-  v.field("rays", o.rays, Range{1, 1 << 24}, "", "number of Halton rays N (paper: n², n = 4…256)");
-  v.field("observation_period_s", o.observation_period_s, Range{0, 1e3}, "s",
-          "time between observations (rays traced from the latest observation's origin in "
-          "between); 0 = observe every control step");
-}
 
 }  // namespace
 
