@@ -165,7 +165,9 @@ void ChompOptimizer::resize(int n) {
       if (i + 1 < n) dense_a_(i, i + 1) = dense_a_(i + 1, i) = -1.0;
     }
     dense_rhs_.setZero(n, 3);
-    dense_ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(n);
+    // NOTE: no `dense_ldlt_ = LDLT(n)`: Eigen 3.4's LDLT leaves m_info unset, and assigning it
+    // reads that (UBSan: invalid enum load). The first compute() sizes it; later ones reuse it.
+    dense_ldlt_.compute(dense_a_);
   } else {
     dense_a_.resize(0, 0);
     dense_rhs_.resize(0, 0);

@@ -18,7 +18,7 @@ void writeAll(int fd, const std::string& data, const std::string& path) {
     const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
     if (n < 0) {
       if (errno == EINTR) continue;
-      throw InputError(path + ": write failed: " + std::strerror(errno));
+      throw ResourceError(path + ": write failed: " + std::strerror(errno));  // e.g. disk full
     }
     done += static_cast<size_t>(n);
   }
@@ -36,7 +36,12 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
     ::unlink(tmp.c_str());
     throw;
   }
-  ::fsync(fd);
+  if (::fsync(fd) != 0) {  // a full disk may only show here
+    const int err = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw ResourceError(path + ": write failed: " + std::strerror(err));
+  }
   ::close(fd);
   if (::rename(tmp.c_str(), path.c_str()) != 0) {
     ::unlink(tmp.c_str());
@@ -55,7 +60,8 @@ LineAppender::~LineAppender() {
 
 void LineAppender::append(const std::string& line) {
   writeAll(fd_, line + "\n", path_);
-  ::fdatasync(fd_);
+  if (::fdatasync(fd_) != 0 && errno != EINVAL)  // EINVAL: a pipe or special file, nothing to sync
+    throw ResourceError(path_ + ": write failed: " + std::strerror(errno));
 }
 
 void makeDirectories(const std::string& path) {

@@ -71,6 +71,7 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt) {
   parallelFor(cfg.worlds.size(), pre.threads, [&](size_t i, int) {
     try {
       pre.worlds[i] = materializeWorld(cfg, cfg.worlds[i]);
+      checkMapFits(pre.worlds[i], cfg.map);  // an absurd voxel size fails here, not per trial
     } catch (const std::exception& e) {
       errors[i] = e.what();
       is_input[i] = dynamic_cast<const InputError*>(&e) != nullptr;

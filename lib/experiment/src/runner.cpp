@@ -17,8 +17,9 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   size_t todo = 0;
   for (const auto& w : cfg.worlds)
     for (const auto& p : cfg.planners) todo += plan.done.count(run::trialKey(p.name, w.id)) ? 0 : 1;
+  // Resume notes (dropped or redone lines) are warnings: printed even with --quiet.
+  for (const auto& note : plan.notes) std::fprintf(stderr, "[run] resume: %s\n", note.c_str());
   if (opt.progress) {
-    for (const auto& note : plan.notes) std::fprintf(stderr, "[run] resume: %s\n", note.c_str());
     std::fprintf(
         stderr, "[run] %s: %zu worlds x %zu planners, %zu trials to run (%zu done), %d threads%s\n",
         cfg.name.c_str(), cfg.worlds.size(), cfg.planners.size(), todo, plan.done.size(),

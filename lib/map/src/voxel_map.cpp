@@ -61,13 +61,8 @@ FieldView VoxelMap::tsdfView() const {
   return makeFieldView(grid, tsdf_m.empty() ? nullptr : tsdf_m.data());
 }
 
-VoxelMap buildMap(const World& world, const MapOptions& options, MapTimings* timings) {
-  const double t0 = monotonicSeconds();
+void checkMapFits(const World& world, const MapOptions& options) {
   requireFinite(options.voxel_size_m, "voxel_size_m", false);
-  requireFinite(options.robot_radius_m, "robot_radius_m", true);
-  requireFinite(options.tsdf_truncation_vox, "tsdf_truncation_vox", true);
-  if (options.threads < 0) throw InputError("threads must be >= 0 (0 = all hardware threads)");
-
   // Memory check before GridSpec::covering, so that an absurd voxel size is reported as the
   // resource problem it is (covering would refuse > 2^31 voxels as an InputError).
   double n[3], voxels = 1.0;
@@ -82,6 +77,16 @@ VoxelMap buildMap(const World& world, const MapOptions& options, MapTimings* tim
   what << "map of " << n[0] << "x" << n[1] << "x" << n[2] << " voxels at " << options.voxel_size_m
        << " m";
   checkAllocation(static_cast<uint64_t>(bytes), what.str());
+}
+
+VoxelMap buildMap(const World& world, const MapOptions& options, MapTimings* timings) {
+  const double t0 = monotonicSeconds();
+  requireFinite(options.voxel_size_m, "voxel_size_m", false);
+  requireFinite(options.robot_radius_m, "robot_radius_m", true);
+  requireFinite(options.tsdf_truncation_vox, "tsdf_truncation_vox", true);
+  if (options.threads < 0) throw InputError("threads must be >= 0 (0 = all hardware threads)");
+
+  checkMapFits(world, options);
 
   VoxelMap map;
   map.grid = GridSpec::covering(world.bounds, options.voxel_size_m);

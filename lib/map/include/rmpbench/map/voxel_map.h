@@ -61,6 +61,9 @@ FieldView makeFieldView(const GridSpec& grid, const float* data);
 /// Builds occupancy, ESDF and (optionally) TSDF. Checks memory before allocating
 /// (ResourceError if the grid does not fit), validates options (InputError naming the field).
 VoxelMap buildMap(const World& world, const MapOptions& options, MapTimings* timings = nullptr);
+/// ResourceError if the map of `world` at options.voxel_size_m would not fit in the memory
+/// available now (what buildMap checks first; the runner checks it before the first trial).
+void checkMapFits(const World& world, const MapOptions& options);
 
 /// Occupancy of voxel centres (exact CSG inside test, inflated by robot_radius_m), multi-threaded:
 /// World::isOccupied (or signedDistance <= robot_radius_m) at every centre, bit for bit, computed
