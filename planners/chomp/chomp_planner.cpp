@@ -12,7 +12,8 @@ namespace chomp {
 
 void declareChompParams(ParamSchema& s) {
   std::vector<std::pair<std::string, nlohmann::json>> table;
-  for (const char* name : {"ours", "reference"}) table.emplace_back(name, toJson(chompPreset(name)));
+  for (const char* name : {"ours", "reference"})
+    table.emplace_back(name, toJson(chompPreset(name)));
   s.addPresets("preset", "ours", std::move(table),
                "ours, or reference (the paper authors' optimizer): gives every field below; a "
                "field given overrides it");

@@ -9,26 +9,15 @@
 #include "rmpbench/worlds/generator.h"
 #include "rmpbench/worlds/rng.h"
 #include "rmpbench/worlds/world.h"
+#include "world_test_helpers.h"
 
 namespace rmpbench {
 namespace {
 
 using V = Eigen::Vector3d;
 
-World makeWorld(const std::string& kind, int obstacles, uint64_t seed, double walls = 0.2) {
-  GeneratorConfig c;
-  c.kind = kind;
-  c.obstacles = obstacles;
-  c.seed = seed;
-  c.wall_thickness_m = walls;
-  c.p_csg = 0.5;
-  return generateWorld(c);
-}
-
-V randomPoint(Rng& rng, const Aabb& b) {
-  return V(rng.uniform(b.min.x(), b.max.x()), rng.uniform(b.min.y(), b.max.y()),
-           rng.uniform(b.min.z(), b.max.z()));
-}
+using test_support::makeWorld;
+using test_support::randomPoint;
 V randomDir(Rng& rng) {
   V d(rng.normal(0, 1), rng.normal(0, 1), rng.normal(0, 1));
   return d.normalized();

@@ -45,16 +45,7 @@ class SchemaArchive {
     d.doc = doc;
     schema_.add(std::move(d));
   }
-  void flag(const char* name, bool& member, const char* doc) {
-    ParamDecl d;
-    d.name = name;
-    d.type = ParamType::Bool;
-    d.default_value = member;
-    d.min = 0;
-    d.max = 1;
-    d.doc = doc;
-    schema_.add(std::move(d));
-  }
+  void flag(const char* name, bool& member, const char* doc) { schema_.addBool(name, member, doc); }
   template <class E>
   void choice(const char* name, E& member, ChoiceList<E> options, const char* doc) {
     ParamDecl d;
