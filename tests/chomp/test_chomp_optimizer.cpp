@@ -6,28 +6,15 @@
 #include <random>
 
 #include "chomp/chomp_optimizer.h"
+#include "distance_fields.h"
 #include "rmpbench/core/error.h"
 
 namespace rmpbench {
 namespace chomp {
 namespace {
 
-/// Signed distance to one sphere (smooth everywhere except its centre).
-DistanceFn sphereDistance(const Eigen::Vector3d& center_m, double radius_m) {
-  return [center_m, radius_m](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
-    const Eigen::Vector3d r = p - center_m;
-    const double norm = r.norm();
-    if (grad) *grad = norm > 0 ? Eigen::Vector3d(r / norm) : Eigen::Vector3d::UnitX();
-    return norm - radius_m;
-  };
-}
-
-DistanceFn emptyDistance() {
-  return [](const Eigen::Vector3d&, Eigen::Vector3d* grad) {
-    if (grad) grad->setZero();
-    return 100.0;
-  };
-}
+using test_support::emptyDistance;
+using test_support::sphereDistance;
 
 /// A curved trajectory of n waypoints from a to b: the line plus a smooth bulge along +y and +z,
 /// so velocity, curvature and the projection all matter in the gradient.

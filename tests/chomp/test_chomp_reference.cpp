@@ -7,6 +7,7 @@
 
 #include "chomp/chomp_optimizer.h"
 #include "chomp/chomp_planner.h"
+#include "distance_fields.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/planners/planner.h"
@@ -26,21 +27,8 @@ DistanceFn planeDistance() {
   };
 }
 
-DistanceFn sphereDistance(const Eigen::Vector3d& center_m, double radius_m) {
-  return [center_m, radius_m](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
-    const Eigen::Vector3d r = p - center_m;
-    const double norm = r.norm();
-    if (grad) *grad = norm > 0 ? Eigen::Vector3d(r / norm) : Eigen::Vector3d::UnitX();
-    return norm - radius_m;
-  };
-}
-
-DistanceFn emptyDistance() {
-  return [](const Eigen::Vector3d&, Eigen::Vector3d* grad) {
-    if (grad) grad->setZero();
-    return 100.0;
-  };
-}
+using test_support::emptyDistance;
+using test_support::sphereDistance;
 
 ChompOptions referenceOptions(int waypoints, double fd_step_m) {
   ChompOptions o = chompPreset("reference");
