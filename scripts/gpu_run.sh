@@ -10,6 +10,7 @@
 #                                # under $OUT
 #
 # BUILD_DIR overrides the build folder (default .gpu/build). QUICK=1 runs the quick benchmark.
+# RESUME_CHECK=EXP.json interrupts a GPU run of EXP (SIGINT after RESUME_AFTER_S s) and resumes it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode="${1:-}"
@@ -60,8 +61,23 @@ case "$mode" in
           --threads "$(nproc)" 2>"/tmp/gpu_$name.err" | tail -n 60 || rc=1
         grep -E "Elapsed|Maximum resident" "/tmp/gpu_$name.err" || tail -n 3 "/tmp/gpu_$name.err"
         cp "/tmp/gpu_$name/summary.json" "$OUT/${name}_gpu_summary.json"
-        cp "/tmp/gpu_$name/trials.jsonl" "$OUT/${name}_gpu_trials.jsonl"
+        gzip -c "/tmp/gpu_$name/trials.jsonl" >"$OUT/${name}_gpu_trials.jsonl.gz"
       done
+    fi
+    # Interrupt + resume on the GPU path: SIGINT after RESUME_AFTER_S seconds (expect exit 130
+    # and "continue with --resume"), then --resume; the lead compares the resumed trials with
+    # the uninterrupted run (scripts/compare_trials.py).
+    if [ -n "${RESUME_CHECK:-}" ]; then
+      name=$(basename "$RESUME_CHECK" .json)
+      timeout -s INT "${RESUME_AFTER_S:-3}" .gpu/bin/rmpbench run "$RESUME_CHECK" -o "/tmp/resume_$name" \
+        --device gpu --force --threads "$(nproc)" >"$OUT/resume_first.log" 2>&1 || r1=$?
+      echo "interrupted run: exit ${r1:-0} ($(wc -l <"/tmp/resume_$name/trials.jsonl") trial lines)"
+      tail -n 2 "$OUT/resume_first.log"
+      .gpu/bin/rmpbench run "$RESUME_CHECK" -o "/tmp/resume_$name" --device gpu --resume \
+        --threads "$(nproc)" >"$OUT/resume_second.log" 2>&1 || { r2=$?; rc=1; }
+      echo "resumed run: exit ${r2:-0} ($(wc -l <"/tmp/resume_$name/trials.jsonl") trial lines)"
+      gzip -c "/tmp/resume_$name/trials.jsonl" >"$OUT/${name}_resumed_trials.jsonl.gz"
+      cp "/tmp/resume_$name/summary.json" "$OUT/${name}_resumed_summary.json"
     fi
     exit $rc
     ;;
