@@ -155,7 +155,8 @@ nlohmann::json benchGpu(const BenchOptions& o, std::vector<MapCase>& cases, cons
     GpuRayPolicy gpu(gm.deviceEsdfView(), 16, p, rp, stream, 4096);
     for (int n : rayCounts(o.quick)) {
       gpu.setNumRays(n);
-      for (GpuLaunchMode mode : {GpuLaunchMode::Plain, GpuLaunchMode::Graph}) {
+      for (GpuLaunchMode mode :
+           {GpuLaunchMode::Plain, GpuLaunchMode::Graph, GpuLaunchMode::Persistent}) {
         gpu.setLaunchMode(mode);
         const int reps = o.quick ? 500 : 3000;
         std::vector<double> t;
@@ -167,7 +168,9 @@ nlohmann::json benchGpu(const BenchOptions& o, std::vector<MapCase>& cases, cons
           t.push_back(nowS() - t0);
         }
         const double med = median(t);
-        const char* mname = mode == GpuLaunchMode::Plain ? "plain" : "graph";
+        const char* mname = mode == GpuLaunchMode::Plain   ? "plain"
+                            : mode == GpuLaunchMode::Graph ? "graph"
+                                                           : "persistent";
         std::printf("gpu  single  voxel %.2f m  N %6d %s: %10.1f Hz  (median %.2f us)\n", c.voxel_m,
                     n, mname, 1.0 / med, med * 1e6);
         single.push_back({{"voxel_m", c.voxel_m},

@@ -1,5 +1,8 @@
 #include "rmpbench/cuda/gpu_ray_policy.h"
 
+#include <atomic>
+#include <chrono>
+#include <cstdint>
 #include <sstream>
 
 #include "cuda_util.h"
@@ -9,6 +12,12 @@
 namespace rmpbench {
 
 using namespace cuda_detail;
+
+namespace {
+/// The persistent grid gives the SMs back after this long without a query (and is relaunched,
+/// transparently, by the next one): other work on the device never waits on it for longer.
+constexpr unsigned long long kPersistentIdleNs = 20'000'000ull;  // 20 ms
+}  // namespace
 
 struct GpuRayPolicy::Impl {
   FieldView esdf;
@@ -33,6 +42,16 @@ struct GpuRayPolicy::Impl {
   CudaGraph graph;
   cudaGraphNode_t graph_node = nullptr;
   int multiprocessors = 132;
+  // Persistent single query (created on first use): its own stream, doorbell and reply in mapped
+  // pinned memory, relay and counter on the device. `served`: the last answered doorbell value.
+  std::unique_ptr<GpuStream> pstream;
+  PinnedBuffer<PersistentDoorbell> door;
+  PinnedBuffer<PersistentReply> reply;
+  DeviceBuffer<PersistentRelay> relay;
+  DeviceBuffer<unsigned> pcounter;
+  DeviceBuffer<double> ppartials;
+  unsigned served = 0;
+  bool persistent_running = false;
 
   cudaStream_t s() const { return asStream(stream->handle()); }
   float scale() const {
@@ -50,6 +69,7 @@ struct GpuRayPolicy::Impl {
 
   void setRays(int n) {
     if (n < 1) throw InputError("num_rays must be >= 1 (got " + std::to_string(n) + ")");
+    stopPersistent();
     ensureTable(n);
     num_rays = n;
     partials.reserve(static_cast<size_t>((n + kRayBlock - 1) / kRayBlock) * kSumWidth);
@@ -79,6 +99,79 @@ struct GpuRayPolicy::Impl {
     size_t n = 1;
     CUDA_CHECK(cudaGraphGetNodes(g, &graph_node, &n));
     RMPB_CHECK(n == 1);
+  }
+
+  cudaStream_t ps() const { return asStream(pstream->handle()); }
+
+  /// Starts the resident grid; the doorbell's current value counts as served.
+  void startPersistent() {
+    if (!pstream) {
+      pstream = std::make_unique<GpuStream>();
+      door.allocate(1, true);
+      reply.allocate(1, true);
+      *door.get() = PersistentDoorbell{};
+      *reply.get() = PersistentReply{};
+      relay.resize(1);
+      pcounter.resize(1);
+    }
+    relaunchPersistent(served);
+  }
+
+  void relaunchPersistent(unsigned start_seq) {
+    ppartials.reserve(static_cast<size_t>((num_rays + kRayBlock - 1) / kRayBlock) * kSumWidth);
+    PersistentRelay r{};
+    r.cmd = start_seq;
+    CUDA_CHECK(cudaMemcpyAsync(relay.get(), &r, sizeof r, cudaMemcpyHostToDevice, ps()));
+    CUDA_CHECK(cudaMemsetAsync(pcounter.get(), 0, sizeof(unsigned), ps()));
+    launchRayPolicyPersistent(esdf, policy, raycast, dirs.get(), num_rays, scale(),
+                              persistentGridBlocks(num_rays), door.devicePtr(), relay.get(),
+                              reply.devicePtr(), ppartials.get(), pcounter.get(), start_seq,
+                              kPersistentIdleNs, ps());
+    persistent_running = true;
+  }
+
+  /// Asks the grid to leave and waits for it (no-op when it is not running).
+  void stopPersistent() {
+    if (!persistent_running) return;
+    reinterpret_cast<volatile unsigned*>(&door.get()->stop)[0] = 1u;
+    std::atomic_thread_fence(std::memory_order_seq_cst);
+    persistent_running = false;
+    CUDA_CHECK(cudaStreamSynchronize(ps()));
+    reinterpret_cast<volatile unsigned*>(&door.get()->stop)[0] = 0u;
+  }
+
+  /// One query through the resident grid: write the state, ring, spin on the reply. If the grid
+  /// left (idle timeout) before it saw the bell, it is relaunched and serves the same bell.
+  const double* evaluatePersistent(Vec3f x, Vec3f v) {
+    if (!persistent_running) startPersistent();
+    PersistentDoorbell* d = door.get();
+    volatile float* st = d->state;
+    const float s6[6] = {x.x, x.y, x.z, v.x, v.y, v.z};
+    for (int k = 0; k < 6; ++k) st[k] = s6[k];
+    unsigned seq = served + 1;
+    if (seq == kPersistentExit) seq = 1;
+    std::atomic_thread_fence(std::memory_order_seq_cst);
+    reinterpret_cast<volatile unsigned*>(&d->seq)[0] = seq;
+    const volatile unsigned* answered = &reply.get()->seq;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (uint64_t i = 1; *answered != seq; ++i) {
+      if ((i & 1023u) != 0) continue;
+      const cudaError_t q = cudaStreamQuery(ps());
+      if (q == cudaSuccess) {  // the grid is gone: it left idle before this bell
+        if (*answered == seq) break;
+        relaunchPersistent(served);
+      } else if (q != cudaErrorNotReady) {
+        persistent_running = false;
+        CUDA_CHECK(q);
+      }
+      if ((i & 0xfffffu) == 0 &&
+          std::chrono::steady_clock::now() - t0 > std::chrono::seconds(10)) {
+        throw ResourceError("persistent ray-policy kernel did not answer within 10 s");
+      }
+    }
+    std::atomic_thread_fence(std::memory_order_seq_cst);
+    served = seq;
+    return reply.get()->sum;
   }
 
   void launchGraph(Vec3f x, Vec3f v) {
@@ -129,11 +222,20 @@ GpuRayPolicy::GpuRayPolicy(const FieldView& esdf, int num_rays, const PolicyPara
   m.setRays(num_rays);
 }
 
-GpuRayPolicy::~GpuRayPolicy() = default;
+GpuRayPolicy::~GpuRayPolicy() {
+  // Never throws: a failure to stop the grid leaves it to the context's teardown.
+  try {
+    impl_->stopPersistent();
+  } catch (const std::exception&) {
+  }
+}
 
 int GpuRayPolicy::numRays() const { return impl_->num_rays; }
 void GpuRayPolicy::setNumRays(int num_rays) { impl_->setRays(num_rays); }
-void GpuRayPolicy::setLaunchMode(GpuLaunchMode mode) { impl_->mode = mode; }
+void GpuRayPolicy::setLaunchMode(GpuLaunchMode mode) {
+  if (mode != GpuLaunchMode::Persistent) impl_->stopPersistent();
+  impl_->mode = mode;
+}
 const PolicyParams& GpuRayPolicy::policy() const { return impl_->policy; }
 const RaycastParams& GpuRayPolicy::raycast() const { return impl_->raycast; }
 
@@ -149,6 +251,7 @@ RayPolicyEval toEval(const double* r) {
 
 RayPolicyEval GpuRayPolicy::evaluate(Vec3f x_m, Vec3f v_mps) {
   Impl& m = *impl_;
+  if (m.mode == GpuLaunchMode::Persistent) return toEval(m.evaluatePersistent(x_m, v_mps));
   if (m.mode == GpuLaunchMode::Graph) {
     m.launchGraph(x_m, v_mps);
   } else {
@@ -161,6 +264,7 @@ RayPolicyEval GpuRayPolicy::evaluate(Vec3f x_m, Vec3f v_mps) {
 void GpuRayPolicy::uploadBatchStates(const std::vector<Vec3f>& x_m,
                                      const std::vector<Vec3f>& v_mps) {
   Impl& m = *impl_;
+  m.stopPersistent();
   if (x_m.size() != v_mps.size()) throw InputError("evaluateBatch: x and v differ in length");
   if (x_m.size() > static_cast<size_t>(m.max_batch)) {
     std::ostringstream ss;
@@ -178,6 +282,7 @@ void GpuRayPolicy::uploadBatchStates(const std::vector<Vec3f>& x_m,
 
 void GpuRayPolicy::enqueueBatch(int num_states) {
   Impl& m = *impl_;
+  m.stopPersistent();
   if (num_states < 1 || num_states > m.max_batch) throw InputError("enqueueBatch: bad state count");
   launchRayPolicyBatch(m.esdf, m.policy, m.raycast, m.dirs.get(), m.num_rays, m.scale(),
                        m.batch_states.get(), num_states, m.batch_bps, m.batch_partials.get(),
@@ -202,6 +307,7 @@ void GpuRayPolicy::evaluateBatch(const std::vector<Vec3f>& x_m, const std::vecto
 
 void GpuRayPolicy::hitDistances(Vec3f x_m, std::vector<float>& out) {
   Impl& m = *impl_;
+  m.stopPersistent();
   m.hits.reserve(m.num_rays);
   launchHitDistances(m.esdf, m.raycast, m.dirs.get(), m.num_rays, x_m, m.hits.get(), m.s());
   out.resize(m.num_rays);

@@ -46,6 +46,35 @@ void launchRayPolicySingle(const FieldView& esdf, const PolicyParams& p, const R
 /// Kernel function pointer of the single-query kernel (for graph node updates).
 const void* rayPolicySingleKernel();
 
+/// Persistent single query: the host writes `state` then `seq` (host→device, mapped pinned
+/// memory); block 0 relays it to the grid through `PersistentRelay` (device memory); the last
+/// block writes `sum` then `seq` of the reply (mapped pinned memory). Separate cache lines.
+struct alignas(64) PersistentDoorbell {
+  unsigned seq = 0;
+  unsigned stop = 0;
+  float state[6] = {0, 0, 0, 0, 0, 0};  // x (m), ẋ (m/s)
+};
+struct alignas(64) PersistentReply {
+  double sum[kSumWidth] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  unsigned seq = 0;
+};
+struct alignas(64) PersistentRelay {
+  unsigned cmd = 0;
+  float state[6] = {0, 0, 0, 0, 0, 0};
+};
+constexpr unsigned kPersistentExit = 0xffffffffu;  ///< relay command: leave the loop
+/// Blocks of the persistent grid for N rays: every block resident at once (occupancy-limited).
+int persistentGridBlocks(int num_rays);
+/// Launches the persistent grid (returns at once; it runs until idle for idle_ns or `stop`).
+/// `start_seq`: the last served doorbell value (a different door->seq is served at once);
+/// `relay->cmd` must equal start_seq and `counter` be zero at launch.
+void launchRayPolicyPersistent(const FieldView& esdf, const PolicyParams& p,
+                               const RaycastParams& rp, const Vec3f* dirs, int num_rays,
+                               float scale, int blocks, PersistentDoorbell* door,
+                               PersistentRelay* relay, PersistentReply* reply, double* partials,
+                               unsigned* counter, unsigned start_seq, unsigned long long idle_ns,
+                               cudaStream_t stream);
+
 /// Batched: states (B × 6 floats: x, v) × N rays. out: B × kSumWidth doubles. `partials`:
 /// B·blocks_per_state·kSumWidth doubles (unused when blocks_per_state == 1).
 void launchRayPolicyBatch(const FieldView& esdf, const PolicyParams& p, const RaycastParams& rp,

@@ -1,6 +1,8 @@
 // Ray-policy kernels: one thread per ray (Halton direction from a table identical to the CPU's),
 // sphereTrace and accumulateRay from the shared policy headers, block reduction by warp shuffles
 // in double. All math comes from rmpbench/policy/*.h; this file only schedules it.
+#include <algorithm>
+
 #include "cuda_util.h"
 #include "kernels.h"
 #include "reduce.cuh"
@@ -89,6 +91,104 @@ __global__ void batchFinishKernel(const double* __restrict__ partials, int num_s
   out[t] = s;
 }
 
+/// Reads the device's nanosecond clock.
+__device__ __forceinline__ unsigned long long globalTimerNs() {
+  unsigned long long t;
+  asm volatile("mov.u64 %0, %%globaltimer;" : "=l"(t));
+  return t;
+}
+
+/// Persistent single query (docs/method.md, "GPU single query"): the grid stays resident and
+/// serves queries rung in mapped host memory. Block 0 polls the host doorbell and relays the
+/// state through device memory; every block traces the same 256-ray chunks as the plain kernel
+/// (chunk c = rays [256c, 256c + 256), reduced by the same blockReduce) and the last block sums
+/// the chunk partials in the plain kernel's order, so results are bitwise those of the plain
+/// path. The grid exits when no query comes for `idle_ns` (or on a stop request).
+__global__ void __launch_bounds__(kRayBlock)
+    rayPolicyPersistentKernel(FieldView esdf, PolicyParams p, RaycastParams rp,
+                              const Vec3f* __restrict__ dirs, int n, float scale,
+                              PersistentDoorbell* door, PersistentRelay* relay,
+                              PersistentReply* reply, double* __restrict__ partials,
+                              unsigned* counter, unsigned start_seq, unsigned long long idle_ns) {
+  const int chunks = (n + kRayBlock - 1) / kRayBlock;
+  __shared__ double red[kRayBlock / 32][kSumWidth];
+  __shared__ float st[6];
+  __shared__ unsigned cmd;
+  __shared__ bool last;
+  unsigned served = start_seq;
+  for (;;) {
+    if (threadIdx.x == 0) {
+      unsigned s = served;
+      if (blockIdx.x == 0) {
+        // Poll the host doorbell; give the SMs back after idle_ns without a query.
+        const unsigned long long t0 = globalTimerNs();
+        for (;;) {
+          s = *reinterpret_cast<volatile unsigned*>(&door->seq);
+          if (s != served || *reinterpret_cast<volatile unsigned*>(&door->stop)) break;
+          if (globalTimerNs() - t0 > idle_ns) break;
+        }
+        const bool stop = s == served;
+        if (!stop) {
+          volatile float* hs = door->state;
+          for (int k = 0; k < 6; ++k) relay->state[k] = hs[k];
+        }
+        __threadfence();
+        *reinterpret_cast<volatile unsigned*>(&relay->cmd) = stop ? kPersistentExit : s;
+        cmd = stop ? kPersistentExit : s;
+      } else {
+        unsigned c;
+        do {
+          c = *reinterpret_cast<volatile unsigned*>(&relay->cmd);
+        } while (c == served);
+        cmd = c;
+      }
+      if (cmd != kPersistentExit) {
+        __threadfence();
+        for (int k = 0; k < 6; ++k) st[k] = __ldcg(&relay->state[k]);
+      }
+    }
+    __syncthreads();
+    if (cmd == kPersistentExit) return;
+    served = cmd;
+    const Vec3f x{st[0], st[1], st[2]}, v{st[3], st[4], st[5]};
+    for (int c = blockIdx.x; c < chunks; c += gridDim.x) {
+      double acc[kSumWidth] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+      const int i = c * kRayBlock + threadIdx.x;
+      if (i < n) traceOne(esdf, p, rp, dirs, i, scale, x, v, acc);
+      blockReduce<kRayBlock>(acc, red);
+      if (threadIdx.x == 0) {
+        if (chunks == 1) {
+          for (int k = 0; k < kSumWidth; ++k) reply->sum[k] = acc[k];
+        } else {
+          for (int k = 0; k < kSumWidth; ++k) partials[c * kSumWidth + k] = acc[k];
+        }
+      }
+    }
+    if (threadIdx.x == 0) {
+      __threadfence();
+      last = atomicAdd(counter, 1u) == gridDim.x - 1;
+    }
+    __syncthreads();
+    if (last) {
+      if (chunks > 1) {
+        __threadfence();
+        double tot[kSumWidth] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+        for (int b = threadIdx.x; b < chunks; b += blockDim.x)
+          for (int k = 0; k < kSumWidth; ++k) tot[k] += __ldcg(&partials[b * kSumWidth + k]);
+        blockReduce<kRayBlock>(tot, red);
+        if (threadIdx.x == 0)
+          for (int k = 0; k < kSumWidth; ++k) reply->sum[k] = tot[k];
+      }
+      if (threadIdx.x == 0) {
+        *counter = 0;  // the next query starts only after the host has read this reply
+        __threadfence_system();
+        *reinterpret_cast<volatile unsigned*>(&reply->seq) = served;
+      }
+    }
+    __syncthreads();  // `st`, `cmd` and `last` are rewritten by the next round
+  }
+}
+
 __global__ void hitDistanceKernel(FieldView esdf, RaycastParams rp, const Vec3f* dirs, int n,
                                   Vec3f x, float* out) {
   const int i = blockIdx.x * blockDim.x + threadIdx.x;
@@ -108,6 +208,29 @@ void launchRayPolicySingle(const FieldView& esdf, const PolicyParams& p, const R
   rayPolicySingleKernelImpl<<<blocks, kRayBlock, 0, stream>>>(esdf, p, rp, dirs, num_rays, scale, x,
                                                               v, partials, counter, out);
   RMPB_CHECK_LAUNCH("rayPolicySingleKernel");
+}
+
+int persistentGridBlocks(int num_rays) {
+  int dev = 0, sms = 0, per_sm = 0;
+  CUDA_CHECK(cudaGetDevice(&dev));
+  CUDA_CHECK(cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, dev));
+  CUDA_CHECK(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&per_sm, rayPolicyPersistentKernel,
+                                                           kRayBlock, 0));
+  const int chunks = (num_rays + kRayBlock - 1) / kRayBlock;
+  // Every block must be resident at once (they wait on each other): at most what fits.
+  return std::max(1, std::min(chunks, per_sm * sms));
+}
+
+void launchRayPolicyPersistent(const FieldView& esdf, const PolicyParams& p,
+                               const RaycastParams& rp, const Vec3f* dirs, int num_rays,
+                               float scale, int blocks, PersistentDoorbell* door,
+                               PersistentRelay* relay, PersistentReply* reply, double* partials,
+                               unsigned* counter, unsigned start_seq, unsigned long long idle_ns,
+                               cudaStream_t stream) {
+  rayPolicyPersistentKernel<<<blocks, kRayBlock, 0, stream>>>(esdf, p, rp, dirs, num_rays, scale,
+                                                              door, relay, reply, partials,
+                                                              counter, start_seq, idle_ns);
+  RMPB_CHECK_LAUNCH("rayPolicyPersistentKernel");
 }
 
 void launchRayPolicyBatch(const FieldView& esdf, const PolicyParams& p, const RaycastParams& rp,

@@ -15,6 +15,10 @@ namespace rmpbench {
 enum class GpuLaunchMode {
   Plain,  ///< one kernel launch per query, result written straight to mapped pinned memory
   Graph,  ///< the same kernel as a CUDA graph, its state parameters updated per query
+  /// A resident grid polls a doorbell in mapped host memory: no launch and no sync call per
+  /// query; it leaves after 20 ms without a query and is relaunched by the next. Same bits as
+  /// Plain (the same 256-ray chunks, reduced in the same order).
+  Persistent,
 };
 
 class GpuRayPolicy {
