@@ -47,6 +47,7 @@ if(RMPBENCH_WITH_CUDA)
   list(APPEND RMPB_MODULES lib/cuda)  # same interfaces as the CPU backend; used by the runner
 endif()
 list(APPEND RMPB_MODULES lib/experiment)
+list(APPEND RMPB_MODULES lib/regress)  # compare, export: reads finished runs
 if(RMPBENCH_RENDER)
   list(APPEND RMPB_MODULES lib/render)
 endif()

@@ -16,5 +16,7 @@ void addRunCommand(CLI::App& sub, Action& action);       ///< rmpbench run
 void addPlannersCommand(CLI::App& sub, Action& action);  ///< rmpbench planners
 void addBenchCommand(CLI::App& sub, Action& action);     ///< rmpbench bench
 void addRenderCommand(CLI::App& sub, Action& action);    ///< rmpbench render
+void addCompareCommand(CLI::App& sub, Action& action);   ///< rmpbench compare
+void addExportCommand(CLI::App& sub, Action& action);    ///< rmpbench export
 
 }  // namespace rmpbench::cli

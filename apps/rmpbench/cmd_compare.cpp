@@ -1,0 +1,58 @@
+// rmpbench compare BASE OUT: did OUT get significantly worse than BASE (success rate, median
+// smoothness, median planning time per planner × obstacle count)? Exit codes: 0 nothing
+// significantly worse; 1 something is; 2 bad input. Tests and fields: docs/formats.md.
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include "commands.h"
+#include "rmpbench/core/error.h"
+#include "rmpbench/regress/compare.h"
+
+namespace rmpbench::cli {
+
+void addCompareCommand(CLI::App& sub, Action& action) {
+  struct Args {
+    std::string base, out, gate = "success,smoothness,time";
+    bool json = false, markdown = false, allow_different = false;
+    double alpha = 0.05;
+  };
+  auto a = std::make_shared<Args>();
+  sub.add_option("base", a->base,
+                 "baseline run: an output folder of rmpbench run, or its summary.json")
+      ->required();
+  sub.add_option("out", a->out, "run to check, same forms")->required();
+  auto* json = sub.add_flag("--json", a->json, "print the report as JSON");
+  sub.add_flag("--markdown", a->markdown, "print a Markdown table (a pull-request comment)")
+      ->excludes(json);
+  sub.add_option("--alpha", a->alpha, "family-wise error rate (Holm)")->capture_default_str();
+  sub.add_option("--gate", a->gate,
+                 "metrics whose significant worsening fails (exit 1): comma list of success, "
+                 "smoothness, time")
+      ->capture_default_str();
+  sub.add_flag("--allow-different", a->allow_different,
+               "compare runs of different resolved experiments (a warning, not an error)");
+  action = [a]() {
+    CompareOptions opt;
+    opt.alpha = a->alpha;
+    opt.allow_different = a->allow_different;
+    opt.gate.clear();
+    std::stringstream ss(a->gate);
+    for (std::string item; std::getline(ss, item, ',');)
+      if (!item.empty()) opt.gate.insert(item);
+    const RunData base = loadRun(a->base), out = loadRun(a->out);
+    const nlohmann::json report = compareRuns(base, out, opt);
+    for (const auto& w : report["warnings"])
+      std::fprintf(stderr, "rmpbench: warning: %s\n", w.get<std::string>().c_str());
+    if (a->json)
+      std::printf("%s\n", report.dump(2).c_str());
+    else if (a->markdown)
+      std::printf("%s", formatCompareMarkdown(report).c_str());
+    else
+      std::printf("%s", formatCompareTable(report).c_str());
+    std::fflush(stdout);
+    return report["regressions"].get<size_t>() == 0 ? 0 : 1;
+  };
+}
+
+}  // namespace rmpbench::cli

@@ -1,0 +1,39 @@
+// rmpbench export RUN (--ompl | --csv) -o FILE: a finished run for other tools. --ompl writes
+// OMPL benchmark logs (one experiment per obstacle count; run.log -> run-o50.log, ... when the
+// run has several), --csv the trials as one table (gzip-compressed when FILE ends in .gz).
+// Formats: docs/formats.md.
+#include <cstdio>
+#include <memory>
+
+#include "commands.h"
+#include "rmpbench/core/error.h"
+#include "rmpbench/regress/export.h"
+
+namespace rmpbench::cli {
+
+void addExportCommand(CLI::App& sub, Action& action) {
+  struct Args {
+    std::string run, out;
+    bool ompl = false, csv = false;
+  };
+  auto a = std::make_shared<Args>();
+  sub.add_option("run", a->run, "output folder of rmpbench run (summary.json + trials.jsonl[.gz])")
+      ->required();
+  auto* ompl = sub.add_flag(
+      "--ompl", a->ompl, "OMPL benchmark log(s), for ompl_benchmark_statistics.py / Planner Arena");
+  sub.add_flag("--csv", a->csv, "CSV table of the trials (.gz: gzip-compressed)")->excludes(ompl);
+  sub.add_option("-o,--out", a->out, "output file")->required();
+  action = [a]() {
+    if (!a->ompl && !a->csv) throw InputError("export: name a format: --ompl or --csv");
+    const RunData run = loadRun(a->run, /*need_trials=*/true);
+    if (a->ompl) {
+      for (const auto& f : writeOmplLogs(run, a->out)) std::printf("wrote %s\n", f.c_str());
+    } else {
+      writeTrialsCsv(run, a->out);
+      std::printf("wrote %s (%zu trials)\n", a->out.c_str(), run.trials.size());
+    }
+    return 0;
+  };
+}
+
+}  // namespace rmpbench::cli

@@ -1,0 +1,36 @@
+#pragma once
+/// `rmpbench compare BASE OUT`: per planner × obstacle count, success rate (Fisher's exact
+/// test), median smoothness and median planning time (Mann-Whitney U on per-trial values),
+/// one-sided tests for "OUT is worse", Holm-corrected over every test of the comparison
+/// (docs/formats.md, "rmpbench compare").
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+
+#include "rmpbench/regress/run_data.h"
+
+namespace rmpbench {
+
+struct CompareOptions {
+  double alpha = 0.05;  ///< family-wise error rate of the Holm-corrected family
+  /// Metrics whose "significantly worse" fails the comparison: success, smoothness, time.
+  std::set<std::string> gate = {"success", "smoothness", "time"};
+  /// Compare runs of different resolved experiments (a warning instead of an InputError).
+  bool allow_different = false;
+};
+
+/// The comparison report (JSON; fields in docs/formats.md). Its "regressions" counts the gated
+/// tests that got significantly worse; "result" is "pass" or "fail". Throws InputError when the
+/// runs are of different experiments (unless allowed) or share no cell.
+nlohmann::json compareRuns(const RunData& base, const RunData& out, const CompareOptions& opt);
+
+/// Differences between two resolved experiments, as "path: base A, out B" (at most `limit`).
+std::vector<std::string> resolvedDifferences(const nlohmann::json& base, const nlohmann::json& out,
+                                             size_t limit = 8);
+
+/// A fixed-width table for people.
+std::string formatCompareTable(const nlohmann::json& report);
+/// A Markdown table for a pull-request comment.
+std::string formatCompareMarkdown(const nlohmann::json& report);
+
+}  // namespace rmpbench

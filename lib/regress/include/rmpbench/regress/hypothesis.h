@@ -1,0 +1,41 @@
+#pragma once
+/// Hypothesis tests used by `rmpbench compare` (docs/formats.md, "rmpbench compare"): Fisher's
+/// exact test on a 2×2 table, the Mann-Whitney U rank test and Holm's step-down correction.
+/// Reference values of each are in tests/regress/test_hypothesis.cpp.
+#include <string>
+#include <vector>
+
+namespace rmpbench {
+
+/// p-values of Fisher's exact test on the table [[a, b], [c, d]], conditioned on its margins.
+/// Under the null, a is hypergeometric. `less`: P(A <= a) (the first row's share of the first
+/// column is smaller than expected); `greater`: P(A >= a); `two_sided`: the sum of the
+/// probabilities of every table no more probable than the observed one (relative tolerance
+/// 1e-7, as R's fisher.test).
+struct FisherResult {
+  double less = 1, greater = 1, two_sided = 1;
+};
+FisherResult fisherExact(long a, long b, long c, long d);
+
+/// Mann-Whitney U test of sample x against sample y. u = U of x: the number of pairs (xi, yj)
+/// with xi > yj, ties counting ½ (so U_x + U_y = nx·ny). `less`: p for the alternative that x
+/// is stochastically smaller than y; `greater`: larger; `two_sided`: either. `exact` when
+/// neither sample has ties and min(nx, ny) <= 8 (the permutation distribution of U), else the
+/// normal approximation with tie correction and continuity correction 0.5 (scipy's
+/// "asymptotic" method). Both samples must be non-empty.
+struct MannWhitneyResult {
+  double u = 0;
+  double less = 1, greater = 1, two_sided = 1;
+  bool exact = false;
+};
+MannWhitneyResult mannWhitneyU(const std::vector<double>& x, const std::vector<double>& y);
+
+/// Holm's step-down adjustment: adjusted p_(i) = max over j <= i of min(1, (m - j + 1) p_(j)),
+/// p sorted ascending; returned in the input's order. Rejecting adjusted p < α controls the
+/// family-wise error rate at α.
+std::vector<double> holmAdjust(const std::vector<double>& p);
+
+/// Standard normal CDF.
+double normalCdf(double z);
+
+}  // namespace rmpbench

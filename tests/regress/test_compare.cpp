@@ -1,0 +1,170 @@
+// rmpbench compare on made-up runs: verdicts, the Holm family, different experiments, summary-only
+// runs, gating.
+#include <gtest/gtest.h>
+
+#include "rmpbench/core/error.h"
+#include "rmpbench/regress/compare.h"
+
+using namespace rmpbench;
+
+namespace {
+
+/// A run of one planner at one obstacle count: `ok` successes of `n` trials; trial i has
+/// smoothness smooth0 + 0.001·(i mod 5) and planning time time0 + 0.0001·(i mod 5), so runs of
+/// equal parameters have equal distributions whatever their success counts.
+RunData makeRun(const std::string& path, int n, int ok, double smooth0, double time0,
+                bool trials = true, const std::string& hash = "h1") {
+  RunData r;
+  r.path = path;
+  r.summary = {{"format_version", 1},
+               {"experiment_hash", hash},
+               {"resolved", {{"name", "t"}, {"map", {{"voxel_size", hash == "h1" ? 0.2 : 0.1}}}}},
+               {"planner_order", {"p"}},
+               {"trials", n},
+               {"build", {{"version", "v"}, {"device", "cpu"}}}};
+  std::vector<double> sm, tm;
+  for (int i = 0; i < n; ++i) {
+    const bool success = i < ok;
+    nlohmann::json t = {{"planner", "p"},
+                        {"world", "o50-s" + std::to_string(i)},
+                        {"obstacles", 50},
+                        {"seed", i},
+                        {"experiment_hash", hash},
+                        {"success", success},
+                        {"outcome", success ? "success" : "collision"},
+                        {"smoothness", smooth0 + 0.001 * (i % 5)},
+                        {"planning_time_s", time0 + 0.0001 * (i % 5)}};
+    if (success) sm.push_back(smooth0 + 0.001 * (i % 5));
+    tm.push_back(time0 + 0.0001 * (i % 5));
+    r.trials.push_back(t);
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    if (v.empty()) return nlohmann::json();
+    const size_t m = v.size() / 2;
+    return nlohmann::json(v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]));
+  };
+  r.summary["cells"] = {{{"planner", "p"},
+                         {"obstacles", 50},
+                         {"trials", n},
+                         {"successes", ok},
+                         {"smoothness", {{"median", median(sm)}, {"n", sm.size()}}},
+                         {"planning_time_s", {{"median", median(tm)}, {"n", tm.size()}}}}};
+  r.has_trials = trials;
+  if (!trials) r.trials.clear();
+  return r;
+}
+
+}  // namespace
+
+TEST(Compare, IdenticalRunsPass) {
+  const RunData a = makeRun("a", 20, 15, 0.95, 0.01), b = makeRun("b", 20, 15, 0.95, 0.01);
+  const nlohmann::json r = compareRuns(a, b, {});
+  EXPECT_EQ(r["result"], "pass");
+  EXPECT_EQ(r["regressions"], 0);
+  EXPECT_EQ(r["family_size"], 3);
+  const auto& c = r["cells"][0];
+  EXPECT_EQ(c["success"]["verdict"], "same");
+  EXPECT_DOUBLE_EQ(c["success"]["difference"].get<double>(), 0);
+  EXPECT_EQ(c["smoothness"]["verdict"], "same");
+  EXPECT_EQ(c["planning_time_s"]["verdict"], "same");
+  // Identical samples: U = n²/2, the one-sided p is above one half.
+  EXPECT_DOUBLE_EQ(c["planning_time_s"]["u"].get<double>(), 200);
+  EXPECT_FALSE(formatCompareTable(r).empty());
+  EXPECT_NE(formatCompareMarkdown(r).find("no significant regression"), std::string::npos);
+}
+
+TEST(Compare, SuccessDropFailsWithFisherAndHolm) {
+  // 20/20 -> 10/20: out's successes A >= 20 + 30 - 40 = 10, so the one-sided p is
+  // P(A = 10) = C(30,10) C(10,10) / C(40,20) = 30045015 / 137846528820 (by hand; scipy's
+  // fisher_exact([[10, 10], [20, 0]], 'less') = 0.000217959895379); Holm over the 3 tests
+  // multiplies the smallest p by 3.
+  const RunData a = makeRun("a", 20, 20, 0.95, 0.01), b = makeRun("b", 20, 10, 0.95, 0.01);
+  const nlohmann::json r = compareRuns(a, b, {});
+  const auto& s = r["cells"][0]["success"];
+  EXPECT_NEAR(s["p_worse"].get<double>(), 30045015.0 / 137846528820.0, 1e-15);
+  EXPECT_NEAR(s["p_worse_holm"].get<double>(), 3 * 30045015.0 / 137846528820.0, 1e-15);
+  EXPECT_EQ(s["verdict"], "worse");
+  EXPECT_DOUBLE_EQ(s["difference"].get<double>(), -0.5);
+  EXPECT_EQ(r["result"], "fail");
+  EXPECT_EQ(r["regressions"], 1);
+  EXPECT_NE(formatCompareTable(r).find("WORSE: success"), std::string::npos);
+  // The other direction is "better", and never fails.
+  const nlohmann::json back = compareRuns(b, a, {});
+  EXPECT_EQ(back["cells"][0]["success"]["verdict"], "better");
+  EXPECT_EQ(back["result"], "pass");
+}
+
+TEST(Compare, SmallDropIsNotSignificant) {
+  // 20/20 -> 18/20: Fisher one-sided p = 0.2436 (scipy: fisher_exact([[18, 2], [20, 0]], 'less')).
+  const nlohmann::json r =
+      compareRuns(makeRun("a", 20, 20, 0.95, 0.01), makeRun("b", 20, 18, 0.95, 0.01), {});
+  EXPECT_NEAR(r["cells"][0]["success"]["p_worse"].get<double>(), 0.243589743590, 1e-9);
+  EXPECT_EQ(r["result"], "pass");
+}
+
+TEST(Compare, SlowerAndRougherAreWorse) {
+  // Out's times all above base's (U = 0 of base vs out): exact p tiny; smoothness all lower.
+  const RunData a = makeRun("a", 30, 30, 0.99, 0.010), b = makeRun("b", 30, 30, 0.90, 0.020);
+  const nlohmann::json r = compareRuns(a, b, {});
+  const auto& c = r["cells"][0];
+  EXPECT_EQ(c["planning_time_s"]["verdict"], "worse");
+  EXPECT_DOUBLE_EQ(c["planning_time_s"]["u"].get<double>(), 900);  // every out time > base
+  EXPECT_EQ(c["smoothness"]["verdict"], "worse");
+  EXPECT_DOUBLE_EQ(c["smoothness"]["u"].get<double>(), 0);
+  EXPECT_EQ(r["regressions"], 2);
+  // Not gating on time: only smoothness fails.
+  CompareOptions opt;
+  opt.gate = {"success", "smoothness"};
+  const nlohmann::json g = compareRuns(a, b, opt);
+  EXPECT_EQ(g["regressions"], 1);
+  EXPECT_EQ(g["cells"][0]["planning_time_s"]["gated"], false);
+  EXPECT_EQ(g["cells"][0]["planning_time_s"]["verdict"], "worse");  // still reported
+}
+
+TEST(Compare, DifferentExperimentsAreAnErrorUnlessAllowed) {
+  const RunData a = makeRun("a", 10, 5, 0.95, 0.01, true, "h1");
+  const RunData b = makeRun("b", 10, 5, 0.95, 0.01, true, "h2");
+  try {
+    compareRuns(a, b, {});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("different experiments"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("map.voxel_size: base 0.2, out 0.1"), std::string::npos)
+        << e.what();
+  }
+  CompareOptions opt;
+  opt.allow_different = true;
+  const nlohmann::json r = compareRuns(a, b, opt);
+  ASSERT_FALSE(r["warnings"].empty());
+  EXPECT_NE(r["warnings"][0].get<std::string>().find("different experiments"), std::string::npos);
+  EXPECT_EQ(r["same_experiment"], false);
+}
+
+TEST(Compare, SummaryOnlyRunsTestSuccessButNotRanks) {
+  const RunData a = makeRun("a", 20, 20, 0.99, 0.01, false);
+  const RunData b = makeRun("b", 20, 10, 0.90, 0.02, false);
+  const nlohmann::json r = compareRuns(a, b, {});
+  const auto& c = r["cells"][0];
+  EXPECT_EQ(c["success"]["verdict"], "worse");
+  EXPECT_EQ(c["smoothness"]["verdict"], "untested");
+  EXPECT_NEAR(c["smoothness"]["base"]["median"].get<double>(), 0.992, 1e-12);  // 4 × each of 0..4
+  EXPECT_EQ(r["family_size"], 1);
+  bool warned = false;
+  for (const auto& w : r["warnings"])
+    warned |= w.get<std::string>().find("per-trial values missing") != std::string::npos;
+  EXPECT_TRUE(warned);
+}
+
+TEST(Compare, BadOptionsAndNoCommonCell) {
+  const RunData a = makeRun("a", 10, 5, 0.95, 0.01);
+  CompareOptions opt;
+  opt.gate = {"speed"};
+  EXPECT_THROW(compareRuns(a, a, opt), InputError);
+  opt = {};
+  opt.alpha = 1.5;
+  EXPECT_THROW(compareRuns(a, a, opt), InputError);
+  RunData b = makeRun("b", 10, 5, 0.95, 0.01);
+  b.summary["cells"][0]["obstacles"] = 60;
+  EXPECT_THROW(compareRuns(a, b, {}), InputError);
+}

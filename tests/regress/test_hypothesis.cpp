@@ -1,0 +1,168 @@
+// Reference tests of the hypothesis tests of `rmpbench compare` (lib/regress/hypothesis.h).
+// Reference values: hand-computed where stated, otherwise computed independently with SciPy
+// 1.10.1 (scipy.stats.fisher_exact, scipy.stats.mannwhitneyu; the calls are quoted). Tolerance:
+// 1e-9 relative (the values are quoted to 12 significant digits; the implementation sums
+// hypergeometric terms from lgamma, good to ~1e-13).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "rmpbench/regress/hypothesis.h"
+
+using namespace rmpbench;
+
+namespace {
+
+void expectRel(double got, double want, const char* what) {
+  EXPECT_NEAR(got, want, 1e-9 * std::max(1.0, std::fabs(want))) << what;
+}
+
+struct FisherCase {
+  long a, b, c, d;
+  double two, less, greater;
+};
+
+}  // namespace
+
+TEST(Fisher, LadyTastingTeaByHand) {
+  // [[3, 1], [1, 3]]: P(A=3) = C(4,3)C(4,1)/C(8,4) = 16/70, P(A=4) = 1/70, P(A=2) = 36/70.
+  const FisherResult r = fisherExact(3, 1, 1, 3);
+  expectRel(r.greater, 17.0 / 70, "greater");
+  expectRel(r.less, 69.0 / 70, "less");
+  expectRel(r.two_sided, 34.0 / 70, "two-sided");  // tables 0, 1, 3, 4 (each <= 16/70)
+}
+
+TEST(Fisher, MatchesScipy) {
+  // scipy.stats.fisher_exact(t, alternative=...)[1] for t = [[a, b], [c, d]].
+  const FisherCase cases[] = {
+      {1, 9, 11, 3, 0.00275945618522, 0.00137972809261, 0.999966348095},
+      {0, 5, 5, 0, 0.00793650793651, 0.00396825396825, 1},
+      {18, 2, 12, 8, 0.0648331616074, 0.995819132916, 0.0324165808037},
+      {45, 5, 30, 20, 0.000966843203063, 0.999928320896, 0.000483421601531},
+      {7, 13, 7, 13, 1, 0.629473188428, 0.629473188428},
+      {0, 20, 0, 20, 1, 1, 1},
+      {100, 0, 90, 10, 0.00154205212544, 1, 0.000771026062718},
+  };
+  for (const auto& k : cases) {
+    const FisherResult r = fisherExact(k.a, k.b, k.c, k.d);
+    const std::string t = std::to_string(k.a) + "," + std::to_string(k.b) + "," +
+                          std::to_string(k.c) + "," + std::to_string(k.d);
+    // SciPy's values are printed to 12 digits: compare to 1e-11 relative.
+    EXPECT_NEAR(r.two_sided, k.two, 1e-11 + 1e-10 * k.two) << t;
+    EXPECT_NEAR(r.less, k.less, 1e-11 + 1e-10 * k.less) << t;
+    EXPECT_NEAR(r.greater, k.greater, 1e-11 + 1e-10 * k.greater) << t;
+  }
+}
+
+TEST(Fisher, OneSidedSumsToOnePlusPointProbability) {
+  // less + greater = 1 + P(A = a); for [[2, 3], [4, 1]]: P(A=2) = C(6,2)C(4,3)/C(10,5) = 60/252.
+  const FisherResult r = fisherExact(2, 3, 4, 1);
+  expectRel(r.less + r.greater, 1 + 60.0 / 252, "sum");
+}
+
+TEST(MannWhitney, UStatisticByHand) {
+  // x = {0.5, 0.9, 1.4} against ten values: 0.5 beats 4, 0.9 beats 7, 1.4 beats all 10.
+  const std::vector<double> x = {0.5, 0.9, 1.4};
+  const std::vector<double> y = {0.1, 0.2, 0.3, 0.4, 0.6, 0.7, 0.8, 1.0, 1.1, 1.2};
+  const MannWhitneyResult r = mannWhitneyU(x, y);
+  EXPECT_DOUBLE_EQ(r.u, 21);
+  EXPECT_TRUE(r.exact);
+  // scipy.stats.mannwhitneyu(x, y, alternative=..., method='exact')
+  expectRel(r.two_sided, 0.370629370629, "two-sided");
+  expectRel(r.less, 0.856643356643, "less");
+  expectRel(r.greater, 0.185314685315, "greater");
+  // Ties count one half: {1, 2} vs {2}: 1 < 2, 2 = 2 -> U = 0.5.
+  EXPECT_DOUBLE_EQ(mannWhitneyU({1, 2}, {2}).u, 0.5);
+}
+
+TEST(MannWhitney, ExactDistributionByHand) {
+  // Sizes 2 and 2: the 6 orderings give U = 0, 1, 2, 2, 3, 4. x = {1, 2} below y = {3, 4}:
+  // U = 0, P(U <= 0) = 1/6.
+  const MannWhitneyResult r = mannWhitneyU({1, 2}, {3, 4});
+  EXPECT_DOUBLE_EQ(r.u, 0);
+  expectRel(r.less, 1.0 / 6, "less");
+  expectRel(r.greater, 1.0, "greater");
+  // U = 2 of {1, 4} vs {2, 3}: P(U <= 2) = 4/6, P(U >= 2) = 4/6.
+  const MannWhitneyResult m = mannWhitneyU({1, 4}, {2, 3});
+  EXPECT_DOUBLE_EQ(m.u, 2);
+  expectRel(m.less, 4.0 / 6, "less");
+  expectRel(m.greater, 4.0 / 6, "greater");
+}
+
+TEST(MannWhitney, ExactMatchesScipy) {
+  const std::vector<double> x = {1.1, 2.3, 0.7, 4.5, 3.3}, y = {2.0, 5.1, 6.2, 3.9, 4.4, 7.0};
+  const MannWhitneyResult r = mannWhitneyU(x, y);
+  EXPECT_TRUE(r.exact);
+  EXPECT_DOUBLE_EQ(r.u, 5);
+  expectRel(r.two_sided, 0.0822510822511, "two-sided");
+  expectRel(r.less, 0.0411255411255, "less");
+  expectRel(r.greater, 0.974025974026, "greater");
+}
+
+TEST(MannWhitney, TiesUseTheCorrectedNormalApproximation) {
+  // scipy.stats.mannwhitneyu(x, y, alternative=..., method='asymptotic', use_continuity=True)
+  const std::vector<double> x = {1, 2, 2, 3, 3, 3, 4, 5, 5, 6};
+  const std::vector<double> y = {3, 4, 4, 5, 5, 6, 6, 7, 8, 8, 9, 9};
+  const MannWhitneyResult r = mannWhitneyU(x, y);
+  EXPECT_FALSE(r.exact);
+  EXPECT_DOUBLE_EQ(r.u, 17.5);
+  expectRel(r.two_sided, 0.0052067079483, "two-sided");
+  expectRel(r.less, 0.00260335397415, "less");
+  expectRel(r.greater, 0.997885011067, "greater");
+}
+
+TEST(MannWhitney, LargeSamplesMatchScipy) {
+  // 30 and 40 values (numpy default_rng(3) normals rounded to 6 digits), method='asymptotic'.
+  const std::vector<double> x = {2.040919,  -2.555665, 0.418099,  -0.56777,  -0.452649, -0.215597,
+                                 -2.019986, -0.231932, -0.865213, 3.323,     0.225787,  -0.352631,
+                                 -0.281287, -0.668046, -1.055151, -0.390801, 0.481945,  -0.238554,
+                                 0.957759,  -0.199802, 0.02426,   1.545821,  0.545106,  -0.505229,
+                                 -0.182839, 0.540525,  1.935088,  -0.26962,  -0.243559, 1.002314};
+  const std::vector<double> y = {
+      -0.38646,  0.20828,   1.382539,  1.08035,   0.591517, 1.170104,  -2.328162, 1.521307,
+      -0.459645, -1.16862,  0.776446,  1.200545,  0.055233, -0.576406, 0.526125,  0.447253,
+      1.905598,  1.247408,  0.693816,  1.611633,  0.294477, -0.4259,   1.084058,  1.082538,
+      0.285171,  -0.282809, 0.729154,  -1.993894, 1.190125, 0.991368,  -1.138857, 0.561354,
+      -0.4641,   1.257221,  -1.534167, -0.414495, 1.20958,  1.656401,  -1.658005, 0.00196};
+  const MannWhitneyResult r = mannWhitneyU(x, y);
+  EXPECT_FALSE(r.exact);
+  EXPECT_DOUBLE_EQ(r.u, 484);
+  expectRel(r.two_sided, 0.170458261305, "two-sided");
+  expectRel(r.less, 0.0852291306526, "less");
+  expectRel(r.greater, 0.916606322378, "greater");
+  // Swapping the samples mirrors U and the one-sided p-values.
+  const MannWhitneyResult s = mannWhitneyU(y, x);
+  EXPECT_DOUBLE_EQ(s.u, 30.0 * 40 - 484);
+  expectRel(s.greater, r.less, "mirror");
+}
+
+TEST(MannWhitney, AllEqualGivesNoEvidence) {
+  const MannWhitneyResult r =
+      mannWhitneyU({1, 1, 1, 1, 1, 1, 1, 1, 1}, {1, 1, 1, 1, 1, 1, 1, 1, 1});
+  EXPECT_DOUBLE_EQ(r.u, 40.5);
+  EXPECT_EQ(r.less, 1);
+  EXPECT_EQ(r.greater, 1);
+  EXPECT_EQ(r.two_sided, 1);
+}
+
+TEST(Holm, ByHand) {
+  // Sorted 0.005, 0.01, 0.03, 0.04 times 4, 3, 2, 1 = 0.02, 0.03, 0.06, 0.04 -> running max
+  // 0.02, 0.03, 0.06, 0.06.
+  const std::vector<double> adj = holmAdjust({0.01, 0.04, 0.03, 0.005});
+  ASSERT_EQ(adj.size(), 4u);
+  expectRel(adj[0], 0.03, "0.01");
+  expectRel(adj[1], 0.06, "0.04");
+  expectRel(adj[2], 0.06, "0.03");
+  expectRel(adj[3], 0.02, "0.005");
+  // Capped at 1; empty family.
+  const std::vector<double> capped = holmAdjust({0.5, 0.6});
+  EXPECT_EQ(capped[0], 1);
+  EXPECT_EQ(capped[1], 1);
+  EXPECT_TRUE(holmAdjust({}).empty());
+}
+
+TEST(Normal, Cdf) {
+  expectRel(normalCdf(0), 0.5, "0");
+  // Phi(1.959963984540054) = 0.975 (the z of a 95 % interval).
+  EXPECT_NEAR(normalCdf(1.959963984540054), 0.975, 1e-12);
+}

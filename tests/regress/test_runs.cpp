@@ -1,0 +1,239 @@
+// Through the built binary, on a tiny real experiment (3 planners × 2 densities × 3 seeds):
+// exact reproducibility (same seeds, 1 and 2 threads, trials equal bit for bit without timing
+// fields), the OMPL export read by OMPL's own ompl_benchmark_statistics, the CSV export, and the
+// exit codes of `rmpbench compare`.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "rmpbench/regress/export.h"
+#include "rmpbench/regress/run_data.h"
+
+namespace fs = std::filesystem;
+using namespace rmpbench;
+
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Runs a shell command; returns its exit code (stdout and stderr into dir/log).
+int sh(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+class Runs : public ::testing::Test {
+ protected:
+  static std::string dir_;
+  static std::string bin() { return RMPBENCH_BIN; }
+
+  static void SetUpTestSuite() {
+    dir_ =
+        (fs::temp_directory_path() / ("rmpbench_regress_" + std::to_string(::getpid()))).string();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    const nlohmann::json exp = {{"name", "tiny"},
+                                {"world",
+                                 {{"generator", "reference"},
+                                  {"obstacles", {25, 100}},
+                                  {"seeds", {{"first", 3}, {"count", 3}}}}},
+                                {"map", {{"voxel_size", 0.2}}},
+                                {"planners",
+                                 {{{"name", "rmp-8"}, {"type", "rmp-ray"}, {"rays", 64}},
+                                  {{"name", "esdf"}, {"type", "esdf"}},
+                                  {{"name", "chomp"}, {"type", "chomp"}, {"max_iterations", 50}}}}};
+    std::ofstream(dir_ + "/tiny.json") << exp.dump(2);
+    for (const auto& [out, threads] :
+         std::vector<std::pair<std::string, int>>{{"a", 1}, {"b", 2}, {"c", 2}})
+      ASSERT_EQ(sh(bin() + " run " + dir_ + "/tiny.json -o " + dir_ + "/" + out + " -q --threads " +
+                   std::to_string(threads) + " > " + dir_ + "/run.log 2>&1"),
+                0)
+          << slurp(dir_ + "/run.log");
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+};
+std::string Runs::dir_;
+
+std::map<std::string, std::string> strippedTrials(const std::string& run_dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& t : loadRun(run_dir, true).trials)
+    out[t["planner"].get<std::string>() + "|" + t["world"].get<std::string>()] =
+        withoutTimings(t).dump();
+  return out;
+}
+
+}  // namespace
+
+TEST_F(Runs, SameSeedsGiveTheSameTrialsBitForBit) {
+  const auto a = strippedTrials(dir_ + "/a"), b = strippedTrials(dir_ + "/b"),
+             c = strippedTrials(dir_ + "/c");
+  ASSERT_EQ(a.size(), 18u);
+  // nlohmann::json prints doubles in shortest round-trip form: equal text = equal bits.
+  EXPECT_EQ(a, b) << "1 thread vs 2 threads";
+  EXPECT_EQ(b, c) << "two runs with 2 threads";
+  // What was dropped are timings only: the records hold them, the stripped ones do not, and
+  // the outcome, steps and metrics are still there.
+  const RunData run = loadRun(dir_ + "/a", true);
+  const nlohmann::json& t = run.trials.front();
+  ASSERT_TRUE(t.contains("planning_time_s"));
+  const nlohmann::json s = withoutTimings(t);
+  EXPECT_FALSE(s.contains("planning_time_s"));
+  EXPECT_FALSE(s.contains("time_per_step_s"));
+  EXPECT_FALSE(s["stats"].contains("timers"));
+  for (const char* k : {"outcome", "steps", "smoothness", "path_length_m", "min_clearance_m",
+                        "final_goal_distance_m", "sim_time_s", "seed", "world"})
+    EXPECT_TRUE(s.contains(k)) << k;
+}
+
+TEST_F(Runs, CompareExitCodes) {
+  const std::string log = " > " + dir_ + "/cmp.out 2> " + dir_ + "/cmp.err";
+  // Same experiment, same seeds: nothing changes.
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/b --gate success,smoothness" + log), 0)
+      << slurp(dir_ + "/cmp.out") << slurp(dir_ + "/cmp.err");
+  EXPECT_NE(slurp(dir_ + "/cmp.out").find("result: pass"), std::string::npos);
+  // JSON and Markdown.
+  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/b/summary.json --json" + log), 0);
+  const nlohmann::json r = nlohmann::json::parse(slurp(dir_ + "/cmp.out"));
+  EXPECT_EQ(r["cells"].size(), 6u);
+  EXPECT_EQ(r["out"]["per_trial_values"], false);  // a summary.json alone
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/b --markdown" + log), 0);
+  EXPECT_NE(slurp(dir_ + "/cmp.out").find("| planner | obstacles |"), std::string::npos);
+  // A made-up regression: every success of b turned into a collision.
+  fs::create_directories(dir_ + "/worse");
+  nlohmann::json s = nlohmann::json::parse(slurp(dir_ + "/b/summary.json"));
+  for (auto& c : s["cells"]) c["successes"] = 0;
+  std::ofstream(dir_ + "/worse/summary.json") << s.dump();
+  // 3 seeds per cell cannot show a significant drop...
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/worse" + log), 0);
+  // ...but the pooled counts of a bigger made-up run can.
+  nlohmann::json big = nlohmann::json::parse(slurp(dir_ + "/a/summary.json"));
+  nlohmann::json big_worse = big;
+  for (size_t i = 0; i < big["cells"].size(); ++i) {
+    big["cells"][i]["trials"] = 100;
+    big["cells"][i]["successes"] = 90;
+    big_worse["cells"][i]["trials"] = 100;
+    big_worse["cells"][i]["successes"] = 60;
+  }
+  std::ofstream(dir_ + "/big.json") << big.dump();
+  std::ofstream(dir_ + "/big_worse.json") << big_worse.dump();
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/big.json " + dir_ + "/big_worse.json" + log), 1);
+  EXPECT_NE(slurp(dir_ + "/cmp.out").find("result: FAIL (6 test(s)"), std::string::npos)
+      << slurp(dir_ + "/cmp.out");
+  // Bad input: exit 2, one line naming the file.
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/missing" + log), 2);
+  EXPECT_NE(slurp(dir_ + "/cmp.err").find("missing: no such file"), std::string::npos);
+  std::ofstream(dir_ + "/bad.json") << R"({"format_version": 1, "cells": [{"planner": "x"}]})";
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/bad.json" + log), 2);
+  EXPECT_NE(slurp(dir_ + "/cmp.err").find("cells[0].obstacles"), std::string::npos)
+      << slurp(dir_ + "/cmp.err");
+  // A different experiment: an error naming the difference, or a warning when allowed.
+  nlohmann::json other = nlohmann::json::parse(slurp(dir_ + "/a/summary.json"));
+  other["experiment_hash"] = "0000000000000000";
+  other["resolved"]["map"]["voxel_size"] = 0.1;
+  std::ofstream(dir_ + "/other.json") << other.dump();
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/other.json" + log), 2);
+  EXPECT_NE(slurp(dir_ + "/cmp.err").find("map.voxel_size: base 0.2, out 0.1"), std::string::npos)
+      << slurp(dir_ + "/cmp.err");
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/other.json --allow-different" + log),
+            0);
+  EXPECT_NE(slurp(dir_ + "/cmp.err").find("warning: different experiments"), std::string::npos);
+}
+
+TEST_F(Runs, OmplExportIsReadByOmplsOwnScript) {
+  const std::string log = dir_ + "/export.log";
+  ASSERT_EQ(sh(bin() + " export --ompl " + dir_ + "/a -o " + dir_ + "/run.log > " + log + " 2>&1"),
+            0)
+      << slurp(log);
+  const std::string o25 = dir_ + "/run-o25.log", o100 = dir_ + "/run-o100.log";
+  ASSERT_TRUE(fs::exists(o25) && fs::exists(o100)) << slurp(log);
+  const std::string text = slurp(o25);
+  EXPECT_NE(text.find("Experiment tiny-o25\n"), std::string::npos);
+  EXPECT_NE(text.find("3 planners\nrmp-8\n"), std::string::npos);
+  EXPECT_NE(text.find("rays = 64\n"), std::string::npos);
+  EXPECT_NE(text.find("outcome|success|"), std::string::npos);
+  const char* reader = "/usr/bin/ompl_benchmark_statistics";
+  if (!fs::exists(reader))
+    GTEST_SKIP() << reader << " missing (Debian package ompl-demos; scripts/setup.sh installs it)";
+  const std::string db = dir_ + "/bench.db";
+  ASSERT_EQ(sh(std::string("/usr/bin/python3 ") + reader + " " + o25 + " " + o100 + " -d " + db +
+               " > " + log + " 2>&1"),
+            0)
+      << slurp(log);
+  // Read the database back with Python's sqlite3: runs per planner and experiment, successes,
+  // the mean time and the enum of outcomes.
+  const std::string py = dir_ + "/q.py";
+  std::ofstream(py) << "import sqlite3, json, sys\n"
+                       "c = sqlite3.connect(sys.argv[1]).cursor()\n"
+                       "rows = c.execute('SELECT e.name, p.name, COUNT(*), SUM(r.solved), "
+                       "SUM(r.time), SUM(r.steps) FROM runs r JOIN experiments e ON "
+                       "r.experimentid = e.id JOIN plannerConfigs p ON r.plannerid = p.id GROUP "
+                       "BY e.name, p.name').fetchall()\n"
+                       "enums = c.execute(\"SELECT value, description FROM enums WHERE name = "
+                       "'outcome'\").fetchall()\n"
+                       "obst = c.execute('SELECT name, obstacles FROM experiments').fetchall()\n"
+                       "print(json.dumps({'rows': rows, 'enums': enums, 'obstacles': obst}))\n";
+  ASSERT_EQ(sh("/usr/bin/python3 " + py + " " + db + " > " + dir_ + "/q.json 2> " + log), 0)
+      << slurp(log);
+  const nlohmann::json q = nlohmann::json::parse(slurp(dir_ + "/q.json"));
+  // Expected from trials.jsonl.
+  std::map<std::string, std::tuple<int, int, double, long>> want;
+  for (const auto& t : loadRun(dir_ + "/a", true).trials) {
+    auto& w = want["tiny-o" + std::to_string(t["obstacles"].get<int>()) + "|" +
+                   t["planner"].get<std::string>()];
+    std::get<0>(w) += 1;
+    std::get<1>(w) += t["success"].get<bool>() ? 1 : 0;
+    std::get<2>(w) += t["planning_time_s"].get<double>();
+    std::get<3>(w) += t["steps"].get<long>();
+  }
+  ASSERT_EQ(q["rows"].size(), want.size());
+  for (const auto& row : q["rows"]) {
+    const std::string key = row[0].get<std::string>() + "|" + row[1].get<std::string>();
+    ASSERT_TRUE(want.count(key)) << key;
+    EXPECT_EQ(row[2].get<int>(), std::get<0>(want[key])) << key;
+    EXPECT_EQ(row[3].get<int>(), std::get<1>(want[key])) << key;
+    EXPECT_NEAR(row[4].get<double>(), std::get<2>(want[key]), 1e-12) << key;
+    EXPECT_EQ(row[5].get<long>(), std::get<3>(want[key])) << key;
+  }
+  EXPECT_EQ(q["enums"].size(), 6u);
+  EXPECT_EQ(q["enums"][0][1], "success");
+  EXPECT_EQ(q["obstacles"].size(), 2u);
+}
+
+TEST_F(Runs, CsvExportHasOneRowPerTrial) {
+  ASSERT_EQ(sh(bin() + " export --csv " + dir_ + "/a -o " + dir_ + "/t.csv.gz > /dev/null"), 0);
+  const std::string csv = readMaybeGzipFile(dir_ + "/t.csv.gz");
+  // gzip magic bytes on disk, CSV inside.
+  const std::string raw = slurp(dir_ + "/t.csv.gz");
+  ASSERT_GE(raw.size(), 2u);
+  EXPECT_EQ(static_cast<unsigned char>(raw[0]), 0x1f);
+  EXPECT_EQ(static_cast<unsigned char>(raw[1]), 0x8b);
+  std::istringstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("planner,type,world,obstacles,seed,outcome,success,", 0), 0u) << header;
+  EXPECT_NE(header.find(",stats.timers.policy"), std::string::npos) << header;
+  size_t rows = 0;
+  while (std::getline(in, line)) ++rows;
+  EXPECT_EQ(rows, 18u);
+  // Deterministic: two exports of the same run are the same bytes; b (2 threads, other line
+  // order) gives the same table except the timing columns, so only a is compared with itself.
+  ASSERT_EQ(sh(bin() + " export --csv " + dir_ + "/a -o " + dir_ + "/t2.csv.gz > /dev/null"), 0);
+  EXPECT_EQ(raw, slurp(dir_ + "/t2.csv.gz"));
+  // Without trials: an error naming what is missing.
+  fs::create_directories(dir_ + "/only_summary");
+  fs::copy_file(dir_ + "/a/summary.json", dir_ + "/only_summary/summary.json");
+  EXPECT_EQ(
+      sh(bin() + " export --csv " + dir_ + "/only_summary -o " + dir_ + "/x.csv 2> /dev/null"), 2);
+  EXPECT_FALSE(fs::exists(dir_ + "/x.csv"));
+}
