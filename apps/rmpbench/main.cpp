@@ -25,8 +25,7 @@ const std::vector<Entry>& entries() {
       {"run", "run an experiment (trials of every planner)", addRunCommand},
       {"planners", "list planners and their parameters", addPlannersCommand},
       {"bench", "measure policy evaluation rates and map build times", addBenchCommand},
-      {"compare", "compare two runs: significant changes of success, smoothness, time",
-       addCompareCommand},
+      {"compare", "did a run get significantly worse than a baseline?", addCompareCommand},
       {"export", "export a run as OMPL benchmark logs or a CSV table", addExportCommand},
 #ifdef RMPBENCH_WITH_RENDER
       {"render", "render a world and trajectories to PNG (off-screen)", addRenderCommand},

@@ -50,9 +50,7 @@ std::string cell(const nlohmann::json& v) {
     const double d = v.get<double>();
     if (std::isnan(d)) return "nan";
     if (std::isinf(d)) return d > 0 ? "inf" : "-inf";
-    char buf[40];
-    std::snprintf(buf, sizeof(buf), "%.17g", d);
-    return buf;
+    return v.dump();  // shortest text that reads back as the same double
   }
   return quote(v.dump());  // an array or object: its JSON text
 }

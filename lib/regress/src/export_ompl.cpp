@@ -33,9 +33,7 @@ std::string num(const nlohmann::json& v) {
     const double d = v.get<double>();
     if (std::isnan(d)) return "nan";
     if (std::isinf(d)) return "inf";
-    char buf[40];
-    std::snprintf(buf, sizeof(buf), "%.17g", d);
-    return buf;
+    return v.dump();  // shortest text that reads back as the same double
   }
   return "";  // null or absent: no data
 }
