@@ -3,7 +3,8 @@
 add_executable(test_regress test_hypothesis.cpp test_compare.cpp)
 target_link_libraries(test_regress PRIVATE rmpb_regress rmpb_test_main)
 gtest_discover_tests(test_regress)
-if(TARGET rmpbench)
+# Through the binary: not in the sanitizer build (scripts/test.sh builds test_regress alone there).
+if(TARGET rmpbench AND NOT RMPBENCH_SANITIZE)
   add_executable(test_regress_runs test_runs.cpp)
   target_link_libraries(test_regress_runs PRIVATE rmpb_regress rmpb_test_main)
   target_compile_definitions(test_regress_runs PRIVATE RMPBENCH_BIN="$<TARGET_FILE:rmpbench>")

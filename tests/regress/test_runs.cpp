@@ -1,7 +1,7 @@
 // Through the built binary, on a tiny real experiment (3 planners × 2 densities × 3 seeds):
 // exact reproducibility (same seeds, 1 and 2 threads, trials equal bit for bit without timing
-// fields), the OMPL export read by OMPL's own ompl_benchmark_statistics, the CSV export, and the
-// exit codes of `rmpbench compare`.
+// fields; GPU vs GPU where there is one), the OMPL export read by OMPL's own
+// ompl_benchmark_statistics, the CSV export, and the exit codes of `rmpbench compare`.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -94,6 +94,26 @@ TEST_F(Runs, SameSeedsGiveTheSameTrialsBitForBit) {
   for (const char* k : {"outcome", "steps", "smoothness", "path_length_m", "min_clearance_m",
                         "final_goal_distance_m", "sim_time_s", "seed", "world"})
     EXPECT_TRUE(s.contains(k)) << k;
+}
+
+TEST_F(Runs, SameSeedsGiveTheSameTrialsOnTheGpuTwice) {
+  // GPU vs GPU: rmp-ray trials batched on the device, twice; skips where there is no GPU (or no
+  // CUDA backend in this build: exit code 3).
+  const std::string log = dir_ + "/gpu.log";
+  for (const char* out : {"g1", "g2"}) {
+    const int rc = sh(bin() + " run " + dir_ + "/tiny.json -o " + dir_ + "/" + out +
+                      " -q --device gpu --threads 2 > " + log + " 2>&1");
+    if (rc == 3) {
+      const char* require = std::getenv("RMPBENCH_REQUIRE_GPU");
+      if (require && std::string(require) == "1")
+        FAIL() << "RMPBENCH_REQUIRE_GPU=1: " << slurp(log);
+      GTEST_SKIP() << "no GPU: " << slurp(log);
+    }
+    ASSERT_EQ(rc, 0) << slurp(log);
+  }
+  const auto a = strippedTrials(dir_ + "/g1"), b = strippedTrials(dir_ + "/g2");
+  ASSERT_EQ(a.size(), 18u);
+  EXPECT_EQ(a, b);
 }
 
 TEST_F(Runs, CompareExitCodes) {

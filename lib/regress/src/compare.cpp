@@ -28,13 +28,14 @@ void diff(const nlohmann::json& a, const nlohmann::json& b, const std::string& p
     for (const auto& [k, v] : a.items()) {
       if (out.size() >= limit) return;
       if (!b.contains(k))
-        out.push_back(sub(k) + ": base " + shortDump(v) + ", out absent");
+        out.push_back(sub(k) + ": only in base");
       else
         diff(v, b[k], sub(k), out, limit);
     }
-    for (const auto& [k, v] : b.items())
-      if (!a.contains(k) && out.size() < limit)
-        out.push_back(sub(k) + ": base absent, out " + shortDump(v));
+    for (const auto& [k, v] : b.items()) {
+      (void)v;
+      if (!a.contains(k) && out.size() < limit) out.push_back(sub(k) + ": only in out");
+    }
     return;
   }
   if (a.is_array() && b.is_array() && a.size() == b.size()) {
