@@ -2,6 +2,7 @@
 // one Holm family, a verdict per test.
 #include "rmpbench/regress/compare.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
