@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -71,6 +72,115 @@ std::map<std::string, std::string> strippedTrials(const std::string& run_dir) {
     out[t["planner"].get<std::string>() + "|" + t["world"].get<std::string>()] =
         withoutTimings(t).dump();
   return out;
+}
+
+/// A reader of OMPL's benchmark log written from its documentation (OMPL doc/markdown/
+/// benchmark.md, "The benchmark logfile format", an EBNF), independent of the exporter: returns
+/// "" when `text` follows the grammar, else what is wrong. Checks every run's field count and
+/// that each value fits its property type (BOOLEAN 0/1, INTEGER, REAL, ENUM index).
+std::string checkOmplLog(const std::string& text, size_t* runs_seen) {
+  std::istringstream in(text);
+  std::string line;
+  size_t n = 0;
+  auto next = [&]() {
+    ++n;
+    return static_cast<bool>(std::getline(in, line));
+  };
+  auto fail = [&](const std::string& what) { return "line " + std::to_string(n) + ": " + what; };
+  auto ends = [&](const std::string& suffix) {
+    return line.size() > suffix.size() &&
+           line.compare(line.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  auto leadingInt = [&](long& v) {
+    char* end = nullptr;
+    v = std::strtol(line.c_str(), &end, 10);
+    return end != line.c_str() && *end == ' ';
+  };
+  long count = 0;
+  if (!next() || line.find(" version ") == std::string::npos) return fail("version");
+  if (!next() || line.rfind("Experiment ", 0) != 0 || line.find(' ', 11) != std::string::npos)
+    return fail("Experiment <name without spaces>");
+  if (!next()) return fail("eof");
+  if (ends(" experiment properties")) {
+    if (!leadingInt(count)) return fail("property count");
+    for (long i = 0; i < count; ++i)
+      if (!next() || line.find(" = ") == std::string::npos) return fail("experiment property");
+    if (!next()) return fail("eof");
+  }
+  if (line.rfind("Running on ", 0) != 0) return fail("Running on");
+  if (!next() || line.rfind("Starting at ", 0) != 0) return fail("Starting at");
+  if (!next() || line != "<<<|") return fail("setup <<<|");
+  while (next() && line != "|>>>") {
+  }
+  if (line != "|>>>") return fail("setup |>>>");
+  if (!next() || !ends(" is the random seed") || !leadingInt(count)) return fail("random seed");
+  if (!next() || !ends(" seconds per run")) return fail("time limit");
+  if (!next() || !ends(" MB per run")) return fail("memory limit");
+  if (!next()) return fail("eof");
+  if (ends(" runs per planner") && !next()) return fail("eof");
+  if (!ends(" seconds spent to collect the data")) return fail("total time");
+  std::map<std::string, size_t> enums;  // name -> number of values
+  if (!next()) return fail("eof");
+  if (ends(" enum types") || ends(" enum type")) {
+    if (!leadingInt(count)) return fail("enum count");
+    for (long i = 0; i < count; ++i) {
+      if (!next() || line.find('|') == std::string::npos) return fail("enum");
+      enums[line.substr(0, line.find('|'))] =
+          static_cast<size_t>(std::count(line.begin(), line.end(), '|'));
+    }
+    if (!next()) return fail("eof");
+  }
+  long planners = 0;
+  if (!ends(" planners") || !leadingInt(planners)) return fail("planner count");
+  for (long p = 0; p < planners; ++p) {
+    if (!next() || line.empty()) return fail("planner name");
+    if (!next() || !ends(" common properties") || !leadingInt(count)) return fail("common count");
+    for (long i = 0; i < count; ++i)
+      if (!next() || line.find(" = ") == std::string::npos) return fail("common property");
+    long props = 0;
+    if (!next() || !ends(" properties for each run") || !leadingInt(props))
+      return fail("run property count");
+    std::vector<std::pair<std::string, std::string>> types;  // name, type
+    for (long i = 0; i < props; ++i) {
+      if (!next()) return fail("eof");
+      const size_t sp = line.rfind(' ');
+      if (sp == std::string::npos) return fail("property without type");
+      types.push_back({line.substr(0, sp), line.substr(sp + 1)});
+      const std::string& t = types.back().second;
+      if (t != "BOOLEAN" && t != "INTEGER" && t != "REAL" &&
+          !(t == "ENUM" && enums.count(line.substr(0, sp))))
+        return fail("property type " + t);
+    }
+    long runs = 0;
+    if (!next() || !ends(" runs") || !leadingInt(runs)) return fail("run count");
+    for (long r = 0; r < runs; ++r) {
+      if (!next()) return fail("eof");
+      std::vector<std::string> values;
+      size_t at = 0;
+      for (size_t k; (k = line.find("; ", at)) != std::string::npos; at = k + 2)
+        values.push_back(line.substr(at, k - at));
+      if (at != line.size() || values.size() != types.size())
+        return fail("run with " + std::to_string(values.size()) + " fields");
+      for (size_t i = 0; i < values.size(); ++i) {
+        const std::string& v = values[i];
+        if (v.empty() || v == "nan" || v == "inf") continue;
+        char* end = nullptr;
+        const double d = std::strtod(v.c_str(), &end);
+        if (*end != 0) return fail(types[i].first + ": not a number: " + v);
+        const std::string& t = types[i].second;
+        if (t == "BOOLEAN" && v != "0" && v != "1") return fail(types[i].first + ": not 0/1");
+        if ((t == "INTEGER" || t == "ENUM") &&
+            v.find_first_not_of("-0123456789") != std::string::npos)
+          return fail(types[i].first + ": not an integer");
+        if (t == "ENUM" && (d < 0 || d >= static_cast<double>(enums[types[i].first])))
+          return fail(types[i].first + ": enum index out of range");
+      }
+      ++*runs_seen;
+    }
+    if (!next() || line != ".") return fail("planner end '.'");
+  }
+  if (next()) return fail("text after the last planner");
+  return "";
 }
 
 }  // namespace
@@ -182,6 +292,17 @@ TEST_F(Runs, OmplExportIsReadByOmplsOwnScript) {
   EXPECT_NE(text.find("3 planners\nrmp-8\n"), std::string::npos);
   EXPECT_NE(text.find("rays = 64\n"), std::string::npos);
   EXPECT_NE(text.find("outcome|success|"), std::string::npos);
+  // The grammar of OMPL's documentation, checked by our own reader (always).
+  size_t runs = 0;
+  EXPECT_EQ(checkOmplLog(text, &runs), "");
+  EXPECT_EQ(checkOmplLog(slurp(o100), &runs), "");
+  EXPECT_EQ(runs, 18u);
+  // ...which does find mistakes.
+  size_t ignored = 0;
+  std::string broken = text;
+  broken.replace(broken.find("; \n"), 3, "\n");  // a run one field short
+  EXPECT_NE(checkOmplLog(broken, &ignored), "");
+  // OMPL's own reader.
   const char* reader = "/usr/bin/ompl_benchmark_statistics";
   if (!fs::exists(reader))
     GTEST_SKIP() << reader << " missing (Debian package ompl-demos; scripts/setup.sh installs it)";
