@@ -1,6 +1,6 @@
 # Hypothesis tests against reference values, the comparison on made-up runs, and (through the
 # built binary) export, exact reproducibility and the compare CLI on a tiny real experiment.
-add_executable(test_regress test_hypothesis.cpp test_compare.cpp)
+add_executable(test_regress test_hypothesis.cpp test_compare.cpp test_export.cpp)
 target_link_libraries(test_regress PRIVATE rmpb_regress rmpb_test_main)
 gtest_discover_tests(test_regress)
 # Through the binary: not in the sanitizer build (scripts/test.sh builds test_regress alone there).

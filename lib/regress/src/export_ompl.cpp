@@ -88,7 +88,8 @@ std::vector<int> obstacleCounts(const RunData& run) {
 std::string omplLog(const RunData& run, int obstacles) {
   const nlohmann::json& s = run.summary;
   const nlohmann::json build = s.value("build", nlohmann::json::object());
-  const nlohmann::json resolved = s["resolved"];
+  const nlohmann::json resolved = s.value("resolved", nlohmann::json::object());
+  const nlohmann::json world = resolved.value("world", nlohmann::json::object());
   // Trials of this obstacle count per planner, by seed then world id.
   std::map<std::string, std::vector<const nlohmann::json*>> by_planner;
   for (const auto& t : run.trials)
@@ -135,7 +136,8 @@ std::string omplLog(const RunData& run, int obstacles) {
   }
   std::ostringstream o;
   o << "rmpbench version " << noSpaces(build.value("version", "unknown")) << "\n";
-  o << "Experiment " << noSpaces(resolved.value("name", "experiment")) << "-o" << obstacles << "\n";
+  o << "Experiment " << noSpaces(resolved.value("name", std::string("experiment"))) << "-o"
+    << obstacles << "\n";
   const nlohmann::json map = resolved.value("map", nlohmann::json::object());
   o << (map.contains("voxel_size") ? 2 : 1) << " experiment properties\n";
   o << "obstacles INTEGER = " << obstacles << "\n";
@@ -144,11 +146,12 @@ std::string omplLog(const RunData& run, int obstacles) {
   o << "Starting at " << build.value("date", "unknown") << "\n";
   // Setup: what the worlds and the simulation were (JSON, one key per line).
   nlohmann::json setup = {
-      {"generator", resolved["world"].value("generator", nlohmann::json())},
+      {"generator",
+       world.is_object() ? world.value("generator", nlohmann::json()) : nlohmann::json()},
       {"map", map},
       {"sim", resolved.value("sim", nlohmann::json())},
       {"checker", resolved.value("checker", nlohmann::json())},
-      {"experiment_hash", s["experiment_hash"]},
+      {"experiment_hash", s.value("experiment_hash", std::string())},
       {"worlds", "one run = one world: " + std::to_string(runs) + " worlds (seeds) at " +
                      std::to_string(obstacles) + " obstacles"}};
   o << "<<<|\n" << setup.dump(1) << "\n|>>>\n";
