@@ -14,6 +14,11 @@ trap 'rm -rf "$T"' EXIT
   --threads "${RMPBENCH_BASELINE_THREADS:-2}" -q >/dev/null
 rc=0
 "$BIN" compare results/baseline "$T/run" --gate success,smoothness || rc=$?
+# Informational: trials whose outcome or step count changed at all (statistics aside).
+if [ "$rc" -ne 2 ] && [ -x /usr/bin/python3 ]; then
+  /usr/bin/python3 scripts/compare_trials.py results/baseline/trials.jsonl.gz "$T/run/trials.jsonl" \
+    | head -1 | sed 's/^/exact (outcome and steps per trial, not gated): /' || true
+fi
 if [ "$rc" -eq 2 ]; then
   echo "check_baseline: the experiment or the committed baseline changed; if on purpose," \
        "regenerate it: scripts/update_baseline.sh \"reason\"" >&2
