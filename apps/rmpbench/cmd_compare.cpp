@@ -32,6 +32,10 @@ void addCompareCommand(CLI::App& sub, Action& action) {
       ->capture_default_str();
   sub.add_flag("--allow-different", a->allow_different,
                "compare runs of different resolved experiments (a warning, not an error)");
+  sub.footer(
+      "Success: Fisher's exact test; smoothness, planning time: Mann-Whitney U on per-trial "
+      "values; one-sided, Holm-corrected (docs/formats.md).\nExit codes: 0 nothing gated got "
+      "significantly worse; 1 something did; 2 bad input or different experiments.");
   action = [a]() {
     CompareOptions opt;
     opt.alpha = a->alpha;
