@@ -167,4 +167,8 @@ TEST(Compare, BadOptionsAndNoCommonCell) {
   RunData b = makeRun("b", 10, 5, 0.95, 0.01);
   b.summary["cells"][0]["obstacles"] = 60;
   EXPECT_THROW(compareRuns(a, b, {}), InputError);
+  // Two cells of one planner × obstacle count (a sweep's points) are refused.
+  RunData twice = makeRun("twice", 10, 5, 0.95, 0.01);
+  twice.summary["cells"].push_back(twice.summary["cells"][0]);
+  EXPECT_THROW(compareRuns(a, twice, {}), InputError);
 }

@@ -159,8 +159,16 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
                          std::to_string(r->summary.value("trials_total", 0)) + " trials)");
 
   std::map<Key, const nlohmann::json*> bcells, ocells;
-  for (const auto& c : base.summary["cells"]) bcells[{c["planner"], c["obstacles"]}] = &c;
-  for (const auto& c : out.summary["cells"]) ocells[{c["planner"], c["obstacles"]}] = &c;
+  // Cells are matched by planner and obstacle count; a summary with several cells of one pair
+  // (e.g. a parameter sweep) is refused rather than compared wrongly.
+  for (const auto& [run, cells] : {std::pair{&base, &bcells}, std::pair{&out, &ocells}})
+    for (const auto& c : run->summary["cells"])
+      if (!cells->emplace(Key{c["planner"], c["obstacles"]}, &c).second)
+        throw InputError(run->path + ": several cells for planner '" +
+                         c["planner"].get<std::string>() + "' at " +
+                         std::to_string(c["obstacles"].get<int>()) +
+                         " obstacles (a parameter sweep?); compare matches cells by planner and "
+                         "obstacle count only");
   const auto bvals = perTrialValues(base), ovals = perTrialValues(out);
   const bool ranks = base.has_trials && out.has_trials;
 
