@@ -153,9 +153,14 @@ struct GpuRayPolicy::Impl {
     std::atomic_thread_fence(std::memory_order_seq_cst);
     reinterpret_cast<volatile unsigned*>(&d->seq)[0] = seq;
     const volatile unsigned* answered = &reply.get()->seq;
+    // Spin on the reply word only: a driver call in the loop (cudaStreamQuery) costs microseconds
+    // and competes with the grid's own traffic. Only a query unanswered for 200 µs asks whether
+    // the grid left (idle exit) and relaunches it; a query unanswered for 10 s is an error.
     const auto t0 = std::chrono::steady_clock::now();
     for (uint64_t i = 1; *answered != seq; ++i) {
-      if ((i & 1023u) != 0) continue;
+      if ((i & 255u) != 0) continue;
+      const auto waited = std::chrono::steady_clock::now() - t0;
+      if (waited < std::chrono::microseconds(200)) continue;
       const cudaError_t q = cudaStreamQuery(ps());
       if (q == cudaSuccess) {  // the grid is gone: it left idle before this bell
         if (*answered == seq) break;
@@ -164,10 +169,8 @@ struct GpuRayPolicy::Impl {
         persistent_running = false;
         CUDA_CHECK(q);
       }
-      if ((i & 0xfffffu) == 0 &&
-          std::chrono::steady_clock::now() - t0 > std::chrono::seconds(10)) {
+      if (waited > std::chrono::seconds(10))
         throw ResourceError("persistent ray-policy kernel did not answer within 10 s");
-      }
     }
     std::atomic_thread_fence(std::memory_order_seq_cst);
     served = seq;
