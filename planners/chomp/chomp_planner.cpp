@@ -14,14 +14,16 @@ void declareChompParams(ParamSchema& s) {
   std::vector<std::pair<std::string, nlohmann::json>> table;
   for (const char* name : {"ours", "reference"})
     table.emplace_back(name, toJson(chompPreset(name)));
-  s.addPresets("preset", "ours", std::move(table),
-               "ours, or reference (the paper authors' optimizer): gives every field below; a "
-               "field given overrides it");
-  declareParams(s, chompPreset("ours"));
+  // Default: the authors' optimizer, the form that produced the paper's CHOMP curves
+  // (docs/method.md §6.3a); ours is the named alternative beside it.
+  s.addPresets("preset", "reference", std::move(table),
+               "reference (default: the paper authors' optimizer, dense solve), or ours: gives "
+               "every field below; a field given overrides it");
+  declareParams(s, chompPreset("reference"));
 }
 
 ChompOptions chompOptionsFrom(const ParamValues& v) {
-  const ChompOptions base = v.isSet("preset") ? chompPreset(v.getString("preset")) : ChompOptions{};
+  const ChompOptions base = chompPreset(v.isSet("preset") ? v.getString("preset") : "reference");
   return paramsFrom(v, base);
 }
 

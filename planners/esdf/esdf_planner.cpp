@@ -1,39 +1,29 @@
-// esdf: the baseline of the paper (§III-C): one obstacle RMP per step from the ESDF pair
-// (EsdfPairSource: distance d, direction −∇d̂), combined with the goal attractor
-// (ObstacleReactivePolicy) and integrated in closed loop (simulateReactive).
+// esdf: the baseline of the paper (§III-C): one obstacle RMP per step from one ESDF pair
+// (esdf::EsdfSource, in the form of its preset: docs/method.md §1.8), combined with the goal
+// attractor (ObstacleReactivePolicy) and integrated in closed loop (simulateReactive).
 #include <memory>
 
+#include "esdf/esdf_form.h"
 #include "rmpbench/core/param_archive.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/policy/presets.h"
-#include "rmpbench/sim/field_sources.h"
 #include "rmpbench/sim/reactive.h"
 
 namespace rmpbench {
 
 namespace {
 
-/// esdf's own parameter (the policy ones are declared in presets.h).
-struct EsdfOptions {
-  bool trilinear = true;
-  double observation_period_s = 0.0;
-};
-template <class V>
-void visitParams(V& v, EsdfOptions& o) {
-  v.choice("lookup", o.trilinear, {{"nearest", false}, {"trilinear", true}},
-           "ESDF distance lookup (the gradient is always trilinear central differences)");
-  v.field("observation_period_s", o.observation_period_s, Range{0, 1e3}, "s",
-          "time between observations (the last ESDF pair is held in between); 0 = observe every "
-          "control step");
-}
-
 class EsdfPlanner final : public Planner {
  public:
-  explicit EsdfPlanner(const ParamValues& v)
-      : policy_(policyParamsFrom(v)), options_(paramsFrom<EsdfOptions>(v)) {}
+  explicit EsdfPlanner(const ParamValues& v) {
+    const esdf::Preset& base =
+        esdf::preset(v.isSet("preset") ? v.getString("preset") : esdf::presets().front().name);
+    policy_ = paramsFrom(v, base.policy);
+    options_ = paramsFrom(v, base.options);
+  }
   PlanResult plan(const PlanningContext& ctx) override {
-    EsdfPairSource source(policy_, options_.trilinear, ctx.map->esdfView());
+    esdf::EsdfSource source(policy_, options_, ctx.map->esdfView());
     ObstacleReactivePolicy policy(policy_, source, options_.observation_period_s);
     PlanResult r = simulateReactive(policy, ctx);
     if (options_.observation_period_s > 0) r.stats["observations"] = policy.observations();
@@ -42,7 +32,7 @@ class EsdfPlanner final : public Planner {
 
  private:
   PolicyParams policy_;
-  EsdfOptions options_;
+  esdf::EsdfOptions options_;
 };
 
 }  // namespace
@@ -50,9 +40,20 @@ class EsdfPlanner final : public Planner {
 void registerEsdfPlanner(PlannerRegistry& registry) {
   PlannerType t;
   t.type = "esdf";
-  t.doc = "ESDF-gradient RMP baseline: one obstacle policy from the ESDF distance and gradient";
-  declarePolicyParams(t.schema);
-  declareParams(t.schema, EsdfOptions{});
+  t.doc = "ESDF RMP baseline: one obstacle policy per step from one distance-field pair";
+  std::vector<std::pair<std::string, nlohmann::json>> table;
+  for (const auto& p : esdf::presets()) {
+    nlohmann::json values = toJson(p.policy);
+    values.update(toJson(p.options));
+    table.emplace_back(p.name, std::move(values));
+  }
+  const esdf::Preset& def = esdf::presets().front();
+  t.schema.addPresets("preset", def.name, std::move(table),
+                      "reference (published code: voxel units, nearest voxel, nearest-site "
+                      "direction), paper (the same, nu_rep 1.4), metres (signed metres, "
+                      "trilinear, central differences): gives every field below");
+  declareParams(t.schema, def.policy);
+  declareParams(t.schema, def.options);
   t.make = [](const ParamValues& v) { return std::make_unique<EsdfPlanner>(v); };
   registry.add(std::move(t));
 }

@@ -20,9 +20,9 @@ nlohmann::json quantiles(const std::vector<double>& v) {
 
 nlohmann::json summarizeTrials(const std::vector<nlohmann::json>& trials) {
   struct Cell {
-    int n = 0, ok = 0;
+    int n = 0, ok = 0, stuck = 0, batched = 0;
     std::map<std::string, int> outcomes;
-    std::vector<double> smooth_ok, time_all, time_ok, length_ok, step_time;
+    std::vector<double> smooth_ok, time_all, time_ok, length_ok, step_time, amortized;
     std::map<std::string, std::vector<double>> timers;  // stats.timers.<name>, seconds
   };
   std::map<std::pair<std::string, int>, Cell> cells;
@@ -35,6 +35,18 @@ nlohmann::json summarizeTrials(const std::vector<nlohmann::json>& trials) {
     if (t["outcome"] == "error") continue;  // counted (a failed trial), but has no figures
     c.time_all.push_back(t["planning_time_s"].get<double>());
     c.step_time.push_back(t["time_per_step_s"].get<double>());
+    c.stuck += t.value("stuck", false) ? 1 : 0;
+    // Batch-amortized time: the wall time of the batch the trial ran in over its size (GPU
+    // batches, stats.batch_time_s / stats.batch_trials); a trial run alone is its own batch.
+    const auto st = t.find("stats");
+    if (st != t.end() && st->is_object() && st->contains("batch_time_s") &&
+        st->contains("batch_trials") && (*st)["batch_trials"].get<double>() > 0) {
+      c.amortized.push_back((*st)["batch_time_s"].get<double>() /
+                            (*st)["batch_trials"].get<double>());
+      ++c.batched;
+    } else {
+      c.amortized.push_back(t["planning_time_s"].get<double>());
+    }
     if (ok) {
       c.smooth_ok.push_back(t["smoothness"].get<double>());
       c.time_ok.push_back(t["planning_time_s"].get<double>());
@@ -52,6 +64,10 @@ nlohmann::json summarizeTrials(const std::vector<nlohmann::json>& trials) {
     const auto ci = wilson95(c.ok, c.n);
     nlohmann::json timers = nlohmann::json::object();
     for (const auto& [name, v] : c.timers) timers[name] = quantiles(v);
+    double amortized_sum = 0;
+    for (double a : c.amortized) amortized_sum += a;
+    const nlohmann::json throughput =
+        amortized_sum > 0 ? nlohmann::json(c.amortized.size() / amortized_sum) : nlohmann::json();
     out["cells"].push_back({{"planner", key.first},
                             {"obstacles", key.second},
                             {"trials", c.n},
@@ -62,6 +78,11 @@ nlohmann::json summarizeTrials(const std::vector<nlohmann::json>& trials) {
                             {"smoothness", quantiles(c.smooth_ok)},
                             {"planning_time_s", quantiles(c.time_all)},
                             {"planning_time_success_s", quantiles(c.time_ok)},
+                            {"latency_s", quantiles(c.time_all)},
+                            {"amortized_time_s", quantiles(c.amortized)},
+                            {"throughput_trials_per_s", throughput},
+                            {"batched_trials", c.batched},
+                            {"stuck_labelled", c.stuck},
                             {"time_per_step_s", quantiles(c.step_time)},
                             {"path_length_m", quantiles(c.length_ok)},
                             {"timers_s", timers}});
@@ -87,25 +108,34 @@ std::string formatSummaryTable(const nlohmann::json& summary) {
   });
   std::ostringstream ss;
   char buf[512];
-  std::snprintf(buf, sizeof(buf), "%-22s %5s %6s %8s %15s %-32s %10s %12s\n", "planner", "obst",
-                "trials", "success", "ci95", "outcomes (col/stuck/time/none/err)", "smooth",
-                "time_ms");
+  // Medians, rounded (%.*f rounds to nearest); "-" where a cell has no value.
+  auto fixed = [](const nlohmann::json& v, double scale, int digits) {
+    if (!v.is_number()) return std::string("-");
+    char b[64];
+    std::snprintf(b, sizeof(b), "%.*f", digits, scale * v.get<double>());
+    return std::string(b);
+  };
+  std::snprintf(buf, sizeof(buf), "%-22s %5s %6s %8s %15s %-34s %6s %14s %13s %12s\n", "planner",
+                "obst", "trials", "success", "ci95", "outcomes (col/stuck/time/none/err)", "stuck",
+                "median smooth", "median lat_ms", "trials/s");
   ss << buf;
   for (const auto& c : cells) {
     auto count = [&](const char* k) {
       return c["outcomes"].contains(k) ? c["outcomes"][k].get<int>() : 0;
     };
+    const nlohmann::json none;
     const auto& sm = c["smoothness"]["median"];
-    const auto& tm = c["planning_time_s"]["median"];
+    const auto& lat = c.contains("latency_s") ? c["latency_s"]["median"] : none;
+    const auto& tput = c.contains("throughput_trials_per_s") ? c["throughput_trials_per_s"] : none;
     char outcomes[64];
     std::snprintf(outcomes, sizeof(outcomes), "%d/%d/%d/%d/%d", count("collision"), count("stuck"),
                   count("timeout"), count("no_solution"), count("error"));
-    std::snprintf(buf, sizeof(buf), "%-22s %5d %6d %7.1f%% [%5.1f,%5.1f]%% %-32s %10s %12s\n",
-                  c["planner"].get<std::string>().c_str(), c["obstacles"].get<int>(),
-                  c["trials"].get<int>(), 100 * c["success_rate"].get<double>(),
-                  100 * c["ci95"][0].get<double>(), 100 * c["ci95"][1].get<double>(), outcomes,
-                  sm.is_null() ? "-" : std::to_string(sm.get<double>()).substr(0, 6).c_str(),
-                  tm.is_null() ? "-" : std::to_string(1e3 * tm.get<double>()).substr(0, 8).c_str());
+    std::snprintf(
+        buf, sizeof(buf), "%-22s %5d %6d %7.1f%% [%5.1f,%5.1f]%% %-34s %6d %14s %13s %12s\n",
+        c["planner"].get<std::string>().c_str(), c["obstacles"].get<int>(), c["trials"].get<int>(),
+        100 * c["success_rate"].get<double>(), 100 * c["ci95"][0].get<double>(),
+        100 * c["ci95"][1].get<double>(), outcomes, c.value("stuck_labelled", 0),
+        fixed(sm, 1, 4).c_str(), fixed(lat, 1e3, 3).c_str(), fixed(tput, 1, 1).c_str());
     ss << buf;
   }
   return ss.str();

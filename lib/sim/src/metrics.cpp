@@ -43,6 +43,19 @@ double minClearance(const World& world, const std::vector<Eigen::Vector3d>& path
   return best;
 }
 
+bool stuckAtEnd(const std::vector<Eigen::Vector3d>& path, const Eigen::Vector3d& goal,
+                int window_steps, double progress_m) {
+  if (window_steps < 1 || path.size() <= static_cast<size_t>(window_steps)) return false;
+  const size_t window_start = path.size() - 1 - static_cast<size_t>(window_steps);
+  double best_before = std::numeric_limits<double>::infinity(), best = best_before;
+  for (size_t i = 0; i < path.size(); ++i) {
+    const double d = (path[i] - goal).norm();
+    if (i <= window_start) best_before = std::min(best_before, d);
+    best = std::min(best, d);
+  }
+  return best_before - best < progress_m;
+}
+
 int firstCollidingSegment(const CollisionChecker& checker, const std::vector<Eigen::Vector3d>& path,
                           double robot_radius_m) {
   for (size_t i = 1; i < path.size(); ++i)

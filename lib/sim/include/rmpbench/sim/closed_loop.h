@@ -100,7 +100,7 @@ RMPB_HD LoopProposal loopIntegrate(const SimSettings& sim, const LoopState& s,
 /// (kLoopNonFinite; the caller records and checks nothing for it). Otherwise the caller has
 /// recorded p.x_m and judged the segment s.x_m → p.x_m: `collided` ends the loop
 /// (kLoopCollision, the state stays before the segment); else the state moves to p and the goal,
-/// stuck and timeout tests run, in that order.
+/// stuck (only with sim.stop_on_stuck) and timeout tests run, in that order.
 RMPB_HD void loopJudge(const SimSettings& sim, const double goal_m[3], const LoopProposal& p,
                        bool collided, LoopState* s) {
   s->step += 1;
@@ -124,7 +124,7 @@ RMPB_HD void loopJudge(const SimSettings& sim, const double goal_m[3], const Loo
   }
   if (goal_dist < s->best_goal_dist_m) s->best_goal_dist_m = goal_dist;
   if (s->step - s->window_start_step >= sim.stuck_window_steps) {
-    if (s->window_start_best_m - s->best_goal_dist_m < sim.stuck_progress_m) {
+    if (sim.stop_on_stuck && s->window_start_best_m - s->best_goal_dist_m < sim.stuck_progress_m) {
       s->status = kLoopStuck;
       return;
     }

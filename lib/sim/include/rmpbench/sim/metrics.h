@@ -13,6 +13,12 @@ double smoothness(const std::vector<Eigen::Vector3d>& path_m);
 double pathLength(const std::vector<Eigen::Vector3d>& path_m);
 /// Minimum World::signedDistance over the path's points (metres; negative = penetration).
 double minClearance(const World& world, const std::vector<Eigen::Vector3d>& path_m);
+/// The after-the-fact stuck label of a path that ran out of budget (docs/method.md §5.2): true if
+/// its last `window_steps` steps brought the best goal distance down by less than `progress_m`,
+/// i.e. min over all points of ‖p − goal‖ > min over the points before the window − progress_m.
+/// False for a path of at most `window_steps` steps (no full window).
+bool stuckAtEnd(const std::vector<Eigen::Vector3d>& path_m, const Eigen::Vector3d& goal_m,
+                int window_steps, double progress_m);
 /// Index of the first segment the checker judges colliding, or -1.
 int firstCollidingSegment(const class CollisionChecker& checker,
                           const std::vector<Eigen::Vector3d>& path_m, double robot_radius_m);

@@ -21,6 +21,7 @@ struct SimSettings {
   double robot_radius_m = 0.0;     ///< 0 = point robot (as the paper)
   int stuck_window_steps = 300;    ///< stuck if the best goal distance improves less than
   double stuck_progress_m = 0.05;  ///< this within the window
+  bool stop_on_stuck = true;       ///< end a stuck trial early (false: the budget decides)
 };
 
 /// The one declaration of the simulation parameters (experiment "sim" block, `--sim`).
@@ -40,6 +41,9 @@ void visitParams(V& v, SimSettings& s) {
           "steps");
   v.field("stuck_progress_m", s.stuck_progress_m, Range{0, 100}, "m",
           "progress required per stuck window");
+  v.flag("stop_on_stuck", s.stop_on_stuck,
+         "end a trial as stuck at a window without progress; false = the step budget decides "
+         "(paper protocol) and stuck is a label of timeouts");
 }
 
 /// Declares the simulation parameters (integrator, dt_s, max_steps, ...) into `schema`.

@@ -1,0 +1,6 @@
+add_executable(test_esdf test_esdf_presets.cpp)
+target_link_libraries(test_esdf PRIVATE rmpb_planners_internal rmpb_test_main)
+if(TARGET rmpb_collision)
+  target_link_libraries(test_esdf PRIVATE rmpb_collision)
+endif()
+gtest_discover_tests(test_esdf)
