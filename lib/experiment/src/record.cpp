@@ -52,10 +52,10 @@ nlohmann::json trialRecord(const ExperimentConfig& cfg, const PlannerConfig& pc,
   j["planner_outcome"] = outcomeName(r.outcome);
   // stuck: stopped early as stuck, or (paper protocol, stop_on_stuck off) out of budget with no
   // progress in the last window: a label from the path, docs/method.md §5.2.
-  j["stuck"] = outcome == Outcome::Stuck ||
-               (outcome == Outcome::Timeout &&
-                stuckAtEnd(path, tw.world.goal_m, cfg.sim.stuck_window_steps,
-                           cfg.sim.stuck_progress_m));
+  j["stuck"] =
+      outcome == Outcome::Stuck ||
+      (outcome == Outcome::Timeout &&
+       stuckAtEnd(path, tw.world.goal_m, cfg.sim.stuck_window_steps, cfg.sim.stuck_progress_m));
   j["steps"] = r.steps;
   j["smoothness"] = smoothness(path);
   j["path_length_m"] = pathLength(path);
