@@ -79,3 +79,44 @@ TEST(Summary, HandBuiltTrials) {
   EXPECT_DOUBLE_EQ(o["smoothness"]["median"].get<double>(), 0.5);
   EXPECT_EQ(s["trials"], 7);
 }
+
+TEST(Summary, LatencyAndThroughputAreSeparateColumns) {
+  // Two CPU trials (alone: amortized = latency) and two GPU trials of one batch of 8 trials
+  // that took 0.04 s (amortized 0.005 s each), each with its own device time 0.02 / 0.03 s.
+  std::vector<nlohmann::json> cpu = {trial("success", 1, 0.1, 1, 0),
+                                     trial("timeout", 1, 0.3, 1, 0)};
+  cpu[1]["stuck"] = true;
+  std::vector<nlohmann::json> gpu = {trial("success", 1, 0.02, 1, 0),
+                                     trial("success", 1, 0.03, 1, 0)};
+  for (auto& t : gpu) {
+    t["planner"] = "g";
+    t["stats"]["batch_time_s"] = 0.04;
+    t["stats"]["batch_trials"] = 8;
+  }
+  std::vector<nlohmann::json> all = cpu;
+  all.insert(all.end(), gpu.begin(), gpu.end());
+  const nlohmann::json s = summarizeTrials(all);
+  const auto& c = cell(s, "p", 10);
+  EXPECT_NEAR(c["latency_s"]["median"].get<double>(), 0.2, 1e-12);
+  EXPECT_NEAR(c["amortized_time_s"]["median"].get<double>(), 0.2, 1e-12);
+  EXPECT_NEAR(c["throughput_trials_per_s"].get<double>(), 2 / 0.4, 1e-9);
+  EXPECT_EQ(c["batched_trials"], 0);
+  EXPECT_EQ(c["stuck_labelled"], 1);
+  const auto& g = cell(s, "g", 10);
+  EXPECT_NEAR(g["latency_s"]["median"].get<double>(), 0.025, 1e-12);  // never the batch share
+  EXPECT_NEAR(g["amortized_time_s"]["median"].get<double>(), 0.005, 1e-12);
+  EXPECT_NEAR(g["throughput_trials_per_s"].get<double>(), 200.0, 1e-9);  // 2 / (2 · 0.005)
+  EXPECT_EQ(g["batched_trials"], 2);
+  EXPECT_EQ(g["stuck_labelled"], 0);
+}
+
+TEST(Summary, TableRoundsAndSaysMedian) {
+  nlohmann::json t = trial("success", 0.99996, 0.0012346, 1, 0);  // 1.2346 ms
+  const std::string table = formatSummaryTable(summarizeTrials({t}));
+  EXPECT_NE(table.find("median smooth"), std::string::npos) << table;
+  EXPECT_NE(table.find("median lat_ms"), std::string::npos) << table;
+  EXPECT_NE(table.find("trials/s"), std::string::npos) << table;
+  EXPECT_NE(table.find(" 1.0000 "), std::string::npos) << table;  // 0.99996 rounds up (not 0.9999)
+  EXPECT_NE(table.find(" 1.235 "), std::string::npos) << table;   // 1.2346 ms → 1.235 (not 1.234)
+  EXPECT_NE(table.find(" 810.0"), std::string::npos) << table;    // 1 / 1.2346 ms = 809.98 /s
+}

@@ -144,6 +144,45 @@ TEST(ClosedLoop, NoProgressIsStuckAtTheEndOfTheFirstWindow) {
   EXPECT_EQ(r.steps, 120);
 }
 
+TEST(ClosedLoop, WithoutStopOnStuckTheBudgetDecidesAndTheLabelSaysStuck) {
+  // docs/method.md §5.2: stop_on_stuck false runs the no-progress loop to its budget (timeout);
+  // stuckAtEnd labels the path afterwards. Same start, same policy as the test above.
+  SimSettings sim;
+  sim.stuck_window_steps = 120;
+  sim.max_steps = 1000;
+  sim.stop_on_stuck = false;
+  FreeChecker checker;
+  ConstantPolicy policy(Eigen::Vector3d::Zero());
+  const PlanningContext ctx = context(checker, sim);
+  const PlanResult r = simulateReactive(policy, ctx);
+  EXPECT_EQ(r.outcome, Outcome::Timeout);
+  EXPECT_EQ(r.steps, 1000);
+  EXPECT_TRUE(stuckAtEnd(r.path_m, ctx.goal_m, sim.stuck_window_steps, sim.stuck_progress_m));
+  // A slow but steady approach (0.071 m per 100-step window, see below) is not stuck at its end.
+  sim.stuck_window_steps = 100;
+  sim.max_steps = 400;
+  ConstantPolicy slow(Eigen::Vector3d(0.004, 0, 0));
+  const PlanningContext far =
+      context(checker, sim, Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1000, 0, 0));
+  const PlanResult s = simulateReactive(slow, far);
+  EXPECT_EQ(s.outcome, Outcome::Timeout);
+  EXPECT_FALSE(stuckAtEnd(s.path_m, far.goal_m, sim.stuck_window_steps, sim.stuck_progress_m));
+}
+
+TEST(Metrics, StuckAtEndComparesTheLastWindowWithTheBestBefore) {
+  // Goal at the origin; goal distances of the 6 points: 5, 4, 3, 3.5, 2.96, 3.2. Window 2: the
+  // best before the last two steps is 3 (points 0–3), the best overall 2.96: 0.04 of progress.
+  const Eigen::Vector3d g(0, 0, 0);
+  std::vector<Eigen::Vector3d> path;
+  for (double d : {5.0, 4.0, 3.0, 3.5, 2.96, 3.2}) path.emplace_back(d, 0, 0);
+  EXPECT_TRUE(stuckAtEnd(path, g, 2, 0.05));    // 0.04 < 0.05
+  EXPECT_FALSE(stuckAtEnd(path, g, 2, 0.035));  // 0.04 ≥ 0.035
+  EXPECT_TRUE(stuckAtEnd(path, g, 3, 0.05));    // best before = 3 (points 0–2): still 0.04
+  EXPECT_FALSE(stuckAtEnd(path, g, 4, 0.05));   // best before = 4 (points 0–1): 1.04 of progress
+  EXPECT_FALSE(stuckAtEnd(path, g, 5, 0.05));   // window 5 = all 5 steps: 2.04
+  EXPECT_FALSE(stuckAtEnd(path, g, 6, 0.05));   // no full window
+}
+
 TEST(ClosedLoop, SlowProgressIsStuckOnlyBelowTheRequiredProgress) {
   // A tiny constant acceleration toward a far goal: x_k = dt²·a·(1/4 + k(k−1)/2) with dt = 0.06 s,
   // so the first window of 100 steps gains 17.82·a m: stuck below a = 0.05/17.82.
