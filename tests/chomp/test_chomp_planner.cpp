@@ -29,8 +29,11 @@ PlanResult planOn(const World& world, double voxel_m, const std::vector<std::str
   ctx.sim.robot_radius_m = robot_radius_m;
   const PlannerType& type = PlannerRegistry::instance().get("chomp");
   const nlohmann::json empty = nlohmann::json::object();
-  const ParamValues values =
-      type.schema.override(type.schema.parse(JsonIn(empty, "chomp")), overrides);
+  // These tests exercise the `ours` optimizer: it is named first (the default preset is
+  // `reference`, tests/chomp/test_chomp_reference.cpp); a preset in `overrides` replaces it.
+  std::vector<std::string> all = {"preset=ours"};
+  all.insert(all.end(), overrides.begin(), overrides.end());
+  const ParamValues values = type.schema.override(type.schema.parse(JsonIn(empty, "chomp")), all);
   return type.make(values)->plan(ctx);
 }
 
@@ -46,8 +49,8 @@ TEST(ChompPlanner, RegisteredWithEveryParameter) {
                            "max_iterations", "tolerance", "time_limit_s", "max_step_m", "init",
                            "gradient", "objective", "stop_rule", "solver", "lookup", "fd_step_m"})
     EXPECT_NE(type.schema.find(name), nullptr) << name;
-  EXPECT_EQ(type.schema.find("preset")->default_value, "ours");
-  EXPECT_EQ(type.schema.find("waypoints")->default_value, 200);  // the `ours` preset value
+  EXPECT_EQ(type.schema.find("preset")->default_value, "reference");
+  EXPECT_EQ(type.schema.find("waypoints")->default_value, 198);  // the `reference` preset value
   EXPECT_EQ(type.schema.find("max_iterations")->default_value, 250);
   EXPECT_EQ(type.schema.find("lambda")->default_value, 1000.0);
 }

@@ -6,9 +6,11 @@
 #include <random>
 
 #include "chomp/chomp_optimizer.h"
+#include "chomp/chomp_params.h"
 #include "chomp/chomp_planner.h"
 #include "distance_fields.h"
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/param_archive.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/sim/collision.h"
@@ -216,9 +218,19 @@ ParamValues chompValues(const std::vector<std::string>& overrides) {
   return type.schema.override(type.schema.parse(JsonIn(empty, "chomp")), overrides);
 }
 
-TEST(ChompPreset, PlainChompIsTodaysOptimizer) {
-  // Every field of a plain {"type": "chomp"} equals the pre-preset defaults.
-  const ChompOptions o = chompOptionsFrom(chompValues({}));
+TEST(ChompPreset, PlainChompIsTheReferencePreset) {
+  // The default preset is the authors' optimizer (docs/method.md §6.3a): a plain {"type":
+  // "chomp"} is chompPreset("reference") in every field.
+  const ChompOptions plain = chompOptionsFrom(chompValues({}));
+  const ChompOptions ref = chompPreset("reference");
+  EXPECT_EQ(toJson(plain), toJson(ref));
+  EXPECT_EQ(plain.objective, Objective::Reference);
+  EXPECT_EQ(plain.solver, Solver::Dense);
+}
+
+TEST(ChompPreset, PresetOursIsThePrePresetOptimizer) {
+  // Every field of {"type": "chomp", "preset": "ours"} equals the pre-preset defaults.
+  const ChompOptions o = chompOptionsFrom(chompValues({"preset=ours"}));
   const ChompOptions before;
   EXPECT_EQ(o.waypoints, 200);
   EXPECT_EQ(o.objective, Objective::Ours);
@@ -246,7 +258,7 @@ TEST(ChompPreset, ReferenceSetsItsFieldsAndFieldsOverrideIt) {
   EXPECT_EQ(o.solver, Solver::Banded);
   EXPECT_EQ(o.waypoints, 50);
   EXPECT_EQ(o.objective, Objective::Reference);
-  o = chompOptionsFrom(chompValues({"stop_rule=reference"}));
+  o = chompOptionsFrom(chompValues({"preset=ours", "stop_rule=reference"}));
   EXPECT_EQ(o.stop_rule, StopRule::Reference);
   EXPECT_EQ(o.objective, Objective::Ours);
 }
@@ -296,7 +308,7 @@ TEST(ChompPreset, ReferenceIteratesWhereOursStopsEarly) {
     gc.obstacles = 25;
     gc.seed = seed;
     const World world = generateWorld(gc);
-    const PlanResult ours = planOn(world, {});
+    const PlanResult ours = planOn(world, {"preset=ours"});
     const PlanResult dense = planOn(world, {"preset=reference"});
     const PlanResult banded = planOn(world, {"preset=reference", "solver=banded"});
     EXPECT_LT(ours.steps, 10) << "seed " << seed;

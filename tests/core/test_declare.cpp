@@ -107,7 +107,23 @@ TEST(Declare, FloatsAreWrittenAsTheirShortestDecimal) {
 }
 
 TEST(Declare, EveryPresetResolvesWithNoNull) {
-  for (const char* type : {"rmp-ray", "esdf"}) {
+  // esdf has presets of its own (reference, paper, metres: policy values and form,
+  // docs/method.md §1.8): each resolves with no null to the values its table gives.
+  {
+    const ParamSchema& schema = PlannerRegistry::instance().get("esdf").schema;
+    const ParamDecl* preset = schema.find("preset");
+    ASSERT_NE(preset, nullptr);
+    for (const auto& name : preset->choices) {
+      const ParamValues v = schema.parse(JsonIn(json{{"preset", name}}, "p"));
+      for (const auto& d : schema.decls()) {
+        ASSERT_TRUE(v.json().contains(d.name)) << name << " " << d.name;
+        EXPECT_FALSE(v.json().at(d.name).is_null()) << name << " " << d.name;
+      }
+      for (const auto& [key, value] : preset->presets.at(name).items())
+        EXPECT_EQ(v.json().at(key), value) << name << " " << key;
+    }
+  }
+  for (const char* type : {"rmp-ray"}) {
     const ParamSchema& schema = PlannerRegistry::instance().get(type).schema;
     for (const auto& name : policyPresetNames()) {
       const ParamValues v = schema.parse(JsonIn(json{{"preset", name}}, "p"));

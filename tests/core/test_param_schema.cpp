@@ -164,7 +164,13 @@ TEST(ParamSchema, RmpVsEsdfResolvesToItsPresets) {
       EXPECT_EQ(p.params.json().at("eta_rep"), 88.0);
       EXPECT_EQ(p.params.given(), (json{{"rays", 64}}));
     }
-    if (p.name == "esdf") {
+    if (p.name == "esdf") {  // the default preset: the published code's form
+      EXPECT_EQ(p.params.json().at("preset"), "reference");
+      EXPECT_EQ(p.params.json().at("units"), "voxels");
+      EXPECT_EQ(p.params.json().at("lookup"), "nearest");
+    }
+    if (p.name == "esdf-metres") {
+      EXPECT_EQ(p.params.json().at("units"), "metres");
       EXPECT_EQ(p.params.json().at("lookup"), "trilinear");
     }
   }

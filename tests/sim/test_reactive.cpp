@@ -137,8 +137,14 @@ TEST(Esdf, ClosedLoopPassesOneSphere) {
   World w = emptyWorld();
   w.wall_thickness_m = 0.0;
   w.geometry = CsgNode::combine(CsgOp::Union, {CsgNode::sphere({5.4, 5.0, 4.9}, 1.0)});
-  const PlanResult r = planOnce("esdf", nlohmann::json::object(), w);
-  EXPECT_EQ(r.outcome, Outcome::Success) << outcomeName(r.outcome) << " after " << r.steps;
-  EXPECT_GT(minClearance(w, r.path_m), 0.1);
-  EXPECT_GT(pathLength(r.path_m), (w.goal_m - w.start_m).norm() + 0.01);  // it went around
+  // metres (r = 2.4 m) keeps more than 0.1 m; the default reference form acts in voxel units
+  // (r = 2.4 voxels = 0.48 m, docs/method.md §1.8) and passes closer.
+  for (const auto& [preset, clearance] : {std::pair<const char*, double>{"metres", 0.1},
+                                          std::pair<const char*, double>{"reference", 0.05}}) {
+    SCOPED_TRACE(preset);
+    const PlanResult r = planOnce("esdf", {{"preset", preset}}, w);
+    EXPECT_EQ(r.outcome, Outcome::Success) << outcomeName(r.outcome) << " after " << r.steps;
+    EXPECT_GT(minClearance(w, r.path_m), clearance);
+    EXPECT_GT(pathLength(r.path_m), (w.goal_m - w.start_m).norm() + 0.01);  // it went around
+  }
 }
