@@ -6,6 +6,8 @@ add_executable(rmpbench ${RMPB_CMD_SOURCES})
 if(TARGET rmpb_render)
   target_compile_definitions(rmpbench PRIVATE RMPBENCH_WITH_RENDER=1)
 endif()
+# rmpbench reproduce finds experiments/paper and scripts/ here unless RMPBENCH_SOURCE_DIR is set.
+target_compile_definitions(rmpbench PRIVATE RMPBENCH_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")
 target_link_libraries(rmpbench PRIVATE rmpb_options rmpb_core rmpb_worlds rmpb_map CLI11::CLI11)
 foreach(lib rmpb_policy rmpb_sim rmpb_planners rmpb_experiment rmpb_render)
   if(TARGET ${lib})

@@ -3,13 +3,21 @@
 
   (a) success_rate.png        success rate vs number of obstacles per planner, with the Wilson
                               95 % intervals of summary.json as error bars (paper Fig. 3);
-  (b) smoothness_vs_time.png  path smoothness vs planning time of the successful runs: median
-                              with 10th/90th-percentile bars on both axes, one point per planner
-                              pooled over all obstacle counts (paper Fig. 6), plus a panel per
-                              obstacle count;
-  (c) summary.md              markdown table of every summary cell.
+  (b) smoothness_vs_time.png  path smoothness vs per-trial latency of the successful runs: median
+                              with 10th/90th-percentile bars on both axes where a point has at
+                              least MIN_N_BARS runs, one point per planner pooled over all
+                              obstacle counts (paper Fig. 6), plus a panel per obstacle count; all
+                              panels share both scales; one legend outside the axes;
+  (c) throughput.png          batch throughput (trials per second) of the planners that ran as
+                              batches (GPU), from the summary's throughput column or the trials'
+                              batch stats -- never on the latency axis of (b); only when present;
+  (d) summary.md              markdown table of every summary cell (medians, rounded).
 
-Usage: scripts/plot_results.py OUTDIR [--out DIR]   (DIR defaults to OUTDIR)
+Per-trial latency is the trial's latency column where the runner writes one (the first present
+of LATENCY_FIELDS), else planning_time_s; a GPU-batch trial whose planning_time_s is the batch
+time divided by its trials is no latency and is left out of (b) (it is counted in (c)).
+
+Usage: scripts/plot_results.py OUTDIR [--out DIR]   (DIR defaults to OUTDIR; must be a directory)
 Reads OUTDIR/summary.json (required) and OUTDIR/trials.jsonl (for pooled percentiles in (b);
 without it (b) uses the per-cell percentiles of summary.json). Needs Debian's python3-numpy and
 python3-matplotlib, hence /usr/bin/python3.
@@ -24,11 +32,30 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402,F401
 import numpy as np  # noqa: E402
 
 
 class UsageError(Exception):
     pass
+
+
+MIN_N_BARS = 10  # percentile bars only for points of at least this many runs
+LATENCY_FIELDS = ("latency_s", "trial_latency_s", "planning_latency_s", "planning_time_s")
+SMOOTHNESS_DEF = ("smoothness = mean over consecutive path segments a, b of 1 - angle(a, b)/pi "
+                  "(1 = straight line, 0.5 = a right angle at every vertex; docs/method.md §5.4)")
+
+
+def trial_latency(t):
+    """Per-trial latency [s] of a record, or None (no latency column, or a batch share)."""
+    for f in LATENCY_FIELDS:
+        v = t.get(f)
+        if v is None:
+            continue
+        if f == "planning_time_s" and "batch" in str((t.get("stats") or {}).get("planning_time_attribution", "")):
+            return None
+        return v
+    return None
 
 
 def load_summary(outdir):
@@ -90,9 +117,17 @@ def style(planners):
     return {p: (cmap(i % cmap.N), markers[i % len(markers)]) for i, p in enumerate(planners)}
 
 
+def outside_legend(fig, ax_or_handles, ncol=1):
+    """One legend right of the axes (never over data)."""
+    handles, labels = ax_or_handles
+    if handles:
+        fig.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.0, 0.97), fontsize=8,
+                   ncol=ncol, borderaxespad=0.3, frameon=False)
+
+
 def save(fig, path):
     tmp = path + ".tmp.png"
-    fig.savefig(tmp, dpi=110)
+    fig.savefig(tmp, dpi=110, bbox_inches="tight")
     plt.close(fig)
     os.replace(tmp, path)  # atomic
     print(f"wrote {path}")
@@ -122,9 +157,12 @@ def plot_success(summary, planners, styles, path):
     ax.set_ylim(-3, 103)
     ax.grid(alpha=0.3)
     ax.set_title("Success rate (error bars: Wilson 95 % interval, "
-                 + (f"{n[0]} trials per point)" if len(n) == 1 else f"{n[0]}-{n[-1]} trials per point)"))
-    ax.legend(fontsize=8, ncol=2 if len(planners) > 6 else 1, loc="best")
+                 + (f"{n[0]} trials per point)" if len(n) == 1 else f"{n[0]}-{n[-1]} trials per point)"),
+                 fontsize=10)
+    if len(counts) > 10:  # keep tick labels apart
+        ax.set_xticks(counts[::int(math.ceil(len(counts) / 10))])
     fig.tight_layout()
+    outside_legend(fig, ax.get_legend_handles_labels())
     save(fig, path)
 
 
@@ -135,73 +173,154 @@ def smoothness_points(summary, trials, planners):
     if trials is not None:
         for p in planners:
             ok = [t for t in trials if t.get("planner") == p and t.get("success")]
-            ok = [t for t in ok if t.get("smoothness") is not None and t.get("planning_time_s") is not None]
+            ok = [t for t in ok if t.get("smoothness") is not None and trial_latency(t) is not None]
             if not ok:
                 out[p] = None
                 continue
-            tm = [t["planning_time_s"] for t in ok]
+            tm = [trial_latency(t) for t in ok]
             sm = [t["smoothness"] for t in ok]
             out[p] = (percentile(tm, .5), percentile(tm, .1), percentile(tm, .9),
                       percentile(sm, .5), percentile(sm, .1), percentile(sm, .9), len(ok))
     return out
 
 
+def cell_points(summary, trials, planners, count):
+    """Per planner at one obstacle count: the same tuple as smoothness_points."""
+    if trials is not None:
+        return smoothness_points(summary, [t for t in trials if t.get("obstacles") == count], planners)
+    pts = {}
+    for c in summary["cells"]:
+        if c["obstacles"] != count:
+            continue
+        sm = c.get("smoothness") or {}
+        tm = c.get("planning_time_success_s") or c.get("planning_time_s") or {}
+        if not sm.get("n") or sm.get("median") is None or tm.get("median") is None:
+            continue
+        pts[c["planner"]] = (tm["median"], tm["p10"], tm["p90"], sm["median"], sm["p10"], sm["p90"], sm["n"])
+    return pts
+
+
 def plot_smoothness(summary, trials, planners, styles, path):
     counts = sorted({c["obstacles"] for c in summary["cells"]})
     pooled = smoothness_points(summary, trials, planners)
-    panels = (1 if pooled else 0) + len(counts)
-    cols = min(panels, 3)
-    rows = int(math.ceil(panels / cols))
-    fig, axes = plt.subplots(rows, cols, figsize=(4.6 * cols, 3.9 * rows), squeeze=False)
+    panels = [("all obstacle counts", pooled)] if pooled else []
+    panels += [(f"{count} obstacles", cell_points(summary, trials, planners, count)) for count in counts]
+    cols = min(len(panels), 3)
+    rows = int(math.ceil(len(panels) / cols))
+    fig, axes = plt.subplots(rows, cols, figsize=(4.4 * cols, 3.4 * rows), squeeze=False,
+                             sharex=True, sharey=True)
     axes = axes.ravel()
-
-    def draw(ax, points, title):
-        any_point = False
-        for p in planners:
-            pt = points.get(p)
+    # One scale for every panel: the range of every plotted median and bar.
+    xs, ys = [], []
+    for _, pts in panels:
+        for pt in pts.values():
             if pt is None:
                 continue
             tm, t10, t90, sm, s10, s90, n = pt
+            xs += [tm] + ([t10, t90] if n >= MIN_N_BARS else [])
+            ys += [sm] + ([s10, s90] if n >= MIN_N_BARS else [])
+    xs = [x for x in xs if x is not None and x > 0]
+    # Planners with successes but no per-trial latency (GPU batch shares): said once, not plotted.
+    batch_only = sorted({t["planner"] for t in trials or [] if t.get("success") and trial_latency(t) is None},
+                        key=lambda p: planners.index(p) if p in planners else 0)
+    handles = {}
+    for k, (title, pts) in enumerate(panels):
+        ax = axes[k]
+        for p in planners:
+            pt = pts.get(p)
+            if pt is None:
+                continue
+            tm, t10, t90, sm, s10, s90, n = pt
+            if tm is None or tm <= 0:
+                continue
             color, marker = styles[p]
-            ax.errorbar([tm], [sm], xerr=[[max(0.0, tm - t10)], [max(0.0, t90 - tm)]],
-                        yerr=[[max(0.0, sm - s10)], [max(0.0, s90 - sm)]],
-                        color=color, marker=marker, ms=6, capsize=3, lw=1.2, label=f"{p} (n={n})")
-            any_point = True
+            bars = n >= MIN_N_BARS
+            h = ax.errorbar([tm], [sm], xerr=[[max(0.0, tm - t10)], [max(0.0, t90 - tm)]] if bars else None,
+                            yerr=[[max(0.0, sm - s10)], [max(0.0, s90 - sm)]] if bars else None,
+                            color=color, marker=marker, ms=6 if bars else 5, capsize=3, lw=1.2,
+                            mfc=color if bars else "none", label=p)
+            handles.setdefault(p, h)
         ax.set_xscale("log")
-        ax.set_xlabel("planning time [s] (log)")
-        ax.set_ylabel("smoothness")
-        ax.set_title(title, fontsize=10)
-        ax.grid(alpha=0.3, which="both")
-        if not any_point:
+        ax.set_title(title, fontsize=9)
+        ax.grid(alpha=0.3, which="major")
+        ax.xaxis.set_major_locator(matplotlib.ticker.LogLocator(base=10, numticks=6))
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        ax.tick_params(axis="both", labelsize=8)
+        if not any(v is not None for v in pts.values()):
             ax.text(0.5, 0.5, "no successful runs", ha="center", va="center", transform=ax.transAxes)
-        else:
-            ax.legend(fontsize=7, loc="best")
-            missing = [p for p in planners if points.get(p) is None]
-            if missing:
-                ax.text(0.99, 0.02, "no success: " + ", ".join(missing), ha="right", va="bottom",
-                        fontsize=7, color="0.4", transform=ax.transAxes)
-
-    k = 0
-    if pooled:
-        draw(axes[k], pooled, "all obstacle counts (successful runs)")
-        k += 1
-    for count in counts:
-        pts = {}
-        for c in summary["cells"]:
-            if c["obstacles"] != count:
-                continue
-            sm = c.get("smoothness") or {}
-            tm = c.get("planning_time_success_s") or c.get("planning_time_s") or {}
-            if not sm.get("n") or sm.get("median") is None or tm.get("median") is None:
-                continue
-            pts[c["planner"]] = (tm["median"], tm["p10"], tm["p90"], sm["median"], sm["p10"], sm["p90"], sm["n"])
-        draw(axes[k], pts, f"{count} obstacles")
-        k += 1
-    for ax in axes[k:]:
+        missing = [p for p in planners if pts.get(p) is None and p not in batch_only]
+        if missing and len(missing) < len(planners):
+            ax.text(0.99, 0.02, "no success: " + ", ".join(missing), ha="right", va="bottom",
+                    fontsize=6, color="0.4", transform=ax.transAxes, wrap=True)
+    if xs:
+        axes[0].set_xlim(min(xs) / 1.6, max(xs) * 1.6)
+    if ys:
+        lo, hi = min(ys), max(ys)
+        pad = max(0.002, 0.06 * (hi - lo))
+        axes[0].set_ylim(lo - pad, min(1.0 + pad, hi + pad))
+    for ax in axes[len(panels):]:
         ax.axis("off")
-    fig.suptitle("Smoothness vs planning time: median, bars 10th-90th percentile (successful runs)")
+    for ax in axes[:len(panels)]:
+        ax.yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%.3f"))
+    fig.supxlabel("per-trial latency [s] (log; the compute of one whole trial)", fontsize=9)
+    fig.supylabel("smoothness", fontsize=9)
+    fig.suptitle("Smoothness vs per-trial latency of the successful runs: median; bars 10th-90th "
+                 f"percentile where n >= {MIN_N_BARS} (hollow marker: fewer runs, no bars)", fontsize=10)
+    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    note = SMOOTHNESS_DEF
+    if batch_only:
+        note += ("\nnot shown (ran as GPU batches; no per-trial latency in these records, see "
+                 "throughput.png): " + ", ".join(batch_only))
+    fig.text(0.5, 0.0, note, ha="center", va="bottom", fontsize=8, color="0.25")
+    labels = [p for p in planners if p in handles]
+    if trials is not None:
+        labels_n = [f"{p} (n={pooled[p][6]})" if pooled.get(p) else p for p in labels]
+    else:
+        labels_n = labels
+    outside_legend(fig, ([handles[p] for p in labels], labels_n))
+    save(fig, path)
+
+
+def throughput_points(summary, trials, planners):
+    """Per planner: trials per second of its batches, from a summary throughput column or the
+    trials' batch stats (gpu_batch_trials / gpu_batch_time_s per distinct batch); {} if none."""
+    out = {}
+    for c in summary["cells"]:
+        for key, v in c.items():
+            if "throughput" in key and isinstance(v, (int, float)) and v > 0:
+                out.setdefault(c["planner"], []).append(v)
+            elif "throughput" in key and isinstance(v, dict) and isinstance(v.get("median"), (int, float)):
+                out.setdefault(c["planner"], []).append(v["median"])
+    if out:
+        return {p: float(np.median(v)) for p, v in out.items()}
+    for p in planners:
+        batches = set()
+        for t in trials or []:
+            st = t.get("stats") or {}
+            if t.get("planner") == p and st.get("gpu_batch_time_s") and st.get("gpu_batch_trials"):
+                batches.add((st["gpu_batch_time_s"], st["gpu_batch_trials"]))
+        if batches:
+            out[p] = sum(n for _, n in batches) / sum(tm for tm, _ in batches)
+    return out
+
+
+def plot_throughput(summary, trials, planners, styles, path):
+    pts = throughput_points(summary, trials, planners)
+    if not pts:
+        return False
+    names = [p for p in planners if p in pts]
+    fig, ax = plt.subplots(figsize=(max(4.5, 0.6 * len(names) + 2), 3.8))
+    ax.bar(range(len(names)), [pts[p] for p in names], color=[styles[p][0] for p in names])
+    ax.set_xticks(range(len(names)))
+    ax.set_xticklabels(names, rotation=45, ha="right", fontsize=8)
+    ax.set_yscale("log")
+    ax.set_ylabel("batch throughput [trials/s]")
+    ax.set_title("Batch throughput of planners run as device batches\n(trials per second of batch "
+                 "time; not a per-trial latency)", fontsize=9)
+    ax.grid(alpha=0.3, axis="y")
     fig.tight_layout()
     save(fig, path)
+    return True
 
 
 def fmt(x, spec):
@@ -211,8 +330,8 @@ def fmt(x, spec):
 def write_table(summary, planners, path):
     rank = {p: i for i, p in enumerate(planners)}
     cells = sorted(summary["cells"], key=lambda c: (rank.get(c["planner"], 1 << 30), c["obstacles"]))
-    lines = ["| planner | obstacles | trials | success | Wilson 95 % | smoothness (successful runs) median [p10, p90] "
-             "| planning time (all runs) median [p10, p90] (s) | outcomes |",
+    lines = ["| planner | obstacles | trials | success | Wilson 95 % | smoothness (successful runs): median [p10, p90] "
+             "| planning time (all runs): median [p10, p90] (s) | outcomes |",
              "|---|---:|---:|---:|---|---|---|---|"]
     for c in cells:
         sm = c.get("smoothness") or {}
@@ -246,14 +365,23 @@ def main():
             print(f"note: {os.path.join(args.outdir, 'trials.jsonl')} not found; "
                   "smoothness plot uses per-cell percentiles only", file=sys.stderr)
         out = args.out or args.outdir
-        os.makedirs(out, exist_ok=True)
+        if os.path.exists(out) and not os.path.isdir(out):
+            raise UsageError(f"--out {out}: is a file; give a directory for the figures and the table")
+        try:
+            os.makedirs(out, exist_ok=True)
+        except OSError as e:
+            raise UsageError(f"--out {out}: cannot create the directory ({e.strerror})")
         planners = planner_order(summary)
         styles = style(planners)
         plot_success(summary, planners, styles, os.path.join(out, "success_rate.png"))
         plot_smoothness(summary, trials, planners, styles, os.path.join(out, "smoothness_vs_time.png"))
+        plot_throughput(summary, trials, planners, styles, os.path.join(out, "throughput.png"))
         write_table(summary, planners, os.path.join(out, "summary.md"))
     except UsageError as e:
         print(f"plot_results.py: error: {e}", file=sys.stderr)
+        return 2
+    except OSError as e:  # e.g. a figure that cannot be written
+        print(f"plot_results.py: error: {e.filename}: {e.strerror}", file=sys.stderr)
         return 2
     return 0
 

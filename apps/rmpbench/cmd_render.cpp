@@ -1,5 +1,6 @@
 // rmpbench render: off-screen render of a world (obstacles, start, goal) and the trajectories of
-// the requested planners, re-planned here (trials.jsonl holds no paths), to PNG (docs/method.md
+// the requested planners, re-planned here, or of trials stored by a run with "output": {"paths":
+// true} (--run OUTDIR --trial KEY, no re-planning), to PNG with a colour legend (docs/method.md
 // §8.5).
 #include <cmath>
 #include <cstdio>
@@ -11,10 +12,15 @@
 #include "commands.h"
 #include "rmpbench/core/atomic_file.h"
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/json_check.h"
 #include "rmpbench/core/system.h"
+#include "rmpbench/experiment/experiment.h"
+#include "rmpbench/experiment/path_store.h"
+#include "rmpbench/experiment/runner.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/render/image.h"
+#include "rmpbench/render/legend.h"
 #include "rmpbench/render/renderer.h"
 #include "rmpbench/render/world_scene.h"
 #include "rmpbench/sim/collision.h"
@@ -51,6 +57,69 @@ std::pair<std::string, std::vector<std::string>> parsePlannerSpec(const std::str
   return {type, assignments};
 }
 
+/// The world and stored paths of the trials `keys` of run `run_dir`: KEY is "PLANNER|WORLD" (one
+/// trial) or "WORLD" (every stored trial of that world); all keys must name one world.
+World storedTrials(const std::string& run_dir, const std::vector<std::string>& keys,
+                   std::vector<Trajectory>& paths) {
+  const std::string exp_path = run_dir + "/experiment.json";
+  const nlohmann::json stored = readJsonFile(exp_path);
+  if (!stored.is_object() || !stored.contains("document"))
+    throw InputError(exp_path + ": not an experiment record of `rmpbench run`");
+  const ExperimentConfig cfg = parseExperiment(stored["document"], exp_path, ".");
+  std::string world_id;
+  std::vector<std::pair<std::string, std::string>> wanted;  // planner ("" = all), world
+  for (const std::string& k : keys) {
+    const size_t bar = k.find('|');
+    const std::string planner = bar == std::string::npos ? "" : k.substr(0, bar);
+    const std::string world = bar == std::string::npos ? k : k.substr(bar + 1);
+    if (!world_id.empty() && world != world_id)
+      throw InputError("--trial " + k + ": every --trial must name the same world (" + world_id +
+                       ")");
+    world_id = world;
+    wanted.emplace_back(planner, world);
+  }
+  const WorldSpec* spec = nullptr;
+  for (const WorldSpec& w : cfg.worlds)
+    if (w.id == world_id) spec = &w;
+  if (spec == nullptr)
+    throw InputError("--trial: world '" + world_id + "' is not part of the run in " + run_dir +
+                     " (ids look like o100-s7)");
+  const std::string trials_path = run_dir + "/trials.jsonl";
+  size_t without_path = 0;
+  for (const nlohmann::json& r : readTrials(trials_path)) {
+    if (r["world"] != world_id) continue;
+    const std::string planner = r["planner"].get<std::string>();
+    bool want = false;
+    for (const auto& [p, w] : wanted) want = want || p.empty() || p == planner;
+    if (!want) continue;
+    if (!r.contains("path")) {
+      ++without_path;
+      continue;
+    }
+    Trajectory t;
+    t.label = planner + " (" + r.value("outcome", std::string("?")) + ")";
+    t.path_m = decodePath(r["path"], trials_path + ": " + planner + "|" + world_id + ".path");
+    t.color = trajectoryColor(paths.size());
+    std::printf("%-24s %s, %zu points, smoothness %s, colour rgb(%d,%d,%d)\n", planner.c_str(),
+                r.value("outcome", std::string("?")).c_str(), t.path_m.size(),
+                r.contains("smoothness") ? r["smoothness"].dump().c_str() : "-",
+                static_cast<int>(255 * t.color.x()), static_cast<int>(255 * t.color.y()),
+                static_cast<int>(255 * t.color.z()));
+    paths.push_back(std::move(t));
+  }
+  for (const auto& [p, w] : wanted) {
+    bool found = false;
+    for (const Trajectory& t : paths) found = found || p.empty() || t.label.rfind(p + " (", 0) == 0;
+    if (!found)
+      throw InputError("--trial " + (p.empty() ? w : p + "|" + w) + ": no stored path in " +
+                       trials_path +
+                       (without_path > 0 ? " (its trials were run without \"output\": "
+                                           "{\"paths\": true})"
+                                         : " (no such trial)"));
+  }
+  return materializeWorld(cfg, *spec);
+}
+
 }  // namespace
 
 void addRenderCommand(CLI::App& sub, Action& action) {
@@ -69,9 +138,20 @@ void addRenderCommand(CLI::App& sub, Action& action) {
     bool cull = false;
     uint64_t seed = 0;
     std::vector<std::string> sim;
+    std::string run_dir;
+    std::vector<std::string> trials;
+    bool no_legend = false;
   };
   auto opt = std::make_shared<Options>();
-  sub.add_option("world", opt->world, "world file (JSON)")->required();
+  sub.add_option("world", opt->world, "world file (JSON); not with --run");
+  sub.add_option("--run", opt->run_dir,
+                 "draw stored paths of this run's OUTDIR (run with \"output\": {\"paths\": "
+                 "true}) instead of re-planning");
+  sub.add_option("--trial", opt->trials,
+                 "with --run: PLANNER|WORLD (one trial) or WORLD (its every stored trial), e.g. "
+                 "'rmp-64|o100-s7' (repeatable, one world)")
+      ->allow_extra_args(false);
+  sub.add_flag("--no-legend", opt->no_legend, "no colour legend in the image");
   sub.add_option("-o,--output", opt->output, "PNG file to write (atomically)")->required();
   sub.add_option("--planner", opt->planners,
                  "planner whose path to draw: TYPE, TYPE:RAYS or TYPE:key=value,... (repeatable; "
@@ -105,7 +185,16 @@ void addRenderCommand(CLI::App& sub, Action& action) {
       ->allow_extra_args(false);
   action = [opt]() -> int {
     const double t0 = monotonicSeconds();
-    const World world = loadWorld(opt->world);
+    if (opt->run_dir.empty() == opt->world.empty())
+      throw InputError(opt->run_dir.empty() ? "render: give a world file, or --run OUTDIR --trial KEY"
+                                            : "render: a world file and --run exclude each other");
+    if (!opt->run_dir.empty() && opt->trials.empty())
+      throw InputError("--run: needs --trial PLANNER|WORLD or --trial WORLD");
+    if (opt->run_dir.empty() && !opt->trials.empty())
+      throw InputError("--trial: needs --run OUTDIR");
+    std::vector<Trajectory> paths;
+    const World world = opt->run_dir.empty() ? loadWorld(opt->world)
+                                             : storedTrials(opt->run_dir, opt->trials, paths);
     if (opt->size.size() != 2 || opt->size[0] < 1 || opt->size[1] < 1 || opt->size[0] > 8192 ||
         opt->size[1] > 8192)
       throw InputError("--size: width and height must be within 1..8192");
@@ -125,9 +214,8 @@ void addRenderCommand(CLI::App& sub, Action& action) {
       cam.target_m = Eigen::Vector3d(opt->target[0], opt->target[1], opt->target[2]);
     cam.validate();
 
-    std::vector<Trajectory> paths;
     std::vector<std::string> specs = opt->planners;
-    if (specs.empty() && !opt->no_paths) specs.push_back("rmp-ray:4096");
+    if (specs.empty() && !opt->no_paths && opt->run_dir.empty()) specs.push_back("rmp-ray:4096");
     if (!specs.empty()) {
       ParamSchema sim_schema;
       declareSimParams(sim_schema);
@@ -148,7 +236,7 @@ void addRenderCommand(CLI::App& sub, Action& action) {
         const PlanResult r = planner->plan(ctx);
         const int bad = firstCollidingSegment(checker, r.path_m, sim.robot_radius_m);
         Trajectory t;
-        t.label = spec;
+        t.label = spec + " (" + outcomeName(r.outcome) + ")";
         t.path_m = r.path_m;
         t.color = trajectoryColor(paths.size());
         std::printf(
@@ -173,7 +261,12 @@ void addRenderCommand(CLI::App& sub, Action& action) {
     for (const DrawItem& d : scene.items) triangles += d.mesh.triangles.size();
 
     OffscreenRenderer renderer(opt->size[0], opt->size[1], opt->samples);
-    const Image img = renderer.render(scene, cam);
+    Image img = renderer.render(scene, cam);
+    if (!opt->no_legend) {
+      std::vector<LegendEntry> legend = {{"start", kStartColor}, {"goal", kGoalColor}};
+      for (const Trajectory& t : paths) legend.push_back({t.label, t.color});
+      drawLegend(img, legend);
+    }
     const std::string png = encodePng(img);
     writeFileAtomic(opt->output, png);
     std::printf(

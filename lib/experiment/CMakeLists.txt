@@ -9,8 +9,11 @@ add_library(rmpb_experiment
   src/run_summary.cpp
   src/runner.cpp
   src/summary.cpp
-  src/stats.cpp)
+  src/stats.cpp
+  src/path_store.cpp)
 target_include_directories(rmpb_experiment PUBLIC include)
+find_package(ZLIB REQUIRED)  # stored paths (path_store.cpp)
+target_link_libraries(rmpb_experiment PRIVATE ZLIB::ZLIB)
 target_link_libraries(rmpb_experiment PUBLIC rmpb_planners rmpb_sim rmpb_map rmpb_worlds rmpb_core)
 if(TARGET rmpb_collision)
   target_link_libraries(rmpb_experiment PUBLIC rmpb_collision)

@@ -17,7 +17,8 @@ add_library(rmpb_render
   src/csg_mesh.cpp
   src/png_io.cpp
   src/renderer.cpp
-  src/world_scene.cpp)
+  src/world_scene.cpp
+  src/legend.cpp)
 target_include_directories(rmpb_render PUBLIC include)
 target_link_libraries(rmpb_render
   PUBLIC rmpb_worlds rmpb_core Eigen3::Eigen

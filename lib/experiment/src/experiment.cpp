@@ -108,7 +108,7 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
   try {
     const JsonIn root(doc, "");
     root.requireObject(
-        {"format_version", "name", "description", "world", "map", "sim", "planners", "checker"});
+        {"format_version", "name", "description", "world", "map", "sim", "planners", "checker", "output"});
     if (root.has("format_version") && root.at("format_version").integer(0, 1000) != 1)
       root.at("format_version").fail("unsupported (this build reads format_version 1)");
     if (root.has("name")) cfg.name = root.at("name").string();
@@ -130,6 +130,11 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
       cfg.checker = root.at("checker").string();
       if (cfg.checker != "auto" && cfg.checker != "analytic" && cfg.checker != "fcl")
         root.at("checker").fail("expected auto|analytic|fcl");
+    }
+    if (root.has("output")) {  // what trial records keep beyond the metrics (path_store.h)
+      const JsonIn out = root.at("output");
+      out.requireObject({"paths"});
+      if (out.has("paths")) cfg.keep_paths = out.at("paths").boolean();
     }
     const JsonIn planners = root.at("planners");
     if (planners.arraySize() == 0) planners.fail("must list at least one planner");

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "rmpbench/core/system.h"
+#include "rmpbench/experiment/path_store.h"
 #include "rmpbench/sim/metrics.h"
 #include "rmpbench/worlds/rng.h"
 #include "run_parts.h"
@@ -63,6 +64,7 @@ nlohmann::json trialRecord(const ExperimentConfig& cfg, const PlannerConfig& pc,
                                    ? nlohmann::json(nullptr)
                                    : nlohmann::json((path.back() - tw.world.goal_m).norm());
   j["stats"] = r.stats;
+  if (cfg.keep_paths) j["path"] = encodePath(path);  // opt-in (docs/formats.md "Stored paths")
   return j;
 }
 

@@ -70,9 +70,11 @@ nlohmann::json resolvedExperiment(const ExperimentConfig& cfg) {
   nlohmann::json planners = nlohmann::json::object();  // keyed by name: diffs name the planner
   for (const auto& p : cfg.planners)
     planners[p.name] = {{"type", p.type}, {"params", p.params.json()}};
-  return {{"format_version", 1},   {"name", cfg.name},       {"world", world},
-          {"map", cfg.map_values},  // every declared map parameter, by its declared name
-          {"sim", cfg.sim_values}, {"checker", cfg.checker}, {"planners", planners}};
+  nlohmann::json out = {{"format_version", 1},   {"name", cfg.name},       {"world", world},
+                        {"map", cfg.map_values},  // every declared map parameter, by its name
+                        {"sim", cfg.sim_values}, {"checker", cfg.checker}, {"planners", planners}};
+  if (cfg.keep_paths) out["output"] = {{"paths", true}};  // only when on: hashes stay as they were
+  return out;
 }
 
 std::string experimentHash(const nlohmann::json& resolved) {

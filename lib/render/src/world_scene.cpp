@@ -55,9 +55,9 @@ Scene buildWorldScene(const World& world, const std::vector<Trajectory>& traject
 
   DrawItem start, goal;
   start.mesh = meshSphere(world.start_m, options.endpoint_radius_m, 3);
-  start.color = Eigen::Vector3f(0.10f, 0.75f, 0.15f);
+  start.color = kStartColor;
   goal.mesh = meshSphere(world.goal_m, options.endpoint_radius_m, 3);
-  goal.color = Eigen::Vector3f(0.90f, 0.10f, 0.10f);
+  goal.color = kGoalColor;
   start.xray_alpha = goal.xray_alpha = options.xray_alpha;
   start.clip = goal.clip = false;
   scene.items.push_back(std::move(start));
@@ -87,8 +87,9 @@ Camera defaultCamera(const World& world) {
 
 Eigen::Vector3f trajectoryColor(size_t index) {
   static const Eigen::Vector3f kColors[] = {
-      {0.85f, 0.05f, 0.05f}, {0.10f, 0.35f, 0.90f}, {0.95f, 0.55f, 0.05f}, {0.55f, 0.15f, 0.75f},
-      {0.05f, 0.65f, 0.65f}, {0.90f, 0.20f, 0.65f}, {0.45f, 0.30f, 0.10f}, {0.20f, 0.20f, 0.20f}};
+      {0.85f, 0.05f, 0.05f}, {0.10f, 0.35f, 0.90f}, {0.55f, 0.15f, 0.75f}, {0.05f, 0.60f, 0.60f},
+      {0.90f, 0.20f, 0.65f}, {0.45f, 0.30f, 0.10f}, {0.15f, 0.15f, 0.15f}, {0.00f, 0.20f, 0.45f},
+      {0.60f, 0.60f, 0.10f}, {0.95f, 0.50f, 0.45f}, {0.35f, 0.70f, 0.95f}, {0.50f, 0.00f, 0.20f}};
   return kColors[index % (sizeof(kColors) / sizeof(kColors[0]))];
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 /// Scenes of worlds (paper Fig. 5): obstacles, a floor and the arena's edges, start (green) and
-/// goal (red) spheres, and trajectories as tubes.
+/// goal (gold) spheres, and trajectories as tubes in colours distinct from both.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -37,7 +37,11 @@ Scene buildWorldScene(const World& world, const std::vector<Trajectory>& traject
 /// The default view (paper-like isometric view of the arena): looks at the interior's centre
 /// from azimuth −62°, elevation 28°, far enough that the whole arena fits a 40° field of view.
 Camera defaultCamera(const World& world);
-/// Distinct trajectory colours: index 0 is the paper's red, then blue, orange, purple, ...
+/// Start and goal sphere colours (no trajectory colour is close to either).
+inline const Eigen::Vector3f kStartColor{0.10f, 0.75f, 0.15f};
+inline const Eigen::Vector3f kGoalColor{1.00f, 0.80f, 0.00f};
+/// Distinct trajectory colours (12, then repeating): index 0 is the paper's red, then blue,
+/// purple, teal, ...; none is green or gold (start, goal).
 Eigen::Vector3f trajectoryColor(size_t index);
 
 }  // namespace rmpbench

@@ -1,0 +1,448 @@
+// rmpbench reproduce [-o DIR] [--device auto|cpu|gpu] [--seeds N] [--quick]: the paper's protocol
+// end to end (docs/reproduce.md): the experiments of experiments/paper/protocol.json through
+// runExperiment (resumed when DIR already holds them), the evaluation-rate benchmark
+// (`rmpbench bench`), renders of stored paths (`rmpbench render --run`), the plots and the Halton
+// figure (scripts/plot_*.py), then DIR/REPORT.md (scripts/report_paper.py). Re-running continues
+// where it stopped; stages whose output exists are skipped. Exit codes: 0 done, 1 a stage failed,
+// 2 bad input, 130 interrupted (the message says how to continue).
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "rmpbench/core/atomic_file.h"
+#include "rmpbench/core/error.h"
+#include "rmpbench/core/json_check.h"
+#include "rmpbench/core/system.h"
+#include "rmpbench/experiment/runner.h"
+#include "rmpbench/map/voxel_map.h"
+
+extern char** environ;
+
+namespace rmpbench::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void onReproduceStop(int) { g_stop.store(true); }
+
+struct Options {
+  std::string out_dir = "reproduce";
+  std::string device = "auto";
+  int seeds = 0;  // 0 = the protocol's
+  bool quick = false;
+  int threads = 0;
+  std::string protocol;  // default: <source>/experiments/paper/protocol.json
+  std::string python = "/usr/bin/python3";
+  bool quiet = false;
+};
+
+/// The repository root: $RMPBENCH_SOURCE_DIR, else the one this binary was configured from.
+std::string sourceDir() {
+  if (const char* e = std::getenv("RMPBENCH_SOURCE_DIR"); e != nullptr && *e) return e;
+#ifdef RMPBENCH_SOURCE_DIR_DEFAULT
+  return RMPBENCH_SOURCE_DIR_DEFAULT;
+#else
+  return ".";
+#endif
+}
+
+std::string selfExe() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("rmpbench") : p.string();
+}
+
+std::string commandLine(const Options& o) {
+  std::string s = "rmpbench reproduce -o " + o.out_dir + " --device " + o.device;
+  if (o.seeds > 0) s += " --seeds " + std::to_string(o.seeds);
+  if (o.quick) s += " --quick";
+  return s;
+}
+
+[[noreturn]] void interrupted(const Options& o, const std::string& stage) {
+  std::fprintf(stderr,
+               "rmpbench: reproduce interrupted during %s; what is done is kept. Continue with: "
+               "%s\n",
+               stage.c_str(), commandLine(o).c_str());
+  std::exit(130);
+}
+
+/// Runs argv with stdout and stderr appended to `log`; returns the exit status (128 + signal
+/// when killed).
+int runChild(const std::vector<std::string>& argv, const std::string& log) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  const int err = posix_spawn(&pid, args[0], &fa, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (err != 0) return 127;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return 127;
+  }
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return WEXITSTATUS(status);
+}
+
+/// Keys of an experiment document that the protocol changes: seeds per density, densities,
+/// planners left out (--quick), a tiny protocol for tests (RMPBENCH_REPRODUCE_TINY=1).
+nlohmann::json shrink(nlohmann::json doc, const nlohmann::json& entry, const nlohmann::json& quick,
+                      const Options& o, bool tiny) {
+  const bool fixed = entry.value("seeds", std::string()) == "fixed";
+  nlohmann::json& w = doc["world"];
+  if (!fixed) {
+    int seeds = o.seeds;
+    if (seeds == 0 && o.quick) seeds = quick.value("seeds", 5);
+    if (tiny) seeds = 1;
+    if (seeds > 0) w["seeds"] = {{"first", 0}, {"count", seeds}};
+    if (o.quick && quick.contains("obstacles")) w["obstacles"] = quick["obstacles"];
+    if (tiny) w["obstacles"] = nlohmann::json::array({0, 50});
+  } else if (tiny && w.contains("obstacles") && w["obstacles"].is_array() &&
+             !w["obstacles"].empty()) {
+    w["obstacles"] = nlohmann::json::array({w["obstacles"][0]});
+  }
+  if (o.quick && quick.contains("drop_planners")) {
+    nlohmann::json kept = nlohmann::json::array();
+    for (const auto& p : doc["planners"]) {
+      bool drop = false;
+      for (const auto& d : quick["drop_planners"]) drop = drop || p.value("name", "") == d;
+      if (!drop) kept.push_back(p);
+    }
+    doc["planners"] = kept;
+  }
+  return doc;
+}
+
+void installHandlers() {
+  struct sigaction sa = {};
+  sa.sa_handler = onReproduceStop;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+std::string fmtSeconds(double s) {
+  char b[32];
+  if (s < 90)
+    std::snprintf(b, sizeof b, "%.0f s", s);
+  else if (s < 5400)
+    std::snprintf(b, sizeof b, "%.1f min", s / 60);
+  else
+    std::snprintf(b, sizeof b, "%.1f h", s / 3600);
+  return b;
+}
+
+int reproduce(const Options& o) {
+  const bool tiny = std::getenv("RMPBENCH_REPRODUCE_TINY") != nullptr &&
+                    std::string(std::getenv("RMPBENCH_REPRODUCE_TINY")) == "1";
+  const std::string src = sourceDir();
+  const std::string protocol_path =
+      o.protocol.empty() ? src + "/experiments/paper/protocol.json" : o.protocol;
+  const nlohmann::json protocol = readJsonFile(protocol_path);
+  if (!protocol.is_object() || !protocol.contains("experiments") ||
+      !protocol["experiments"].is_array())
+    throw InputError(protocol_path + ": expected {\"experiments\": [...]}");
+  const nlohmann::json quick = protocol.value("quick", nlohmann::json::object());
+  const fs::path proto_dir = fs::path(protocol_path).parent_path();
+  const std::string scripts = src + "/scripts";
+  for (const char* s : {"plot_results.py", "plot_halton.py", "report_paper.py"})
+    if (!fs::exists(scripts + "/" + s))
+      throw InputError(scripts + "/" + s + ": not found (set RMPBENCH_SOURCE_DIR to the repository)");
+  if (o.seeds < 0) throw InputError("--seeds: must be >= 1");
+
+  makeDirectories(o.out_dir + "/runs");
+  makeDirectories(o.out_dir + "/figures");
+  makeDirectories(o.out_dir + "/logs");
+  const std::string meta_path = o.out_dir + "/reproduce.json";
+  const nlohmann::json mode = {{"quick", o.quick}, {"seeds", o.seeds}, {"tiny", tiny}};
+  nlohmann::json meta = nlohmann::json::object();
+  if (fs::exists(meta_path)) {
+    meta = readJsonFile(meta_path);
+    if (meta.value("mode", nlohmann::json()) != mode)
+      throw InputError(o.out_dir + " holds a reproduction with other settings (" +
+                       meta.value("mode", nlohmann::json()).dump() + ", now " + mode.dump() +
+                       "); use another -o DIR");
+  }
+  meta["mode"] = mode;
+  meta["command"] = commandLine(o);
+  meta["version"] = buildVersion();
+  meta["host"] = hostName();
+  meta["threads"] = o.threads > 0 ? static_cast<unsigned>(o.threads) : hardwareThreads();
+  meta["device_requested"] = o.device;
+  if (!meta.contains("started")) meta["started"] = utcNowIso8601();
+  meta["experiments"] = nlohmann::json::array();
+  auto saveMeta = [&]() { writeFileAtomic(meta_path, meta.dump(2) + "\n"); };
+  saveMeta();
+  const double t_all = monotonicSeconds();
+  auto stage = [&](int k, const char* name, const std::string& what) {
+    if (!o.quiet)
+      std::fprintf(stderr, "[reproduce %d/5 %s] %s (elapsed %s)\n", k, name, what.c_str(),
+                   fmtSeconds(monotonicSeconds() - t_all).c_str());
+  };
+
+  // 1. Experiments, resumed where DIR holds them.
+  struct Planned {
+    nlohmann::json entry;
+    std::string name, dir;
+    std::unique_ptr<ExperimentConfig> cfg;
+    std::string skipped;
+  };
+  std::vector<Planned> plan;
+  size_t total = 0;
+  for (const nlohmann::json& e : protocol["experiments"]) {
+    Planned p;
+    p.entry = e;
+    const std::string file = (proto_dir / e.at("file").get<std::string>()).string();
+    p.name = fs::path(file).stem().string();
+    p.dir = o.out_dir + "/runs/" + p.name;
+    try {
+      const nlohmann::json doc = shrink(readJsonFile(file), e, quick, o, tiny);
+      p.cfg = std::make_unique<ExperimentConfig>(
+          parseExperiment(doc, file, proto_dir.empty() ? "." : proto_dir.string()));
+      total += p.cfg->worlds.size() * p.cfg->planners.size();
+    } catch (const InputError& err) {  // e.g. a preset this build does not have
+      p.skipped = err.what();
+      std::fprintf(stderr, "rmpbench: warning: skipping %s: %s\n", p.name.c_str(), err.what());
+    }
+    plan.push_back(std::move(p));
+  }
+  size_t done_before = 0, new_trials = 0;
+  double run_time = 0;
+  const double t_runs = monotonicSeconds();
+  int failed = 0;
+  for (size_t i = 0; i < plan.size(); ++i) {
+    Planned& p = plan[i];
+    nlohmann::json rec = {{"name", p.name},
+                          {"role", p.entry.value("role", p.name)},
+                          {"dir", "runs/" + p.name}};
+    if (!p.skipped.empty()) {
+      rec["skipped"] = p.skipped;
+      meta["experiments"].push_back(rec);
+      continue;
+    }
+    const size_t n = p.cfg->worlds.size() * p.cfg->planners.size();
+    std::string eta = "ETA unknown until trials have run";
+    const double el = run_time;
+    if (new_trials > 0 && el > 0) {
+      size_t left = total - std::min(total, done_before);
+      eta = "ETA about " + fmtSeconds(left * el / new_trials) + " for the runs";
+    }
+    stage(1, "runs",
+          p.name + ": " + std::to_string(n) + " trials (" + std::to_string(i + 1) + "/" +
+              std::to_string(plan.size()) + " experiments, " + std::to_string(done_before) + "/" +
+              std::to_string(total) + " trials before it; " + eta + ")");
+    RunOptions ro;
+    ro.out_dir = p.dir;
+    ro.device = o.device;
+    ro.threads = o.threads;
+    ro.progress = !o.quiet;
+    ro.stop = &g_stop;
+    ro.resume = fs::exists(p.dir + "/trials.jsonl");
+    const size_t kept = ro.resume ? readTrials(p.dir + "/trials.jsonl").size() : 0;
+    const double t_exp = monotonicSeconds();
+    nlohmann::json summary;
+    try {
+      summary = runExperiment(*p.cfg, ro);
+    } catch (const InputError& err) {
+      throw InputError(std::string(err.what()) + " [" + p.dir + "]");
+    }
+    const size_t saved = summary["trials_saved"];
+    done_before += saved;
+    if (summary["interrupted"].get<bool>()) interrupted(o, "the runs (" + p.name + ")");
+    // Only trials run now (not kept from before) set the rate of the ETA.
+    if (saved > kept) {
+      new_trials += saved - kept;
+      run_time += monotonicSeconds() - t_exp;
+    }
+    rec["wall_s"] = monotonicSeconds() - t_exp;
+    rec["trials"] = saved;
+    rec["errors"] = summary["errors"];
+    rec["device"] = summary["build"].value("device", "cpu");
+    if (summary["build"].contains("gpu")) rec["gpu"] = summary["build"]["gpu"];
+    meta["experiments"].push_back(rec);
+    saveMeta();
+  }
+  meta["runs_wall_s"] = monotonicSeconds() - t_runs;
+  if (g_stop.load()) interrupted(o, "the runs");
+
+  // Density: the occupied fraction of the maps of the first worlds of each obstacle count.
+  const std::string density_path = o.out_dir + "/density.json";
+  if (!fs::exists(density_path)) {
+    for (const Planned& p : plan) {
+      if (!p.cfg || p.entry.value("role", "") != "rmp") continue;
+      nlohmann::json rows = nlohmann::json::array();
+      std::map<int, int> taken;
+      std::map<int, std::vector<double>> all, interior;
+      for (const WorldSpec& w : p.cfg->worlds) {
+        if (taken[w.obstacles]++ >= 5) continue;
+        const World world = materializeWorld(*p.cfg, w);
+        const VoxelMap map = buildMap(world, p.cfg->map);
+        all[w.obstacles].push_back(map.occupiedFraction());
+        interior[w.obstacles].push_back(map.occupiedFraction(world.interior()));
+      }
+      for (const auto& [n, v] : all) {
+        double a = 0, b = 0;
+        for (size_t k = 0; k < v.size(); ++k) a += v[k], b += interior[n][k];
+        rows.push_back({{"obstacles", n},
+                        {"worlds", v.size()},
+                        {"occupied_fraction", a / v.size()},
+                        {"occupied_fraction_interior", b / v.size()}});
+      }
+      writeFileAtomic(density_path,
+                      nlohmann::json{{"voxel_size_m", p.cfg->map.voxel_size_m}, {"rows", rows}}
+                              .dump(2) +
+                          "\n");
+      break;
+    }
+  }
+
+  // 2. Evaluation rate vs rays (Hz per device): the CPU always, the GPU unless --device cpu.
+  std::vector<std::string> devices = {"cpu"};
+  if (o.device != "cpu") devices.push_back(o.device);
+  for (const std::string& dev : devices) {
+    const std::string name = dev == "cpu" ? "cpu" : "gpu";
+    const std::string bench_json = o.out_dir + "/bench-" + name + ".json";
+    if (fs::exists(bench_json)) {
+      stage(2, "bench", bench_json + " exists, kept");
+      continue;
+    }
+    stage(2, "bench",
+          "evaluation rate vs rays, --device " + dev +
+              (o.quick || tiny ? " --quick (ETA about 1 min)" : " (ETA a few minutes)") + "; log " +
+              o.out_dir + "/logs/bench.txt");
+    std::vector<std::string> args = {selfExe(), "bench", "--device", dev, "--json", bench_json};
+    if (o.quick || tiny) args.push_back("--quick");
+    const int rc = runChild(args, o.out_dir + "/logs/bench.txt");
+    if (g_stop.load()) interrupted(o, "the benchmark");
+    if (rc != 0) {
+      std::fprintf(stderr, "rmpbench: warning: bench --device %s exited %d (see %s/logs/bench.txt)\n",
+                   dev.c_str(), rc, o.out_dir.c_str());
+      if (dev == "cpu") ++failed;  // no GPU under auto is no failure
+      continue;
+    }
+    if (name == "gpu" && readJsonFile(bench_json).value("device_kind", "") != "gpu")
+      fs::remove(bench_json);  // auto fell back to the CPU: that is bench-cpu.json already
+  }
+
+  // 3. Renders of stored paths.
+  const std::string renders_dir = o.out_dir + "/runs/renders";
+  std::vector<std::string> render_worlds;
+  for (const auto& w : protocol.value("renders", nlohmann::json::array())) {
+    for (const Planned& p : plan)
+      if (p.name == "renders" && p.cfg)
+        for (const WorldSpec& s : p.cfg->worlds)
+          if (s.id == w.get<std::string>()) render_worlds.push_back(s.id);
+  }
+  const double t_render = monotonicSeconds();
+  size_t rendered = 0;
+  for (size_t i = 0; i < render_worlds.size(); ++i) {
+    const std::string& w = render_worlds[i];
+    const std::string png = o.out_dir + "/figures/render_" + w + ".png";
+    if (fs::exists(png)) continue;
+    std::string eta = rendered > 0 ? "ETA " + fmtSeconds((monotonicSeconds() - t_render) /
+                                                         rendered * (render_worlds.size() - i))
+                                   : "ETA ~10 s each";
+    stage(3, "renders", w + " (" + std::to_string(i + 1) + "/" +
+                            std::to_string(render_worlds.size()) + ", " + eta + ")");
+    const std::string size = o.quick || tiny ? "640" : "1000";
+    const int rc = runChild({selfExe(), "render", "--run", renders_dir, "--trial", w, "-o", png,
+                             "--size", size, size, "--samples", "2"},
+                            o.out_dir + "/logs/render.txt");
+    if (g_stop.load()) interrupted(o, "the renders");
+    if (rc != 0) {
+      std::fprintf(stderr, "rmpbench: warning: render of %s exited %d (see %s/logs/render.txt)\n",
+                   w.c_str(), rc, o.out_dir.c_str());
+      ++failed;
+    }
+    ++rendered;
+  }
+
+  // 4. Plots and the Halton figure.
+  stage(4, "plots", "success, smoothness, latency and throughput per experiment; Halton rays");
+  for (const Planned& p : plan) {
+    if (!p.skipped.empty() || p.name == "renders") continue;
+    const int rc = runChild({o.python, scripts + "/plot_results.py", p.dir, "--out",
+                             o.out_dir + "/figures/" + p.name},
+                            o.out_dir + "/logs/plots.txt");
+    if (g_stop.load()) interrupted(o, "the plots");
+    if (rc != 0) ++failed;
+  }
+  const std::string halton = o.out_dir + "/figures/halton.png";
+  if (!fs::exists(halton)) {
+    const int rc = runChild({o.python, scripts + "/plot_halton.py", "--out", halton},
+                            o.out_dir + "/logs/plots.txt");
+    if (g_stop.load()) interrupted(o, "the Halton figure");
+    if (rc != 0) ++failed;
+  }
+
+  // 5. The report.
+  meta["finished"] = utcNowIso8601();
+  meta["wall_s"] = monotonicSeconds() - t_all + meta.value("wall_s_before", 0.0);
+  saveMeta();
+  stage(5, "report", o.out_dir + "/REPORT.md");
+  const int rc = runChild({o.python, scripts + "/report_paper.py", o.out_dir},
+                          o.out_dir + "/logs/report.txt");
+  if (g_stop.load()) interrupted(o, "the report");
+  if (rc != 0) {
+    std::fprintf(stderr, "rmpbench: error: report_paper.py exited %d (see %s/logs/report.txt)\n",
+                 rc, o.out_dir.c_str());
+    return 1;
+  }
+  std::printf("wrote %s/REPORT.md (%s)\n", o.out_dir.c_str(),
+              fmtSeconds(monotonicSeconds() - t_all).c_str());
+  if (failed > 0) {
+    std::fprintf(stderr, "rmpbench: error: %d stage(s) failed (logs in %s/logs)\n", failed,
+                 o.out_dir.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void addReproduceCommand(CLI::App& sub, Action& action) {
+  auto o = std::make_shared<Options>();
+  sub.add_option("-o,--out", o->out_dir, "output directory (resumed when it exists)")
+      ->capture_default_str();
+  sub.add_option("--device", o->device, "cpu | gpu | auto, for the RMP runs and the benchmark")
+      ->check(CLI::IsMember({"cpu", "gpu", "auto"}))
+      ->capture_default_str();
+  sub.add_option("--seeds", o->seeds, "worlds per obstacle count (default: the protocol's 100)")
+      ->check(CLI::PositiveNumber);
+  sub.add_flag("--quick", o->quick,
+               "a small protocol of the same shape (minutes on 2 CPU cores; docs/reproduce.md)");
+  sub.add_option("--threads", o->threads, "worker threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("--protocol", o->protocol,
+                 "protocol file (default: experiments/paper/protocol.json of the source tree)");
+  sub.add_option("--python", o->python, "Python with numpy and matplotlib")->capture_default_str();
+  sub.add_flag("-q,--quiet", o->quiet, "no progress lines");
+  action = [o]() {
+    installHandlers();
+    return reproduce(*o);
+  };
+}
+
+}  // namespace rmpbench::cli

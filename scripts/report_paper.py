@@ -1,0 +1,483 @@
+#!/usr/bin/python3
+"""DIR/REPORT.md of `rmpbench reproduce -o DIR` (docs/reproduce.md): each claim of the paper beside
+our number, its 95 % interval and a verdict, per preset where presets differ; the figures; the
+parameter table; the density note; the device, commit and date.
+
+Usage: scripts/report_paper.py DIR
+Reads DIR/reproduce.json, DIR/runs/*/summary.json and trials.jsonl, DIR/bench-*.json,
+DIR/density.json and the figures under DIR/figures; writes DIR/figures/eval_rate.png and
+DIR/REPORT.md (atomically). Statistics (stated in the report):
+  proportions        Wilson score interval (z = 1.96);
+  differences of     Newcombe's hybrid score interval (method 10) from the two Wilson intervals;
+  proportions
+  medians, ratios    percentile bootstrap, 2000 resamples, fixed seed (numpy default_rng(1)).
+Needs Debian's python3-numpy and python3-matplotlib, hence /usr/bin/python3.
+"""
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+Z = 1.959964
+BOOT = 2000
+# Verdict bands (our choice, docs/reproduce.md): "about equal" success = within ±10 points;
+# "saturated" = 256² within ±5 points of 32²; "much faster" = at least 10× lower latency.
+EQUAL_PP = 10.0
+SATURATION_PP = 5.0
+FASTER = 10.0
+# Per-trial latency: the first of these trial fields that is present (the runner's latency column
+# where it has one, else the planning time of the trial).
+LATENCY_FIELDS = ("latency_s", "trial_latency_s", "planning_latency_s", "planning_time_s")
+
+
+class UsageError(Exception):
+    pass
+
+
+def wilson(k, n):
+    if n == 0:
+        return (0.0, 1.0)
+    p = k / n
+    d = 1 + Z * Z / n
+    c = (p + Z * Z / (2 * n)) / d
+    h = Z * math.sqrt(p * (1 - p) / n + Z * Z / (4 * n * n)) / d
+    return (max(0.0, c - h), min(1.0, c + h))
+
+
+def newcombe(k1, n1, k2, n2):
+    """95 % interval of p1 - p2 (Newcombe 1998, method 10)."""
+    p1, p2 = k1 / n1, k2 / n2
+    l1, u1 = wilson(k1, n1)
+    l2, u2 = wilson(k2, n2)
+    d = p1 - p2
+    lo = d - math.sqrt((p1 - l1) ** 2 + (u2 - p2) ** 2)
+    hi = d + math.sqrt((u1 - p1) ** 2 + (p2 - l2) ** 2)
+    return d, lo, hi
+
+
+def boot_median(x, rng):
+    x = np.asarray(x, float)
+    idx = rng.integers(0, len(x), size=(BOOT, len(x)))
+    m = np.median(x[idx], axis=1)
+    return float(np.median(x)), float(np.percentile(m, 2.5)), float(np.percentile(m, 97.5))
+
+
+def boot_ratio(a, b, rng):
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    ma = np.median(a[rng.integers(0, len(a), size=(BOOT, len(a)))], axis=1)
+    mb = np.median(b[rng.integers(0, len(b), size=(BOOT, len(b)))], axis=1)
+    r = ma / np.maximum(mb, 1e-300)
+    return float(np.median(a) / max(np.median(b), 1e-300)), float(np.percentile(r, 2.5)), float(
+        np.percentile(r, 97.5))
+
+
+def read_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except FileNotFoundError:
+        return None
+    except json.JSONDecodeError as e:
+        raise UsageError(f"{path}: not valid JSON ({e})")
+
+
+def read_trials(path):
+    out = []
+    if not os.path.isfile(path):
+        return out
+    with open(path) as f:
+        for line in f:
+            try:
+                out.append(json.loads(line))
+            except json.JSONDecodeError:
+                continue
+    return out
+
+
+class Run:
+    def __init__(self, root, rec):
+        self.name = rec["name"]
+        self.role = rec.get("role", self.name)
+        self.dir = os.path.join(root, rec.get("dir", "runs/" + self.name))
+        self.skipped = rec.get("skipped")
+        self.summary = None if self.skipped else read_json(os.path.join(self.dir, "summary.json"))
+        names = {p["name"] for p in (self.summary or {}).get("planners", [])}
+        self.trials = [t for t in read_trials(os.path.join(self.dir, "trials.jsonl"))
+                       if t.get("planner") in names] if self.summary else []
+        self.planners = {p["name"]: p for p in (self.summary or {}).get("planners", [])}
+
+    def of(self, name, positive_only=True):
+        return [t for t in self.trials if t.get("planner") == name and t.get("outcome") != "error"
+                and (not positive_only or t.get("obstacles", 0) > 0)]
+
+
+def pooled(trials):
+    k = sum(1 for t in trials if t.get("success"))
+    return k, len(trials)
+
+
+def pct(x):
+    return f"{100 * x:.1f} %"
+
+
+def latency_field(trials):
+    for f in LATENCY_FIELDS:
+        if any(f in t for t in trials):
+            return f
+    return None
+
+
+def verdict_band(lo, hi, band_lo, band_hi):
+    """holds: the interval lies in the band; fails: it lies outside; else inconclusive."""
+    if lo >= band_lo and hi <= band_hi:
+        return "holds"
+    if hi < band_lo or lo > band_hi:
+        return "fails"
+    return "inconclusive"
+
+
+def rmp_groups(run):
+    """preset -> [(rays, planner name)] sorted by rays, for the rmp-ray planners of a run."""
+    groups = {}
+    for name, p in run.planners.items():
+        if p.get("type") != "rmp-ray":
+            continue
+        prm = p.get("params", {})
+        groups.setdefault(prm.get("preset", "?"), []).append((int(prm.get("rays", 0)), name))
+    return {k: sorted(v) for k, v in groups.items()}
+
+
+PRESET_LABEL = {"paper": "as coded (preset paper)", "paper-printed": "as printed (preset paper-printed)"}
+
+
+def nearest(group, rays):
+    return min(group, key=lambda rn: abs(math.log(max(rn[0], 1)) - math.log(rays)))
+
+
+def claims(runs, rng):
+    """Rows: (claim id, claim, variant, paper, ours, interval, verdict)."""
+    rows = []
+    rmp = next((r for r in runs if r.role == "rmp" and r.summary), None)
+    esdf = next((r for r in runs if r.role == "esdf" and r.summary), None)
+    chomp = next((r for r in runs if r.role == "chomp" and r.summary), None)
+    ompl = next((r for r in runs if r.role == "ompl" and r.summary), None)
+    groups = rmp_groups(rmp) if rmp else {}
+    chomp_by_solver = {}
+    if chomp:
+        for name, p in chomp.planners.items():
+            prm = p.get("params", {})
+            chomp_by_solver.setdefault(prm.get("solver", "?"), []).append(name)
+
+    def best_chomp(names):
+        return max(names, key=lambda n: (pooled(chomp.of(n))[0] / max(1, pooled(chomp.of(n))[1]),
+                                         n))
+
+    missing = "not run (see the notes)"
+    # C1: RMP 32² ≈ best-tuned CHOMP in success.
+    for preset, group in groups.items():
+        r_rays, r_name = nearest(group, 1024)
+        for solver, names in sorted(chomp_by_solver.items()):
+            c_name = best_chomp(names)
+            k1, n1 = pooled(rmp.of(r_name))
+            k2, n2 = pooled(chomp.of(c_name))
+            if n1 == 0 or n2 == 0:
+                continue
+            d, lo, hi = newcombe(k1, n1, k2, n2)
+            rows.append(("C1", "RMP succeeds about as often as a well-tuned CHOMP",
+                         f"{r_name} {PRESET_LABEL.get(preset, preset)} vs best cap {c_name} ({solver} solve)",
+                         "similar", f"{pct(k1 / n1)} vs {pct(k2 / n2)}: difference {100 * d:+.1f} points",
+                         f"[{100 * lo:+.1f}, {100 * hi:+.1f}] points (Newcombe)",
+                         verdict_band(100 * lo, 100 * hi, -EQUAL_PP, EQUAL_PP)))
+    if not groups or not chomp_by_solver:
+        rows.append(("C1", "RMP succeeds about as often as a well-tuned CHOMP", "-", "similar", missing,
+                     "-", "not judged"))
+    # C2: ESDF is the worst, per ESDF preset.
+    others = []
+    for run in (rmp, chomp, ompl):
+        if run:
+            for name in run.planners:
+                k, n = pooled(run.of(name))
+                if n:
+                    others.append((k / n, k, n, name))
+    if esdf and others:
+        for name, p in esdf.planners.items():
+            k, n = pooled(esdf.of(name))
+            if n == 0:
+                continue
+            worst = min(others)
+            d, lo, hi = newcombe(worst[1], worst[2], k, n)
+            preset = p.get("params", {}).get("preset", name)
+            rows.append(("C2", "The ESDF policy is the worst", f"{name} (preset {preset}) vs the worst other planner, {worst[3]}",
+                         "worst", f"{pct(k / n)} vs {pct(worst[0])}: margin {100 * d:+.1f} points",
+                         f"[{100 * lo:+.1f}, {100 * hi:+.1f}] points (Newcombe)",
+                         "holds" if lo > 0 else ("fails" if hi < 0 else "inconclusive")))
+    else:
+        rows.append(("C2", "The ESDF policy is the worst", "-", "worst", missing, "-", "not judged"))
+    # C3: success saturates near 32² (256² within ±5 points of 32²).
+    for preset, group in groups.items():
+        names = dict((rays, n) for rays, n in group)
+        if 1024 not in names or max(names) <= 1024:
+            continue
+        top = max(names)
+        k1, n1 = pooled(rmp.of(names[top]))
+        k2, n2 = pooled(rmp.of(names[1024]))
+        if n1 == 0 or n2 == 0:
+            continue
+        d, lo, hi = newcombe(k1, n1, k2, n2)
+        low = names[min(names)]
+        kl, nl = pooled(rmp.of(low))
+        rows.append(("C3", "Success saturates at about 32² rays", f"{PRESET_LABEL.get(preset, preset)}: {names[top]} − {names[1024]}",
+                     "saturates near 32²",
+                     f"{pct(k1 / n1)} vs {pct(k2 / n2)} ({low}: {pct(kl / max(1, nl))}): {100 * d:+.1f} points",
+                     f"[{100 * lo:+.1f}, {100 * hi:+.1f}] points (Newcombe)",
+                     verdict_band(100 * lo, 100 * hi, -SATURATION_PP, SATURATION_PP)))
+    if not any(r[0] == "C3" for r in rows):
+        rows.append(("C3", "Success saturates at about 32² rays", "-", "saturates near 32²", missing, "-", "not judged"))
+    # C4: smoothness > 0.98 from 8² rays (median of the successful runs, each ray count).
+    for preset, group in groups.items():
+        cells = []
+        for rays, name in group:
+            if rays < 64:
+                continue
+            sm = [t["smoothness"] for t in rmp.of(name) if t.get("success") and t.get("smoothness") is not None]
+            if sm:
+                cells.append((boot_median(sm, rng), name, len(sm)))
+        if not cells:
+            continue
+        worst = min(cells, key=lambda c: c[0][1])
+        (m, lo, hi), name, n = worst
+        ok = all(c[0][1] > 0.98 for c in cells)
+        bad = any(c[0][2] < 0.98 for c in cells)
+        rows.append(("C4", "Smoothness > 0.98 from 8² rays on", f"{PRESET_LABEL.get(preset, preset)}, lowest of {len(cells)} ray counts ≥ 8²: {name} (n={n})",
+                     "> 0.98", f"median {m:.4f}", f"[{lo:.4f}, {hi:.4f}] (bootstrap)",
+                     "holds" if ok else ("fails" if bad else "inconclusive")))
+    if not any(r[0] == "C4" for r in rows):
+        rows.append(("C4", "Smoothness > 0.98 from 8² rays on", "-", "> 0.98", missing, "-", "not judged"))
+    # C5: RMP much faster than CHOMP: per-trial latency ratio of the successful runs.
+    for preset, group in groups.items():
+        if preset != "paper" and len(groups) > 1:
+            continue  # timing does not depend on the metric form; judged once
+        r_rays, r_name = nearest(group, 1024)
+        rt = [t for t in rmp.of(r_name) if t.get("success")]
+        f_r = latency_field(rt)
+        for solver, names in sorted(chomp_by_solver.items()):
+            c_name = best_chomp(names)
+            ct = [t for t in chomp.of(c_name) if t.get("success")]
+            f_c = latency_field(ct)
+            a = [t[f_r] for t in rt if t.get(f_r) is not None] if f_r else []
+            b = [t[f_c] for t in ct if t.get(f_c) is not None] if f_c else []
+            if not a or not b:
+                continue
+            q, lo, hi = boot_ratio(b, a, rng)  # CHOMP / RMP: how many times faster RMP is
+            dev = rmp.summary.get("build", {}).get("device", "cpu")
+            rows.append(("C5", "RMP plans much faster than CHOMP",
+                         f"{r_name} ({dev}, field {f_r}) vs {c_name} ({solver} solve, field {f_c}), successful runs",
+                         "much faster (we ask ≥ 10×)",
+                         f"medians {np.median(a) * 1e3:.3g} ms vs {np.median(b) * 1e3:.3g} ms: RMP {q:.3g}× faster",
+                         f"[{lo:.3g}, {hi:.3g}]× (bootstrap)",
+                         "holds" if lo >= FASTER else ("fails" if hi < FASTER else "inconclusive")))
+    if not any(r[0] == "C5" for r in rows):
+        rows.append(("C5", "RMP plans much faster than CHOMP", "-", "much faster", missing, "-", "not judged"))
+    return rows
+
+
+def plot_eval_rate(root, path):
+    fig, ax = plt.subplots(figsize=(7.5, 4.6))
+    drawn = 0
+    for dev in ("cpu", "gpu"):
+        b = read_json(os.path.join(root, f"bench-{dev}.json"))
+        if not b:
+            continue
+        part = b.get(dev) or {}
+        name = (part.get("device") or {}).get("name") if isinstance(part.get("device"), dict) else None
+        rows = part.get("single_query") or []  # latency of one query; batch throughput is not a rate here
+        for key in sorted({(r.get("voxel_m"), r.get("mode", "")) for r in rows}):
+            pts = sorted((r["rays"], r["rate_hz"]) for r in rows
+                         if (r.get("voxel_m"), r.get("mode", "")) == key and "rate_hz" in r)
+            if not pts:
+                continue
+            x, y = zip(*pts)
+            mode = f", {key[1]}" if key[1] else ""
+            ax.plot(x, y, "-" if dev == "gpu" else "--", marker="o", ms=4,
+                    label=f"{dev.upper()}{' ' + name if name else ''}{mode}, {key[0]} m voxels")
+            drawn += 1
+    ax.axhline(20, color="red", lw=1.2)
+    ax.text(0.99, 20, "20 Hz (LiDAR scan rate)", color="red", ha="right", va="bottom", fontsize=8,
+            transform=ax.get_yaxis_transform())
+    ax.set_xscale("log", base=2)
+    ax.set_yscale("log")
+    ax.set_xlabel("rays per evaluation")
+    ax.set_ylabel("evaluations per second [Hz]")
+    ax.grid(alpha=0.3, which="both")
+    ax.set_title("Policy evaluation rate vs rays (median; one query = trace, reduce, read back)", fontsize=9)
+    if drawn:
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
+    else:
+        ax.text(0.5, 0.5, "no benchmark results", ha="center", va="center", transform=ax.transAxes)
+    fig.tight_layout()
+    tmp = path + ".tmp.png"
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    os.replace(tmp, path)
+    return drawn > 0
+
+
+def eval_table(root):
+    lines = []
+    for dev in ("cpu", "gpu"):
+        b = read_json(os.path.join(root, f"bench-{dev}.json"))
+        if not b:
+            continue
+        for r in (b.get(dev) or {}).get("single_query", []):
+            lines.append(f"| {dev}{' ' + r['mode'] if r.get('mode') else ''} | {r.get('voxel_m')} | {r.get('rays')} | {r.get('rate_hz', 0):.4g} | "
+                         f"{'yes' if r.get('rate_hz', 0) >= 20 else 'no'} |")
+    if not lines:
+        return ["(no benchmark results)"]
+    return ["| device | voxel [m] | rays | single-query rate [Hz] | ≥ 20 Hz |", "|---|---:|---:|---:|---|"] + lines
+
+
+def fmt_value(v):
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    if isinstance(v, (dict, list)):
+        return json.dumps(v, separators=(",", ":"))
+    return str(v)
+
+
+def param_table(runs):
+    out = []
+    for run in runs:
+        if not run.summary:
+            continue
+        out.append(f"**{run.name}** (map {fmt_value(run.summary.get('map'))}; sim {fmt_value(run.summary.get('sim'))})\n")
+        out.append("| planner | type | resolved parameters |")
+        out.append("|---|---|---|")
+        for name, p in run.planners.items():
+            prm = ", ".join(f"{k}={fmt_value(v)}" for k, v in sorted(p.get("params", {}).items()))
+            out.append(f"| {name} | {p.get('type')} | {prm} |")
+        out.append("")
+    return out
+
+
+def success_table(runs):
+    lines = []
+    counts = sorted({t.get("obstacles") for r in runs for t in r.trials if r.role != "renders"})
+    lines.append("| planner | " + " | ".join(str(c) for c in counts) + " obstacles |")
+    lines.append("|---|" + "---:|" * len(counts))
+    for run in runs:
+        if run.role == "renders" or not run.summary:
+            continue
+        for name in run.summary.get("planner_order", list(run.planners)):
+            cells = []
+            for c in counts:
+                ts = [t for t in run.of(name, positive_only=False) if t.get("obstacles") == c]
+                k, n = pooled(ts)
+                cells.append(f"{round(100 * k / n)} % (n={n})" if n else "–")
+            lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def png_ok(path):
+    return os.path.isfile(path) and os.path.getsize(path) > 1000
+
+
+def main(argv):
+    if len(argv) != 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    root = argv[1]
+    try:
+        meta = read_json(os.path.join(root, "reproduce.json"))
+        if meta is None:
+            raise UsageError(f"{root}/reproduce.json not found (run `rmpbench reproduce -o {root}` first)")
+        runs = [Run(root, rec) for rec in meta.get("experiments", [])]
+        rng = np.random.default_rng(1)
+        rows = claims(runs, rng)
+        figdir = os.path.join(root, "figures")
+        os.makedirs(figdir, exist_ok=True)
+        plot_eval_rate(root, os.path.join(figdir, "eval_rate.png"))
+        density = read_json(os.path.join(root, "density.json"))
+        devices = sorted({r.summary.get("build", {}).get("device", "cpu") for r in runs if r.summary})
+        gpus = sorted({r.summary["build"]["gpu"].get("name", "?") for r in runs
+                       if r.summary and "gpu" in r.summary.get("build", {})})
+        mode = meta.get("mode", {})
+        L = ["# Reproduction report: raycasting RMPs vs ESDF, CHOMP and RRTConnect", ""]
+        L.append(f"Command: `{meta.get('command')}` · build `{meta.get('version')}` · host `{meta.get('host')}` "
+                 f"({meta.get('threads')} threads) · trials on: {', '.join(devices) or '–'}"
+                 f"{' (' + ', '.join(gpus) + ')' if gpus else ''} · started {meta.get('started')}, finished "
+                 f"{meta.get('finished')} · wall {meta.get('wall_s', 0):.0f} s.")
+        if mode.get("quick") or mode.get("tiny"):
+            L.append("")
+            L.append("**This is a `--quick` run** (few seeds and densities): the intervals are wide and most "
+                     "verdicts are expected to be *inconclusive*; the shape of the report is that of the full run.")
+        L += ["", "How to read it: docs/reproduce.md. Statistics: proportions with Wilson 95 % intervals; "
+              "differences of proportions with Newcombe's hybrid score interval; medians and ratios of medians "
+              f"with a percentile bootstrap ({BOOT} resamples, fixed seed). Success is pooled over all obstacle "
+              "counts > 0. Verdict *holds* when the whole interval lies inside the claim's band, *fails* when it "
+              "lies wholly outside, else *inconclusive*. Bands (our choice): \"about as often\" = within "
+              f"±{EQUAL_PP:g} points; \"saturates\" = 256² within ±{SATURATION_PP:g} points of 32²; "
+              f"\"much faster\" = ≥ {FASTER:g}× lower median latency; \"worst\" = below the worst other planner.",
+              "", "## Claims", "",
+              "| # | claim of the paper | what we compare | paper | ours | 95 % interval | verdict |",
+              "|---|---|---|---|---|---|---|"]
+        for r in rows:
+            L.append("| " + " | ".join(r) + " |")
+        skipped = [r for r in runs if r.skipped]
+        if skipped:
+            L += ["", "Experiments not run (this build rejected them; the claims that need them say \"not judged\"):"]
+            L += [f"- `{r.name}`: {r.skipped}" for r in skipped]
+        L += ["", "## Success rate per obstacle count", ""] + success_table(runs)
+        L += ["", "## Figures", ""]
+        figs = []
+        for run in runs:
+            if run.role == "renders" or not run.summary:
+                continue
+            for f, cap in (("success_rate.png", "success rate vs obstacles (Wilson 95 % bars)"),
+                           ("smoothness_vs_time.png", "smoothness vs per-trial latency"),
+                           ("throughput.png", "batch throughput")):
+                p = os.path.join(figdir, run.name, f)
+                if png_ok(p):
+                    figs.append((f"figures/{run.name}/{f}", f"{run.name}: {cap}"))
+        for f, cap in (("eval_rate.png", "evaluation rate vs rays per device, 20 Hz LiDAR line"),
+                       ("halton.png", "Halton ray directions")):
+            if png_ok(os.path.join(figdir, f)):
+                figs.append((f"figures/{f}", cap))
+        for f in sorted(os.listdir(figdir)):
+            if f.startswith("render_") and f.endswith(".png") and png_ok(os.path.join(figdir, f)):
+                figs.append((f"figures/{f}", f"render of world {f[7:-4]}: stored paths of every planner "
+                             "(start green, goal gold; legend in the image)"))
+        for rel, cap in figs:
+            L += [f"**{cap}**", "", f"![{cap}]({rel})", ""]
+        L += ["Smoothness (paper's definition, docs/method.md §5.4): the mean over consecutive path segments "
+              "a, b of 1 − angle(a, b)/π; 1 is a straight line, 0.5 a right angle at every vertex.", ""]
+        L += ["## Evaluation rate", ""] + eval_table(root)
+        L += ["", "## Density", ""]
+        if density and density.get("rows"):
+            L.append(f"Occupied voxels ({density.get('voxel_size_m')} m voxels; mean of the first worlds of each count): "
+                     + "; ".join(f"{r['obstacles']} obstacles {100 * r['occupied_fraction_interior']:.1f} % of the interior"
+                                 for r in density["rows"]) + ".")
+            L.append("The paper describes its densest (200-obstacle) worlds as about 45 % occupied; where ours are "
+                     "denser, our success rates at a given obstacle count are for harder worlds (docs/method.md §2.6).")
+        else:
+            L.append("(no density measurement)")
+        L += ["", "## Parameters (resolved, from each run's summary.json)", ""] + param_table(runs)
+        text = "\n".join(L) + "\n"
+        out = os.path.join(root, "REPORT.md")
+        with open(out + ".tmp", "w") as f:
+            f.write(text)
+        os.replace(out + ".tmp", out)
+        print(f"wrote {out}")
+    except UsageError as e:
+        print(f"report_paper.py: error: {e}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
