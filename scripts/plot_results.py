@@ -283,7 +283,7 @@ def plot_smoothness(summary, trials, planners, styles, path):
 
 def throughput_points(summary, trials, planners):
     """Per planner: trials per second of its batches, from a summary throughput column or the
-    trials' batch stats (gpu_batch_trials / gpu_batch_time_s per distinct batch); {} if none."""
+    trials' batch stats (batch_trials / batch_time_s per distinct batch); {} if none."""
     out = {}
     for c in summary["cells"]:
         for key, v in c.items():
@@ -297,8 +297,11 @@ def throughput_points(summary, trials, planners):
         batches = set()
         for t in trials or []:
             st = t.get("stats") or {}
-            if t.get("planner") == p and st.get("gpu_batch_time_s") and st.get("gpu_batch_trials"):
-                batches.add((st["gpu_batch_time_s"], st["gpu_batch_trials"]))
+            if t.get("planner") != p:
+                continue
+            for tk, nk in (("batch_time_s", "batch_trials"), ("gpu_batch_time_s", "gpu_batch_trials")):
+                if st.get(tk) and st.get(nk):
+                    batches.add((st[tk], st[nk]))
         if batches:
             out[p] = sum(n for _, n in batches) / sum(tm for tm, _ in batches)
     return out

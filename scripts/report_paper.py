@@ -106,6 +106,7 @@ class Run:
         self.role = rec.get("role", self.name)
         self.dir = os.path.join(root, rec.get("dir", "runs/" + self.name))
         self.skipped = rec.get("skipped")
+        self.notes = rec.get("notes", [])
         self.summary = None if self.skipped else read_json(os.path.join(self.dir, "summary.json"))
         names = {p["name"] for p in (self.summary or {}).get("planners", [])}
         self.trials = [t for t in read_trials(os.path.join(self.dir, "trials.jsonl"))
@@ -428,6 +429,10 @@ def main(argv):
               "|---|---|---|---|---|---|---|"]
         for r in rows:
             L.append("| " + " | ".join(r) + " |")
+        noted = [(r.name, n) for r in runs for n in r.notes]
+        if noted:
+            L += ["", "Planners this build did not take as written (the lead of each note says what ran instead):"]
+            L += [f"- `{name}`: {n}" for name, n in noted]
         skipped = [r for r in runs if r.skipped]
         if skipped:
             L += ["", "Experiments not run (this build rejected them; the claims that need them say \"not judged\"):"]

@@ -186,8 +186,9 @@ void addRenderCommand(CLI::App& sub, Action& action) {
   action = [opt]() -> int {
     const double t0 = monotonicSeconds();
     if (opt->run_dir.empty() == opt->world.empty())
-      throw InputError(opt->run_dir.empty() ? "render: give a world file, or --run OUTDIR --trial KEY"
-                                            : "render: a world file and --run exclude each other");
+      throw InputError(opt->run_dir.empty()
+                           ? "render: give a world file, or --run OUTDIR --trial KEY"
+                           : "render: a world file and --run exclude each other");
     if (!opt->run_dir.empty() && opt->trials.empty())
       throw InputError("--run: needs --trial PLANNER|WORLD or --trial WORLD");
     if (opt->run_dir.empty() && !opt->trials.empty())

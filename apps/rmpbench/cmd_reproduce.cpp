@@ -105,6 +105,39 @@ int runChild(const std::vector<std::string>& argv, const std::string& log) {
   return WEXITSTATUS(status);
 }
 
+/// The planners of `doc` that this build accepts: one whose preset it does not know runs with the
+/// type's default preset, one it rejects otherwise is left out; each case is a note.
+nlohmann::json acceptedPlanners(const nlohmann::json& doc, const std::string& file,
+                                const std::string& base, std::vector<std::string>& notes) {
+  nlohmann::json kept = nlohmann::json::array();
+  for (const nlohmann::json& pl : doc.at("planners")) {
+    nlohmann::json one = doc;
+    one["planners"] = nlohmann::json::array({pl});
+    const std::string name = pl.value("name", pl.value("type", "?"));
+    try {
+      (void)parseExperiment(one, file, base);
+      kept.push_back(pl);
+      continue;
+    } catch (const InputError& e) {
+      if (pl.contains("preset")) {
+        nlohmann::json alt = pl;
+        alt.erase("preset");
+        one["planners"] = nlohmann::json::array({alt});
+        try {
+          (void)parseExperiment(one, file, base);
+          kept.push_back(alt);
+          notes.push_back(name + ": this build rejects preset " + pl["preset"].dump() + " (" +
+                          e.what() + "); ran with the type's default preset");
+          continue;
+        } catch (const InputError&) {
+        }
+      }
+      notes.push_back(name + ": left out (" + std::string(e.what()) + ")");
+    }
+  }
+  return kept;
+}
+
 /// Keys of an experiment document that the protocol changes: seeds per density, densities,
 /// planners left out (--quick), a tiny protocol for tests (RMPBENCH_REPRODUCE_TINY=1).
 nlohmann::json shrink(nlohmann::json doc, const nlohmann::json& entry, const nlohmann::json& quick,
@@ -114,10 +147,10 @@ nlohmann::json shrink(nlohmann::json doc, const nlohmann::json& entry, const nlo
   if (!fixed) {
     int seeds = o.seeds;
     if (seeds == 0 && o.quick) seeds = quick.value("seeds", 5);
-    if (tiny) seeds = 1;
+    if (tiny) seeds = 2;
     if (seeds > 0) w["seeds"] = {{"first", 0}, {"count", seeds}};
     if (o.quick && quick.contains("obstacles")) w["obstacles"] = quick["obstacles"];
-    if (tiny) w["obstacles"] = nlohmann::json::array({0, 50});
+    if (tiny) w["obstacles"] = nlohmann::json::array({0, 25});
   } else if (tiny && w.contains("obstacles") && w["obstacles"].is_array() &&
              !w["obstacles"].empty()) {
     w["obstacles"] = nlohmann::json::array({w["obstacles"][0]});
@@ -169,7 +202,8 @@ int reproduce(const Options& o) {
   const std::string scripts = src + "/scripts";
   for (const char* s : {"plot_results.py", "plot_halton.py", "report_paper.py"})
     if (!fs::exists(scripts + "/" + s))
-      throw InputError(scripts + "/" + s + ": not found (set RMPBENCH_SOURCE_DIR to the repository)");
+      throw InputError(scripts + "/" + s +
+                       ": not found (set RMPBENCH_SOURCE_DIR to the repository)");
   if (o.seeds < 0) throw InputError("--seeds: must be >= 1");
 
   makeDirectories(o.out_dir + "/runs");
@@ -208,6 +242,7 @@ int reproduce(const Options& o) {
     std::string name, dir;
     std::unique_ptr<ExperimentConfig> cfg;
     std::string skipped;
+    std::vector<std::string> notes;
   };
   std::vector<Planned> plan;
   size_t total = 0;
@@ -218,9 +253,12 @@ int reproduce(const Options& o) {
     p.name = fs::path(file).stem().string();
     p.dir = o.out_dir + "/runs/" + p.name;
     try {
-      const nlohmann::json doc = shrink(readJsonFile(file), e, quick, o, tiny);
-      p.cfg = std::make_unique<ExperimentConfig>(
-          parseExperiment(doc, file, proto_dir.empty() ? "." : proto_dir.string()));
+      const std::string base = proto_dir.empty() ? "." : proto_dir.string();
+      nlohmann::json doc = shrink(readJsonFile(file), e, quick, o, tiny);
+      doc["planners"] = acceptedPlanners(doc, file, base, p.notes);
+      for (const std::string& n : p.notes)
+        std::fprintf(stderr, "rmpbench: warning: %s: %s\n", p.name.c_str(), n.c_str());
+      p.cfg = std::make_unique<ExperimentConfig>(parseExperiment(doc, file, base));
       total += p.cfg->worlds.size() * p.cfg->planners.size();
     } catch (const InputError& err) {  // e.g. a preset this build does not have
       p.skipped = err.what();
@@ -236,7 +274,8 @@ int reproduce(const Options& o) {
     Planned& p = plan[i];
     nlohmann::json rec = {{"name", p.name},
                           {"role", p.entry.value("role", p.name)},
-                          {"dir", "runs/" + p.name}};
+                          {"dir", "runs/" + p.name},
+                          {"notes", p.notes}};
     if (!p.skipped.empty()) {
       rec["skipped"] = p.skipped;
       meta["experiments"].push_back(rec);
@@ -310,10 +349,9 @@ int reproduce(const Options& o) {
                         {"occupied_fraction", a / v.size()},
                         {"occupied_fraction_interior", b / v.size()}});
       }
-      writeFileAtomic(density_path,
-                      nlohmann::json{{"voxel_size_m", p.cfg->map.voxel_size_m}, {"rows", rows}}
-                              .dump(2) +
-                          "\n");
+      writeFileAtomic(
+          density_path,
+          nlohmann::json{{"voxel_size_m", p.cfg->map.voxel_size_m}, {"rows", rows}}.dump(2) + "\n");
       break;
     }
   }
@@ -337,7 +375,8 @@ int reproduce(const Options& o) {
     const int rc = runChild(args, o.out_dir + "/logs/bench.txt");
     if (g_stop.load()) interrupted(o, "the benchmark");
     if (rc != 0) {
-      std::fprintf(stderr, "rmpbench: warning: bench --device %s exited %d (see %s/logs/bench.txt)\n",
+      std::fprintf(stderr,
+                   "rmpbench: warning: bench --device %s exited %d (see %s/logs/bench.txt)\n",
                    dev.c_str(), rc, o.out_dir.c_str());
       if (dev == "cpu") ++failed;  // no GPU under auto is no failure
       continue;
@@ -364,8 +403,9 @@ int reproduce(const Options& o) {
     std::string eta = rendered > 0 ? "ETA " + fmtSeconds((monotonicSeconds() - t_render) /
                                                          rendered * (render_worlds.size() - i))
                                    : "ETA ~10 s each";
-    stage(3, "renders", w + " (" + std::to_string(i + 1) + "/" +
-                            std::to_string(render_worlds.size()) + ", " + eta + ")");
+    stage(3, "renders",
+          w + " (" + std::to_string(i + 1) + "/" + std::to_string(render_worlds.size()) + ", " +
+              eta + ")");
     const std::string size = o.quick || tiny ? "640" : "1000";
     const int rc = runChild({selfExe(), "render", "--run", renders_dir, "--trial", w, "-o", png,
                              "--size", size, size, "--samples", "2"},
@@ -383,9 +423,9 @@ int reproduce(const Options& o) {
   stage(4, "plots", "success, smoothness, latency and throughput per experiment; Halton rays");
   for (const Planned& p : plan) {
     if (!p.skipped.empty() || p.name == "renders") continue;
-    const int rc = runChild({o.python, scripts + "/plot_results.py", p.dir, "--out",
-                             o.out_dir + "/figures/" + p.name},
-                            o.out_dir + "/logs/plots.txt");
+    const int rc = runChild(
+        {o.python, scripts + "/plot_results.py", p.dir, "--out", o.out_dir + "/figures/" + p.name},
+        o.out_dir + "/logs/plots.txt");
     if (g_stop.load()) interrupted(o, "the plots");
     if (rc != 0) ++failed;
   }
@@ -402,8 +442,8 @@ int reproduce(const Options& o) {
   meta["wall_s"] = monotonicSeconds() - t_all + meta.value("wall_s_before", 0.0);
   saveMeta();
   stage(5, "report", o.out_dir + "/REPORT.md");
-  const int rc = runChild({o.python, scripts + "/report_paper.py", o.out_dir},
-                          o.out_dir + "/logs/report.txt");
+  const int rc =
+      runChild({o.python, scripts + "/report_paper.py", o.out_dir}, o.out_dir + "/logs/report.txt");
   if (g_stop.load()) interrupted(o, "the report");
   if (rc != 0) {
     std::fprintf(stderr, "rmpbench: error: report_paper.py exited %d (see %s/logs/report.txt)\n",

@@ -107,8 +107,8 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
   cfg.registry = registry != nullptr ? registry : &PlannerRegistry::instance();
   try {
     const JsonIn root(doc, "");
-    root.requireObject(
-        {"format_version", "name", "description", "world", "map", "sim", "planners", "checker", "output"});
+    root.requireObject({"format_version", "name", "description", "world", "map", "sim", "planners",
+                        "checker", "output"});
     if (root.has("format_version") && root.at("format_version").integer(0, 1000) != 1)
       root.at("format_version").fail("unsupported (this build reads format_version 1)");
     if (root.has("name")) cfg.name = root.at("name").string();

@@ -91,7 +91,7 @@ nlohmann::json encodePath(const std::vector<Eigen::Vector3d>& path_m) {
 std::vector<Eigen::Vector3d> decodePath(const nlohmann::json& field, const std::string& where) {
   if (!field.is_object() || !field.contains("encoding") || !field.contains("points") ||
       !field.contains("data") || !field["data"].is_string() ||
-      !field["points"].is_number_unsigned())
+      !field["points"].is_number_integer() || field["points"].get<long long>() < 0)
     throw InputError(where + ": not a stored path (expected encoding, points, data)");
   if (field["encoding"] != kEncoding)
     throw InputError(where + ".encoding: '" + field["encoding"].dump() + "' is not " + kEncoding);

@@ -57,8 +57,8 @@ void drawLegend(Image& img, const std::vector<LegendEntry>& entries) {
   size_t chars = 0;
   for (const LegendEntry& e : shown) chars = std::max(chars, e.label.size());
   const int max_chars = std::max(4, (img.width - 3 * pad - swatch) / (kGlyphW * scale) - 1);
-  const int w = pad * 3 + swatch + static_cast<int>(std::min<size_t>(chars, max_chars)) *
-                                       kGlyphW * scale;
+  const int w =
+      pad * 3 + swatch + static_cast<int>(std::min<size_t>(chars, max_chars)) * kGlyphW * scale;
   const int h = pad * 2 + static_cast<int>(shown.size()) * line;
   fillRect(img, pad, pad, w, h, Eigen::Vector3f(1, 1, 1), 0.82f);
   for (size_t i = 0; i < shown.size(); ++i) {

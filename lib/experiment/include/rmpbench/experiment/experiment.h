@@ -39,7 +39,8 @@ struct ExperimentConfig {
   SimSettings sim;
   nlohmann::json sim_values;     ///< the sim parameters as declared, for result files
   std::string checker = "auto";  ///< collision judge: auto | analytic | fcl
-  bool keep_paths = false;  ///< "output": {"paths": true}: trial records keep the path (path_store.h)
+  bool keep_paths =
+      false;  ///< "output": {"paths": true}: trial records keep the path (path_store.h)
   std::vector<PlannerConfig> planners;
   nlohmann::json document;  ///< the experiment file as read
   /// The planner types the planners were parsed against (never null after parsing).

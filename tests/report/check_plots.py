@@ -1,0 +1,84 @@
+#!/usr/bin/python3
+"""Test of scripts/plot_results.py: 12 planners on a synthetic run, GPU batch trials without a
+per-trial latency; the figures exist and are not blank, the table says "median", and a bad --out
+is one line with exit 2 (not a traceback). Usage: check_plots.py PLOT_RESULTS_PY"""
+import json
+import os
+import random
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from png_check import png_problem  # noqa: E402
+
+
+def wilson(k, n):
+    import math
+    z = 1.959964
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return [max(0, c - h), min(1, c + h)]
+
+
+def make_run(d):
+    rng = random.Random(3)
+    planners = [f"rmp-{n}" for n in (4, 8, 16, 32, 64, 128, 256)] + ["esdf", "chomp-10", "chomp-100",
+                                                                       "chomp-1000", "rrtconnect"]
+    trials, cells = [], []
+    for p in planners:
+        for obst in (25, 50, 100, 200):
+            n = 12 if p != "chomp-10" else 5  # a point with n < 10: no percentile bars
+            k = 0
+            for s in range(n):
+                ok = rng.random() < (0.2 if p == "esdf" else 0.8)
+                k += ok
+                t = {"planner": p, "world": f"o{obst}-s{s}", "obstacles": obst, "seed": s,
+                     "success": ok, "outcome": "success" if ok else "collision",
+                     "smoothness": 0.95 + 0.05 * rng.random(), "planning_time_s": 10 ** rng.uniform(-4, -1)}
+                if p.startswith("rmp-") and p != "rmp-4":  # GPU batch shares, no latency
+                    t["stats"] = {"gpu_batch_time_s": 0.25, "gpu_batch_trials": 400,
+                                  "planning_time_attribution": "gpu batch time / trials in batch"}
+                trials.append(t)
+            cells.append({"planner": p, "obstacles": obst, "trials": n, "success_rate": k / n,
+                          "ci95": wilson(k, n), "outcomes": {"success": k},
+                          "smoothness": {"n": k, "median": 0.97, "p10": 0.95, "p90": 0.99},
+                          "planning_time_s": {"median": 0.01, "p10": 0.001, "p90": 0.1}})
+    with open(os.path.join(d, "summary.json"), "w") as f:
+        json.dump({"cells": cells, "planner_order": planners}, f)
+    with open(os.path.join(d, "trials.jsonl"), "w") as f:
+        for t in trials:
+            f.write(json.dumps(t) + "\n")
+
+
+def main():
+    script = sys.argv[1]
+    failures = []
+    with tempfile.TemporaryDirectory() as d:
+        make_run(d)
+        out = os.path.join(d, "figs")
+        r = subprocess.run(["/usr/bin/python3", script, d, "--out", out], capture_output=True, text=True)
+        if r.returncode != 0:
+            failures.append(f"plot_results.py exited {r.returncode}: {r.stderr}")
+        for f in ("success_rate.png", "smoothness_vs_time.png", "throughput.png"):
+            why = png_problem(os.path.join(out, f))
+            if why:
+                failures.append(f"{f}: {why}")
+        table = open(os.path.join(out, "summary.md")).read() if os.path.exists(os.path.join(out, "summary.md")) else ""
+        if "median" not in table:
+            failures.append("summary.md does not say median")
+        for bad in (os.path.join(out, "success_rate.png"), "/proc/no/such/dir"):
+            r = subprocess.run(["/usr/bin/python3", script, d, "--out", bad], capture_output=True, text=True)
+            lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+            if r.returncode != 2 or len(lines) != 1 or "Traceback" in r.stderr or "--out" not in r.stderr:
+                failures.append(f"--out {bad}: exit {r.returncode}, stderr {r.stderr!r}")
+    for f in failures:
+        print("FAIL:", f)
+    print("ok" if not failures else f"{len(failures)} failure(s)")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
