@@ -24,6 +24,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plot_results  # noqa: E402  (the same figures, for every planner of the protocol at once)
+
 Z = 1.959964
 BOOT = 2000
 # Verdict bands (our choice, docs/reproduce.md): "about equal" success = within ±10 points;
@@ -352,18 +355,57 @@ def fmt_value(v):
 
 
 def param_table(runs):
+    """Per planner type: the values every planner of that type shares, then what differs."""
     out = []
-    for run in runs:
-        if not run.summary:
-            continue
-        out.append(f"**{run.name}** (map {fmt_value(run.summary.get('map'))}; sim {fmt_value(run.summary.get('sim'))})\n")
-        out.append("| planner | type | resolved parameters |")
-        out.append("|---|---|---|")
-        for name, p in run.planners.items():
-            prm = ", ".join(f"{k}={fmt_value(v)}" for k, v in sorted(p.get("params", {}).items()))
-            out.append(f"| {name} | {p.get('type')} | {prm} |")
+    first = next((r for r in runs if r.summary), None)
+    if first:
+        out.append(f"Map: {fmt_value(first.summary.get('map'))}. Simulation: {fmt_value(first.summary.get('sim'))}.")
         out.append("")
+    by_type = {}
+    for run in runs:
+        if not run.summary or run.role == "renders":
+            continue
+        for name, p in run.planners.items():
+            by_type.setdefault(p.get("type"), []).append((name, p.get("params", {})))
+    for typ, planners in by_type.items():
+        keys = sorted({k for _, prm in planners for k in prm})
+        common = [k for k in keys if all(k in prm and prm[k] == planners[0][1].get(k) for _, prm in planners)]
+        varying = [k for k in keys if k not in common]
+        out.append(f"**{typ}**: " + ", ".join(f"{k} = {fmt_value(planners[0][1][k])}" for k in common) + ".")
+        out.append("")
+        if varying:
+            out.append("| planner | " + " | ".join(varying) + " |")
+            out.append("|---|" + "---|" * len(varying))
+            for name, prm in planners:
+                out.append(f"| {name} | " + " | ".join(fmt_value(prm.get(k, "–")) for k in varying) + " |")
+            out.append("")
     return out
+
+
+def combined_figures(runs, figdir):
+    """success_rate.png, smoothness_vs_time.png (and throughput.png) of every planner of every
+    run (renders excepted) in DIR/figures/all."""
+    cells, order, trials = [], [], []
+    for run in runs:
+        if not run.summary or run.role == "renders":
+            continue
+        cells += run.summary.get("cells", [])
+        order += [p for p in run.summary.get("planner_order", list(run.planners)) if p not in order]
+        trials += run.trials
+    if not cells:
+        return []
+    summary = {"cells": cells, "planner_order": order}
+    out = os.path.join(figdir, "all")
+    os.makedirs(out, exist_ok=True)
+    styles = plot_results.style(order)
+    made = []
+    plot_results.plot_success(summary, order, styles, os.path.join(out, "success_rate.png"))
+    made.append(("figures/all/success_rate.png", "success rate vs obstacles, every planner (Wilson 95 % bars)"))
+    plot_results.plot_smoothness(summary, trials, order, styles, os.path.join(out, "smoothness_vs_time.png"))
+    made.append(("figures/all/smoothness_vs_time.png", "smoothness vs per-trial latency, every planner"))
+    if plot_results.plot_throughput(summary, trials, order, styles, os.path.join(out, "throughput.png")):
+        made.append(("figures/all/throughput.png", "batch throughput of the planners run as device batches"))
+    return made
 
 
 def success_table(runs):
@@ -439,7 +481,7 @@ def main(argv):
             L += [f"- `{r.name}`: {r.skipped}" for r in skipped]
         L += ["", "## Success rate per obstacle count", ""] + success_table(runs)
         L += ["", "## Figures", ""]
-        figs = []
+        figs = combined_figures(runs, figdir)
         for run in runs:
             if run.role == "renders" or not run.summary:
                 continue
@@ -447,7 +489,7 @@ def main(argv):
                            ("smoothness_vs_time.png", "smoothness vs per-trial latency"),
                            ("throughput.png", "batch throughput")):
                 p = os.path.join(figdir, run.name, f)
-                if png_ok(p):
+                if png_ok(p) and len([r for r in runs if r.summary and r.role != "renders"]) > 1:
                     figs.append((f"figures/{run.name}/{f}", f"{run.name}: {cap}"))
         for f, cap in (("eval_rate.png", "evaluation rate vs rays per device, 20 Hz LiDAR line"),
                        ("halton.png", "Halton ray directions")):
@@ -471,7 +513,7 @@ def main(argv):
                      "denser, our success rates at a given obstacle count are for harder worlds (docs/method.md §2.6).")
         else:
             L.append("(no density measurement)")
-        L += ["", "## Parameters (resolved, from each run's summary.json)", ""] + param_table(runs)
+        L += ["", "## Parameters (resolved values, from each run's summary.json)", ""] + param_table(runs)
         text = "\n".join(L) + "\n"
         out = os.path.join(root, "REPORT.md")
         with open(out + ".tmp", "w") as f:
