@@ -27,6 +27,7 @@ import json
 import math
 import os
 import sys
+import textwrap
 
 import matplotlib
 
@@ -249,9 +250,9 @@ def plot_smoothness(summary, trials, planners, styles, path):
         if not any(v is not None for v in pts.values()):
             ax.text(0.5, 0.5, "no successful runs", ha="center", va="center", transform=ax.transAxes)
         missing = [p for p in planners if pts.get(p) is None and p not in batch_only]
-        if missing and len(missing) < len(planners):
-            ax.text(0.99, 0.02, "no success: " + ", ".join(missing), ha="right", va="bottom",
-                    fontsize=6, color="0.4", transform=ax.transAxes, wrap=True)
+        if missing and len(missing) < len(planners):  # named above the panel, never over data
+            ax.set_title(title + "\n" + textwrap.fill("no success: " + ", ".join(missing), 70),
+                         fontsize=7)
     if xs:
         axes[0].set_xlim(min(xs) / 1.6, max(xs) * 1.6)
     if ys:
@@ -262,11 +263,11 @@ def plot_smoothness(summary, trials, planners, styles, path):
         ax.axis("off")
     for ax in axes[:len(panels)]:
         ax.yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%.3f"))
-    fig.supxlabel("per-trial latency [s] (log; the compute of one whole trial)", fontsize=9)
     fig.supylabel("smoothness", fontsize=9)
     fig.suptitle("Smoothness vs per-trial latency of the successful runs: median; bars 10th-90th "
                  f"percentile where n >= {MIN_N_BARS} (hollow marker: fewer runs, no bars)", fontsize=10)
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    fig.supxlabel("per-trial latency [s] (log; the compute of one whole trial)", fontsize=9, y=0.035)
     note = SMOOTHNESS_DEF
     if batch_only:
         note += ("\nnot shown (ran as GPU batches; no per-trial latency in these records, see "

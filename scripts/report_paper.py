@@ -283,8 +283,9 @@ def claims(runs, rng):
             rows.append(("C5", "RMP plans much faster than CHOMP",
                          f"{r_name} ({dev}, field {f_r}) vs {c_name} ({solver} solve, field {f_c}), successful runs",
                          "much faster (we ask ≥ 10×)",
-                         f"medians {np.median(a) * 1e3:.3g} ms vs {np.median(b) * 1e3:.3g} ms: RMP {q:.3g}× faster",
-                         f"[{lo:.3g}, {hi:.3g}]× (bootstrap)",
+                         f"medians {np.median(a) * 1e3:.3g} ms vs {np.median(b) * 1e3:.3g} ms: "
+                         + (f"RMP {q:.3g}× faster" if q >= 1 else f"RMP {1 / q:.3g}× slower"),
+                         f"CHOMP/RMP latency ratio [{lo:.3g}, {hi:.3g}] (bootstrap)",
                          "holds" if lo >= FASTER else ("fails" if hi < FASTER else "inconclusive")))
     if not any(r[0] == "C5" for r in rows):
         rows.append(("C5", "RMP plans much faster than CHOMP", "-", "much faster", missing, "-", "not judged"))
