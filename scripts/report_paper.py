@@ -34,11 +34,6 @@ BOOT = 2000
 EQUAL_PP = 10.0
 SATURATION_PP = 5.0
 FASTER = 10.0
-# Per-trial latency: the first of these trial fields that is present (the runner's latency column
-# where it has one, else the planning time of the trial).
-LATENCY_FIELDS = ("latency_s", "trial_latency_s", "planning_latency_s", "planning_time_s")
-
-
 class UsageError(Exception):
     pass
 
@@ -131,7 +126,9 @@ def pct(x):
 
 
 def latency_field(trials):
-    for f in LATENCY_FIELDS:
+    """The trial field the latencies come from (plot_results.LATENCY_FIELDS: the runner's latency
+    column where it writes one, else planning_time_s), or None."""
+    for f in plot_results.LATENCY_FIELDS:
         if any(f in t for t in trials):
             return f
     return None
@@ -274,8 +271,14 @@ def claims(runs, rng):
             c_name = best_chomp(names)
             ct = [t for t in chomp.of(c_name) if t.get("success")]
             f_c = latency_field(ct)
-            a = [t[f_r] for t in rt if t.get(f_r) is not None] if f_r else []
-            b = [t[f_c] for t in ct if t.get(f_c) is not None] if f_c else []
+            # Batch shares of GPU trials are no latency (plot_results.trial_latency leaves them out).
+            a = [v for v in map(plot_results.trial_latency, rt) if v is not None]
+            b = [v for v in map(plot_results.trial_latency, ct) if v is not None]
+            if rt and ct and (not a or not b):
+                rows.append(("C5", "RMP plans much faster than CHOMP", f"{r_name} vs {c_name} ({solver} solve)",
+                             "much faster", "no per-trial latency in these records (GPU batch shares only; "
+                             "see the throughput figure)", "-", "not judged"))
+                continue
             if not a or not b:
                 continue
             q, lo, hi = boot_ratio(b, a, rng)  # CHOMP / RMP: how many times faster RMP is
@@ -455,7 +458,13 @@ def main(argv):
         L.append(f"Command: `{meta.get('command')}` · build `{meta.get('version')}` · host `{meta.get('host')}` "
                  f"({meta.get('threads')} threads) · trials on: {', '.join(devices) or '–'}"
                  f"{' (' + ', '.join(gpus) + ')' if gpus else ''} · started {meta.get('started')}, finished "
-                 f"{meta.get('finished')} · wall {meta.get('wall_s', 0):.0f} s.")
+                 f"{meta.get('finished')} · wall {meta.get('wall_s', 0):.0f} s (the last invocation).")
+        L.append("")
+        L.append("Runs: " + "; ".join(
+            f"`{rec['name']}` " + (f"{rec.get('trials', '?')} trials on {rec.get('device', '?')}"
+                                   f"{' in %.0f s' % rec['wall_s'] if 'wall_s' in rec else ''}"
+                                   if not rec.get("skipped") else "not run")
+            for rec in meta.get("experiments", [])) + " (`runs/<name>/`: trials.jsonl, summary.json, experiment.json).")
         if mode.get("quick") or mode.get("tiny"):
             L.append("")
             L.append("**This is a `--quick` run** (few seeds and densities): the intervals are wide and most "
