@@ -22,6 +22,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -303,7 +304,7 @@ def plot_eval_rate(root, path):
         if not b:
             continue
         part = b.get(dev) or {}
-        name = (part.get("device") or {}).get("name") if isinstance(part.get("device"), dict) else None
+        name = part.get("device") if isinstance(part.get("device"), str) else ("1 core" if dev == "cpu" else None)
         rows = part.get("single_query") or []  # latency of one query; batch throughput is not a rate here
         for key in sorted({(r.get("voxel_m"), r.get("mode", "")) for r in rows}):
             pts = sorted((r["rays"], r["rate_hz"]) for r in rows
@@ -319,18 +320,22 @@ def plot_eval_rate(root, path):
     ax.text(0.99, 20, "20 Hz (LiDAR scan rate)", color="red", ha="right", va="bottom", fontsize=8,
             transform=ax.get_yaxis_transform())
     ax.set_xscale("log", base=2)
+    ticks = [4 ** k for k in range(2, 10)]  # 4², 8², ... 256², 512²
+    ax.set_xticks(ticks)
+    ax.set_xticklabels([f"{int(math.sqrt(t))}²" for t in ticks])
+    ax.xaxis.set_minor_locator(matplotlib.ticker.NullLocator())
     ax.set_yscale("log")
-    ax.set_xlabel("rays per evaluation")
+    ax.set_xlabel("rays per evaluation (N² Halton directions)")
     ax.set_ylabel("evaluations per second [Hz]")
     ax.grid(alpha=0.3, which="both")
     ax.set_title("Policy evaluation rate vs rays (median; one query = trace, reduce, read back)", fontsize=9)
-    if drawn:
+    fig.tight_layout()
+    if drawn:  # outside the axes, after the layout (savefig's tight box takes it in)
         ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     else:
         ax.text(0.5, 0.5, "no benchmark results", ha="center", va="center", transform=ax.transAxes)
-    fig.tight_layout()
     tmp = path + ".tmp.png"
-    fig.savefig(tmp, dpi=110)
+    fig.savefig(tmp, dpi=110, bbox_inches="tight")
     plt.close(fig)
     os.replace(tmp, path)
     return drawn > 0
