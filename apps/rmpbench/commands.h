@@ -18,5 +18,6 @@ void addBenchCommand(CLI::App& sub, Action& action);     ///< rmpbench bench
 void addRenderCommand(CLI::App& sub, Action& action);    ///< rmpbench render
 void addCompareCommand(CLI::App& sub, Action& action);   ///< rmpbench compare
 void addExportCommand(CLI::App& sub, Action& action);    ///< rmpbench export
+void addReproduceCommand(CLI::App& sub, Action& action);  ///< rmpbench reproduce
 
 }  // namespace rmpbench::cli

@@ -27,6 +27,7 @@ const std::vector<Entry>& entries() {
       {"bench", "measure policy evaluation rates and map build times", addBenchCommand},
       {"compare", "did a run get significantly worse than a baseline?", addCompareCommand},
       {"export", "export a run as OMPL benchmark logs or a CSV table", addExportCommand},
+      {"reproduce", "run the paper's protocol and write REPORT.md", addReproduceCommand},
 #ifdef RMPBENCH_WITH_RENDER
       {"render", "render a world and trajectories to PNG (off-screen)", addRenderCommand},
 #endif
