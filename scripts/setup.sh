@@ -6,7 +6,8 @@ PKGS=(build-essential cmake ninja-build pkg-config clang-format
       libompl-dev libboost-filesystem-dev libboost-serialization-dev libboost-system-dev
       nlohmann-json3-dev libcli11-dev libosmesa6-dev libpng-dev
       libgtest-dev libgmock-dev libbenchmark-dev
-      python3-numpy python3-matplotlib ccache)
+      python3-numpy python3-matplotlib ccache
+      munge slurm-client slurmctld slurmd)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

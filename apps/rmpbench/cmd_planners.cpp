@@ -83,12 +83,15 @@ void addPlannersCommand(CLI::App& sub, Action& action) {
   auto json = std::make_shared<bool>(false);
   auto param = std::make_shared<std::string>();
   auto markdown = std::make_shared<bool>(false);
+  auto sweepable = std::make_shared<bool>(false);
   sub.add_flag("--json", *json, "print the declarations as JSON");
   sub.add_flag("--markdown", *markdown, "print the declarations as Markdown tables (docs)");
   sub.add_option(
       "--param", *param,
       "print one declaration by dotted name (rmp-ray.eta_rep, sim.dt_s, map.voxel_size)");
-  action = [json, param, markdown]() {
+  sub.add_flag("--sweepable", *sweepable,
+               "list every dotted name an experiment's \"sweep\" may set (with --json: as JSON)");
+  action = [json, param, markdown, sweepable]() {
     nlohmann::json all = nlohmann::json::array();
     for (const auto& t : PlannerRegistry::instance().types())
       all.push_back({{"type", t.type}, {"doc", t.doc}, {"params", t.schema.describe()}});
@@ -96,6 +99,37 @@ void addPlannersCommand(CLI::App& sub, Action& action) {
     declareSimParams(sim);
     const ParamSchema map_schema = schemaOf(MapOptions{});
     const nlohmann::json map = map_schema.describe();
+    if (*sweepable) {
+      // A planner's keys use its name in the experiment ("<name>.<param>"), which is its type
+      // unless the experiment names it; listed here under the type.
+      nlohmann::json list = nlohmann::json::array();
+      auto add = [&](const std::string& section, const nlohmann::json& params) {
+        for (const auto& p : params) {
+          nlohmann::json e = {{"name", section + "." + p["name"].get<std::string>()},
+                              {"type", p["type"]},
+                              {"default", p["default"]}};
+          if (p.contains("range")) e["range"] = p["range"];
+          if (p.contains("choices")) e["choices"] = p["choices"];
+          list.push_back(e);
+        }
+      };
+      for (const auto& t : all) add(t["type"].get<std::string>(), t["params"]);
+      add("map", map);
+      add("sim", sim.describe());
+      if (*json) {
+        std::printf("%s\n", list.dump(2).c_str());
+        return 0;
+      }
+      std::printf("# sweep keys (a planner's keys start with its name in the experiment)\n");
+      for (const auto& e : list) {
+        std::string domain = e.value("range", "");
+        if (e.contains("choices"))
+          for (const auto& c : e["choices"]) domain += (domain.empty() ? "" : "|") + show(c);
+        std::printf("%-32s %-7s %s\n", e["name"].get<std::string>().c_str(),
+                    e["type"].get<std::string>().c_str(), domain.c_str());
+      }
+      return 0;
+    }
     if (!param->empty()) {
       std::vector<ParamSection> sections;
       for (const auto& t : PlannerRegistry::instance().types())

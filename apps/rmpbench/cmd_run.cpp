@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "rmpbench/core/error.h"
 #include "rmpbench/experiment/runner.h"
 
 namespace rmpbench::cli {
@@ -26,12 +27,29 @@ void installStopHandlers() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
+/// "K/N" with 1 <= K <= N <= 100000; InputError naming --shard otherwise.
+void parseShard(const std::string& text, int& k, int& n) {
+  const auto slash = text.find('/');
+  auto number = [&](const std::string& s) {
+    if (s.empty() || s.size() > 6 || s.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError("--shard: expected K/N (e.g. 2/4), got '" + text + "'");
+    return std::stoi(s);
+  };
+  if (slash == std::string::npos)
+    throw InputError("--shard: expected K/N (e.g. 2/4), got '" + text + "'");
+  k = number(text.substr(0, slash));
+  n = number(text.substr(slash + 1));
+  if (n < 1 || n > 100000 || k < 1 || k > n)
+    throw InputError("--shard: expected 1 <= K <= N <= 100000, got '" + text + "'");
+}
+
 }  // namespace
 
 void addRunCommand(CLI::App& sub, Action& action) {
   auto file = std::make_shared<std::string>();
   auto opt = std::make_shared<RunOptions>();
   auto quiet = std::make_shared<bool>(false);
+  auto shard = std::make_shared<std::string>();
   sub.add_option("experiment", *file, "experiment JSON file")->required();
   sub.add_option("-o,--out", opt->out_dir, "output directory")->required();
   sub.add_option("--threads", opt->threads, "worker threads (0 = all cores)")
@@ -43,8 +61,11 @@ void addRunCommand(CLI::App& sub, Action& action) {
       ->check(CLI::IsMember({"cpu", "gpu", "auto"}));
   sub.add_option("--limit-trials", opt->limit_trials,
                  "stop after this many new trials (for testing interrupted runs)");
+  sub.add_option("--shard", *shard,
+                 "K/N: run the K-th of N disjoint parts of the trials (rmpbench merge joins them)");
   sub.add_flag("-q,--quiet", *quiet, "no progress line");
-  action = [file, opt, quiet]() {
+  action = [file, opt, quiet, shard]() {
+    if (!shard->empty()) parseShard(*shard, opt->shard, opt->shards);
     const ExperimentConfig cfg = loadExperiment(*file);
     opt->progress = !*quiet;
     opt->stop = &g_stop;

@@ -9,7 +9,9 @@ add_library(rmpb_experiment
   src/run_summary.cpp
   src/runner.cpp
   src/summary.cpp
-  src/stats.cpp)
+  src/stats.cpp
+  src/sweep.cpp
+  src/merge.cpp)
 target_include_directories(rmpb_experiment PUBLIC include)
 target_link_libraries(rmpb_experiment PUBLIC rmpb_planners rmpb_sim rmpb_map rmpb_worlds rmpb_core)
 if(TARGET rmpb_collision)

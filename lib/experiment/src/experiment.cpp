@@ -104,11 +104,12 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
                                  const std::string& base_dir, const PlannerRegistry* registry) {
   ExperimentConfig cfg;
   cfg.document = doc;
+  cfg.base_dir = base_dir;
   cfg.registry = registry != nullptr ? registry : &PlannerRegistry::instance();
   try {
     const JsonIn root(doc, "");
-    root.requireObject(
-        {"format_version", "name", "description", "world", "map", "sim", "planners", "checker"});
+    root.requireObject({"format_version", "name", "description", "world", "map", "sim", "planners",
+                        "checker", "sweep"});
     if (root.has("format_version") && root.at("format_version").integer(0, 1000) != 1)
       root.at("format_version").fail("unsupported (this build reads format_version 1)");
     if (root.has("name")) cfg.name = root.at("name").string();
@@ -149,6 +150,9 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
       pc.params = type->schema.parse(p, {"name", "type"});
       cfg.planners.push_back(std::move(pc));
     }
+    if (root.has("sweep"))
+      expandSweep(root.at("sweep"), root.has("map") ? root.at("map").value() : empty,
+                  root.has("sim") ? root.at("sim").value() : empty, cfg);
   } catch (const InputError& e) {
     throw InputError(source + ": " + e.what());
   }
@@ -173,7 +177,7 @@ World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {
     world = generateWorld(g);
     label = "world " + spec.id;
   }
-  const double rho = cfg.sim.robot_radius_m;
+  const double rho = simFor(cfg, spec).robot_radius_m;
   auto point = [](const Eigen::Vector3d& p) {
     return "(" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
            std::to_string(p.z()) + ")";

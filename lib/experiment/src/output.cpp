@@ -45,7 +45,8 @@ std::string lineList(const std::vector<size_t>& lines) {
 }
 
 /// The stored experiment of OUTDIR, checked against the one to run.
-std::string storedHash(const std::string& out_dir, const nlohmann::json& resolved) {
+std::string storedHash(const std::string& out_dir, const RunOptions& opt,
+                       const nlohmann::json& resolved) {
   const std::string path = out_dir + "/experiment.json";
   if (!std::filesystem::exists(path))
     throw InputError(path + ": missing, so --resume cannot tell which experiment " + out_dir +
@@ -55,6 +56,11 @@ std::string storedHash(const std::string& out_dir, const nlohmann::json& resolve
       !stored.contains("resolved") || !stored.contains("experiment_hash"))
     throw InputError(path + ": not an experiment record of this version (format_version " +
                      std::to_string(kFormatVersion) + "); use --force to start over");
+  const std::string stored_shard = stored.value("shard", std::string("1/1"));
+  const std::string shard = std::to_string(opt.shard) + "/" + std::to_string(opt.shards);
+  if (stored_shard != shard)
+    throw InputError("--resume: " + out_dir + " holds shard " + stored_shard + ", not " + shard +
+                     " (resume each shard into its own directory)");
   const std::string why = resumeIncompatibility(stored["resolved"], resolved);
   if (!why.empty())
     throw InputError("--resume: " + out_dir + " holds a different experiment (" + why +
@@ -76,7 +82,7 @@ OutputPlan planOutput(const ExperimentConfig& cfg, const RunOptions& opt,
   if (!opt.resume)
     throw InputError(plan.trials_path +
                      ": exists (use --resume to continue it or --force to start over)");
-  plan.hash = storedHash(opt.out_dir, resolved);
+  plan.hash = storedHash(opt.out_dir, opt, resolved);
   plan.write_experiment = false;
   const TrialFile file = readTrialFile(plan.trials_path);
   if (!file.bad_lines.empty())
@@ -85,8 +91,7 @@ OutputPlan planOutput(const ExperimentConfig& cfg, const RunOptions& opt,
                          "): dropped, their trials are redone");
   size_t errored = 0, foreign = 0;
   for (const auto& r : file.records) {
-    const std::string key =
-        trialKey(r["planner"].get<std::string>(), r["world"].get<std::string>());
+    const std::string key = recordKey(r);
     if (r.value("experiment_hash", std::string()) != plan.hash) {
       ++foreign;
     } else if (r["outcome"] == "error") {
@@ -110,14 +115,21 @@ void createOutput(const ExperimentConfig& cfg, const RunOptions& opt, const Outp
   std::string text;
   for (const auto& r : plan.kept) text += r.dump() + "\n";
   writeFileAtomic(plan.trials_path, text);
-  if (plan.write_experiment)
-    writeFileAtomic(opt.out_dir + "/experiment.json",
-                    nlohmann::json{{"format_version", kFormatVersion},
-                                   {"experiment_hash", plan.hash},
-                                   {"resolved", resolved},
-                                   {"document", cfg.document}}
-                            .dump(2) +
-                        "\n");
+  if (plan.write_experiment) {
+    nlohmann::json stored = {{"format_version", kFormatVersion},
+                             {"experiment_hash", plan.hash},
+                             {"resolved", resolved},
+                             {"document", cfg.document}};
+    // For `rmpbench merge`, which parses the document again: which shard this directory holds,
+    // and where relative world files are (only when the experiment reads world files).
+    if (opt.shards > 1)
+      stored["shard"] = std::to_string(opt.shard) + "/" + std::to_string(opt.shards);
+    bool files = false;
+    for (const auto& w : cfg.worlds) files = files || !w.file.empty();
+    if (files)
+      stored["base_dir"] = std::filesystem::absolute(cfg.base_dir).lexically_normal().string();
+    writeFileAtomic(opt.out_dir + "/experiment.json", stored.dump(2) + "\n");
+  }
 }
 
 }  // namespace run

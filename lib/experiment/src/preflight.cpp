@@ -54,6 +54,11 @@ void parallelFor(size_t n, int threads, const std::function<void(size_t, int)>& 
 Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt) {
   RMPB_CHECK(cfg.registry != nullptr);
   Preflight pre;
+  if (opt.shards < 1 || opt.shard < 1 || opt.shard > opt.shards)
+    throw InputError("--shard: expected K/N with 1 <= K <= N, got " + std::to_string(opt.shard) +
+                     "/" + std::to_string(opt.shards));
+  pre.shard = opt.shard;
+  pre.shards = opt.shards;
   pre.use_gpu = gpuRequested(opt.device);
   pre.threads = std::max(1, std::min<int>(opt.threads > 0 ? opt.threads : hardwareThreads(),
                                           static_cast<int>(cfg.worlds.size())));
@@ -71,7 +76,8 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt) {
   parallelFor(cfg.worlds.size(), pre.threads, [&](size_t i, int) {
     try {
       pre.worlds[i] = materializeWorld(cfg, cfg.worlds[i]);
-      checkMapFits(pre.worlds[i], cfg.map);  // an absurd voxel size fails here, not per trial
+      checkMapFits(pre.worlds[i],
+                   mapFor(cfg, cfg.worlds[i]));  // an absurd voxel size fails here, not per trial
     } catch (const std::exception& e) {
       errors[i] = e.what();
       is_input[i] = dynamic_cast<const InputError*>(&e) != nullptr;

@@ -45,7 +45,7 @@ nlohmann::json trialRecord(const ExperimentConfig& cfg, const PlannerConfig& pc,
                            const WorldSpec& spec, const TrialWorld& tw, const PlanResult& r,
                            const char* device) {
   const auto& path = r.path_m;
-  const Outcome outcome = judgeTrial(tw, cfg.sim, r);
+  const Outcome outcome = judgeTrial(tw, simFor(cfg, spec), r);
   nlohmann::json j = identity(pc, spec, device);
   j["success"] = outcome == Outcome::Success;
   j["outcome"] = outcomeName(outcome);
@@ -57,7 +57,7 @@ nlohmann::json trialRecord(const ExperimentConfig& cfg, const PlannerConfig& pc,
   j["min_clearance_m"] = finiteOrNull(minClearance(tw.world, path));
   j["planning_time_s"] = r.planning_time_s;
   j["time_per_step_s"] = r.steps > 0 ? r.planning_time_s / r.steps : 0.0;
-  j["sim_time_s"] = r.steps * cfg.sim.dt_s;
+  j["sim_time_s"] = r.steps * simFor(cfg, spec).dt_s;
   j["checker"] = tw.checker->name();
   j["final_goal_distance_m"] = path.empty()
                                    ? nlohmann::json(nullptr)

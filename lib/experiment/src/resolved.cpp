@@ -52,6 +52,7 @@ nlohmann::json resolvedExperiment(const ExperimentConfig& cfg) {
   nlohmann::json worlds = nlohmann::json::array();
   bool generated = false;
   for (const auto& w : cfg.worlds) {
+    if (w.env > 0) continue;  // a sweep's copies of the worlds: the sweep points list them
     if (w.file.empty()) {
       worlds.push_back(w.id);
       generated = true;
@@ -68,11 +69,14 @@ nlohmann::json resolvedExperiment(const ExperimentConfig& cfg) {
                           {"p_csg", g.p_csg}};
   }
   nlohmann::json planners = nlohmann::json::object();  // keyed by name: diffs name the planner
-  for (const auto& p : cfg.planners)
-    planners[p.name] = {{"type", p.type}, {"params", p.params.json()}};
-  return {{"format_version", 1},   {"name", cfg.name},       {"world", world},
-          {"map", cfg.map_values},  // every declared map parameter, by its declared name
-          {"sim", cfg.sim_values}, {"checker", cfg.checker}, {"planners", planners}};
+  for (const auto& p : cfg.planners)  // a sweep's derived configs: the parameters as declared
+    planners[p.name] = {{"type", p.type}, {"params", p.point < 0 ? p.params.json() : p.declared}};
+  nlohmann::json out = {{"format_version", 1},   {"name", cfg.name},       {"world", world},
+                        {"map", cfg.map_values},  // every declared map parameter, by its name
+                        {"sim", cfg.sim_values}, {"checker", cfg.checker}, {"planners", planners}};
+  if (!cfg.sweep.is_null())
+    out["sweep"] = cfg.sweep;  // absent without a sweep: same hash as before
+  return out;
 }
 
 std::string experimentHash(const nlohmann::json& resolved) {

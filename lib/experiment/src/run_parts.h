@@ -23,13 +23,28 @@ constexpr int kFormatVersion = 1;
 
 /// "planner|world": the identity of a trial in trials.jsonl.
 std::string trialKey(const std::string& planner, const std::string& world_id);
-/// The trial seed: independent of planner order, thread and device.
+/// The identity of trial (planner config, world copy): trialKey plus "|" and the compact JSON of
+/// its sweep point when it has one (schedule.cpp).
+std::string trialKeyOf(const ExperimentConfig& cfg, const PlannerConfig& pc, const WorldSpec& spec);
+/// The same identity read back from a trial record.
+std::string recordKey(const nlohmann::json& record);
+/// One trial the experiment (or one shard of it) runs.
+struct PlannedTrial {
+  size_t world = 0, planner = 0;  ///< indices into cfg.worlds, cfg.planners
+  std::string key;                ///< trialKeyOf
+};
+/// Every trial of shard `shard` of `shards` (1-based; 1 of 1 = all), world-major order. A trial
+/// belongs to shard 1 + FNV-1a(key) mod shards: independent of order, threads and device.
+std::vector<PlannedTrial> plannedTrials(const ExperimentConfig& cfg, int shard = 1, int shards = 1);
+/// The trial seed: independent of planner order, thread and device (the same at every sweep
+/// point: common random numbers across the points).
 uint64_t trialSeed(const PlannerConfig& planner, const WorldSpec& world);
 
 /// Everything checked before the first trial (and before the output directory is touched).
 struct Preflight {
   bool use_gpu = false;
   int threads = 1;
+  int shard = 1, shards = 1;              ///< --shard K/N (1/1: every trial)
   std::vector<World> worlds;              ///< every world of the experiment, start and goal checked
   std::vector<const PlannerType*> types;  ///< per planner
   std::vector<std::unique_ptr<BatchPlanner>> batches;  ///< per planner; null = CPU trials
@@ -90,7 +105,8 @@ nlohmann::json trialRecord(const ExperimentConfig& cfg, const PlannerConfig& pc,
 nlohmann::json errorRecord(const PlannerConfig& pc, const WorldSpec& spec, const std::string& what,
                            const char* device);
 
-/// Runs every trial not in `done`, until finished, stopped (opt.stop) or out of opt.limit_trials.
+/// Runs every planned trial (of the shard) not in `done`, until finished, stopped (opt.stop) or out
+/// of opt.limit_trials.
 void runTrials(const ExperimentConfig& cfg, const Preflight& pre, const std::set<std::string>& done,
                const RunOptions& opt, Recorder& recorder);
 

@@ -15,8 +15,8 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   run::createOutput(cfg, opt, plan, pre.resolved);
 
   size_t todo = 0;
-  for (const auto& w : cfg.worlds)
-    for (const auto& p : cfg.planners) todo += plan.done.count(run::trialKey(p.name, w.id)) ? 0 : 1;
+  for (const auto& t : run::plannedTrials(cfg, pre.shard, pre.shards))
+    todo += plan.done.count(t.key) ? 0 : 1;
   // Resume notes (dropped or redone lines) are warnings: printed even with --quiet.
   for (const auto& note : plan.notes) std::fprintf(stderr, "[run] resume: %s\n", note.c_str());
   if (opt.progress) {

@@ -53,17 +53,26 @@ class Scheduler {
       if (stopped()) return;
       std::unique_ptr<TrialWorld> tw;
       try {
-        tw = buildTrialWorld(pre_.worlds[job.world], cfg_);
+        tw = buildTrialWorld(pre_.worlds[job.world], mapFor(cfg_, cfg_.worlds[job.world]),
+                             cfg_.checker);
       } catch (const std::exception& e) {
         build_error[k] = e.what();
       }
       for (size_t pi : job.cpu) {
         if (!claim()) break;
-        recorder_.add(cpuTrial(pi, job.world, tw.get(), build_error[k], thread));
+        recorder_.add(
+            withPoint(cpuTrial(pi, job.world, tw.get(), build_error[k], thread), pi, job.world));
       }
       if (!job.batch.empty()) kept[k] = std::move(tw);
     });
     for (size_t pi = 0; pi < cfg_.planners.size(); ++pi) batchTrials(pi, jobs, kept, build_error);
+  }
+
+  /// Stamps a record with its sweep point (records outside sweeps stay as they were).
+  nlohmann::json withPoint(nlohmann::json record, size_t pi, size_t wi) const {
+    nlohmann::json point = trialPoint(cfg_, cfg_.planners[pi], cfg_.worlds[wi]);
+    if (!point.is_null()) record["point"] = std::move(point);
+    return record;
   }
 
   nlohmann::json cpuTrial(size_t pi, size_t wi, const TrialWorld* tw,
@@ -74,7 +83,7 @@ class Scheduler {
     try {
       auto& planner = instances_[thread][pi];
       if (!planner) planner = pre_.types[pi]->make(pc.params);
-      const PlanResult r = planner->plan(tw->context(cfg_.sim, trialSeed(pc, spec)));
+      const PlanResult r = planner->plan(tw->context(simFor(cfg_, spec), trialSeed(pc, spec)));
       return trialRecord(cfg_, pc, spec, *tw, r, "cpu");
     } catch (const std::exception& e) {
       instances_[thread][pi].reset();  // its scratch state is suspect after a throw
@@ -93,10 +102,12 @@ class Scheduler {
         continue;
       if (!claim()) break;
       if (!worlds[k]) {
-        recorder_.add(errorRecord(pc, cfg_.worlds[jobs[k].world], build_error[k], "gpu"));
+        recorder_.add(withPoint(errorRecord(pc, cfg_.worlds[jobs[k].world], build_error[k], "gpu"),
+                                pi, jobs[k].world));
         continue;
       }
-      ctxs.push_back(worlds[k]->context(cfg_.sim, trialSeed(pc, cfg_.worlds[jobs[k].world])));
+      const WorldSpec& spec = cfg_.worlds[jobs[k].world];
+      ctxs.push_back(worlds[k]->context(simFor(cfg_, spec), trialSeed(pc, spec)));
       owners.push_back(k);
     }
     if (ctxs.empty()) return;
@@ -113,8 +124,10 @@ class Scheduler {
     parallelFor(owners.size(), pre_.threads, [&](size_t i, int) {
       const size_t k = owners[i];
       const WorldSpec& spec = cfg_.worlds[jobs[k].world];
-      recorder_.add(error.empty() ? trialRecord(cfg_, pc, spec, *worlds[k], results[i], "gpu")
-                                  : errorRecord(pc, spec, error, "gpu"));
+      recorder_.add(withPoint(error.empty()
+                                  ? trialRecord(cfg_, pc, spec, *worlds[k], results[i], "gpu")
+                                  : errorRecord(pc, spec, error, "gpu"),
+                              pi, jobs[k].world));
     });
   }
 
@@ -128,17 +141,42 @@ class Scheduler {
 
 }  // namespace
 
+std::string trialKeyOf(const ExperimentConfig& cfg, const PlannerConfig& pc,
+                       const WorldSpec& spec) {
+  const nlohmann::json point = trialPoint(cfg, pc, spec);
+  return trialKey(pc.name, spec.id) + (point.is_null() ? "" : "|" + point.dump());
+}
+
+std::string recordKey(const nlohmann::json& r) {
+  const auto point = r.find("point");
+  return trialKey(r["planner"].get<std::string>(), r["world"].get<std::string>()) +
+         (point == r.end() || point->is_null() ? "" : "|" + point->dump());
+}
+
+std::vector<PlannedTrial> plannedTrials(const ExperimentConfig& cfg, int shard, int shards) {
+  RMPB_CHECK(shards >= 1 && shard >= 1 && shard <= shards);
+  std::vector<PlannedTrial> out;
+  for (size_t w = 0; w < cfg.worlds.size(); ++w)
+    for (size_t pi = 0; pi < cfg.planners.size(); ++pi) {
+      if (!runsOn(cfg, cfg.planners[pi], cfg.worlds[w])) continue;
+      PlannedTrial t{w, pi, trialKeyOf(cfg, cfg.planners[pi], cfg.worlds[w])};
+      if (shards > 1) {
+        uint64_t h = 1469598103934665603ULL;  // FNV-1a 64 of the key
+        for (unsigned char c : t.key) h = (h ^ c) * 1099511628211ULL;
+        if (static_cast<int>(h % static_cast<uint64_t>(shards)) != shard - 1) continue;
+      }
+      out.push_back(std::move(t));
+    }
+  return out;
+}
+
 void runTrials(const ExperimentConfig& cfg, const Preflight& pre, const std::set<std::string>& done,
                const RunOptions& opt, Recorder& recorder) {
   std::vector<WorldJob> jobs;
-  for (size_t w = 0; w < cfg.worlds.size(); ++w) {
-    WorldJob job;
-    job.world = w;
-    for (size_t pi = 0; pi < cfg.planners.size(); ++pi) {
-      if (done.count(trialKey(cfg.planners[pi].name, cfg.worlds[w].id))) continue;
-      (pre.batches[pi] ? job.batch : job.cpu).push_back(pi);
-    }
-    if (!job.cpu.empty() || !job.batch.empty()) jobs.push_back(std::move(job));
+  for (const PlannedTrial& t : plannedTrials(cfg, pre.shard, pre.shards)) {
+    if (done.count(t.key)) continue;
+    if (jobs.empty() || jobs.back().world != t.world) jobs.push_back(WorldJob{t.world, {}, {}});
+    (pre.batches[t.planner] ? jobs.back().batch : jobs.back().cpu).push_back(t.planner);
   }
   Scheduler(cfg, pre, opt, recorder).run(jobs);
 }

@@ -1,7 +1,9 @@
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 #include "rmpbench/experiment/runner.h"
 #include "rmpbench/experiment/stats.h"
@@ -25,9 +27,12 @@ nlohmann::json summarizeTrials(const std::vector<nlohmann::json>& trials) {
     std::vector<double> smooth_ok, time_all, time_ok, length_ok, step_time;
     std::map<std::string, std::vector<double>> timers;  // stats.timers.<name>, seconds
   };
-  std::map<std::pair<std::string, int>, Cell> cells;
+  // Cells per planner x sweep point (null outside sweeps; JSON order: numbers numerically) x
+  // obstacle count.
+  std::map<std::tuple<std::string, nlohmann::json, int>, Cell> cells;
   for (const auto& t : trials) {
-    Cell& c = cells[{t["planner"].get<std::string>(), t["obstacles"].get<int>()}];
+    Cell& c = cells[{t["planner"].get<std::string>(), t.value("point", nlohmann::json()),
+                     t["obstacles"].get<int>()}];
     ++c.n;
     const bool ok = t["success"].get<bool>();
     c.ok += ok ? 1 : 0;
@@ -52,8 +57,8 @@ nlohmann::json summarizeTrials(const std::vector<nlohmann::json>& trials) {
     const auto ci = wilson95(c.ok, c.n);
     nlohmann::json timers = nlohmann::json::object();
     for (const auto& [name, v] : c.timers) timers[name] = quantiles(v);
-    out["cells"].push_back({{"planner", key.first},
-                            {"obstacles", key.second},
+    out["cells"].push_back({{"planner", std::get<0>(key)},
+                            {"obstacles", std::get<2>(key)},
                             {"trials", c.n},
                             {"successes", c.ok},
                             {"success_rate", c.n ? static_cast<double>(c.ok) / c.n : 0.0},
@@ -65,6 +70,7 @@ nlohmann::json summarizeTrials(const std::vector<nlohmann::json>& trials) {
                             {"time_per_step_s", quantiles(c.step_time)},
                             {"path_length_m", quantiles(c.length_ok)},
                             {"timers_s", timers}});
+    if (!std::get<1>(key).is_null()) out["cells"].back()["point"] = std::get<1>(key);
   }
   out["trials"] = trials.size();
   return out;
@@ -83,14 +89,27 @@ std::string formatSummaryTable(const nlohmann::json& summary) {
     const auto ra = rank(a["planner"]), rb = rank(b["planner"]);
     if (ra != rb) return ra < rb;
     if (a["planner"] != b["planner"]) return a["planner"] < b["planner"];
+    const nlohmann::json pa = a.value("point", nlohmann::json()),
+                         pb = b.value("point", nlohmann::json());
+    if (pa != pb) return pa < pb;
     return a["obstacles"] < b["obstacles"];
   });
+  // Sweeps: a last column with the cell's point ("rmp-ray.eta_rep=44 map.voxel_size=0.1").
+  bool points = false;
+  for (const auto& c : cells) points = points || c.contains("point");
+  auto pointText = [](const nlohmann::json& c) {
+    std::string s;
+    if (c.contains("point"))
+      for (const auto& [k, v] : c["point"].items())
+        s += (s.empty() ? "" : " ") + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
+    return s.empty() ? std::string("-") : s;
+  };
   std::ostringstream ss;
   char buf[512];
   std::snprintf(buf, sizeof(buf), "%-22s %5s %6s %8s %15s %-32s %10s %12s\n", "planner", "obst",
                 "trials", "success", "ci95", "outcomes (col/stuck/time/none/err)", "smooth",
                 "time_ms");
-  ss << buf;
+  ss << (points ? std::string(buf).insert(std::strlen(buf) - 1, " point") : std::string(buf));
   for (const auto& c : cells) {
     auto count = [&](const char* k) {
       return c["outcomes"].contains(k) ? c["outcomes"][k].get<int>() : 0;
@@ -106,7 +125,8 @@ std::string formatSummaryTable(const nlohmann::json& summary) {
                   100 * c["ci95"][0].get<double>(), 100 * c["ci95"][1].get<double>(), outcomes,
                   sm.is_null() ? "-" : std::to_string(sm.get<double>()).substr(0, 6).c_str(),
                   tm.is_null() ? "-" : std::to_string(1e3 * tm.get<double>()).substr(0, 8).c_str());
-    ss << buf;
+    ss << (points ? std::string(buf).insert(std::strlen(buf) - 1, " " + pointText(c))
+                  : std::string(buf));
   }
   return ss.str();
 }

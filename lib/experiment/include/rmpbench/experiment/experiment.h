@@ -19,6 +19,10 @@ struct PlannerConfig {
   std::string name;
   std::string type;
   ParamValues params;
+  /// Sweep: the point (index into ExperimentConfig::points) this derived config runs at, with
+  /// `params` = the declared values with the point's overrides; -1 = the planner as declared.
+  int point = -1;
+  nlohmann::json declared;  ///< sweep-derived configs: the declared params (resolved file)
 };
 
 /// One world of an experiment: generated (obstacles, seed) or loaded from a file.
@@ -28,6 +32,24 @@ struct WorldSpec {
   uint64_t seed = 0;      ///< generated: world seed; file: index in the list
   std::string file;       ///< empty for generated worlds
   std::string file_hash;  ///< file: FNV-1a of its bytes (part of the resolved experiment)
+  /// Sweep over map./sim. keys: the map and sim variant (index into ExperimentConfig::envs) this
+  /// copy of the world runs with; -1 = the experiment's own map and sim.
+  int env = -1;
+};
+
+/// One point of a sweep: a value for every swept dotted key (docs/formats.md "sweep").
+struct SweepPoint {
+  nlohmann::json values;  ///< {"rmp-ray.eta_rep": 44, "map.voxel_size": 0.1}
+  int env = -1;           ///< its map/sim variant (ExperimentConfig::envs); -1 if none is swept
+};
+
+/// The map and simulation settings of one assignment of the swept map./sim. keys.
+struct SweepEnv {
+  nlohmann::json values;  ///< the map./sim. keys of the point(s) using it
+  MapOptions map;
+  nlohmann::json map_values;
+  SimSettings sim;
+  nlohmann::json sim_values;
 };
 
 struct ExperimentConfig {
@@ -39,8 +61,14 @@ struct ExperimentConfig {
   SimSettings sim;
   nlohmann::json sim_values;     ///< the sim parameters as declared, for result files
   std::string checker = "auto";  ///< collision judge: auto | analytic | fcl
+  /// Every planner config that runs: the declared planners, each planner named by a sweep key
+  /// expanded into one derived config per sweep point (same name, `point` set).
   std::vector<PlannerConfig> planners;
-  nlohmann::json document;  ///< the experiment file as read
+  nlohmann::json sweep;            ///< resolved sweep (mode, keys, points); null without one
+  std::vector<SweepPoint> points;  ///< sweep points in a fixed order; empty without a sweep
+  std::vector<SweepEnv> envs;      ///< distinct map/sim variants; empty unless map./sim. swept
+  nlohmann::json document;         ///< the experiment file as read
+  std::string base_dir = ".";      ///< relative world files are read from here
   /// The planner types the planners were parsed against (never null after parsing).
   const PlannerRegistry* registry = nullptr;
 };
@@ -52,6 +80,26 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
                                  const std::string& base_dir = ".",
                                  const PlannerRegistry* registry = nullptr);
 ExperimentConfig loadExperiment(const std::string& path, const PlannerRegistry* registry = nullptr);
+
+/// Whether planner config `pc` runs on world `spec` (a derived config runs on the copies of the
+/// worlds with its point's map/sim variant only).
+bool runsOn(const ExperimentConfig& config, const PlannerConfig& pc, const WorldSpec& spec);
+/// The sweep point of that trial ({dotted key: value}), null outside sweeps. A planner that no
+/// sweep key names gets the map/sim keys of its world copy only.
+nlohmann::json trialPoint(const ExperimentConfig& config, const PlannerConfig& pc,
+                          const WorldSpec& spec);
+/// Map options and simulation settings of a world copy (its sweep variant, or the experiment's).
+const MapOptions& mapFor(const ExperimentConfig& config, const WorldSpec& spec);
+const SimSettings& simFor(const ExperimentConfig& config, const WorldSpec& spec);
+/// Every dotted name a sweep may set in this experiment ("<planner name>.<param>", "map.*",
+/// "sim.*"), with its declaration.
+std::vector<ParamSection> sweepSections(const ExperimentConfig& config,
+                                        std::vector<ParamSchema>& storage);
+/// Reads the "sweep" block (docs/formats.md) into config.sweep/points/envs and expands
+/// config.planners and config.worlds; `map_doc`/`sim_doc` are the experiment's blocks as written.
+/// Errors name the sweep key.
+void expandSweep(const JsonIn& sweep, const nlohmann::json& map_doc, const nlohmann::json& sim_doc,
+                 ExperimentConfig& config);
 
 /// The world of a spec (generated deterministically, or loaded); InputError naming the world if
 /// start or goal lies outside the arena or inside an obstacle.

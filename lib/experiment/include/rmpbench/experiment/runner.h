@@ -21,7 +21,9 @@ struct RunOptions {
   bool force = false;          ///< start over in an OUTDIR that holds trials
   std::string device = "cpu";  ///< cpu | gpu | auto
   bool progress = true;        ///< progress line on stderr
-  int limit_trials = -1;       ///< stop after this many new trials (testing interruption); -1 = all
+  int shard = 1;          ///< --shard K/N: run the K-th of N disjoint parts of the trials (1-based)
+  int shards = 1;         ///< N; 1 = every trial
+  int limit_trials = -1;  ///< stop after this many new trials (testing interruption); -1 = all
   /// Set (e.g. by a signal handler) to stop taking new trials; null = never.
   const std::atomic<bool>* stop = nullptr;
 };

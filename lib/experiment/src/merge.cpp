@@ -1,0 +1,176 @@
+// rmpbench merge: shards and resumed runs of one experiment into one run directory. The stored
+// experiment document is parsed again (same hash, or refused), its planned trials are looked up
+// in the inputs' records, and the summary comes from the runner's own runSummary, so a merged
+// summary and an unsharded one are built by the same code from the same records.
+#include "rmpbench/experiment/merge.h"
+
+#include <filesystem>
+#include <map>
+
+#include "rmpbench/core/atomic_file.h"
+#include "rmpbench/core/error.h"
+#include "rmpbench/core/json_check.h"
+#include "run_parts.h"
+
+namespace rmpbench {
+
+namespace {
+
+struct Input {
+  std::string dir;
+  nlohmann::json experiment, summary;
+};
+
+Input readInput(const std::string& dir) {
+  Input in;
+  in.dir = dir;
+  const std::string exp = dir + "/experiment.json", sum = dir + "/summary.json";
+  if (!std::filesystem::is_directory(dir)) throw InputError(dir + ": not a run directory");
+  if (!std::filesystem::exists(exp))
+    throw InputError(exp + ": missing (not an output directory of rmpbench run)");
+  if (!std::filesystem::exists(sum))
+    throw InputError(sum + ": missing (the run did not finish; --resume it first)");
+  in.experiment = readJsonFile(exp);
+  in.summary = readJsonFile(sum);
+  if (!in.experiment.is_object() || !in.experiment.contains("experiment_hash") ||
+      !in.experiment["experiment_hash"].is_string() || !in.experiment.contains("document"))
+    throw InputError(exp + ": not an experiment record of this version");
+  if (!in.summary.is_object() || !in.summary.contains("build") ||
+      !in.summary["build"].is_object() || !in.summary["build"].contains("version"))
+    throw InputError(sum + ": has no build.version");
+  return in;
+}
+
+/// The fields a deterministic rerun reproduces (docs/method.md: same commit and seeds, same
+/// trials): two records of one trial that differ here are not the same trial.
+bool sameTrial(const nlohmann::json& a, const nlohmann::json& b) {
+  for (const char* k : {"outcome", "steps", "success", "path_length_m"})
+    if (a.value(k, nlohmann::json()) != b.value(k, nlohmann::json())) return false;
+  return true;
+}
+
+std::string firstFew(const std::vector<std::string>& v) {
+  std::string s;
+  for (size_t i = 0; i < v.size() && i < 3; ++i) s += (i ? ", " : "") + v[i];
+  return v.size() > 3 ? s + ", ..." : s;
+}
+
+}  // namespace
+
+MergeResult mergeRuns(const MergeOptions& opt) {
+  if (opt.inputs.empty()) throw InputError("merge: no input directories");
+  if (opt.out_dir.empty()) throw InputError("merge: -o/--out is required");
+  std::vector<Input> inputs;
+  const auto out_abs = std::filesystem::weakly_canonical(opt.out_dir);
+  for (const auto& d : opt.inputs) {
+    if (std::filesystem::exists(d) && std::filesystem::weakly_canonical(d) == out_abs)
+      throw InputError(d + ": is the output directory too (merge into a new directory)");
+    inputs.push_back(readInput(d));
+  }
+  const Input& first = inputs.front();
+  const std::string hash = first.experiment["experiment_hash"].get<std::string>();
+  const nlohmann::json version = first.summary["build"]["version"];
+  for (const auto& in : inputs) {
+    if (in.experiment["experiment_hash"] != hash)
+      throw InputError(in.dir + ": holds experiment " +
+                       in.experiment["experiment_hash"].get<std::string>() + ", " + first.dir +
+                       " holds " + hash + " (only shards of one experiment merge)");
+    if (in.summary["build"]["version"] != version)
+      throw InputError(in.dir + ": run by build " + in.summary["build"]["version"].dump() + ", " +
+                       first.dir + " by " + version.dump() +
+                       " (shards of different builds do not merge)");
+  }
+  const std::string out_trials = opt.out_dir + "/trials.jsonl";
+  if (std::filesystem::exists(out_trials) && !opt.force)
+    throw InputError(out_trials + ": exists (use --force to replace it)");
+
+  // The experiment, parsed again from the stored document: it must still resolve to the hash.
+  const std::string base_dir = first.experiment.value("base_dir", std::string("."));
+  const ExperimentConfig cfg =
+      parseExperiment(first.experiment["document"], first.dir + "/experiment.json", base_dir);
+  run::Preflight pre;
+  pre.resolved = resolvedExperiment(cfg);
+  if (experimentHash(pre.resolved) != hash)
+    throw InputError(first.dir + "/experiment.json: its document now resolves to experiment " +
+                     experimentHash(pre.resolved) + ", not " + hash +
+                     " (a world file changed, or another build)");
+  pre.threads = first.summary["build"].value("threads", 1);
+  for (const auto& in : inputs) pre.use_gpu = pre.use_gpu || in.summary["build"]["device"] == "gpu";
+
+  MergeResult result;
+  const std::vector<run::PlannedTrial> planned = run::plannedTrials(cfg);
+  std::map<std::string, size_t> index;  // key -> position in `planned`
+  for (size_t i = 0; i < planned.size(); ++i) index.emplace(planned[i].key, i);
+  std::vector<nlohmann::json> found(planned.size());
+  std::vector<std::string> conflicts;
+  size_t foreign = 0, unplanned = 0;
+  for (const auto& in : inputs) {
+    const TrialFile file = readTrialFile(in.dir + "/trials.jsonl");
+    if (!file.bad_lines.empty())
+      result.notes.push_back(in.dir + "/trials.jsonl: " + std::to_string(file.bad_lines.size()) +
+                             " unreadable line(s) skipped");
+    for (const auto& r : file.records) {
+      if (r.value("experiment_hash", std::string()) != hash) {
+        ++foreign;
+        continue;
+      }
+      const std::string key = run::recordKey(r);
+      const auto it = index.find(key);
+      if (it == index.end()) {
+        ++unplanned;
+        continue;
+      }
+      nlohmann::json& slot = found[it->second];
+      if (slot.is_null()) {
+        slot = r;
+        continue;
+      }
+      ++result.duplicates;
+      if (slot["outcome"] == "error") {
+        slot = r;  // a later try of a trial that errored
+      } else if (r["outcome"] != "error" && !sameTrial(slot, r)) {
+        conflicts.push_back(key);
+      }
+    }
+  }
+  if (!conflicts.empty())
+    throw InputError("merge: " + std::to_string(conflicts.size()) +
+                     " trial(s) differ between inputs (" + firstFew(conflicts) +
+                     "): not runs of one deterministic experiment");
+  if (foreign > 0)
+    result.notes.push_back(std::to_string(foreign) + " line(s) of another experiment skipped");
+  if (unplanned > 0)
+    result.notes.push_back(std::to_string(unplanned) +
+                           " line(s) of trials the experiment no longer has skipped");
+  if (result.duplicates > 0)
+    result.notes.push_back(std::to_string(result.duplicates) +
+                           " duplicate trial(s) (in more than one input) kept once");
+  std::vector<nlohmann::json> records;
+  std::vector<std::string> missing;
+  std::string text;
+  for (size_t i = 0; i < planned.size(); ++i) {
+    if (found[i].is_null()) {
+      missing.push_back(planned[i].key);
+      continue;
+    }
+    text += found[i].dump() + "\n";
+    records.push_back(std::move(found[i]));
+  }
+  result.missing = missing.size();
+  if (!missing.empty())
+    result.notes.push_back(std::to_string(missing.size()) + " of " +
+                           std::to_string(planned.size()) + " trial(s) missing (" +
+                           firstFew(missing) + "): the merged run is incomplete");
+
+  result.summary = run::runSummary(cfg, pre, records, hash, /*interrupted=*/false);
+  result.summary["build"]["version"] = version;  // the shards' build (checked equal above)
+  nlohmann::json stored = first.experiment;
+  stored.erase("shard");
+  makeDirectories(opt.out_dir);
+  writeFileAtomic(opt.out_dir + "/experiment.json", stored.dump(2) + "\n");
+  writeFileAtomic(out_trials, text);
+  writeFileAtomic(opt.out_dir + "/summary.json", result.summary.dump(2) + "\n");
+  return result;
+}
+
+}  // namespace rmpbench

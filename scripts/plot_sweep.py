@@ -1,0 +1,212 @@
+#!/usr/bin/python3
+"""Success rate of a sweep (docs/formats.md "Sweeps") against one swept parameter (a line plot,
+one line per planner, Wilson 95 % intervals as error bars) or two (a heat map per planner, each
+cell annotated with rate and interval).
+
+    plot_sweep.py OUT [--x KEY] [--y KEY] [--fix KEY=VALUE ...] [--by-obstacles] [--out FILE]
+
+OUT is a run (or merged) directory of `rmpbench run`; its trials.jsonl is read. KEY is a swept
+dotted name (`rmp-ray.eta_rep`, `map.voxel_size`) or a parameter name alone (`eta_rep`), which
+matches `<planner>.eta_rep` of every planner, so planners swept on their own keys share an axis.
+Trials are pooled over worlds, obstacle counts (unless --by-obstacles: one line per count) and
+over the swept keys not plotted, unless --fix selects one of their values. A planner without
+the key is drawn as a dashed line at its pooled rate (line plot) or left out (heat map). The
+default KEY is the first swept key. Writes OUT/sweep_<keys>.png unless --out."""
+import argparse, json, math, os, sys
+from collections import defaultdict
+
+Z = 1.959964  # 95 %, as stats.cpp
+
+
+def wilson(k, n):
+    if n == 0:
+        return 0.0, 1.0
+    p = k / n
+    d = 1 + Z * Z / n
+    c = (p + Z * Z / (2 * n)) / d
+    h = Z * math.sqrt(p * (1 - p) / n + Z * Z / (4 * n * n)) / d
+    return max(0.0, c - h), min(1.0, c + h)
+
+
+def die(msg):
+    print(f"plot_sweep.py: error: {msg}", file=sys.stderr)
+    sys.exit(2)
+
+
+def load(out_dir):
+    path = os.path.join(out_dir, "trials.jsonl")
+    if not os.path.isfile(path):
+        die(f"{path}: no such file (expected a run directory of rmpbench run)")
+    trials = []
+    with open(path) as f:
+        for line in f:
+            try:
+                t = json.loads(line)
+            except ValueError:
+                continue
+            if isinstance(t, dict) and "planner" in t and "success" in t:
+                trials.append(t)
+    if not any("point" in t for t in trials):
+        die(f"{path}: no trial has a sweep point (the experiment has no \"sweep\")")
+    order = []
+    try:
+        with open(os.path.join(out_dir, "summary.json")) as f:
+            order = json.load(f).get("planner_order", [])
+    except (OSError, ValueError):
+        pass
+    for t in trials:
+        if t["planner"] not in order:
+            order.append(t["planner"])
+    return trials, order
+
+
+def lookup(point, key, planner):
+    """The value of KEY in a point: the dotted key itself, or <planner>.KEY, or the one key
+    ending in .KEY; None if absent."""
+    if not point:
+        return None
+    if key in point:
+        return point[key]
+    if f"{planner}.{key}" in point:
+        return point[f"{planner}.{key}"]
+    hits = [v for k, v in point.items() if k.endswith("." + key)]
+    return hits[0] if len(hits) == 1 else None
+
+
+def sort_values(vals):
+    nums = [v for v in vals if isinstance(v, (int, float)) and not isinstance(v, bool)]
+    if len(nums) == len(vals):
+        return sorted(vals), True
+    return sorted(vals, key=lambda v: json.dumps(v)), False
+
+
+def label(v):
+    return v if isinstance(v, str) else json.dumps(v)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("out_dir")
+    ap.add_argument("--x", help="swept key on the x axis (default: the first swept key)")
+    ap.add_argument("--y", help="second swept key: a heat map instead of a line plot")
+    ap.add_argument("--fix", action="append", default=[], metavar="KEY=VALUE",
+                    help="keep only trials whose point has this value (JSON) for KEY")
+    ap.add_argument("--by-obstacles", action="store_true", help="one line per obstacle count")
+    ap.add_argument("--out", help="image file to write (.png, .pdf, .svg)")
+    a = ap.parse_args()
+
+    trials, order = load(a.out_dir)
+    keys = sorted({k for t in trials for k in (t.get("point") or {})})
+    x = a.x or keys[0]
+    if not any(lookup(t.get("point"), x, t["planner"]) is not None for t in trials):
+        die(f"--x {x}: not a swept key of this run (swept: {', '.join(keys)})")
+    if a.y and not any(lookup(t.get("point"), a.y, t["planner"]) is not None for t in trials):
+        die(f"--y {a.y}: not a swept key of this run (swept: {', '.join(keys)})")
+    for fx in a.fix:
+        if "=" not in fx:
+            die(f"--fix {fx}: expected KEY=VALUE")
+        k, v = fx.split("=", 1)
+        try:
+            want = json.loads(v)
+        except ValueError:
+            want = v
+        trials = [t for t in trials
+                  if lookup(t.get("point"), k, t["planner"]) in (None, want)]
+    if not trials:
+        die("no trials left after --fix")
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = a.out or os.path.join(a.out_dir, "sweep_" + "_".join(
+        s.replace(".", "-") for s in ([x] + ([a.y] if a.y else []))) + ".png")
+    pooled = [k for k in keys if not (k == x or k.endswith("." + x) or (a.y and (k == a.y or k.endswith("." + a.y))))]
+    note = ("pooled over " + ", ".join(pooled)) if pooled else ""
+
+    if not a.y:
+        groups = defaultdict(lambda: [0, 0])  # (planner, obstacles|None, x) -> [ok, n]
+        flat = defaultdict(lambda: [0, 0])    # planners without the key
+        for t in trials:
+            obs = t["obstacles"] if a.by_obstacles else None
+            xv = lookup(t.get("point"), x, t["planner"])
+            g = flat[(t["planner"], obs)] if xv is None else groups[(t["planner"], obs, json.dumps(xv))]
+            g[0] += 1 if t["success"] else 0
+            g[1] += 1
+        xs, numeric = sort_values([json.loads(s) for s in {k[2] for k in groups}])
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        pos = {json.dumps(v): (v if numeric else i) for i, v in enumerate(xs)}
+        if numeric and min(xs) > 0 and max(xs) / min(xs) >= 20:
+            ax.set_xscale("log")
+        series = sorted({(k[0], k[1]) for k in groups} | set(flat),
+                        key=lambda s: (order.index(s[0]) if s[0] in order else len(order), s[1] or 0))
+        for planner, obs in series:
+            name = planner + (f" ({obs} obstacles)" if obs is not None else "")
+            if (planner, obs) in flat and not any(k[:2] == (planner, obs) for k in groups):
+                ok, n = flat[(planner, obs)]
+                ax.axhline(ok / n, ls="--", lw=1, color="0.5")
+                ax.text(pos[json.dumps(xs[-1])], ok / n, f" {name} (not swept)", va="bottom",
+                        ha="right", fontsize=8, color="0.3")
+                continue
+            pts = sorted(((pos[k[2]], groups[k]) for k in groups if k[:2] == (planner, obs)),
+                         key=lambda p: p[0])
+            px = [p for p, _ in pts]
+            rate = [g[0] / g[1] for _, g in pts]
+            ci = [wilson(g[0], g[1]) for _, g in pts]
+            err = [[r - lo for r, (lo, hi) in zip(rate, ci)], [hi - r for r, (lo, hi) in zip(rate, ci)]]
+            ax.errorbar(px, rate, yerr=err, marker="o", capsize=3, label=name)
+        if not numeric:
+            ax.set_xticks(range(len(xs)), [label(v) for v in xs])
+        ax.set_xlabel(x)
+        ax.set_ylabel("success rate (Wilson 95 %)")
+        ax.set_ylim(-0.02, 1.02)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        ax.set_title(("success rate vs " + x) + (f"\n{note}" if note else ""), fontsize=10)
+    else:
+        cells = defaultdict(lambda: [0, 0])  # (planner, x, y) -> [ok, n]
+        for t in trials:
+            xv = lookup(t.get("point"), x, t["planner"])
+            yv = lookup(t.get("point"), a.y, t["planner"])
+            if xv is None or yv is None:
+                continue
+            c = cells[(t["planner"], json.dumps(xv), json.dumps(yv))]
+            c[0] += 1 if t["success"] else 0
+            c[1] += 1
+        planners = [p for p in order if any(k[0] == p for k in cells)]
+        if not planners:
+            die(f"no planner has both {x} and {a.y} in its points")
+        xs, _ = sort_values([json.loads(s) for s in {k[1] for k in cells}])
+        ys, _ = sort_values([json.loads(s) for s in {k[2] for k in cells}])
+        fig, axes = plt.subplots(1, len(planners), figsize=(1.2 + 0.9 * len(xs) * len(planners) + 1.5, 1.5 + 0.6 * len(ys)),
+                                 squeeze=False)
+        im = None
+        for ax, planner in zip(axes[0], planners):
+            grid = [[float("nan")] * len(xs) for _ in ys]
+            for i, yv in enumerate(ys):
+                for j, xv in enumerate(xs):
+                    c = cells.get((planner, json.dumps(xv), json.dumps(yv)))
+                    if not c:
+                        continue
+                    grid[i][j] = c[0] / c[1]
+                    lo, hi = wilson(*c)
+                    ax.text(j, i, f"{c[0] / c[1]:.2f}\n[{lo:.2f},{hi:.2f}]", ha="center", va="center",
+                            fontsize=7, color="black" if 0.25 < c[0] / c[1] < 0.85 else "white")
+            im = ax.imshow(grid, vmin=0, vmax=1, cmap="viridis", origin="lower", aspect="auto")
+            ax.set_xticks(range(len(xs)), [label(v) for v in xs])
+            ax.set_yticks(range(len(ys)), [label(v) for v in ys])
+            ax.set_xlabel(x)
+            ax.set_ylabel(a.y)
+            ax.set_title(planner, fontsize=10)
+        fig.colorbar(im, ax=list(axes[0]), label="success rate")
+        if note:
+            fig.suptitle(note, fontsize=9)
+    try:
+        fig.savefig(out, dpi=120, bbox_inches="tight")
+    except (OSError, ValueError) as e:
+        die(f"--out {out}: {e}")
+    print(out)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Submits an experiment to Slurm as a job array of N shards (one `rmpbench run --shard K/N` per
+# task) and a merge job that depends on the whole array (afterok), so OUT/merged is the run an
+# unsharded `rmpbench run` would have written (docs/formats.md "Merged runs").
+#
+#   scripts/slurm/submit.sh EXPERIMENT.json OUT N [extra sbatch options, e.g. -p batch -c 4]
+#
+# RMPBENCH names the binary (default: build/apps/rmpbench of this checkout). OUT must be on a
+# file system every node sees. Prints "ARRAY_JOB_ID MERGE_JOB_ID".
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+[ $# -ge 3 ] || { echo "usage: $0 EXPERIMENT.json OUT N [sbatch options]" >&2; exit 2; }
+EXPERIMENT="$(realpath "$1")"; OUT="$(realpath -m "$2")"; N="$3"; shift 3
+[[ "$N" =~ ^[1-9][0-9]*$ ]] || { echo "$0: N must be a positive integer, got '$N'" >&2; exit 2; }
+[ -f "$EXPERIMENT" ] || { echo "$0: $EXPERIMENT: no such file" >&2; exit 2; }
+RMPBENCH="$(realpath "${RMPBENCH:-$here/../../build/apps/rmpbench}")"
+[ -x "$RMPBENCH" ] || { echo "$0: $RMPBENCH: not an executable (set RMPBENCH)" >&2; exit 2; }
+# Fails now (exit 2) rather than in N tasks if the experiment does not parse.
+"$RMPBENCH" run "$EXPERIMENT" --shard "1/$N" -o "$OUT/.check" --limit-trials 0 --quiet >/dev/null
+rm -rf "$OUT/.check"
+mkdir -p "$OUT/logs"
+export RMPBENCH EXPERIMENT OUT SHARDS="$N"
+array=$(sbatch --parsable --export=ALL --array="1-$N" --output="$OUT/logs/shard-%a.log" \
+  --chdir="$OUT" "$@" "$here/run_shard.sbatch")
+array=${array%%;*}
+merge=$(sbatch --parsable --export=ALL --dependency="afterok:$array" --kill-on-invalid-dep=yes \
+  --output="$OUT/logs/merge.log" --chdir="$OUT" "$@" "$here/merge.sbatch")
+merge=${merge%%;*}
+echo "$array $merge"

@@ -1,0 +1,311 @@
+// Sweeps (grid, random, Latin hypercube over planner, map and sim parameters), --shard K/N and
+// merge: every trial carries its point and equals the trial of an experiment written with that
+// point's values; shards are disjoint and complete; a merge of shards summarizes like the
+// unsharded run; bad sweeps and foreign shards are refused naming the key or directory.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "helpers.h"
+#include "rmpbench/core/error.h"
+#include "rmpbench/experiment/merge.h"
+#include "rmpbench/experiment/runner.h"
+
+using namespace rmpbench;
+using namespace rmpbench::test_support;
+
+namespace {
+
+nlohmann::json base() {
+  return nlohmann::json::parse(R"({
+    "name": "sweep",
+    "world": {"generator": "reference", "obstacles": [10], "seeds": {"first": 0, "count": 2}},
+    "map": {"voxel_size": 0.2},
+    "sim": {"max_steps": 300},
+    "planners": [{"name": "rmp-8", "type": "rmp-ray", "rays": 64},
+                 {"name": "esdf", "type": "esdf"}]})");
+}
+
+nlohmann::json gridDoc() {
+  nlohmann::json d = base();
+  d["sweep"] = {{"rmp-8.eta_rep", {44, 88}}, {"map.voxel_size", {0.2, 0.4}}};
+  return d;
+}
+
+RunOptions options(const std::string& dir) {
+  RunOptions o;
+  o.out_dir = dir;
+  o.progress = false;
+  o.threads = 2;
+  return o;
+}
+
+std::string inputError(const nlohmann::json& doc) {
+  try {
+    parseExperiment(doc, "exp.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// A summary without what a rerun measures anew: build host/date/threads, *_s cell timings.
+nlohmann::json comparable(nlohmann::json s) {
+  s["build"] = {{"version", s["build"]["version"]}};
+  for (auto& c : s["cells"]) {
+    std::vector<std::string> drop;
+    for (const auto& [k, v] : c.items())
+      if (k.size() > 2 && k.compare(k.size() - 2, 2, "_s") == 0) drop.push_back(k);
+    for (const auto& k : drop) c.erase(k);
+  }
+  return s;
+}
+
+std::map<std::string, nlohmann::json> byKey(const std::vector<nlohmann::json>& trials) {
+  std::map<std::string, nlohmann::json> out;
+  for (const auto& t : trials) {
+    nlohmann::json d = deterministicPart(t);
+    d.erase("experiment_hash");
+    out[t["planner"].get<std::string>() + "|" + t["world"].get<std::string>() + "|" +
+        t.value("point", nlohmann::json()).dump()] = d;
+  }
+  return out;
+}
+
+}  // namespace
+
+// Kills: a grid missing combinations or repeating one, env keys applied to the wrong trials,
+// unswept planners not rerun on each map variant, and resolved experiments without the sweep.
+TEST(Sweep, GridExpandsIntoDerivedPlannersAndMapVariants) {
+  const ExperimentConfig cfg = parseExperiment(gridDoc(), "exp.json");
+  ASSERT_EQ(cfg.points.size(), 4u);
+  ASSERT_EQ(cfg.envs.size(), 2u);
+  // Keys sorted ("map.voxel_size" < "rmp-8.eta_rep"), the last fastest.
+  EXPECT_EQ(cfg.points[0].values, nlohmann::json({{"map.voxel_size", 0.2}, {"rmp-8.eta_rep", 44}}));
+  EXPECT_EQ(cfg.points[1].values, nlohmann::json({{"map.voxel_size", 0.2}, {"rmp-8.eta_rep", 88}}));
+  EXPECT_EQ(cfg.points[3].values, nlohmann::json({{"map.voxel_size", 0.4}, {"rmp-8.eta_rep", 88}}));
+  EXPECT_EQ(cfg.points[1].env, 0);
+  EXPECT_EQ(cfg.points[2].env, 1);
+  ASSERT_EQ(cfg.planners.size(), 5u);  // 4 derived rmp-8 + esdf
+  EXPECT_EQ(cfg.planners[1].params.getDouble("eta_rep"), 88);
+  EXPECT_EQ(cfg.planners[4].point, -1);
+  ASSERT_EQ(cfg.worlds.size(), 4u);  // 2 worlds x 2 map variants
+  EXPECT_DOUBLE_EQ(mapFor(cfg, cfg.worlds[3]).voxel_size, 0.4);
+  const nlohmann::json r = resolvedExperiment(cfg);
+  ASSERT_TRUE(r.contains("sweep"));
+  EXPECT_EQ(r["sweep"]["points"].size(), 4u);
+  EXPECT_EQ(r["world"]["worlds"].size(), 2u);
+  EXPECT_FALSE(resolvedExperiment(parseExperiment(base(), "exp.json")).contains("sweep"));
+}
+
+// Kills: a sweep that records one point but runs another (each swept trial must equal the trial
+// of the plain experiment written with the point's values), and summaries not keyed by point.
+TEST(Sweep, EveryTrialEqualsThePlainExperimentAtItsPoint) {
+  const std::string dir = tempDir("sweep_grid");
+  const nlohmann::json summary =
+      runExperiment(parseExperiment(gridDoc(), "exp.json"), options(dir));
+  EXPECT_TRUE(summary["complete"].get<bool>());
+  EXPECT_EQ(summary["trials_total"], 12);  // rmp-8: 4 points x 2 worlds; esdf: 2 maps x 2 worlds
+  EXPECT_EQ(summary["cells"].size(), 6u);
+  EXPECT_EQ(summary["planner_order"], nlohmann::json({"rmp-8", "esdf"}));
+  const auto swept = readTrials(dir + "/trials.jsonl");
+  for (const auto& t : swept) ASSERT_TRUE(t.contains("point")) << t.dump();
+
+  nlohmann::json plain = base();
+  plain["map"]["voxel_size"] = 0.4;
+  plain["planners"][0]["eta_rep"] = 88;
+  const std::string dir2 = tempDir("sweep_plain");
+  runExperiment(parseExperiment(plain, "exp.json"), options(dir2));
+  const auto one = byKey(readTrials(dir2 + "/trials.jsonl"));
+  const auto all = byKey(swept);
+  const std::string rmp_point = R"({"map.voxel_size":0.4,"rmp-8.eta_rep":88})";
+  const std::string esdf_point = R"({"map.voxel_size":0.4})";
+  for (const char* w : {"o10-s0", "o10-s1"}) {
+    auto a = all.at(std::string("rmp-8|") + w + "|" + rmp_point);
+    auto e = all.at(std::string("esdf|") + w + "|" + esdf_point);
+    a.erase("point");
+    e.erase("point");
+    EXPECT_EQ(a, one.at(std::string("rmp-8|") + w + "|null"));
+    EXPECT_EQ(e, one.at(std::string("esdf|") + w + "|null"));
+  }
+  const std::string table = formatSummaryTable(summary);
+  EXPECT_NE(table.find("map.voxel_size=0.4 rmp-8.eta_rep=88"), std::string::npos) << table;
+}
+
+// Kills: samples that depend on anything but the seed, values outside the ranges, a Latin
+// hypercube that is not one value per stratum, log-uniform sampling done linearly.
+TEST(Sweep, SamplesAreSeededStratifiedAndInRange) {
+  auto sampled = [](const std::string& mode, int seed) {
+    nlohmann::json d = base();
+    d["sweep"] = {{"sample", mode},
+                  {"count", 10},
+                  {"seed", seed},
+                  {"params",
+                   {{"rmp-8.eta_rep", {{"min", 1}, {"max", 1000}, {"log", true}}},
+                    {"sim.goal_tolerance_m", {{"min", 0.1}, {"max", 0.5}}},
+                    {"rmp-8.preset", {{"values", {"paper", "reference"}}}}}}};
+    return parseExperiment(d, "exp.json");
+  };
+  const ExperimentConfig a = sampled("latin_hypercube", 3), b = sampled("latin_hypercube", 3);
+  const ExperimentConfig c = sampled("latin_hypercube", 4), r = sampled("random", 3);
+  ASSERT_EQ(a.points.size(), 10u);
+  EXPECT_EQ(resolvedExperiment(a), resolvedExperiment(b));
+  EXPECT_NE(resolvedExperiment(a)["sweep"]["points"], resolvedExperiment(c)["sweep"]["points"]);
+  std::set<int> strata_log, strata_lin;
+  int presets_paper = 0;
+  for (const auto& p : a.points) {
+    const double eta = p.values["rmp-8.eta_rep"].get<double>();
+    const double tol = p.values["sim.goal_tolerance_m"].get<double>();
+    ASSERT_GE(eta, 1);
+    ASSERT_LE(eta, 1000);
+    ASSERT_GE(tol, 0.1);
+    ASSERT_LE(tol, 0.5);
+    strata_log.insert(static_cast<int>(std::log10(std::max(eta, 1.0)) / 3.0 * 10.0 - 1e-9));
+    strata_lin.insert(static_cast<int>((tol - 0.1) / 0.4 * 10.0));
+    presets_paper += p.values["rmp-8.preset"] == "paper" ? 1 : 0;
+  }
+  EXPECT_GE(strata_log.size(), 9u);  // integer rounding may merge the lowest strata (1, 2 -> 1)
+  EXPECT_EQ(strata_lin.size(), 10u);
+  EXPECT_EQ(presets_paper, 5);  // a list of 2 values over 10 strata: 5 each
+  EXPECT_EQ(r.points.size(), 10u);
+  EXPECT_EQ(a.envs.size(), 10u);  // every point has its own goal tolerance
+}
+
+// Kills: bad sweeps that are ignored or fail with a message not naming the key.
+TEST(Sweep, BadSweepsAreOneInputErrorNamingTheKey) {
+  struct Case {
+    nlohmann::json sweep;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {{{"rmp-9.eta_rep", {1, 2}}}, "sweep.rmp-9.eta_rep: unknown sweep key"},
+      {{{"rmp-8.eta_rpe", {1, 2}}}, "sweep.rmp-8.eta_rpe: unknown sweep key"},
+      {{{"map.voxel_size", nlohmann::json::array()}}, "sweep.map.voxel_size: empty list"},
+      {{{"map.voxel_size", {0.2, -1}}}, "sweep.map.voxel_size: must be in"},
+      {{{"rmp-8.rays", {64, 64}}}, "sweep.rmp-8.rays[1]: duplicate value 64"},
+      {{{"sim.max_steps", 5}}, "sweep.sim.max_steps: expected a list"},
+      {{{"sample", "sobol"},
+        {"count", 3},
+        {"params", {{"sim.dt_s", {{"min", 0.01}, {"max", 0.02}}}}}},
+       "sweep.sample: expected random|latin_hypercube"},
+      {{{"sample", "random"},
+        {"count", 3},
+        {"params", {{"rmp-8.eta_rep", {{"min", 0}, {"max", 9}, {"log", true}}}}}},
+       "sweep.params.rmp-8.eta_rep.min: a log-uniform range needs min > 0"},
+      {{{"sample", "random"},
+        {"count", 3},
+        {"params", {{"map.voxel_size", {{"min", 0.1}, {"max", 1e9}}}}}},
+       "sweep.map.voxel_size: must be in"},
+      {nlohmann::json::object(), "sweep: expected an object"},
+  };
+  for (const auto& c : cases) {
+    nlohmann::json d = base();
+    d["sweep"] = c.sweep;
+    const std::string e = inputError(d);
+    EXPECT_NE(e.find(c.expected), std::string::npos) << c.sweep.dump() << " -> " << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  }
+}
+
+// Kills: shards that overlap or miss trials, a merge that summarizes differently from the
+// unsharded run, and merges that accept duplicates silently or miss a missing shard.
+TEST(Shard, ShardsAreDisjointCompleteAndMergeLikeTheUnshardedRun) {
+  const std::string root = tempDir("shard");
+  const nlohmann::json doc = gridDoc();
+  const nlohmann::json whole =
+      runExperiment(parseExperiment(doc, "exp.json"), options(root + "/whole"));
+  std::set<std::string> seen;
+  size_t total = 0;
+  std::vector<std::string> dirs;
+  for (int k = 1; k <= 3; ++k) {
+    RunOptions o = options(root + "/shard-" + std::to_string(k));
+    o.shard = k;
+    o.shards = 3;
+    const nlohmann::json s = runExperiment(parseExperiment(doc, "exp.json"), o);
+    EXPECT_TRUE(s["complete"].get<bool>());
+    EXPECT_EQ(s["shard"], std::to_string(k) + "/3");
+    total += s["trials_total"].get<size_t>();
+    for (const auto& [key, t] : byKey(readTrials(o.out_dir + "/trials.jsonl")))
+      EXPECT_TRUE(seen.insert(key).second) << key << " in two shards";
+    dirs.push_back(o.out_dir);
+  }
+  EXPECT_EQ(total, 12u);
+  EXPECT_EQ(seen.size(), 12u);
+
+  MergeOptions m;
+  m.inputs = dirs;
+  m.out_dir = root + "/merged";
+  const MergeResult r = mergeRuns(m);
+  EXPECT_EQ(r.missing, 0u);
+  EXPECT_EQ(r.duplicates, 0u);
+  EXPECT_EQ(comparable(r.summary).dump(2), comparable(whole).dump(2));
+  std::ifstream in(m.out_dir + "/summary.json");
+  EXPECT_EQ(comparable(nlohmann::json::parse(in)), comparable(whole));
+  EXPECT_EQ(byKey(readTrials(m.out_dir + "/trials.jsonl")),
+            byKey(readTrials(root + "/whole/trials.jsonl")));
+
+  // A shard twice and one missing: counted, incomplete.
+  m.inputs = {dirs[0], dirs[0], dirs[1]};
+  m.out_dir = root + "/merged2";
+  const MergeResult r2 = mergeRuns(m);
+  EXPECT_GT(r2.duplicates, 0u);
+  EXPECT_GT(r2.missing, 0u);
+  EXPECT_FALSE(r2.summary["complete"].get<bool>());
+  // Exists already: refused without --force.
+  EXPECT_THROW(mergeRuns(m), InputError);
+  m.force = true;
+  EXPECT_NO_THROW(mergeRuns(m));
+
+  // A shard of another experiment: refused, naming it.
+  nlohmann::json other = doc;
+  other["sim"]["max_steps"] = 299;
+  RunOptions o = options(root + "/other");
+  o.shard = 1;
+  o.shards = 3;
+  runExperiment(parseExperiment(other, "exp.json"), o);
+  m.inputs = {dirs[0], root + "/other"};
+  m.out_dir = root + "/merged3";
+  try {
+    mergeRuns(m);
+    ADD_FAILURE() << "merged shards of two experiments";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(root + "/other: holds experiment"), std::string::npos)
+        << e.what();
+  }
+  // Another build: refused.
+  const std::string fake = root + "/fake";
+  std::filesystem::copy(dirs[1], fake);
+  std::ifstream sin(fake + "/summary.json");
+  nlohmann::json s = nlohmann::json::parse(sin);
+  s["build"]["version"] = "0.0.0-other";
+  std::ofstream(fake + "/summary.json") << s.dump();
+  m.inputs = {dirs[0], fake};
+  EXPECT_THROW(mergeRuns(m), InputError);
+  // Resuming a shard directory as another shard: refused.
+  RunOptions wrong = options(dirs[0]);
+  wrong.resume = true;
+  wrong.shard = 2;
+  wrong.shards = 3;
+  EXPECT_THROW(runExperiment(parseExperiment(doc, "exp.json"), wrong), InputError);
+}
+
+// Kills: a shard assignment that depends on the planner list order or on the thread count.
+TEST(Shard, AssignmentIsAFunctionOfTheTrialKeyAlone) {
+  const std::string root = tempDir("shard_order");
+  nlohmann::json doc = base();
+  nlohmann::json reversed = base();
+  std::swap(reversed["planners"][0], reversed["planners"][1]);
+  RunOptions a = options(root + "/a"), b = options(root + "/b");
+  a.shard = b.shard = 2;
+  a.shards = b.shards = 2;
+  b.threads = 1;
+  runExperiment(parseExperiment(doc, "exp.json"), a);
+  runExperiment(parseExperiment(reversed, "exp.json"), b);
+  std::set<std::string> ka, kb;
+  for (const auto& [k, t] : byKey(readTrials(a.out_dir + "/trials.jsonl"))) ka.insert(k);
+  for (const auto& [k, t] : byKey(readTrials(b.out_dir + "/trials.jsonl"))) kb.insert(k);
+  EXPECT_EQ(ka, kb);
+}

@@ -1,0 +1,9 @@
+# The scheduler path end to end: a throw-away single-node Slurm runs a small sweep as 4 shards
+# and the dependent merge job; the merged run must equal the unsharded one (scripts/slurm/
+# selftest.sh). Skipped (exit 77, one line why) only where the daemons cannot start here.
+if(TARGET rmpbench)
+  add_test(NAME slurm_selftest
+    COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/slurm/selftest.sh $<TARGET_FILE:rmpbench>
+            ${PROJECT_SOURCE_DIR}/experiments/sweep_small.json)
+  set_tests_properties(slurm_selftest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
+endif()
