@@ -19,7 +19,7 @@ PY=/usr/bin/python3
 skip() { echo "SKIP: slurm selftest: $*"; exit 77; }
 fail() { echo "FAIL: slurm selftest: $*" >&2; exit 1; }
 
-for b in munged slurmctld slurmd sbatch squeue sacct scontrol; do
+for b in munged slurmctld slurmd sbatch squeue sinfo scontrol; do
   command -v "$b" >/dev/null 2>&1 || [ -x "/usr/sbin/$b" ] ||
     skip "'$b' is not installed (bash scripts/setup.sh installs munge, slurmctld, slurmd, slurm-client)"
 done

@@ -95,7 +95,6 @@ MergeResult mergeRuns(const MergeOptions& opt) {
                      experimentHash(pre.resolved) + ", not " + hash +
                      " (a world file changed, or another build)");
   pre.threads = first.summary["build"].value("threads", 1);
-  for (const auto& in : inputs) pre.use_gpu = pre.use_gpu || in.summary["build"]["device"] == "gpu";
 
   MergeResult result;
   const std::vector<run::PlannedTrial> planned = run::plannedTrials(cfg);
@@ -163,7 +162,11 @@ MergeResult mergeRuns(const MergeOptions& opt) {
                            firstFew(missing) + "): the merged run is incomplete");
 
   result.summary = run::runSummary(cfg, pre, records, hash, /*interrupted=*/false);
-  result.summary["build"]["version"] = version;  // the shards' build (checked equal above)
+  // The shards' build (version checked equal above), device and GPU, not the merging machine's.
+  nlohmann::json& build = result.summary["build"];
+  build["version"] = version;
+  build["device"] = first.summary["build"].value("device", std::string("cpu"));
+  if (first.summary["build"].contains("gpu")) build["gpu"] = first.summary["build"]["gpu"];
   nlohmann::json stored = first.experiment;
   stored.erase("shard");
   makeDirectories(opt.out_dir);

@@ -65,7 +65,13 @@ class Scheduler {
       }
       if (!job.batch.empty()) kept[k] = std::move(tw);
     });
-    for (size_t pi = 0; pi < cfg_.planners.size(); ++pi) batchTrials(pi, jobs, kept, build_error);
+    // One batch per planner and sim variant of a sweep (a batch runs under one SimSettings).
+    std::vector<int> envs;
+    for (const auto& j : jobs)
+      if (std::find(envs.begin(), envs.end(), cfg_.worlds[j.world].env) == envs.end())
+        envs.push_back(cfg_.worlds[j.world].env);
+    for (size_t pi = 0; pi < cfg_.planners.size(); ++pi)
+      for (int env : envs) batchTrials(pi, env, jobs, kept, build_error);
   }
 
   /// Stamps a record with its sweep point (records outside sweeps stay as they were).
@@ -91,14 +97,15 @@ class Scheduler {
     }
   }
 
-  void batchTrials(size_t pi, const std::vector<WorldJob>& jobs,
+  void batchTrials(size_t pi, int env, const std::vector<WorldJob>& jobs,
                    const std::vector<std::unique_ptr<TrialWorld>>& worlds,
                    const std::vector<std::string>& build_error) {
     const PlannerConfig& pc = cfg_.planners[pi];
     std::vector<PlanningContext> ctxs;
     std::vector<size_t> owners;  // job index of each context
     for (size_t k = 0; k < jobs.size(); ++k) {
-      if (std::find(jobs[k].batch.begin(), jobs[k].batch.end(), pi) == jobs[k].batch.end())
+      if (cfg_.worlds[jobs[k].world].env != env ||
+          std::find(jobs[k].batch.begin(), jobs[k].batch.end(), pi) == jobs[k].batch.end())
         continue;
       if (!claim()) break;
       if (!worlds[k]) {
