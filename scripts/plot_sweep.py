@@ -191,7 +191,7 @@ def main():
                     grid[i][j] = c[0] / c[1]
                     lo, hi = wilson(*c)
                     ax.text(j, i, f"{c[0] / c[1]:.2f}\n[{lo:.2f},{hi:.2f}]", ha="center", va="center",
-                            fontsize=7, color="black" if 0.25 < c[0] / c[1] < 0.85 else "white")
+                            fontsize=7, color="black" if c[0] / c[1] > 0.5 else "white")
             im = ax.imshow(grid, vmin=0, vmax=1, cmap="viridis", origin="lower", aspect="auto")
             ax.set_xticks(range(len(xs)), [label(v) for v in xs])
             ax.set_yticks(range(len(ys)), [label(v) for v in ys])

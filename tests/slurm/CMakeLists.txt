@@ -7,3 +7,9 @@ if(TARGET rmpbench)
             ${PROJECT_SOURCE_DIR}/experiments/sweep_small.json)
   set_tests_properties(slurm_selftest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
+# The same without Slurm (runs everywhere): shards, merge, refusals, plot_sweep.py.
+if(TARGET rmpbench)
+  add_test(NAME shard_merge_cli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shard_merge_cli.sh $<TARGET_FILE:rmpbench>
+            ${PROJECT_SOURCE_DIR}/experiments/sweep_small.json)
+endif()
