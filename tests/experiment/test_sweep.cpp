@@ -93,7 +93,7 @@ TEST(Sweep, GridExpandsIntoDerivedPlannersAndMapVariants) {
   EXPECT_EQ(cfg.planners[1].params.getDouble("eta_rep"), 88);
   EXPECT_EQ(cfg.planners[4].point, -1);
   ASSERT_EQ(cfg.worlds.size(), 4u);  // 2 worlds x 2 map variants
-  EXPECT_DOUBLE_EQ(mapFor(cfg, cfg.worlds[3]).voxel_size, 0.4);
+  EXPECT_DOUBLE_EQ(mapFor(cfg, cfg.worlds[3]).voxel_size_m, 0.4);
   const nlohmann::json r = resolvedExperiment(cfg);
   ASSERT_TRUE(r.contains("sweep"));
   EXPECT_EQ(r["sweep"]["points"].size(), 4u);
@@ -197,8 +197,8 @@ TEST(Sweep, BadSweepsAreOneInputErrorNamingTheKey) {
        "sweep.params.rmp-8.eta_rep.min: a log-uniform range needs min > 0"},
       {{{"sample", "random"},
         {"count", 3},
-        {"params", {{"map.voxel_size", {{"min", 0.1}, {"max", 1e9}}}}}},
-       "sweep.map.voxel_size: must be in"},
+        {"params", {{"sim.goal_tolerance_m", {{"min", 0.1}, {"max", 1e9}}}}}},
+       "sweep.sim.goal_tolerance_m: must be in"},
       {nlohmann::json::object(), "sweep: expected an object"},
   };
   for (const auto& c : cases) {
