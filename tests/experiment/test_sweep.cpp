@@ -309,3 +309,26 @@ TEST(Shard, AssignmentIsAFunctionOfTheTrialKeyAlone) {
   for (const auto& [k, t] : byKey(readTrials(b.out_dir + "/trials.jsonl"))) kb.insert(k);
   EXPECT_EQ(ka, kb);
 }
+
+// Kills: a resume that loses the point of kept trials (reruns them, or counts them twice), and
+// one that continues an edited sweep.
+TEST(Sweep, ResumeContinuesTheSameSweepOnlyAndNamesAnEditedOne) {
+  const std::string dir = tempDir("sweep_resume");
+  RunOptions o = options(dir);
+  o.limit_trials = 5;
+  runExperiment(parseExperiment(gridDoc(), "exp.json"), o);
+  RunOptions r = options(dir);
+  r.resume = true;
+  const nlohmann::json s = runExperiment(parseExperiment(gridDoc(), "exp.json"), r);
+  EXPECT_TRUE(s["complete"].get<bool>());
+  EXPECT_EQ(s["trials_saved"], 12);
+  EXPECT_EQ(readTrials(dir + "/trials.jsonl").size(), 12u);  // 5 kept + 7 run, none twice
+  nlohmann::json edited = gridDoc();
+  edited["sweep"]["rmp-8.eta_rep"] = {44, 99};
+  try {
+    runExperiment(parseExperiment(edited, "exp.json"), r);
+    ADD_FAILURE() << "resumed an edited sweep";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("sweep."), std::string::npos) << e.what();
+  }
+}
