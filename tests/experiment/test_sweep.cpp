@@ -101,6 +101,23 @@ TEST(Sweep, GridExpandsIntoDerivedPlannersAndMapVariants) {
   EXPECT_FALSE(resolvedExperiment(parseExperiment(base(), "exp.json")).contains("sweep"));
 }
 
+// Kills: another planner's keys multiplying a planner's trials (a grid over two planners' gains
+// runs each planner once per value of its own gain).
+TEST(Sweep, APlannerRunsOncePerValueOfItsOwnKeys) {
+  nlohmann::json d = base();
+  d["sweep"] = {{"rmp-8.eta_rep", {44, 88}}, {"esdf.eta_rep", {10, 20, 40}}};
+  const ExperimentConfig cfg = parseExperiment(d, "exp.json");
+  EXPECT_EQ(cfg.points.size(), 6u);
+  ASSERT_EQ(cfg.planners.size(), 5u);  // rmp-8 x 2, esdf x 3
+  EXPECT_EQ(cfg.planners[1].point_values, nlohmann::json({{"rmp-8.eta_rep", 88}}));
+  EXPECT_EQ(cfg.planners[4].point_values, nlohmann::json({{"esdf.eta_rep", 40}}));
+  EXPECT_EQ(cfg.planners[4].params.getDouble("eta_rep"), 40);
+  EXPECT_EQ(cfg.worlds.size(), 2u);  // no map/sim key: the worlds once
+  const nlohmann::json s = runExperiment(cfg, options(tempDir("sweep_two")));
+  EXPECT_EQ(s["trials_total"], 10);
+  EXPECT_EQ(s["cells"].size(), 5u);
+}
+
 // Kills: a sweep that records one point but runs another (each swept trial must equal the trial
 // of the plain experiment written with the point's values), and summaries not keyed by point.
 TEST(Sweep, EveryTrialEqualsThePlainExperimentAtItsPoint) {

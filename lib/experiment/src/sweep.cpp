@@ -262,13 +262,20 @@ void expandSweep(const JsonIn& sweep, const nlohmann::json& map_doc, const nlohm
       planners.push_back(base);
       continue;
     }
+    // One config per distinct value of (its own keys, map/sim keys): another planner's keys
+    // do not multiply its trials.
+    std::set<std::string> seen;
     for (size_t i = 0; i < cfg.points.size(); ++i) {
-      nlohmann::json overrides = nlohmann::json::object();
-      for (const auto& k : keys)
+      nlohmann::json overrides = nlohmann::json::object(), own = nlohmann::json::object();
+      for (const auto& k : keys) {
         if (k.section == base.name) overrides[k.param] = cfg.points[i].values[k.dotted];
+        if (k.section == base.name || k.env) own[k.dotted] = cfg.points[i].values[k.dotted];
+      }
+      if (!seen.insert(own.dump()).second) continue;
       PlannerConfig pc = base;
       pc.params = applyPlanner(base.name, overrides);
       pc.point = static_cast<int>(i);
+      pc.point_values = std::move(own);
       pc.declared = base.params.json();
       planners.push_back(std::move(pc));
     }
@@ -297,7 +304,7 @@ bool runsOn(const ExperimentConfig& cfg, const PlannerConfig& pc, const WorldSpe
 
 nlohmann::json trialPoint(const ExperimentConfig& cfg, const PlannerConfig& pc,
                           const WorldSpec& spec) {
-  if (pc.point >= 0) return cfg.points[static_cast<size_t>(pc.point)].values;
+  if (pc.point >= 0) return pc.point_values;
   if (spec.env >= 0) return cfg.envs[static_cast<size_t>(spec.env)].values;
   return nullptr;
 }

@@ -19,9 +19,12 @@ struct PlannerConfig {
   std::string name;
   std::string type;
   ParamValues params;
-  /// Sweep: the point (index into ExperimentConfig::points) this derived config runs at, with
-  /// `params` = the declared values with the point's overrides; -1 = the planner as declared.
+  /// Sweep: a derived config runs at `point_values` (the point's values of this planner's keys
+  /// and of the map/sim keys; points that agree on them share one config), with `params` = the
+  /// declared values with those overrides; `point` = the first sweep point (index into
+  /// ExperimentConfig::points) it stands for, -1 = the planner as declared.
   int point = -1;
+  nlohmann::json point_values;
   nlohmann::json declared;  ///< sweep-derived configs: the declared params (resolved file)
 };
 
