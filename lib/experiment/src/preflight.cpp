@@ -76,8 +76,8 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt) {
   parallelFor(cfg.worlds.size(), pre.threads, [&](size_t i, int) {
     try {
       pre.worlds[i] = materializeWorld(cfg, cfg.worlds[i]);
-      checkMapFits(pre.worlds[i],
-                   mapFor(cfg, cfg.worlds[i]));  // an absurd voxel size fails here, not per trial
+      // An absurd voxel size (of the world's sweep variant) fails here, not per trial.
+      checkMapFits(pre.worlds[i], mapFor(cfg, cfg.worlds[i]));
     } catch (const std::exception& e) {
       errors[i] = e.what();
       is_input[i] = dynamic_cast<const InputError*>(&e) != nullptr;
