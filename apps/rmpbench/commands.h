@@ -19,5 +19,6 @@ void addRenderCommand(CLI::App& sub, Action& action);    ///< rmpbench render
 void addCompareCommand(CLI::App& sub, Action& action);   ///< rmpbench compare
 void addExportCommand(CLI::App& sub, Action& action);    ///< rmpbench export
 void addReproduceCommand(CLI::App& sub, Action& action);  ///< rmpbench reproduce
+void addMergeCommand(CLI::App& sub, Action& action);     ///< rmpbench merge
 
 }  // namespace rmpbench::cli

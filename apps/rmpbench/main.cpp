@@ -28,6 +28,7 @@ const std::vector<Entry>& entries() {
       {"compare", "did a run get significantly worse than a baseline?", addCompareCommand},
       {"export", "export a run as OMPL benchmark logs or a CSV table", addExportCommand},
       {"reproduce", "run the paper's protocol and write REPORT.md", addReproduceCommand},
+      {"merge", "combine shards / resumed runs of one experiment into one run", addMergeCommand},
 #ifdef RMPBENCH_WITH_RENDER
       {"render", "render a world and trajectories to PNG (off-screen)", addRenderCommand},
 #endif

@@ -10,7 +10,9 @@ add_library(rmpb_experiment
   src/runner.cpp
   src/summary.cpp
   src/stats.cpp
-  src/path_store.cpp)
+  src/path_store.cpp
+  src/sweep.cpp
+  src/merge.cpp)
 target_include_directories(rmpb_experiment PUBLIC include)
 find_package(ZLIB REQUIRED)  # stored paths (path_store.cpp)
 target_link_libraries(rmpb_experiment PRIVATE ZLIB::ZLIB)
