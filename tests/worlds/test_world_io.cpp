@@ -111,12 +111,13 @@ TEST(WorldIo, FormatVersionIsWrittenAndOptionalOnInput) {
 
 TEST(WorldIoErrors, OtherFormatVersions) {
   // Mutants: a reader that ignores the key, or accepts any number / the float 1.0.
-  for (const json& v : {json(2), json(0), json(-1), json(1.0), json(1.5), json("1"), json(nullptr),
-                        json::array({1})}) {
+  // Version 2 (moving primitives, test_motion.cpp) is read too.
+  for (const json& v : {json(3), json(0), json(-1), json(1.0), json(2.0), json(1.5), json("1"),
+                        json(nullptr), json::array({1})}) {
     json doc = spec();
     doc["format_version"] = v;
     EXPECT_EQ(errorOf(doc), "w.json: format_version: unsupported world format version " + v.dump() +
-                                " (this rmpbench reads 1)");
+                                " (this rmpbench reads 1 and 2)");
   }
 }
 

@@ -315,3 +315,20 @@ size_t CsgNode::primitiveCount() const {
 }
 
 }  // namespace rmpbench
+
+namespace rmpbench {
+
+CsgNode CsgNode::withMotion(Motion m) const {
+  CsgNode n = *this;
+  n.motion = std::move(m);
+  return n;
+}
+
+bool CsgNode::hasMotion() const {
+  if (motion) return true;
+  for (const CsgNode& c : children)
+    if (c.hasMotion()) return true;
+  return false;
+}
+
+}  // namespace rmpbench

@@ -1,8 +1,10 @@
 #include "rmpbench/worlds/generator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "rmpbench/core/error.h"
 #include "rmpbench/worlds/rng.h"
@@ -62,6 +64,70 @@ void validate(const GeneratorConfig& c) {
   requirePositive("min_size_m", c.min_size_m);
   requireNonNegative("keepout_m", c.keepout_m);
   requireProbability("p_csg", c.p_csg);
+  requireProbability("moving_fraction", c.moving_fraction);
+  if (c.moving_motion != "back-and-forth" && c.moving_motion != "linear")
+    bad("moving_motion",
+        "unknown motion \"" + c.moving_motion + "\" (allowed: back-and-forth, linear)");
+  requirePositive("moving_speed_min_mps", c.moving_speed_min_mps);
+  requirePositive("moving_speed_max_mps", c.moving_speed_max_mps);
+  if (!(c.moving_speed_max_mps >= c.moving_speed_min_mps))
+    bad("moving_speed_max_mps", "must be >= moving_speed_min_mps");
+  requirePositive("moving_range_m", c.moving_range_m);
+}
+
+/// A uniformly random unit vector (normalized Gaussian triple; redrawn if tiny).
+Eigen::Vector3d randomDirection(Rng& rng) {
+  for (;;) {
+    const Eigen::Vector3d d(rng.normal(0, 1), rng.normal(0, 1), rng.normal(0, 1));
+    const double n = d.norm();
+    if (n > 1e-6) return d / n;
+  }
+}
+
+/// Smallest signed distance from p to the primitive swept along offset s·delta, s in [0, 1]:
+/// sampled, minus the sampling gap (the distance is 1-Lipschitz in the offset): a lower bound.
+double sweptDistance(const CsgNode& prim, const Eigen::Vector3d& delta, const Eigen::Vector3d& p) {
+  constexpr int kSamples = 64;
+  double best = prim.signedDistance(p);
+  for (int k = 1; k <= kSamples; ++k)
+    best = std::min(best, prim.signedDistance(p - (static_cast<double>(k) / kSamples) * delta));
+  return best - delta.norm() / (2.0 * kSamples);
+}
+
+/// Gives round(moving_fraction × primitives) of the primitive obstacles a motion, drawn from the
+/// moving stream. Order: choose the obstacles (partial Fisher–Yates over the primitive indices),
+/// then per chosen obstacle in that order: speed, direction; back-and-forth tracks that would
+/// pass within keepout_m of start or goal are redrawn (direction) up to 100 times, then the
+/// obstacle stays static. Linear motions are not kept out (they cross the arena eventually).
+int addMotions(const GeneratorConfig& c, std::vector<CsgNode>& obstacles) {
+  std::vector<size_t> prims;
+  for (size_t i = 0; i < obstacles.size(); ++i)
+    if (obstacles[i].isPrimitive()) prims.push_back(i);
+  const int count =
+      static_cast<int>(std::floor(c.moving_fraction * static_cast<double>(prims.size()) + 0.5));
+  Rng rng(Rng::derive(c.seed, kMovingStream));
+  int moving = 0;
+  for (int k = 0; k < count; ++k) {
+    const size_t j = k + static_cast<size_t>(rng.below(prims.size() - k));
+    std::swap(prims[k], prims[j]);
+    CsgNode& node = obstacles[prims[k]];
+    const double speed = rng.uniform(c.moving_speed_min_mps, c.moving_speed_max_mps);
+    if (c.moving_motion == "linear") {
+      node.motion = Motion::linear(speed * randomDirection(rng));
+      ++moving;
+      continue;
+    }
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      const Eigen::Vector3d delta = c.moving_range_m * randomDirection(rng);
+      if (sweptDistance(node, delta, c.start_m) < c.keepout_m ||
+          sweptDistance(node, delta, c.goal_m) < c.keepout_m)
+        continue;
+      node.motion = Motion::backAndForthAtSpeed(delta, speed);
+      ++moving;
+      break;
+    }
+  }
+  return moving;
 }
 
 class Drawer {
@@ -176,6 +242,7 @@ World generateWorld(const GeneratorConfig& config, GeneratorStats* stats) {
     }
     obstacles.push_back(std::move(node));
   }
+  if (config.moving_fraction > 0.0) st.moving = addMotions(config, obstacles);
   World w;
   w.bounds = config.bounds;
   w.wall_thickness_m = config.wall_thickness_m;

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <string>
 
 #include "rmpbench/core/error.h"
 #include "rmpbench/worlds/flat_world.h"
@@ -680,5 +681,72 @@ bool WorldQueries::segmentCollides(const Eigen::Vector3d& a, const Eigen::Vector
 Aabb World::interior() const {
   return Aabb{bounds.min.array() + wall_thickness_m, bounds.max.array() - wall_thickness_m};
 }
+
+}  // namespace rmpbench
+
+namespace rmpbench {
+
+namespace {
+
+CsgNode nodeAtTime(const CsgNode& n, double t_s) {
+  CsgNode out;
+  out.op = n.op;
+  out.center_m = n.center_m;
+  out.radius_m = n.radius_m;
+  out.size_m = n.size_m;
+  if (n.motion) out.center_m = n.center_m + n.motion->offset(t_s);
+  out.children.reserve(n.children.size());
+  for (const CsgNode& c : n.children) out.children.push_back(nodeAtTime(c, t_s));
+  return out;
+}
+
+CsgNode withoutMoving(const CsgNode& n) {
+  if (n.isPrimitive() && n.motion) return CsgNode::combine(CsgOp::Union, {});
+  CsgNode out = n;
+  if (n.op != CsgOp::Union) return out;
+  out.children.clear();
+  for (const CsgNode& c : n.children)
+    if (!(c.isPrimitive() && c.motion)) out.children.push_back(withoutMoving(c));
+  return out;
+}
+
+void checkMotions(const CsgNode& n, bool under_union, const std::string& where) {
+  if (n.motion) {
+    if (!n.isPrimitive())
+      throw InputError(where + ": a motion may only be given to a sphere or a box");
+    if (!under_union)
+      throw InputError(where +
+                       ": a moving primitive must be reached from the root through unions only "
+                       "(not inside an intersection or difference)");
+    n.motion->validate((where + ".motion").c_str());
+  }
+  for (size_t i = 0; i < n.children.size(); ++i)
+    checkMotions(n.children[i], under_union && n.op == CsgOp::Union,
+                 where + ".children[" + std::to_string(i) + "]");
+}
+
+}  // namespace
+
+World World::atTime(double t_s) const {
+  World w;
+  w.bounds = bounds;
+  w.wall_thickness_m = wall_thickness_m;
+  w.start_m = start_m;
+  w.goal_m = goal_m;
+  w.geometry = isDynamic() ? nodeAtTime(geometry, t_s) : geometry;
+  return w;
+}
+
+World World::staticPart() const {
+  World w;
+  w.bounds = bounds;
+  w.wall_thickness_m = wall_thickness_m;
+  w.start_m = start_m;
+  w.goal_m = goal_m;
+  w.geometry = withoutMoving(geometry);
+  return w;
+}
+
+void World::validateMotions() const { checkMotions(geometry, true, "geometry"); }
 
 }  // namespace rmpbench

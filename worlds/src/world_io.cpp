@@ -12,8 +12,11 @@ namespace {
 
 using nlohmann::json;
 
-/// The world file format this code reads and writes (docs/formats.md).
+/// The world file formats this code reads (docs/formats.md). Version 1: static worlds; version 2
+/// adds `motion` on primitives. Static worlds are written as version 1 (the files of before
+/// moving obstacles, byte for byte), worlds with a motion as version 2.
 constexpr int kWorldFormatVersion = 1;
+constexpr int kWorldFormatVersionMotion = 2;
 
 std::string axisName(int i) { return std::string(1, "xyz"[i]); }
 
@@ -25,18 +28,82 @@ Eigen::Vector3d positiveVec3(const JsonIn& in) {
   return Eigen::Vector3d(in.at(size_t{0}).positive(), in.at(1).positive(), in.at(2).positive());
 }
 
-CsgNode parseNode(const JsonIn& in) {
+/// A motion object (docs/formats.md "Moving primitives").
+Motion parseMotion(const JsonIn& in) {
   if (!in.value().is_object())
     in.fail(std::string("expected an object, got ") + in.value().type_name());
   const std::string type = in.at("type").string();
-  if (type == "sphere") {
-    in.requireObject({"type", "center", "radius"});
-    return CsgNode::sphere(in.at("center").vec3(), in.at("radius").positive());
+  Motion m;
+  if (type == "linear") {
+    in.requireObject({"type", "velocity"});
+    m = Motion::linear(in.at("velocity").vec3());
+  } else if (type == "back-and-forth") {
+    in.requireObject({"type", "displacement", "period", "speed"});
+    const Eigen::Vector3d d = in.at("displacement").vec3();
+    if (in.has("period") == in.has("speed"))
+      in.fail("give exactly one of \"period\" (s) and \"speed\" (m/s)");
+    if (in.has("period")) {
+      m = Motion::backAndForth(d, in.at("period").positive());
+    } else {
+      const double speed = in.at("speed").positive();
+      if (!(d.norm() > 0.0)) in.at("displacement").fail("must be non-zero when a speed is given");
+      m = Motion::backAndForthAtSpeed(d, speed);
+      if (!(std::isfinite(m.period_s) && m.period_s > 0.0))
+        in.at("speed").fail("gives no finite positive period");
+    }
+  } else if (type == "keyframes") {
+    in.requireObject({"type", "times", "offsets", "loop"});
+    const JsonIn times = in.at("times"), offsets = in.at("offsets");
+    const size_t n = times.arraySize();
+    if (n == 0) times.fail("needs at least one key");
+    if (offsets.arraySize() != n)
+      offsets.fail("must have as many entries as times (" + std::to_string(n) + ")");
+    std::vector<double> t;
+    std::vector<Eigen::Vector3d> o;
+    for (size_t i = 0; i < n; ++i) {
+      t.push_back(times.at(i).number());
+      if (i > 0 && !(t[i] > t[i - 1])) times.at(i).fail("times must be strictly increasing");
+      o.push_back(offsets.at(i).vec3());
+    }
+    const bool loop = in.has("loop") && in.at("loop").boolean();
+    if (loop && n < 2) in.at("loop").fail("a looped track needs at least two keys");
+    if (loop && o.front() != o.back())
+      in.at("loop").fail("a looped track must end where it starts (offsets[0] == offsets[" +
+                         std::to_string(n - 1) + "])");
+    m = Motion::keyframes(std::move(t), std::move(o), loop);
+  } else {
+    in.at("type").fail("unknown motion type \"" + type +
+                       "\" (allowed: linear, back-and-forth, keyframes)");
   }
-  if (type == "box") {
-    in.requireObject({"type", "center", "size"});
-    const Eigen::Vector3d c = in.at("center").vec3();
-    return CsgNode::box(c, positiveVec3(in.at("size")));
+  m.validate(in.path().c_str());
+  return m;
+}
+
+CsgNode parseNode(const JsonIn& in, bool motion_allowed, bool under_union) {
+  if (!in.value().is_object())
+    in.fail(std::string("expected an object, got ") + in.value().type_name());
+  const std::string type = in.at("type").string();
+  if (type == "sphere" || type == "box") {
+    if (in.has("motion")) {
+      if (!motion_allowed)
+        in.at("motion").fail("needs \"format_version\": " +
+                             std::to_string(kWorldFormatVersionMotion));
+      if (!under_union)
+        in.at("motion").fail(
+            "a moving primitive must be reached from the root through unions only (not inside "
+            "an intersection or difference)");
+    }
+    CsgNode n;
+    if (type == "sphere") {
+      in.requireObject({"type", "center", "radius", "motion"});
+      n = CsgNode::sphere(in.at("center").vec3(), in.at("radius").positive());
+    } else {
+      in.requireObject({"type", "center", "size", "motion"});
+      const Eigen::Vector3d c = in.at("center").vec3();
+      n = CsgNode::box(c, positiveVec3(in.at("size")));
+    }
+    if (in.has("motion")) n.motion = parseMotion(in.at("motion"));
+    return n;
   }
   CsgOp op;
   if (type == "union") {
@@ -55,18 +122,24 @@ CsgNode parseNode(const JsonIn& in) {
   if (n == 0 && op != CsgOp::Union) kids.fail("a " + type + " needs at least one child");
   std::vector<CsgNode> children;
   children.reserve(n);
-  for (size_t i = 0; i < n; ++i) children.push_back(parseNode(kids.at(i)));
+  for (size_t i = 0; i < n; ++i)
+    children.push_back(parseNode(kids.at(i), motion_allowed, under_union && op == CsgOp::Union));
   return CsgNode::combine(op, std::move(children));
 }
 
 World parseWorld(const JsonIn& root) {
   root.requireObject({"format_version", "bounds", "walls", "start", "goal", "geometry"});
+  // Absent: the newest version. Only the integers 1 and 2: a file of another version may mean
+  // something else by the same keys.
+  bool motion_allowed = true;
   if (root.has("format_version")) {
     const JsonIn v = root.at("format_version");
-    // Only the integer 1: a file of another version may mean something else by the same keys.
-    if (!(v.value().is_number_integer() && v.value() == kWorldFormatVersion))
+    if (!(v.value().is_number_integer() &&
+          (v.value() == kWorldFormatVersion || v.value() == kWorldFormatVersionMotion)))
       v.fail("unsupported world format version " + v.value().dump() + " (this rmpbench reads " +
-             std::to_string(kWorldFormatVersion) + ")");
+             std::to_string(kWorldFormatVersion) + " and " +
+             std::to_string(kWorldFormatVersionMotion) + ")");
+    motion_allowed = v.value() == kWorldFormatVersionMotion;
   }
   World w;
   const JsonIn b = root.at("bounds");
@@ -93,11 +166,34 @@ World parseWorld(const JsonIn& root) {
     if (!w.bounds.contains(p)) in.fail("outside bounds");
     (std::string(key) == "start" ? w.start_m : w.goal_m) = p;
   }
-  w.geometry = parseNode(root.at("geometry"));
+  w.geometry = parseNode(root.at("geometry"), motion_allowed, true);
   return w;
 }
 
 json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json motionToJson(const Motion& m) {
+  json j;
+  switch (m.kind) {
+    case MotionKind::Linear:
+      j["type"] = "linear";
+      j["velocity"] = vec(m.velocity_mps);
+      break;
+    case MotionKind::BackAndForth:
+      j["type"] = "back-and-forth";
+      j["displacement"] = vec(m.displacement_m);
+      j["period"] = m.period_s;
+      break;
+    case MotionKind::Keyframes:
+      j["type"] = "keyframes";
+      j["times"] = m.times_s;
+      j["offsets"] = json::array();
+      for (const Eigen::Vector3d& o : m.offsets_m) j["offsets"].push_back(vec(o));
+      if (m.loop) j["loop"] = true;
+      break;
+  }
+  return j;
+}
 
 json nodeToJson(const CsgNode& n) {
   json j;
@@ -106,11 +202,13 @@ json nodeToJson(const CsgNode& n) {
       j["type"] = "sphere";
       j["center"] = vec(n.center_m);
       j["radius"] = n.radius_m;
+      if (n.motion) j["motion"] = motionToJson(*n.motion);
       return j;
     case CsgOp::Box:
       j["type"] = "box";
       j["center"] = vec(n.center_m);
       j["size"] = vec(n.size_m);
+      if (n.motion) j["motion"] = motionToJson(*n.motion);
       return j;
     case CsgOp::Union:
       j["type"] = "union";
@@ -141,7 +239,8 @@ nlohmann::json worldToJson(const World& world) {
   // nlohmann::json keeps object keys sorted and prints doubles in the shortest form that reads
   // back to the same value, so equal worlds give byte-identical text and round trips are exact.
   json j;
-  j["format_version"] = kWorldFormatVersion;
+  world.validateMotions();
+  j["format_version"] = world.isDynamic() ? kWorldFormatVersionMotion : kWorldFormatVersion;
   j["bounds"] = {{"min", vec(world.bounds.min)}, {"max", vec(world.bounds.max)}};
   if (world.hasWalls()) j["walls"] = {{"thickness", world.wall_thickness_m}};
   j["start"] = vec(world.start_m);

@@ -4,6 +4,8 @@
 #include <optional>
 #include <vector>
 
+#include "rmpbench/worlds/motion.h"
+
 namespace rmpbench {
 
 enum class CsgOp { Sphere, Box, Union, Intersection, Difference };
@@ -27,11 +29,17 @@ struct CsgNode {
   double radius_m = 0.0;
   Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
   std::vector<CsgNode> children;
+  /// Primitives only, optional: the primitive moves by motion->offset(t) (docs/method.md §2.8).
+  /// Every static query (contains, signedDistance, ...) ignores it and answers for the written
+  /// centre; World::atTime gives the snapshot at a time.
+  std::optional<Motion> motion;
 
   static CsgNode sphere(const Eigen::Vector3d& center_m, double radius_m);
   static CsgNode box(const Eigen::Vector3d& center_m, const Eigen::Vector3d& size_m);
   static CsgNode combine(CsgOp op, std::vector<CsgNode> children);
 
+  /// Returns this node (any type) with the given motion.
+  CsgNode withMotion(Motion m) const;
   bool isPrimitive() const { return op == CsgOp::Sphere || op == CsgOp::Box; }
   /// True if the tree holds only unions and primitives (exact distance, FCL-checkable).
   bool isUnionOfPrimitives() const;
@@ -46,6 +54,8 @@ struct CsgNode {
                                                       const Eigen::Vector3d& d, double t_max) const;
   /// Axis-aligned bounds of the node (conservative for difference/intersection).
   Aabb bounds() const;
+  /// True if this node or any node below it has a motion.
+  bool hasMotion() const;
   /// Number of primitive leaves.
   size_t primitiveCount() const;
 };

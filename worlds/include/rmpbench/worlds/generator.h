@@ -23,13 +23,25 @@ struct GeneratorConfig {
   double min_size_m = 0.05;  ///< draws below this are redrawn
   double keepout_m = 1.0;    ///< reject obstacles whose surface is this close to start/goal
   double p_csg = 0.3;        ///< csg only: probability an obstacle becomes a CSG node
+  // Moving obstacles (docs/method.md §2.8) [ours]. Drawn after the static layout from their own
+  // stream (Rng::derive(seed, kMovingStream)): the geometry is the static world of the same
+  // seed, and moving_fraction = 0 gives it exactly.
+  double moving_fraction = 0.0;  ///< fraction of the primitive obstacles that move (rounded)
+  std::string moving_motion = "back-and-forth";  ///< "back-and-forth" | "linear"
+  double moving_speed_min_mps = 0.2;             ///< speeds uniform in [min, max]
+  double moving_speed_max_mps = 1.0;
+  double moving_range_m = 2.0;  ///< back-and-forth: length of the track (random direction)
 };
+
+/// Rng::derive index of the moving-obstacle stream.
+constexpr uint64_t kMovingStream = 0x6d6f76696e67ULL;
 
 /// Validates the config (InputError naming the field) and generates the world.
 World generateWorld(const GeneratorConfig& config);
 /// Statistics of a generation run (for tests and reports).
 struct GeneratorStats {
   int spheres = 0, boxes = 0, csg_nodes = 0, rejected = 0;
+  int moving = 0;  ///< primitives given a motion
 };
 World generateWorld(const GeneratorConfig& config, GeneratorStats* stats);
 

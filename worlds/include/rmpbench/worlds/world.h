@@ -71,6 +71,17 @@ class World {
   CsgNode geometry;  ///< root (a Union, possibly empty)
 
   bool hasWalls() const { return wall_thickness_m > 0.0; }
+  /// True if some primitive has a motion (docs/method.md §2.8). The queries below ignore
+  /// motions (they answer for the written centres); atTime() gives the world at a time.
+  bool isDynamic() const { return geometry.hasMotion(); }
+  /// A static snapshot at time t_s: every moving primitive translated by its offset at t_s and
+  /// its motion dropped; bounds, walls, start and goal unchanged. A static world gives a copy.
+  World atTime(double t_s) const;
+  /// The world without its moving primitives (unions keep their other children).
+  World staticPart() const;
+  /// Throws InputError unless every motion sits on a primitive reached from the root through
+  /// unions only (what swept judging supports; world files are checked the same way).
+  void validateMotions() const;
   /// Exact inside test of walls ∪ geometry (surface counts as inside). Outside `bounds` = inside.
   bool isOccupied(const Eigen::Vector3d& p) const;
   /// Signed distance to walls ∪ geometry, negative inside; exact when geometry is a union of
