@@ -1,3 +1,3 @@
-add_executable(test_collision test_fcl_checker.cpp)
+add_executable(test_collision test_fcl_checker.cpp test_moving.cpp)
 target_link_libraries(test_collision PRIVATE rmpb_collision rmpb_worlds rmpb_core rmpb_test_main)
 gtest_discover_tests(test_collision)

@@ -77,14 +77,45 @@ bool sweepCallback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* d
   return q.hit;  // true stops the traversal
 }
 
+/// Times splitting [t0, t1] into pieces on which `motion` is linear (t0 alone when t1 <= t0).
+void pieceTimes(const Motion& motion, double t0_s, double t1_s, std::vector<double>& times) {
+  times.clear();
+  times.push_back(t0_s);
+  if (!(t1_s > t0_s)) return;
+  motion.breakpoints(t0_s, t1_s, times);
+  times.push_back(t1_s);
+}
+
 }  // namespace
+
+/// A moving primitive: its shape, written centre, half extents (culling) and motion.
+struct MovingFclObject {
+  std::shared_ptr<fcl::CollisionGeometryd> shape;
+  Eigen::Vector3d centre_m, half_m;
+  Motion motion;
+};
 
 struct FclChecker::Impl {
   Aabb bounds;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+  std::vector<MovingFclObject> moving;  ///< not in the manager: tested per step (see header)
   fcl::DynamicAABBTreeCollisionManagerd manager;
 
   void addPrimitives(const CsgNode& node) {
+    if (node.isPrimitive() && node.motion) {
+      MovingFclObject m;
+      if (node.op == CsgOp::Sphere) {
+        m.shape = std::make_shared<fcl::Sphered>(node.radius_m);
+        m.half_m = Eigen::Vector3d::Constant(node.radius_m);
+      } else {
+        m.shape = std::make_shared<fcl::Boxd>(node.size_m);
+        m.half_m = 0.5 * node.size_m;
+      }
+      m.centre_m = node.center_m;
+      m.motion = *node.motion;
+      moving.push_back(std::move(m));
+      return;
+    }
     switch (node.op) {
       case CsgOp::Sphere:
         objects.push_back(std::make_unique<fcl::CollisionObjectd>(
@@ -127,6 +158,7 @@ FclChecker::FclChecker(const World& world) {
     throw InputError(
         "collision checker 'fcl' needs a world whose geometry is a union of spheres and boxes; "
         "this one has intersection/difference nodes (use 'analytic' or 'auto')");
+  world.validateMotions();
   auto impl = std::make_unique<Impl>();
   impl->bounds = world.bounds;
   impl->addPrimitives(world.geometry);
@@ -145,6 +177,55 @@ std::size_t FclChecker::objectCount() const { return impl_->objects.size(); }
 
 bool FclChecker::segmentCollides(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                  double robot_radius_m) const {
+  if (!impl_->moving.empty()) return segmentCollidesDuring(a, b, 0.0, 0.0, robot_radius_m);
+  return staticCollides(a, b, robot_radius_m);
+}
+
+bool FclChecker::segmentCollidesDuring(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                       double t0_s, double t1_s, double robot_radius_m) const {
+  if (staticCollides(a, b, robot_radius_m)) return true;
+  if (impl_->moving.empty()) return false;
+  const double radius_m = std::max(robot_radius_m, kPointRobotRadius_m);
+  const fcl::Sphered robot(radius_m);
+  fcl::ContinuousCollisionRequestd request;
+  request.ccd_motion_type = fcl::CCDM_TRANS;
+  request.gjk_solver_type = fcl::GST_LIBCCD;
+  request.ccd_solver_type = fcl::CCDC_CONSERVATIVE_ADVANCEMENT;
+  request.toc_err = kTimeTolerance;
+  const double span = t1_s - t0_s;
+  auto robotAt = [&](double t) -> Eigen::Vector3d {
+    return span > 0.0 ? Eigen::Vector3d(a + ((t - t0_s) / span) * (b - a)) : a;
+  };
+  thread_local std::vector<double> times;
+  for (const MovingFclObject& m : impl_->moving) {
+    pieceTimes(m.motion, t0_s, t1_s, times);
+    const bool frozen = times.size() == 1;
+    for (size_t i = 0; i + (frozen ? 0 : 1) < times.size(); ++i) {
+      const double ta = times[i], tb = frozen ? times[i] : times[i + 1];
+      const Eigen::Vector3d ra = robotAt(ta),
+                            rb = frozen ? b : (i + 2 == times.size() ? b : robotAt(tb));
+      const Eigen::Vector3d oa = m.centre_m + m.motion.offset(ta);
+      const Eigen::Vector3d ob = m.centre_m + m.motion.offset(tb);
+      // Cull: the relative segment's box misses the primitive's box grown by the radius.
+      const Eigen::Vector3d qa = ra - oa + m.centre_m, qb = rb - ob + m.centre_m;
+      const Eigen::Vector3d grow = m.half_m.array() + radius_m + 1e-9;
+      if ((qa.cwiseMax(qb).array() < (m.centre_m - grow).array()).any() ||
+          (qa.cwiseMin(qb).array() > (m.centre_m + grow).array()).any())
+        continue;
+      const SlackTranslationMotion robot_motion(translation(ra), translation(rb));
+      const fcl::TranslationMotiond obstacle_motion(translation(oa), translation(ob));
+      fcl::ContinuousCollisionResultd result;
+      const double toc = fcl::continuousCollide<double>(&robot, &robot_motion, m.shape.get(),
+                                                        &obstacle_motion, request, result);
+      RMPB_CHECK(toc >= 0.0);
+      if (result.is_collide) return true;
+    }
+  }
+  return false;
+}
+
+bool FclChecker::staticCollides(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                double robot_radius_m) const {
   // Outside the bounds is occupied; the segment between two inside points stays inside (convex).
   if (!impl_->bounds.contains(a) || !impl_->bounds.contains(b)) return true;
   const double radius_m = std::max(robot_radius_m, kPointRobotRadius_m);

@@ -6,6 +6,7 @@
 
 #include "cuda_util.h"
 #include "kernels.h"
+#include "rmpbench/core/error.h"
 #include "rmpbench/cuda/gpu.h"
 #include "rmpbench/cuda/gpu_map.h"
 #include "rmpbench/map/voxel_map.h"
@@ -64,6 +65,11 @@ std::vector<PlanResult> runTrialsGpuMulti(const std::vector<GpuTrialWorld>& worl
       uploaded.back()->upload(*worlds[w].map);
       esdf = uploaded.back()->deviceEsdfView();
     }
+    // The device judges each step against a static flat world (docs/method.md §5.3).
+    if (worlds[w].world->isDynamic())
+      throw InputError(
+          "GPU trials judge static worlds only; this world has moving obstacles (run it on CPU "
+          "threads)");
     flats.push_back(flattenWorld(*worlds[w].world));
     const FlatWorld& f = flats.back();
     nodes.emplace_back(f.nodes.size());

@@ -54,7 +54,7 @@ nlohmann::json trialRecord(const ExperimentConfig& cfg, const PlannerConfig& pc,
   j["smoothness"] = smoothness(path);
   j["path_length_m"] = pathLength(path);
   j["straight_line_m"] = (tw.world.goal_m - tw.world.start_m).norm();
-  j["min_clearance_m"] = finiteOrNull(minClearance(tw.world, path));
+  j["min_clearance_m"] = finiteOrNull(minClearance(tw.world, path, cfg.sim.dt_s));
   j["planning_time_s"] = r.planning_time_s;
   j["time_per_step_s"] = r.steps > 0 ? r.planning_time_s / r.steps : 0.0;
   j["sim_time_s"] = r.steps * cfg.sim.dt_s;

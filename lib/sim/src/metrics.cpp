@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "rmpbench/sim/collision.h"
+#include "rmpbench/worlds/swept.h"
 #include "rmpbench/worlds/world.h"
 
 namespace rmpbench {
@@ -49,6 +50,24 @@ int firstCollidingSegment(const CollisionChecker& checker, const std::vector<Eig
     if (checker.segmentCollides(path[i - 1], path[i], robot_radius_m))
       return static_cast<int>(i - 1);
   return -1;
+}
+
+int firstCollidingSegment(const CollisionChecker& checker, const std::vector<Eigen::Vector3d>& path,
+                          double robot_radius_m, double dt_s) {
+  for (size_t i = 1; i < path.size(); ++i)
+    if (checker.segmentCollidesDuring(path[i - 1], path[i], static_cast<double>(i - 1) * dt_s,
+                                      static_cast<double>(i) * dt_s, robot_radius_m))
+      return static_cast<int>(i - 1);
+  return -1;
+}
+
+double minClearance(const World& world, const std::vector<Eigen::Vector3d>& path, double dt_s) {
+  if (!world.isDynamic()) return minClearance(world, path);
+  const SweptQueries queries(world);
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < path.size(); ++i)
+    best = std::min(best, queries.signedDistance(path[i], static_cast<double>(i) * dt_s));
+  return best;
 }
 
 }  // namespace rmpbench

@@ -73,7 +73,9 @@ PlanResult simulateReactive(ReactivePolicy& policy, const PlanningContext& ctx) 
     if (p.finite) {
       const Eigen::Vector3d x_next(p.x_m[0], p.x_m[1], p.x_m[2]);
       r.path_m.push_back(x_next);
-      collided = ctx.checker->segmentCollides(x, x_next, sim.robot_radius_m);
+      // The step spans [t_k, t_k+1]: moving obstacles are judged where they are over it.
+      collided = ctx.checker->segmentCollidesDuring(x, x_next, loopTime(sim, s.step),
+                                                    loopTime(sim, s.step + 1), sim.robot_radius_m);
     }
     loopJudge(sim, goal, p, collided, &s);
     const double judge_end_s = monotonicSeconds();

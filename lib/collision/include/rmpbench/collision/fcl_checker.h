@@ -33,6 +33,11 @@ class World;
 /// solver). A point robot (radius 0) is modelled as a sphere of kPointRobotRadius_m, i.e. 1 µm
 /// conservative.
 ///
+/// Moving primitives (docs/method.md §5.3) are kept out of the tree; segmentCollidesDuring()
+/// splits the step at their motions' breakpoints and runs fcl::continuousCollide with both the
+/// robot and the primitive translating over each piece (linear, as the analytic checker).
+/// segmentCollides() of a dynamic world judges against the primitives frozen at t = 0.
+///
 /// Thread safety: the structure is immutable after construction and every query builds its own
 /// query object, motions and results; FCL's tree query is a read-only traversal. Concurrent const
 /// calls are safe.
@@ -54,11 +59,16 @@ class FclChecker final : public CollisionChecker {
   /// or an endpoint lies outside the world bounds.
   bool segmentCollides(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                        double robot_radius_m) const override;
+  bool segmentCollidesDuring(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double t0_s,
+                             double t1_s, double robot_radius_m) const override;
   std::string name() const override { return "fcl"; }
-  /// Number of FCL objects (primitives + 6 wall slabs).
+  /// Number of FCL objects of the static tree (static primitives + 6 wall slabs).
   std::size_t objectCount() const;
 
  private:
+  /// The tree: walls, bounds and the static primitives.
+  bool staticCollides(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                      double robot_radius_m) const;
   struct Impl;
   std::unique_ptr<const Impl> impl_;
 };
