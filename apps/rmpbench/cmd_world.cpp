@@ -37,6 +37,19 @@ void addWorldCommand(CLI::App& sub, Action& action) {
   sub.add_option("--p-csg", c.p_csg, "csg generator: probability an obstacle is a CSG node")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  sub.add_option("--moving-fraction", c.moving_fraction,
+                 "fraction of the primitive obstacles that move (docs/method.md 2.8)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  sub.add_option("--moving-motion", c.moving_motion, "motion of moving obstacles")
+      ->check(CLI::IsMember({"back-and-forth", "linear"}))
+      ->capture_default_str();
+  sub.add_option("--moving-speed-min", c.moving_speed_min_mps, "lowest speed [m/s]")
+      ->capture_default_str();
+  sub.add_option("--moving-speed-max", c.moving_speed_max_mps, "highest speed [m/s]")
+      ->capture_default_str();
+  sub.add_option("--moving-range", c.moving_range_m, "back-and-forth track length [m]")
+      ->capture_default_str();
   sub.add_flag("--no-walls", opt->no_walls, "no floor, ceiling or walls");
   sub.add_option("--output,-o", opt->output, "world file to write (JSON)")->required();
   action = [opt]() -> int {
@@ -49,10 +62,11 @@ void addWorldCommand(CLI::App& sub, Action& action) {
     saveWorld(opt->output, world);
     std::printf(
         "wrote %s: %s world, seed %llu, %d obstacles (%d spheres, %d boxes, %d csg nodes), "
-        "%zu primitives, %d rejected draws, walls %s, generated in %.2f ms\n",
+        "%zu primitives, %d moving, %d rejected draws, walls %s, generated in %.2f ms\n",
         opt->output.c_str(), config.kind.c_str(), static_cast<unsigned long long>(config.seed),
         config.obstacles, stats.spheres, stats.boxes, stats.csg_nodes,
-        world.geometry.primitiveCount(), stats.rejected, world.hasWalls() ? "on" : "off", gen_ms);
+        world.geometry.primitiveCount(), stats.moving, stats.rejected,
+        world.hasWalls() ? "on" : "off", gen_ms);
     return 0;
   };
 }

@@ -5,6 +5,7 @@
 #include "rmpbench/core/atomic_file.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/json_check.h"
+#include "rmpbench/worlds/generator.h"
 
 namespace rmpbench {
 
@@ -247,6 +248,33 @@ nlohmann::json worldToJson(const World& world) {
   j["goal"] = vec(world.goal_m);
   j["geometry"] = nodeToJson(world.geometry);
   return j;
+}
+
+void movingGeneratorFromJson(const JsonIn& in, GeneratorConfig& g) {
+  in.requireObject({"fraction", "motion", "speed_min_mps", "speed_max_mps", "range_m"});
+  if (in.has("fraction")) {
+    g.moving_fraction = in.at("fraction").nonNegative();
+    if (g.moving_fraction > 1.0) in.at("fraction").fail("must be in [0, 1]");
+  }
+  if (in.has("motion")) {
+    g.moving_motion = in.at("motion").string();
+    if (g.moving_motion != "back-and-forth" && g.moving_motion != "linear")
+      in.at("motion").fail("unknown motion '" + g.moving_motion +
+                           "' (expected back-and-forth|linear)");
+  }
+  if (in.has("speed_min_mps")) g.moving_speed_min_mps = in.at("speed_min_mps").positive();
+  if (in.has("speed_max_mps")) g.moving_speed_max_mps = in.at("speed_max_mps").positive();
+  if (!(g.moving_speed_max_mps >= g.moving_speed_min_mps))
+    in.fail("speed_max_mps must be >= speed_min_mps");
+  if (in.has("range_m")) g.moving_range_m = in.at("range_m").positive();
+}
+
+nlohmann::json movingGeneratorToJson(const GeneratorConfig& g) {
+  return {{"fraction", g.moving_fraction},
+          {"motion", g.moving_motion},
+          {"speed_min_mps", g.moving_speed_min_mps},
+          {"speed_max_mps", g.moving_speed_max_mps},
+          {"range_m", g.moving_range_m}};
 }
 
 World loadWorld(const std::string& path) { return worldFromJson(readJsonFile(path), path); }

@@ -67,7 +67,8 @@ void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig&
     }
     return;
   }
-  w.requireObject({"generator", "obstacles", "seeds", "keepout_m", "wall_thickness_m", "p_csg"});
+  w.requireObject(
+      {"generator", "obstacles", "seeds", "keepout_m", "wall_thickness_m", "p_csg", "moving"});
   GeneratorConfig& g = cfg.generator;
   if (w.has("generator")) {
     g.kind = w.at("generator").string();
@@ -77,6 +78,7 @@ void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig&
   if (w.has("keepout_m")) g.keepout_m = w.at("keepout_m").nonNegative();
   if (w.has("wall_thickness_m")) g.wall_thickness_m = w.at("wall_thickness_m").nonNegative();
   if (w.has("p_csg")) g.p_csg = w.at("p_csg").nonNegative();
+  if (w.has("moving")) movingGeneratorFromJson(w.at("moving"), g);  // moving obstacles
   const auto counts = intList(w.at("obstacles"), 0, 100000);
   std::vector<long long> seeds;
   const JsonIn s = w.at("seeds");

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "rmpbench/experiment/experiment.h"
+#include "rmpbench/worlds/world_io.h"
 
 namespace rmpbench {
 
@@ -66,6 +67,7 @@ nlohmann::json resolvedExperiment(const ExperimentConfig& cfg) {
                           {"keepout_m", g.keepout_m},
                           {"wall_thickness_m", g.wall_thickness_m},
                           {"p_csg", g.p_csg}};
+    if (g.moving_fraction > 0.0) world["generator"]["moving"] = movingGeneratorToJson(g);
   }
   nlohmann::json planners = nlohmann::json::object();  // keyed by name: diffs name the planner
   for (const auto& p : cfg.planners)

@@ -9,6 +9,15 @@
 
 namespace rmpbench {
 
+class JsonIn;
+struct GeneratorConfig;
+
+/// The `moving` object of generated worlds in experiment files (docs/formats.md): fraction,
+/// motion, speed_min_mps, speed_max_mps, range_m into `config` (InputError naming the field).
+void movingGeneratorFromJson(const JsonIn& in, GeneratorConfig& config);
+/// Its resolved form (every field), for experiment.json.
+nlohmann::json movingGeneratorToJson(const GeneratorConfig& config);
+
 /// Parses a world document; `source` (a file name) prefixes error messages.
 World worldFromJson(const nlohmann::json& doc, const std::string& source = "world");
 /// Canonical JSON of a world (stable key order and number formatting: byte-identical output),
