@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/json_check.h"
 #include "rmpbench/worlds/generator.h"
 #include "rmpbench/worlds/motion.h"
 #include "rmpbench/worlds/world.h"
@@ -212,6 +213,35 @@ TEST(Generator, MovingObstaclesAreSeededAndKeepTheStaticLayout) {
   EXPECT_EQ(moving, st.moving);
   g.moving_motion = "spin";
   EXPECT_THROW(generateWorld(g), InputError);
+}
+
+}  // namespace
+}  // namespace rmpbench
+
+namespace rmpbench {
+namespace {
+
+TEST(WorldIo, MovingGeneratorBlockOfExperiments) {
+  GeneratorConfig g;
+  const nlohmann::json ok = {{"fraction", 0.5}, {"motion", "linear"}, {"speed_max_mps", 2.0}};
+  movingGeneratorFromJson(JsonIn(ok, "world.moving"), g);
+  EXPECT_EQ(g.moving_fraction, 0.5);
+  EXPECT_EQ(g.moving_motion, "linear");
+  EXPECT_EQ(g.moving_speed_max_mps, 2.0);
+  EXPECT_EQ(movingGeneratorToJson(g)["fraction"], 0.5);
+  auto err = [](const nlohmann::json& j) {
+    GeneratorConfig c;
+    try {
+      movingGeneratorFromJson(JsonIn(j, "world.moving"), c);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("ok");
+  };
+  EXPECT_NE(err({{"fraction", 1.5}}).find("world.moving.fraction"), std::string::npos);
+  EXPECT_NE(err({{"motion", "spin"}}).find("world.moving.motion"), std::string::npos);
+  EXPECT_NE(err({{"speed_min_mps", 3.0}}).find("speed_max_mps"), std::string::npos);
+  EXPECT_NE(err({{"fraktion", 0.1}}).find("fraktion"), std::string::npos);
 }
 
 }  // namespace
