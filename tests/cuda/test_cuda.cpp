@@ -397,3 +397,48 @@ TEST(GpuTrials, CsgWorldsAreMarkedForHostCheck) {
   EXPECT_EQ(r.stats.at("needs_host_check").get<bool>(), !w.geometry.isUnionOfPrimitives());
   EXPECT_GE(r.steps, 1);
 }
+
+TEST(GpuTrials, DynamicWorldsAreRefused) {
+  // The device judges static worlds only (docs/method.md §5.3): a moving obstacle is refused.
+  REQUIRE_GPU();
+  World w = referenceWorld(20, 6);
+  w.geometry.children.front().motion = Motion::linear(Eigen::Vector3d(0.5, 0, 0));
+  const VoxelMap map = buildMap(w.atTime(0.0), MapOptions{});
+  const PolicyParams p = policyPreset("paper");
+  GpuTrialSpec spec;
+  spec.num_rays = 64;
+  spec.policy = p;
+  spec.raycast = raycastFor(p, 0.2);
+  spec.start_m = w.start_m;
+  spec.goal_m = w.goal_m;
+  EXPECT_THROW(runTrialsGpu(w, map, {spec}, SimSettings{}), InputError);
+}
+
+TEST(GpuTrials, MultirotorStepsMatchCpu) {
+  // The vehicle model runs in the shared step (closed_loop.h); its exp/tan may differ in the last
+  // bit between host and device, so paths agree within 1e-6 m, not bit for bit.
+  REQUIRE_GPU();
+  const PolicyParams p = policyPreset("paper");
+  for (uint64_t seed : {21, 22}) {
+    const World w = referenceWorld(60, seed);
+    MapOptions mo;
+    const VoxelMap map = buildMap(w, mo);
+    const RaycastParams rp = raycastFor(p, mo.voxel_size_m);
+    SimSettings sim;
+    sim.vehicle = Vehicle::Multirotor;
+    AnalyticChecker checker(w);
+    const PlanningContext ctx = makePlanningContext(w, map, checker, sim);
+    const PlanResult c = cpuRayTrial(map, 256, p, rp, ctx);
+    GpuTrialSpec spec;
+    spec.num_rays = 256;
+    spec.policy = p;
+    spec.raycast = rp;
+    spec.start_m = w.start_m;
+    spec.goal_m = w.goal_m;
+    const PlanResult g = runTrialsGpu(w, map, {spec}, sim).at(0);
+    const size_t k = std::min<size_t>({c.path_m.size(), g.path_m.size(), 40});
+    ASSERT_GE(k, 10u);
+    for (size_t i = 0; i < k; ++i)
+      EXPECT_LT((c.path_m[i] - g.path_m[i]).norm(), 1e-6) << "seed " << seed << " step " << i;
+  }
+}

@@ -60,7 +60,8 @@ struct GpuTrialWorld {
 ///   stats["batch_trials"] (trials in the batch): a figure of the batch, never divided among its
 ///   trials;
 /// - stats["device"] = "gpu", stats["gpu_launches"], stats["needs_host_check"] for CSG worlds.
-/// ResourceError if no GPU.
+/// ResourceError if no GPU; InputError if a world has moving obstacles (World::isDynamic: the
+/// device judges static worlds only, docs/method.md §5.3).
 std::vector<PlanResult> runTrialsGpu(const World& world, const VoxelMap& map,
                                      const std::vector<GpuTrialSpec>& specs, const SimSettings& sim,
                                      const GpuTrialOptions& options = {});
