@@ -142,7 +142,8 @@ TEST(MovingCollision, BothCheckersAgreeWithDenseSamplingOnRandomSteps) {
     // Segments through the obstacle's neighbourhood, well inside the arena (its boundary is
     // occupied: kept more than 1 m away).
     const V a = centre + V(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2));
-    const V b = centre + V(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2));
+    V b = centre + V(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2));
+    if (trial % 4 == 0) b = a;  // a hovering robot: only the obstacle moves
     const double t0 = rng.uniform(0, 1), t1 = t0 + rng.uniform(0.05, 1.0);
     const double rho = rng.uniform() < 0.5 ? 0.0 : rng.uniform(0.05, 0.4);
     const SampledClearance cl = sampledClearance(prim, a, b, t0, t1, rho);
@@ -152,7 +153,9 @@ TEST(MovingCollision, BothCheckersAgreeWithDenseSamplingOnRandomSteps) {
       if (cl.sampled < -1e-6) {
         EXPECT_TRUE(hit) << k->name() << " trial " << trial;
       }
-      if (cl.lower > 2e-3 * (b - a).norm() + 1e-5) {
+      // FCL's time tolerance is a fraction of the relative travel over the step.
+      const double travel = (b - a).norm() + prim.motion->maxSpeed() * (t1 - t0);
+      if (cl.lower > 2e-3 * travel + 1e-5) {
         EXPECT_FALSE(hit) << k->name() << " trial " << trial;
       }
     }

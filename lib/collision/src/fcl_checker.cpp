@@ -199,11 +199,12 @@ bool FclChecker::segmentCollidesDuring(const Eigen::Vector3d& a, const Eigen::Ve
   thread_local std::vector<double> times;
   for (const MovingFclObject& m : impl_->moving) {
     pieceTimes(m.motion, t0_s, t1_s, times);
+    // One piece per pair of consecutive times; frozen (t1 <= t0): the obstacle at t0, robot a→b.
     const bool frozen = times.size() == 1;
-    for (size_t i = 0; i + (frozen ? 0 : 1) < times.size(); ++i) {
+    const size_t pieces = frozen ? 1 : times.size() - 1;
+    for (size_t i = 0; i < pieces; ++i) {
       const double ta = times[i], tb = frozen ? times[i] : times[i + 1];
-      const Eigen::Vector3d ra = robotAt(ta),
-                            rb = frozen ? b : (i + 2 == times.size() ? b : robotAt(tb));
+      const Eigen::Vector3d ra = robotAt(ta), rb = i + 1 == pieces ? b : robotAt(tb);
       const Eigen::Vector3d oa = m.centre_m + m.motion.offset(ta);
       const Eigen::Vector3d ob = m.centre_m + m.motion.offset(tb);
       // Cull: the relative segment's box misses the primitive's box grown by the radius.
@@ -213,7 +214,9 @@ bool FclChecker::segmentCollidesDuring(const Eigen::Vector3d& a, const Eigen::Ve
           (qa.cwiseMin(qb).array() > (m.centre_m + grow).array()).any())
         continue;
       const SlackTranslationMotion robot_motion(translation(ra), translation(rb));
-      const fcl::TranslationMotiond obstacle_motion(translation(oa), translation(ob));
+      // Both bounds carry the slack (kBoundSlack): the zero-normal hole also opens when only
+      // the obstacle moves.
+      const SlackTranslationMotion obstacle_motion(translation(oa), translation(ob));
       fcl::ContinuousCollisionResultd result;
       const double toc = fcl::continuousCollide<double>(&robot, &robot_motion, m.shape.get(),
                                                         &obstacle_motion, request, result);
