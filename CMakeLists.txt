@@ -42,7 +42,7 @@ endif()
 enable_testing()
 
 # Modules in data-flow order (docs/architecture.md).
-set(RMPB_MODULES lib/core worlds lib/map lib/policy lib/sim lib/collision planners)
+set(RMPB_MODULES lib/core worlds lib/map lib/policy lib/lidar lib/sim lib/collision planners)
 if(RMPBENCH_WITH_CUDA)
   list(APPEND RMPB_MODULES lib/cuda)  # same interfaces as the CPU backend; used by the runner
 endif()

@@ -11,7 +11,7 @@ endif()
 add_library(rmpb_planners ${RMPB_PLANNER_SOURCES})
 target_include_directories(rmpb_planners PUBLIC include PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(rmpb_planners SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(rmpb_planners PUBLIC rmpb_sim rmpb_policy rmpb_map rmpb_worlds rmpb_core
+target_link_libraries(rmpb_planners PUBLIC rmpb_sim rmpb_lidar rmpb_policy rmpb_map rmpb_worlds rmpb_core
   PRIVATE ${OMPL_LIBRARIES})
 if(RMPBENCH_WITH_CUDA)
   target_link_libraries(rmpb_planners PRIVATE rmpb_cuda)
@@ -22,3 +22,6 @@ endif()
 add_library(rmpb_planners_internal INTERFACE)
 target_include_directories(rmpb_planners_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rmpb_planners_internal INTERFACE rmpb_planners)
+# The LiDAR planner inlines the beam helpers that the device also runs: no fused multiply-add.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/lidar/lidar_planner.cpp PROPERTIES
+  COMPILE_OPTIONS -ffp-contract=off)

@@ -6,7 +6,8 @@ add_library(rmpb_worlds
   src/world.cpp
   src/world_io.cpp
   src/rng.cpp
-  src/generator.cpp)
+  src/generator.cpp
+  src/scenarios.cpp)
 target_include_directories(rmpb_worlds PUBLIC include)
 target_link_libraries(rmpb_worlds PUBLIC rmpb_core Eigen3::Eigen nlohmann_json::nlohmann_json
                       PRIVATE rmpb_options)

@@ -16,5 +16,6 @@ void addRunCommand(CLI::App& sub, Action& action);       ///< rmpbench run
 void addPlannersCommand(CLI::App& sub, Action& action);  ///< rmpbench planners
 void addBenchCommand(CLI::App& sub, Action& action);     ///< rmpbench bench
 void addRenderCommand(CLI::App& sub, Action& action);    ///< rmpbench render
+void addLidarCommand(CLI::App& sub, Action& action);     ///< rmpbench lidar
 
 }  // namespace rmpbench::cli

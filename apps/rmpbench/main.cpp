@@ -25,6 +25,7 @@ const std::vector<Entry>& entries() {
       {"run", "run an experiment (trials of every planner)", addRunCommand},
       {"planners", "list planners and their parameters", addPlannersCommand},
       {"bench", "measure policy evaluation rates and map build times", addBenchCommand},
+      {"lidar", "one LiDAR-planner trial in a built-in scenario", addLidarCommand},
 #ifdef RMPBENCH_WITH_RENDER
       {"render", "render a world and trajectories to PNG (off-screen)", addRenderCommand},
 #endif

@@ -3,7 +3,7 @@
 
 // The built-in planners: one entry per planner folder, whose register<Name>Planner(registry)
 // adds its type. A new planner is its folder plus one entry here; nothing else names it.
-#define RMPB_BUILTIN_PLANNERS(X) X(RmpRay) X(Esdf) X(Chomp) X(Ompl)
+#define RMPB_BUILTIN_PLANNERS(X) X(RmpRay) X(Esdf) X(Chomp) X(Ompl) X(Lidar)
 
 namespace rmpbench {
 
