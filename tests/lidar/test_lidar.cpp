@@ -269,11 +269,12 @@ TEST(LidarSource, ScansAtTheSensorRateWithLatency) {
   EXPECT_DOUBLE_EQ(held[3], 0.0);
   EXPECT_NEAR(held[7], 0.0, 1e-12);  // the scan of 0.05 arrives at 0.08
   EXPECT_NEAR(held[8], 0.05, 1e-12);
-  EXPECT_EQ(src.heldPairs(), 1);  // only the horizontal +x beam sees the sphere
+  EXPECT_EQ(src.heldPairs(), 3);  // the three beams of column 0 (+x) see the sphere
   Observation obs;
   src.copyObservation(obs);
-  ASSERT_EQ(obs.dir_W.size(), 1u);
-  EXPECT_NEAR(obs.distance_m[0], 0.5, 1e-6);
+  ASSERT_EQ(obs.dir_W.size(), 3u);
+  EXPECT_NEAR(obs.distance_m[1], 0.5, 1e-6);
+  EXPECT_NEAR(obs.dir_W[1].x, 1.0, 1e-6);
   const RmpSum s = src.obstacleSum(Vec3f{0, 0, 0}, Vec3f{0, 0, 0});
   EXPECT_GT(s.A[0], 0.0);
   EXPECT_LT(s.Af[0], 0.0);  // pushed away from the sphere (−x)
