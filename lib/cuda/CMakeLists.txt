@@ -7,11 +7,13 @@ add_library(rmpb_cuda
   src/gpu_trials.cpp
   src/map_kernels.cu
   src/policy_kernels.cu
-  src/trial_kernels.cu)
+  src/trial_kernels.cu
+  src/gpu_lidar.cpp
+  src/lidar_kernels.cu)
 target_include_directories(rmpb_cuda PUBLIC include PRIVATE src)
 target_link_libraries(rmpb_cuda PUBLIC rmpb_map rmpb_worlds rmpb_core PRIVATE CUDA::cudart_static
                       rmpb_options)
-foreach(lib rmpb_policy rmpb_sim)
+foreach(lib rmpb_policy rmpb_lidar rmpb_sim)
   if(TARGET ${lib})
     target_link_libraries(rmpb_cuda PUBLIC ${lib})
   endif()

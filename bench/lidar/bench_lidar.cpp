@@ -1,0 +1,188 @@
+// LiDAR-policy evaluation rate vs beams (docs/method.md §7.6): one obstacle RMP per returned beam
+// summed by the shared accumulator, on one CPU core and on the GPU (pairs uploaded from host
+// memory per query; or the scan simulated on the device and evaluated there). The pairs are real
+// returns of an OS-0 128 scan in the garage scenario (every beam within 2.5 m of a surface,
+// placed beside a pillar), repeated to the beam count asked for. A benchmark, not a test.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "rmpbench/lidar/sensor.h"
+#include "rmpbench/policy/observation.h"
+#include "rmpbench/policy/presets.h"
+#include "rmpbench/worlds/scenarios.h"
+#ifdef RMPBENCH_WITH_CUDA
+#include "rmpbench/cuda/gpu.h"
+#include "rmpbench/cuda/gpu_lidar.h"
+#endif
+
+using namespace rmpbench;
+
+namespace {
+
+const double kX[3] = {3.6, 6.6, 1.5}, kV[3] = {0, 0, 0};
+
+struct Pairs {
+  std::vector<Vec3f> dir;
+  std::vector<float> dist;
+};
+
+/// n pairs: the returns of one OS-0 128 scan in the garage, repeated.
+const Pairs& scanPairs(int n) {
+  static Pairs base = [] {
+    const Scenario sc = builtinScenario("garage");
+    const LidarModel m(lidarSensorPreset("os0-128"));
+    const flat::FlatWorld fw = flat::flattenWorld(sc.world);
+    std::vector<float> r(m.beams());
+    simulateScan(m, 1, fw.hostView(), kX, kV, 0, r.data());
+    Pairs p;
+    const lidar::BeamSetup s = m.beamSetup(1);
+    for (int i = 0; i < m.beams(); ++i) {
+      if (r[i] < 0) continue;
+      Vec3f d;
+      float dd;
+      lidar::beamPair(s, i, &m.directions()[3 * i], r[i], kX, kV, &d, &dd);
+      p.dir.push_back(d);
+      p.dist.push_back(dd);
+    }
+    return p;
+  }();
+  static Pairs out;
+  out.dir.resize(n);
+  out.dist.resize(n);
+  for (int i = 0; i < n; ++i) {
+    out.dir[i] = base.dir[i % base.dir.size()];
+    out.dist[i] = base.dist[i % base.dist.size()];
+  }
+  return out;
+}
+
+void BM_LidarPolicyCpu(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Pairs& p = scanPairs(n);
+  const PolicyParams pol = policyPreset("lidar-paper");
+  const ObservationView view{p.dir.data(), p.dist.data(), n, 1.f};
+  const Vec3f vel{0.4f, -0.1f, 0.f};
+  for (auto _ : state) {
+    RmpSum sum;
+    accumulateObservation(pol, view, vel, &sum);
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+  state.counters["Hz"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_LidarPolicyCpu)
+    ->Arg(1024)
+    ->Arg(4096)
+    ->Arg(16384)
+    ->Arg(32768)
+    ->Arg(65536)
+    ->Arg(131072)
+    ->Arg(262144)
+    ->Unit(benchmark::kMicrosecond);
+
+/// The CPU scan itself (simulation cost, not the robot's): one OS-1 64 scan of the garage.
+void BM_LidarScanCpu(benchmark::State& state) {
+  const Scenario sc = builtinScenario("garage");
+  const LidarModel m(lidarSensorPreset(state.range(0) == 0 ? "os1-64" : "os0-128"));
+  const flat::FlatWorld fw = flat::flattenWorld(sc.world);
+  std::vector<float> r(m.beams());
+  uint64_t scan = 0;
+  for (auto _ : state) {
+    simulateScan(m, 1, fw.hostView(), kX, kV, scan++, r.data());
+    benchmark::DoNotOptimize(r.data());
+  }
+  state.SetItemsProcessed(state.iterations() * m.beams());
+  state.SetLabel(state.range(0) == 0 ? "os1-64" : "os0-128");
+}
+BENCHMARK(BM_LidarScanCpu)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+#ifdef RMPBENCH_WITH_CUDA
+/// Single query on the GPU including the upload of n pairs from host memory.
+void BM_LidarPolicyGpuUpload(benchmark::State& state) {
+  if (!gpuAvailable()) {
+    state.SkipWithError("no GPU");
+    return;
+  }
+  const int n = static_cast<int>(state.range(0));
+  const Pairs& p = scanPairs(n);
+  const Scenario sc = builtinScenario("garage");
+  const LidarModel m(lidarSensorPreset("os0-128"));
+  GpuStream stream;
+  GpuLidar gpu(m, flat::flattenWorld(sc.world), 1, stream, n);
+  const PolicyParams pol = policyPreset("lidar-paper");
+  const Vec3f vel{0.4f, -0.1f, 0.f};
+  for (auto _ : state)
+    benchmark::DoNotOptimize(gpu.evaluatePairs(p.dir.data(), p.dist.data(), n, pol, vel));
+  state.SetItemsProcessed(state.iterations() * n);
+  state.counters["Hz"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_LidarPolicyGpuUpload)
+    ->Arg(1024)
+    ->Arg(16384)
+    ->Arg(32768)
+    ->Arg(131072)
+    ->Arg(262144)
+    ->Unit(benchmark::kMicrosecond);
+
+/// Single query on the GPU including the upload of a whole range image (one float per beam, the
+/// sensor's own format): arg 0 from the pinned staging buffer, 1 from pageable host memory.
+void BM_LidarRangesGpuUpload(benchmark::State& state) {
+  if (!gpuAvailable()) {
+    state.SkipWithError("no GPU");
+    return;
+  }
+  const Scenario sc = builtinScenario("garage");
+  const LidarModel m(lidarSensorPreset(state.range(1) == 0 ? "os1-64" : "os0-128"));
+  const flat::FlatWorld fw = flat::flattenWorld(sc.world);
+  std::vector<float> pageable(m.beams());
+  simulateScan(m, 1, fw.hostView(), kX, kV, 0, pageable.data());
+  GpuStream stream;
+  GpuLidar gpu(m, fw, 1, stream);
+  std::copy(pageable.begin(), pageable.end(), gpu.rangeStaging());
+  const float* src = state.range(0) == 0 ? gpu.rangeStaging() : pageable.data();
+  const PolicyParams pol = policyPreset("lidar-paper");
+  const Vec3f vel{0.4f, -0.1f, 0.f};
+  for (auto _ : state) benchmark::DoNotOptimize(gpu.evaluateRanges(src, kX, kV, pol, vel));
+  state.SetItemsProcessed(state.iterations() * m.beams());
+  state.SetLabel(std::string(state.range(1) == 0 ? "os1-64" : "os0-128") +
+                 (state.range(0) == 0 ? " pinned" : " pageable"));
+  state.counters["Hz"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_LidarRangesGpuUpload)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMicrosecond);
+
+/// A whole scan simulated on the GPU and its beam policy evaluated there, per control step.
+void BM_LidarScanEvalGpu(benchmark::State& state) {
+  if (!gpuAvailable()) {
+    state.SkipWithError("no GPU");
+    return;
+  }
+  const Scenario sc = builtinScenario("garage");
+  const LidarModel m(lidarSensorPreset(state.range(0) == 0 ? "os1-64" : "os0-128"));
+  GpuStream stream;
+  GpuLidar gpu(m, flat::flattenWorld(sc.world), 1, stream);
+  const PolicyParams pol = policyPreset("lidar-paper");
+  const Vec3f vel{0.4f, -0.1f, 0.f};
+  uint64_t scan = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(gpu.scanAndEvaluate(kX, kV, scan++, pol, vel));
+  state.SetItemsProcessed(state.iterations() * m.beams());
+  state.SetLabel(state.range(0) == 0 ? "os1-64" : "os0-128");
+  state.counters["Hz"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_LidarScanEvalGpu)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+#endif
+
+}  // namespace
+
+BENCHMARK_MAIN();
