@@ -11,6 +11,7 @@
 
 #include "rmpbench/lidar/sensor.h"
 #include "rmpbench/policy/observation.h"
+#include "rmpbench/policy/pair_policy.h"
 #include "rmpbench/policy/presets.h"
 #include "rmpbench/worlds/scenarios.h"
 #ifdef RMPBENCH_WITH_CUDA
@@ -75,6 +76,37 @@ void BM_LidarPolicyCpu(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_LidarPolicyCpu)
+    ->Arg(1024)
+    ->Arg(4096)
+    ->Arg(16384)
+    ->Arg(32768)
+    ->Arg(65536)
+    ->Arg(131072)
+    ->Arg(262144)
+    ->Unit(benchmark::kMicrosecond);
+
+/// The same sum in SIMD lanes (what LidarScanSource runs): accumulatePairsSimd on SoA directions.
+void BM_LidarPolicyCpuSimd(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Pairs& p = scanPairs(n);
+  std::vector<float> ux(n), uy(n), uz(n);
+  for (int i = 0; i < n; ++i) {
+    ux[i] = p.dir[i].x;
+    uy[i] = p.dir[i].y;
+    uz[i] = p.dir[i].z;
+  }
+  const PolicyParams pol = policyPreset("lidar-paper");
+  const Vec3f vel{0.4f, -0.1f, 0.f};
+  for (auto _ : state) {
+    RmpSum sum;
+    accumulatePairsSimd(pol, ux.data(), uy.data(), uz.data(), p.dist.data(), n, vel, 1.f, &sum);
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+  state.counters["Hz"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_LidarPolicyCpuSimd)
     ->Arg(1024)
     ->Arg(4096)
     ->Arg(16384)

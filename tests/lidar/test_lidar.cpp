@@ -13,6 +13,7 @@
 #include "rmpbench/lidar/sensor.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/planners/planner.h"
+#include "rmpbench/policy/pair_policy.h"
 #include "rmpbench/policy/presets.h"
 #include "rmpbench/sim/collision.h"
 #include "rmpbench/sim/lidar_source.h"
@@ -278,6 +279,36 @@ TEST(LidarSource, ScansAtTheSensorRateWithLatency) {
   const RmpSum s = src.obstacleSum(Vec3f{0, 0, 0}, Vec3f{0, 0, 0});
   EXPECT_GT(s.A[0], 0.0);
   EXPECT_LT(s.Af[0], 0.0);  // pushed away from the sphere (−x)
+}
+
+TEST(LidarSource, SimdSumEqualsTheAccumulatorWithinFloatRounding) {
+  // Tolerance 1e-5 relative: the lanes' e^x / ln(1 + x) differ from libm by a few ulp and the
+  // double sums run in four slots.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.f, 1.f), dist(0.f, 2.f);
+  const int n = 1000;
+  std::vector<Vec3f> dir(n);
+  std::vector<float> ux(n), uy(n), uz(n), d(n);
+  for (int i = 0; i < n; ++i) {
+    Vec3f v{u(rng), u(rng), u(rng)};
+    const float len = norm(v);
+    dir[i] = (1.f / len) * v;
+    ux[i] = dir[i].x;
+    uy[i] = dir[i].y;
+    uz[i] = dir[i].z;
+    d[i] = dist(rng);
+  }
+  for (const char* preset : {"lidar-paper", "lidar-reference", "paper-printed"}) {
+    const PolicyParams p = policyPreset(preset);
+    const Vec3f vel{0.7f, -0.2f, 0.1f};
+    RmpSum ref, simd;
+    accumulateObservation(p, ObservationView{dir.data(), d.data(), n, 1.f}, vel, &ref);
+    accumulatePairsSimd(p, ux.data(), uy.data(), uz.data(), d.data(), n, vel, 1.f, &simd);
+    for (int k = 0; k < 6; ++k)
+      EXPECT_NEAR(simd.A[k], ref.A[k], 1e-5 * std::fabs(ref.A[0])) << preset;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(simd.Af[k], ref.Af[k], 1e-5 * std::fabs(ref.Af[0]) + 1e-9) << preset;
+  }
 }
 
 TEST(LidarPlanner, GarageIsReachedWithoutCollision) {

@@ -125,6 +125,25 @@ struct HitTerms {
   }
 };
 
+/// The accumulateRay() terms of n observation pairs (directions job.ux/uy/uz[i], distances d[i]),
+/// in chunks of the hit buffer: HitTerms' float operations, so the LiDAR beam policy on the CPU
+/// rounds like the ray policy's phase 2.
+template <class V>
+RMPB_SIMD_FN void sumPairs(const RayJob& job, const float* d, int n, RmpSum* sum) {
+  HitTerms<V> terms(job);
+  alignas(32) int idx[kHitCap];
+  alignas(32) float dd[kHitCap];
+  for (int i0 = 0; i0 < n; i0 += kHitFlushAt) {
+    const int m = n - i0 < kHitFlushAt ? n - i0 : kHitFlushAt;
+    for (int i = 0; i < m; ++i) {
+      idx[i] = i0 + i;
+      dd[i] = d[i0 + i];
+    }
+    terms.run(idx, dd, m);
+  }
+  terms.finish(sum);
+}
+
 /// Phase 1, per lane: the ray parameter t (metres), the direction in voxels per metre, the ray
 /// index (≥ n: no ray) and the steps taken.
 template <class V>

@@ -36,6 +36,10 @@ struct RayJob {
 int evaluateSse2(const RayJob& job, RmpSum* sum);
 /// The same with AVX2; call only when cpuHasAvx2().
 int evaluateAvx2(const RayJob& job, RmpSum* sum);
+/// The RMP terms of job.n pairs (directions job.ux/uy/uz, distances d; only job.policy, vel_mps,
+/// scale are read) added to *sum. Under FixedFpMode.
+void sumPairsSse2(const RayJob& job, const float* d, RmpSum* sum);
+void sumPairsAvx2(const RayJob& job, const float* d, RmpSum* sum);
 /// True if this CPU runs evaluateAvx2 (AVX2 and POPCNT).
 bool cpuHasAvx2();
 

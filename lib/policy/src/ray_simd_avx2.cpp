@@ -17,4 +17,8 @@ bool cpuHasAvx2() {
   return has;
 }
 
+RMPB_AVX2_FN void sumPairsAvx2(const RayJob& job, const float* d, RmpSum* sum) {
+  sumPairs<V8>(job, d, job.n, sum);
+}
+
 }  // namespace rmpbench::detail

@@ -9,4 +9,8 @@ namespace rmpbench::detail {
 
 int evaluateSse2(const RayJob& job, RmpSum* sum) { return evaluateRays<V4>(job, sum); }
 
+void sumPairsSse2(const RayJob& job, const float* d, RmpSum* sum) {
+  sumPairs<V4>(job, d, job.n, sum);
+}
+
 }  // namespace rmpbench::detail

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "rmpbench/lidar/sensor.h"
+#include "rmpbench/policy/pair_policy.h"
 #include "rmpbench/sim/obstacle_source.h"
 #include "rmpbench/worlds/flat_world.h"
 #include "rmpbench/worlds/world.h"
@@ -51,7 +52,8 @@ class CpuLidarScanner final : public LidarScanner {
 /// tick j·period_s, from the body position of that step (the velocity for sweep motion is the
 /// difference of the last two positions over their time), and becomes the held observation at the
 /// first step at or after its time + latency_s. The held pairs are the returned beams as seen from
-/// where the scan was taken, summed at the current velocity (no reprojection, as FieldRaySource).
+/// where the scan was taken, summed at the current velocity (no reprojection, as FieldRaySource)
+/// by accumulatePairsSimd (the accumulator's float operations in SIMD lanes).
 /// No allocation after construction.
 class LidarScanSource final : public ObstacleSource {
  public:
@@ -65,6 +67,9 @@ class LidarScanSource final : public ObstacleSource {
     pending_.resize(slots);
     for (auto& p : pending_) p.ranges.resize(model.beams());
     dir_W_.resize(model.beams());
+    ux_.resize(model.beams());
+    uy_.resize(model.beams());
+    uz_.resize(model.beams());
     distance_m_.resize(model.beams());
     scale_ = policy.normalize_by_rays ? 1.f / static_cast<float>(model.beams()) : 1.f;
   }
@@ -107,7 +112,8 @@ class LidarScanSource final : public ObstacleSource {
 
   RmpSum obstacleSum(Vec3f, Vec3f v_mps) override {
     RmpSum sum;
-    accumulateObservation(policy_, view(), v_mps, &sum);
+    accumulatePairsSimd(policy_, ux_.data(), uy_.data(), uz_.data(), distance_m_.data(), count_,
+                        v_mps, scale_, &sum);
     return sum;
   }
 
@@ -141,6 +147,9 @@ class LidarScanSource final : public ObstacleSource {
     for (int i = 0; i < model_.beams(); ++i) {
       if (!(p.ranges[i] >= 0.f)) continue;
       lidar::beamPair(s, i, dirs + 3 * i, p.ranges[i], p.x_m, p.v_mps, &dir_W_[n], &distance_m_[n]);
+      ux_[n] = dir_W_[n].x;
+      uy_[n] = dir_W_[n].y;
+      uz_[n] = dir_W_[n].z;
       ++n;
     }
     count_ = n;
@@ -155,6 +164,7 @@ class LidarScanSource final : public ObstacleSource {
   double latency_s_ = 0;
   std::vector<Pending> pending_;
   std::vector<Vec3f> dir_W_;
+  std::vector<float> ux_, uy_, uz_;  // dir_W_ by component, for the SIMD sum
   std::vector<float> distance_m_;
   int count_ = 0;
   float scale_ = 1.f;
