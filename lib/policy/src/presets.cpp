@@ -32,11 +32,14 @@ std::vector<Preset> makePresets() {
   lidar.nu_damp_m = 1.0f;
   lidar.radius_m = 1.3f;
   lidar.normalize_by_rays = false;
+  // What ethz-asl/reactive_avoidance's LiDAR node runs: its dynamic-reconfigure defaults
+  // (LidarPlanner.cfg), which its config callback applies at start over the constructor's values
+  // (docs/method.md §1.10).
   PolicyParams lidar_ref = lidar;
   lidar_ref.nu_rep_m = 1.4f;
   lidar_ref.c_attractor = 0.35f;
   lidar_ref.c_obstacle = 1.0f;
-  lidar_ref.eps_damp = 0.001f;
+  lidar_ref.eps_damp = 0.1f;
   lidar_ref.zero_threshold = 1e-3;
   return {{"paper", paper},
           {"paper-printed", printed},
