@@ -72,7 +72,7 @@ void addLidarCommand(CLI::App& sub, Action& action) {
     sim.stuck_window_steps = static_cast<int>(std::ceil(5.0 / a->dt_s));  // 5 s
     if (sc.hold_s > 0) {  // hold the position: never "arrive", never "stuck"
       sim.max_steps = static_cast<int>(std::ceil(sc.hold_s / a->dt_s));
-      sim.goal_tolerance_m = 1e-9;
+      sim.goal_tolerance_m = -1;  // the goal test of the loop never passes
       sim.stuck_window_steps = sim.max_steps + 1;
     }
     MapOptions mo;  // the planner reads no map; the trial contract still carries one
@@ -84,7 +84,7 @@ void addLidarCommand(CLI::App& sub, Action& action) {
     const PlanningContext ctx = makePlanningContext(world, map, *checker, sim, a->seed);
     const auto planner = type.make(values);
     PlanResult r = planner->plan(ctx);
-    const int first_hit = firstCollidingSegment(*checker, r.path_m, sim.robot_radius_m);
+    const int first_hit = firstCollidingSegment(*checker, r.path_m, sim.robot_radius_m, sim.dt_s);
     const double final_goal_m = (r.path_m.back() - world.goal_m).norm();
     const bool reached = sc.hold_s > 0 ? first_hit < 0 && final_goal_m <= 0.1
                                        : first_hit < 0 && final_goal_m <= sim.goal_tolerance_m;
@@ -96,7 +96,7 @@ void addLidarCommand(CLI::App& sub, Action& action) {
                                 {"outcome", outcomeName(r.outcome)},
                                 {"reached_goal", reached},
                                 {"collisions", first_hit < 0 ? 0 : 1},
-                                {"min_clearance_m", minClearance(world, r.path_m)},
+                                {"min_clearance_m", minClearance(world, r.path_m, sim.dt_s)},
                                 {"final_goal_distance_m", final_goal_m},
                                 {"steps", r.steps},
                                 {"duration_s", r.steps * sim.dt_s},

@@ -335,6 +335,35 @@ TEST(LidarPlanner, GarageIsReachedWithoutCollision) {
   EXPECT_EQ(r.stats["scans"].get<int>(), (r.steps - 1) / 5 + 1);
 }
 
+TEST(LidarPlanner, MovingObstaclePushesTheRobotAsideAndItReturns) {
+  const Scenario sc = builtinScenario("moving-obstacle");
+  ASSERT_TRUE(sc.world.isDynamic());
+  ASSERT_GT(sc.hold_s, 0);
+  const PlannerType& type = PlannerRegistry::instance().get("lidar");
+  const ParamValues v = type.schema.parse(JsonIn(nlohmann::json::object(), "lidar"));
+  SimSettings sim;  // hold: as `rmpbench lidar` runs it (no goal test, no stuck test)
+  sim.dt_s = 0.01;
+  sim.max_steps = static_cast<int>(sc.hold_s / sim.dt_s);
+  sim.goal_tolerance_m = -1;
+  sim.stuck_window_steps = sim.max_steps + 1;
+  MapOptions mo;
+  mo.voxel_size_m = 0.5;
+  mo.build_tsdf = false;
+  mo.threads = 1;
+  const VoxelMap map = buildMap(sc.world, mo);
+  const AnalyticChecker checker(sc.world);
+  const PlanningContext ctx = makePlanningContext(sc.world, map, checker, sim, 0);
+  const PlanResult r = type.make(v)->plan(ctx);
+  EXPECT_EQ(r.outcome, Outcome::Timeout) << outcomeName(r.outcome);  // held to the end
+  EXPECT_EQ(r.steps, sim.max_steps);
+  EXPECT_EQ(firstCollidingSegment(checker, r.path_m, 0.0, sim.dt_s), -1);
+  EXPECT_GT(minClearance(sc.world, r.path_m, sim.dt_s), 0.0);
+  double pushed = 0;
+  for (const auto& x : r.path_m) pushed = std::max(pushed, (x - sc.world.goal_m).norm());
+  EXPECT_GT(pushed, 1.0);                                      // pushed aside ...
+  EXPECT_LT((r.path_m.back() - sc.world.goal_m).norm(), 0.1);  // ... and back
+}
+
 TEST(Scenarios, UnknownNameListsTheKnownOnes) {
   try {
     builtinScenario("parking");

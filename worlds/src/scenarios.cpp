@@ -61,13 +61,57 @@ Scenario office() {
   return s;
 }
 
+/// Hold (6, 6, 1.5) in a 12 × 12 × 4 m room for 30 s while a 0.7 m sphere is pulled through it
+/// along +x at 0.4 m/s, 0.3 m beside the held point (from x = 1.5 to 10.5, then it stays).
+Scenario movingObstacle() {
+  Scenario s;
+  s.name = "moving-obstacle";
+  s.doc = "hold a position while a large sphere is pulled through it";
+  s.hold_s = 30;
+  World& w = s.world;
+  w.bounds = Aabb{V(0, 0, 0), V(12, 12, 4)};
+  w.wall_thickness_m = 0.2;
+  w.start_m = V(6, 6, 1.5);
+  w.goal_m = w.start_m;
+  CsgNode ball = CsgNode::sphere(V(1.5, 6.3, 1.5), 0.7);
+  ball.motion = Motion::keyframes({0.0, 22.5}, {V(0, 0, 0), V(9, 0, 0)}, false);
+  w.geometry = CsgNode::combine(CsgOp::Union, {ball});
+  return s;
+}
+
+/// A 20 × 10 × 4 m hall, start (1.5, 5, 1.5), goal (18.5, 5, 1.5); three spheres (r 0.5 m) cross
+/// the straight path back and forth between y = 1.5 and 8.5 at x = 6, 10, 14 and 0.3, 0.6,
+/// 0.9 m/s.
+Scenario crossing() {
+  Scenario s;
+  s.name = "crossing";
+  s.doc = "obstacles crossing the straight path at different speeds";
+  World& w = s.world;
+  w.bounds = Aabb{V(0, 0, 0), V(20, 10, 4)};
+  w.wall_thickness_m = 0.2;
+  w.start_m = V(1.5, 5, 1.5);
+  w.goal_m = V(18.5, 5, 1.5);
+  std::vector<CsgNode> parts;
+  const double xs[3] = {6, 10, 14}, speeds[3] = {0.3, 0.6, 0.9};
+  for (int i = 0; i < 3; ++i) {
+    CsgNode ball = CsgNode::sphere(V(xs[i], 1.5, 1.5), 0.5);
+    ball.motion = Motion::backAndForthAtSpeed(V(0, 7, 0), speeds[i]);
+    parts.push_back(ball);
+  }
+  w.geometry = CsgNode::combine(CsgOp::Union, std::move(parts));
+  return s;
+}
+
 using Maker = Scenario (*)();
 struct Entry {
   const char* name;
   Maker make;
 };
 const std::vector<Entry>& entries() {
-  static const std::vector<Entry> list = {{"garage", garage}, {"office", office}};
+  static const std::vector<Entry> list = {{"garage", garage},
+                                          {"office", office},
+                                          {"moving-obstacle", movingObstacle},
+                                          {"crossing", crossing}};
   return list;
 }
 

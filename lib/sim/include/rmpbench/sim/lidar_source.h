@@ -24,7 +24,8 @@ class LidarScanner {
 };
 
 /// The CPU scanner: simulateScan over the flattened world (flattened once; a world with moving
-/// obstacles is flattened at each scan's time).
+/// obstacles is flattened at each scan's time — World::atTime, which allocates; with
+/// sweep_motion every column of a scan still sees the obstacles at the scan's time).
 class CpuLidarScanner final : public LidarScanner {
  public:
   /// `model` and `world` must outlive the scanner. InputError for a world the ray cast cannot
@@ -35,7 +36,10 @@ class CpuLidarScanner final : public LidarScanner {
   }
   void scan(double t_s, const double x_m[3], const double v_mps[3], uint64_t scan,
             float* ranges) override {
-    (void)t_s;
+    if (world_.isDynamic()) {  // the obstacles where they are at the scan's time
+      flat_ = flat::flattenWorld(world_.atTime(t_s));
+      checkRaycastable(flat_);
+    }
     simulateScan(model_, seed_, flat_.hostView(), x_m, v_mps, scan, ranges);
   }
 
