@@ -10,8 +10,8 @@ ctest --test-dir build --output-on-failure -j "$(nproc)" --timeout 900
 if [ "${RMPBENCH_SKIP_SANITIZERS:-0}" != "1" ]; then
   # The CPU numerics and the trial engine under ASan/UBSan (OMPL glue, the renderer and the
   # CUDA host code are covered by the Release run above).
-  dirs="worlds;map;policy;sim;experiment;chomp;collision"
-  TARGETS="test_worlds test_map test_policy test_sim test_experiment test_chomp test_collision" \
+  dirs="worlds;map;policy;sim;experiment;chomp;collision;lidar"
+  TARGETS="test_worlds test_map test_policy test_sim test_experiment test_chomp test_collision test_lidar" \
   BUILD_DIR=build-asan bash scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRMPBENCH_SANITIZE=ON \
     -DRMPBENCH_CUDA=OFF -DRMPBENCH_BENCHMARKS=OFF -DRMPBENCH_RENDER=OFF "-DRMPBENCH_TEST_DIRS=$dirs"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
