@@ -20,5 +20,6 @@ void addCompareCommand(CLI::App& sub, Action& action);   ///< rmpbench compare
 void addExportCommand(CLI::App& sub, Action& action);    ///< rmpbench export
 void addReproduceCommand(CLI::App& sub, Action& action);  ///< rmpbench reproduce
 void addMergeCommand(CLI::App& sub, Action& action);     ///< rmpbench merge
+void addLidarCommand(CLI::App& sub, Action& action);     ///< rmpbench lidar
 
 }  // namespace rmpbench::cli
