@@ -2,6 +2,7 @@
 # Installs every Debian package rmpbench needs to build, test and plot. Idempotent.
 set -euo pipefail
 PKGS=(build-essential cmake ninja-build pkg-config clang-format
+      clang
       libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libfcl-dev libccd-dev
       libompl-dev libboost-filesystem-dev libboost-serialization-dev libboost-system-dev
       nlohmann-json3-dev libcli11-dev libosmesa6-dev libpng-dev

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Set-up, build and the whole test suite: the Release build (CUDA compiled when nvcc is present;
 # GPU tests skip without a GPU), then an ASan/UBSan build of the CPU code and its tests (the
-# renderer, which is OpenGL/CGAL glue tested in the Release build, is left out there).
+# renderer, which is OpenGL/CGAL glue tested in the Release build, is left out there), then the
+# readers under libFuzzer (scripts/fuzz.sh: FUZZ_SECONDS each, default 30; RMPBENCH_SKIP_FUZZ=1
+# skips it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -16,4 +18,7 @@ if [ "${RMPBENCH_SKIP_SANITIZERS:-0}" != "1" ]; then
     -DRMPBENCH_CUDA=OFF -DRMPBENCH_BENCHMARKS=OFF -DRMPBENCH_RENDER=OFF "-DRMPBENCH_TEST_DIRS=$dirs"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan --output-on-failure -j "$(nproc)" --timeout 1800
+fi
+if [ "${RMPBENCH_SKIP_FUZZ:-0}" != "1" ]; then
+  bash scripts/fuzz.sh
 fi

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "rmpbench/core/atomic_file.h"
 #include "rmpbench/core/error.h"
@@ -336,7 +337,8 @@ int runBench(const BenchOptions& o) {
     if (o.device == "gpu" && !ok) throw ResourceError("--device gpu: " + why);
     use_gpu = ok;
 #else
-    if (o.device == "gpu") throw ResourceError("--device gpu: this build has no CUDA backend");
+    if (o.device == "gpu")
+      throw ResourceError("--device gpu: no CUDA GPU available (this build has no CUDA backend)");
 #endif
   }
   const PolicyParams p = policyPreset("paper");
@@ -387,7 +389,7 @@ void addBenchCommand(CLI::App& sub, Action& action) {
   sub.add_flag("--protocol", o->protocol, "also run the 9000-trial paper protocol (GPU only)");
   sub.add_option("--obstacles", o->obstacles, "obstacles of the reference world")
       ->check(CLI::Range(0, 1000));
-  sub.add_option("--seed", o->seed, "seed of the reference world");
+  sub.add_option("--seed", o->seed, "seed of the reference world")->check(seedValue());
   action = [o]() -> int { return runBench(*o); };
 }
 

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
@@ -23,13 +24,18 @@ void addMapCommand(CLI::App& sub, Action& action) {
   };
   auto opt = std::make_shared<Options>();
   sub.add_option("world", opt->world, "world file (JSON)")->required();
-  sub.add_option("--voxel-size", opt->map.voxel_size_m, "voxel edge length [m]")->required();
+  sub.add_option("--voxel-size", opt->map.voxel_size_m, "voxel edge length [m]")
+      ->check(positiveNumber())
+      ->required();
   sub.add_option("--robot-radius", opt->map.robot_radius_m,
                  "inflate obstacles by this radius before the EDT [m]")
+      ->check(numberIn(0.0, 1e6))
       ->capture_default_str();
   sub.add_option("--tsdf-truncation", opt->map.tsdf_truncation_vox, "TSDF truncation [voxels]")
+      ->check(positiveNumber())
       ->capture_default_str();
   sub.add_option("--threads", opt->map.threads, "worker threads (0 = all hardware threads)")
+      ->check(integerIn(0, 4096))
       ->capture_default_str();
   sub.add_option("--esdf-npy", opt->esdf_npy, "write the signed ESDF (float32, metres) here");
   sub.add_option("--tsdf-npy", opt->tsdf_npy, "write the TSDF (float32, metres) here");

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/map/voxel_map.h"
@@ -33,8 +34,8 @@ nlohmann::json rmpJson(const double f[3], const double A[6]) {
 void addPolicyCommand(CLI::App& sub, Action& action) {
   auto a = std::make_shared<PolicyArgs>();
   sub.add_option("world", a->world, "world JSON file")->required();
-  sub.add_option("--voxel-size", a->voxel_m, "voxel size (m)")->check(CLI::PositiveNumber);
-  sub.add_option("--rays", a->rays, "number of Halton rays")->check(CLI::Range(1, 1 << 24));
+  sub.add_option("--voxel-size", a->voxel_m, "voxel size (m)")->check(positiveNumber());
+  sub.add_option("--rays", a->rays, "number of Halton rays")->check(integerIn(1, 1 << 24));
   sub.add_option("--position", a->position, "robot position X Y Z (m)")->expected(3)->required();
   sub.add_option("--velocity", a->velocity, "robot velocity VX VY VZ (m/s)")->expected(3);
   sub.add_option("--preset", a->preset, "parameter preset");
@@ -46,6 +47,16 @@ void addPolicyCommand(CLI::App& sub, Action& action) {
     for (double x : a->velocity)
       if (!std::isfinite(x)) throw InputError("--velocity: must be finite");
     const World world = loadWorld(a->world);
+    const Eigen::Vector3d pos(a->position[0], a->position[1], a->position[2]);
+    if (!world.bounds.contains(pos)) {
+      const auto v = [](const Eigen::Vector3d& q) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "(%g, %g, %g)", q.x(), q.y(), q.z());
+        return std::string(buf);
+      };
+      throw InputError("--position: " + v(pos) + " is outside the arena of " + a->world +
+                       " (bounds " + v(world.bounds.min) + " to " + v(world.bounds.max) + ")");
+    }
     MapOptions mo;
     mo.voxel_size_m = a->voxel_m;
     const VoxelMap map = buildMap(world, mo);
@@ -60,7 +71,7 @@ void addPolicyCommand(CLI::App& sub, Action& action) {
                   static_cast<float>(a->position[2])};
     const Vec3f v{static_cast<float>(a->velocity[0]), static_cast<float>(a->velocity[1]),
                   static_cast<float>(a->velocity[2])};
-    if (world.isOccupied(Eigen::Vector3d(a->position[0], a->position[1], a->position[2])))
+    if (world.isOccupied(pos))
       std::fprintf(stderr, "rmpbench: warning: the position is inside an obstacle\n");
     const RayPolicyEval e = rays.evaluate(map.esdfView(), x, v);
     double f_obs[3];

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "rmpbench/experiment/runner.h"
 
@@ -35,7 +36,7 @@ void addRunCommand(CLI::App& sub, Action& action) {
   sub.add_option("experiment", *file, "experiment JSON file")->required();
   sub.add_option("-o,--out", opt->out_dir, "output directory")->required();
   sub.add_option("--threads", opt->threads, "worker threads (0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(integerIn(0, 4096));
   sub.add_flag("--resume", opt->resume,
                "continue OUTDIR: keep its finished trials and run the rest (same experiment only)");
   sub.add_flag("--force", opt->force, "start over in an OUTDIR that holds trials");

@@ -3,6 +3,7 @@
 #include <memory>
 #include <string>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
@@ -20,22 +21,23 @@ void addWorldCommand(CLI::App& sub, Action& action) {
   auto opt = std::make_shared<Options>();
   GeneratorConfig& c = opt->config;
   sub.add_option("--obstacles,-n", c.obstacles, "number of obstacles (accepted draws)")
-      ->check(CLI::Range(0, 1000000))
+      ->check(integerIn(0, 1000000))
       ->capture_default_str();
   sub.add_option("--seed,-s", c.seed, "random seed (the world is a pure function of it)")
+      ->check(seedValue())
       ->capture_default_str();
   sub.add_option("--generator,-g", c.kind, "generator: reference (paper protocol) or csg")
       ->check(CLI::IsMember({"reference", "csg"}))
       ->capture_default_str();
   sub.add_option("--keepout", c.keepout_m,
                  "reject obstacles whose surface is closer than this to start/goal [m]")
-      ->check(CLI::Range(0.0, 1e6))
+      ->check(numberIn(0.0, 1e6))
       ->capture_default_str();
   sub.add_option("--p-sphere", c.p_sphere, "probability an obstacle is a sphere")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(numberIn(0.0, 1.0))
       ->capture_default_str();
   sub.add_option("--p-csg", c.p_csg, "csg generator: probability an obstacle is a CSG node")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(numberIn(0.0, 1.0))
       ->capture_default_str();
   sub.add_flag("--no-walls", opt->no_walls, "no floor, ceiling or walls");
   sub.add_option("--output,-o", opt->output, "world file to write (JSON)")->required();

@@ -1,6 +1,7 @@
 // rmpbench: batch simulation and benchmarking of RMP raycasting obstacle avoidance.
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,25 @@ const std::vector<Entry>& entries() {
   return list;
 }
 
+/// One line: newlines of a message (CLI11's, or a nested one) become "; ".
+std::string oneLine(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  for (size_t i; (i = s.find('\n')) != std::string::npos;) s.replace(i, 1, "; ");
+  return s;
+}
+
+int fail(int code, const std::string& message) {
+  std::fprintf(stderr, "rmpbench: error: %s\n", oneLine(message).c_str());
+  return code;
+}
+
+/// Exit codes (docs/architecture.md): 2 for every command-line and input error, whatever CLI11's
+/// own code for it; 3 a missing resource; 4 anything else.
+int usageError(const std::string& message, const char* sub) {
+  const std::string help = sub ? std::string("rmpbench ") + sub + " --help" : "rmpbench --help";
+  return fail(2, message + " (see '" + help + "')");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -45,23 +65,36 @@ int main(int argc, char** argv) {
     subs.push_back(app.add_subcommand(entries()[i].name, entries()[i].help));
     entries()[i].add(*subs.back(), actions[i]);
   }
+  // The subcommand is the first argument: name an unknown one (CLI11 says only that a
+  // subcommand is required) and say which --help to read.
+  const char* sub = nullptr;
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string list;
+    for (const Entry& e : entries()) {
+      list += std::string(list.empty() ? "" : ", ") + e.name;
+      if (std::string(argv[1]) == e.name) sub = e.name;
+    }
+    if (sub == nullptr)
+      return usageError(std::string("unknown command '") + argv[1] + "' (commands: " + list + ")",
+                        nullptr);
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    return usageError(e.what(), sub);
   }
   try {
     for (size_t i = 0; i < subs.size(); ++i)
       if (subs[i]->parsed() && actions[i]) return actions[i]();
     return 0;
   } catch (const rmpbench::InputError& e) {
-    std::fprintf(stderr, "rmpbench: error: %s\n", e.what());
-    return 2;
+    return fail(2, e.what());
   } catch (const rmpbench::ResourceError& e) {
-    std::fprintf(stderr, "rmpbench: error: %s\n", e.what());
-    return 3;
+    return fail(3, e.what());
+  } catch (const std::bad_alloc&) {
+    return fail(3, "out of memory");
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "rmpbench: error: %s\n", e.what());
-    return 4;
+    return fail(4, e.what());
   }
 }

@@ -25,7 +25,11 @@ Eigen::Vector3d positiveVec3(const JsonIn& in) {
   return Eigen::Vector3d(in.at(size_t{0}).positive(), in.at(1).positive(), in.at(2).positive());
 }
 
-CsgNode parseNode(const JsonIn& in) {
+CsgNode parseNode(const JsonIn& in, int depth) {
+  // Bounds the recursion here and in every tree walk after it (flattening, queries, FCL).
+  if (depth > kMaxCsgDepth)
+    throw InputError("geometry: CSG nodes nested deeper than " + std::to_string(kMaxCsgDepth) +
+                     " levels (docs/formats.md)");
   if (!in.value().is_object())
     in.fail(std::string("expected an object, got ") + in.value().type_name());
   const std::string type = in.at("type").string();
@@ -55,7 +59,7 @@ CsgNode parseNode(const JsonIn& in) {
   if (n == 0 && op != CsgOp::Union) kids.fail("a " + type + " needs at least one child");
   std::vector<CsgNode> children;
   children.reserve(n);
-  for (size_t i = 0; i < n; ++i) children.push_back(parseNode(kids.at(i)));
+  for (size_t i = 0; i < n; ++i) children.push_back(parseNode(kids.at(i), depth + 1));
   return CsgNode::combine(op, std::move(children));
 }
 
@@ -93,7 +97,7 @@ World parseWorld(const JsonIn& root) {
     if (!w.bounds.contains(p)) in.fail("outside bounds");
     (std::string(key) == "start" ? w.start_m : w.goal_m) = p;
   }
-  w.geometry = parseNode(root.at("geometry"));
+  w.geometry = parseNode(root.at("geometry"), 1);
   return w;
 }
 

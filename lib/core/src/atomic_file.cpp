@@ -59,7 +59,16 @@ LineAppender::~LineAppender() {
 }
 
 void LineAppender::append(const std::string& line) {
-  writeAll(fd_, line + "\n", path_);
+  // A failed write (a full disk) leaves no cut-off line: the file goes back to its last line end.
+  const off_t end = ::lseek(fd_, 0, SEEK_END);
+  try {
+    writeAll(fd_, line + "\n", path_);
+  } catch (...) {
+    if (end >= 0 && ::ftruncate(fd_, end) != 0) {
+      // nothing more to do: the reader drops a cut-off last line (docs/formats.md)
+    }
+    throw;
+  }
   if (::fdatasync(fd_) != 0 && errno != EINVAL)  // EINVAL: a pipe or special file, nothing to sync
     throw ResourceError(path_ + ": write failed: " + std::strerror(errno));
 }

@@ -1,8 +1,12 @@
 #include "rmpbench/core/json_check.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <functional>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include "rmpbench/core/error.h"
 
@@ -114,15 +118,145 @@ Eigen::Vector3d JsonIn::vec3() const {
   return Eigen::Vector3d(at(size_t{0}).number(), at(1).number(), at(2).number());
 }
 
-nlohmann::json parseJson(const std::string& text, const std::string& source) {
+namespace {
+
+/// Watches the parser's events to reject what nlohmann::json accepts but our formats do not: a
+/// key repeated within one object (the library keeps the last) and nesting deeper than
+/// kMaxJsonDepth (which bounds every recursive reader and writer downstream). It also knows the
+/// JSON path of the value being read, for error messages.
+class ParseWatch {
+ public:
+  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using E = nlohmann::json::parse_event_t;
+    switch (event) {
+      case E::object_start:
+      case E::array_start:
+        if (stack_.size() >= static_cast<size_t>(kMaxJsonDepth))
+          throw InputError(where() + "nested deeper than " + std::to_string(kMaxJsonDepth) +
+                           " levels");
+        stack_.push_back(Frame{event == E::array_start, 0, {}, {}});
+        break;
+      case E::key: {
+        Frame& f = stack_.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second) throw InputError(where() + "duplicate key");
+        break;
+      }
+      case E::object_end:
+      case E::array_end:
+        stack_.pop_back();
+        advance();
+        break;
+      case E::value:
+        advance();
+        break;
+    }
+    return true;
+  }
+
+  /// "PATH: " of the value being read ("" at the root); long paths keep both ends.
+  std::string where() const {
+    std::string s;
+    const size_t n = stack_.size();
+    for (size_t i = 0; i < n; ++i) {
+      if (n > 12 && i == 6) {
+        s += "...(" + std::to_string(n - 10) + " levels)...";
+        i = n - 5;
+      }
+      const Frame& f = stack_[i];
+      if (f.array) {
+        s += "[" + std::to_string(f.index) + "]";
+      } else if (!f.keys.empty()) {
+        s += (s.empty() ? "" : ".") + f.key;
+      }
+    }
+    return s.empty() ? s : s + ": ";
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    size_t index;
+    std::string key;
+    std::set<std::string> keys;
+  };
+  void advance() {
+    if (!stack_.empty() && stack_.back().array) ++stack_.back().index;
+  }
+  std::vector<Frame> stack_;
+};
+
+/// Line and column (1-based) of byte offset `byte` (1-based, as nlohmann reports it).
+std::string lineColumn(const std::string& text, size_t byte) {
+  size_t line = 1, col = 1;
+  for (size_t i = 0; i + 1 < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(col);
+}
+
+/// The library's message without its "[json.exception.x.y] parse error at ...: " prefix.
+std::string reason(const std::string& what) {
+  const auto colon = what.find(": ");
+  std::string r = what.rfind("[json.exception", 0) == 0 && colon != std::string::npos
+                      ? what.substr(colon + 2)
+                      : what;
+  for (char& c : r)
+    if (c == '\n' || c == '\r') c = ' ';
+  return r;
+}
+
+nlohmann::json parseWatched(const std::string& text, const std::string& source) {
+  ParseWatch watch;
   try {
-    return nlohmann::json::parse(text);
+    return nlohmann::json::parse(text, std::ref(watch));
+  } catch (const InputError& e) {
+    throw InputError(source + ": " + e.what());
   } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(source + ": malformed JSON at byte " + std::to_string(e.byte));
+    throw InputError(source + ": " + watch.where() + "malformed JSON at " +
+                     lineColumn(text, e.byte) + ": " + reason(e.what()));
+  } catch (const nlohmann::json::out_of_range& e) {
+    // 406: a number beyond the range of double (e.g. 1e999).
+    throw InputError(source + ": " + watch.where() +
+                     (e.id == 406 ? "number out of range (beyond +-1.8e308)" : reason(e.what())));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(source + ": " + watch.where() + reason(e.what()));
+  }
+}
+
+}  // namespace
+
+nlohmann::json parseJson(const std::string& text, const std::string& source) {
+  return parseWatched(text, source);
+}
+
+bool tryParseJson(const std::string& text, nlohmann::json& out, std::string* why) {
+  try {
+    out = parseWatched(text, "JSON");
+    return true;
+  } catch (const InputError& e) {
+    if (why) *why = e.what();
+    return false;
   }
 }
 
 nlohmann::json readJsonFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw InputError(path + ": cannot open file (no such file)");
+  if (fs::is_directory(st)) throw InputError(path + ": is a directory, not a JSON file");
+  // Not a FIFO, device or socket: /dev/zero or a pipe would never end.
+  if (!fs::is_regular_file(st)) throw InputError(path + ": not a regular file");
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > kMaxJsonFileBytes)
+    throw InputError(path + ": too large for a JSON input (" + std::to_string(size) +
+                     " bytes; the limit is " + std::to_string(kMaxJsonFileBytes) + ")");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open file");
   std::ostringstream ss;

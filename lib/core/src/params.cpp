@@ -251,11 +251,10 @@ ParamValues ParamSchema::override(const ParamValues& base,
     if (d->type == ParamType::String || d->type == ParamType::Choice) {
       raw = text;
     } else {
-      try {
-        raw = nlohmann::json::parse(text);
-      } catch (const nlohmann::json::parse_error&) {
-        throw InputError(name + ": cannot parse value '" + text + "' as " + typeName(d->type));
-      }
+      std::string why;
+      if (!tryParseJson(text, raw, &why))  // syntax, or a number beyond double such as 1e400
+        throw InputError(name + ": cannot parse value '" + text + "' as " + typeName(d->type) +
+                         " (" + why.substr(why.find(": ") + 2) + ")");
     }
     given[name] = check(*d, JsonIn(raw, name));
   }

@@ -29,6 +29,19 @@ void checkLaunch(const char* kernel, const char* file, int line) {
 }  // namespace cuda_detail
 
 namespace {
+/// Why cudaGetDeviceCount failed, in words (the runtime's own text, e.g. "CUDA driver version is
+/// insufficient for CUDA runtime version", says what but not what to do).
+std::string noGpuReason(cudaError_t err) {
+  switch (err) {
+    case cudaErrorInsufficientDriver:
+      return "no NVIDIA driver, or one older than this build's CUDA runtime";
+    case cudaErrorNoDevice:
+      return "no device found";
+    default:
+      return cudaGetErrorName(err);
+  }
+}
+
 std::string versionString(int v) {
   std::ostringstream ss;
   ss << v / 1000 << "." << (v % 1000) / 10;
@@ -40,22 +53,23 @@ bool gpuAvailable(std::string* why) {
   int count = 0;
   const cudaError_t err = cudaGetDeviceCount(&count);
   if (err != cudaSuccess) {
-    if (why) *why = std::string("no usable CUDA device (") + cudaGetErrorString(err) + ")";
+    if (why) *why = "no CUDA GPU available (" + noGpuReason(err) + ")";
     cudaGetLastError();  // clear the sticky-free error so later calls start clean
     return false;
   }
   if (count == 0) {
-    if (why) *why = "no CUDA device found";
+    if (why) *why = "no CUDA GPU available (no device found)";
     return false;
   }
   cudaDeviceProp prop{};
   if (cudaGetDeviceProperties(&prop, 0) != cudaSuccess) {
-    if (why) *why = "cannot query CUDA device 0";
+    if (why) *why = "no CUDA GPU available (cannot query device 0)";
     cudaGetLastError();
     return false;
   }
   if (prop.major < 7) {
-    if (why) *why = std::string("CUDA device ") + prop.name + " is older than compute 7.0";
+    if (why)
+      *why = std::string("no CUDA GPU available (") + prop.name + " is older than compute 7.0)";
     return false;
   }
   return true;

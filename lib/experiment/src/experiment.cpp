@@ -31,6 +31,9 @@ std::string hex16(uint64_t h) {
 /// file worlds of different sizes land in different summary cells) and its bytes' hash is part
 /// of the resolved experiment (an edited world file is a different experiment).
 void describeWorldFile(const JsonIn& where, WorldSpec& spec) {
+  std::error_code ec;  // not a directory, FIFO or device (/dev/zero would never end)
+  if (!std::filesystem::is_regular_file(spec.file, ec))
+    where.fail("cannot read world file '" + spec.file + "' (no such regular file)");
   std::ifstream in(spec.file, std::ios::binary);
   if (!in) where.fail("cannot read world file '" + spec.file + "'");
   std::ostringstream bytes;
@@ -76,7 +79,10 @@ void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig&
   }
   if (w.has("keepout_m")) g.keepout_m = w.at("keepout_m").nonNegative();
   if (w.has("wall_thickness_m")) g.wall_thickness_m = w.at("wall_thickness_m").nonNegative();
-  if (w.has("p_csg")) g.p_csg = w.at("p_csg").nonNegative();
+  if (w.has("p_csg")) {
+    g.p_csg = w.at("p_csg").nonNegative();
+    if (g.p_csg > 1) w.at("p_csg").fail("must be in [0, 1], got " + std::to_string(g.p_csg));
+  }
   const auto counts = intList(w.at("obstacles"), 0, 100000);
   std::vector<long long> seeds;
   const JsonIn s = w.at("seeds");
@@ -88,6 +94,9 @@ void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig&
   } else {
     seeds = intList(s, 0, (1LL << 53));
   }
+  if (counts.size() * seeds.size() > kMaxWorlds)
+    w.fail(std::to_string(counts.size() * seeds.size()) + " worlds (obstacle counts x seeds); " +
+           "the limit is " + std::to_string(kMaxWorlds));
   for (long long n : counts)
     for (long long seed : seeds) {
       WorldSpec spec;

@@ -11,16 +11,37 @@
 
 namespace rmpbench {
 
+namespace {
+
+/// A line is a record only if it has every field that --resume and the summary read, with its
+/// type (docs/formats.md, trials.jsonl); otherwise it counts as unreadable and its trial is redone.
+bool isTrialRecord(const nlohmann::json& j) {
+  const auto is = [&j](const char* key, bool (nlohmann::json::*test)() const) {
+    const auto it = j.find(key);
+    return it != j.end() && ((*it).*test)();
+  };
+  using J = nlohmann::json;
+  if (!j.is_object() || !is("planner", &J::is_string) || !is("world", &J::is_string) ||
+      !is("outcome", &J::is_string) || !is("obstacles", &J::is_number_integer) ||
+      !is("success", &J::is_boolean))
+    return false;
+  if (j.contains("experiment_hash") && !j["experiment_hash"].is_string()) return false;
+  if (j["outcome"] == "error") return true;
+  if (!is("planning_time_s", &J::is_number) || !is("time_per_step_s", &J::is_number)) return false;
+  return !j["success"].get<bool>() ||
+         (is("smoothness", &J::is_number) && is("path_length_m", &J::is_number));
+}
+
+}  // namespace
+
 TrialFile readTrialFile(const std::string& path) {
   TrialFile out;
   std::ifstream in(path);
   std::string line;
   for (size_t n = 1; std::getline(in, line); ++n) {
     if (line.empty()) continue;
-    auto j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
-    if (j.is_discarded() || !j.is_object() || !j.contains("planner") || !j.contains("world") ||
-        !j["planner"].is_string() || !j["world"].is_string() || !j.contains("outcome") ||
-        !j["outcome"].is_string()) {
+    nlohmann::json j;  // strict: a repeated key or deep nesting makes the line unreadable too
+    if (!tryParseJson(line, j) || !isTrialRecord(j)) {
       out.bad_lines.push_back(n);
       continue;
     }

@@ -23,7 +23,8 @@ bool gpuRequested(const std::string& device) {
 #else
   if (device == "gpu")
     throw ResourceError(
-        "--device gpu: this build has no CUDA backend (configure with RMPBENCH_CUDA=ON)");
+        "--device gpu: no CUDA GPU available (this build has no CUDA backend; configure with "
+        "RMPBENCH_CUDA=ON)");
   return false;
 #endif
 }

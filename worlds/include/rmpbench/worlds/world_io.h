@@ -9,6 +9,10 @@
 
 namespace rmpbench {
 
+/// Deepest CSG nesting a world file may have: the geometry root is level 1 (our choice: generated
+/// worlds use at most 3; recursion over the tree stays shallow; docs/formats.md).
+constexpr int kMaxCsgDepth = 64;
+
 /// Parses a world document; `source` (a file name) prefixes error messages.
 World worldFromJson(const nlohmann::json& doc, const std::string& source = "world");
 /// Canonical JSON of a world (stable key order and number formatting: byte-identical output),

@@ -39,9 +39,20 @@ class JsonIn {
   std::string path_;
 };
 
-/// Parses text as JSON; a syntax error is an InputError naming `source` and the byte offset.
+/// Deepest nesting of arrays and objects any JSON input may have (our choice: far above every
+/// format's need, far below what recursive readers and writers can take; docs/formats.md).
+constexpr int kMaxJsonDepth = 256;
+/// Largest JSON input file read (our choice; docs/formats.md).
+constexpr unsigned long long kMaxJsonFileBytes = 1ull << 30;
+
+/// Parses text as JSON. Every problem is an InputError "SOURCE: PATH: message": a syntax error
+/// (with line and column), a number beyond the range of double, a key repeated within one
+/// object, nesting deeper than kMaxJsonDepth.
 nlohmann::json parseJson(const std::string& text, const std::string& source);
-/// Reads and parses a JSON file; a missing file is an InputError naming it.
+/// parseJson without exceptions: false (and the message in *why) where parseJson throws.
+bool tryParseJson(const std::string& text, nlohmann::json& out, std::string* why = nullptr);
+/// Reads and parses a JSON file; a missing file, a directory, a device or FIFO and a file over
+/// kMaxJsonFileBytes are InputErrors naming it.
 nlohmann::json readJsonFile(const std::string& path);
 
 }  // namespace rmpbench

@@ -21,6 +21,10 @@ struct PlannerConfig {
   ParamValues params;
 };
 
+/// Most worlds one experiment may list (our choice: bounds memory before anything runs;
+/// docs/formats.md).
+constexpr size_t kMaxWorlds = 1000000;
+
 /// One world of an experiment: generated (obstacles, seed) or loaded from a file.
 struct WorldSpec {
   std::string id;         ///< "o100-s7" or the file path as written; part of every trial key

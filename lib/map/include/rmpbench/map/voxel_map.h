@@ -97,4 +97,17 @@ void setEdtPortableScan(bool on);
 void writeNpy(const std::string& path, const GridSpec& grid, const std::vector<float>& values);
 void writeNpy(const std::string& path, const GridSpec& grid, const std::vector<uint8_t>& values);
 
+/// A .npy array as read: dtype ('<f4' or '|u1', what writeNpy writes), C-order shape, raw bytes.
+struct NpyArray {
+  std::string descr;
+  std::vector<size_t> shape;
+  std::string data;  ///< exactly product(shape) * item size bytes, little-endian
+};
+/// Parses the bytes of a .npy file (format versions 1.0, 2.0, 3.0; docs/formats.md). A bad magic,
+/// header, dtype, Fortran order, shape or a data size that does not match is an InputError
+/// "SOURCE: .npy ...: message".
+NpyArray parseNpy(const std::string& bytes, const std::string& source);
+/// Reads and parses a .npy file (a regular file; InputError naming it otherwise).
+NpyArray readNpy(const std::string& path);
+
 }  // namespace rmpbench

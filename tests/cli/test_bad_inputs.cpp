@@ -1,0 +1,495 @@
+// The error contract of the rmpbench binary (docs/architecture.md, "Errors"), table-driven: for
+// each bad input (files, JSON, command-line values, impossible grids, unknown planners, parameters
+// and keys, a start inside an obstacle, no GPU, unwritable outputs, a full disk) the exit code,
+// stderr being exactly one line "rmpbench: error: ..." that names the field or file, nothing on
+// stdout, and no file left behind in the folder the command was given.
+#include <gtest/gtest.h>
+#include <sys/mount.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "rmpbench/worlds/world_io.h"
+
+namespace fs = std::filesystem;
+using namespace rmpbench;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Runs `rmpbench args...`; stdout and stderr go to files in `io_dir`.
+Result runRmpbench(const std::vector<std::string>& args, const std::string& io_dir) {
+  const std::string out = io_dir + "/stdout", err = io_dir + "/stderr";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr))
+      ::_exit(127);
+    std::vector<char*> argv = {const_cast<char*>(RMPBENCH_BIN)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(RMPBENCH_BIN, argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+/// Every path under `dir` (relative), with its size, to see what a failed command left behind.
+std::set<std::string> listing(const std::string& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string rel = fs::relative(e.path(), dir).string();
+    out.insert(e.is_regular_file() ? rel + " (" + std::to_string(e.file_size()) + " B)" : rel);
+  }
+  return out;
+}
+
+void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+World smallWorld() {
+  World w;
+  w.bounds = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(4, 4, 4)};
+  w.start_m = {1, 1, 1};
+  w.goal_m = {3, 3, 3};
+  w.geometry = CsgNode::combine(CsgOp::Union, {CsgNode::sphere({2, 2, 2}, 0.5)});
+  return w;
+}
+
+/// A quick valid experiment on generated worlds.
+nlohmann::json experiment() {
+  return {{"name", "bad-inputs"},
+          {"world",
+           {{"generator", "reference"}, {"obstacles", 5}, {"seeds", {{"first", 0}, {"count", 1}}}}},
+          {"map", {{"voxel_size", 0.5}}},
+          {"sim", {{"max_steps", 50}}},
+          {"planners", {{{"type", "esdf"}}}}};
+}
+
+/// A world document whose geometry is `depth` unions nested in each other (text, built
+/// iteratively: nlohmann::json's own recursion is not what is tested).
+std::string nestedUnions(int depth) {
+  std::string s =
+      R"({"bounds": {"min": [0, 0, 0], "max": [4, 4, 4]}, "start": [1, 1, 1], "goal": [3, 3, 3],
+ "geometry": )";
+  for (int i = 0; i < depth; ++i) s += R"({"type": "union", "children": [)";
+  s += R"({"type": "sphere", "center": [2, 2, 2], "radius": 0.5})";
+  for (int i = 0; i < depth; ++i) s += "]}";
+  return s + "}";
+}
+
+/// One bad input. `setup` writes what the case needs into `dir` and returns the arguments; an
+/// empty `skip` from `skip_if` runs the case, otherwise it is skipped with that message.
+struct Case {
+  std::string name;
+  std::function<std::vector<std::string>(const std::string& dir)> setup;
+  int code;
+  std::vector<std::string> mentions;  ///< each must appear in the one stderr line
+  std::function<std::string(const std::string& dir)> skip_if = nullptr;
+  std::string skip_on_success = {};  ///< skip, with this message, where the command succeeds
+};
+
+std::string W(const std::string& dir) {  // a valid world file in dir
+  const std::string p = dir + "/w.json";
+  if (!fs::exists(p)) saveWorld(p, smallWorld());
+  return p;
+}
+
+std::string E(const std::string& dir, const nlohmann::json& doc) {  // an experiment file
+  const std::string p = dir + "/e.json";
+  writeText(p, doc.dump(2));
+  return p;
+}
+
+std::string worldText(const std::string& dir, const std::string& text) {
+  const std::string p = dir + "/bad.json";
+  writeText(p, text);
+  return p;
+}
+
+const char* kWorldHead =
+    R"({"bounds": {"min": [0, 0, 0], "max": [4, 4, 4]}, "start": [1, 1, 1], "goal": [3, 3, 3], )";
+
+std::vector<Case> cases() {
+  using Args = std::vector<std::string>;
+  std::vector<Case> c;
+  // --- the command line ---
+  c.push_back({"UnknownCommand",
+               [](auto&) { return Args{"frobnicate"}; },
+               2,
+               {"unknown command 'frobnicate'", "world, map", "--help"}});
+  c.push_back({"NoCommand", [](auto&) { return Args{}; }, 2, {"subcommand", "--help"}});
+  c.push_back({"NegativeSeed",
+               [](auto& d) {
+                 return Args{"world", "-o", d + "/o.json", "-s", "-1"};
+               },
+               2,
+               {"--seed", "[0, 18446744073709551615]", "rmpbench world --help"}});
+  c.push_back({"SeedNotANumber",
+               [](auto& d) {
+                 return Args{"world", "-o", d + "/o.json", "-s", "1x"};
+               },
+               2,
+               {"--seed", "'1x'"}});
+  c.push_back({"ObstaclesOutOfRange",
+               [](auto& d) {
+                 return Args{"world", "-o", d + "/o.json", "-n", "-5"};
+               },
+               2,
+               {"--obstacles", "[0, 1000000]"}});
+  c.push_back({"ProbabilityAboveOne",
+               [](auto& d) {
+                 return Args{"world", "-o", d + "/o.json", "--p-sphere", "1.5"};
+               },
+               2,
+               {"--p-sphere", "[0, 1]"}});
+  c.push_back({"MissingRequiredOption", [](auto&) { return Args{"world"}; }, 2, {"--output"}});
+  c.push_back({"UnknownOption",
+               [](auto& d) {
+                 return Args{"map", W(d), "--voxel-size", "0.5", "--bogus"};
+               },
+               2,
+               {"--bogus", "rmpbench map --help"}});
+  c.push_back({"NegativeThreads",
+               [](auto& d) {
+                 return Args{"run", E(d, experiment()), "-o", d + "/out", "-q", "--threads", "-1"};
+               },
+               2,
+               {"--threads", "[0, 4096]"}});
+  c.push_back({"UnknownDevice",
+               [](auto& d) {
+                 return Args{"run", E(d, experiment()), "-o", d + "/out", "-q", "--device", "tpu"};
+               },
+               2,
+               {"--device", "tpu"}});
+  c.push_back({"ZeroVoxelSize",
+               [](auto& d) {
+                 return Args{"map", W(d), "--voxel-size", "0"};
+               },
+               2,
+               {"--voxel-size", "> 0"}});
+  c.push_back({"PositionNeedsThreeNumbers",
+               [](auto& d) {
+                 return Args{"policy", W(d), "--position", "1", "2"};
+               },
+               2,
+               {"--position"}});
+  c.push_back({"PositionOutsideTheArena",
+               [](auto& d) { return Args{"policy", W(d), "--position", "9", "1", "1"}; },
+               2,
+               {"--position", "outside the arena", "w.json"}});
+  c.push_back({"UnknownPolicyOverride",
+               [](auto& d) {
+                 return Args{"policy", W(d), "--position", "1", "1", "1", "--set", "nosuch=3"};
+               },
+               2,
+               {"nosuch", "unknown parameter"}});
+  c.push_back({"OverrideBeyondDouble",
+               [](auto& d) {
+                 return Args{"policy", W(d), "--position", "1", "1", "1", "--set", "alpha=1e400"};
+               },
+               2,
+               {"alpha", "out of range"}});
+  // --- files ---
+  c.push_back({"MissingWorldFile",
+               [](auto& d) {
+                 return Args{"map", d + "/nowhere.json", "--voxel-size", "0.5"};
+               },
+               2,
+               {"nowhere.json", "no such file"}});
+  c.push_back({"WorldIsADirectory",
+               [](auto& d) {
+                 return Args{"map", d, "--voxel-size", "0.5"};
+               },
+               2,
+               {"is a directory"}});
+  c.push_back({"WorldIsADevice",
+               [](auto&) {
+                 return Args{"map", "/dev/zero", "--voxel-size", "0.5"};
+               },
+               2,
+               {"/dev/zero", "not a regular file"}});
+  // --- JSON ---
+  c.push_back({"MalformedJson",
+               [](auto& d) {
+                 return Args{"map", worldText(d, "{\"bounds\": {\"min\": [0, 0,\n  0]]}"),
+                             "--voxel-size", "0.5"};
+               },
+               2,
+               {"bad.json: bounds.min", "line 2, column 5"}});
+  c.push_back({"NumberBeyondDouble",
+               [](auto& d) {
+                 return Args{"map",
+                             worldText(d, std::string(kWorldHead) +
+                                              R"("geometry": {"type": "union", "children": [
+  {"type": "sphere", "center": [2, 2, 2], "radius": 1e999}]}})"),
+                             "--voxel-size", "0.5"};
+               },
+               2,
+               {"bad.json: geometry.children[0].radius: number out of range"}});
+  c.push_back(
+      {"DuplicateKey",
+       [](auto& d) {
+         return Args{
+             "map",
+             worldText(d,
+                       std::string(kWorldHead) +
+                           R"("start": [2, 2, 2], "geometry": {"type": "union", "children": []}})"),
+             "--voxel-size", "0.5"};
+       },
+       2,
+       {"bad.json: start: duplicate key"}});
+  c.push_back({"DeepJsonNesting",  // 30 000 levels used to crash `map` after 4.8 GB
+               [](auto& d) {
+                 return Args{"map", worldText(d, nestedUnions(30000)), "--voxel-size", "0.5"};
+               },
+               2,
+               {"bad.json: geometry", "nested deeper than 256 levels"}});
+  c.push_back({"DeepCsgNesting",
+               [](auto& d) {
+                 return Args{"map", worldText(d, nestedUnions(100)), "--voxel-size", "0.5"};
+               },
+               2,
+               {"bad.json: geometry", "deeper than 64 levels"}});
+  c.push_back({"UnknownNodeType",
+               [](auto& d) {
+                 return Args{
+                     "map",
+                     worldText(d, std::string(kWorldHead) + R"("geometry": {"type": "cone"}})"),
+                     "--voxel-size", "0.5"};
+               },
+               2,
+               {"bad.json: geometry.type", "cone"}});
+  c.push_back({"InvertedBounds",
+               [](auto& d) {
+                 return Args{"map",
+                             worldText(d, R"({"bounds": {"min": [0, 0, 0], "max": [4, -4, 4]},
+ "start": [1, 1, 1], "goal": [3, 3, 3], "geometry": {"type": "union", "children": []}})"),
+                             "--voxel-size", "0.5"};
+               },
+               2,
+               {"bad.json: bounds.max"}});
+  c.push_back({"ImpossibleGrid",
+               [](auto& d) {
+                 return Args{"map", W(d), "--voxel-size", "1e-6"};
+               },
+               2,
+               {"voxel", "2^31 voxels"}});
+  // --- experiments ---
+  c.push_back({"UnknownTopLevelKey",
+               [](auto& d) {
+                 auto e = experiment();
+                 e["sweep"] = {{"rays", {8, 16}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"e.json: sweep: unknown key"}});
+  c.push_back({"UnknownPlannerType",
+               [](auto& d) {
+                 auto e = experiment();
+                 e["planners"] = {{{"type", "rrt-magic"}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"e.json: planners[0].type", "rrt-magic"}});
+  c.push_back({"UnknownPlannerParameter",
+               [](auto& d) {
+                 auto e = experiment();
+                 e["planners"] = {{{"type", "rmp-ray"}, {"rayz", 8}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"e.json: planners[0].rayz"}});
+  c.push_back({"ExperimentNumberBeyondDouble",
+               [](auto& d) {
+                 const std::string p = d + "/e.json";
+                 std::string text = experiment().dump();
+                 text.replace(text.find("0.5"), 3, "1e400");
+                 writeText(p, text);
+                 return Args{"run", p, "-o", d + "/out", "-q"};
+               },
+               2,
+               {"e.json: map.voxel_size: number out of range"}});
+  c.push_back({"TooManyWorlds",
+               [](auto& d) {
+                 auto e = experiment();
+                 e["world"]["obstacles"] = {1, 2};
+                 e["world"]["seeds"] = {{"first", 0}, {"count", 1000000}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"e.json: world", "the limit is 1000000"}});
+  c.push_back({"StartInsideAnObstacle",
+               [](auto& d) {
+                 World w = smallWorld();
+                 w.start_m = {2, 2, 2};
+                 saveWorld(d + "/inside.json", w);
+                 auto e = experiment();
+                 e["world"] = {{"files", {"inside.json"}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"inside.json: start", "inside an obstacle"}});
+  c.push_back({"WorldFileIsADevice",
+               [](auto& d) {
+                 auto e = experiment();
+                 e["world"] = {{"files", {"/dev/zero"}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"e.json: world.files[0]", "/dev/zero"}});
+  c.push_back({"DeviceGpuWithoutAGpu",
+               [](auto& d) {
+                 return Args{"run", E(d, experiment()), "-o", d + "/out", "-q", "--device", "gpu"};
+               },
+               3,
+               {"--device gpu: no CUDA GPU available ("},
+               nullptr,
+               /*skip_on_success=*/"a GPU is present"});
+  // --- outputs ---
+  c.push_back({"OutputDirIsAFile",
+               [](auto& d) {
+                 writeText(d + "/afile", "x");
+                 return Args{"run", E(d, experiment()), "-o", d + "/afile", "-q"};
+               },
+               2,
+               {"afile"}});
+  c.push_back({"OutputDirReadOnly",
+               [](auto& d) {
+                 fs::create_directories(d + "/ro");
+                 ::chmod((d + "/ro").c_str(), 0555);
+                 return Args{"run", E(d, experiment()), "-o", d + "/ro/out", "-q"};
+               },
+               2,
+               {"ro/out"},
+               [](const std::string& d) -> std::string {
+                 fs::create_directories(d + "/probe");
+                 ::chmod((d + "/probe").c_str(), 0555);
+                 const bool writable = std::ofstream(d + "/probe/x").good();
+                 fs::remove_all(d + "/probe");
+                 return writable ? "read-only folders are writable here (running as root)" : "";
+               }});
+  c.push_back({"WorldOutputInMissingFolder",
+               [](auto& d) {
+                 return Args{"world", "-o", d + "/no/such/dir/w.json"};
+               },
+               2,
+               {"no/such/dir/w.json", "cannot write"}});
+  c.push_back({"TrialsExistWithoutResume",
+               [](auto& d) {
+                 fs::create_directories(d + "/out");
+                 writeText(d + "/out/trials.jsonl", "");
+                 return Args{"run", E(d, experiment()), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"out/trials.jsonl: exists", "--resume"}});
+  return c;
+}
+
+class BadInput : public ::testing::TestWithParam<Case> {
+ protected:
+  void SetUp() override {
+    root_ = (fs::temp_directory_path() /
+             ("rmpbench_bad_" + std::to_string(::getpid()) + "_" + GetParam().name))
+                .string();
+    fs::remove_all(root_);
+    fs::create_directories(root_ + "/case");
+    fs::create_directories(root_ + "/io");
+  }
+  void TearDown() override {
+    for (const auto& e : fs::recursive_directory_iterator(root_))
+      if (e.is_directory()) ::chmod(e.path().c_str(), 0755);
+    fs::remove_all(root_);
+  }
+  std::string root_;
+};
+
+TEST_P(BadInput, ExitCodeOneLineNoFilesLeft) {
+  const Case& c = GetParam();
+  const std::string dir = root_ + "/case";
+  if (c.skip_if) {
+    const std::string why = c.skip_if(dir);
+    if (!why.empty()) GTEST_SKIP() << why;
+  }
+  const std::vector<std::string> args = c.setup(dir);
+  const std::set<std::string> before = listing(dir);
+  const Result r = runRmpbench(args, root_ + "/io");
+  if (r.code == 0 && !c.skip_on_success.empty()) GTEST_SKIP() << c.skip_on_success;
+  EXPECT_EQ(r.code, c.code) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("rmpbench: error: ", 0), 0u) << r.err;
+  EXPECT_LT(r.err.size(), 2000u) << "a one-line message is short";
+  for (const auto& m : c.mentions)
+    EXPECT_NE(r.err.find(m), std::string::npos) << m << "\n" << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(listing(dir), before) << "the failed command left files behind";
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, BadInput, ::testing::ValuesIn(cases()),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           return info.param.name;
+                         });
+
+/// A run into a full disk: a 64 KiB tmpfs holds experiment.json but not the trials. Exit 3 with
+/// one line naming the file; trials.jsonl keeps only whole lines (a resume redoes the rest) and
+/// no summary or temporary file is left.
+TEST(FullDisk, RunKeepsWholeLinesAndFailsWithOneLine) {
+  const std::string root =
+      (fs::temp_directory_path() / ("rmpbench_full_" + std::to_string(::getpid()))).string();
+  fs::remove_all(root);
+  fs::create_directories(root + "/mnt");
+  fs::create_directories(root + "/io");
+  if (::mount("tmpfs", (root + "/mnt").c_str(), "tmpfs", 0, "size=64k") != 0) {
+    const std::string why = std::strerror(errno);
+    fs::remove_all(root);
+    GTEST_SKIP() << "cannot mount a tmpfs here (" << why << ")";
+  }
+  auto e = experiment();
+  e["world"]["seeds"] = {{"first", 0}, {"count", 400}};
+  const std::string exp = root + "/io/e.json";
+  writeText(exp, e.dump());
+  const Result r = runRmpbench({"run", exp, "-o", root + "/mnt/out", "-q"}, root + "/io");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("mnt/out/trials.jsonl: write failed: No space left on device"),
+            std::string::npos)
+      << r.err;
+  const std::string trials = slurp(root + "/mnt/out/trials.jsonl");
+  EXPECT_FALSE(trials.empty());
+  EXPECT_EQ(trials.back(), '\n') << "a cut-off last line";
+  std::istringstream lines(trials);
+  for (std::string line; std::getline(lines, line);)
+    EXPECT_TRUE(nlohmann::json::accept(line)) << line;
+  for (const auto& f : fs::directory_iterator(root + "/mnt/out")) {
+    const std::string name = f.path().filename().string();
+    EXPECT_TRUE(name == "trials.jsonl" || name == "experiment.json") << name;
+  }
+  ::umount((root + "/mnt").c_str());
+  fs::remove_all(root);
+}
+
+}  // namespace
