@@ -68,16 +68,15 @@ int main(int argc, char** argv) {
   // The subcommand is the first argument: name an unknown one (CLI11 says only that a
   // subcommand is required) and say which --help to read.
   const char* sub = nullptr;
-  if (argc > 1 && argv[1][0] != '-') {
-    std::string list;
-    for (const Entry& e : entries()) {
-      list += std::string(list.empty() ? "" : ", ") + e.name;
-      if (std::string(argv[1]) == e.name) sub = e.name;
-    }
-    if (sub == nullptr)
-      return usageError(std::string("unknown command '") + argv[1] + "' (commands: " + list + ")",
-                        nullptr);
+  std::string list;
+  for (const Entry& e : entries()) {
+    list += std::string(list.empty() ? "" : ", ") + e.name;
+    if (argc > 1 && std::string(argv[1]) == e.name) sub = e.name;
   }
+  if (argc == 1) return usageError("no command given (commands: " + list + ")", nullptr);
+  if (argv[1][0] != '-' && sub == nullptr)
+    return usageError(std::string("unknown command '") + argv[1] + "' (commands: " + list + ")",
+                      nullptr);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

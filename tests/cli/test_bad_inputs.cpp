@@ -142,7 +142,7 @@ std::vector<Case> cases() {
                [](auto&) { return Args{"frobnicate"}; },
                2,
                {"unknown command 'frobnicate'", "world, map", "--help"}});
-  c.push_back({"NoCommand", [](auto&) { return Args{}; }, 2, {"subcommand", "--help"}});
+  c.push_back({"NoCommand", [](auto&) { return Args{}; }, 2, {"no command given (commands: world, map", "--help"}});
   c.push_back({"NegativeSeed",
                [](auto& d) {
                  return Args{"world", "-o", d + "/o.json", "-s", "-1"};

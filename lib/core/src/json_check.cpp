@@ -156,20 +156,26 @@ class ParseWatch {
 
   /// "PATH: " of the value being read ("" at the root); long paths keep both ends.
   std::string where() const {
-    std::string s;
-    const size_t n = stack_.size();
-    for (size_t i = 0; i < n; ++i) {
-      if (n > 12 && i == 6) {
-        s += "...(" + std::to_string(n - 10) + " levels)...";
-        i = n - 5;
-      }
-      const Frame& f = stack_[i];
+    std::vector<std::string> parts;  // ".key" or "[i]" per level
+    for (const Frame& f : stack_) {
       if (f.array) {
-        s += "[" + std::to_string(f.index) + "]";
+        parts.push_back("[" + std::to_string(f.index) + "]");
       } else if (!f.keys.empty()) {
-        s += (s.empty() ? "" : ".") + f.key;
+        parts.push_back("." + f.key);
       }
     }
+    const size_t n = parts.size(), head = 6, tail = 4;
+    std::string s;
+    for (size_t i = 0; i < n; ++i) {
+      if (n > head + tail + 2 && i == head) {
+        s += "...(" + std::to_string(n - head - tail) + " levels)...";
+        i = n - tail;
+        s += parts[i][0] == '.' ? parts[i].substr(1) : parts[i];
+        continue;
+      }
+      s += parts[i];
+    }
+    if (!s.empty() && s[0] == '.') s.erase(0, 1);
     return s.empty() ? s : s + ": ";
   }
 
