@@ -142,7 +142,10 @@ std::vector<Case> cases() {
                [](auto&) { return Args{"frobnicate"}; },
                2,
                {"unknown command 'frobnicate'", "world, map", "--help"}});
-  c.push_back({"NoCommand", [](auto&) { return Args{}; }, 2, {"no command given (commands: world, map", "--help"}});
+  c.push_back({"NoCommand",
+               [](auto&) { return Args{}; },
+               2,
+               {"no command given (commands: world, map", "--help"}});
   c.push_back({"NegativeSeed",
                [](auto& d) {
                  return Args{"world", "-o", d + "/o.json", "-s", "-1"};
@@ -297,8 +300,16 @@ std::vector<Case> cases() {
                [](auto& d) {
                  return Args{"map", W(d), "--voxel-size", "1e-6"};
                },
-               2,
-               {"voxel", "2^31 voxels"}});
+               3,  // a missing resource: the memory for 6.4e19 voxels
+               {"voxels at 1e-06 m", "use a larger voxel size"}});
+  c.push_back({"ExperimentImpossibleGrid",
+               [](auto& d) {
+                 auto e = experiment();
+                 e["map"]["voxel_size"] = 1e-6;
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               3,
+               {"voxels at 1e-06 m", "use a larger voxel size"}});
   // --- experiments ---
   c.push_back({"UnknownTopLevelKey",
                [](auto& d) {
@@ -409,6 +420,8 @@ std::vector<Case> cases() {
                {"out/trials.jsonl: exists", "--resume"}});
   return c;
 }
+
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 class BadInput : public ::testing::TestWithParam<Case> {
  protected:

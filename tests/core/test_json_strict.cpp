@@ -21,17 +21,20 @@ std::string message(const std::string& text) {
 }
 
 std::string nested(int depth) {
-  return std::string(static_cast<size_t>(depth), '[') + std::string(static_cast<size_t>(depth), ']');
+  return std::string(static_cast<size_t>(depth), '[') +
+         std::string(static_cast<size_t>(depth), ']');
 }
 
 TEST(JsonStrict, ValidDocumentsParse) {
-  EXPECT_EQ(message(R"({"a": [1, {"b": 2}], "c": {"a": 3}})"), "accepted");  // same key, other objects
+  EXPECT_EQ(message(R"({"a": [1, {"b": 2}], "c": {"a": 3}})"),
+            "accepted");  // same key, other objects
   EXPECT_EQ(message(nested(kMaxJsonDepth)), "accepted");
   EXPECT_EQ(parseJson("1.7976931348623157e308", "f").get<double>(), 1.7976931348623157e308);
 }
 
 TEST(JsonStrict, SyntaxErrorNamesPathLineAndColumn) {
-  EXPECT_EQ(message("{\"a\": {\"b\": [1,\n  2]]}").rfind("f.json: a.b: malformed JSON at line 2, column 5: ", 0),
+  EXPECT_EQ(message("{\"a\": {\"b\": [1,\n  2]]}")
+                .rfind("f.json: a.b: malformed JSON at line 2, column 5: ", 0),
             0u)
       << message("{\"a\": {\"b\": [1,\n  2]]}");
   EXPECT_EQ(message("").rfind("f.json: malformed JSON at line 1, column 1", 0), 0u) << message("");
@@ -75,7 +78,8 @@ TEST(JsonStrict, OnlyRegularFilesAreRead) {
   };
   EXPECT_EQ(fileMessage("/dev/zero"), "/dev/zero: not a regular file");
   EXPECT_EQ(fileMessage("/"), "/: is a directory, not a JSON file");
-  EXPECT_EQ(fileMessage("/nonexistent/x.json"), "/nonexistent/x.json: cannot open file (no such file)");
+  EXPECT_EQ(fileMessage("/nonexistent/x.json"),
+            "/nonexistent/x.json: cannot open file (no such file)");
 }
 
 }  // namespace

@@ -39,7 +39,8 @@ TEST(NpyRead, RoundTripOfWhatWriteNpyWrites) {
   g.nz = 4;
   std::vector<float> v(g.count());
   for (size_t i = 0; i < v.size(); ++i) v[i] = 0.5f * static_cast<float>(i) - 3.0f;
-  const std::string path = ::testing::TempDir() + "rmpb_read_" + std::to_string(::getpid()) + ".npy";
+  const std::string path =
+      ::testing::TempDir() + "rmpb_read_" + std::to_string(::getpid()) + ".npy";
   writeNpy(path, g, v);
   const NpyArray a = readNpy(path);
   EXPECT_EQ(a.descr, "<f4");
@@ -55,10 +56,10 @@ TEST(NpyRead, NumpyHeaderVersionsAndSpellings) {
     const NpyArray a = parseNpy(npyFile(dict, 3, major), "g.npy");
     EXPECT_EQ(a.shape, (std::vector<size_t>{3}));
   }
-  EXPECT_EQ(parseNpy(npyFile("{\"shape\": (), \"fortran_order\": False, \"descr\": \"<f4\"}", 4),
-                     "g.npy")
-                .shape.size(),
-            0u);  // a scalar: shape (), one item
+  EXPECT_EQ(
+      parseNpy(npyFile("{\"shape\": (), \"fortran_order\": False, \"descr\": \"<f4\"}", 4), "g.npy")
+          .shape.size(),
+      0u);  // a scalar: shape (), one item
 }
 
 TEST(NpyRead, EachBadPartIsNamed) {
