@@ -15,8 +15,17 @@
 
 namespace {
 
+/// Removed at exit (libFuzzer ends with exit(), which runs static destructors).
+struct ScratchDir {
+  std::string path;
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
 std::string scratchDir() {
-  static const std::string dir = [] {
+  static const ScratchDir dir{[] {
     const auto d = std::filesystem::temp_directory_path() /
                    ("rmpbench_fuzz_experiment_" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
@@ -28,8 +37,8 @@ std::string scratchDir() {
                                             {rmpbench::CsgNode::sphere({2, 2, 2}, 0.5)});
     rmpbench::saveWorld((d / "w.json").string(), w);
     return d.string();
-  }();
-  return dir;
+  }()};
+  return dir.path;
 }
 
 }  // namespace

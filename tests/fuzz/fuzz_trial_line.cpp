@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -14,10 +15,13 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace rmpbench;
-  static const std::string path =
-      (std::filesystem::temp_directory_path() /
-       ("rmpbench_fuzz_trials_" + std::to_string(::getpid()) + ".jsonl"))
-          .string();
+  static const struct TempFile {  // removed at exit
+    std::string path;
+    ~TempFile() { std::remove(path.c_str()); }
+  } tmp{(std::filesystem::temp_directory_path() /
+         ("rmpbench_fuzz_trials_" + std::to_string(::getpid()) + ".jsonl"))
+            .string()};
+  const std::string& path = tmp.path;
   {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
