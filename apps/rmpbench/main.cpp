@@ -81,6 +81,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    if (sub == nullptr)  // an option before any command: CLI11 would say a command is required
+      return usageError(std::string("unknown option '") + argv[1] + "' (commands: " + list + ")",
+                        nullptr);
     return usageError(e.what(), sub);
   }
   try {

@@ -142,6 +142,12 @@ std::vector<Case> cases() {
                [](auto&) { return Args{"frobnicate"}; },
                2,
                {"unknown command 'frobnicate'", "world, map", "--help"}});
+  c.push_back({"OptionBeforeTheCommand",
+               [](auto&) {
+                 return Args{"--bogus", "run"};
+               },
+               2,
+               {"unknown option '--bogus'", "world, map"}});
   c.push_back({"NoCommand",
                [](auto&) { return Args{}; },
                2,
