@@ -80,7 +80,11 @@ Motion parseMotion(const JsonIn& in) {
   return m;
 }
 
-CsgNode parseNode(const JsonIn& in, bool motion_allowed, bool under_union) {
+CsgNode parseNode(const JsonIn& in, bool motion_allowed, bool under_union, int depth) {
+  // Bounds the recursion here and in every tree walk after it (flattening, queries, FCL).
+  if (depth > kMaxCsgDepth)
+    throw InputError("geometry: CSG nodes nested deeper than " + std::to_string(kMaxCsgDepth) +
+                     " levels (docs/formats.md)");
   if (!in.value().is_object())
     in.fail(std::string("expected an object, got ") + in.value().type_name());
   const std::string type = in.at("type").string();
@@ -124,7 +128,8 @@ CsgNode parseNode(const JsonIn& in, bool motion_allowed, bool under_union) {
   std::vector<CsgNode> children;
   children.reserve(n);
   for (size_t i = 0; i < n; ++i)
-    children.push_back(parseNode(kids.at(i), motion_allowed, under_union && op == CsgOp::Union));
+    children.push_back(
+        parseNode(kids.at(i), motion_allowed, under_union && op == CsgOp::Union, depth + 1));
   return CsgNode::combine(op, std::move(children));
 }
 
@@ -167,7 +172,7 @@ World parseWorld(const JsonIn& root) {
     if (!w.bounds.contains(p)) in.fail("outside bounds");
     (std::string(key) == "start" ? w.start_m : w.goal_m) = p;
   }
-  w.geometry = parseNode(root.at("geometry"), motion_allowed, true);
+  w.geometry = parseNode(root.at("geometry"), motion_allowed, true, 1);
   return w;
 }
 

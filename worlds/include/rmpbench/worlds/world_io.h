@@ -17,6 +17,9 @@ struct GeneratorConfig;
 void movingGeneratorFromJson(const JsonIn& in, GeneratorConfig& config);
 /// Its resolved form (every field), for experiment.json.
 nlohmann::json movingGeneratorToJson(const GeneratorConfig& config);
+/// Deepest CSG nesting a world file may have: the geometry root is level 1 (our choice: generated
+/// worlds use at most 3; recursion over the tree stays shallow; docs/formats.md).
+constexpr int kMaxCsgDepth = 64;
 
 /// Parses a world document; `source` (a file name) prefixes error messages.
 World worldFromJson(const nlohmann::json& doc, const std::string& source = "world");
