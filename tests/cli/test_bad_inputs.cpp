@@ -320,11 +320,19 @@ std::vector<Case> cases() {
   c.push_back({"UnknownTopLevelKey",
                [](auto& d) {
                  auto e = experiment();
+                 e["sweeps"] = {{"rays", {8, 16}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"e.json: sweeps: unknown key"}});
+  c.push_back({"UnknownSweepKey",
+               [](auto& d) {
+                 auto e = experiment();
                  e["sweep"] = {{"rays", {8, 16}}};
                  return Args{"run", E(d, e), "-o", d + "/out", "-q"};
                },
                2,
-               {"e.json: sweep: unknown key"}});
+               {"e.json: sweep.rays: unknown sweep key"}});
   c.push_back({"UnknownPlannerType",
                [](auto& d) {
                  auto e = experiment();
