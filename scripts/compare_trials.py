@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Compares two trials.jsonl files (plain or .gz): outcome and steps per (planner, world); exit 1 on any difference.
+"""Compares two trials.jsonl files (plain or .gz): outcome and steps per trial (planner, world and,
+in a sweep, the trial's point); exit 1 on any difference or on trials present in one file only.
 
 Used to check that a change keeps committed results: scripts/compare_trials.py OLD NEW."""
 import gzip, json, sys
@@ -10,7 +11,12 @@ def load(p):
         if not line: continue
         try: t = json.loads(line)
         except Exception: continue
-        out[(t["planner"], t["world"])] = (t["outcome"], t["steps"])
+        key = (t["planner"], t["world"])
+        if "point" in t:  # a sweep: one trial per planner, world and point
+            key += (json.dumps(t["point"], sort_keys=True),)
+        if key in out:
+            sys.exit(f"{p}: trial {key} appears twice")
+        out[key] = (t["outcome"], t["steps"])
     return out
 a, b = load(sys.argv[1]), load(sys.argv[2])
 common = sorted(set(a) & set(b))

@@ -60,6 +60,9 @@ def newcombe(k1, n1, k2, n2):
     return d, lo, hi
 
 
+MIN_N_VERDICT = 10  # a bootstrap interval of fewer runs is no basis for a verdict (inconclusive)
+
+
 def boot_median(x, rng):
     x = np.asarray(x, float)
     idx = rng.integers(0, len(x), size=(BOOT, len(x)))
@@ -258,7 +261,8 @@ def claims(runs, rng):
         bad = any(c[0][2] < 0.98 for c in cells)
         rows.append(("C4", "Smoothness > 0.98 from 8² rays on", f"{PRESET_LABEL.get(preset, preset)}, lowest of {len(cells)} ray counts ≥ 8²: {name} (n={n})",
                      "> 0.98", f"median {m:.4f}", f"[{lo:.4f}, {hi:.4f}] (bootstrap)",
-                     "holds" if ok else ("fails" if bad else "inconclusive")))
+                     "inconclusive (n < %d)" % MIN_N_VERDICT if min(c[2] for c in cells) < MIN_N_VERDICT
+                     else "holds" if ok else ("fails" if bad else "inconclusive")))
     if not any(r[0] == "C4" for r in rows):
         rows.append(("C4", "Smoothness > 0.98 from 8² rays on", "-", "> 0.98", missing, "-", "not judged"))
     # C5: RMP much faster than CHOMP: per-trial latency ratio of the successful runs.
@@ -290,7 +294,8 @@ def claims(runs, rng):
                          f"medians {np.median(a) * 1e3:.3g} ms vs {np.median(b) * 1e3:.3g} ms: "
                          + (f"RMP {q:.3g}× faster" if q >= 1 else f"RMP {1 / q:.3g}× slower"),
                          f"CHOMP/RMP latency ratio [{lo:.3g}, {hi:.3g}] (bootstrap)",
-                         "holds" if lo >= FASTER else ("fails" if hi < FASTER else "inconclusive")))
+                         "inconclusive (n < %d)" % MIN_N_VERDICT if min(len(a), len(b)) < MIN_N_VERDICT
+                         else "holds" if lo >= FASTER else ("fails" if hi < FASTER else "inconclusive")))
     if not any(r[0] == "C5" for r in rows):
         rows.append(("C5", "RMP plans much faster than CHOMP", "-", "much faster", missing, "-", "not judged"))
     return rows
@@ -478,7 +483,8 @@ def main(argv):
               "differences of proportions with Newcombe's hybrid score interval; medians and ratios of medians "
               f"with a percentile bootstrap ({BOOT} resamples, fixed seed). Success is pooled over all obstacle "
               "counts > 0. Verdict *holds* when the whole interval lies inside the claim's band, *fails* when it "
-              "lies wholly outside, else *inconclusive*. Bands (our choice): \"about as often\" = within "
+              "lies wholly outside, else *inconclusive* (always when a median rests on fewer than "
+              f"{MIN_N_VERDICT} runs). Bands (our choice): \"about as often\" = within "
               f"±{EQUAL_PP:g} points; \"saturates\" = 256² within ±{SATURATION_PP:g} points of 32²; "
               f"\"much faster\" = ≥ {FASTER:g}× lower median latency; \"worst\" = below the worst other planner.",
               "", "## Claims", "",

@@ -56,7 +56,7 @@ def main():
                 failures.append(f"{cid}: no number in {ours!r}")
             if not re.search(r"\d", interval):
                 failures.append(f"{cid}: no interval in {interval!r}")
-            if verdict not in VERDICTS:
+            if verdict.split(" ")[0] not in VERDICTS:  # e.g. "inconclusive (n < 10)"
                 failures.append(f"{cid}: verdict {verdict!r}")
         for c in ("C1", "C2", "C3", "C4", "C5"):
             if c not in seen:
