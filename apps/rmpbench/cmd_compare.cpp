@@ -1,6 +1,6 @@
 // rmpbench compare BASE OUT: did OUT get significantly worse than BASE (success rate, median
-// smoothness, median planning time per planner × obstacle count)? Exit codes: 0 nothing
-// significantly worse; 1 something is; 2 bad input. Tests and fields: docs/formats.md.
+// smoothness, median planning time per planner × sweep point × obstacle count)? Exit codes: 0
+// nothing significantly worse; 1 something is; 2 bad input. Tests and fields: docs/formats.md.
 #include <cstdio>
 #include <memory>
 #include <sstream>

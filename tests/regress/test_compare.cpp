@@ -55,7 +55,72 @@ RunData makeRun(const std::string& path, int n, int ok, double smooth0, double t
   return r;
 }
 
+/// A sweep of planner p over two points {"p.k": 1} and {"p.k": 2}: per point a makeRun (n
+/// trials, ok[i] successes; point 2's values shifted by `shift2`), cells and trials carrying
+/// their point.
+RunData makeSweepRun(const std::string& path, int n, int ok1, int ok2, double shift2 = 0) {
+  RunData r = makeRun(path, n, ok1, 0.95, 0.01);
+  r.summary["cells"][0]["point"] = {{"p.k", 1}};
+  for (auto& t : r.trials) t["point"] = {{"p.k", 1}};
+  const RunData second = makeRun(path, n, ok2, 0.95 - shift2, 0.01 + shift2);
+  nlohmann::json c = second.summary["cells"][0];
+  c["point"] = {{"p.k", 2}};
+  r.summary["cells"].push_back(c);
+  for (auto t : second.trials) {
+    t["point"] = {{"p.k", 2}};
+    r.trials.push_back(t);
+  }
+  r.summary["trials"] = 2 * n;
+  return r;
+}
+
 }  // namespace
+
+TEST(Compare, SweepCellsAreMatchedPerPoint) {
+  const RunData a = makeSweepRun("a", 20, 15, 15), b = makeSweepRun("b", 20, 15, 15);
+  const nlohmann::json r = compareRuns(a, b, {});
+  EXPECT_EQ(r["result"], "pass");
+  ASSERT_EQ(r["cells"].size(), 2u);
+  EXPECT_EQ(r["cells"][0]["point"], (nlohmann::json{{"p.k", 1}}));
+  EXPECT_EQ(r["cells"][1]["point"], (nlohmann::json{{"p.k", 2}}));
+  // Per-trial values are split by point: 20 per cell, not 40.
+  EXPECT_EQ(r["cells"][0]["planning_time_s"]["base"]["n"], 20);
+  EXPECT_EQ(r["cells"][1]["smoothness"]["out"]["n"], 15);
+  EXPECT_EQ(r["family_size"], 6);
+  EXPECT_NE(formatCompareTable(r).find("point"), std::string::npos);
+  EXPECT_NE(formatCompareTable(r).find("p.k=2"), std::string::npos);
+  EXPECT_NE(formatCompareMarkdown(r).find("| planner | point | obstacles |"), std::string::npos);
+  EXPECT_NE(formatCompareMarkdown(r).find("| p | `p.k=1` | 50 |"), std::string::npos);
+  // Without a sweep there is no point column.
+  const nlohmann::json plain =
+      compareRuns(makeRun("a", 20, 15, 0.95, 0.01), makeRun("b", 20, 15, 0.95, 0.01), {});
+  EXPECT_FALSE(plain["cells"][0].contains("point"));
+  EXPECT_EQ(formatCompareTable(plain).find("point"), std::string::npos);
+  EXPECT_EQ(formatCompareMarkdown(plain).find("point"), std::string::npos);
+}
+
+TEST(Compare, SweepRegressionIsFlaggedAtItsPointOnly) {
+  // Point 2 drops from 20/20 to 10/20 successes (p = 2.18e-4 before Holm, as in
+  // SuccessDropFailsWithFisherAndHolm); point 1 is unchanged.
+  const RunData a = makeSweepRun("a", 20, 20, 20), b = makeSweepRun("b", 20, 20, 10);
+  const nlohmann::json r = compareRuns(a, b, {});
+  EXPECT_EQ(r["result"], "fail");
+  EXPECT_EQ(r["regressions"], 1);
+  ASSERT_EQ(r["cells"].size(), 2u);
+  EXPECT_EQ(r["cells"][0]["success"]["verdict"], "same");
+  EXPECT_EQ(r["cells"][1]["point"], (nlohmann::json{{"p.k", 2}}));
+  EXPECT_EQ(r["cells"][1]["success"]["verdict"], "worse");
+  // A point in one run only is listed, with its point, and not compared.
+  RunData c = makeSweepRun("c", 20, 20, 20);
+  c.summary["cells"][1]["point"]["p.k"] = 3;
+  const nlohmann::json r2 = compareRuns(a, c, {});
+  EXPECT_EQ(r2["cells"].size(), 1u);
+  ASSERT_EQ(r2["only_in_base"].size(), 1u);
+  EXPECT_EQ(r2["only_in_base"][0]["point"], (nlohmann::json{{"p.k", 2}}));
+  EXPECT_EQ(r2["only_in_out"][0]["point"], (nlohmann::json{{"p.k", 3}}));
+  EXPECT_NE(formatCompareTable(r2).find("only_in_out: p at 50 obstacles, point p.k=3"),
+            std::string::npos);
+}
 
 TEST(Compare, IdenticalRunsPass) {
   const RunData a = makeRun("a", 20, 15, 0.95, 0.01), b = makeRun("b", 20, 15, 0.95, 0.01);
@@ -167,7 +232,7 @@ TEST(Compare, BadOptionsAndNoCommonCell) {
   RunData b = makeRun("b", 10, 5, 0.95, 0.01);
   b.summary["cells"][0]["obstacles"] = 60;
   EXPECT_THROW(compareRuns(a, b, {}), InputError);
-  // Two cells of one planner × obstacle count (a sweep's points) are refused.
+  // Two cells of one planner × point × obstacle count are refused.
   RunData twice = makeRun("twice", 10, 5, 0.95, 0.01);
   twice.summary["cells"].push_back(twice.summary["cells"][0]);
   EXPECT_THROW(compareRuns(a, twice, {}), InputError);

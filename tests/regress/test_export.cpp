@@ -71,6 +71,68 @@ TEST(Ompl, LogFileNames) {
   EXPECT_NE(log.find("; 0; 5; "), std::string::npos) << log;
 }
 
+/// twoTrials as a sweep: planner "b" at two points of its own key and the swept voxel size,
+/// each with the declared parameters of summary.planners.
+RunData sweepTrials() {
+  RunData r = twoTrials();
+  r.summary["planners"] = {
+      {{"name", "b"}, {"type", "rmp-ray"}, {"params", {{"eta_rep", 1}, {"rays", 64}}}}};
+  r.summary["resolved"]["map"] = {{"voxel_size", 0.2}};
+  r.trials[1]["point"] = {{"b.eta_rep", 88}, {"map.voxel_size", 0.4}};
+  nlohmann::json t = r.trials[1];
+  t["point"] = {{"b.eta_rep", 44}, {"map.voxel_size", 0.4}};
+  t["world"] = "o5-s3";
+  r.trials.push_back(t);
+  return r;
+}
+
+TEST(Csv, SweepsGetAPointColumn) {
+  // No sweep: no point column (twoTrials above).
+  EXPECT_EQ(trialsCsv(twoTrials()).find("point"), std::string::npos);
+  const std::string csv = trialsCsv(sweepTrials());
+  std::istringstream in(csv);
+  std::string header, row1, row2, row3;
+  std::getline(in, header);
+  std::getline(in, row1);
+  std::getline(in, row2);
+  std::getline(in, row3);
+  EXPECT_EQ(header.rfind("planner,type,world,obstacles,point,seed,", 0), 0u) << header;
+  // b's rows by point (JSON order: eta_rep 44 first), the point as quoted JSON text; a's trial
+  // has no point (empty).
+  EXPECT_EQ(row1.rfind(R"(b,,o5-s3,5,"{""b.eta_rep"":44,""map.voxel_size"":0.4}",2,)", 0), 0u)
+      << row1;
+  EXPECT_EQ(row2.rfind(R"(b,,o5-s2,5,"{""b.eta_rep"":88,)", 0), 0u) << row2;
+  EXPECT_EQ(row3.rfind("a,,o5-s1,5,,1,", 0), 0u) << row3;
+}
+
+TEST(Ompl, EachSweepPointIsAPlanner) {
+  EXPECT_EQ(omplPlannerName("b", nlohmann::json()), "b");
+  EXPECT_EQ(omplPlannerName("b", nlohmann::json::object()), "b");
+  EXPECT_EQ(omplPlannerName("b", {{"b.eta_rep", 44}, {"map.voxel_size", 0.4}}),
+            "b[eta_rep=44,map.voxel_size=0.4]");
+  const std::string log = omplLog(sweepTrials(), 5);
+  // b's two points, then a (not declared); the point's own value replaces the declared one and
+  // its map value is a property of the planner, not of the experiment.
+  EXPECT_NE(log.find("3 planners\nb[eta_rep=44,map.voxel_size=0.4]\n4 common properties\ntype = "
+                     "rmp-ray\neta_rep = 44\nrays = 64\nmap.voxel_size = 0.4\n"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("\nb[eta_rep=88,map.voxel_size=0.4]\n4 common properties\ntype = "
+                     "rmp-ray\neta_rep = 88\n"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("\na\n0 common properties\n"), std::string::npos) << log;
+  EXPECT_NE(log.find("1 experiment properties\nobstacles INTEGER = 5\n"), std::string::npos) << log;
+  // Without a swept voxel size it stays an experiment property.
+  RunData own_keys_only = sweepTrials();
+  for (auto& t : own_keys_only.trials)
+    if (t.contains("point")) t["point"].erase("map.voxel_size");
+  EXPECT_NE(omplLog(own_keys_only, 5)
+                .find("2 experiment properties\nobstacles INTEGER = "
+                      "5\nvoxel_size REAL = 0.2\n"),
+            std::string::npos);
+}
+
 TEST(Gzip, RoundTripAndDeterminism) {
   std::string data;
   for (int i = 0; i < 10000; ++i) data += std::to_string(i * 7919 % 1000) + ",";

@@ -378,3 +378,141 @@ TEST_F(Runs, CsvExportHasOneRowPerTrial) {
       sh(bin() + " export --csv " + dir_ + "/only_summary -o " + dir_ + "/x.csv 2> /dev/null"), 2);
   EXPECT_FALSE(fs::exists(dir_ + "/x.csv"));
 }
+
+// A parameter sweep through the binary: rmp-ray at two repulsion gains (few rays, 3 seeds) and
+// the ESDF policy, which no key names (no point). compare keys cells by planner × point ×
+// obstacles; export gives one OMPL planner per point and a point column in the CSV.
+class SweepRuns : public ::testing::Test {
+ protected:
+  static std::string dir_;
+  static std::string bin() { return RMPBENCH_BIN; }
+
+  static void SetUpTestSuite() {
+    dir_ = (fs::temp_directory_path() / ("rmpbench_regress_sweep_" + std::to_string(::getpid())))
+               .string();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    const nlohmann::json exp = {{"name", "tinysweep"},
+                                {"world",
+                                 {{"generator", "reference"},
+                                  {"obstacles", {25}},
+                                  {"seeds", {{"first", 3}, {"count", 3}}}}},
+                                {"map", {{"voxel_size", 0.2}}},
+                                {"planners",
+                                 {{{"name", "rmp-8"}, {"type", "rmp-ray"}, {"rays", 16}},
+                                  {{"name", "esdf"}, {"type", "esdf"}}}},
+                                {"sweep", {{"rmp-8.eta_rep", {44, 88}}}}};
+    std::ofstream(dir_ + "/sweep.json") << exp.dump(2);
+    ASSERT_EQ(sh(bin() + " run " + dir_ + "/sweep.json -o " + dir_ + "/a -q --threads 2 > " + dir_ +
+                 "/run.log 2>&1"),
+              0)
+        << slurp(dir_ + "/run.log");
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+};
+std::string SweepRuns::dir_;
+
+TEST_F(SweepRuns, CompareWithItselfHasCellsPerPoint) {
+  const std::string log = " > " + dir_ + "/cmp.out 2> " + dir_ + "/cmp.err";
+  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/a --json" + log), 0)
+      << slurp(dir_ + "/cmp.out") << slurp(dir_ + "/cmp.err");
+  const nlohmann::json r = nlohmann::json::parse(slurp(dir_ + "/cmp.out"));
+  ASSERT_EQ(r["cells"].size(), 3u) << r.dump(1);
+  // Planner order (rmp-8, esdf), points in order; per-trial values split by point (3 each).
+  EXPECT_EQ(r["cells"][0]["planner"], "rmp-8");
+  EXPECT_EQ(r["cells"][0]["point"], (nlohmann::json{{"rmp-8.eta_rep", 44}}));
+  EXPECT_EQ(r["cells"][1]["point"], (nlohmann::json{{"rmp-8.eta_rep", 88}}));
+  EXPECT_EQ(r["cells"][2]["planner"], "esdf");
+  EXPECT_FALSE(r["cells"][2].contains("point"));
+  for (const auto& c : r["cells"]) {
+    EXPECT_EQ(c["success"]["base"]["trials"], 3) << c.dump();
+    EXPECT_EQ(c["planning_time_s"]["base"]["n"], 3) << c.dump();
+  }
+  EXPECT_EQ(r["regressions"], 0);
+  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/a" + log), 0);
+  const std::string table = slurp(dir_ + "/cmp.out");
+  EXPECT_NE(table.find("rmp-8.eta_rep=88"), std::string::npos) << table;
+  EXPECT_NE(table.find("result: pass"), std::string::npos) << table;
+  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/a --markdown" + log), 0);
+  EXPECT_NE(slurp(dir_ + "/cmp.out").find("| planner | point | obstacles |"), std::string::npos);
+}
+
+TEST_F(SweepRuns, LoweredSuccessesAtOnePointAreWorseThereOnly) {
+  const std::string log = " > " + dir_ + "/cmp.out 2> " + dir_ + "/cmp.err";
+  // The summary's counts scaled up (3 seeds cannot show a significant drop), then eta_rep = 88's
+  // successes lowered in the doctored copy only.
+  nlohmann::json big = nlohmann::json::parse(slurp(dir_ + "/a/summary.json"));
+  ASSERT_EQ(big["cells"].size(), 3u);
+  for (auto& c : big["cells"]) {
+    c["trials"] = 100;
+    c["successes"] = 90;
+  }
+  nlohmann::json worse = big;
+  const nlohmann::json at = {{"rmp-8.eta_rep", 88}};
+  int lowered = 0;
+  for (auto& c : worse["cells"])
+    if (c.value("point", nlohmann::json()) == at) {
+      c["successes"] = 60;
+      ++lowered;
+    }
+  ASSERT_EQ(lowered, 1);
+  std::ofstream(dir_ + "/big.json") << big.dump();
+  std::ofstream(dir_ + "/worse.json") << worse.dump();
+  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/big.json " + dir_ + "/worse.json --json" + log), 1)
+      << slurp(dir_ + "/cmp.out") << slurp(dir_ + "/cmp.err");
+  const nlohmann::json r = nlohmann::json::parse(slurp(dir_ + "/cmp.out"));
+  EXPECT_EQ(r["regressions"], 1);
+  ASSERT_EQ(r["cells"].size(), 3u);
+  for (const auto& c : r["cells"])
+    EXPECT_EQ(c["success"]["verdict"], c.value("point", nlohmann::json()) == at ? "worse" : "same")
+        << c.dump();
+}
+
+TEST_F(SweepRuns, ExportHasOnePlannerPerPoint) {
+  const std::string log = dir_ + "/export.log";
+  ASSERT_EQ(sh(bin() + " export --ompl " + dir_ + "/a -o " + dir_ + "/run.log > " + log + " 2>&1"),
+            0)
+      << slurp(log);
+  const std::string text = slurp(dir_ + "/run.log");  // one obstacle count: one file
+  EXPECT_NE(text.find("3 planners\nrmp-8[eta_rep=44]\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nrmp-8[eta_rep=88]\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\nesdf\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("eta_rep = 88\n"), std::string::npos) << text;
+  size_t runs = 0;
+  EXPECT_EQ(checkOmplLog(text, &runs), "");
+  EXPECT_EQ(runs, 9u);
+  // CSV: a point column, one row per trial.
+  ASSERT_EQ(sh(bin() + " export --csv " + dir_ + "/a -o " + dir_ + "/t.csv > " + log + " 2>&1"), 0)
+      << slurp(log);
+  std::istringstream in(slurp(dir_ + "/t.csv"));
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("planner,type,world,obstacles,point,seed,", 0), 0u) << header;
+  size_t rows = 0, with_point = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    with_point += line.find("\"{\"\"rmp-8.eta_rep\"\":") != std::string::npos ? 1 : 0;
+  }
+  EXPECT_EQ(rows, 9u);
+  EXPECT_EQ(with_point, 6u);
+  // OMPL's own reader: three planner configurations.
+  const char* reader = "/usr/bin/ompl_benchmark_statistics";
+  if (!fs::exists(reader)) GTEST_SKIP() << reader << " missing (Debian package ompl-demos)";
+  const std::string db = dir_ + "/bench.db";
+  ASSERT_EQ(sh(std::string("/usr/bin/python3 ") + reader + " " + dir_ + "/run.log -d " + db +
+               " > " + log + " 2>&1"),
+            0)
+      << slurp(log);
+  const std::string py = dir_ + "/q.py";
+  std::ofstream(py) << "import sqlite3, json, sys\n"
+                       "c = sqlite3.connect(sys.argv[1]).cursor()\n"
+                       "print(json.dumps(c.execute('SELECT p.name, COUNT(*) FROM runs r JOIN "
+                       "plannerConfigs p ON r.plannerid = p.id GROUP BY p.name ORDER BY "
+                       "p.name').fetchall()))\n";
+  ASSERT_EQ(sh("/usr/bin/python3 " + py + " " + db + " > " + dir_ + "/q.json 2> " + log), 0)
+      << slurp(log);
+  const nlohmann::json q = nlohmann::json::parse(slurp(dir_ + "/q.json"));
+  EXPECT_EQ(q, nlohmann::json::parse(R"([["esdf", 3], ["rmp-8[eta_rep=44]", 3],
+                                          ["rmp-8[eta_rep=88]", 3]])"))
+      << q.dump();
+}

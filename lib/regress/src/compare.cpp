@@ -1,10 +1,11 @@
-// rmpbench compare (compare.h): cells matched by planner and obstacle count, three tests each,
-// one Holm family, a verdict per test.
+// rmpbench compare (compare.h): cells matched by planner, sweep point and obstacle count, three
+// tests each, one Holm family, a verdict per test.
 #include "rmpbench/regress/compare.h"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <tuple>
 
 #include "rmpbench/core/error.h"
 #include "rmpbench/experiment/stats.h"
@@ -14,7 +15,19 @@ namespace rmpbench {
 
 namespace {
 
-using Key = std::pair<std::string, int>;  // planner, obstacles
+/// planner, sweep point (null outside sweeps), obstacles.
+using Key = std::tuple<std::string, nlohmann::json, int>;
+
+nlohmann::json pointOf(const nlohmann::json& j) {
+  const auto it = j.find("point");
+  return it == j.end() ? nlohmann::json() : *it;
+}
+
+nlohmann::json keyJson(const Key& k) {
+  nlohmann::json j = {{"planner", std::get<0>(k)}, {"obstacles", std::get<2>(k)}};
+  if (!std::get<1>(k).is_null()) j["point"] = std::get<1>(k);
+  return j;
+}
 
 std::string shortDump(const nlohmann::json& j) {
   std::string s = j.dump();
@@ -59,7 +72,7 @@ struct Values {
 std::map<Key, Values> perTrialValues(const RunData& run) {
   std::map<Key, Values> out;
   for (const auto& t : run.trials) {
-    Values& v = out[{t["planner"].get<std::string>(), t["obstacles"].get<int>()}];
+    Values& v = out[{t["planner"].get<std::string>(), pointOf(t), t["obstacles"].get<int>()}];
     if (t["outcome"] == "error") continue;
     if (t.contains("planning_time_s") && t["planning_time_s"].is_number())
       v.time.push_back(t["planning_time_s"].get<double>());
@@ -159,16 +172,16 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
                          std::to_string(r->summary.value("trials_total", 0)) + " trials)");
 
   std::map<Key, const nlohmann::json*> bcells, ocells;
-  // Cells are matched by planner and obstacle count; a summary with several cells of one pair
-  // (e.g. a parameter sweep) is refused rather than compared wrongly.
+  // Cells are matched by planner, sweep point (absent outside sweeps) and obstacle count; a
+  // summary with two cells of one key is refused rather than compared wrongly.
   for (const auto& [run, cells] : {std::pair{&base, &bcells}, std::pair{&out, &ocells}})
     for (const auto& c : run->summary["cells"])
-      if (!cells->emplace(Key{c["planner"], c["obstacles"]}, &c).second)
+      if (!cells->emplace(Key{c["planner"], pointOf(c), c["obstacles"]}, &c).second)
         throw InputError(run->path + ": several cells for planner '" +
                          c["planner"].get<std::string>() + "' at " +
-                         std::to_string(c["obstacles"].get<int>()) +
-                         " obstacles (a parameter sweep?); compare matches cells by planner and "
-                         "obstacle count only");
+                         std::to_string(c["obstacles"].get<int>()) + " obstacles" +
+                         (c.contains("point") ? " and point " + c["point"].dump() : "") +
+                         " (compare matches cells by planner, sweep point and obstacle count)");
   const auto bvals = perTrialValues(base), ovals = perTrialValues(out);
   const bool ranks = base.has_trials && out.has_trials;
 
@@ -188,15 +201,18 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
     if (bcells.count(k))
       keys.push_back(k);
     else
-      only_out.push_back({{"planner", k.first}, {"obstacles", k.second}});
+      only_out.push_back(keyJson(k));
   }
   for (const auto& [k, c] : bcells) {
     (void)c;
-    if (!ocells.count(k)) only_base.push_back({{"planner", k.first}, {"obstacles", k.second}});
+    if (!ocells.count(k)) only_base.push_back(keyJson(k));
   }
-  if (keys.empty()) throw InputError("BASE and OUT have no planner × obstacle cell in common");
+  if (keys.empty())
+    throw InputError("BASE and OUT have no planner × point × obstacle cell in common");
+  // Planner order, then planner name, point (JSON order: numbers numerically), obstacles.
   std::stable_sort(keys.begin(), keys.end(), [&](const Key& a, const Key& b) {
-    if (rank(a.first) != rank(b.first)) return rank(a.first) < rank(b.first);
+    const size_t ra = rank(std::get<0>(a)), rb = rank(std::get<0>(b));
+    if (ra != rb) return ra < rb;
     return a < b;
   });
   if (!only_base.empty())
@@ -207,7 +223,7 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
   nlohmann::json cells = nlohmann::json::array();
   for (const Key& k : keys) {
     const nlohmann::json &bc = *bcells[k], &oc = *ocells[k];
-    nlohmann::json cell = {{"planner", k.first}, {"obstacles", k.second}};
+    nlohmann::json cell = keyJson(k);
     const long b_n = bc["trials"], b_k = bc["successes"], o_n = oc["trials"], o_k = oc["successes"];
     auto rate = [](long kk, long n) {
       const auto ci = wilson95(static_cast<int>(kk), static_cast<int>(n));
@@ -383,6 +399,18 @@ std::string header(const nlohmann::json& r) {
   return h;
 }
 
+bool anyPoint(const nlohmann::json& cells) {
+  for (const auto& c : cells)
+    if (c.contains("point")) return true;
+  return false;
+}
+
+/// "rmp-ray.eta_rep=44 map.voxel_size=0.2", or "-" for a cell outside a sweep.
+std::string cellPointText(const nlohmann::json& c) {
+  const std::string t = c.contains("point") ? sweepPointText(c["point"]) : std::string();
+  return t.empty() ? "-" : t;
+}
+
 std::string resultLine(const nlohmann::json& r) {
   const size_t n = r["regressions"];
   return n == 0 ? "result: pass (nothing significantly worse)"
@@ -394,29 +422,32 @@ std::string resultLine(const nlohmann::json& r) {
 std::string formatCompareTable(const nlohmann::json& r) {
   std::string s = header(r);
   for (const auto& w : r["warnings"]) s += "warning: " + w.get<std::string>() + "\n";
+  const bool points = anyPoint(r["cells"]);
   char buf[512];
-  std::snprintf(buf, sizeof(buf), "%-18s %5s %9s %9s %7s %8s  %15s %8s  %17s %8s  %s\n", "planner",
+  std::snprintf(buf, sizeof(buf), "%-18s %5s %9s %9s %7s %8s  %15s %8s  %17s %8s  %s", "planner",
                 "obst", "succ base", "succ out", "diff %", "p", "smooth base/out", "p",
                 "time ms base/out", "p", "verdict");
-  s += buf;
+  // Sweeps: a last column with the cell's point, as in the summary table.
+  s += std::string(buf) + (points ? "  point" : "") + "\n";
   for (const auto& c : r["cells"]) {
     const auto &su = c["success"], &sm = c["smoothness"], &tm = c["planning_time_s"];
     const std::string smooth =
         medianText(sm["base"], 1, "%.4f") + "/" + medianText(sm["out"], 1, "%.4f");
     const std::string time =
         medianText(tm["base"], 1e3, "%.3g") + "/" + medianText(tm["out"], 1e3, "%.3g");
-    std::snprintf(buf, sizeof(buf), "%-18s %5d %9s %9s %+7.1f %8s  %15s %8s  %17s %8s  %s\n",
+    std::snprintf(buf, sizeof(buf), "%-18s %5d %9s %9s %+7.1f %8s  %15s %8s  %17s %8s  %s",
                   c["planner"].get<std::string>().c_str(), c["obstacles"].get<int>(),
                   rateText(su["base"]).c_str(), rateText(su["out"]).c_str(),
                   100 * su["difference"].get<double>(), pText(su).c_str(), smooth.c_str(),
                   pText(sm).c_str(), time.c_str(), pText(tm).c_str(),
                   verdictText(c, false).c_str());
-    s += buf;
+    s += std::string(buf) + (points ? "  " + cellPointText(c) : "") + "\n";
   }
   for (const char* k : {"only_in_base", "only_in_out"})
     for (const auto& c : r[k])
       s += std::string(k) + ": " + c["planner"].get<std::string>() + " at " +
-           std::to_string(c["obstacles"].get<int>()) + " obstacles\n";
+           std::to_string(c["obstacles"].get<int>()) + " obstacles" +
+           (c.contains("point") ? ", point " + cellPointText(c) : "") + "\n";
   return s + resultLine(r) + "\n";
 }
 
@@ -432,9 +463,12 @@ std::string formatCompareMarkdown(const nlohmann::json& r) {
   };
   s += "Base " + side(r["base"]) + " · out " + side(r["out"]) + "\n\n";
   for (const auto& w : r["warnings"]) s += "> **Warning:** " + w.get<std::string>() + "\n\n";
-  s += "| planner | obstacles | success base | success out | Δ (pp) | p | smoothness base → out | "
+  const bool points = anyPoint(r["cells"]);
+  s += std::string("| planner | ") + (points ? "point | " : "") +
+       "obstacles | success base | success out | Δ (pp) | p | smoothness base → out | "
        "p | time (ms) base → out | p | verdict |\n";
-  s += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+  s += std::string("|---|") + (points ? "---|" : "") +
+       "---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (const auto& c : r["cells"]) {
     const auto &su = c["success"], &sm = c["smoothness"], &tm = c["planning_time_s"];
     auto pct = [](const nlohmann::json& x) {
@@ -443,6 +477,7 @@ std::string formatCompareMarkdown(const nlohmann::json& r) {
              fmt("%.0f", 100 * x["ci95"][1].get<double>()) + "]";
     };
     s += "| " + c["planner"].get<std::string>() + " | " +
+         (points ? "`" + cellPointText(c) + "` | " : "") +
          std::to_string(c["obstacles"].get<int>()) + " | " + rateText(su["base"]) + " = " +
          pct(su["base"]) + " | " + rateText(su["out"]) + " = " + pct(su["out"]) + " | " +
          fmt("%+.1f", 100 * su["difference"].get<double>()) + " | " + pText(su) + " | " +

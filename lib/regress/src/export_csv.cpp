@@ -70,7 +70,7 @@ void flatStats(const nlohmann::json& t, std::map<std::string, nlohmann::json>& o
 }  // namespace
 
 std::string trialsCsv(const RunData& run) {
-  // Rows in the experiment's planner order, then obstacles, seed, world: independent of the
+  // Rows in the experiment's planner order, then point, obstacles, seed, world: independent of the
   // order in which threads finished.
   std::vector<std::string> order;
   if (run.summary.contains("planner_order") && run.summary["planner_order"].is_array())
@@ -81,10 +81,17 @@ std::string trialsCsv(const RunData& run) {
   };
   std::vector<const nlohmann::json*> rows;
   for (const auto& t : run.trials) rows.push_back(&t);
+  auto pointOf = [](const nlohmann::json& t) {
+    return t.contains("point") ? t["point"] : nlohmann::json();
+  };
+  bool points = false;  // a sweep: a `point` column after `obstacles`
+  for (const auto& t : run.trials) points = points || t.contains("point");
   std::sort(rows.begin(), rows.end(), [&](const nlohmann::json* a, const nlohmann::json* b) {
     const std::string pa = (*a)["planner"], pb = (*b)["planner"];
     if (rank(pa) != rank(pb)) return rank(pa) < rank(pb);
     if (pa != pb) return pa < pb;
+    const nlohmann::json qa = pointOf(*a), qb = pointOf(*b);
+    if (qa != qb) return qa < qb;
     const int oa = (*a)["obstacles"], ob = (*b)["obstacles"];
     if (oa != ob) return oa < ob;
     const long sa = a->value("seed", 0L), sb = b->value("seed", 0L);
@@ -101,7 +108,10 @@ std::string trialsCsv(const RunData& run) {
     }
   }
   std::string out;
-  for (const char* c : kColumns) out += std::string(out.empty() ? "" : ",") + c;
+  for (const char* c : kColumns) {
+    out += std::string(out.empty() ? "" : ",") + c;
+    if (points && std::string(c) == "obstacles") out += ",point";
+  }
   for (const auto& c : stat_cols) out += "," + quote(c);
   out += "\n";
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -110,6 +120,7 @@ std::string trialsCsv(const RunData& run) {
     for (const char* c : kColumns) {
       out += (first ? "" : ",") + cell(t.contains(c) ? t[c] : nlohmann::json());
       first = false;
+      if (points && std::string(c) == "obstacles") out += "," + cell(pointOf(t));
     }
     for (const auto& c : stat_cols) {
       const auto it = stats[i].find(c);

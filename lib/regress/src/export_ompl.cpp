@@ -85,41 +85,92 @@ std::vector<int> obstacleCounts(const RunData& run) {
   return {s.begin(), s.end()};
 }
 
+std::string omplPlannerName(const std::string& planner, const nlohmann::json& point) {
+  if (!point.is_object() || point.empty()) return planner;
+  const std::string own = planner + ".";
+  std::string s;
+  for (const auto& [k, v] : point.items())
+    s += (s.empty() ? "" : ",") + (k.rfind(own, 0) == 0 ? k.substr(own.size()) : k) + "=" +
+         paramText(v);
+  return planner + "[" + s + "]";
+}
+
 std::string omplLog(const RunData& run, int obstacles) {
   const nlohmann::json& s = run.summary;
   const nlohmann::json build = s.value("build", nlohmann::json::object());
   const nlohmann::json resolved = s.value("resolved", nlohmann::json::object());
   const nlohmann::json world = resolved.value("world", nlohmann::json::object());
-  // Trials of this obstacle count per planner, by seed then world id.
-  std::map<std::string, std::vector<const nlohmann::json*>> by_planner;
+  // Trials of this obstacle count per planner and sweep point (null outside sweeps), by seed
+  // then world id: each point of a sweep is a planner configuration of its own.
+  using Config = std::pair<std::string, nlohmann::json>;
+  std::map<Config, std::vector<const nlohmann::json*>> by_config;
+  bool voxel_swept = false;
   for (const auto& t : run.trials)
-    if (t["obstacles"].get<int>() == obstacles)
-      by_planner[t["planner"].get<std::string>()].push_back(&t);
-  for (auto& [name, v] : by_planner) {
-    (void)name;
+    if (t["obstacles"].get<int>() == obstacles) {
+      const nlohmann::json point = t.contains("point") ? t["point"] : nlohmann::json();
+      voxel_swept = voxel_swept || (point.is_object() && point.contains("map.voxel_size"));
+      by_config[{t["planner"].get<std::string>(), point}].push_back(&t);
+    }
+  for (auto& [config, v] : by_config) {
+    (void)config;
     std::sort(v.begin(), v.end(), [](const nlohmann::json* a, const nlohmann::json* b) {
       const long sa = a->value("seed", 0L), sb = b->value("seed", 0L);
       if (sa != sb) return sa < sb;
       return (*a)["world"].get<std::string>() < (*b)["world"].get<std::string>();
     });
   }
-  // Planners in the experiment's order, each with its resolved parameters.
-  std::vector<std::pair<std::string, nlohmann::json>> planners;
+  // Planners in the experiment's order (then by name), points in JSON order; each with its
+  // resolved parameters, the point's own values on top and its map/sim values after them.
+  std::vector<std::string> order;
+  std::map<std::string, nlohmann::json> declared;
   if (s.contains("planners") && s["planners"].is_array())
     for (const auto& p : s["planners"])
-      if (p.is_object() && p.contains("name") && by_planner.count(p["name"].get<std::string>()))
-        planners.push_back({p["name"].get<std::string>(), p});
-  for (const auto& [name, v] : by_planner) {
+      if (p.is_object() && p.contains("name") && p["name"].is_string()) {
+        order.push_back(p["name"].get<std::string>());
+        declared[order.back()] = p;
+      }
+  auto rank = [&](const std::string& p) {
+    return static_cast<size_t>(std::find(order.begin(), order.end(), p) - order.begin());
+  };
+  std::vector<Config> configs;
+  for (const auto& [config, v] : by_config) {
     (void)v;
-    if (std::none_of(planners.begin(), planners.end(),
-                     [&](const auto& p) { return p.first == name; }))
-      planners.push_back({name, nlohmann::json{{"name", name}}});
+    configs.push_back(config);
+  }
+  std::stable_sort(configs.begin(), configs.end(), [&](const Config& a, const Config& b) {
+    if (rank(a.first) != rank(b.first)) return rank(a.first) < rank(b.first);
+    return a < b;
+  });
+  struct Planner {
+    std::string name;
+    nlohmann::json type, params, extra;  // extra: the point's map/sim keys
+    const std::vector<const nlohmann::json*>* trials;
+  };
+  std::vector<Planner> planners;
+  for (const auto& config : configs) {
+    const auto d = declared.find(config.first);
+    Planner pl{omplPlannerName(config.first, config.second), nlohmann::json(),
+               nlohmann::json::object(), nlohmann::json::object(), &by_config[config]};
+    if (d != declared.end()) {
+      if (d->second.contains("type")) pl.type = d->second["type"];
+      if (d->second.contains("params") && d->second["params"].is_object())
+        pl.params = d->second["params"];
+    }
+    if (config.second.is_object())
+      for (const auto& [k, v] : config.second.items()) {
+        const std::string own = config.first + ".";
+        if (k.rfind(own, 0) == 0)
+          pl.params[k.substr(own.size())] = v;
+        else
+          pl.extra[k] = v;
+      }
+    planners.push_back(std::move(pl));
   }
   double total = 0, time_limit = 0;
   size_t runs = 0;
   long first_seed = -1;
-  for (const auto& [name, v] : by_planner) {
-    (void)name;
+  for (const auto& [config, v] : by_config) {
+    (void)config;
     runs = std::max(runs, v.size());
     for (const auto* t : v) {
       if (t->contains("planning_time_s") && (*t)["planning_time_s"].is_number())
@@ -128,20 +179,19 @@ std::string omplLog(const RunData& run, int obstacles) {
       if (first_seed < 0 || seed < first_seed) first_seed = seed;
     }
   }
-  for (const auto& [name, p] : planners) {
-    (void)name;
-    if (p.contains("params") && p["params"].contains("time_limit_s") &&
-        p["params"]["time_limit_s"].is_number())
-      time_limit = std::max(time_limit, p["params"]["time_limit_s"].get<double>());
-  }
+  for (const auto& p : planners)
+    if (p.params.contains("time_limit_s") && p.params["time_limit_s"].is_number())
+      time_limit = std::max(time_limit, p.params["time_limit_s"].get<double>());
   std::ostringstream o;
   o << "rmpbench version " << noSpaces(build.value("version", "unknown")) << "\n";
   o << "Experiment " << noSpaces(resolved.value("name", std::string("experiment"))) << "-o"
     << obstacles << "\n";
   const nlohmann::json map = resolved.value("map", nlohmann::json::object());
-  o << (map.contains("voxel_size") ? 2 : 1) << " experiment properties\n";
+  // A swept voxel size is a property of each planner configuration instead.
+  const bool voxel = map.contains("voxel_size") && !voxel_swept;
+  o << (voxel ? 2 : 1) << " experiment properties\n";
   o << "obstacles INTEGER = " << obstacles << "\n";
-  if (map.contains("voxel_size")) o << "voxel_size REAL = " << num(map["voxel_size"]) << "\n";
+  if (voxel) o << "voxel_size REAL = " << num(map["voxel_size"]) << "\n";
   o << "Running on " << noSpaces(build.value("host", "unknown")) << "\n";
   o << "Starting at " << build.value("date", "unknown") << "\n";
   // Setup: what the worlds and the simulation were (JSON, one key per line).
@@ -166,17 +216,17 @@ std::string omplLog(const RunData& run, int obstacles) {
   o << "\n";
   o << planners.size() << " planners\n";
   const std::vector<Column> cols = columns();
-  for (const auto& [name, p] : planners) {
-    o << name << "\n";
+  for (const auto& p : planners) {
+    o << p.name << "\n";
     std::vector<std::string> props;
-    if (p.contains("type")) props.push_back("type = " + paramText(p["type"]));
-    if (p.contains("params") && p["params"].is_object())
-      for (const auto& [k, v] : p["params"].items()) props.push_back(k + " = " + paramText(v));
+    if (!p.type.is_null()) props.push_back("type = " + paramText(p.type));
+    for (const auto& [k, v] : p.params.items()) props.push_back(k + " = " + paramText(v));
+    for (const auto& [k, v] : p.extra.items()) props.push_back(k + " = " + paramText(v));
     o << props.size() << " common properties\n";
     for (const auto& line : props) o << line << "\n";
     o << cols.size() << " properties for each run\n";
     for (const auto& c : cols) o << c.name << "\n";
-    const auto& trials = by_planner[name];
+    const auto& trials = *p.trials;
     o << trials.size() << " runs\n";
     for (const auto* t : trials) {
       for (const auto& c : cols) o << c.value(*t) << "; ";

@@ -112,7 +112,8 @@ RunData loadRun(const std::string& path, bool need_trials) {
       throw InputError(path + ": no trials.jsonl or trials.jsonl.gz (per-trial records needed)");
     return run;
   }
-  // The trials the summary summarizes: its experiment hash, its planners, one per planner|world.
+  // The trials the summary summarizes: its experiment hash, its planners, one per planner|world
+  // (per sweep point in sweeps: the same world and planner run at every point).
   const std::string hash = s["experiment_hash"].get<std::string>();
   std::set<std::string> planners, keys;
   for (const auto& c : s["cells"]) planners.insert(c["planner"].get<std::string>());
@@ -127,7 +128,10 @@ RunData loadRun(const std::string& path, bool need_trials) {
       continue;  // a line cut off by a kill; the summary does not count it either
     if (j.value("experiment_hash", std::string()) != hash) continue;
     if (!planners.count(j["planner"].get<std::string>())) continue;
-    if (!keys.insert(j["planner"].get<std::string>() + "|" + j["world"].get<std::string>()).second)
+    const auto point = j.find("point");
+    if (!keys.insert(j["planner"].get<std::string>() + "|" + j["world"].get<std::string>() + "|" +
+                     (point == j.end() ? std::string() : point->dump()))
+             .second)
       continue;
     run.trials.push_back(std::move(j));
   }
@@ -156,6 +160,14 @@ void dropTimingKeys(nlohmann::json& obj) {
 }
 
 }  // namespace
+
+std::string sweepPointText(const nlohmann::json& point) {
+  std::string s;
+  if (point.is_object())
+    for (const auto& [k, v] : point.items())
+      s += (s.empty() ? "" : " ") + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
+  return s;
+}
 
 nlohmann::json withoutTimings(const nlohmann::json& record) {
   nlohmann::json r = record;

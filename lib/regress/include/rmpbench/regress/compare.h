@@ -1,6 +1,6 @@
 #pragma once
-/// `rmpbench compare BASE OUT`: per planner × obstacle count, success rate (Fisher's exact
-/// test), median smoothness and median planning time (Mann-Whitney U on per-trial values),
+/// `rmpbench compare BASE OUT`: per planner × sweep point × obstacle count, success rate (Fisher's
+/// exact test), median smoothness and median planning time (Mann-Whitney U on per-trial values),
 /// one-sided tests for "OUT is worse", Holm-corrected over every test of the comparison
 /// (docs/formats.md, "rmpbench compare").
 #include <nlohmann/json.hpp>

@@ -26,6 +26,11 @@ std::string readMaybeGzipFile(const std::string& path);
 /// gzip-compresses `data` (deterministic: no file name, mtime 0).
 std::string gzipCompress(const std::string& data);
 
+/// A sweep point (`{"KEY": value}` of a trial or cell) as text, "KEY=value" joined by spaces in
+/// key order, strings without quotes ("rmp-ray.eta_rep=44 map.voxel_size=0.2"); "" for null or
+/// an empty object.
+std::string sweepPointText(const nlohmann::json& point);
+
 /// A trial record without the fields that measure time: every key, at the top level and in
 /// `stats`, whose name contains "time" or "latency" or ends in "_per_s" or "_hz", and
 /// `stats.batch_trials` — except `sim_time_s` (steps × dt). What is left must be equal, bit for
