@@ -13,7 +13,7 @@ namespace rmpbench::cli {
 
 void addCompareCommand(CLI::App& sub, Action& action) {
   struct Args {
-    std::string base, out, gate = "success,smoothness,time";
+    std::string base, out, gate = "success,smoothness";  // time: same quiet machine only
     bool json = false, markdown = false, allow_different = false;
     double alpha = 0.05;
   };
