@@ -1,6 +1,6 @@
 // rmpbench bench: policy evaluation rate vs ray count (single query: launch + reduce + read back,
 // as the paper measures; CPU: RayPolicyCpu on one core), batched throughput in ray-policies/s,
-// map build times per voxel size, the GPU EDT of a 256³ grid, and optionally the 9000-trial
+// map build times per voxel size, the GPU EDT of a 256³ grid, and optionally a 900-trial GPU-only
 // protocol on the GPU. Results go to stdout as a table and (with --json) to a JSON file that
 // records device, driver, commit and date.
 #include <algorithm>
@@ -389,7 +389,9 @@ void addBenchCommand(CLI::App& sub, Action& action) {
       ->check(CLI::IsMember({"cpu", "gpu", "auto"}));
   sub.add_option("--json", o->json_path, "write the results as JSON to this file");
   sub.add_flag("--quick", o->quick, "fewer sizes and repetitions");
-  sub.add_flag("--protocol", o->protocol, "also run the 9000-trial paper protocol (GPU only)");
+  sub.add_flag("--protocol", o->protocol,
+               "also run a 900-trial protocol of rmp-ray alone (GPU only; the paper protocol is "
+               "experiments/paper_protocol.json)");
   sub.add_option("--obstacles", o->obstacles, "obstacles of the reference world")
       ->check(CLI::Range(0, 1000));
   sub.add_option("--seed", o->seed, "seed of the reference world")->check(seedValue());
