@@ -11,7 +11,7 @@ matches `<planner>.eta_rep` of every planner, so planners swept on their own key
 Trials are pooled over worlds, obstacle counts (unless --by-obstacles: one line per count) and
 over the swept keys not plotted, unless --fix selects one of their values. A planner without
 the key is drawn as a dashed line at its pooled rate (line plot) or left out (heat map). The
-default KEY is the first swept key. Writes OUT/sweep_<keys>.png unless --out."""
+default KEY is the alphabetically first swept key. Writes OUT/sweep_<keys>.png unless --out."""
 import argparse, json, math, os, sys
 from collections import defaultdict
 
