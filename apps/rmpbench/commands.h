@@ -9,17 +9,17 @@ namespace rmpbench::cli {
 
 using Action = std::function<int()>;
 
-void addWorldCommand(CLI::App& sub, Action& action);     ///< rmpbench world
-void addMapCommand(CLI::App& sub, Action& action);       ///< rmpbench map
-void addPolicyCommand(CLI::App& sub, Action& action);    ///< rmpbench policy
-void addRunCommand(CLI::App& sub, Action& action);       ///< rmpbench run
-void addPlannersCommand(CLI::App& sub, Action& action);  ///< rmpbench planners
-void addBenchCommand(CLI::App& sub, Action& action);     ///< rmpbench bench
-void addRenderCommand(CLI::App& sub, Action& action);    ///< rmpbench render
-void addCompareCommand(CLI::App& sub, Action& action);   ///< rmpbench compare
-void addExportCommand(CLI::App& sub, Action& action);    ///< rmpbench export
+void addWorldCommand(CLI::App& sub, Action& action);      ///< rmpbench world
+void addMapCommand(CLI::App& sub, Action& action);        ///< rmpbench map
+void addPolicyCommand(CLI::App& sub, Action& action);     ///< rmpbench policy
+void addRunCommand(CLI::App& sub, Action& action);        ///< rmpbench run
+void addPlannersCommand(CLI::App& sub, Action& action);   ///< rmpbench planners
+void addBenchCommand(CLI::App& sub, Action& action);      ///< rmpbench bench
+void addRenderCommand(CLI::App& sub, Action& action);     ///< rmpbench render
+void addCompareCommand(CLI::App& sub, Action& action);    ///< rmpbench compare
+void addExportCommand(CLI::App& sub, Action& action);     ///< rmpbench export
 void addReproduceCommand(CLI::App& sub, Action& action);  ///< rmpbench reproduce
-void addMergeCommand(CLI::App& sub, Action& action);     ///< rmpbench merge
-void addLidarCommand(CLI::App& sub, Action& action);     ///< rmpbench lidar
+void addMergeCommand(CLI::App& sub, Action& action);      ///< rmpbench merge
+void addLidarCommand(CLI::App& sub, Action& action);      ///< rmpbench lidar
 
 }  // namespace rmpbench::cli

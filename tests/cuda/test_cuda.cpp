@@ -35,24 +35,11 @@
 #include "rmpbench/worlds/generator.h"
 #include "rmpbench/worlds/world.h"
 
+#include "../require_gpu.h"
+
 using namespace rmpbench;
 
 namespace {
-
-/// True if RMPBENCH_REQUIRE_GPU=1: a missing GPU is then a failure, not a skip.
-bool gpuRequired() {
-  const char* v = std::getenv("RMPBENCH_REQUIRE_GPU");
-  return v != nullptr && std::string(v) == "1";
-}
-
-#define REQUIRE_GPU()                                                                   \
-  do {                                                                                  \
-    std::string why_;                                                                   \
-    if (!gpuAvailable(&why_)) {                                                         \
-      if (gpuRequired()) GTEST_FAIL() << "RMPBENCH_REQUIRE_GPU=1 but no GPU: " << why_; \
-      GTEST_SKIP() << "no GPU, test skipped: " << why_;                                 \
-    }                                                                                   \
-  } while (0)
 
 World referenceWorld(int obstacles, uint64_t seed, const std::string& kind = "reference") {
   GeneratorConfig c;

@@ -18,23 +18,11 @@
 #include "rmpbench/worlds/generator.h"
 #include "rmpbench/worlds/scenarios.h"
 
+#include "../require_gpu.h"
+
 using namespace rmpbench;
 
 namespace {
-
-bool gpuRequired() {
-  const char* v = std::getenv("RMPBENCH_REQUIRE_GPU");
-  return v != nullptr && std::string(v) == "1";
-}
-
-#define REQUIRE_GPU()                                                                   \
-  do {                                                                                  \
-    std::string why_;                                                                   \
-    if (!gpuAvailable(&why_)) {                                                         \
-      if (gpuRequired()) GTEST_FAIL() << "RMPBENCH_REQUIRE_GPU=1 but no GPU: " << why_; \
-      GTEST_SKIP() << "no GPU: " << why_;                                               \
-    }                                                                                   \
-  } while (0)
 
 double relErr(const RmpSum& a, const RmpSum& b) {
   double num = 0, den = 0;

@@ -228,8 +228,8 @@ void launchRayPolicyPersistent(const FieldView& esdf, const PolicyParams& p,
                                unsigned* counter, unsigned start_seq, unsigned long long idle_ns,
                                cudaStream_t stream) {
   rayPolicyPersistentKernel<<<blocks, kRayBlock, 0, stream>>>(esdf, p, rp, dirs, num_rays, scale,
-                                                              door, relay, reply, partials,
-                                                              counter, start_seq, idle_ns);
+                                                              door, relay, reply, partials, counter,
+                                                              start_seq, idle_ns);
   RMPB_CHECK_LAUNCH("rayPolicyPersistentKernel");
 }
 
