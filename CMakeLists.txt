@@ -56,6 +56,7 @@ foreach(module ${RMPB_MODULES})
     add_subdirectory(${module})
   endif()
 endforeach()
+add_subdirectory(bench/fixtures)  # benchmark cases: the CLI's `bench` and bench/
 add_subdirectory(apps)
 add_subdirectory(tests)
 if(RMPBENCH_BENCHMARKS)

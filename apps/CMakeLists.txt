@@ -8,7 +8,8 @@ if(TARGET rmpb_render)
 endif()
 # rmpbench reproduce finds experiments/paper and scripts/ here unless RMPBENCH_SOURCE_DIR is set.
 target_compile_definitions(rmpbench PRIVATE RMPBENCH_SOURCE_DIR_DEFAULT="${CMAKE_SOURCE_DIR}")
-target_link_libraries(rmpbench PRIVATE rmpb_options rmpb_core rmpb_worlds rmpb_map CLI11::CLI11)
+target_link_libraries(rmpbench PRIVATE rmpb_options rmpb_core rmpb_worlds rmpb_map CLI11::CLI11
+                      rmpb_bench_fixtures)
 foreach(lib rmpb_policy rmpb_sim rmpb_planners rmpb_experiment rmpb_render rmpb_regress)
   if(TARGET ${lib})
     target_link_libraries(rmpbench PRIVATE ${lib})

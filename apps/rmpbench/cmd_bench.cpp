@@ -1,33 +1,27 @@
-// rmpbench bench: policy evaluation rate vs ray count (single query: launch + reduce + read back,
-// as the paper measures; CPU: RayPolicyCpu on one core), batched throughput in ray-policies/s,
-// map build times per voxel size, the GPU EDT of a 256³ grid, and optionally a 900-trial GPU-only
-// protocol on the GPU. Results go to stdout as a table and (with --json) to a JSON file that
-// records device, driver, commit and date.
+// rmpbench bench: a front end over the benchmark fixtures of bench/fixtures (Google Benchmark):
+// single-query policy evaluation rate vs rays (CPU: one core; GPU: per launch mode), batched
+// GPU throughput, map build times, on one world and the states of one sampler. Prints Google
+// Benchmark's table and (with --json) writes the bench JSON (docs/formats.md "Bench JSON"):
+// medians over repetitions plus device, drivers, clocks, commit, build flags and date.
+// The paper protocol is an experiment file (experiments/paper_protocol.json, `rmpbench run`).
+#include <benchmark/benchmark.h>
+
 #include <algorithm>
-#include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "cli_checks.h"
 #include "commands.h"
+#include "rmpbench/bench/fixtures.h"
 #include "rmpbench/core/atomic_file.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
-#include "rmpbench/map/voxel_map.h"
 #include "rmpbench/policy/presets.h"
-#include "rmpbench/policy/ray_policy.h"
-#include "rmpbench/worlds/generator.h"
-#include "rmpbench/worlds/world.h"
-#if defined(RMPBENCH_WITH_CUDA)
-#include "rmpbench/cuda/gpu.h"
-#include "rmpbench/cuda/gpu_map.h"
-#include "rmpbench/cuda/gpu_ray_policy.h"
-#include "rmpbench/cuda/gpu_trials.h"
-#endif
 
 namespace rmpbench::cli {
 namespace {
@@ -36,9 +30,39 @@ struct BenchOptions {
   std::string device = "auto";
   std::string json_path;
   bool quick = false;
-  bool protocol = false;
   int obstacles = 100;
-  uint64_t seed = 0;
+  uint64_t seed = 1;
+  std::vector<double> voxel_sizes_m;
+  std::vector<int> rays;
+  int repetitions = 0;    // 0: the config's (5, --quick 3)
+  double min_time_s = 0;  // 0: the config's (0.2 s, --quick 0.05 s)
+  bool no_maps = false;
+  std::string filter;
+};
+
+/// Keeps every run (each repetition and the aggregates) and shows Google Benchmark's table of
+/// the aggregates only (of the runs themselves when there is one repetition).
+class Collector : public benchmark::BenchmarkReporter {
+ public:
+  explicit Collector(bool aggregates_only)
+      : console_(benchmark::ConsoleReporter::OO_Tabular), aggregates_only_(aggregates_only) {}
+  bool ReportContext(const Context& c) override { return console_.ReportContext(c); }
+  void ReportRuns(const std::vector<Run>& runs) override {
+    std::vector<Run> shown;
+    for (const Run& r : runs) {
+      runs_.push_back(r);
+      if (!aggregates_only_ || r.run_type == Run::RT_Aggregate || r.error_occurred)
+        shown.push_back(r);
+    }
+    if (!shown.empty()) console_.ReportRuns(shown);
+  }
+  void Finalize() override { console_.Finalize(); }
+  const std::vector<Run>& runs() const { return runs_; }
+
+ private:
+  benchmark::ConsoleReporter console_;
+  bool aggregates_only_;
+  std::vector<Run> runs_;
 };
 
 double median(std::vector<double> v) {
@@ -48,336 +72,176 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-double nowS() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-RaycastParams raycastFor(const PolicyParams& p, double voxel_m) {
-  return defaultRaycastParams(p, voxel_m);
-}
-
-/// States in free space whose clearance is below the policy radius (every ray is traced: the
-/// early exit of far-from-obstacle states would flatter the rate), with random velocities.
-void benchStates(const World& w, const VoxelMap& map, float radius, int n, std::vector<Vec3f>& xs,
-                 std::vector<Vec3f>& vs) {
-  std::mt19937_64 rng(12345);
-  std::uniform_real_distribution<double> u(0.0, 1.0), uv(-1.5, 1.5);
-  const Aabb in = w.interior();
-  const FieldView f = map.esdfView();
-  while (static_cast<int>(xs.size()) < n) {
-    const Eigen::Vector3d p =
-        in.min + (in.max - in.min).cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
-    const Vec3f x{static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
-    const float d = f.nearest(x.x, x.y, x.z);
-    if (d <= 0.f || d >= radius) continue;
-    xs.push_back(x);
-    vs.push_back(Vec3f{static_cast<float>(uv(rng)), static_cast<float>(uv(rng)),
-                       static_cast<float>(uv(rng))});
-  }
-}
-
-std::vector<int> rayCounts(bool quick) {
-  if (quick) return {16, 1024, 65536};
-  return {16, 64, 256, 1024, 4096, 16384, 65536, 262144};
-}
-
-struct MapCase {
-  double voxel_m;
-  World world;
-  VoxelMap map;
-  std::vector<Vec3f> xs, vs;
+/// The repetitions of one case: seconds per iteration and counters of each.
+struct CaseRuns {
+  std::vector<double> seconds, cpu_seconds;
+  std::map<std::string, std::vector<double>> counters;
+  std::vector<long long> iterations;
+  std::string error;
 };
 
-nlohmann::json benchCpu(const BenchOptions& o, std::vector<MapCase>& cases, const PolicyParams& p) {
-  nlohmann::json out = nlohmann::json::object();
-  nlohmann::json single = nlohmann::json::array();
-  for (MapCase& c : cases) {
-    const RaycastParams rp = raycastFor(p, c.voxel_m);
-    for (int n : rayCounts(o.quick)) {
-      RayPolicyCpu cpu(n, p, rp);
-      const FieldView f = c.map.esdfView();
-      const int reps = std::max(3, std::min(2000, static_cast<int>(2e6 / n))) / (o.quick ? 4 : 1);
-      std::vector<double> t;
-      double sink = 0;
-      for (int r = 0; r < reps; ++r) {
-        const size_t s = r % c.xs.size();
-        const double t0 = nowS();
-        const RayPolicyEval e = cpu.evaluate(f, c.xs[s], c.vs[s]);
-        t.push_back(nowS() - t0);
-        sink += e.obstacles.A[0];
-      }
-      const double med = median(t);
-      std::printf("cpu  single  voxel %.2f m  N %6d: %10.1f Hz  (%.3g ray-policies/s, 1 core)%s\n",
-                  c.voxel_m, n, 1.0 / med, n / med, sink == 12345.678 ? " " : "");
-      single.push_back({{"voxel_m", c.voxel_m},
-                        {"rays", n},
-                        {"median_s", med},
-                        {"rate_hz", 1.0 / med},
-                        {"ray_policies_per_s", n / med},
-                        {"reps", reps}});
-    }
+nlohmann::json caseRow(const bench::CaseInfo& info, const CaseRuns& r) {
+  const double med = median(r.seconds);
+  double mean = 0, var = 0;
+  for (double s : r.seconds) mean += s / r.seconds.size();
+  for (double s : r.seconds) var += (s - mean) * (s - mean);
+  const double cv =
+      r.seconds.size() > 1 && mean > 0 ? std::sqrt(var / (r.seconds.size() - 1)) / mean : 0.0;
+  auto counter = [&](const char* k) {
+    auto it = r.counters.find(k);
+    return it == r.counters.end() ? 0.0 : median(it->second);
+  };
+  nlohmann::json j;
+  j["name"] = "";  // filled by the caller
+  j["voxel_m"] = info.voxel_m;
+  if (info.kind == "single_query" || info.kind == "batched") {
+    j["rays"] = info.rays;
+    if (!info.mode.empty()) j["mode"] = info.mode;
+    if (info.kind == "batched") j["states"] = info.states;
+    j["median_s"] = med;
+    if (info.device == "cpu") j["cpu_median_s"] = median(r.cpu_seconds);  // shared machines
+    if (info.kind == "single_query") j["rate_hz"] = 1.0 / med;
+    j["ray_policies_per_s"] = static_cast<double>(info.rays) * std::max(1, info.states) / med;
+    if (r.counters.count("hit_fraction")) j["hit_fraction"] = counter("hit_fraction");
+  } else if (info.device == "cpu") {  // map_build
+    j["voxels"] = std::llround(counter("voxels"));
+    j["total_s"] = med;
+    j["occupancy_s"] = counter("occupancy_s");
+    j["esdf_s"] = counter("esdf_s");
+    j["threads"] = std::lround(counter("threads"));
+  } else {
+    const long nx = std::lround(counter("nx")), ny = std::lround(counter("ny")),
+               nz = std::lround(counter("nz"));
+    j["voxel_m"] = counter("voxel_m");  // the 256³ case: the world's longest side / 256
+    if (info.grid_side > 0) j["grid"] = {nx, ny, nz};
+    j["voxels"] = std::llround(counter("voxels"));
+    j["total_ms"] = med * 1e3;
+    j["occupancy_ms"] = counter("occupancy_ms");
+    j["esdf_ms"] = counter("esdf_ms");
   }
-  out["single_query"] = single;
-  nlohmann::json maps = nlohmann::json::array();
-  for (MapCase& c : cases) {
-    MapOptions mo;
-    mo.voxel_size_m = c.voxel_m;
-    MapTimings t;
-    buildMap(c.world, mo, &t);
-    std::printf(
-        "cpu  map     voxel %.2f m: total %.1f ms (occupancy %.1f, esdf %.1f) on %u threads\n",
-        c.voxel_m, t.total_s * 1e3, t.occupancy_s * 1e3, t.esdf_s * 1e3, hardwareThreads());
-    maps.push_back({{"voxel_m", c.voxel_m},
-                    {"voxels", c.map.grid.count()},
-                    {"total_s", t.total_s},
-                    {"occupancy_s", t.occupancy_s},
-                    {"esdf_s", t.esdf_s},
-                    {"threads", hardwareThreads()}});
-  }
-  out["map_build"] = maps;
-  return out;
+  j["cv"] = cv;
+  j["repetitions"] = r.seconds.size();
+  j["iterations"] = r.iterations.empty() ? 0 : r.iterations.front();
+  return j;
 }
-
-#if defined(RMPBENCH_WITH_CUDA)
-nlohmann::json benchGpu(const BenchOptions& o, std::vector<MapCase>& cases, const PolicyParams& p) {
-  nlohmann::json out = nlohmann::json::object();
-  const GpuInfo info = gpuInfo();
-  out["device"] = info.name;
-  out["cuda_driver"] = info.driver_version;
-  out["cuda_runtime"] = info.runtime_version;
-  out["nvidia_driver"] = info.nvidia_driver;
-  out["multiprocessors"] = info.multiprocessors;
-  GpuStream stream;
-  nlohmann::json single = nlohmann::json::array(), batched = nlohmann::json::array();
-  for (MapCase& c : cases) {
-    GpuMap gm(stream);
-    gm.upload(c.map);
-    const RaycastParams rp = raycastFor(p, c.voxel_m);
-    GpuRayPolicy gpu(gm.deviceEsdfView(), 16, p, rp, stream, 4096);
-    for (int n : rayCounts(o.quick)) {
-      gpu.setNumRays(n);
-      for (GpuLaunchMode mode :
-           {GpuLaunchMode::Plain, GpuLaunchMode::Graph, GpuLaunchMode::Persistent}) {
-        gpu.setLaunchMode(mode);
-        const int reps = o.quick ? 500 : 3000;
-        std::vector<double> t;
-        for (int r = 0; r < 100; ++r) gpu.evaluate(c.xs[r % c.xs.size()], c.vs[r % c.xs.size()]);
-        for (int r = 0; r < reps; ++r) {
-          const size_t s = r % c.xs.size();
-          const double t0 = nowS();
-          gpu.evaluate(c.xs[s], c.vs[s]);
-          t.push_back(nowS() - t0);
-        }
-        const double med = median(t);
-        const char* mname = mode == GpuLaunchMode::Plain   ? "plain"
-                            : mode == GpuLaunchMode::Graph ? "graph"
-                                                           : "persistent";
-        std::printf("gpu  single  voxel %.2f m  N %6d %s: %10.1f Hz  (median %.2f us)\n", c.voxel_m,
-                    n, mname, 1.0 / med, med * 1e6);
-        single.push_back({{"voxel_m", c.voxel_m},
-                          {"rays", n},
-                          {"mode", mname},
-                          {"median_s", med},
-                          {"rate_hz", 1.0 / med},
-                          {"ray_policies_per_s", n / med},
-                          {"reps", reps}});
-      }
-    }
-    // Batched: B states × N rays in one launch, timed by wall clock around synchronize (events
-    // would give the same within a few µs at these sizes).
-    for (int n : {1024, 65536}) {
-      const int b = n == 1024 ? 4096 : 256;
-      std::vector<Vec3f> xs(b), vs(b);
-      for (int i = 0; i < b; ++i) {
-        xs[i] = c.xs[i % c.xs.size()];
-        vs[i] = c.vs[i % c.xs.size()];
-      }
-      gpu.setNumRays(n);
-      gpu.uploadBatchStates(xs, vs);
-      std::vector<double> t;
-      for (int r = 0; r < 5; ++r) gpu.enqueueBatch(b);
-      stream.synchronize();
-      for (int r = 0; r < (o.quick ? 10 : 50); ++r) {
-        const double t0 = nowS();
-        gpu.enqueueBatch(b);
-        stream.synchronize();
-        t.push_back(nowS() - t0);
-      }
-      const double med = median(t);
-      const double rate = static_cast<double>(n) * b / med;
-      std::printf(
-          "gpu  batch   voxel %.2f m  %6d rays x %4d states: %.3f ms  %.2f G ray-policies/s\n",
-          c.voxel_m, n, b, med * 1e3, rate * 1e-9);
-      batched.push_back({{"voxel_m", c.voxel_m},
-                         {"rays", n},
-                         {"states", b},
-                         {"median_s", med},
-                         {"ray_policies_per_s", rate}});
-    }
-  }
-  out["single_query"] = single;
-  out["batched"] = batched;
-  nlohmann::json maps = nlohmann::json::array();
-  for (MapCase& c : cases) {
-    MapOptions mo;
-    mo.voxel_size_m = c.voxel_m;
-    GpuMap gm(stream);
-    std::vector<double> occ, esdf, total;
-    for (int r = 0; r < (o.quick ? 3 : 20); ++r) {
-      GpuMapTimings t;
-      gm.build(c.world, mo, &t);
-      if (r == 0) continue;  // warm-up
-      occ.push_back(t.occupancy_ms);
-      esdf.push_back(t.esdf_ms);
-      total.push_back(t.total_ms);
-    }
-    std::printf("gpu  map     voxel %.2f m: total %.3f ms (occupancy %.3f, esdf+tsdf %.3f)\n",
-                c.voxel_m, median(total), median(occ), median(esdf));
-    maps.push_back({{"voxel_m", c.voxel_m},
-                    {"voxels", c.map.grid.count()},
-                    {"total_ms", median(total)},
-                    {"occupancy_ms", median(occ)},
-                    {"esdf_ms", median(esdf)}});
-  }
-  {
-    // ESDF of a 256³ grid (the reference world at 10.4 m / 256 voxels).
-    MapOptions mo;
-    mo.voxel_size_m = 10.4 / 256;
-    GpuMap gm(stream);
-    std::vector<double> occ, esdf;
-    for (int r = 0; r < (o.quick ? 3 : 20); ++r) {
-      GpuMapTimings t;
-      gm.build(cases.front().world, mo, &t);
-      if (r == 0) continue;
-      occ.push_back(t.occupancy_ms);
-      esdf.push_back(t.esdf_ms);
-    }
-    const GridSpec& g = gm.grid();
-    std::printf("gpu  esdf    %dx%dx%d: EDT+TSDF %.3f ms, occupancy %.3f ms\n", g.nx, g.ny, g.nz,
-                median(esdf), median(occ));
-    maps.push_back({{"voxel_m", mo.voxel_size_m},
-                    {"voxels", g.count()},
-                    {"grid", {g.nx, g.ny, g.nz}},
-                    {"esdf_ms", median(esdf)},
-                    {"occupancy_ms", median(occ)}});
-  }
-  out["map_build"] = maps;
-  if (o.protocol) {
-    // The paper protocol: 9 densities × 100 seeds × 10 RMP planners (n² rays, n up to 256).
-    const std::vector<int> ns = {4, 8, 16, 32, 48, 64, 96, 128, 192, 256};
-    const int seeds = o.quick ? 10 : 100;
-    std::vector<World> worlds;
-    std::vector<std::unique_ptr<GpuMap>> maps_dev;
-    std::vector<GpuTrialWorld> gw;
-    std::vector<GpuTrialSpec> specs;
-    const double tb = nowS();
-    for (int d = 0; d < 9; ++d)
-      for (int s = 0; s < seeds; ++s) {
-        GeneratorConfig gc;
-        gc.obstacles = 25 * d;
-        gc.seed = static_cast<uint64_t>(1000 * d + s);
-        worlds.push_back(generateWorld(gc));
-      }
-    for (size_t w = 0; w < worlds.size(); ++w) {
-      maps_dev.push_back(std::make_unique<GpuMap>(stream));
-      maps_dev.back()->build(worlds[w], MapOptions{});
-    }
-    const double t_maps = nowS() - tb;
-    for (size_t w = 0; w < worlds.size(); ++w) {
-      gw.push_back(GpuTrialWorld{&worlds[w], nullptr, maps_dev[w].get()});
-      for (int n : ns) {
-        GpuTrialSpec sp;
-        sp.num_rays = n * n;
-        sp.policy = p;
-        sp.raycast = raycastFor(p, 0.2);
-        sp.start_m = worlds[w].start_m;
-        sp.goal_m = worlds[w].goal_m;
-        sp.world = static_cast<int>(w);
-        specs.push_back(sp);
-      }
-    }
-    const double t0 = nowS();
-    const std::vector<PlanResult> res = runTrialsGpuMulti(gw, specs, SimSettings{});
-    const double wall = nowS() - t0;
-    const double gpu_s = res.empty() ? 0 : res[0].stats.at("batch_time_s").get<double>();
-    nlohmann::json per = nlohmann::json::array();
-    long long steps = 0, ray_policies = 0;
-    for (size_t k = 0; k < ns.size(); ++k) {
-      int ok = 0, tot = 0;
-      for (size_t t = k; t < res.size(); t += ns.size()) {
-        ok += res[t].outcome == Outcome::Success;
-        ++tot;
-        steps += res[t].steps;
-        ray_policies += static_cast<long long>(res[t].steps) * specs[t].num_rays;
-      }
-      per.push_back({{"rays", ns[k] * ns[k]}, {"trials", tot}, {"success", ok}});
-      std::printf("gpu  protocol N %6d: success %d / %d\n", ns[k] * ns[k], ok, tot);
-    }
-    std::printf(
-        "gpu  protocol: %zu trials, %lld steps, GPU time %.2f s (wall %.2f s; %zu maps "
-        "built on the GPU in %.2f s)\n",
-        res.size(), steps, gpu_s, wall, worlds.size(), t_maps);
-    out["protocol"] = {{"trials", res.size()},
-                       {"gpu_time_s", gpu_s},
-                       {"wall_s", wall},
-                       {"maps_s", t_maps},
-                       {"steps", steps},
-                       {"ray_policies", ray_policies},
-                       {"per_planner", per},
-                       {"densities", "obstacles 0..200 step 25"},
-                       {"seeds_per_density", seeds}};
-  }
-  return out;
-}
-#endif
 
 int runBench(const BenchOptions& o) {
-  bool use_gpu = false;
-  if (o.device == "gpu" || o.device == "auto") {
-#if defined(RMPBENCH_WITH_CUDA)
-    std::string why;
-    const bool ok = gpuAvailable(&why);
-    if (o.device == "gpu" && !ok) throw ResourceError("--device gpu: " + why);
-    use_gpu = ok;
-#else
-    if (o.device == "gpu")
-      throw ResourceError("--device gpu: no CUDA GPU available (this build has no CUDA backend)");
-#endif
+  bool want_cpu = o.device != "gpu", want_gpu = o.device != "cpu";
+  bench::BenchConfig c = o.quick ? bench::quickConfig() : bench::BenchConfig{};
+  c.obstacles = o.obstacles;
+  c.world_seed = o.seed;
+  if (!o.voxel_sizes_m.empty()) c.voxel_sizes_m = o.voxel_sizes_m;
+  if (!o.rays.empty()) c.rays = o.rays;
+  if (o.repetitions > 0) c.repetitions = o.repetitions;
+  if (o.min_time_s > 0) c.min_time_s = o.min_time_s;
+  c.map_builds = !o.no_maps;
+
+  std::vector<std::string> names;
+  std::string gpu_why;
+  bool gpu_ran = false;
+  if (want_gpu) {
+    gpu_ran = bench::registerGpuBenchmarks(c, &names, &gpu_why);
+    if (!gpu_ran && o.device == "gpu") throw ResourceError("--device gpu: " + gpu_why);
+    if (!gpu_ran) std::fprintf(stderr, "rmpbench: note: GPU cases skipped: %s\n", gpu_why.c_str());
   }
-  const PolicyParams p = policyPreset("paper");
-  std::vector<MapCase> cases;
-  for (double voxel : {0.2, 0.05}) {
-    MapCase c;
-    c.voxel_m = voxel;
-    GeneratorConfig gc;
-    gc.obstacles = o.obstacles;
-    gc.seed = o.seed;
-    c.world = generateWorld(gc);
-    MapOptions mo;
-    mo.voxel_size_m = voxel;
-    c.map = buildMap(c.world, mo);
-    benchStates(c.world, c.map, p.radius_m, 256, c.xs, c.vs);
-    cases.push_back(std::move(c));
+  if (want_cpu) {
+    const std::vector<std::string> n = bench::registerCpuBenchmarks(c);
+    names.insert(names.end(), n.begin(), n.end());
   }
+
   nlohmann::json j;
-  j["format_version"] = 1;
+  j["format_version"] = 2;
   j["command"] = "rmpbench bench";
   j["commit"] = buildVersion();
   j["date"] = utcNowIso8601();
   j["host"] = hostName();
-  j["device_kind"] = use_gpu ? "gpu" : "cpu";
+  j["device_kind"] = gpu_ran ? "gpu" : "cpu";
+  nlohmann::json devices = nlohmann::json::array();
+  if (want_cpu) devices.push_back("cpu");
+  if (gpu_ran) devices.push_back("gpu");
+  j["devices"] = devices;
+  if (want_gpu && !gpu_ran) j["gpu_skipped"] = gpu_why;
   j["quick"] = o.quick;
-  j["world"] = {{"generator", "reference"}, {"obstacles", o.obstacles}, {"seed", o.seed}};
-  j["preset"] = "paper";
-  j["states"] = "256 free-space states with clearance < policy radius, random velocities";
-  j["timing"] =
-      "single query: host wall clock around launch + reduce + read back + sync, median after "
-      "100 warm-up queries; batched: median of repeated launches; maps: CUDA events, median";
-#if defined(RMPBENCH_WITH_CUDA)
-  if (use_gpu) j["gpu"] = benchGpu(o, cases, p);
-#endif
-  if (!use_gpu) j["cpu"] = benchCpu(o, cases, p);
+  j["world"] = {{"generator", "reference"}, {"obstacles", c.obstacles}, {"seed", c.world_seed}};
+  j["preset"] = c.preset;
+  j["voxel_sizes_m"] = c.voxel_sizes_m;
+  const double radius = policyPreset(c.preset).radius_m;
+  int drawn = c.single_states;
+  for (const auto& b : c.batches) drawn = std::max(drawn, b.second);
+  j["states"] = {{"sampler", "bench::sampleStates (bench/fixtures/src/states.cpp)"},
+                 {"seed", c.sampling.seed},
+                 {"drawn", drawn},
+                 {"single_query_states", c.single_states},
+                 {"clearance_m", {c.sampling.min_clearance_m, radius}},
+                 {"velocity_component_mps", {-c.sampling.max_speed_mps, c.sampling.max_speed_mps}},
+                 {"positions", "uniform in the world interior"}};
+  j["harness"] = {{"library", "Google Benchmark"},
+                  {"repetitions", c.repetitions},
+                  {"min_time_s", c.min_time_s},
+                  {"statistic", "median over repetitions of the time per iteration"},
+                  {"filter", o.filter}};
+  j["timing"] = {
+      {"cpu_single_query", "one RayPolicyCpu::evaluate on one core, Google Benchmark's timer"},
+      {"cpu_map_build", "buildMap (occupancy + signed ESDF) on every hardware thread, wall clock"},
+      {"gpu_single_query",
+       "host wall clock around one blocking query (launch or doorbell, reduce, read back), "
+       "manual time, after 100 warm-up queries"},
+      {"gpu_batched", "CUDA events around one batched launch on the stream, manual time"},
+      {"gpu_map_build", "CUDA events of GpuMap::build (occupancy, EDT, TSDF), manual time"}};
+  j["build"] = bench::buildFacts();
+  j["host_cpu"] = bench::cpuFacts();
+  if (gpu_ran) j["gpu"] = bench::gpuFacts();  // device, drivers, clocks before the run
+
+  Collector rep(c.repetitions > 1);
+  const std::string spec = o.filter.empty() ? std::string(".") : o.filter;
+  benchmark::RunSpecifiedBenchmarks(&rep, spec);
+
+  std::map<std::string, CaseRuns> by_case;
+  for (const benchmark::BenchmarkReporter::Run& r : rep.runs()) {
+    if (r.run_type != benchmark::BenchmarkReporter::Run::RT_Iteration) continue;
+    CaseRuns& cr = by_case[r.run_name.function_name];
+    if (r.error_occurred) {
+      cr.error = r.error_message;
+      continue;
+    }
+    cr.seconds.push_back(r.real_accumulated_time / static_cast<double>(r.iterations));
+    cr.cpu_seconds.push_back(r.cpu_accumulated_time / static_cast<double>(r.iterations));
+    cr.iterations.push_back(static_cast<long long>(r.iterations));
+    for (const auto& [k, v] : r.counters) cr.counters[k].push_back(v.value);
+  }
+  nlohmann::json errors = nlohmann::json::array();
+  nlohmann::json parts = {{"cpu", nlohmann::json::object()}, {"gpu", nlohmann::json::object()}};
+  const auto& cases = bench::registeredCases();
+  for (const std::string& name : names) {
+    auto ci = cases.find(name);
+    auto cr = by_case.find(name);
+    if (ci == cases.end() || cr == by_case.end()) continue;  // filtered out
+    if (!cr->second.error.empty() || cr->second.seconds.empty()) {
+      errors.push_back({{"name", name}, {"error", cr->second.error}});
+      continue;
+    }
+    nlohmann::json row = caseRow(ci->second, cr->second);
+    row["name"] = name;
+    nlohmann::json& part = parts[ci->second.device];
+    if (!part.contains(ci->second.kind)) part[ci->second.kind] = nlohmann::json::array();
+    part[ci->second.kind].push_back(row);
+  }
+  if (gpu_ran) {
+    bench::releaseGpuResources();
+    for (auto& [k, v] : parts["gpu"].items()) j["gpu"][k] = v;
+    j["gpu"]["clocks_after"] = bench::gpuClocks();
+  }
+  if (want_cpu) {
+    j["cpu"] = parts["cpu"];
+    j["cpu"]["device"] = j["host_cpu"]["model"].get<std::string>() +
+                         ", 1 core (maps: " + std::to_string(hardwareThreads()) + " threads)";
+  }
+  if (!errors.empty()) j["errors"] = errors;
   if (!o.json_path.empty()) writeFileAtomic(o.json_path, j.dump(2) + "\n");
+  if (!errors.empty())
+    throw ResourceError(std::to_string(errors.size()) + " benchmark case(s) failed, first " +
+                        errors[0]["name"].get<std::string>() + ": " +
+                        errors[0]["error"].get<std::string>());
   return 0;
 }
 
@@ -385,16 +249,34 @@ int runBench(const BenchOptions& o) {
 
 void addBenchCommand(CLI::App& sub, Action& action) {
   auto o = std::make_shared<BenchOptions>();
-  sub.add_option("--device", o->device, "cpu | gpu | auto (gpu if one is usable)")
+  sub.add_option("--device", o->device,
+                 "cpu | gpu | auto (default: the CPU, and the GPU if one is usable)")
       ->check(CLI::IsMember({"cpu", "gpu", "auto"}));
   sub.add_option("--json", o->json_path, "write the results as JSON to this file");
-  sub.add_flag("--quick", o->quick, "fewer sizes and repetitions");
-  sub.add_flag("--protocol", o->protocol,
-               "also run a 900-trial protocol of rmp-ray alone (GPU only; the paper protocol is "
-               "experiments/paper_protocol.json)");
+  sub.add_flag("--quick", o->quick, "fewer ray counts, repetitions and shorter runs");
+  sub.add_option("--voxel-size", o->voxel_sizes_m,
+                 "voxel sizes of the maps [m], one or more (default 0.2 0.05)")
+      ->expected(1, 16)
+      ->check(numberIn(0.01, 2.0));
+  sub.add_option("--rays", o->rays,
+                 "ray counts of the single-query cases, one or more (default 16 ... 262144; "
+                 "--quick 16 1024 65536)")
+      ->expected(1, 32)
+      ->check(integerIn(1, 1 << 22));
+  sub.add_option("--repetitions", o->repetitions,
+                 "Google Benchmark repetitions per case; the JSON keeps their median (default 5, "
+                 "--quick 3)")
+      ->check(integerIn(1, 1000));
+  sub.add_option("--min-time", o->min_time_s,
+                 "minimum seconds per repetition (default 0.2, --quick 0.05)")
+      ->check(numberIn(0.001, 60));
+  sub.add_flag("--no-maps", o->no_maps, "skip the map build cases");
+  sub.add_option(
+      "--filter", o->filter,
+      "regular expression over case names (cpu/single_query/voxel_m:0.2/rays:1024, ...)");
   sub.add_option("--obstacles", o->obstacles, "obstacles of the reference world")
       ->check(CLI::Range(0, 1000));
-  sub.add_option("--seed", o->seed, "seed of the reference world")->check(seedValue());
+  sub.add_option("--seed", o->seed, "seed of the reference world (default 1)")->check(seedValue());
   action = [o]() -> int { return runBench(*o); };
 }
 

@@ -1,5 +1,6 @@
 // rmpb_bench_cuda: `rmpbench bench` as a small stand-alone program (no planners, renderer or
-// OMPL), so the device machine needs only libstdc++ besides glibc. Same options.
+// OMPL), so the device machine needs few shared libraries (gpu_run.sh prepare copies them, Google
+// Benchmark's among them). Same options.
 #include <cstdio>
 #include <exception>
 
