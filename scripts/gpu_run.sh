@@ -6,10 +6,13 @@
 #                                # resolves under /usr/lib (or /lib) into .gpu/bin and .gpu/lib
 #   scripts/gpu_run.sh device    # on the device machine (the `run` tool, carry [".gpu/bin",
 #                                # ".gpu/lib"]): nvidia-smi -L, the GPU tests, compute-sanitizer
-#                                # memcheck on the test binary, the benchmarks; logs and JSON
-#                                # under $OUT
+#                                # memcheck on the test binary, the benchmarks (`rmpbench bench
+#                                # --device auto`: CPU and GPU cases), then the experiments of
+#                                # GPU_EXPERIMENTS (the paper protocol among them) through
+#                                # `rmpbench run`; logs and JSON under $OUT
 #
-# BUILD_DIR overrides the build folder (default .gpu/build). QUICK=1 runs the quick benchmark.
+# BUILD_DIR overrides the build folder (default .gpu/build). QUICK=1 runs the quick benchmark;
+# BENCH_ARGS adds options to it (e.g. "--filter ^gpu/ --voxel-size 0.2").
 # RESUME_CHECK=EXP.json interrupts a GPU run of EXP (SIGINT after RESUME_AFTER_S s) and resumes it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -51,7 +54,11 @@ case "$mode" in
     tail -n 4 "$OUT/memcheck.log"
     q=""
     [ "${QUICK:-0}" = 1 ] && q="--quick"
-    timeout "${BENCH_TIMEOUT:-240}" .gpu/bin/rmpb_bench_cuda --device gpu $q --protocol --json "$OUT/bench_gpu.json" 2>&1 | tee "$OUT/bench_gpu.log"
+    # Both devices on the same states (bench/fixtures); the paper protocol is an experiment
+    # (experiments/paper_protocol.json, first in GPU_EXPERIMENTS below), not a bench option.
+    # shellcheck disable=SC2086
+    timeout "${BENCH_TIMEOUT:-420}" .gpu/bin/rmpb_bench_cuda --device auto $q ${BENCH_ARGS:-} \
+      --json "$OUT/bench_gpu.json" 2>&1 | tee "$OUT/bench_gpu.log" || rc=1
     # Whole experiments through the CLI: rmp-ray trials as GPU batches, other planners on CPU
     # threads; every path re-checked on the host. Results: summary + trials of each.
     if [ "${EXPERIMENTS:-1}" = 1 ]; then
