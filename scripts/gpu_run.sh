@@ -23,11 +23,12 @@ case "$mode" in
     # The renderer is left out: OSMesa drags in libLLVM (~100 MB), over the carry limit.
     cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRMPBENCH_CUDA=ON \
       -DCMAKE_CUDA_ARCHITECTURES="90-real;90-virtual" -DRMPBENCH_BENCHMARKS=OFF \
-      -DRMPBENCH_RENDER=OFF "-DRMPBENCH_TEST_DIRS=cuda" >/dev/null
-    ninja -C "$build" test_cuda rmpb_bench_cuda rmpbench
+      -DRMPBENCH_RENDER=OFF "-DRMPBENCH_TEST_DIRS=cuda;bench" >/dev/null
+    ninja -C "$build" test_cuda test_bench rmpb_bench_cuda rmpbench
     rm -rf .gpu/bin .gpu/lib
     mkdir -p .gpu/bin .gpu/lib
-    cp "$build/tests/cuda/test_cuda" "$build/tests/cuda/rmpb_bench_cuda" "$build/apps/rmpbench" .gpu/bin/
+    cp "$build/tests/cuda/test_cuda" "$build/tests/bench/test_bench" "$build/tests/cuda/rmpb_bench_cuda" \
+      "$build/apps/rmpbench" .gpu/bin/
     for exe in .gpu/bin/*; do
       ldd "$exe" | awk '$3 ~ /^\/(usr\/)?lib/ {print $3}' | while read -r lib; do
         case "$(basename "$lib")" in
@@ -52,6 +53,9 @@ case "$mode" in
       .gpu/bin/test_cuda --gtest_color=no --gtest_filter='-*Of120*' >"$OUT/memcheck.log" 2>&1 \
       && echo "memcheck: clean" || { echo "memcheck: FAILED (rc $?)"; rc=1; }
     tail -n 4 "$OUT/memcheck.log"
+    # `rmpbench bench` option parsing and JSON shape, the GPU cases included (short runs).
+    timeout "${TEST_TIMEOUT:-240}" env RMPBENCH_REQUIRE_GPU=1 RMPBENCH_BENCH_BIN="$PWD/.gpu/bin/rmpbench" \
+      .gpu/bin/test_bench --gtest_color=no 2>&1 | tee "$OUT/test_bench.log" | grep -E "^\[ *(OK|FAILED|SKIPPED|PASSED) |FAILED" || rc=1
     q=""
     [ "${QUICK:-0}" = 1 ] && q="--quick"
     # Both devices on the same states (bench/fixtures); the paper protocol is an experiment

@@ -5,9 +5,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "rmpbench/bench/fixtures.h"
@@ -114,6 +116,11 @@ class BenchCli : public ::testing::Test {
     ss << in.rdbuf();
     return ss.str();
   }
+  /// The binary: RMPBENCH_BENCH_BIN (e.g. the device machine's copy) or the build's rmpbench.
+  static const char* bin() {
+    const char* env = std::getenv("RMPBENCH_BENCH_BIN");
+    return env && *env ? env : RMPBENCH_BIN;
+  }
   Result run(std::vector<std::string> args) const {
     args.insert(args.begin(), "bench");
     const pid_t pid = ::fork();
@@ -121,10 +128,10 @@ class BenchCli : public ::testing::Test {
       const std::string out = dir_ + "/stdout", err = dir_ + "/stderr";
       if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr))
         ::_exit(127);
-      std::vector<char*> argv = {const_cast<char*>(RMPBENCH_BIN)};
+      std::vector<char*> argv = {const_cast<char*>(bin())};
       for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
       argv.push_back(nullptr);
-      ::execv(RMPBENCH_BIN, argv.data());
+      ::execv(bin(), argv.data());
       ::_exit(127);
     }
     int status = 0;
@@ -224,6 +231,45 @@ TEST_F(BenchCli, GpuWithoutAGpuIsAResourceError) {
   EXPECT_EQ(r.code, 3) << r.err;
   EXPECT_NE(r.err.find("--device gpu: no CUDA GPU available"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
+}
+
+// The GPU cases on a short run: skipped without a GPU (failed under RMPBENCH_REQUIRE_GPU=1).
+TEST_F(BenchCli, GpuRunWritesTheDocumentedJson) {
+  const std::string out = dir_ + "/bench.json";
+  const Result r = run({"--device", "gpu", "--quick", "--voxel-size", "0.4", "--rays", "16",
+                        "--repetitions", "2", "--min-time", "0.002", "--json", out});
+  if (r.code == 3 && r.err.find("no CUDA GPU available") != std::string::npos) {
+    const char* req = std::getenv("RMPBENCH_REQUIRE_GPU");
+    if (req && std::string(req) == "1") FAIL() << "RMPBENCH_REQUIRE_GPU=1 but: " << r.err;
+    GTEST_SKIP() << "no GPU: " << r.err;
+  }
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = readJson(out);
+  EXPECT_EQ(j.at("device_kind"), "gpu");
+  EXPECT_EQ(j.at("devices"), nlohmann::json::array({"gpu"}));
+  EXPECT_FALSE(j.contains("cpu"));
+  const nlohmann::json& g = j.at("gpu");
+  for (const char* k : {"device", "cuda_driver", "cuda_runtime", "compute_capability"})
+    EXPECT_TRUE(g.at(k).is_string()) << k;
+  EXPECT_GT(g.at("multiprocessors").get<int>(), 0);
+  EXPECT_TRUE(g.at("clocks").at("source").is_string());
+  EXPECT_TRUE(g.at("clocks_after").is_object());
+  EXPECT_TRUE(j.at("build").at("cuda_architectures").is_string());
+  std::set<std::string> modes;
+  for (const nlohmann::json& row : g.at("single_query")) {
+    modes.insert(row.at("mode").get<std::string>());
+    EXPECT_EQ(row.at("rays"), 16);
+    EXPECT_DOUBLE_EQ(row.at("rate_hz").get<double>(), 1.0 / row.at("median_s").get<double>());
+  }
+  EXPECT_EQ(modes, (std::set<std::string>{"plain", "graph", "persistent"}));
+  ASSERT_EQ(g.at("batched").size(), 2u);
+  EXPECT_EQ(g.at("batched")[0].at("states"), 4096);
+  EXPECT_EQ(g.at("batched")[1].at("rays"), 65536);
+  const nlohmann::json& mb = g.at("map_build");
+  ASSERT_EQ(mb.size(), 2u);
+  EXPECT_EQ(mb[0].at("voxels"), 26 * 26 * 26);
+  EXPECT_EQ(mb[1].at("grid"), nlohmann::json::array({256, 256, 256}));
+  EXPECT_GT(mb[1].at("esdf_ms").get<double>(), 0);
 }
 
 TEST_F(BenchCli, BadOptionsNameTheOption) {
