@@ -233,8 +233,8 @@ int runBench(const BenchOptions& o) {
   }
   if (want_cpu) {
     j["cpu"] = parts["cpu"];
-    j["cpu"]["device"] = j["host_cpu"]["model"].get<std::string>() +
-                         ", 1 core (maps: " + std::to_string(hardwareThreads()) + " threads)";
+    // Single queries run on one core; map_build rows say how many threads built the maps.
+    j["cpu"]["device"] = j["host_cpu"]["model"].get<std::string>() + ", 1 core";
   }
   if (!errors.empty()) j["errors"] = errors;
   if (!o.json_path.empty()) writeFileAtomic(o.json_path, j.dump(2) + "\n");
