@@ -192,6 +192,10 @@ int runBench(const BenchOptions& o) {
   j["host_cpu"] = bench::cpuFacts();
   if (gpu_ran) j["gpu"] = bench::gpuFacts();  // device, drivers, clocks before the run
 
+  // The GPU objects the cases keep go before the CUDA runtime does, also on an exception.
+  struct ReleaseGpu {
+    ~ReleaseGpu() { bench::releaseGpuResources(); }
+  } release_gpu;
   Collector rep(c.repetitions > 1);
   const std::string spec = o.filter.empty() ? std::string(".") : o.filter;
   benchmark::RunSpecifiedBenchmarks(&rep, spec);
