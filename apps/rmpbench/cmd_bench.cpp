@@ -126,7 +126,7 @@ nlohmann::json caseRow(const bench::CaseInfo& info, const CaseRuns& r) {
 }
 
 int runBench(const BenchOptions& o) {
-  bool want_cpu = o.device != "gpu", want_gpu = o.device != "cpu";
+  const bool want_cpu = o.device != "gpu", want_gpu = o.device != "cpu";
   bench::BenchConfig c = o.quick ? bench::quickConfig() : bench::BenchConfig{};
   c.obstacles = o.obstacles;
   c.world_seed = o.seed;
