@@ -6,10 +6,13 @@
 #                                # resolves under /usr/lib (or /lib) into .gpu/bin and .gpu/lib
 #   scripts/gpu_run.sh device    # on the device machine (the `run` tool, carry [".gpu/bin",
 #                                # ".gpu/lib"]): nvidia-smi -L, the GPU tests, compute-sanitizer
-#                                # memcheck on the test binary, the benchmarks; logs and JSON
-#                                # under $OUT
+#                                # memcheck on the test binary, the benchmarks (`rmpbench bench
+#                                # --device auto`: CPU and GPU cases), then the experiments of
+#                                # GPU_EXPERIMENTS (the paper protocol among them) through
+#                                # `rmpbench run`; logs and JSON under $OUT
 #
-# BUILD_DIR overrides the build folder (default .gpu/build). QUICK=1 runs the quick benchmark.
+# BUILD_DIR overrides the build folder (default .gpu/build). QUICK=1 runs the quick benchmark;
+# BENCH_ARGS adds options to it (e.g. "--filter ^gpu/ --voxel-size 0.2").
 # RESUME_CHECK=EXP.json interrupts a GPU run of EXP (SIGINT after RESUME_AFTER_S s) and resumes it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,11 +23,12 @@ case "$mode" in
     # The renderer is left out: OSMesa drags in libLLVM (~100 MB), over the carry limit.
     cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRMPBENCH_CUDA=ON \
       -DCMAKE_CUDA_ARCHITECTURES="90-real;90-virtual" -DRMPBENCH_BENCHMARKS=OFF \
-      -DRMPBENCH_RENDER=OFF "-DRMPBENCH_TEST_DIRS=cuda" >/dev/null
-    ninja -C "$build" test_cuda rmpb_bench_cuda rmpbench
+      -DRMPBENCH_RENDER=OFF "-DRMPBENCH_TEST_DIRS=cuda;bench" >/dev/null
+    ninja -C "$build" test_cuda test_bench rmpb_bench_cuda rmpbench
     rm -rf .gpu/bin .gpu/lib
     mkdir -p .gpu/bin .gpu/lib
-    cp "$build/tests/cuda/test_cuda" "$build/tests/cuda/rmpb_bench_cuda" "$build/apps/rmpbench" .gpu/bin/
+    cp "$build/tests/cuda/test_cuda" "$build/tests/bench/test_bench" "$build/tests/cuda/rmpb_bench_cuda" \
+      "$build/apps/rmpbench" .gpu/bin/
     for exe in .gpu/bin/*; do
       ldd "$exe" | awk '$3 ~ /^\/(usr\/)?lib/ {print $3}' | while read -r lib; do
         case "$(basename "$lib")" in
@@ -49,9 +53,16 @@ case "$mode" in
       .gpu/bin/test_cuda --gtest_color=no --gtest_filter='-*Of120*' >"$OUT/memcheck.log" 2>&1 \
       && echo "memcheck: clean" || { echo "memcheck: FAILED (rc $?)"; rc=1; }
     tail -n 4 "$OUT/memcheck.log"
+    # `rmpbench bench` option parsing and JSON shape, the GPU cases included (short runs).
+    timeout "${TEST_TIMEOUT:-240}" env RMPBENCH_REQUIRE_GPU=1 RMPBENCH_BENCH_BIN="$PWD/.gpu/bin/rmpbench" \
+      .gpu/bin/test_bench --gtest_color=no 2>&1 | tee "$OUT/test_bench.log" | grep -E "^\[ *(OK|FAILED|SKIPPED|PASSED) |FAILED" || rc=1
     q=""
     [ "${QUICK:-0}" = 1 ] && q="--quick"
-    timeout "${BENCH_TIMEOUT:-240}" .gpu/bin/rmpb_bench_cuda --device gpu $q --protocol --json "$OUT/bench_gpu.json" 2>&1 | tee "$OUT/bench_gpu.log"
+    # Both devices on the same states (bench/fixtures); the paper protocol is an experiment
+    # (experiments/paper_protocol.json, first in GPU_EXPERIMENTS below), not a bench option.
+    # shellcheck disable=SC2086
+    timeout "${BENCH_TIMEOUT:-420}" .gpu/bin/rmpb_bench_cuda --device auto $q ${BENCH_ARGS:-} \
+      --json "$OUT/bench_gpu.json" 2>&1 | tee "$OUT/bench_gpu.log" || rc=1
     # Whole experiments through the CLI: rmp-ray trials as GPU batches, other planners on CPU
     # threads; every path re-checked on the host. Results: summary + trials of each.
     if [ "${EXPERIMENTS:-1}" = 1 ]; then
