@@ -185,6 +185,7 @@ nlohmann::json benchGpu(const BenchOptions& o, std::vector<MapCase>& cases, cons
     }
     // Batched: B states × N rays in one launch, timed by wall clock around synchronize (events
     // would give the same within a few µs at these sizes).
+    // Each batched case in the three arithmetic modes (docs/method.md "GPU arithmetic modes").
     for (int n : {1024, 65536}) {
       const int b = n == 1024 ? 4096 : 256;
       std::vector<Vec3f> xs(b), vs(b);
@@ -194,25 +195,31 @@ nlohmann::json benchGpu(const BenchOptions& o, std::vector<MapCase>& cases, cons
       }
       gpu.setNumRays(n);
       gpu.uploadBatchStates(xs, vs);
-      std::vector<double> t;
-      for (int r = 0; r < 5; ++r) gpu.enqueueBatch(b);
-      stream.synchronize();
-      for (int r = 0; r < (o.quick ? 10 : 50); ++r) {
-        const double t0 = nowS();
-        gpu.enqueueBatch(b);
+      for (GpuMath math : {GpuMath::Exact, GpuMath::Fast, GpuMath::FastHalf}) {
+        gpu.setMath(math);
+        std::vector<double> t;
+        for (int r = 0; r < 5; ++r) gpu.enqueueBatch(b);
         stream.synchronize();
-        t.push_back(nowS() - t0);
+        for (int r = 0; r < (o.quick ? 10 : 50); ++r) {
+          const double t0 = nowS();
+          gpu.enqueueBatch(b);
+          stream.synchronize();
+          t.push_back(nowS() - t0);
+        }
+        const double med = median(t);
+        const double rate = static_cast<double>(n) * b / med;
+        std::printf(
+            "gpu  batch   voxel %.2f m  %6d rays x %4d states %-9s: %.3f ms  %.2f G "
+            "ray-policies/s\n",
+            c.voxel_m, n, b, gpuMathName(math), med * 1e3, rate * 1e-9);
+        batched.push_back({{"voxel_m", c.voxel_m},
+                           {"rays", n},
+                           {"states", b},
+                           {"math", gpuMathName(math)},
+                           {"median_s", med},
+                           {"ray_policies_per_s", rate}});
       }
-      const double med = median(t);
-      const double rate = static_cast<double>(n) * b / med;
-      std::printf(
-          "gpu  batch   voxel %.2f m  %6d rays x %4d states: %.3f ms  %.2f G ray-policies/s\n",
-          c.voxel_m, n, b, med * 1e3, rate * 1e-9);
-      batched.push_back({{"voxel_m", c.voxel_m},
-                         {"rays", n},
-                         {"states", b},
-                         {"median_s", med},
-                         {"ray_policies_per_s", rate}});
+      gpu.setMath(GpuMath::Exact);
     }
   }
   out["single_query"] = single;

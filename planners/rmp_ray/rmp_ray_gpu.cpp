@@ -42,6 +42,9 @@ class RmpRayGpuBatch final : public BatchPlanner {
       spec.goal_m = ctx->goal_m;
       spec.world = it->second;
       spec.observation_period_s = options_.observation_period_s;
+      spec.math = options_.gpu_math == RmpRayGpuMath::Fast       ? GpuMath::Fast
+                  : options_.gpu_math == RmpRayGpuMath::FastHalf ? GpuMath::FastHalf
+                                                                 : GpuMath::Exact;
       specs.push_back(spec);
     }
     // NOTE: one launch shares one SimSettings; the runner gives every context of a batch the

@@ -28,6 +28,8 @@ struct GpuRayPolicy::Impl {
   int max_batch = 0;
   int table_rays = 0;
   GpuLaunchMode mode = GpuLaunchMode::Plain;
+  GpuMath math = GpuMath::Exact;
+  DeviceBuffer<unsigned short> half_field;  // FastHalf: the ESDF as half bits
   DeviceBuffer<Vec3f> dirs;
   DeviceBuffer<double> partials;
   DeviceBuffer<unsigned> counter;
@@ -54,6 +56,11 @@ struct GpuRayPolicy::Impl {
   bool persistent_running = false;
 
   cudaStream_t s() const { return asStream(stream->handle()); }
+  GpuMathKind mathKind() const {
+    return math == GpuMath::Exact  ? GpuMathKind::Exact
+           : math == GpuMath::Fast ? GpuMathKind::Fast
+                                   : GpuMathKind::FastHalf;
+  }
   float scale() const {
     return policy.normalize_by_rays ? 1.f / static_cast<float>(num_rays) : 1.f;
   }
@@ -235,6 +242,17 @@ GpuRayPolicy::~GpuRayPolicy() {
 
 int GpuRayPolicy::numRays() const { return impl_->num_rays; }
 void GpuRayPolicy::setNumRays(int num_rays) { impl_->setRays(num_rays); }
+void GpuRayPolicy::setMath(GpuMath math) {
+  Impl& m = *impl_;
+  if (math == GpuMath::FastHalf && m.half_field.size() == 0) {
+    const long long count = static_cast<long long>(m.esdf.nx) * m.esdf.ny * m.esdf.nz;
+    m.half_field.resize(static_cast<size_t>(count));
+    launchFieldToHalf(m.esdf.data, m.half_field.get(), count, m.s());
+  }
+  m.math = math;
+}
+GpuMath GpuRayPolicy::math() const { return impl_->math; }
+
 void GpuRayPolicy::setLaunchMode(GpuLaunchMode mode) {
   if (mode != GpuLaunchMode::Persistent) impl_->stopPersistent();
   impl_->mode = mode;
@@ -289,7 +307,7 @@ void GpuRayPolicy::enqueueBatch(int num_states) {
   if (num_states < 1 || num_states > m.max_batch) throw InputError("enqueueBatch: bad state count");
   launchRayPolicyBatch(m.esdf, m.policy, m.raycast, m.dirs.get(), m.num_rays, m.scale(),
                        m.batch_states.get(), num_states, m.batch_bps, m.batch_partials.get(),
-                       m.batch_out.get(), m.s());
+                       m.batch_out.get(), m.s(), m.mathKind(), m.half_field.get());
 }
 
 void GpuRayPolicy::evaluateBatch(const std::vector<Vec3f>& x_m, const std::vector<Vec3f>& v_mps,
@@ -312,7 +330,8 @@ void GpuRayPolicy::hitDistances(Vec3f x_m, std::vector<float>& out) {
   Impl& m = *impl_;
   m.stopPersistent();
   m.hits.reserve(m.num_rays);
-  launchHitDistances(m.esdf, m.raycast, m.dirs.get(), m.num_rays, x_m, m.hits.get(), m.s());
+  launchHitDistancesMath(m.esdf, m.raycast, m.dirs.get(), m.num_rays, x_m, m.hits.get(), m.s(),
+                         m.mathKind(), m.half_field.get());
   out.resize(m.num_rays);
   CUDA_CHECK(cudaMemcpyAsync(out.data(), m.hits.get(), sizeof(float) * m.num_rays,
                              cudaMemcpyDeviceToHost, m.s()));

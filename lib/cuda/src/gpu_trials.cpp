@@ -56,6 +56,11 @@ std::vector<PlanResult> runTrialsGpuMulti(const std::vector<GpuTrialWorld>& worl
   std::vector<FlatWorld> flats;
   std::vector<DeviceBuffer<FlatNode>> nodes, prims;
   std::vector<TrialWorldDev> wdev(worlds.size());
+  // fast_half trials trace a half copy of their world's ESDF (made once per world).
+  std::vector<char> wants_half(worlds.size(), 0);
+  for (const GpuTrialSpec& g : specs)
+    if (g.math == GpuMath::FastHalf) wants_half[g.world] = 1;
+  std::vector<DeviceBuffer<unsigned short>> halves(worlds.size());
   for (size_t w = 0; w < worlds.size(); ++w) {
     FieldView esdf;
     if (worlds[w].gpu_map) {
@@ -81,6 +86,12 @@ std::vector<PlanResult> runTrialsGpuMulti(const std::vector<GpuTrialWorld>& worl
       CUDA_CHECK(cudaMemcpy(prims.back().get(), f.prims.data(), f.prims.size() * sizeof(FlatNode),
                             cudaMemcpyHostToDevice));
     wdev[w].esdf = esdf;
+    if (wants_half[w] && batchRefillApplies(esdf, RaycastParams{})) {
+      const long long count = static_cast<long long>(esdf.nx) * esdf.ny * esdf.nz;
+      halves[w].resize(static_cast<size_t>(count));
+      launchFieldToHalf(esdf.data, halves[w].get(), count, s);
+      wdev[w].esdf_half = halves[w].get();
+    }
     wdev[w].world = f.view(nodes.back().get(), prims.back().get());
   }
 
@@ -95,6 +106,11 @@ std::vector<PlanResult> runTrialsGpuMulti(const std::vector<GpuTrialWorld>& worl
     sdev[t].world = g.world;
     sdev[t].scale = g.policy.normalize_by_rays ? 1.f / static_cast<float>(g.num_rays) : 1.f;
     sdev[t].observation_period_s = g.observation_period_s;
+    // The fast modes trace with the nearest lookup on grids below 2³¹ voxels; else exact.
+    const FieldView& fv = wdev[g.world].esdf;
+    const bool fast_ok = g.math != GpuMath::Exact && batchRefillApplies(fv, g.raycast) &&
+                         (g.math == GpuMath::Fast || wdev[g.world].esdf_half != nullptr);
+    sdev[t].math = !fast_ok ? 0 : g.math == GpuMath::Fast ? 1 : 2;
     for (int a = 0; a < 3; ++a) {
       sdev[t].start_m[a] = g.start_m[a];
       sdev[t].goal_m[a] = g.goal_m[a];
@@ -180,6 +196,8 @@ std::vector<PlanResult> runTrialsGpuMulti(const std::vector<GpuTrialWorld>& worl
     r.stats["needs_host_check"] = wdev[specs[t].world].world.union_only == 0;
     r.stats["gpu_launches"] = launches;
     if (specs[t].observation_period_s > 0) r.stats["observations"] = st.observations;
+    // The arithmetic the rays actually ran (an exact trial carries no key, as before).
+    if (sdev[t].math != 0) r.stats["gpu_math"] = sdev[t].math == 1 ? "fast" : "fast_half";
     if (st.loop.status == kLoopNonFinite) r.stats["error"] = "non-finite state";
   }
   return results;

@@ -75,12 +75,35 @@ void launchRayPolicyPersistent(const FieldView& esdf, const PolicyParams& p,
                                unsigned* counter, unsigned start_seq, unsigned long long idle_ns,
                                cudaStream_t stream);
 
+/// Arithmetic of the batched kernels (ray_math.cuh; docs/method.md "GPU arithmetic modes").
+enum class GpuMathKind : int {
+  Exact = 0,     ///< the CPU's float operations: bitwise the CPU's hit distances
+  Fast = 1,      ///< FMA, hardware exp/log, approximate division, float per-thread sums
+  FastHalf = 2,  ///< Fast on an IEEE-half copy of the field (rounded toward −∞)
+};
+
+/// True if the batched refill kernel serves these settings (nearest lookup, < 2³¹ voxels); else
+/// the per-ray kernel runs, in exact arithmetic whatever the mode.
+bool batchRefillApplies(const FieldView& esdf, const RaycastParams& rp);
+
 /// Batched: states (B × 6 floats: x, v) × N rays. out: B × kSumWidth doubles. `partials`:
-/// B·blocks_per_state·kSumWidth doubles (unused when blocks_per_state == 1).
+/// B·blocks_per_state·kSumWidth doubles (unused when blocks_per_state == 1). `half_field`: the
+/// field as half bits (launchFieldToHalf), needed for FastHalf only.
 void launchRayPolicyBatch(const FieldView& esdf, const PolicyParams& p, const RaycastParams& rp,
                           const Vec3f* dirs, int num_rays, float scale, const float* states,
                           int num_states, int blocks_per_state, double* partials, double* out,
-                          cudaStream_t stream);
+                          cudaStream_t stream, GpuMathKind math = GpuMathKind::Exact,
+                          const unsigned short* half_field = nullptr);
+
+/// half_field[i] = field[i] as IEEE half bits, rounded toward −∞ (count values).
+void launchFieldToHalf(const float* field, unsigned short* half_field, long long count,
+                       cudaStream_t stream);
+
+/// Per-ray hit distances in the given arithmetic, by the refill kernel's trace functions
+/// (launchHitDistances where the refill kernel does not apply), for tests.
+void launchHitDistancesMath(const FieldView& esdf, const RaycastParams& rp, const Vec3f* dirs,
+                            int num_rays, Vec3f x, float* out, cudaStream_t stream,
+                            GpuMathKind math, const unsigned short* half_field);
 
 /// Per-ray hit distances (negative = none) at one state, for tests.
 void launchHitDistances(const FieldView& esdf, const RaycastParams& rp, const Vec3f* dirs,

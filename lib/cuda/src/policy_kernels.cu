@@ -5,6 +5,7 @@
 
 #include "cuda_util.h"
 #include "kernels.h"
+#include "ray_math.cuh"
 #include "reduce.cuh"
 #include "rmpbench/policy/ray_policy.h"
 
@@ -79,6 +80,156 @@ __global__ void __launch_bounds__(kRayBlock)
     double* dst = bps == 1 ? out + b * kSumWidth : partials + blockIdx.x * kSumWidth;
     for (int k = 0; k < kSumWidth; ++k) dst[k] = acc[k];
   }
+}
+
+/// Rays per warp tile of the refill kernel (shared-memory hit buffer).
+constexpr int kWarpTile = 128;
+constexpr int kBlockWarps = kRayBlock / 32;
+
+/// Batched evaluation with lane refill (docs/method.md, "GPU arithmetic modes"): block = one state
+/// (or one chunk of its rays); the block's first trace step is taken once (it samples the field
+/// at x for every ray). Each warp then traces its own contiguous rays in tiles of kWarpTile:
+/// phase 1, a lane whose ray finished takes the tile's next ray at once (ballot, no atomics) and
+/// writes the hit distance to shared memory by ray index; phase 2, the hits within the radius,
+/// compacted in ray order, run the accumulate 32 at a time. The sum order depends only on the
+/// hits, never on the schedule (deterministic). Nearest lookup, grids below 2³¹ voxels.
+template <bool kFast, class Cell>
+__global__ void __launch_bounds__(kRayBlock, 4)
+    rayPolicyBatchRefillKernel(FieldView esdf, const Cell* __restrict__ cells, PolicyParams p,
+                               RaycastParams rp, const Vec3f* __restrict__ dirs, int n, float scale,
+                               const float* __restrict__ states, int bps,
+                               double* __restrict__ partials, double* __restrict__ out) {
+  __shared__ float dist[kBlockWarps][kWarpTile];
+  __shared__ short hit_at[kBlockWarps][kWarpTile];
+  __shared__ double red[kRayBlock / 32][kSumWidth];
+  const int b = blockIdx.x / bps, chunk = blockIdx.x % bps;
+  const float* st = states + 6 * static_cast<long long>(b);
+  const Vec3f x{st[0], st[1], st[2]}, v{st[3], st[4], st[5]};
+  const int per = (n + bps - 1) / bps;
+  const int r0 = chunk * per, r1 = min(n, r0 + per);
+  const int lane = threadIdx.x & 31, warp = threadIdx.x >> 5;
+  const unsigned lt = (1u << lane) - 1u;
+  // This warp's rays: a contiguous range, a multiple of 32 long.
+  const int wlen = ((max(0, r1 - r0) + kBlockWarps - 1) / kBlockWarps + 31) & ~31;
+  const int w0 = min(r1, r0 + warp * wlen), w1 = min(r1, w0 + wlen);
+
+  const TraceGeom g = traceGeom(esdf, rp);
+  float o[3];
+  esdf.toGrid(x.x, x.y, x.z, o);
+  float t0;
+  const bool decided = firstStep<kFast>(cells, esdf, g, o, &t0) || g.max_steps <= 1;
+  const float s = esdf.inv_voxel_size;
+  double acc[kSumWidth] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  float accf[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  int hits = 0;
+  auto accumulate = [&](int i, float d) {
+    if constexpr (kFast) {
+      accumulateRayFast(p, dirs[i], d, v, scale, accf);
+    } else {
+      accumulateRayExact(p, dirs[i], d, v, scale, acc);
+    }
+    ++hits;
+  };
+  if (decided) {  // every ray hits at t0 (or none does)
+    if (t0 >= 0.f && t0 < p.radius_m)
+      for (int i = w0 + lane; i < w1; i += 32) accumulate(i, t0);
+  } else {
+    for (int tb = w0; tb < w1; tb += kWarpTile) {
+      const int te = min(w1, tb + kWarpTile);
+      // Phase 1: trace with refill.
+      int ray = tb + lane;
+      bool active = ray < te;
+      GridRay r{o[0], o[1], o[2], 0.f, 0.f, 0.f};
+      if (active) {
+        const Vec3f d = dirs[ray];
+        r.dx = d.x * s;
+        r.dy = d.y * s;
+        r.dz = d.z * s;
+      }
+      float t = t0;
+      int steps = 1;
+      int next = tb + 32;
+      while (__any_sync(0xffffffffu, active)) {
+        bool fin = false;
+        float hit = 0.f;
+        if (active) {
+          float nt;
+          if (traceStep<kFast>(cells, g, r, t, &nt) || ++steps >= g.max_steps) {
+            fin = true;
+            hit = nt;
+          } else {
+            t = nt;
+          }
+        }
+        const unsigned m = __ballot_sync(0xffffffffu, fin);
+        if (fin) {
+          dist[warp][ray - tb] = hit;
+          ray = next + __popc(m & lt);
+          active = ray < te;
+          if (active) {
+            const Vec3f d = dirs[ray];
+            r.dx = d.x * s;
+            r.dy = d.y * s;
+            r.dz = d.z * s;
+            t = t0;
+            steps = 1;
+          }
+        }
+        next += __popc(m);
+      }
+      __syncwarp();
+      // Phase 2: the hits within the radius, compacted in ray order.
+      int count = 0;
+      for (int c = tb; c < te; c += 32) {
+        const int i = c + lane;
+        const float d = i < te ? dist[warp][i - tb] : -1.f;
+        const bool h = d >= 0.f && d < p.radius_m;  // as RayPolicyCpu::evaluate
+        const unsigned m = __ballot_sync(0xffffffffu, h);
+        if (h) hit_at[warp][count + __popc(m & lt)] = static_cast<short>(i - tb);
+        count += __popc(m);
+      }
+      __syncwarp();
+      for (int k = lane; k < count; k += 32) {
+        const int i = hit_at[warp][k];
+        accumulate(tb + i, dist[warp][i]);
+      }
+      __syncwarp();  // the next tile rewrites dist and hit_at
+    }
+  }
+  if constexpr (kFast)
+    for (int k = 0; k < 9; ++k) acc[k] = accf[k];
+  acc[9] = hits;
+  blockReduce<kRayBlock>(acc, red);
+  if (threadIdx.x == 0) {
+    double* dst = bps == 1 ? out + b * kSumWidth : partials + blockIdx.x * kSumWidth;
+    for (int k = 0; k < kSumWidth; ++k) dst[k] = acc[k];
+  }
+}
+
+/// Per-ray hit distances in the refill kernel's arithmetic (its firstStep / traceStep), for tests.
+template <bool kFast, class Cell>
+__global__ void hitDistanceMathKernel(FieldView esdf, const Cell* __restrict__ cells,
+                                      RaycastParams rp, const Vec3f* dirs, int n, Vec3f x,
+                                      float* out) {
+  const int i = blockIdx.x * blockDim.x + threadIdx.x;
+  if (i >= n) return;
+  const TraceGeom g = traceGeom(esdf, rp);
+  float o[3];
+  esdf.toGrid(x.x, x.y, x.z, o);
+  float t0;
+  if (firstStep<kFast>(cells, esdf, g, o, &t0) || g.max_steps <= 1) {
+    out[i] = t0;
+    return;
+  }
+  const float s = esdf.inv_voxel_size;
+  const Vec3f d = dirs[i];
+  out[i] = traceFrom<kFast>(cells, g, GridRay{o[0], o[1], o[2], d.x * s, d.y * s, d.z * s}, t0);
+}
+
+__global__ void fieldToHalfKernel(const float* __restrict__ in, unsigned short* __restrict__ out,
+                                  long long n) {
+  const long long i = blockIdx.x * static_cast<long long>(blockDim.x) + threadIdx.x;
+  if (i < n) out[i] = __half_as_ushort(__float2half_rd(in[i]));  // toward −∞: never more clearance
 }
 
 __global__ void batchFinishKernel(const double* __restrict__ partials, int num_states, int bps,
@@ -233,17 +384,68 @@ void launchRayPolicyPersistent(const FieldView& esdf, const PolicyParams& p,
   RMPB_CHECK_LAUNCH("rayPolicyPersistentKernel");
 }
 
+bool batchRefillApplies(const FieldView& esdf, const RaycastParams& rp) {
+  const long long voxels = static_cast<long long>(esdf.nx) * esdf.ny * esdf.nz;
+  return !rp.trilinear && voxels < (1ll << 31);
+}
+
 void launchRayPolicyBatch(const FieldView& esdf, const PolicyParams& p, const RaycastParams& rp,
                           const Vec3f* dirs, int num_rays, float scale, const float* states,
                           int num_states, int bps, double* partials, double* out,
-                          cudaStream_t stream) {
-  rayPolicyBatchKernel<<<num_states * bps, kRayBlock, 0, stream>>>(
-      esdf, p, rp, dirs, num_rays, scale, states, bps, partials, out);
-  RMPB_CHECK_LAUNCH("rayPolicyBatchKernel");
+                          cudaStream_t stream, GpuMathKind math, const unsigned short* half_field) {
+  const int blocks = num_states * bps;
+  if (!batchRefillApplies(esdf, rp)) {  // trilinear lookup or ≥ 2³¹ voxels: the per-ray kernel
+    rayPolicyBatchKernel<<<blocks, kRayBlock, 0, stream>>>(esdf, p, rp, dirs, num_rays, scale,
+                                                           states, bps, partials, out);
+    RMPB_CHECK_LAUNCH("rayPolicyBatchKernel");
+  } else if (math == GpuMathKind::Exact) {
+    rayPolicyBatchRefillKernel<false, float><<<blocks, kRayBlock, 0, stream>>>(
+        esdf, esdf.data, p, rp, dirs, num_rays, scale, states, bps, partials, out);
+    RMPB_CHECK_LAUNCH("rayPolicyBatchRefillKernel<exact>");
+  } else if (math == GpuMathKind::Fast) {
+    rayPolicyBatchRefillKernel<true, float><<<blocks, kRayBlock, 0, stream>>>(
+        esdf, esdf.data, p, rp, dirs, num_rays, scale, states, bps, partials, out);
+    RMPB_CHECK_LAUNCH("rayPolicyBatchRefillKernel<fast>");
+  } else {
+    RMPB_CHECK(half_field != nullptr);
+    rayPolicyBatchRefillKernel<true, unsigned short><<<blocks, kRayBlock, 0, stream>>>(
+        esdf, half_field, p, rp, dirs, num_rays, scale, states, bps, partials, out);
+    RMPB_CHECK_LAUNCH("rayPolicyBatchRefillKernel<fast_half>");
+  }
   if (bps > 1) {
     const int n = num_states * kSumWidth;
     batchFinishKernel<<<(n + 255) / 256, 256, 0, stream>>>(partials, num_states, bps, out);
     RMPB_CHECK_LAUNCH("batchFinishKernel");
+  }
+}
+
+void launchFieldToHalf(const float* field, unsigned short* half_field, long long count,
+                       cudaStream_t stream) {
+  if (count <= 0) return;
+  fieldToHalfKernel<<<static_cast<unsigned>((count + 255) / 256), 256, 0, stream>>>(
+      field, half_field, count);
+  RMPB_CHECK_LAUNCH("fieldToHalfKernel");
+}
+
+void launchHitDistancesMath(const FieldView& esdf, const RaycastParams& rp, const Vec3f* dirs,
+                            int num_rays, Vec3f x, float* out, cudaStream_t stream,
+                            GpuMathKind math, const unsigned short* half_field) {
+  const int blocks = (num_rays + 255) / 256;
+  if (!batchRefillApplies(esdf, rp)) {
+    launchHitDistances(esdf, rp, dirs, num_rays, x, out, stream);
+  } else if (math == GpuMathKind::Exact) {  // the refill kernel's exact trace (ray_math.cuh)
+    hitDistanceMathKernel<false, float>
+        <<<blocks, 256, 0, stream>>>(esdf, esdf.data, rp, dirs, num_rays, x, out);
+    RMPB_CHECK_LAUNCH("hitDistanceMathKernel<exact>");
+  } else if (math == GpuMathKind::Fast) {
+    hitDistanceMathKernel<true, float>
+        <<<blocks, 256, 0, stream>>>(esdf, esdf.data, rp, dirs, num_rays, x, out);
+    RMPB_CHECK_LAUNCH("hitDistanceMathKernel<fast>");
+  } else {
+    RMPB_CHECK(half_field != nullptr);
+    hitDistanceMathKernel<true, unsigned short>
+        <<<blocks, 256, 0, stream>>>(esdf, half_field, rp, dirs, num_rays, x, out);
+    RMPB_CHECK_LAUNCH("hitDistanceMathKernel<fast_half>");
   }
 }
 

@@ -6,6 +6,7 @@
 // closed_loop.h's, the same source lines as the host's. No host round trip per step.
 #include "cuda_util.h"
 #include "kernels.h"
+#include "ray_math.cuh"
 #include "reduce.cuh"
 #include "rmpbench/policy/observation.h"
 #include "trial_kernels.h"
@@ -22,6 +23,31 @@ __device__ __forceinline__ unsigned long long globalTimerNs() {
 
 __device__ __forceinline__ Vec3f toVec3f(const double v[3]) {
   return Vec3f{static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
+}
+
+/// The fast modes' obstacle sum of one step (ray_math.cuh): the block's rays from x_obs, hits
+/// within the radius accumulated in float per thread.
+template <class Cell>
+__device__ __forceinline__ void fastRaySums(const Cell* cells, const FieldView& esdf,
+                                            const PolicyParams& p, const RaycastParams& rp,
+                                            const Vec3f* __restrict__ dirs, int n, float scale,
+                                            Vec3f x_obs, Vec3f v, double acc[kSumWidth]) {
+  const TraceGeom g = traceGeom(esdf, rp);
+  float o[3];
+  esdf.toGrid(x_obs.x, x_obs.y, x_obs.z, o);
+  float t0;
+  const bool decided = firstStep<true>(cells, esdf, g, o, &t0) || g.max_steps <= 1;
+  const float s = esdf.inv_voxel_size;
+  float accf[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  for (int i = threadIdx.x; i < n; i += kTrialBlock) {
+    const Vec3f dir = dirs[i];
+    const float d =
+        decided ? t0
+                : traceFrom<true>(cells, g,
+                                  GridRay{o[0], o[1], o[2], dir.x * s, dir.y * s, dir.z * s}, t0);
+    if (d >= 0.f && d < p.radius_m) accumulateRayFast(p, dir, d, v, scale, accf);
+  }
+  for (int k = 0; k < 9; ++k) acc[k] = accf[k];
 }
 
 __global__ void trialInitKernel(const TrialSpecDev* specs, int n, SimSettings sim,
@@ -68,7 +94,12 @@ __global__ void __launch_bounds__(kTrialBlock)
     const Vec3f x = toVec3f(st.loop.x_m), v = toVec3f(st.loop.v_mps), x_obs = st.x_obs_m;
     // The held observation's pairs are the rays' hits from x_obs (as FieldRaySource).
     double acc[kSumWidth] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-    for (int i = threadIdx.x; i < n; i += kTrialBlock) {
+    if (spec.math == 1) {
+      fastRaySums(w.esdf.data, w.esdf, p, rp, dirs, n, spec.scale, x_obs, v, acc);
+    } else if (spec.math == 2) {
+      fastRaySums(w.esdf_half, w.esdf, p, rp, dirs, n, spec.scale, x_obs, v, acc);
+    }
+    for (int i = threadIdx.x; i < n && spec.math == 0; i += kTrialBlock) {
       const Vec3f dir = dirs[i];
       const float d = sphereTrace(w.esdf, rp, x_obs, dir);
       if (d >= 0.f && d < p.radius_m) {  // the hit rule of RayPolicyCpu::evaluate

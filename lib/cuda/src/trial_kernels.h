@@ -18,6 +18,7 @@ using namespace ::rmpbench::flat;  // NOLINT(google-build-using-namespace)
 struct TrialWorldDev {
   FieldView esdf;
   FlatWorldView world;
+  const unsigned short* esdf_half = nullptr;  ///< the ESDF as half bits (fast_half trials only)
 };
 
 /// One trial: the ray planner's settings and its start and goal.
@@ -28,6 +29,7 @@ struct TrialSpecDev {
   int world = 0;
   float scale = 1.f;                ///< weight of each ray's pair (1/N when normalizing)
   double observation_period_s = 0;  ///< ObservationClock period (0 = every step)
+  int math = 0;                     ///< GpuMathKind: 0 exact, 1 fast, 2 fast on esdf_half
   double start_m[3] = {0, 0, 0}, goal_m[3] = {0, 0, 0};
 };
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "rmpbench/cuda/gpu.h"
+#include "rmpbench/cuda/gpu_math.h"
 #include "rmpbench/map/field_view.h"
 #include "rmpbench/policy/ray_policy.h"
 
@@ -35,6 +36,12 @@ class GpuRayPolicy {
   /// Changes the ray count (grows the direction table if needed; may allocate).
   void setNumRays(int num_rays);
   void setLaunchMode(GpuLaunchMode mode);
+  /// Arithmetic of evaluateBatch / enqueueBatch / hitDistances (default Exact; the single query
+  /// evaluate() is always Exact). FastHalf makes
+  /// a half copy of the ESDF on first use (allocates; the ESDF must not change afterwards).
+  /// Trilinear lookup and grids of ≥ 2³¹ voxels always run Exact.
+  void setMath(GpuMath math);
+  GpuMath math() const;
   /// Single query at (x, ẋ): launch + reduce + read back, blocking. Same sum as RayPolicyCpu.
   RayPolicyEval evaluate(Vec3f x_m, Vec3f v_mps);
   /// B states (x, ẋ) × N rays in one launch; out[b] is state b's sum. B <= max_batch_states
@@ -44,7 +51,8 @@ class GpuRayPolicy {
   /// Batch variant for benchmarks: states already uploaded by uploadBatchStates; enqueues only.
   void uploadBatchStates(const std::vector<Vec3f>& x_m, const std::vector<Vec3f>& v_mps);
   void enqueueBatch(int num_states);
-  /// Per-ray hit distances (negative = no hit within r), as RayPolicyCpu::hitDistances.
+  /// Per-ray hit distances (negative = no hit within r), as RayPolicyCpu::hitDistances (Exact),
+  /// or in the arithmetic set by setMath.
   void hitDistances(Vec3f x_m, std::vector<float>& out);
   const PolicyParams& policy() const;
   const RaycastParams& raycast() const;

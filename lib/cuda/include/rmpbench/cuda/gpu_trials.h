@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "rmpbench/cuda/gpu_math.h"
 #include "rmpbench/policy/raycast.h"
 #include "rmpbench/policy/rmp_math.h"
 #include "rmpbench/sim/sim_settings.h"
@@ -31,6 +32,9 @@ struct GpuTrialSpec {
   /// Time between observations (s; ObservationClock): in between, the rays are traced from the
   /// latest observation's origin, as FieldRaySource does. 0 = observe every step.
   double observation_period_s = 0;
+  /// Arithmetic of the rays (docs/method.md "GPU arithmetic modes"); trilinear lookup and grids
+  /// of ≥ 2³¹ voxels run Exact whatever is set.
+  GpuMath math = GpuMath::Exact;
 };
 
 /// Options of a GPU trial batch.
