@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Success-rate deviation of the GPU arithmetic modes (docs/method.md §4.1).
 
-Usage: /usr/bin/python3 scripts/compare_gpu_math.py RUN/trials.jsonl
+Usage: /usr/bin/python3 scripts/compare_gpu_math.py RUN/trials.jsonl   (or a .jsonl.gz)
 
 Reads a run of experiments/gpu_math.json (planners named rmp-<n>-<mode>, mode = exact | fast |
 fast_half, the same worlds for every mode) and prints, per ray count and in total, each fast
@@ -12,6 +12,7 @@ two modes. The difference is "within noise" when |difference| <= 2 standard erro
 unpaired comparison, sqrt(2 p (1 - p) / n) (what two independent protocol runs would scatter by).
 Exit status 1 if a mode is outside that bound overall.
 """
+import gzip
 import json
 import math
 import sys
@@ -23,7 +24,8 @@ def main() -> int:
         print(__doc__.strip().splitlines()[2], file=sys.stderr)
         return 2
     trials = defaultdict(dict)  # (rays label, world) -> mode -> trial
-    with open(sys.argv[1]) as f:
+    path = sys.argv[1]
+    with (gzip.open(path, "rt") if path.endswith(".gz") else open(path)) as f:
         for line in f:
             t = json.loads(line)
             name = t["planner"]

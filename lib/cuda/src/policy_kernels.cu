@@ -196,10 +196,32 @@ __global__ void __launch_bounds__(kRayBlock, 4)
       __syncwarp();  // the next tile rewrites dist and hit_at
     }
   }
-  if constexpr (kFast)
-    for (int k = 0; k < 9; ++k) acc[k] = accf[k];
-  acc[9] = hits;
-  blockReduce<kRayBlock>(acc, red);
+  if constexpr (kFast) {
+    // Warp sums in float (one shuffle per value), then the warps' sums in double.
+    float f[kSumWidth];
+    for (int k = 0; k < 9; ++k) f[k] = accf[k];
+    f[9] = static_cast<float>(hits);  // exact: < 2^24 hits per warp
+#pragma unroll
+    for (int k = 0; k < kSumWidth; ++k)
+#pragma unroll
+      for (int off = 16; off > 0; off >>= 1) f[k] += __shfl_down_sync(0xffffffffu, f[k], off);
+    if (lane == 0)
+      for (int k = 0; k < kSumWidth; ++k) red[warp][k] = f[k];
+    __syncthreads();
+    if (warp == 0) {
+#pragma unroll
+      for (int k = 0; k < kSumWidth; ++k) {
+        double sum = lane < kBlockWarps ? red[lane][k] : 0.0;
+#pragma unroll
+        for (int off = kBlockWarps / 2; off > 0; off >>= 1)
+          sum += __shfl_down_sync(0xffffffffu, sum, off);
+        acc[k] = sum;
+      }
+    }
+  } else {
+    acc[9] = hits;
+    blockReduce<kRayBlock>(acc, red);
+  }
   if (threadIdx.x == 0) {
     double* dst = bps == 1 ? out + b * kSumWidth : partials + blockIdx.x * kSumWidth;
     for (int k = 0; k < kSumWidth; ++k) dst[k] = acc[k];
