@@ -253,7 +253,7 @@ TEST(GpuBatchFast, SetMathBackToExactGivesExactBits) {
   }
 }
 
-TEST(GpuTrialsFast, OutcomesWithinNoiseOfExact) {
+TEST(GpuTrialsFast, OutcomesOf120WithinNoiseOfExact) {
   REQUIRE_GPU();
   const PolicyParams p = policyPreset("paper");
   SimSettings sim;
