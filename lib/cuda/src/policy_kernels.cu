@@ -85,11 +85,16 @@ __global__ void __launch_bounds__(kRayBlock)
 /// Rays per warp tile of the refill kernel (shared-memory hit buffer).
 constexpr int kWarpTile = 128;
 constexpr int kBlockWarps = kRayBlock / 32;
+/// Trace steps per refill round. Model (results/gpu/NOTES.md run 10): at 0.2 m a warp needs 4.62
+/// rounds per ray at 1 step, 2.61 at 2, 1.95 at 3; with ~22 instructions per step and ~30 per
+/// round of ballot and refill, 2 steps issue ~20 % less than 1, and 3 hardly less than 2.
+constexpr int kTraceUnroll = 2;
 
 /// Batched evaluation with lane refill (docs/method.md, "GPU arithmetic modes"): block = one state
 /// (or one chunk of its rays); the block's first trace step is taken once (it samples the field
 /// at x for every ray). Each warp then traces its own contiguous rays in tiles of kWarpTile:
-/// phase 1, a lane whose ray finished takes the tile's next ray at once (ballot, no atomics) and
+/// phase 1, a lane whose ray finished takes the tile's next ray after the round of kTraceUnroll
+/// steps (ballot, no atomics) and
 /// writes the hit distance to shared memory by ray index; phase 2, the hits within the radius,
 /// compacted in ray order, run the accumulate 32 at a time. The sum order depends only on the
 /// hits, never on the schedule (deterministic). Nearest lookup, grids below 2³¹ voxels.
@@ -153,11 +158,15 @@ __global__ void __launch_bounds__(kRayBlock, 4)
         bool fin = false;
         float hit = 0.f;
         if (active) {
-          float nt;
-          if (traceStep<kFast>(cells, g, r, t, &nt) || ++steps >= g.max_steps) {
-            fin = true;
-            hit = nt;
-          } else {
+          // kTraceUnroll steps between refills: the ballot and refill cost is shared by them.
+#pragma unroll
+          for (int u = 0; u < kTraceUnroll; ++u) {
+            float nt;
+            if (traceStep<kFast>(cells, g, r, t, &nt) || ++steps >= g.max_steps) {
+              fin = true;
+              hit = nt;
+              break;
+            }
             t = nt;
           }
         }
