@@ -2,6 +2,8 @@
 // sphereTrace and accumulateRay from the shared policy headers, block reduction by warp shuffles
 // in double. All math comes from rmpbench/policy/*.h; this file only schedules it.
 #include <algorithm>
+#include <cstdlib>
+#include <cstring>
 
 #include "cuda_util.h"
 #include "kernels.h"
@@ -416,8 +418,14 @@ void launchRayPolicyPersistent(const FieldView& esdf, const PolicyParams& p,
 }
 
 bool batchRefillApplies(const FieldView& esdf, const RaycastParams& rp) {
+  // A/B switch for run 10 (results/gpu/NOTES.md), to be removed after it: RMPB_BATCH_KERNEL=
+  // per_ray runs the previous per-ray batch kernel (exact arithmetic) on the same card.
+  static const bool per_ray = [] {
+    const char* v = std::getenv("RMPB_BATCH_KERNEL");
+    return v != nullptr && std::strcmp(v, "per_ray") == 0;
+  }();
   const long long voxels = static_cast<long long>(esdf.nx) * esdf.ny * esdf.nz;
-  return !rp.trilinear && voxels < (1ll << 31);
+  return !per_ray && !rp.trilinear && voxels < (1ll << 31);
 }
 
 void launchRayPolicyBatch(const FieldView& esdf, const PolicyParams& p, const RaycastParams& rp,
