@@ -95,10 +95,9 @@ constexpr int kTraceUnroll = 2;
 /// Batched evaluation with lane refill (docs/method.md, "GPU arithmetic modes"): block = one state
 /// (or one chunk of its rays); the block's first trace step is taken once (it samples the field
 /// at x for every ray). Each warp then traces its own contiguous rays in tiles of kWarpTile:
-/// phase 1, a lane whose ray finished takes the tile's next ray after the round of kTraceUnroll
-/// steps (ballot, no atomics) and
-/// writes the hit distance to shared memory by ray index; phase 2, the hits within the radius,
-/// compacted in ray order, run the accumulate 32 at a time. The sum order depends only on the
+/// phase 1, a lane whose ray finished writes its hit distance to shared memory by ray index and
+/// takes the tile's next ray after the round of kTraceUnroll steps (ballot, no atomics); phase 2,
+/// the hits within the radius, compacted in ray order, run the accumulate 32 at a time. The sum order depends only on the
 /// hits, never on the schedule (deterministic). Nearest lookup, grids below 2³¹ voxels.
 template <bool kFast, class Cell>
 __global__ void __launch_bounds__(kRayBlock, 4)
