@@ -97,8 +97,9 @@ constexpr int kTraceUnroll = 2;
 /// at x for every ray). Each warp then traces its own contiguous rays in tiles of kWarpTile:
 /// phase 1, a lane whose ray finished writes its hit distance to shared memory by ray index and
 /// takes the tile's next ray after the round of kTraceUnroll steps (ballot, no atomics); phase 2,
-/// the hits within the radius, compacted in ray order, run the accumulate 32 at a time. The sum order depends only on the
-/// hits, never on the schedule (deterministic). Nearest lookup, grids below 2³¹ voxels.
+/// the hits within the radius, compacted in ray order, run the accumulate 32 at a time. The sum
+/// order depends only on the hits, never on the schedule (deterministic). Nearest lookup, grids
+/// below 2³¹ voxels.
 template <bool kFast, class Cell>
 __global__ void __launch_bounds__(kRayBlock, 4)
     rayPolicyBatchRefillKernel(FieldView esdf, const Cell* __restrict__ cells, PolicyParams p,
