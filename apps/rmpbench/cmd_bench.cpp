@@ -96,7 +96,7 @@ nlohmann::json caseRow(const bench::CaseInfo& info, const CaseRuns& r) {
   j["voxel_m"] = info.voxel_m;
   if (info.kind == "single_query" || info.kind == "batched") {
     j["rays"] = info.rays;
-    if (!info.mode.empty()) j["mode"] = info.mode;
+    if (!info.mode.empty()) j[info.kind == "batched" ? "math" : "mode"] = info.mode;
     if (info.kind == "batched") j["states"] = info.states;
     j["median_s"] = med;
     if (info.device == "cpu") j["cpu_median_s"] = median(r.cpu_seconds);  // shared machines
