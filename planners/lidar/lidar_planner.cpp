@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "lidar/lidar_gpu.h"
 #include "lidar/lidar_planner.h"
 #include "rmpbench/core/param_archive.h"
 #include "rmpbench/core/system.h"
@@ -110,6 +111,7 @@ void registerLidarPlanner(PlannerRegistry& registry) {
   declareLidarSensorParams(t.schema);
   declarePolicyParams(t.schema, "lidar-paper");
   t.make = [](const ParamValues& v) { return std::make_unique<LidarPlanner>(v); };
+  t.make_batch = lidarBatchFactory();  // whole trials on the GPU (lidar_gpu.cpp)
   registry.add(std::move(t));
 }
 

@@ -2,11 +2,16 @@
 #include "rmpbench/cuda/gpu_lidar.h"
 
 #include <algorithm>
+#include <cmath>
+#include <sstream>
 #include <string>
 
 #include "cuda_util.h"
 #include "kernels.h"
 #include "lidar_kernels.h"
+#include "rmpbench/core/error.h"
+#include "rmpbench/sim/reactive.h"
+#include "rmpbench/worlds/world.h"
 
 namespace rmpbench {
 
@@ -143,6 +148,252 @@ RmpSum GpuLidar::evaluatePairs(const Vec3f* dir_W, const float* distance_m, int 
   launchLidarPairsEval(m.pair_dirs.get(), m.pair_dist.get(), n, policy, vel_mps, scale,
                        m.partials.get(), m.s());
   return m.finish(blocks);
+}
+
+// ---- Closed-loop trial batches ----------------------------------------------------------------
+
+namespace {
+
+void collectMoving(const CsgNode& n, std::vector<const CsgNode*>& out) {
+  if (n.isPrimitive()) {
+    if (n.motion) out.push_back(&n);
+    return;
+  }
+  if (n.op == CsgOp::Union)
+    for (const CsgNode& c : n.children) collectMoving(c, out);
+}
+
+/// A world's device data for a batch (LidarTrialWorldDev), owned.
+struct LidarWorldUpload {
+  DeviceBuffer<flat::FlatNode> scan_nodes, scan_prims, judge_nodes, judge_prims, moving;
+  DeviceBuffer<double> offsets;
+  LidarTrialWorldDev dev;
+  bool dynamic = false;
+};
+
+template <class T>
+void upload(DeviceBuffer<T>& d, const std::vector<T>& h) {
+  d.resize(std::max<size_t>(1, h.size()));
+  if (!h.empty())
+    CUDA_CHECK(cudaMemcpy(d.get(), h.data(), h.size() * sizeof(T), cudaMemcpyHostToDevice));
+}
+
+/// Uploads a world: the scan snapshots at `scan_times` (one when static), the judging world and
+/// the moving primitives' offsets at every control time k·dt, k = 0 … max_steps.
+void uploadWorld(const World& world, const std::vector<double>& scan_times, const SimSettings& sim,
+                 LidarWorldUpload* u) {
+  u->dynamic = world.isDynamic();
+  std::vector<flat::FlatNode> nodes, prims;
+  flat::FlatWorld base = flat::flattenWorld(world);
+  checkRaycastable(base);
+  int snapshots = 1;
+  if (u->dynamic) {
+    world.validateMotions();
+    snapshots = std::max<int>(1, static_cast<int>(scan_times.size()));
+    for (int j = 0; j < snapshots; ++j) {
+      // The same snapshot as CpuLidarScanner's at the scan's time.
+      const flat::FlatWorld f =
+          flat::flattenWorld(world.atTime(scan_times.empty() ? 0.0 : scan_times[j]));
+      checkRaycastable(f);
+      RMPB_CHECK(f.nodes.size() == base.nodes.size() && f.prims.size() == base.prims.size());
+      nodes.insert(nodes.end(), f.nodes.begin(), f.nodes.end());
+      prims.insert(prims.end(), f.prims.begin(), f.prims.end());
+    }
+  } else {
+    nodes = base.nodes;
+    prims = base.prims;
+  }
+  upload(u->scan_nodes, nodes);
+  upload(u->scan_prims, prims);
+  u->dev.scan_base = base.view(nullptr, nullptr);
+  u->dev.scan_nodes = base.nodes.empty() ? nullptr : u->scan_nodes.get();
+  u->dev.scan_prims = base.prims.empty() ? nullptr : u->scan_prims.get();
+  u->dev.snapshots = snapshots;
+
+  const flat::FlatWorld judge = flat::flattenWorld(u->dynamic ? world.staticPart() : world);
+  upload(u->judge_nodes, judge.nodes);
+  upload(u->judge_prims, judge.prims);
+  u->dev.judge = judge.view(judge.nodes.empty() ? nullptr : u->judge_nodes.get(),
+                            judge.prims.empty() ? nullptr : u->judge_prims.get());
+  std::vector<const CsgNode*> moving;
+  if (u->dynamic) collectMoving(world.geometry, moving);
+  std::vector<flat::FlatNode> leaves;
+  std::vector<double> offsets;
+  for (const CsgNode* m : moving) leaves.push_back(flat::flatLeaf(*m, false));
+  if (!moving.empty()) {
+    offsets.resize(static_cast<size_t>(sim.max_steps + 1) * moving.size() * 3);
+    for (int k = 0; k <= sim.max_steps; ++k)
+      for (size_t m = 0; m < moving.size(); ++m) {
+        // The times the host's judging uses (loopTime, closed_loop.h).
+        const Eigen::Vector3d o = moving[m]->motion->offset(loopTime(sim, k));
+        for (int a = 0; a < 3; ++a)
+          offsets[(static_cast<size_t>(k) * moving.size() + m) * 3 + a] = o[a];
+      }
+  }
+  upload(u->moving, leaves);
+  upload(u->offsets, offsets);
+  u->dev.moving = leaves.empty() ? nullptr : u->moving.get();
+  u->dev.num_moving = static_cast<int>(leaves.size());
+  u->dev.moving_offsets = offsets.empty() ? nullptr : u->offsets.get();
+}
+
+}  // namespace
+
+std::vector<PlanResult> runLidarTrialsGpu(const std::vector<const World*>& worlds,
+                                          const std::vector<GpuLidarTrialSpec>& specs,
+                                          const LidarModel& model, const PolicyParams& policy,
+                                          const SimSettings& sim, const GpuLidarBatchOptions& opt) {
+  requireGpu("runLidarTrialsGpu");
+  if (worlds.empty()) throw InputError("runLidarTrialsGpu: no worlds");
+  for (const World* w : worlds)
+    if (w == nullptr) throw InputError("runLidarTrialsGpu: null world");
+  for (const GpuLidarTrialSpec& g : specs)
+    if (g.world < 0 || g.world >= static_cast<int>(worlds.size()))
+      throw InputError("runLidarTrialsGpu: spec world index out of range");
+  if (!(sim.dt_s > 0)) throw InputError("dt_s must be > 0");
+  if (sim.max_steps < 1) throw InputError("max_steps must be >= 1");
+  if (opt.check_every_steps < 1) throw InputError("check_every_steps must be >= 1");
+  if (!(opt.collision_sample_m > 0)) throw InputError("collision_sample_m must be > 0");
+  if (!(opt.observation_period_s >= 0)) throw InputError("observation_period_s must be >= 0");
+  validateVehicle(sim);
+  std::vector<PlanResult> results(specs.size());
+  if (specs.empty()) return results;
+
+  // The sensor as LidarScanSource runs it.
+  LidarBatchDev b;
+  b.setup = model.beamSetup(0);
+  b.beams = model.beams();
+  b.blocks_per_trial = lidarBlocks(b.beams);
+  b.policy = policy;
+  b.scale = policy.normalize_by_rays ? 1.f / static_cast<float>(b.beams) : 1.f;
+  b.period_s = opt.observation_period_s > 0 ? opt.observation_period_s : model.periodSeconds();
+  b.latency_s = model.params().latency_s;
+  b.slots = static_cast<int>(std::ceil(b.latency_s / b.period_s)) + 2;
+  if (b.slots > kLidarMaxSlots)
+    throw InputError("latency_s: GPU LiDAR batches hold at most " +
+                     std::to_string(kLidarMaxSlots - 2) + " scan periods of latency (got " +
+                     std::to_string(b.latency_s) + " s at " + std::to_string(b.period_s) +
+                     " s per scan; run on CPU threads)");
+  b.sim = sim;
+  b.collision_sample_m = opt.collision_sample_m;
+
+  // The scan schedule is the same for every trial (the clock depends on the step only).
+  std::vector<double> scan_times;
+  {
+    ObservationClock clock;
+    clock.period_s = b.period_s;
+    for (int k = 0; k < sim.max_steps; ++k)
+      if (clock.due(loopTime(sim, k))) scan_times.push_back(loopTime(sim, k));
+  }
+
+  GpuStream stream;
+  const cudaStream_t s = asStream(stream.handle());
+  std::vector<LidarWorldUpload> up(worlds.size());
+  std::vector<LidarTrialWorldDev> wdev(worlds.size());
+  for (size_t w = 0; w < worlds.size(); ++w) {
+    uploadWorld(*worlds[w], scan_times, sim, &up[w]);
+    wdev[w] = up[w].dev;
+  }
+  DeviceBuffer<LidarTrialWorldDev> d_worlds(wdev.size());
+  CUDA_CHECK(cudaMemcpy(d_worlds.get(), wdev.data(), wdev.size() * sizeof(LidarTrialWorldDev),
+                        cudaMemcpyHostToDevice));
+  DeviceBuffer<double> d_dirs(model.directions().size());
+  CUDA_CHECK(cudaMemcpy(d_dirs.get(), model.directions().data(),
+                        model.directions().size() * sizeof(double), cudaMemcpyHostToDevice));
+  b.dirs = d_dirs.get();
+
+  // Sub-batches that fit: ranges (slots + 1 scans), partial sums and the path of each trial.
+  const int stride = sim.max_steps + 1;
+  const size_t per_trial = static_cast<size_t>(b.slots + 1) * b.beams * sizeof(float) +
+                           static_cast<size_t>(b.blocks_per_trial) * kSumWidth * sizeof(double) +
+                           static_cast<size_t>(stride) * 3 * sizeof(double) +
+                           sizeof(LidarTrialStateDev) + sizeof(LidarTrialSpecDev);
+  size_t free_b = 0, total_b = 0;
+  CUDA_CHECK(cudaMemGetInfo(&free_b, &total_b));
+  const size_t fit = static_cast<size_t>(free_b * 0.7) / per_trial;
+  if (fit < 1) {
+    std::ostringstream ss;
+    ss << "runLidarTrialsGpu: one trial needs " << (per_trial >> 20) << " MiB, " << (free_b >> 20)
+       << " MiB free on the device";
+    throw ResourceError(ss.str());
+  }
+  const int n_all = static_cast<int>(specs.size());
+  const int chunk = static_cast<int>(std::min<size_t>({fit, 65535, specs.size()}));
+
+  DeviceBuffer<LidarTrialSpecDev> d_specs(chunk);
+  DeviceBuffer<LidarTrialStateDev> d_states(chunk);
+  DeviceBuffer<float> d_ranges(static_cast<size_t>(chunk) * (b.slots + 1) * b.beams);
+  DeviceBuffer<double> d_partials(static_cast<size_t>(chunk) * b.blocks_per_trial * kSumWidth);
+  DeviceBuffer<double> d_paths(static_cast<size_t>(chunk) * stride * 3);
+  PinnedBuffer<unsigned> done(1, true);
+  std::vector<LidarTrialSpecDev> sdev(chunk);
+  std::vector<LidarTrialStateDev> states(chunk);
+  std::vector<double> path_host(static_cast<size_t>(chunk) * stride * 3);
+
+  for (int c0 = 0; c0 < n_all; c0 += chunk) {
+    const int n = std::min(chunk, n_all - c0);
+    for (int t = 0; t < n; ++t) {
+      const GpuLidarTrialSpec& g = specs[c0 + t];
+      sdev[t].world = g.world;
+      sdev[t].seed = g.seed;
+      for (int a = 0; a < 3; ++a) {
+        sdev[t].start_m[a] = g.start_m[a];
+        sdev[t].goal_m[a] = g.goal_m[a];
+      }
+    }
+    CUDA_CHECK(cudaMemcpyAsync(d_specs.get(), sdev.data(), n * sizeof(LidarTrialSpecDev),
+                               cudaMemcpyHostToDevice, s));
+    *done.get() = 0;
+    CudaEvent e0, e1;
+    e0.record(s);
+    launchLidarTrialInit(b, d_specs.get(), n, d_states.get(), d_paths.get(), stride, s);
+    int steps = 0, launches = 1;
+    while (steps < sim.max_steps) {
+      const int k = std::min(opt.check_every_steps, sim.max_steps - steps);
+      for (int i = 0; i < k; ++i)
+        launchLidarTrialStep(b, d_specs.get(), d_worlds.get(), d_states.get(), d_ranges.get(),
+                             d_partials.get(), d_paths.get(), stride, n, done.devicePtr(), s);
+      steps += k;
+      launches += 3 * k;
+      CUDA_CHECK(cudaStreamSynchronize(s));
+      if (static_cast<int>(*done.get()) >= n) break;
+    }
+    e1.record(s);
+    e1.synchronize();
+    const double batch_s = e1.elapsedMsSince(e0) * 1e-3;
+    CUDA_CHECK(cudaMemcpy(states.data(), d_states.get(), n * sizeof(LidarTrialStateDev),
+                          cudaMemcpyDeviceToHost));
+    CUDA_CHECK(cudaMemcpy(path_host.data(), d_paths.get(),
+                          static_cast<size_t>(n) * stride * 3 * sizeof(double),
+                          cudaMemcpyDeviceToHost));
+    for (int t = 0; t < n; ++t) {
+      PlanResult& r = results[c0 + t];
+      const LidarTrialStateDev& st = states[t];
+      const int wi = specs[c0 + t].world;
+      r.outcome = loopOutcome(st.loop.status);
+      r.steps = st.loop.step;
+      r.path_m.resize(st.path_len);
+      const double* p = path_host.data() + static_cast<size_t>(t) * stride * 3;
+      for (int i = 0; i < st.path_len; ++i)
+        r.path_m[i] = Eigen::Vector3d(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+      const double policy_s = st.policy_ns * 1e-9, integrate_s = st.integrate_ns * 1e-9;
+      r.planning_time_s = policy_s + integrate_s;
+      r.stats["timers"] = {{"policy", policy_s},
+                           {"integrate", integrate_s},
+                           {"collision", st.collision_ns * 1e-9},
+                           {"scan", st.scan_ns * 1e-9}};
+      r.stats["beams"] = b.beams;
+      r.stats["scans"] = st.scans;
+      r.stats["scans_seen"] = st.delivered;
+      r.stats["device"] = "gpu";
+      r.stats["batch_time_s"] = batch_s;
+      r.stats["batch_trials"] = n;
+      r.stats["gpu_launches"] = launches;
+      r.stats["needs_host_check"] = up[wi].dynamic || wdev[wi].judge.union_only == 0;
+      if (st.loop.status == kLoopNonFinite) r.stats["error"] = "non-finite state";
+    }
+  }
+  return results;
 }
 
 }  // namespace rmpbench

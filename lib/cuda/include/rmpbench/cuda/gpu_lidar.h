@@ -10,6 +10,8 @@
 #include "rmpbench/lidar/sensor.h"
 #include "rmpbench/policy/rmp_math.h"
 #include "rmpbench/sim/lidar_source.h"
+#include "rmpbench/sim/sim_settings.h"
+#include "rmpbench/sim/trial.h"
 
 namespace rmpbench {
 
@@ -51,5 +53,43 @@ class GpuLidar final : public LidarScanner {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// One closed-loop trial of a LiDAR batch (runLidarTrialsGpu).
+struct GpuLidarTrialSpec {
+  Eigen::Vector3d start_m{1, 1, 1};
+  Eigen::Vector3d goal_m{9, 9, 9};
+  int world = 0;      ///< index into the batch's worlds
+  uint64_t seed = 0;  ///< the trial's noise stream (PlanningContext::seed, as CpuLidarScanner)
+};
+
+/// Options of a LiDAR trial batch.
+struct GpuLidarBatchOptions {
+  int check_every_steps = 64;  ///< control steps between host completion checks
+  /// Time between scans (s); 0 = the sensor's 1/rate_hz (LidarPlannerOptions).
+  double observation_period_s = 0;
+  /// Sampling step (m) of the segment test of CSG worlds with intersection or difference.
+  double collision_sample_m = 0.005;
+};
+
+/// Whole closed-loop trials of the LiDAR planner on the device (docs/method.md §7.5), the same
+/// source lines as the CPU planner (LidarScanSource + ObstacleReactivePolicy + simulateReactive):
+/// per control step, for every running trial, the scan (when the sensor clock says so, from the
+/// analytic world at the scan's time: one flattened snapshot per scan of the shared schedule for a
+/// world with moving primitives, uploaded before the loop), the beam policy of the held scan
+/// (latency honoured), the attractor and combination, the vehicle step (closed_loop.h) and the
+/// judging of the step's segment (static part exact, each moving primitive moving linearly over
+/// the step). No allocation or transfer in the step loop; the host polls a mapped counter every
+/// check_every_steps steps. Results in spec order: outcome, path_m, steps, planning_time_s (the
+/// trial's policy and integration sections in %globaltimer nanoseconds summed over the blocks
+/// that ran them; scans excluded, as on the CPU), stats: timers {policy, integrate, collision,
+/// scan}, beams, scans, scans_seen, device, batch_time_s, batch_trials, gpu_launches,
+/// needs_host_check (a dynamic or non-union world: the runner's re-judging decides). Trials are
+/// run in sub-batches that fit the device's memory. ResourceError without a GPU; InputError for
+/// a world the ray cast cannot take or a latency of more than kLidarMaxSlots − 2 scan periods.
+std::vector<PlanResult> runLidarTrialsGpu(const std::vector<const World*>& worlds,
+                                          const std::vector<GpuLidarTrialSpec>& specs,
+                                          const LidarModel& model, const PolicyParams& policy,
+                                          const SimSettings& sim,
+                                          const GpuLidarBatchOptions& options = {});
 
 }  // namespace rmpbench
