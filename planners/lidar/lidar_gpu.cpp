@@ -1,5 +1,5 @@
 // lidar on the GPU: the contexts' worlds are uploaded once per batch and every trial runs on the
-// device (docs/method.md §7.5). The runner judges every path afterwards, as for rmp-ray.
+// device (docs/method.md §7.4). The runner judges every path afterwards, as for rmp-ray.
 #include "lidar/lidar_gpu.h"
 
 #include <map>

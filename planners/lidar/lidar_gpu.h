@@ -1,6 +1,6 @@
 #pragma once
 /// The LiDAR planner's batch capability: whole closed-loop trials on the GPU (lib/cuda
-/// runLidarTrialsGpu, docs/method.md §7.5), one batch over however many worlds the contexts span.
+/// runLidarTrialsGpu, docs/method.md §7.4), one batch over however many worlds the contexts span.
 /// Built only with CUDA.
 #include <functional>
 #include <memory>

@@ -10,15 +10,26 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <memory>
+#include <string>
+#include <vector>
 
+#include "rmpbench/core/error.h"
+#include "rmpbench/core/json_check.h"
 #include "rmpbench/cuda/gpu.h"
 #include "rmpbench/cuda/gpu_lidar.h"
+#include "rmpbench/map/voxel_map.h"
+#include "rmpbench/planners/planner.h"
 #include "rmpbench/policy/presets.h"
+#include "rmpbench/sim/collision.h"
+#include "rmpbench/sim/metrics.h"
 #include "rmpbench/worlds/generator.h"
 #include "rmpbench/worlds/scenarios.h"
 
 #include "../require_gpu.h"
+#include "lidar_agree.h"
 
 using namespace rmpbench;
 
@@ -122,4 +133,139 @@ TEST(GpuLidar, BeamPolicyEqualsCpuAccumulator) {
   EXPECT_LT(relErr(gpu.evaluateRanges(r.data(), x, v, pol, vel), cpu), 1e-4);
   std::copy(r.begin(), r.end(), gpu.rangeStaging());
   EXPECT_LT(relErr(gpu.evaluateRanges(gpu.rangeStaging(), x, v, pol, vel), cpu), 1e-4);
+}
+
+// ---- Closed-loop trial batches (docs/method.md §7.4, runLidarTrialsGpu via lidar's make_batch).
+// Agreement with the CPU planner and its tolerance: lidar_agree.h.
+
+namespace {
+
+struct LoopCase {
+  std::string label;
+  const World* world = nullptr;
+  uint64_t seed = 0;
+};
+
+ParamValues lidarValues(const nlohmann::json& j) {
+  return PlannerRegistry::instance().get("lidar").schema.parse(JsonIn(j, "lidar"));
+}
+
+/// Runs every case on the CPU planner and as one GPU batch (the runner's path: make_batch), checks
+/// the host re-judging of the GPU paths and counts the trials that do not agree.
+void expectBatchEqualsCpu(const ParamValues& v, const SimSettings& sim,
+                          const std::vector<LoopCase>& cases) {
+  const PlannerType& type = PlannerRegistry::instance().get("lidar");
+  ASSERT_TRUE(static_cast<bool>(type.make_batch));
+  std::unique_ptr<BatchPlanner> batch = type.make_batch(v, Device::Gpu);
+  ASSERT_NE(batch, nullptr);
+  EXPECT_EQ(type.make_batch(v, Device::Cpu), nullptr);
+  MapOptions mo;
+  mo.voxel_size_m = 1.0;
+  mo.build_tsdf = false;
+  mo.threads = 1;
+  std::vector<std::unique_ptr<VoxelMap>> maps;
+  std::vector<std::unique_ptr<AnalyticChecker>> checkers;
+  std::vector<PlanningContext> ctxs;
+  for (const LoopCase& c : cases) {
+    maps.push_back(std::make_unique<VoxelMap>(buildMap(c.world->atTime(0.0), mo)));
+    checkers.push_back(std::make_unique<AnalyticChecker>(*c.world));
+    ctxs.push_back(makePlanningContext(*c.world, *maps.back(), *checkers.back(), sim, c.seed));
+  }
+  std::vector<const PlanningContext*> ptrs;
+  for (const auto& c : ctxs) ptrs.push_back(&c);
+  const std::vector<PlanResult> gpu = batch->planBatch(ptrs);
+  ASSERT_EQ(gpu.size(), cases.size());
+  std::vector<PlanResult> cpu;
+  std::vector<std::string> labels;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    cpu.push_back(type.make(v)->plan(ctxs[i]));
+    labels.push_back(cases[i].label);
+    const PlanResult& g = gpu[i];
+    ASSERT_FALSE(g.path_m.empty());
+    EXPECT_EQ(g.path_m.front(), ctxs[i].start_m);
+    EXPECT_EQ(g.stats["device"], "gpu");
+    EXPECT_EQ(g.stats["beams"], cpu.back().stats["beams"]);
+    // The runner's re-judging (judgeTrial) of a device success: no collision over time.
+    if (g.outcome == Outcome::Success) {
+      EXPECT_EQ(firstCollidingSegment(*checkers[i], g.path_m, sim.robot_radius_m, sim.dt_s), -1)
+          << cases[i].label;
+    }
+  }
+  test::expectTrialsAgree(labels, cpu, gpu, "gpu");
+}
+
+SimSettings lidarSim(int max_steps) {
+  SimSettings sim;  // experiments/lidar.json
+  sim.dt_s = 0.01;
+  sim.max_steps = max_steps;
+  sim.stuck_window_steps = 500;
+  return sim;
+}
+
+}  // namespace
+
+TEST(GpuLidarTrials, StaticScenariosEqualTheCpuPlanner) {
+  REQUIRE_GPU();
+  const Scenario garage = builtinScenario("garage"), office = builtinScenario("office");
+  std::vector<LoopCase> cases;
+  for (const Scenario* sc : {&garage, &office})
+    for (uint64_t seed = 0; seed < 4; ++seed)
+      cases.push_back({sc->name + " seed " + std::to_string(seed), &sc->world, seed});
+  // lidar-paper-os1-noisy of experiments/lidar.json: every seed its own noise.
+  expectBatchEqualsCpu(
+      lidarValues({{"sensor", "os1-64"}, {"range_sigma_m", 0.03}, {"dropout", 0.1}}),
+      lidarSim(6000), cases);
+}
+
+TEST(GpuLidarTrials, MovingObstaclesEqualTheCpuPlanner) {
+  REQUIRE_GPU();
+  const Scenario crossing = builtinScenario("crossing");
+  ASSERT_TRUE(crossing.world.isDynamic());
+  std::vector<LoopCase> cases;
+  for (uint64_t seed = 0; seed < 4; ++seed)
+    cases.push_back({"crossing seed " + std::to_string(seed), &crossing.world, seed});
+  expectBatchEqualsCpu(lidarValues({{"sensor", "os1-64"}, {"range_sigma_m", 0.02}}), lidarSim(6000),
+                       cases);
+}
+
+TEST(GpuLidarTrials, HoldAgainstAMovingObstacleEqualsTheCpuPlanner) {
+  REQUIRE_GPU();
+  const Scenario sc = builtinScenario("moving-obstacle");
+  SimSettings sim = lidarSim(static_cast<int>(sc.hold_s / 0.01));
+  sim.goal_tolerance_m = -1;  // hold: as `rmpbench lidar` runs it (no goal or stuck test)
+  sim.stuck_window_steps = sim.max_steps + 1;
+  std::vector<LoopCase> cases{{"moving-obstacle", &sc.world, 0}};
+  expectBatchEqualsCpu(lidarValues({{"sensor", "os1-64"}}), sim, cases);
+}
+
+TEST(GpuLidarTrials, MultirotorLatencySweepAndMountEqualTheCpuPlanner) {
+  REQUIRE_GPU();
+  const Scenario garage = builtinScenario("garage"), crossing = builtinScenario("crossing");
+  SimSettings sim = lidarSim(6000);
+  sim.vehicle = Vehicle::Multirotor;
+  std::vector<LoopCase> cases;
+  for (uint64_t seed = 0; seed < 2; ++seed) {
+    cases.push_back({"garage multirotor " + std::to_string(seed), &garage.world, seed});
+    cases.push_back({"crossing multirotor " + std::to_string(seed), &crossing.world, seed});
+  }
+  // Latency of 2.4 scan periods (5 pending slots), each column at its own time, sensor 0.1 m up.
+  expectBatchEqualsCpu(
+      lidarValues(
+          {{"sensor", "generic"}, {"latency_s", 0.24}, {"sweep_motion", true}, {"mount_z_m", 0.1}}),
+      sim, cases);
+}
+
+TEST(GpuLidarTrials, LatencyBeyondTheDeviceSlotsIsAnInputError) {
+  REQUIRE_GPU();
+  const Scenario sc = builtinScenario("garage");
+  const ParamValues v = lidarValues({{"sensor", "os1-64"}, {"latency_s", 5.0}});
+  std::unique_ptr<BatchPlanner> batch =
+      PlannerRegistry::instance().get("lidar").make_batch(v, Device::Gpu);
+  MapOptions mo;
+  mo.voxel_size_m = 1.0;
+  mo.build_tsdf = false;
+  const VoxelMap map = buildMap(sc.world, mo);
+  const AnalyticChecker checker(sc.world);
+  const PlanningContext ctx = makePlanningContext(sc.world, map, checker, lidarSim(100), 0);
+  EXPECT_THROW(batch->planBatch({&ctx}), InputError);
 }

@@ -10,6 +10,7 @@
 #include "kernels.h"
 #include "lidar_kernels.h"
 #include "rmpbench/core/error.h"
+#include "rmpbench/sim/lidar_trial.h"
 #include "rmpbench/sim/reactive.h"
 #include "rmpbench/worlds/world.h"
 
@@ -154,21 +155,12 @@ RmpSum GpuLidar::evaluatePairs(const Vec3f* dir_W, const float* distance_m, int 
 
 namespace {
 
-void collectMoving(const CsgNode& n, std::vector<const CsgNode*>& out) {
-  if (n.isPrimitive()) {
-    if (n.motion) out.push_back(&n);
-    return;
-  }
-  if (n.op == CsgOp::Union)
-    for (const CsgNode& c : n.children) collectMoving(c, out);
-}
-
-/// A world's device data for a batch (LidarTrialWorldDev), owned.
+/// A world's device copy for a batch (LidarTrialWorldDev), owned.
 struct LidarWorldUpload {
+  LidarWorldData host;
   DeviceBuffer<flat::FlatNode> scan_nodes, scan_prims, judge_nodes, judge_prims, moving;
   DeviceBuffer<double> offsets;
   LidarTrialWorldDev dev;
-  bool dynamic = false;
 };
 
 template <class T>
@@ -178,63 +170,19 @@ void upload(DeviceBuffer<T>& d, const std::vector<T>& h) {
     CUDA_CHECK(cudaMemcpy(d.get(), h.data(), h.size() * sizeof(T), cudaMemcpyHostToDevice));
 }
 
-/// Uploads a world: the scan snapshots at `scan_times` (one when static), the judging world and
-/// the moving primitives' offsets at every control time k·dt, k = 0 … max_steps.
 void uploadWorld(const World& world, const std::vector<double>& scan_times, const SimSettings& sim,
                  LidarWorldUpload* u) {
-  u->dynamic = world.isDynamic();
-  std::vector<flat::FlatNode> nodes, prims;
-  flat::FlatWorld base = flat::flattenWorld(world);
-  checkRaycastable(base);
-  int snapshots = 1;
-  if (u->dynamic) {
-    world.validateMotions();
-    snapshots = std::max<int>(1, static_cast<int>(scan_times.size()));
-    for (int j = 0; j < snapshots; ++j) {
-      // The same snapshot as CpuLidarScanner's at the scan's time.
-      const flat::FlatWorld f =
-          flat::flattenWorld(world.atTime(scan_times.empty() ? 0.0 : scan_times[j]));
-      checkRaycastable(f);
-      RMPB_CHECK(f.nodes.size() == base.nodes.size() && f.prims.size() == base.prims.size());
-      nodes.insert(nodes.end(), f.nodes.begin(), f.nodes.end());
-      prims.insert(prims.end(), f.prims.begin(), f.prims.end());
-    }
-  } else {
-    nodes = base.nodes;
-    prims = base.prims;
-  }
-  upload(u->scan_nodes, nodes);
-  upload(u->scan_prims, prims);
-  u->dev.scan_base = base.view(nullptr, nullptr);
-  u->dev.scan_nodes = base.nodes.empty() ? nullptr : u->scan_nodes.get();
-  u->dev.scan_prims = base.prims.empty() ? nullptr : u->scan_prims.get();
-  u->dev.snapshots = snapshots;
-
-  const flat::FlatWorld judge = flat::flattenWorld(u->dynamic ? world.staticPart() : world);
-  upload(u->judge_nodes, judge.nodes);
-  upload(u->judge_prims, judge.prims);
-  u->dev.judge = judge.view(judge.nodes.empty() ? nullptr : u->judge_nodes.get(),
-                            judge.prims.empty() ? nullptr : u->judge_prims.get());
-  std::vector<const CsgNode*> moving;
-  if (u->dynamic) collectMoving(world.geometry, moving);
-  std::vector<flat::FlatNode> leaves;
-  std::vector<double> offsets;
-  for (const CsgNode* m : moving) leaves.push_back(flat::flatLeaf(*m, false));
-  if (!moving.empty()) {
-    offsets.resize(static_cast<size_t>(sim.max_steps + 1) * moving.size() * 3);
-    for (int k = 0; k <= sim.max_steps; ++k)
-      for (size_t m = 0; m < moving.size(); ++m) {
-        // The times the host's judging uses (loopTime, closed_loop.h).
-        const Eigen::Vector3d o = moving[m]->motion->offset(loopTime(sim, k));
-        for (int a = 0; a < 3; ++a)
-          offsets[(static_cast<size_t>(k) * moving.size() + m) * 3 + a] = o[a];
-      }
-  }
-  upload(u->moving, leaves);
-  upload(u->offsets, offsets);
-  u->dev.moving = leaves.empty() ? nullptr : u->moving.get();
-  u->dev.num_moving = static_cast<int>(leaves.size());
-  u->dev.moving_offsets = offsets.empty() ? nullptr : u->offsets.get();
+  u->host = lidarWorldData(world, scan_times, sim);
+  const LidarWorldData& h = u->host;
+  upload(u->scan_nodes, h.scan_nodes);
+  upload(u->scan_prims, h.scan_prims);
+  upload(u->judge_nodes, h.judge.nodes);
+  upload(u->judge_prims, h.judge.prims);
+  upload(u->moving, h.moving);
+  upload(u->offsets, h.offsets);
+  u->dev.scan = h.scanView(u->scan_nodes.get(), u->scan_prims.get());
+  u->dev.judge =
+      h.judgeView(u->judge_nodes.get(), u->judge_prims.get(), u->moving.get(), u->offsets.get());
 }
 
 }  // namespace
@@ -259,32 +207,10 @@ std::vector<PlanResult> runLidarTrialsGpu(const std::vector<const World*>& world
   std::vector<PlanResult> results(specs.size());
   if (specs.empty()) return results;
 
-  // The sensor as LidarScanSource runs it.
-  LidarBatchDev b;
-  b.setup = model.beamSetup(0);
-  b.beams = model.beams();
-  b.blocks_per_trial = lidarBlocks(b.beams);
-  b.policy = policy;
-  b.scale = policy.normalize_by_rays ? 1.f / static_cast<float>(b.beams) : 1.f;
-  b.period_s = opt.observation_period_s > 0 ? opt.observation_period_s : model.periodSeconds();
-  b.latency_s = model.params().latency_s;
-  b.slots = static_cast<int>(std::ceil(b.latency_s / b.period_s)) + 2;
-  if (b.slots > kLidarMaxSlots)
-    throw InputError("latency_s: GPU LiDAR batches hold at most " +
-                     std::to_string(kLidarMaxSlots - 2) + " scan periods of latency (got " +
-                     std::to_string(b.latency_s) + " s at " + std::to_string(b.period_s) +
-                     " s per scan; run on CPU threads)");
-  b.sim = sim;
+  LidarTrialConfig b = lidarTrialConfig(model, policy, sim, opt.observation_period_s);
   b.collision_sample_m = opt.collision_sample_m;
-
-  // The scan schedule is the same for every trial (the clock depends on the step only).
-  std::vector<double> scan_times;
-  {
-    ObservationClock clock;
-    clock.period_s = b.period_s;
-    for (int k = 0; k < sim.max_steps; ++k)
-      if (clock.due(loopTime(sim, k))) scan_times.push_back(loopTime(sim, k));
-  }
+  const std::vector<double> scan_times = lidarScanTimes(b);
+  const int blocks_per_trial = lidarBlocks(b.beams);
 
   GpuStream stream;
   const cudaStream_t s = asStream(stream.handle());
@@ -305,12 +231,12 @@ std::vector<PlanResult> runLidarTrialsGpu(const std::vector<const World*>& world
   // Sub-batches that fit: ranges (slots + 1 scans), partial sums and the path of each trial.
   const int stride = sim.max_steps + 1;
   const size_t per_trial = static_cast<size_t>(b.slots + 1) * b.beams * sizeof(float) +
-                           static_cast<size_t>(b.blocks_per_trial) * kSumWidth * sizeof(double) +
+                           static_cast<size_t>(blocks_per_trial) * kSumWidth * sizeof(double) +
                            static_cast<size_t>(stride) * 3 * sizeof(double) +
-                           sizeof(LidarTrialStateDev) + sizeof(LidarTrialSpecDev);
+                           sizeof(LidarTrialState) + sizeof(LidarTrialSpecDev);
   size_t free_b = 0, total_b = 0;
   CUDA_CHECK(cudaMemGetInfo(&free_b, &total_b));
-  const size_t fit = static_cast<size_t>(free_b * 0.7) / per_trial;
+  const size_t fit = static_cast<size_t>(static_cast<double>(free_b) * 0.7) / per_trial;
   if (fit < 1) {
     std::ostringstream ss;
     ss << "runLidarTrialsGpu: one trial needs " << (per_trial >> 20) << " MiB, " << (free_b >> 20)
@@ -321,13 +247,13 @@ std::vector<PlanResult> runLidarTrialsGpu(const std::vector<const World*>& world
   const int chunk = static_cast<int>(std::min<size_t>({fit, 65535, specs.size()}));
 
   DeviceBuffer<LidarTrialSpecDev> d_specs(chunk);
-  DeviceBuffer<LidarTrialStateDev> d_states(chunk);
+  DeviceBuffer<LidarTrialState> d_states(chunk);
   DeviceBuffer<float> d_ranges(static_cast<size_t>(chunk) * (b.slots + 1) * b.beams);
-  DeviceBuffer<double> d_partials(static_cast<size_t>(chunk) * b.blocks_per_trial * kSumWidth);
+  DeviceBuffer<double> d_partials(static_cast<size_t>(chunk) * blocks_per_trial * kSumWidth);
   DeviceBuffer<double> d_paths(static_cast<size_t>(chunk) * stride * 3);
   PinnedBuffer<unsigned> done(1, true);
   std::vector<LidarTrialSpecDev> sdev(chunk);
-  std::vector<LidarTrialStateDev> states(chunk);
+  std::vector<LidarTrialState> states(chunk);
   std::vector<double> path_host(static_cast<size_t>(chunk) * stride * 3);
 
   for (int c0 = 0; c0 < n_all; c0 += chunk) {
@@ -348,6 +274,7 @@ std::vector<PlanResult> runLidarTrialsGpu(const std::vector<const World*>& world
     e0.record(s);
     launchLidarTrialInit(b, d_specs.get(), n, d_states.get(), d_paths.get(), stride, s);
     int steps = 0, launches = 1;
+    // The step loop: launches only (no allocation, no copy); a mapped counter is polled.
     while (steps < sim.max_steps) {
       const int k = std::min(opt.check_every_steps, sim.max_steps - steps);
       for (int i = 0; i < k; ++i)
@@ -361,21 +288,23 @@ std::vector<PlanResult> runLidarTrialsGpu(const std::vector<const World*>& world
     e1.record(s);
     e1.synchronize();
     const double batch_s = e1.elapsedMsSince(e0) * 1e-3;
-    CUDA_CHECK(cudaMemcpy(states.data(), d_states.get(), n * sizeof(LidarTrialStateDev),
+    CUDA_CHECK(cudaMemcpy(states.data(), d_states.get(), n * sizeof(LidarTrialState),
                           cudaMemcpyDeviceToHost));
     CUDA_CHECK(cudaMemcpy(path_host.data(), d_paths.get(),
                           static_cast<size_t>(n) * stride * 3 * sizeof(double),
                           cudaMemcpyDeviceToHost));
     for (int t = 0; t < n; ++t) {
       PlanResult& r = results[c0 + t];
-      const LidarTrialStateDev& st = states[t];
-      const int wi = specs[c0 + t].world;
+      const LidarTrialState& st = states[t];
+      const LidarWorldData& wd = up[specs[c0 + t].world].host;
       r.outcome = loopOutcome(st.loop.status);
       r.steps = st.loop.step;
       r.path_m.resize(st.path_len);
       const double* p = path_host.data() + static_cast<size_t>(t) * stride * 3;
       for (int i = 0; i < st.path_len; ++i)
         r.path_m[i] = Eigen::Vector3d(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+      // The trial's own device time of its policy and integration (scans excluded, as on the
+      // CPU); the batch's wall time is another figure.
       const double policy_s = st.policy_ns * 1e-9, integrate_s = st.integrate_ns * 1e-9;
       r.planning_time_s = policy_s + integrate_s;
       r.stats["timers"] = {{"policy", policy_s},
@@ -389,7 +318,7 @@ std::vector<PlanResult> runLidarTrialsGpu(const std::vector<const World*>& world
       r.stats["batch_time_s"] = batch_s;
       r.stats["batch_trials"] = n;
       r.stats["gpu_launches"] = launches;
-      r.stats["needs_host_check"] = up[wi].dynamic || wdev[wi].judge.union_only == 0;
+      r.stats["needs_host_check"] = wd.dynamic || !wd.judge.union_only;
       if (st.loop.status == kLoopNonFinite) r.stats["error"] = "non-finite state";
     }
   }

@@ -7,8 +7,7 @@
 #include "rmpbench/lidar/beam.h"
 #include "rmpbench/policy/observation.h"
 #include "rmpbench/policy/rmp_math.h"
-#include "rmpbench/sim/closed_loop.h"
-#include "rmpbench/sim/sim_settings.h"
+#include "rmpbench/sim/lidar_trial.h"
 
 namespace rmpbench::cuda_detail {
 
@@ -40,24 +39,13 @@ void launchLidarRangesEval(const lidar::BeamSetup& s, const double* dirs, const 
 /// out[kSumWidth] = the sum of `blocks` partial sums (one block, fixed order).
 void launchLidarFinalSum(const double* partials, int blocks, double* out, cudaStream_t stream);
 
-// ---- Closed-loop LiDAR trial batches (gpu_lidar.cpp runLidarTrialsGpu, docs/method.md §7.5) ----
+// ---- Closed-loop LiDAR trial batches (gpu_lidar.cpp runLidarTrialsGpu, docs/method.md §7.4) ----
+// The per-trial arithmetic is rmpbench/sim/lidar_trial.h's (RMPB_HD, also run by host tests).
 
-/// Pending scans a trial may hold (the CPU source's ceil(latency / period) + 2 slots).
-constexpr int kLidarMaxSlots = 16;
-
-/// A world of a LiDAR batch, on the device: what the scans see (one flattened snapshot per scan
-/// of the batch's shared scan schedule when the world moves, else one) and what the steps are
-/// judged against (the static part, plus the moving leaves at their written centres with their
-/// offsets at every control time k·dt).
+/// A world of a LiDAR batch on the device.
 struct LidarTrialWorldDev {
-  flat::FlatWorldView scan_base;               ///< bounds, flags and counts of every snapshot
-  const flat::FlatNode* scan_nodes = nullptr;  ///< [snapshots][scan_base.num_nodes]
-  const flat::FlatNode* scan_prims = nullptr;  ///< [snapshots][scan_base.num_prims]
-  int snapshots = 1;                           ///< 1: static world (snapshot 0 for every scan)
-  flat::FlatWorldView judge;                   ///< walls + static obstacles
-  const flat::FlatNode* moving = nullptr;      ///< moving leaves at their written centres
-  int num_moving = 0;
-  const double* moving_offsets = nullptr;  ///< [(max_steps + 1)][num_moving][3] at t = k·dt
+  LidarScanWorld scan;
+  LidarJudgeWorld judge;
 };
 
 /// One trial of a LiDAR batch.
@@ -67,54 +55,19 @@ struct LidarTrialSpecDev {
   double start_m[3] = {0, 0, 0}, goal_m[3] = {0, 0, 0};
 };
 
-/// What every trial of a batch shares.
-struct LidarBatchDev {
-  lidar::BeamSetup setup;  ///< seed replaced per trial
-  const double* dirs = nullptr;
-  int beams = 0;
-  int blocks_per_trial = 1;  ///< lidarBlocks(beams)
-  PolicyParams policy;
-  float scale = 1.f;
-  double period_s = 0;   ///< sensor clock (ObservationClock)
-  double latency_s = 0;  ///< a scan is seen at the first step at or after its time + latency
-  int slots = 2;         ///< pending entries (buffers: slots + 1 per trial)
-  SimSettings sim;
-  double collision_sample_m = 0.005;
-};
-
-/// One trial's state: the closed loop and the CPU LidarScanSource's bookkeeping (pending scans,
-/// the held scan, the velocity estimate for sweep motion), with the ranges of each pending or held
-/// scan in one of slots + 1 range buffers of the trial.
-struct LidarTrialStateDev {
-  LoopState loop;
-  ObservationClock clock;
-  int p_used[kLidarMaxSlots];
-  double p_t[kLidarMaxSlots];
-  int p_buf[kLidarMaxSlots];
-  double buf_x[kLidarMaxSlots + 1][3], buf_v[kLidarMaxSlots + 1][3];
-  int held_buf;    ///< buffer of the held scan (−1: none yet)
-  int scan_buf;    ///< buffer the scan of this step goes to (−1: no scan this step)
-  int scan_index;  ///< its number in the trial's (and the batch's) scan schedule
-  int scans, delivered;
-  int have_prev;
-  double prev_t, prev_x[3];
-  int path_len;
-  int approx_collision;
-  /// %globaltimer nanoseconds of this trial's sections, summed over the blocks that ran them.
-  unsigned long long scan_ns, policy_ns, integrate_ns, collision_ns;
-};
-
 /// States at rest at their starts (path[0] = start) and the sensor bookkeeping of step 0.
-void launchLidarTrialInit(const LidarBatchDev& b, const LidarTrialSpecDev* specs, int n,
-                          LidarTrialStateDev* states, double* paths, int path_stride,
+void launchLidarTrialInit(const LidarTrialConfig& b, const LidarTrialSpecDev* specs, int n,
+                          LidarTrialState* states, double* paths, int path_stride,
                           cudaStream_t stream);
 /// One control step of every running trial: the scan of the trials whose sensor is due, the beam
 /// policy of each held scan (partial sums per block), then per trial the combination with the
 /// attractor, the vehicle step, the judging and the next step's sensor bookkeeping. Three
 /// launches, no host work; *done counts the trials that finish.
-void launchLidarTrialStep(const LidarBatchDev& b, const LidarTrialSpecDev* specs,
-                          const LidarTrialWorldDev* worlds, LidarTrialStateDev* states,
-                          float* ranges, double* partials, double* paths, int path_stride, int n,
-                          unsigned* done, cudaStream_t stream);
+/// `blocks_per_trial` = lidarBlocks(b.beams); `ranges`: n·(slots + 1)·beams floats; `partials`:
+/// n·blocks_per_trial·kSumWidth doubles.
+void launchLidarTrialStep(const LidarTrialConfig& b, const LidarTrialSpecDev* specs,
+                          const LidarTrialWorldDev* worlds, LidarTrialState* states, float* ranges,
+                          double* partials, double* paths, int path_stride, int n, unsigned* done,
+                          cudaStream_t stream);
 
 }  // namespace rmpbench::cuda_detail

@@ -71,7 +71,7 @@ struct GpuLidarBatchOptions {
   double collision_sample_m = 0.005;
 };
 
-/// Whole closed-loop trials of the LiDAR planner on the device (docs/method.md §7.5), the same
+/// Whole closed-loop trials of the LiDAR planner on the device (docs/method.md §7.4), the same
 /// source lines as the CPU planner (LidarScanSource + ObstacleReactivePolicy + simulateReactive):
 /// per control step, for every running trial, the scan (when the sensor clock says so, from the
 /// analytic world at the scan's time: one flattened snapshot per scan of the shared schedule for a
@@ -85,7 +85,8 @@ struct GpuLidarBatchOptions {
 /// scan}, beams, scans, scans_seen, device, batch_time_s, batch_trials, gpu_launches,
 /// needs_host_check (a dynamic or non-union world: the runner's re-judging decides). Trials are
 /// run in sub-batches that fit the device's memory. ResourceError without a GPU; InputError for
-/// a world the ray cast cannot take or a latency of more than kLidarMaxSlots − 2 scan periods.
+/// a world the ray cast cannot take or a latency of more than kLidarMaxSlots − 2 scan periods
+/// (lidar_trial.h).
 std::vector<PlanResult> runLidarTrialsGpu(const std::vector<const World*>& worlds,
                                           const std::vector<GpuLidarTrialSpec>& specs,
                                           const LidarModel& model, const PolicyParams& policy,
