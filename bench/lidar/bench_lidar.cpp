@@ -213,6 +213,55 @@ void BM_LidarScanEvalGpu(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_LidarScanEvalGpu)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+/// Closed-loop LiDAR trials on the GPU (runLidarTrialsGpu): `trials` copies of the garage trial
+/// for 400 control steps each (they time out there: fixed work), the scan simulated at every
+/// control step (observation_period_s = dt) or at the sensor rate. "Hz" = control steps per second
+/// of one trial (each: its scan when due, its beam policy, combination, vehicle step, judging);
+/// "steps/s" = over all trials of the batch.
+void BM_LidarTrialBatchGpu(benchmark::State& state) {
+  if (!gpuAvailable()) {
+    state.SkipWithError("no GPU");
+    return;
+  }
+  const Scenario sc = builtinScenario("garage");
+  const LidarModel m(lidarSensorPreset(state.range(0) == 0 ? "os1-64" : "os0-128"));
+  const int trials = static_cast<int>(state.range(1));
+  const bool every_step = state.range(2) != 0;
+  SimSettings sim;
+  sim.dt_s = 0.01;
+  sim.max_steps = 400;
+  sim.stuck_window_steps = 1000;
+  std::vector<GpuLidarTrialSpec> specs(trials);
+  for (int t = 0; t < trials; ++t) {
+    specs[t].start_m = sc.world.start_m;
+    specs[t].goal_m = sc.world.goal_m;
+    specs[t].seed = static_cast<uint64_t>(t);
+  }
+  GpuLidarBatchOptions opt;
+  opt.observation_period_s = every_step ? sim.dt_s : 0.0;
+  opt.check_every_steps = 100;
+  const PolicyParams pol = policyPreset("lidar-paper");
+  long long steps = 0;
+  for (auto _ : state) {
+    const std::vector<PlanResult> r = runLidarTrialsGpu({&sc.world}, specs, m, pol, sim, opt);
+    for (const PlanResult& x : r) steps += x.steps;
+  }
+  state.SetLabel(std::string(state.range(0) == 0 ? "os1-64" : "os0-128") +
+                 (every_step ? " scan every step" : " scan at sensor rate"));
+  state.counters["Hz"] = benchmark::Counter(static_cast<double>(steps) / trials,
+                                            benchmark::Counter::kIsRate);
+  state.counters["steps/s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_LidarTrialBatchGpu)
+    ->Args({0, 1, 1})
+    ->Args({0, 1, 0})
+    ->Args({0, 64, 1})
+    ->Args({1, 1, 1})
+    ->Args({1, 16, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 #endif
 
 }  // namespace

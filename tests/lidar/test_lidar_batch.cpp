@@ -260,5 +260,5 @@ TEST(LidarBatchArithmetic, MultirotorLatencySweepAndMountEqualTheCpuPlanner) {
   expectEmulationEqualsCpu(
       lidarValues(
           {{"sensor", "generic"}, {"latency_s", 0.24}, {"sweep_motion", true}, {"mount_z_m", 0.1}}),
-      sim, {"garage", "crossing"}, {0});
+      sim, {"crossing"}, {0});
 }

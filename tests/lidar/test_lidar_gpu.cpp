@@ -248,11 +248,15 @@ TEST(GpuLidarTrials, MultirotorLatencySweepAndMountEqualTheCpuPlanner) {
     cases.push_back({"garage multirotor " + std::to_string(seed), &garage.world, seed});
     cases.push_back({"crossing multirotor " + std::to_string(seed), &crossing.world, seed});
   }
-  // Latency of 2.4 scan periods (5 pending slots), each column at its own time, sensor 0.1 m up.
-  expectBatchEqualsCpu(
-      lidarValues(
-          {{"sensor", "generic"}, {"latency_s", 0.24}, {"sweep_motion", true}, {"mount_z_m", 0.1}}),
-      sim, cases);
+  // Latency of 2.4 scan periods (5 pending slots), each column at its own time, sensor 0.1 m up;
+  // thinned to 16 × 256 beams: this batch also runs under compute-sanitizer (lidar_gpu.sh).
+  expectBatchEqualsCpu(lidarValues({{"sensor", "generic"},
+                                    {"channels", 16},
+                                    {"columns", 256},
+                                    {"latency_s", 0.24},
+                                    {"sweep_motion", true},
+                                    {"mount_z_m", 0.1}}),
+                       sim, cases);
 }
 
 TEST(GpuLidarTrials, LatencyBeyondTheDeviceSlotsIsAnInputError) {
