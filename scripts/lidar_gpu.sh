@@ -18,10 +18,16 @@ cd "$(dirname "$0")/.."
 case "${1:-}" in
   prepare)
     build="${BUILD_DIR:-.gpu/lidar-build}"
-    cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRMPBENCH_CUDA=ON \
+    launcher=()  # ccache (setup.sh installs it) makes a rebuild after a merge cheap
+    if command -v ccache >/dev/null 2>&1; then
+      export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$(pwd)}"
+      launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache
+                -DCMAKE_CUDA_COMPILER_LAUNCHER=ccache)
+    fi
+    cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DRMPBENCH_CUDA=ON "${launcher[@]}" \
       -DCMAKE_CUDA_ARCHITECTURES="90-real;90-virtual" -DRMPBENCH_BENCHMARKS=ON \
       -DRMPBENCH_RENDER=OFF "-DRMPBENCH_TEST_DIRS=lidar" >/dev/null
-    ninja -C "$build" test_lidar_gpu bench_lidar rmpbench
+    ninja -C "$build" -j "${JOBS:-2}" test_lidar_gpu bench_lidar rmpbench
     rm -rf .gpu/lidar
     mkdir -p .gpu/lidar/bin .gpu/lidar/lib
     cp "$build/tests/lidar/test_lidar_gpu" "$build/bench/lidar/bench_lidar" "$build/apps/rmpbench" \

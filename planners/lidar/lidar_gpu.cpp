@@ -2,6 +2,7 @@
 // device (docs/method.md §7.4). The runner judges every path afterwards, as for rmp-ray.
 #include "lidar/lidar_gpu.h"
 
+#include <cmath>
 #include <map>
 
 #include "lidar/lidar_planner.h"
@@ -10,6 +11,7 @@
 #include "rmpbench/cuda/gpu_lidar.h"
 #include "rmpbench/lidar/sensor.h"
 #include "rmpbench/policy/presets.h"
+#include "rmpbench/sim/lidar_trial.h"
 
 namespace rmpbench {
 
@@ -57,6 +59,11 @@ class LidarGpuBatch final : public BatchPlanner {
 
 std::unique_ptr<BatchPlanner> makeLidarGpuBatch(const ParamValues& values, Device device) {
   if (device != Device::Gpu) return nullptr;
+  // A latency beyond the device's pending-scan slots: this planner's trials run on CPU threads.
+  const LidarModel model(lidarSensorParamsFrom(values));
+  const LidarPlannerOptions o = paramsFrom<LidarPlannerOptions>(values);
+  const double period = o.observation_period_s > 0 ? o.observation_period_s : model.periodSeconds();
+  if (std::ceil(model.params().latency_s / period) + 2 > kLidarMaxSlots) return nullptr;
   return std::make_unique<LidarGpuBatch>(values);
 }
 

@@ -259,17 +259,15 @@ TEST(GpuLidarTrials, MultirotorLatencySweepAndMountEqualTheCpuPlanner) {
                        sim, cases);
 }
 
-TEST(GpuLidarTrials, LatencyBeyondTheDeviceSlotsIsAnInputError) {
+TEST(GpuLidarTrials, LatencyBeyondTheDeviceSlotsRunsOnCpuThreads) {
   REQUIRE_GPU();
-  const Scenario sc = builtinScenario("garage");
   const ParamValues v = lidarValues({{"sensor", "os1-64"}, {"latency_s", 5.0}});
-  std::unique_ptr<BatchPlanner> batch =
-      PlannerRegistry::instance().get("lidar").make_batch(v, Device::Gpu);
-  MapOptions mo;
-  mo.voxel_size_m = 1.0;
-  mo.build_tsdf = false;
-  const VoxelMap map = buildMap(sc.world, mo);
-  const AnalyticChecker checker(sc.world);
-  const PlanningContext ctx = makePlanningContext(sc.world, map, checker, lidarSim(100), 0);
-  EXPECT_THROW(batch->planBatch({&ctx}), InputError);
+  EXPECT_EQ(PlannerRegistry::instance().get("lidar").make_batch(v, Device::Gpu), nullptr);
+  const Scenario sc = builtinScenario("garage");
+  LidarSensorParams p = lidarSensorPreset("os1-64");
+  p.latency_s = 5.0;
+  GpuLidarTrialSpec spec;
+  EXPECT_THROW(runLidarTrialsGpu({&sc.world}, {spec}, LidarModel(p), policyPreset("lidar-paper"),
+                                 lidarSim(100)),
+               InputError);
 }
