@@ -152,12 +152,18 @@ ParamValues lidarValues(const nlohmann::json& j) {
 
 /// Runs every case on the CPU planner and as one GPU batch (the runner's path: make_batch), checks
 /// the host re-judging of the GPU paths and counts the trials that do not agree.
-void expectBatchEqualsCpu(const ParamValues& v, const SimSettings& sim,
-                          const std::vector<LoopCase>& cases) {
+std::vector<PlanResult> expectBatchEqualsCpu(const ParamValues& v, const SimSettings& sim,
+                                             const std::vector<LoopCase>& cases) {
   const PlannerType& type = PlannerRegistry::instance().get("lidar");
-  ASSERT_TRUE(static_cast<bool>(type.make_batch));
+  if (!type.make_batch) {
+    ADD_FAILURE() << "lidar has no make_batch in a CUDA build";
+    return {};
+  }
   std::unique_ptr<BatchPlanner> batch = type.make_batch(v, Device::Gpu);
-  ASSERT_NE(batch, nullptr);
+  if (batch == nullptr) {
+    ADD_FAILURE() << "no GPU batch planner";
+    return {};
+  }
   EXPECT_EQ(type.make_batch(v, Device::Cpu), nullptr);
   MapOptions mo;
   mo.voxel_size_m = 1.0;
@@ -174,14 +180,20 @@ void expectBatchEqualsCpu(const ParamValues& v, const SimSettings& sim,
   std::vector<const PlanningContext*> ptrs;
   for (const auto& c : ctxs) ptrs.push_back(&c);
   const std::vector<PlanResult> gpu = batch->planBatch(ptrs);
-  ASSERT_EQ(gpu.size(), cases.size());
+  if (gpu.size() != cases.size()) {
+    ADD_FAILURE() << gpu.size() << " results for " << cases.size() << " trials";
+    return {};
+  }
   std::vector<PlanResult> cpu;
   std::vector<std::string> labels;
   for (size_t i = 0; i < cases.size(); ++i) {
     cpu.push_back(type.make(v)->plan(ctxs[i]));
     labels.push_back(cases[i].label);
     const PlanResult& g = gpu[i];
-    ASSERT_FALSE(g.path_m.empty());
+    if (g.path_m.empty()) {
+      ADD_FAILURE() << cases[i].label << ": empty path";
+      return {};
+    }
     EXPECT_EQ(g.path_m.front(), ctxs[i].start_m);
     EXPECT_EQ(g.stats["device"], "gpu");
     EXPECT_EQ(g.stats["beams"], cpu.back().stats["beams"]);
@@ -192,6 +204,7 @@ void expectBatchEqualsCpu(const ParamValues& v, const SimSettings& sim,
     }
   }
   test::expectTrialsAgree(labels, cpu, gpu, "gpu");
+  return gpu;
 }
 
 SimSettings lidarSim(int max_steps) {
@@ -235,7 +248,19 @@ TEST(GpuLidarTrials, HoldAgainstAMovingObstacleEqualsTheCpuPlanner) {
   sim.goal_tolerance_m = -1;  // hold: as `rmpbench lidar` runs it (no goal or stuck test)
   sim.stuck_window_steps = sim.max_steps + 1;
   std::vector<LoopCase> cases{{"moving-obstacle", &sc.world, 0}};
-  expectBatchEqualsCpu(lidarValues({{"sensor", "os1-64"}}), sim, cases);
+  const std::vector<PlanResult> gpu =
+      expectBatchEqualsCpu(lidarValues({{"sensor", "os1-64"}}), sim, cases);
+  ASSERT_EQ(gpu.size(), 1u);
+  // As the CPU planner (test_lidar): held to the end, pushed aside and back, no collision.
+  const PlanResult& r = gpu[0];
+  EXPECT_EQ(r.outcome, Outcome::Timeout) << outcomeName(r.outcome);
+  EXPECT_EQ(r.steps, sim.max_steps);
+  const AnalyticChecker checker(sc.world);
+  EXPECT_EQ(firstCollidingSegment(checker, r.path_m, 0.0, sim.dt_s), -1);
+  double pushed = 0;
+  for (const auto& x : r.path_m) pushed = std::max(pushed, (x - sc.world.goal_m).norm());
+  EXPECT_GT(pushed, 1.0);
+  EXPECT_LT((r.path_m.back() - sc.world.goal_m).norm(), 0.1);
 }
 
 TEST(GpuLidarTrials, MultirotorLatencySweepAndMountEqualTheCpuPlanner) {
