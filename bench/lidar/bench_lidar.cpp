@@ -249,8 +249,8 @@ void BM_LidarTrialBatchGpu(benchmark::State& state) {
   }
   state.SetLabel(std::string(state.range(0) == 0 ? "os1-64" : "os0-128") +
                  (every_step ? " scan every step" : " scan at sensor rate"));
-  state.counters["Hz"] = benchmark::Counter(static_cast<double>(steps) / trials,
-                                            benchmark::Counter::kIsRate);
+  state.counters["Hz"] =
+      benchmark::Counter(static_cast<double>(steps) / trials, benchmark::Counter::kIsRate);
   state.counters["steps/s"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
