@@ -11,7 +11,8 @@ namespace rmpbench {
 
 #ifdef RMPBENCH_WITH_CUDA
 /// A GPU batch planner for lidar values; nullptr for any device but Device::Gpu, and for a
-/// latency the device cannot hold (more than kLidarMaxSlots − 2 scan periods): its trials run on CPU threads.
+/// latency the device cannot hold (more than kLidarMaxSlots − 2 scan periods): its trials run on
+/// CPU threads.
 std::unique_ptr<BatchPlanner> makeLidarGpuBatch(const ParamValues& values, Device device);
 #endif
 
