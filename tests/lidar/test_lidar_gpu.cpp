@@ -296,3 +296,35 @@ TEST(GpuLidarTrials, LatencyBeyondTheDeviceSlotsRunsOnCpuThreads) {
                                  lidarSim(100)),
                InputError);
 }
+
+TEST(GpuLidarTrials, SameBatchTwiceGivesTheSameBits) {
+  REQUIRE_GPU();
+  // Fixed-order sums only (block partials added in block order; atomics only on the timers).
+  const Scenario garage = builtinScenario("garage"), crossing = builtinScenario("crossing");
+  LidarSensorParams p = lidarSensorPreset("os1-64");
+  p.channels = 16;
+  p.columns = 256;
+  p.range_sigma_m = 0.03;
+  p.dropout = 0.1;
+  const LidarModel m(p);
+  std::vector<GpuLidarTrialSpec> specs(4);
+  for (int t = 0; t < 4; ++t) {
+    const World& w = t % 2 ? crossing.world : garage.world;
+    specs[t].start_m = w.start_m;
+    specs[t].goal_m = w.goal_m;
+    specs[t].world = t % 2;
+    specs[t].seed = static_cast<uint64_t>(t / 2);
+  }
+  const std::vector<const World*> worlds{&garage.world, &crossing.world};
+  const auto a = runLidarTrialsGpu(worlds, specs, m, policyPreset("lidar-paper"), lidarSim(800));
+  const auto b = runLidarTrialsGpu(worlds, specs, m, policyPreset("lidar-paper"), lidarSim(800));
+  ASSERT_EQ(a.size(), 4u);
+  ASSERT_EQ(b.size(), 4u);
+  for (int t = 0; t < 4; ++t) {
+    EXPECT_EQ(a[t].outcome, b[t].outcome);
+    EXPECT_EQ(a[t].steps, b[t].steps);
+    ASSERT_EQ(a[t].path_m.size(), b[t].path_m.size());
+    for (size_t s = 0; s < a[t].path_m.size(); ++s) ASSERT_EQ(a[t].path_m[s], b[t].path_m[s]);
+    EXPECT_EQ(a[t].stats["scans"], (a[t].steps - 1) / 5 + 1);  // 20 Hz at 100 Hz control
+  }
+}
