@@ -54,8 +54,9 @@ case "${1:-}" in
     grep -q "FAILED" "$OUT/test_lidar_gpu.log" && rc=1
     # memcheck: the scan tests and the small closed-loop batches (the OS-1 64 batches of the
     # trial tests run thousands of launches: too slow under the sanitizer).
+    small='GpuLidar.*:GpuLidarTrials.Multirotor*:GpuLidarTrials.Latency*:GpuLidarTrials.SameBatch*'
     timeout 300 compute-sanitizer --tool memcheck --error-exitcode 9 .gpu/lidar/bin/test_lidar_gpu \
-      --gtest_color=no --gtest_filter='GpuLidar.*:GpuLidarTrials.Multirotor*:GpuLidarTrials.Latency*:GpuLidarTrials.SameBatch*' \
+      --gtest_color=no --gtest_filter="$small" \
       >"$OUT/memcheck_lidar.log" 2>&1 && echo "memcheck: clean" \
       || { echo "memcheck: FAILED"; rc=1; }
     timeout 300 .gpu/lidar/bin/bench_lidar --benchmark_min_time=0.5 \
