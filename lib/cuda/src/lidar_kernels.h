@@ -5,7 +5,9 @@
 #include <cstdint>
 
 #include "rmpbench/lidar/beam.h"
+#include "rmpbench/policy/observation.h"
 #include "rmpbench/policy/rmp_math.h"
+#include "rmpbench/sim/lidar_trial.h"
 
 namespace rmpbench::cuda_detail {
 
@@ -36,5 +38,36 @@ void launchLidarRangesEval(const lidar::BeamSetup& s, const double* dirs, const 
                            float scale, double* partials, cudaStream_t stream);
 /// out[kSumWidth] = the sum of `blocks` partial sums (one block, fixed order).
 void launchLidarFinalSum(const double* partials, int blocks, double* out, cudaStream_t stream);
+
+// ---- Closed-loop LiDAR trial batches (gpu_lidar.cpp runLidarTrialsGpu, docs/method.md §7.4) ----
+// The per-trial arithmetic is rmpbench/sim/lidar_trial.h's (RMPB_HD, also run by host tests).
+
+/// A world of a LiDAR batch on the device.
+struct LidarTrialWorldDev {
+  LidarScanWorld scan;
+  LidarJudgeWorld judge;
+};
+
+/// One trial of a LiDAR batch.
+struct LidarTrialSpecDev {
+  int world = 0;
+  unsigned long long seed = 0;  ///< the noise stream (BeamSetup::seed)
+  double start_m[3] = {0, 0, 0}, goal_m[3] = {0, 0, 0};
+};
+
+/// States at rest at their starts (path[0] = start) and the sensor bookkeeping of step 0.
+void launchLidarTrialInit(const LidarTrialConfig& b, const LidarTrialSpecDev* specs, int n,
+                          LidarTrialState* states, double* paths, int path_stride,
+                          cudaStream_t stream);
+/// One control step of every running trial: the scan of the trials whose sensor is due, the beam
+/// policy of each held scan (partial sums per block), then per trial the combination with the
+/// attractor, the vehicle step, the judging and the next step's sensor bookkeeping. Three
+/// launches, no host work; *done counts the trials that finish.
+/// `blocks_per_trial` = lidarBlocks(b.beams); `ranges`: n·(slots + 1)·beams floats; `partials`:
+/// n·blocks_per_trial·kSumWidth doubles.
+void launchLidarTrialStep(const LidarTrialConfig& b, const LidarTrialSpecDev* specs,
+                          const LidarTrialWorldDev* worlds, LidarTrialState* states, float* ranges,
+                          double* partials, double* paths, int path_stride, int n, unsigned* done,
+                          cudaStream_t stream);
 
 }  // namespace rmpbench::cuda_detail
