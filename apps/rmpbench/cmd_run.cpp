@@ -75,6 +75,7 @@ void addRunCommand(CLI::App& sub, Action& action) {
     std::printf("%s", formatSummaryTable(summary).c_str());
     std::printf("results: %s/trials.jsonl, %s/summary.json%s\n", opt->out_dir.c_str(),
                 opt->out_dir.c_str(), summary["complete"].get<bool>() ? "" : " (incomplete)");
+    std::printf("%s", formatRunTiming(summary.value("timing", nlohmann::json())).c_str());
     std::fflush(stdout);
     const size_t saved = summary["trials_saved"], total = summary["trials_total"];
     if (summary["interrupted"].get<bool>()) {

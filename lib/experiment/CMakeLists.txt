@@ -8,6 +8,7 @@ add_library(rmpb_experiment
   src/schedule.cpp
   src/run_summary.cpp
   src/runner.cpp
+  src/run_timing.cpp
   src/summary.cpp
   src/stats.cpp
   src/path_store.cpp

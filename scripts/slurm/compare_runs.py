@@ -18,6 +18,7 @@ TRIAL_FIELDS = ("outcome", "planner_outcome", "success", "steps", "smoothness", 
 def summary_view(path):
     s = json.load(open(path))
     s["build"] = {"version": s.get("build", {}).get("version")}
+    s.pop("timing", None)  # wall times of the run (a merged summary has none)
     for c in s.get("cells", []):
         for k in [k for k in c if k.endswith("_s")]:
             del c[k]

@@ -2,6 +2,7 @@
 // worlds give one-line errors naming the field or file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -174,4 +175,45 @@ TEST(Runner, ThreadCountDoesNotChangeTrials) {
   EXPECT_EQ(deterministicView(a), deterministicView(b));
   fs::remove_all(one.out_dir);
   fs::remove_all(two.out_dir);
+}
+
+// The per-stage timing block: every stage present, the planners' time under their types, and no
+// stage counted twice (the stages of one thread never overlap, so their sum is at most
+// threads × wall; a nested or repeated clock would break that on a run this long).
+TEST(Runner, SummaryTimingBlockCoversEveryStageOnce) {
+  const ExperimentConfig cfg = parseExperiment(smallExperiment(), "test");
+  RunOptions opt;
+  opt.out_dir = tempDir("timing");
+  opt.threads = 2;
+  opt.progress = false;
+  const nlohmann::json s = runExperiment(cfg, opt);
+  ASSERT_TRUE(s.contains("timing")) << s.dump();
+  const nlohmann::json& t = s["timing"];
+  EXPECT_EQ(t["threads"], 2);
+  double sum = 0;
+  for (const char* k : {"worlds_s", "maps_s", "gpu_batches_s", "judging_s", "output_s"}) {
+    ASSERT_TRUE(t.contains(k) && t[k].is_number()) << k;
+    EXPECT_GE(t[k].get<double>(), 0.0) << k;
+    sum += t[k].get<double>();
+  }
+  EXPECT_EQ(t["gpu_batches_s"].get<double>(), 0.0);  // a CPU run
+  EXPECT_GT(t["worlds_s"].get<double>(), 0.0);
+  EXPECT_GT(t["maps_s"].get<double>(), 0.0);
+  EXPECT_GT(t["judging_s"].get<double>(), 0.0);
+  ASSERT_EQ(t["cpu_planners_s"].size(), 2u) << t.dump();
+  for (const char* type : {"rmp-ray", "esdf"}) {
+    EXPECT_GT(t["cpu_planners_s"][type].get<double>(), 0.0) << type;
+    sum += t["cpu_planners_s"][type].get<double>();
+  }
+  EXPECT_LE(sum, 2.0 * t["wall_s"].get<double>()) << t.dump();
+  // The same block on disk, and its one-line rendering names every stage.
+  std::ifstream in(opt.out_dir + "/summary.json");
+  const nlohmann::json disk = nlohmann::json::parse(in);
+  EXPECT_EQ(disk["timing"], t);
+  const std::string line = formatRunTiming(t);
+  EXPECT_EQ(std::count(line.begin(), line.end(), '\n'), 1) << line;
+  for (const char* word :
+       {"wall", "worlds", "maps", "GPU batches", "rmp-ray", "esdf", "judging", "output"})
+    EXPECT_NE(line.find(word), std::string::npos) << word << ": " << line;
+  EXPECT_EQ(formatRunTiming(nlohmann::json()), "");
 }

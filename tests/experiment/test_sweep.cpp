@@ -55,6 +55,7 @@ std::string inputError(const nlohmann::json& doc) {
 /// A summary without what a rerun measures anew: build host/date/threads, *_s cell timings.
 nlohmann::json comparable(nlohmann::json s) {
   s["build"] = {{"version", s["build"]["version"]}};
+  s.erase("timing");  // wall times of the run (a merged summary has none)
   for (auto& c : s["cells"]) {
     std::vector<std::string> drop;
     for (const auto& [k, v] : c.items())

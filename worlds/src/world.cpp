@@ -580,9 +580,24 @@ struct WorldAccel {
 
 WorldAccelCache::WorldAccelCache() = default;
 WorldAccelCache::~WorldAccelCache() = default;
-WorldAccelCache::WorldAccelCache(const WorldAccelCache&) {}
+// A copy shares the source's structure (immutable; a copy edited later fails the key compare of
+// its next query and rebuilds, as any edited world does): copying a queried world costs no rebuild.
+WorldAccelCache::WorldAccelCache(const WorldAccelCache& other) {
+  std::lock_guard<std::mutex> lock(other.mutex_);
+  accel_ = other.accel_;
+  current_.store(accel_.get(), std::memory_order_release);
+}
 WorldAccelCache& WorldAccelCache::operator=(const WorldAccelCache& other) {
-  if (this != &other) reset();
+  if (this == &other) return *this;
+  std::shared_ptr<const WorldAccel> a;
+  {
+    std::lock_guard<std::mutex> lock(other.mutex_);
+    a = other.accel_;
+  }
+  reset();
+  std::lock_guard<std::mutex> lock(mutex_);
+  accel_ = std::move(a);
+  current_.store(accel_.get(), std::memory_order_release);
   return *this;
 }
 

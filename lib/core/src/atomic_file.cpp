@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/system.h"
 
 namespace rmpbench {
 
@@ -49,13 +50,22 @@ void writeFileAtomic(const std::string& path, const std::string& content) {
   }
 }
 
-LineAppender::LineAppender(const std::string& path) : path_(path) {
+LineAppender::LineAppender(const std::string& path, double sync_interval_s)
+    : path_(path), sync_interval_s_(sync_interval_s), last_sync_s_(monotonicSeconds()) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0) throw InputError(path + ": cannot open for append: " + std::strerror(errno));
 }
 
 LineAppender::~LineAppender() {
-  if (fd_ >= 0) ::close(fd_);
+  if (fd_ < 0) return;
+  (void)::fdatasync(fd_);  // best effort: sync() reports failures
+  ::close(fd_);
+}
+
+void LineAppender::sync() {
+  if (::fdatasync(fd_) != 0 && errno != EINVAL)  // EINVAL: a pipe or special file, nothing to sync
+    throw ResourceError(path_ + ": write failed: " + std::strerror(errno));
+  last_sync_s_ = monotonicSeconds();
 }
 
 void LineAppender::append(const std::string& line) {
@@ -69,8 +79,8 @@ void LineAppender::append(const std::string& line) {
     }
     throw;
   }
-  if (::fdatasync(fd_) != 0 && errno != EINVAL)  // EINVAL: a pipe or special file, nothing to sync
-    throw ResourceError(path_ + ": write failed: " + std::strerror(errno));
+  // One fdatasync per line made the disk the bottleneck of fast runs (~1.5 ms a line here).
+  if (monotonicSeconds() - last_sync_s_ >= sync_interval_s_) sync();
 }
 
 void makeDirectories(const std::string& path) {

@@ -52,7 +52,7 @@ void parallelFor(size_t n, int threads, const std::function<void(size_t, int)>& 
   if (first) std::rethrow_exception(first);
 }
 
-Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt) {
+Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt, RunTiming* timing) {
   RMPB_CHECK(cfg.registry != nullptr);
   Preflight pre;
   if (opt.shards < 1 || opt.shard < 1 || opt.shard > opt.shards)
@@ -75,6 +75,7 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt) {
   std::vector<std::string> errors(cfg.worlds.size());
   std::vector<char> is_input(cfg.worlds.size(), 1);
   parallelFor(cfg.worlds.size(), pre.threads, [&](size_t i, int) {
+    const RunTiming::Clock clock(timing, RunTiming::kWorlds);
     try {
       pre.worlds[i] = materializeWorld(cfg, cfg.worlds[i]);
       // An absurd voxel size (of the world's sweep variant) fails here, not per trial.

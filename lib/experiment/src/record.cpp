@@ -118,6 +118,11 @@ void Recorder::add(nlohmann::json record) {
   progress_.tick();
 }
 
+void Recorder::sync() {
+  std::lock_guard<std::mutex> lock(mu_);
+  out_->sync();
+}
+
 std::vector<nlohmann::json> Recorder::records() const {
   std::lock_guard<std::mutex> lock(mu_);
   return records_;

@@ -40,6 +40,39 @@ std::vector<PlannedTrial> plannedTrials(const ExperimentConfig& cfg, int shard =
 /// point: common random numbers across the points).
 uint64_t trialSeed(const PlannerConfig& planner, const WorldSpec& world);
 
+/// Time per stage of a run (summary.json `timing`, docs/formats.md): seconds summed over the
+/// threads that ran the stage (thread-safe; run_timing.cpp).
+class RunTiming {
+ public:
+  enum Stage { kWorlds, kMaps, kGpuBatches, kJudging, kOutput, kStages };
+  explicit RunTiming(size_t planners);
+  void add(Stage stage, double seconds);
+  /// Time of the CPU trials of planner `planner` (index into cfg.planners).
+  void addPlanner(size_t planner, double seconds);
+  double seconds(Stage stage) const;
+  /// The `timing` block: wall_s, threads, the stages and cpu_planners_s by planner type.
+  nlohmann::json json(const ExperimentConfig& cfg, double wall_s, int threads) const;
+
+  /// Adds the time from construction to destruction to a stage (t null: nothing).
+  class Clock {
+   public:
+    Clock(RunTiming* t, Stage s);
+    ~Clock();
+    Clock(const Clock&) = delete;
+    Clock& operator=(const Clock&) = delete;
+
+   private:
+    RunTiming* timing_;
+    Stage stage_;
+    double t0_;
+  };
+
+ private:
+  std::atomic<int64_t> ns_[kStages];
+  size_t planners_;
+  std::unique_ptr<std::atomic<int64_t>[]> planner_ns_;
+};
+
 /// Everything checked before the first trial (and before the output directory is touched).
 struct Preflight {
   bool use_gpu = false;
@@ -50,7 +83,9 @@ struct Preflight {
   std::vector<std::unique_ptr<BatchPlanner>> batches;  ///< per planner; null = CPU trials
   nlohmann::json resolved;                             ///< resolvedExperiment(config)
 };
-Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt);
+/// `timing` (may be null) gets the world stage (materializing and checking every world).
+Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt,
+                    RunTiming* timing = nullptr);
 
 /// What the output directory holds and what is left to run. Read-only until createOutput.
 struct OutputPlan {
@@ -85,6 +120,8 @@ class Recorder {
   Recorder(const std::string& trials_path, std::string hash, std::vector<nlohmann::json> kept,
            size_t todo, bool progress);
   void add(nlohmann::json record);
+  /// Puts every appended line on disk (fdatasync; appends sync about once a second).
+  void sync();
   std::vector<nlohmann::json> records() const;
   size_t added() const;
 
@@ -107,8 +144,9 @@ nlohmann::json errorRecord(const PlannerConfig& pc, const WorldSpec& spec, const
 
 /// Runs every planned trial (of the shard) not in `done`, until finished, stopped (opt.stop) or out
 /// of opt.limit_trials.
+/// `timing` (may be null) gets the map, planner, batch, judging and recording stages.
 void runTrials(const ExperimentConfig& cfg, const Preflight& pre, const std::set<std::string>& done,
-               const RunOptions& opt, Recorder& recorder);
+               const RunOptions& opt, Recorder& recorder, RunTiming* timing = nullptr);
 
 /// summary.json: cells of the current planners, totals, every resolved parameter, the build.
 nlohmann::json runSummary(const ExperimentConfig& cfg, const Preflight& pre,

@@ -1,18 +1,25 @@
-// runExperiment: preflight, output, trials, summary (each in its own file; run_parts.h).
+// runExperiment: preflight, output, trials, summary (each in its own file; run_parts.h), with the
+// wall time per stage (summary.json `timing`, run_timing.cpp).
 #include "rmpbench/experiment/runner.h"
 
 #include <cstdio>
 
 #include "rmpbench/core/atomic_file.h"
+#include "rmpbench/core/system.h"
 #include "run_parts.h"
 
 namespace rmpbench {
 
 nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt) {
+  const double t0 = monotonicSeconds();
+  run::RunTiming timing(cfg.planners.size());
   // Nothing is written until every world, planner and the output directory have been checked.
-  const run::Preflight pre = run::preflight(cfg, opt);
+  const run::Preflight pre = run::preflight(cfg, opt, &timing);
   const run::OutputPlan plan = run::planOutput(cfg, opt, pre.resolved);
-  run::createOutput(cfg, opt, plan, pre.resolved);
+  {
+    const run::RunTiming::Clock clock(&timing, run::RunTiming::kOutput);
+    run::createOutput(cfg, opt, plan, pre.resolved);
+  }
 
   size_t todo = 0;
   for (const auto& t : run::plannedTrials(cfg, pre.shard, pre.shards))
@@ -27,11 +34,20 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   }
 
   run::Recorder recorder(plan.trials_path, plan.hash, plan.kept, todo, opt.progress);
-  run::runTrials(cfg, pre, plan.done, opt, recorder);
+  run::runTrials(cfg, pre, plan.done, opt, recorder, &timing);
+  {
+    const run::RunTiming::Clock clock(&timing, run::RunTiming::kOutput);
+    recorder.sync();  // every trial line on disk before the summary that counts it
+  }
 
   const bool interrupted = opt.stop != nullptr && opt.stop->load();
-  const nlohmann::json summary =
-      run::runSummary(cfg, pre, recorder.records(), plan.hash, interrupted);
+  nlohmann::json summary;
+  {
+    const run::RunTiming::Clock clock(&timing, run::RunTiming::kOutput);
+    summary = run::runSummary(cfg, pre, recorder.records(), plan.hash, interrupted);
+  }
+  // Everything up to here; writing summary.json itself is the one part not counted.
+  summary["timing"] = timing.json(cfg, monotonicSeconds() - t0, pre.threads);
   writeFileAtomic(opt.out_dir + "/summary.json", summary.dump(2) + "\n");
   return summary;
 }

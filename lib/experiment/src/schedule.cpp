@@ -3,6 +3,7 @@
 // plans the chunk's trials at once. Every trial is claimed first (stop request, trial limit)
 // and any exception becomes that trial's "error" record: one error capture for CPU and device.
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/system.h"
 #include "run_parts.h"
 
 namespace rmpbench::run {
@@ -18,11 +19,12 @@ struct WorldJob {
 class Scheduler {
  public:
   Scheduler(const ExperimentConfig& cfg, const Preflight& pre, const RunOptions& opt,
-            Recorder& recorder)
+            Recorder& recorder, RunTiming* timing)
       : cfg_(cfg),
         pre_(pre),
         opt_(opt),
         recorder_(recorder),
+        timing_(timing),
         budget_(opt.limit_trials < 0 ? (1LL << 62) : opt.limit_trials),
         instances_(pre.threads) {
     for (auto& v : instances_) v.resize(cfg.planners.size());
@@ -42,6 +44,12 @@ class Scheduler {
   bool stopped() const {
     return (opt_.stop != nullptr && opt_.stop->load()) || budget_.load() <= 0;
   }
+  /// Appends a record (timed as output).
+  void record(nlohmann::json r) {
+    const RunTiming::Clock clock(timing_, RunTiming::kOutput);
+    recorder_.add(std::move(r));
+  }
+
   /// Takes one trial from the budget; false once stopped.
   bool claim() { return !(opt_.stop != nullptr && opt_.stop->load()) && budget_.fetch_sub(1) > 0; }
 
@@ -53,6 +61,7 @@ class Scheduler {
       if (stopped()) return;
       std::unique_ptr<TrialWorld> tw;
       try {
+        const RunTiming::Clock clock(timing_, RunTiming::kMaps);
         tw = buildTrialWorld(pre_.worlds[job.world], mapFor(cfg_, cfg_.worlds[job.world]),
                              cfg_.checker);
       } catch (const std::exception& e) {
@@ -60,8 +69,7 @@ class Scheduler {
       }
       for (size_t pi : job.cpu) {
         if (!claim()) break;
-        recorder_.add(
-            withPoint(cpuTrial(pi, job.world, tw.get(), build_error[k], thread), pi, job.world));
+        record(withPoint(cpuTrial(pi, job.world, tw.get(), build_error[k], thread), pi, job.world));
       }
       if (!job.batch.empty()) kept[k] = std::move(tw);
     });
@@ -88,8 +96,11 @@ class Scheduler {
     if (tw == nullptr) return errorRecord(pc, spec, build_error, "cpu");
     try {
       auto& planner = instances_[thread][pi];
+      const double t0 = monotonicSeconds();
       if (!planner) planner = pre_.types[pi]->make(pc.params);
       const PlanResult r = planner->plan(tw->context(simFor(cfg_, spec), trialSeed(pc, spec)));
+      if (timing_ != nullptr) timing_->addPlanner(pi, monotonicSeconds() - t0);
+      const RunTiming::Clock clock(timing_, RunTiming::kJudging);
       return trialRecord(cfg_, pc, spec, *tw, r, "cpu");
     } catch (const std::exception& e) {
       instances_[thread][pi].reset();  // its scratch state is suspect after a throw
@@ -109,8 +120,8 @@ class Scheduler {
         continue;
       if (!claim()) break;
       if (!worlds[k]) {
-        recorder_.add(withPoint(errorRecord(pc, cfg_.worlds[jobs[k].world], build_error[k], "gpu"),
-                                pi, jobs[k].world));
+        record(withPoint(errorRecord(pc, cfg_.worlds[jobs[k].world], build_error[k], "gpu"), pi,
+                         jobs[k].world));
         continue;
       }
       const WorldSpec& spec = cfg_.worlds[jobs[k].world];
@@ -123,6 +134,7 @@ class Scheduler {
     std::vector<PlanResult> results;
     std::string error;
     try {
+      const RunTiming::Clock clock(timing_, RunTiming::kGpuBatches);
       results = pre_.batches[pi]->planBatch(ptrs);
       RMPB_CHECK(results.size() == ptrs.size());
     } catch (const std::exception& e) {
@@ -131,10 +143,13 @@ class Scheduler {
     parallelFor(owners.size(), pre_.threads, [&](size_t i, int) {
       const size_t k = owners[i];
       const WorldSpec& spec = cfg_.worlds[jobs[k].world];
-      recorder_.add(withPoint(error.empty()
-                                  ? trialRecord(cfg_, pc, spec, *worlds[k], results[i], "gpu")
-                                  : errorRecord(pc, spec, error, "gpu"),
-                              pi, jobs[k].world));
+      nlohmann::json r;
+      {
+        const RunTiming::Clock clock(timing_, RunTiming::kJudging);
+        r = error.empty() ? trialRecord(cfg_, pc, spec, *worlds[k], results[i], "gpu")
+                          : errorRecord(pc, spec, error, "gpu");
+      }
+      record(withPoint(std::move(r), pi, jobs[k].world));
     });
   }
 
@@ -142,6 +157,7 @@ class Scheduler {
   const Preflight& pre_;
   const RunOptions& opt_;
   Recorder& recorder_;
+  RunTiming* timing_;
   std::atomic<long long> budget_;
   std::vector<std::vector<std::unique_ptr<Planner>>> instances_;  // [thread][planner]
 };
@@ -178,14 +194,14 @@ std::vector<PlannedTrial> plannedTrials(const ExperimentConfig& cfg, int shard, 
 }
 
 void runTrials(const ExperimentConfig& cfg, const Preflight& pre, const std::set<std::string>& done,
-               const RunOptions& opt, Recorder& recorder) {
+               const RunOptions& opt, Recorder& recorder, RunTiming* timing) {
   std::vector<WorldJob> jobs;
   for (const PlannedTrial& t : plannedTrials(cfg, pre.shard, pre.shards)) {
     if (done.count(t.key)) continue;
     if (jobs.empty() || jobs.back().world != t.world) jobs.push_back(WorldJob{t.world, {}, {}});
     (pre.batches[t.planner] ? jobs.back().batch : jobs.back().cpu).push_back(t.planner);
   }
-  Scheduler(cfg, pre, opt, recorder).run(jobs);
+  Scheduler(cfg, pre, opt, recorder, timing).run(jobs);
 }
 
 }  // namespace rmpbench::run

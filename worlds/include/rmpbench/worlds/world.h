@@ -17,7 +17,8 @@ struct WorldAccel;
 /// Lazily built query acceleration (a BVH over the leaves of the root union), thread-safe.
 /// Keyed by the whole world: every query compares the structure's key (bounds, walls, the tree's
 /// ops and child counts, every primitive parameter) with the world, and rebuilds on any
-/// difference, so an edit after a query never gives stale answers. Copies start empty.
+/// difference, so an edit after a query never gives stale answers. A copy shares the source's
+/// structure (a copy edited later rebuilds on its next query).
 class WorldAccelCache {
  public:
   WorldAccelCache();

@@ -35,6 +35,8 @@ nlohmann::json runExperiment(const ExperimentConfig& config, const RunOptions& o
 nlohmann::json summarizeTrials(const std::vector<nlohmann::json>& trials);
 /// Human-readable table of a summary.
 std::string formatSummaryTable(const nlohmann::json& summary);
+/// One line (with its newline) of a summary's `timing` block; empty if there is none.
+std::string formatRunTiming(const nlohmann::json& timing);
 
 /// A trials.jsonl as read: the records, and the 1-based numbers of lines that are not records
 /// (cut off by a kill, or corrupted).

@@ -1,0 +1,87 @@
+// Wall time per stage of a run: the `timing` block of summary.json (docs/formats.md) and its
+// one-line rendering at the end of `rmpbench run`.
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "rmpbench/core/system.h"
+#include "run_parts.h"
+
+namespace rmpbench::run {
+
+namespace {
+
+const char* const kStageKeys[RunTiming::kStages] = {"worlds_s", "maps_s", "gpu_batches_s",
+                                                    "judging_s", "output_s"};
+
+int64_t toNs(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
+
+}  // namespace
+
+RunTiming::RunTiming(size_t planners)
+    : planners_(planners), planner_ns_(std::make_unique<std::atomic<int64_t>[]>(planners)) {
+  for (auto& s : ns_) s.store(0);
+  for (size_t i = 0; i < planners; ++i) planner_ns_[i].store(0);
+}
+
+void RunTiming::add(Stage stage, double seconds) {
+  ns_[stage].fetch_add(toNs(seconds), std::memory_order_relaxed);
+}
+
+void RunTiming::addPlanner(size_t planner, double seconds) {
+  if (planner < planners_) planner_ns_[planner].fetch_add(toNs(seconds), std::memory_order_relaxed);
+}
+
+double RunTiming::seconds(Stage stage) const { return 1e-9 * static_cast<double>(ns_[stage]); }
+
+nlohmann::json RunTiming::json(const ExperimentConfig& cfg, double wall_s, int threads) const {
+  nlohmann::json j = {{"wall_s", wall_s}, {"threads", threads}};
+  for (int s = 0; s < kStages; ++s) j[kStageKeys[s]] = seconds(static_cast<Stage>(s));
+  // By planner type (every type of the experiment, 0 when all its trials ran in batches).
+  std::map<std::string, int64_t> by_type;
+  for (size_t i = 0; i < planners_ && i < cfg.planners.size(); ++i)
+    by_type[cfg.planners[i].type] += planner_ns_[i].load();
+  nlohmann::json types = nlohmann::json::object();
+  for (const auto& [type, ns] : by_type) types[type] = 1e-9 * static_cast<double>(ns);
+  j["cpu_planners_s"] = types;
+  return j;
+}
+
+RunTiming::Clock::Clock(RunTiming* t, Stage s) : timing_(t), stage_(s), t0_(monotonicSeconds()) {}
+
+RunTiming::Clock::~Clock() {
+  if (timing_ != nullptr) timing_->add(stage_, monotonicSeconds() - t0_);
+}
+
+}  // namespace rmpbench::run
+
+namespace rmpbench {
+
+std::string formatRunTiming(const nlohmann::json& timing) {
+  if (!timing.is_object() || !timing.contains("wall_s")) return "";
+  const auto num = [&](const char* key) {
+    return timing.contains(key) && timing[key].is_number() ? timing[key].get<double>() : 0.0;
+  };
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "timing: wall %.2f s on %d threads; thread-seconds: worlds %.2f, maps %.2f, GPU "
+                "batches %.2f, CPU planners",
+                num("wall_s"), timing.value("threads", 0), num("worlds_s"), num("maps_s"),
+                num("gpu_batches_s"));
+  std::string line = buf;
+  const auto& types = timing.value("cpu_planners_s", nlohmann::json::object());
+  double cpu = 0;
+  std::string parts;
+  for (const auto& [type, s] : types.items()) {
+    cpu += s.get<double>();
+    std::snprintf(buf, sizeof buf, "%s%s %.2f", parts.empty() ? "" : ", ", type.c_str(),
+                  s.get<double>());
+    parts += buf;
+  }
+  std::snprintf(buf, sizeof buf, " %.2f (%s), judging %.2f, output %.2f\n", cpu, parts.c_str(),
+                num("judging_s"), num("output_s"));
+  return line + buf;
+}
+
+}  // namespace rmpbench
