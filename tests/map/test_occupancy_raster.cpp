@@ -53,6 +53,35 @@ TEST(OccupancyRaster, EqualsReferenceOnGeneratedWorlds) {
   EXPECT_EQ(worlds, 18);
 }
 
+// Moving-obstacle worlds: the map planners' map is that of atTime(0) (docs/method.md §2.8); also
+// later times (obstacles moved off the seed layout, so centres no longer sit where the static
+// world put them) and the dynamic World itself. Boxes carry no rotation in this project's CSG
+// (axis-aligned only), so there is no rotated case to test.
+TEST(OccupancyRaster, EqualsReferenceOnMovingWorlds) {
+  int worlds = 0;
+  for (const char* motion : {"back-and-forth", "linear"})
+    for (uint64_t seed : {0, 1}) {
+      GeneratorConfig c;
+      c.kind = "reference";
+      c.obstacles = 120;
+      c.seed = seed;
+      c.moving_fraction = 0.5;
+      c.moving_motion = motion;
+      const World w = generateWorld(c);
+      ASSERT_TRUE(w.isDynamic());
+      const std::string what = std::string(motion) + " s" + std::to_string(seed);
+      expectSame(w, 0.2, 0.0, 2, what + " (dynamic world)");
+      for (double t : {0.0, 1.3, 7.9}) {
+        const World at = w.atTime(t);
+        expectSame(at, 0.2, 0.0, 1, what + " t=" + std::to_string(t));
+        expectSame(at, 0.37, 0.0, 2, what + " t=" + std::to_string(t));
+      }
+      expectSame(w.atTime(0.0), 0.2, 0.15, 1, what + " t=0 inflated");
+      ++worlds;
+    }
+  EXPECT_EQ(worlds, 4);
+}
+
 TEST(OccupancyRaster, EqualsReferenceWithRobotRadius) {
   for (const char* kind : {"reference", "csg"}) {
     GeneratorConfig c;
