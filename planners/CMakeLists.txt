@@ -25,3 +25,7 @@ target_link_libraries(rmpb_planners_internal INTERFACE rmpb_planners)
 # The LiDAR planner inlines the beam helpers that the device also runs: no fused multiply-add.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/lidar/lidar_planner.cpp PROPERTIES
   COMPILE_OPTIONS -ffp-contract=off)
+# CHOMP runs the RMPB_HD core of rmpbench/planners/chomp_core.h, which the GPU batch runs too
+# (built with -fmad=false): no fused multiply-add here either (docs/method.md §6.5).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/chomp/chomp_optimizer.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/chomp/chomp_planner.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -13,28 +13,16 @@ namespace chomp {
 
 namespace {
 
-/// Below this speed (metres per waypoint interval) the motion direction is undefined: the
-/// obstacle term of that waypoint is skipped (two coincident neighbours).
-constexpr double kMinSpeed_m = 1e-12;
-
 void requireRange(bool ok, const char* field, double value, const char* what) {
   if (!ok)
     throw InputError(std::string("chomp: ") + field + " = " + std::to_string(value) + " " + what);
 }
 
-/// The obstacle potential c(D) of docs/method.md §6; writes c'(D) to *dc when non-null.
-double potential(double d, double eps, double* dc = nullptr) {
-  double c = 0.0, slope = 0.0;
-  if (d < 0.0) {
-    c = -d + 0.5 * eps;
-    slope = -1.0;
-  } else if (d <= eps) {
-    c = (d - eps) * (d - eps) / (2.0 * eps);
-    slope = (d - eps) / eps;
-  }
-  if (dc) *dc = slope;
-  return c;
-}
+/// A DistanceFn as the core's distance (value only; objective reference).
+struct FnDistance {
+  const DistanceFn& fn;
+  double value(const double* p) const { return fn(Eigen::Vector3d(p[0], p[1], p[2]), nullptr); }
+};
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -69,15 +57,31 @@ nlohmann::json iterationStats(const ChompSummary& s) {
           {"timers", {{"chomp/iteration", s.iteration_time_total_s}}}};
 }
 
-ReferenceStopRule::ReferenceStopRule(double tolerance, double initial_cost)
-    : tolerance_(tolerance), checked_cost_(initial_cost) {}
+ReferenceStopRule::ReferenceStopRule(double tolerance, double initial_cost) {
+  rule_.tolerance = tolerance;
+  rule_.checked_cost = initial_cost;
+}
 
-bool ReferenceStopRule::stopAfter(int i, double cost_before) {
-  if (i <= 5) return false;  // the authors' minimum of iterations (checked from i = 6)
-  // |ΔU|/(U + 1): the authors' guard against U near 0 (U >= 0 here).
-  const bool stop = std::abs(cost_before - checked_cost_) / (checked_cost_ + 1.0) < tolerance_;
-  checked_cost_ = cost_before;
-  return stop;
+core::Params coreParams(const ChompOptions& o) {
+  core::Params p;
+  p.n = o.waypoints;
+  p.w_smooth = o.w_smooth;
+  p.w_collision = o.w_collision;
+  p.epsilon_m = o.epsilon_m;
+  p.lambda = o.lambda;
+  p.tolerance = o.tolerance;
+  p.max_step_m = o.max_step_m;
+  p.robot_radius_m = o.robot_radius_m;
+  p.fd_step_m = o.fd_step_m;
+  p.max_iterations = o.max_iterations;
+  p.time_limit_s = o.time_limit_s;
+  p.init = o.init;
+  p.gradient = o.gradient;
+  p.objective = o.objective;
+  p.stop_rule = o.stop_rule;
+  p.solver = o.solver;
+  p.lookup = o.lookup;
+  return p;
 }
 
 const char* stopReasonName(StopReason r) {
@@ -115,20 +119,17 @@ void TridiagonalCholesky::factor(const Eigen::VectorXd& diag, const Eigen::Vecto
 
 void TridiagonalCholesky::factorSecondDifference(int n) {
   RMPB_CHECK(n >= 1);
-  factor(Eigen::VectorXd::Constant(n, 2.0), Eigen::VectorXd::Constant(n - 1, -1.0));
+  inv_diag_.resize(n);
+  sub_.resize(std::max(n - 1, 0));
+  // NOTE: sub_ has n − 1 entries; the core writes sub[i − 1] for i >= 1 only.
+  core::secondDifferenceFactor(n, inv_diag_.data(), sub_.data());
 }
 
 void TridiagonalCholesky::solveInPlace(Eigen::Matrix3Xd& x) const {
   const Eigen::Index n = inv_diag_.size();
   RMPB_CHECK(x.cols() == n);
-  // Forward: L y = b.
-  x.col(0) *= inv_diag_[0];
-  for (Eigen::Index i = 1; i < n; ++i)
-    x.col(i) = (x.col(i) - sub_[i - 1] * x.col(i - 1)) * inv_diag_[i];
-  // Backward: Lᵀ x = y.
-  x.col(n - 1) *= inv_diag_[n - 1];
-  for (Eigen::Index i = n - 2; i >= 0; --i)
-    x.col(i) = (x.col(i) - sub_[i] * x.col(i + 1)) * inv_diag_[i];
+  for (int axis = 0; axis < 3; ++axis)
+    core::bandedSolveAxis(static_cast<int>(n), inv_diag_.data(), sub_.data(), x.data(), axis);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -178,13 +179,8 @@ void ChompOptimizer::initialize(const Eigen::Vector3d& start_m, const Eigen::Vec
   start_m_ = start_m;
   goal_m_ = goal_m;
   const int n = options_.waypoints;
-  for (int i = 0; i < n; ++i) {
-    const double tau = static_cast<double>(i + 1) / (n + 1);
-    double s = tau;
-    if (options_.init == InitKind::Quintic)
-      s = tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
-    xi_.col(i) = start_m + s * (goal_m - start_m);
-  }
+  for (int i = 0; i < n; ++i)
+    core::initialWaypoint(options_.init, i, n, start_m.data(), goal_m.data(), xi_.col(i).data());
 }
 
 void ChompOptimizer::setTrajectory(const Eigen::Vector3d& start_m, const Eigen::Vector3d& goal_m,
@@ -208,108 +204,43 @@ void ChompOptimizer::sampleDistances(const DistanceFn& distance) {
 }
 
 ChompCost ChompOptimizer::evaluate(Eigen::Matrix3Xd* grad) {
-  const Eigen::Index n = xi_.cols();
-  const double eps = options_.epsilon_m;
-  const double ws = options_.w_smooth, wc = options_.w_collision;
+  const int n = static_cast<int>(xi_.cols());
+  const core::Params P = coreParams(options_);
   const bool exact = options_.gradient == GradientKind::Exact;
-  double f_smooth = 0.0, f_obs = 0.0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Vector3d q = xi_.col(i);
-    const Eigen::Vector3d prev = i == 0 ? start_m_ : Eigen::Vector3d(xi_.col(i - 1));
-    const Eigen::Vector3d next = i == n - 1 ? goal_m_ : Eigen::Vector3d(xi_.col(i + 1));
-    f_smooth += (q - prev).squaredNorm();
-
-    // Obstacle cost c(D) and its derivative c'(D).
-    const double d = d_[i];
-    double dc = 0.0;
-    const double c = potential(d, eps, &dc);
-    const Eigen::Vector3d vel = 0.5 * (next - prev);
-    const double speed = vel.norm();
-    f_obs += c * speed;
-    if (!grad) continue;
-
-    Eigen::Vector3d g = ws * (2.0 * q - prev - next);  // w_s (Aξ + b)
-    if (dc != 0.0 && speed > kMinSpeed_m) {
-      const Eigen::Vector3d u = vel / speed;
-      const Eigen::Vector3d gc = dc * grad_d_.col(i);
-      if (exact) {
-        g += wc * speed * gc;
-        cu_.col(i) = c * u;
-      } else {
-        const Eigen::Vector3d acc = next - 2.0 * q + prev;
-        const Eigen::Vector3d kappa = (acc - u * u.dot(acc)) / (speed * speed);
-        g += wc * speed * (gc - u * u.dot(gc) - c * kappa);
-      }
-    } else if (exact) {
-      cu_.col(i).setZero();
-    }
-    grad->col(i) = g;
+  const double* xi = xi_.data();
+  core::CostSum sum;
+  for (int i = 0; i < n; ++i) {
+    const double* prev = i == 0 ? start_m_.data() : xi + 3 * (i - 1);
+    const double* next = i == n - 1 ? goal_m_.data() : xi + 3 * (i + 1);
+    sum.add(core::oursWaypoint(P, prev, xi + 3 * i, next, d_[i], grad_d_.col(i).data(),
+                               grad ? grad->col(i).data() : nullptr, cu_.col(i).data()));
   }
-  f_smooth += (goal_m_ - xi_.col(n - 1)).squaredNorm();
-  f_smooth *= 0.5;
-
-  if (grad && exact) {
-    // ∂‖q̇_j‖/∂q_i = +½ q̂̇_j for j = i − 1 (q_i is its "next"), −½ q̂̇_j for j = i + 1.
-    for (Eigen::Index i = 0; i < n; ++i) {
-      Eigen::Vector3d g = Eigen::Vector3d::Zero();
-      if (i > 0) g += cu_.col(i - 1);
-      if (i < n - 1) g -= cu_.col(i + 1);
-      grad->col(i) += 0.5 * wc * g;
-    }
-  }
-  ChompCost cost;
-  cost.smooth = f_smooth;
-  cost.obstacle = f_obs;
-  cost.total = ws * f_smooth + wc * f_obs;
-  return cost;
+  if (grad && exact)
+    for (int i = 0; i < n; ++i)
+      core::exactCorrection(P, i > 0 ? cu_.col(i - 1).data() : nullptr,
+                            i < n - 1 ? cu_.col(i + 1).data() : nullptr, grad->col(i).data());
+  return sum.finish(P, xi + 3 * (n - 1), goal_m_.data());
 }
 
 ChompCost ChompOptimizer::evaluateReference(const DistanceFn& distance, Eigen::Matrix3Xd* grad) {
-  const Eigen::Index n = xi_.cols();
-  const double points = static_cast<double>(n + 2);  // N of the authors' code
-  const double eps = options_.epsilon_m, h = options_.fd_step_m;
-  const double ws = options_.w_smooth, wc = options_.w_collision;
-  auto c_at = [&](const Eigen::Vector3d& p) {
-    return potential(distance(p, nullptr) - options_.robot_radius_m, eps);
-  };
-  double f_smooth = 0.0, f_obs = 0.0;
-  double c_prev = c_at(start_m_);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Vector3d q = xi_.col(i);
-    const Eigen::Vector3d prev = i == 0 ? start_m_ : Eigen::Vector3d(xi_.col(i - 1));
-    const Eigen::Vector3d next = i == n - 1 ? goal_m_ : Eigen::Vector3d(xi_.col(i + 1));
-    f_smooth += (q - prev).squaredNorm();
-    const double c = c_at(q);
-    const Eigen::Vector3d vel = 0.5 * (next - prev);  // per interval; the authors' v = N·vel
-    const double speed = vel.norm();
-    // ½/(N−1)·‖N·vel‖·(c_i + c_{i−1}).
-    f_obs += 0.5 / (points - 1.0) * points * speed * (c + c_prev);
+  const int n = static_cast<int>(xi_.cols());
+  const core::Params P = coreParams(options_);
+  const FnDistance dist{distance};
+  const double* xi = xi_.data();
+  core::CostSum sum;
+  double c_prev = core::referencePotential(P, dist, start_m_.data());
+  for (int i = 0; i < n; ++i) {
+    const double* q = xi + 3 * i;
+    const double* prev = i == 0 ? start_m_.data() : xi + 3 * (i - 1);
+    const double* next = i == n - 1 ? goal_m_.data() : xi + 3 * (i + 1);
+    const double c = core::referencePotential(P, dist, q);
+    double gc[3] = {0, 0, 0};
+    if (grad) core::referencePotentialGradient(P, dist, q, gc);
+    sum.add(core::referenceWaypoint(P, prev, q, next, c, c_prev, gc,
+                                    grad ? grad->col(i).data() : nullptr));
     c_prev = c;
-    if (!grad) continue;
-
-    Eigen::Vector3d g = ws * (points - 1.0) * (2.0 * q - prev - next);  // w_s (N−1)(Aξ + b)
-    // Central differences of the potential (all six neighbours, as the authors do).
-    Eigen::Vector3d gc;
-    for (int k = 0; k < 3; ++k) {
-      Eigen::Vector3d e = Eigen::Vector3d::Zero();
-      e[k] = h;
-      gc[k] = (c_at(q + e) - c_at(q - e)) / (2.0 * h);
-    }
-    if (speed > kMinSpeed_m) {  // (the authors divide by 0 here: NaN)
-      const Eigen::Vector3d u = vel / speed;
-      const Eigen::Vector3d acc = next - 2.0 * q + prev;
-      const Eigen::Vector3d kappa = (acc - u * u.dot(acc)) / (speed * speed);
-      g += wc * speed * (gc - u * u.dot(gc) - c * kappa);
-    }
-    grad->col(i) = g;
   }
-  f_smooth += (goal_m_ - xi_.col(n - 1)).squaredNorm();
-  f_smooth *= 0.5 * (points - 1.0);
-  ChompCost cost;
-  cost.smooth = f_smooth;
-  cost.obstacle = f_obs;
-  cost.total = ws * f_smooth + wc * f_obs;
-  return cost;
+  return sum.finish(P, xi + 3 * (n - 1), goal_m_.data());
 }
 
 ChompCost ChompOptimizer::cost(const DistanceFn& distance) {
@@ -348,6 +279,7 @@ ChompSummary ChompOptimizer::optimize(const DistanceFn& distance) {
   iteration_times_s_.clear();
   iteration_times_s_.reserve(static_cast<size_t>(options_.max_iterations));
   const bool reference = options_.objective == Objective::Reference;
+  const core::Params params = coreParams(options_);
 
   ChompCost current = costAndGradient(distance, &step_);
   summary.initial_cost = current;
@@ -363,11 +295,7 @@ ChompSummary ChompOptimizer::optimize(const DistanceFn& distance) {
     }
     // Covariant step: δ = (1/η) A⁻¹ ∇U, η = λ √it.
     applyMetricInverse();
-    double scale = 1.0 / (options_.lambda * std::sqrt(static_cast<double>(it)));
-    if (options_.max_step_m > 0.0) {
-      const double largest_m = scale * std::sqrt(step_.colwise().squaredNorm().maxCoeff());
-      if (largest_m > options_.max_step_m) scale *= options_.max_step_m / largest_m;
-    }
+    const double scale = core::stepScale(params, it, step_.data(), static_cast<int>(step_.cols()));
     xi_.noalias() -= scale * step_;
     summary.iterations = it;
 
@@ -384,9 +312,8 @@ ChompSummary ChompOptimizer::optimize(const DistanceFn& distance) {
     }
     cost_history_.push_back(current.total);
     iteration_times_s_.push_back(monotonicSeconds() - iteration_t0_s);
-    const bool relative_stops =
-        options_.stop_rule == StopRule::Relative &&
-        std::abs(previous - current.total) < options_.tolerance * std::abs(previous);
+    const bool relative_stops = options_.stop_rule == StopRule::Relative &&
+                                core::relativeStops(previous, current.total, options_.tolerance);
     if (reference_stops || relative_stops) {
       summary.stop_reason = StopReason::Converged;
       break;

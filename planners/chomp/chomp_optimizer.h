@@ -45,6 +45,8 @@
 #include <string>
 #include <vector>
 
+#include "rmpbench/planners/chomp_core.h"
+
 namespace rmpbench {
 namespace chomp {
 
@@ -53,23 +55,8 @@ namespace chomp {
 /// asks for it).
 using DistanceFn = std::function<double(const Eigen::Vector3d& p_m, Eigen::Vector3d* grad)>;
 
-/// Initial trajectory. straight: uniform spacing on the start–goal line. quintic: the same line
-/// with minimum-jerk timing s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ (waypoints dense near the ends).
-enum class InitKind { Straight, Quintic };
-/// Obstacle gradient: Zucker's functional gradient (default) or the exact discrete gradient.
-enum class GradientKind { Functional, Exact };
-/// Why optimize() returned.
-enum class StopReason { Converged, MaxIterations, TimeLimit };
 const char* stopReasonName(StopReason r);  ///< "converged", "max_iterations", "time_limit"
-/// Cost and gradient: ours (Δt = 1, unscaled) or the paper's authors' (see above).
-enum class Objective { Ours, Reference };
-/// Convergence test: ours (relative to |U|, every update) or the authors' (from update 7).
-enum class StopRule { Relative, Reference };
-/// How A⁻¹ is applied: tridiagonal Cholesky (factored once) or dense LDLT (every update).
-enum class Solver { Banded, Dense };
-/// How the planner reads the ESDF: trilinear between voxel centres, or the containing voxel.
-enum class DistanceLookup { Trilinear, Nearest };
-const char* solverName(Solver s);  ///< "banded", "dense"
+const char* solverName(Solver s);          ///< "banded", "dense"
 
 /// Optimizer settings; defaults are docs/method.md §6 (rmp_dl chomp.yml).
 struct ChompOptions {
@@ -100,23 +87,19 @@ struct ChompOptions {
 ChompOptions chompPreset(const std::string& name);
 
 /// The authors' stop test (objective reference, see above), fed the cost before every update.
+/// (core::ReferenceStop, the source the device runs too.)
 class ReferenceStopRule {
  public:
   ReferenceStopRule(double tolerance, double initial_cost);
   /// U_i = cost before 0-based update i (after i updates); true: stop after applying update i.
-  bool stopAfter(int i, double cost_before);
+  bool stopAfter(int i, double cost_before) { return rule_.stopAfter(i, cost_before); }
 
  private:
-  double tolerance_;
-  double checked_cost_;  ///< U of the previous check (U_0 before the first)
+  core::ReferenceStop rule_;
 };
 
-/// Cost parts of one trajectory: unweighted f_smooth and f_obs, and U (weighted sum).
-struct ChompCost {
-  double smooth = 0.0;
-  double obstacle = 0.0;
-  double total = 0.0;
-};
+/// The numeric settings of `o` as the shared core (and the GPU batch) take them.
+core::Params coreParams(const ChompOptions& o);
 
 /// Result of optimize().
 struct ChompSummary {

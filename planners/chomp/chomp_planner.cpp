@@ -28,56 +28,26 @@ ChompOptions chompOptionsFrom(const ParamValues& v) {
 }
 
 DistanceFn esdfDistance(const FieldView& esdf, DistanceLookup lookup) {
-  if (lookup == DistanceLookup::Nearest) {
-    return [esdf](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
-      const float x = static_cast<float>(p.x()), y = static_cast<float>(p.y()),
-                  z = static_cast<float>(p.z());
-      if (grad) {
-        const float h = esdf.voxel_size_m;
-        *grad = Eigen::Vector3d(esdf.nearest(x + h, y, z) - esdf.nearest(x - h, y, z),
-                                esdf.nearest(x, y + h, z) - esdf.nearest(x, y - h, z),
-                                esdf.nearest(x, y, z + h) - esdf.nearest(x, y, z - h)) /
-                (2.0 * h);
-      }
-      return static_cast<double>(esdf.nearest(x, y, z));
-    };
-  }
-  return [esdf](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
-    const float x = static_cast<float>(p.x()), y = static_cast<float>(p.y()),
-                z = static_cast<float>(p.z());
-    if (grad) {
-      float g[3];
-      esdf.gradient(x, y, z, g);
-      *grad = Eigen::Vector3d(g[0], g[1], g[2]);
-    }
-    return static_cast<double>(esdf.trilinear(x, y, z));
+  // core::EsdfDistance: the lookup the GPU batch runs too (same source lines).
+  const core::EsdfDistance d{esdf, lookup};
+  return [d](const Eigen::Vector3d& p, Eigen::Vector3d* grad) {
+    if (!grad) return d.value(p.data());
+    double g[3];
+    const double v = d.valueAndGradient(p.data(), g);
+    *grad = Eigen::Vector3d(g[0], g[1], g[2]);
+    return v;
   };
 }
 
-namespace {
-/// Options as the optimizer takes them: fd_step_m 0 means `voxel_m`.
-ChompOptions resolved(ChompOptions o, double voxel_m) {
+ChompOptions resolvedOptions(ChompOptions o, double voxel_m, double robot_radius_m) {
   if (o.fd_step_m == 0.0) o.fd_step_m = voxel_m;
+  o.robot_radius_m = robot_radius_m;
   return o;
 }
-}  // namespace
 
-// 0.2: any positive step, to validate the options now; plan() sets the map's voxel size.
-ChompPlanner::ChompPlanner(const ChompOptions& options)
-    : options_(options), optimizer_(resolved(options, 0.2)) {}
-
-PlanResult ChompPlanner::plan(const PlanningContext& ctx) {
-  RMPB_CHECK(ctx.map != nullptr);
-  const FieldView esdf = ctx.map->esdfView();
-  ChompOptions options = resolved(options_, esdf.voxel_size_m);
-  options.robot_radius_m = ctx.sim.robot_radius_m;
-  optimizer_.setOptions(options);
-  optimizer_.initialize(ctx.start_m, ctx.goal_m);
-  const DistanceFn distance = esdfDistance(esdf, options.lookup);
-  const ChompSummary summary = optimizer_.optimize(distance);
-
+PlanResult chompPlanResult(const PlanningContext& ctx, const Eigen::Matrix3Xd& xi,
+                           const ChompSummary& summary) {
   PlanResult result;
-  const Eigen::Matrix3Xd& xi = optimizer_.waypoints();
   result.path_m.reserve(static_cast<size_t>(xi.cols()) + 2);
   result.path_m.push_back(ctx.start_m);
   for (Eigen::Index i = 0; i < xi.cols(); ++i) result.path_m.push_back(xi.col(i));
@@ -99,6 +69,21 @@ PlanResult ChompPlanner::plan(const PlanningContext& ctx) {
                    summary.wall_time_s > 0 ? summary.iterations / summary.wall_time_s : 0.0}};
   result.stats.update(iterationStats(summary));
   return result;
+}
+
+// 0.2: any positive step, to validate the options now; plan() sets the map's voxel size.
+ChompPlanner::ChompPlanner(const ChompOptions& options)
+    : options_(options), optimizer_(resolvedOptions(options, 0.2, 0.0)) {}
+
+PlanResult ChompPlanner::plan(const PlanningContext& ctx) {
+  RMPB_CHECK(ctx.map != nullptr);
+  const FieldView esdf = ctx.map->esdfView();
+  const ChompOptions options = resolvedOptions(options_, esdf.voxel_size_m, ctx.sim.robot_radius_m);
+  optimizer_.setOptions(options);
+  optimizer_.initialize(ctx.start_m, ctx.goal_m);
+  const DistanceFn distance = esdfDistance(esdf, options.lookup);
+  const ChompSummary summary = optimizer_.optimize(distance);
+  return chompPlanResult(ctx, optimizer_.waypoints(), summary);
 }
 
 }  // namespace chomp

@@ -23,6 +23,15 @@ ChompOptions chompOptionsFrom(const ParamValues& values);
 /// grid the field is clamped to its border (FieldView).
 DistanceFn esdfDistance(const FieldView& esdf, DistanceLookup lookup = DistanceLookup::Trilinear);
 
+/// The options plan() runs with on a map of `voxel_m` for a robot of `robot_radius_m`: fd_step_m
+/// 0 becomes the voxel size (CPU planner and GPU batch alike).
+ChompOptions resolvedOptions(ChompOptions o, double voxel_m, double robot_radius_m);
+/// The PlanResult of an optimized trajectory (path start, waypoints, goal; outcome Success for
+/// the runner to judge; planning_time_s = summary.wall_time_s; steps and stats per
+/// planners/chomp/README.md). The CPU planner and the GPU batch both build theirs with it.
+PlanResult chompPlanResult(const PlanningContext& ctx, const Eigen::Matrix3Xd& waypoints,
+                           const ChompSummary& summary);
+
 /// CHOMP planner; keeps the optimizer (and its buffers) between trials.
 class ChompPlanner final : public Planner {
  public:
