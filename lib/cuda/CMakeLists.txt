@@ -9,8 +9,12 @@ add_library(rmpb_cuda
   src/policy_kernels.cu
   src/trial_kernels.cu
   src/gpu_lidar.cpp
-  src/lidar_kernels.cu)
+  src/lidar_kernels.cu
+  src/gpu_chomp.cpp
+  src/chomp_kernels.cu)
 target_include_directories(rmpb_cuda PUBLIC include PRIVATE src)
+# The CHOMP core shared with the CPU optimizer (rmpbench/planners/chomp_core.h, header only).
+target_include_directories(rmpb_cuda PUBLIC ${CMAKE_SOURCE_DIR}/planners/include)
 target_link_libraries(rmpb_cuda PUBLIC rmpb_map rmpb_worlds rmpb_core PRIVATE CUDA::cudart_static
                       rmpb_options)
 foreach(lib rmpb_policy rmpb_lidar rmpb_sim)

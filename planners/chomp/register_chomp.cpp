@@ -1,3 +1,4 @@
+#include "chomp/chomp_gpu.h"
 #include "chomp/chomp_planner.h"
 #include "rmpbench/planners/planner.h"
 
@@ -13,6 +14,7 @@ void registerChompPlanner(PlannerRegistry& registry) {
   type.make = [](const ParamValues& values) -> std::unique_ptr<Planner> {
     return std::make_unique<chomp::ChompPlanner>(chomp::chompOptionsFrom(values));
   };
+  type.make_batch = chompBatchFactory();  // GPU trial batches (docs/method.md §6.5)
   registry.add(std::move(type));
 }
 
