@@ -1,6 +1,9 @@
 # GPU backend tests: each test skips (GTEST_SKIP) with a message when no GPU is present.
 if(RMPBENCH_WITH_CUDA AND TARGET rmpb_cuda)
-  add_executable(test_cuda test_cuda.cpp test_chomp_gpu.cpp)
+  add_executable(test_cuda test_cuda.cpp test_chomp_gpu.cpp test_chomp_emulated.cpp)
+  # test_chomp_emulated.cpp compiles lib/cuda/src/chomp_kernels.cu as host C++ (no GPU needed).
+  target_include_directories(test_cuda PRIVATE ${CMAKE_SOURCE_DIR}/lib/cuda/src
+                             ${CUDAToolkit_INCLUDE_DIRS})
   target_link_libraries(test_cuda PRIVATE rmpb_cuda rmpb_policy rmpb_sim rmpb_worlds rmpb_map
                         rmpb_planners_internal rmpb_test_main)
   gtest_discover_tests(test_cuda DISCOVERY_MODE PRE_TEST)

@@ -3,8 +3,14 @@
 // initialization, cost and gradient, the A⁻¹ solve, the step, the stop rules — with the same
 // source lines for every per-waypoint term. Per-waypoint work is spread over the threads; every
 // sum over waypoints is done by thread 0 in waypoint order, so it rounds as the host's loop.
+//
+// RMPB_CHOMP_HOST_EMULATION (tests/cuda/test_chomp_emulated.cpp only): the same kernel source
+// compiled as host C++ with one std::thread per CUDA thread and a barrier for __syncthreads, so
+// its phases and barriers are checked without a GPU; the launchers are left out.
 #include "chomp_kernels.h"
+#ifndef RMPB_CHOMP_HOST_EMULATION
 #include "cuda_util.h"
+#endif
 
 namespace rmpbench::cuda_detail {
 namespace {
@@ -13,9 +19,13 @@ using chomp::ChompCost;
 using chomp::core::Params;
 
 __device__ __forceinline__ unsigned long long chompTimerNs() {
+#ifdef RMPB_CHOMP_HOST_EMULATION
+  return emulation::timerNs();
+#else
   unsigned long long t;
   asm volatile("mov.u64 %0, %%globaltimer;" : "=l"(t));
   return t;
+#endif
 }
 
 /// A trial's buffers, carved from its workspace (chompWorkspaceDoubles).
@@ -132,7 +142,11 @@ __global__ void __launch_bounds__(kChompBlock)
     chompKernel(const ChompTrialDev* __restrict__ trials, const FieldView* __restrict__ fields,
                 double* global_ws, int use_shared, double* waypoints, ChompOutDev* out,
                 unsigned* iteration_ns) {
+#ifdef RMPB_CHOMP_HOST_EMULATION
+  double* dyn = emulation::dynamicShared();
+#else
   extern __shared__ double dyn[];
+#endif
   __shared__ ChompCost s_cost;
   __shared__ double s_scale, s_previous, s_c_start;
   __shared__ int s_time_up, s_reference_stops, s_done;
@@ -212,10 +226,7 @@ __global__ void __launch_bounds__(kChompBlock)
 
 }  // namespace
 
-long long chompWorkspaceDoubles(const Params& p) {
-  const long long n = p.n;
-  return 17 * n + (p.solver == chomp::Solver::Dense ? n * (n + 1) / 2 : 0);
-}
+#ifndef RMPB_CHOMP_HOST_EMULATION
 
 size_t chompStaticSharedBytes() {
   cudaFuncAttributes a{};
@@ -235,5 +246,6 @@ void launchChomp(const ChompTrialDev* trials, int num_trials, const FieldView* f
       trials, fields, global_workspace, shared_bytes > 0 ? 1 : 0, waypoints, out, iteration_ns);
   RMPB_CHECK_LAUNCH("chompKernel");
 }
+#endif  // RMPB_CHOMP_HOST_EMULATION
 
 }  // namespace rmpbench::cuda_detail

@@ -33,7 +33,10 @@ constexpr int kChompBlock = 256;
 
 /// Workspace of one trial, in doubles: 17 n (waypoints, step, per-waypoint scalars, gradients,
 /// cost terms, banded factor) plus the packed n×n triangle for the dense solver.
-long long chompWorkspaceDoubles(const chomp::core::Params& p);
+inline long long chompWorkspaceDoubles(const chomp::core::Params& p) {
+  const long long n = p.n;
+  return 17 * n + (p.solver == chomp::Solver::Dense ? n * (n + 1) / 2 : 0);
+}
 /// Static shared memory of the kernel (bytes), for the dynamic-size decision.
 size_t chompStaticSharedBytes();
 /// Allows `bytes` of dynamic shared memory per block (above 48 KiB needs the opt-in).
