@@ -356,13 +356,26 @@ RMPB_HD void denseFactorColumn(double* L, int n, int k, int tid, int nt) {
 }
 
 /// Column k, phase 2: the trailing update A_ij −= L_ik L_jk (k < j ≤ i), and thread 0 stores
-/// 1/L_kk on the diagonal (no one reads it in this phase).
+/// 1/L_kk on the diagonal (no one reads it in this phase). The (n−1−k)(n−k)/2 elements are dealt
+/// out in row order, element e to thread e mod nt (neighbouring threads, neighbouring entries):
+/// each element gets its one subtraction per column whatever the split, so the bits do not
+/// depend on nt.
 RMPB_HD void denseFactorTrailing(double* L, int n, int k, int tid, int nt) {
   if (tid == 0) L[triIndex(k, k)] = 1.0 / sqrt(L[triIndex(k, k)]);
-  for (int i = k + 1 + tid; i < n; i += nt) {
-    double* row = L + triIndex(i, 0);
-    const double lik = row[k];
-    for (int j = k + 1; j <= i; ++j) row[j] -= lik * L[triIndex(j, k)];
+  const int m = n - 1 - k;  // trailing rows k + 1 .. n − 1; local row r has r + 1 entries
+  int r = 0, c = tid;
+  while (c > r && r < m) {
+    c -= r + 1;
+    ++r;
+  }
+  while (r < m) {
+    const int i = k + 1 + r, j = k + 1 + c;
+    L[triIndex(i, j)] -= L[triIndex(i, k)] * L[triIndex(j, k)];
+    c += nt;
+    while (c > r && r < m) {
+      c -= r + 1;
+      ++r;
+    }
   }
 }
 
