@@ -18,7 +18,8 @@ add_library(rmpb_render
   src/png_io.cpp
   src/renderer.cpp
   src/world_scene.cpp
-  src/legend.cpp)
+  src/legend.cpp
+  src/scan_figure.cpp)
 target_include_directories(rmpb_render PUBLIC include)
 target_link_libraries(rmpb_render
   PUBLIC rmpb_worlds rmpb_core Eigen3::Eigen

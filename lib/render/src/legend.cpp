@@ -19,12 +19,21 @@ void blend(Image& img, int x, int y, float r, float g, float b, float a) {
   p[3] = 255;
 }
 
+}  // namespace
+
 void fillRect(Image& img, int x0, int y0, int w, int h, const Eigen::Vector3f& c, float a) {
   for (int y = y0; y < y0 + h; ++y)
     for (int x = x0; x < x0 + w; ++x) blend(img, x, y, c.x(), c.y(), c.z(), a);
 }
 
-void drawText(Image& img, int x0, int y0, const std::string& s, int scale) {
+int textWidth(const std::string& s, int scale) {
+  return static_cast<int>(s.size()) * kGlyphW * scale;
+}
+int textHeight(int scale) { return kGlyphH * scale; }
+int legendScale(int width) { return std::max(1, (width + 799) / 800); }
+
+void drawText(Image& img, int x0, int y0, const std::string& s, int scale,
+              const Eigen::Vector3f& color) {
   for (size_t i = 0; i < s.size(); ++i) {
     int ch = static_cast<unsigned char>(s[i]);
     if (ch < 32 || ch > 126) ch = '?';
@@ -36,16 +45,14 @@ void drawText(Image& img, int x0, int y0, const std::string& s, int scale) {
         for (int sy = 0; sy < scale; ++sy)
           for (int sx = 0; sx < scale; ++sx)
             blend(img, x0 + static_cast<int>(i) * kGlyphW * scale + gx * scale + sx,
-                  y0 + gy * scale + sy, 0.f, 0.f, 0.f, a);
+                  y0 + gy * scale + sy, color.x(), color.y(), color.z(), a);
       }
   }
 }
 
-}  // namespace
-
 void drawLegend(Image& img, const std::vector<LegendEntry>& entries) {
   if (entries.empty() || img.width < 4 * kGlyphW || img.height < 4 * kGlyphH) return;
-  const int scale = std::max(1, (img.width + 799) / 800);
+  const int scale = legendScale(img.width);
   const int line = (kGlyphH + 4) * scale, pad = 6 * scale, swatch = 3 * kGlyphW * scale / 2;
   const int max_lines = std::max(1, (img.height - 2 * pad) / line);
   std::vector<LegendEntry> shown = entries;

@@ -18,4 +18,17 @@ struct LegendEntry {
 /// 2× up to 1600, ...). Entries that do not fit the height are summarized as "+N more".
 void drawLegend(Image& image, const std::vector<LegendEntry>& entries);
 
+/// Drawing helpers for overlays (the scan figure's colour bar): text in the legend's bitmap font
+/// with its top-left corner at (x, y), glyphs `scale`× their 10 × 18 px; a filled rectangle
+/// blended with opacity `alpha`. Pixels outside the image are skipped.
+void drawText(Image& image, int x, int y, const std::string& text, int scale,
+              const Eigen::Vector3f& color = Eigen::Vector3f(0, 0, 0));
+void fillRect(Image& image, int x, int y, int w, int h, const Eigen::Vector3f& color,
+              float alpha = 1.f);
+/// Width and height in pixels of `text` drawn at `scale`.
+int textWidth(const std::string& text, int scale);
+int textHeight(int scale);
+/// The glyph scale drawLegend uses for an image `width` pixels wide (1 up to 800 px, 2 up to 1600).
+int legendScale(int width);
+
 }  // namespace rmpbench
