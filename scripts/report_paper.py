@@ -5,8 +5,10 @@ parameter table; the density note; the device, commit and date.
 
 Usage: scripts/report_paper.py DIR
 Reads DIR/reproduce.json, DIR/runs/*/summary.json and trials.jsonl, DIR/bench-*.json,
-DIR/density.json and the figures under DIR/figures; writes DIR/figures/eval_rate.png and
-DIR/REPORT.md (atomically). Statistics (stated in the report):
+DIR/density.json, the LiDAR stage's DIR/lidar-bench-*.json, DIR/lidar/*.json and
+DIR/figures/lidar_scan_*.{png,json}, and the figures under DIR/figures; writes
+DIR/figures/eval_rate.png, DIR/figures/lidar_rate.png and DIR/REPORT.md (atomically). A stage
+whose output is missing (e.g. a DIR made before the LiDAR stage existed) is reported as "not run". Statistics (stated in the report):
   proportions        Wilson score interval (z = 1.96);
   differences of     Newcombe's hybrid score interval (method 10) from the two Wilson intervals;
   proportions
@@ -444,6 +446,211 @@ def png_ok(path):
     return os.path.isfile(path) and os.path.getsize(path) > 1000
 
 
+# ---- LiDAR (docs/reproduce.md, "LiDAR stage"; docs/method.md §7) --------------------------------
+LIDAR_SCENARIOS = ["moving-obstacle", "garage", "crossing", "office"]
+OS1_BEAMS, OS0_BEAMS = 64 * 512, 128 * 2048
+LIDAR_NOT_RUN = ("not run (this reproduction has no LiDAR stage output; "
+                 "`rmpbench reproduce -o DIR --lidar-only` with the same settings adds it)")
+
+
+def lidar_bench(root):
+    """[(device kind, device name, rows)] of DIR/lidar-bench-{cpu,gpu}.json that exist."""
+    out = []
+    for dev in ("cpu", "gpu"):
+        b = read_json(os.path.join(root, f"lidar-bench-{dev}.json"))
+        if not b or not isinstance(b.get(dev), dict):
+            continue
+        part = b[dev]
+        out.append((dev, part.get("device", dev), part.get("single_query", [])))
+    return out
+
+
+def plot_lidar_rate(root, path):
+    """Single-query rate vs beams per device and mode, with the sensors' scan rates."""
+    benches = lidar_bench(root)
+    fig, ax = plt.subplots(figsize=(7.5, 4.6))
+    drawn = 0
+    for dev, name, rows in benches:
+        modes = []
+        for r in rows:
+            if r.get("mode") not in modes:
+                modes.append(r.get("mode"))
+        for mode in modes:
+            pts = sorted((r["beams"], r["rate_hz"]) for r in rows if r.get("mode") == mode and "rate_hz" in r)
+            if not pts:
+                continue
+            x, y = zip(*pts)
+            ls = "-" if dev == "gpu" else "--"
+            ax.plot(x, y, ls if len(pts) > 1 else "none", marker="o" if len(pts) > 1 else "s", ms=5,
+                    label=f"{dev.upper()} {name}: {mode}")
+            drawn += 1
+    for hz, lab in ((20, "20 Hz: OS-1 64 scan rate"), (10, "10 Hz: OS-0 128 scan rate")):
+        ax.axhline(hz, color="red", lw=1.0, ls="-" if hz == 20 else ":")
+        ax.text(0.99, hz, lab, color="red", ha="right", va="bottom", fontsize=7,
+                transform=ax.get_yaxis_transform())
+    for beams, lab in ((OS1_BEAMS, "OS-1 64"), (OS0_BEAMS, "OS-0 128")):
+        ax.axvline(beams, color="0.5", lw=0.8, ls=":")
+        ax.text(beams, 0.02, lab, rotation=90, fontsize=7, color="0.35", ha="right", va="bottom",
+                transform=ax.get_xaxis_transform())
+    ax.set_xscale("log", base=2)
+    ax.set_yscale("log")
+    ax.set_xlabel("beams (one obstacle RMP per returned beam)")
+    ax.set_ylabel("evaluations per second [Hz]")
+    ax.grid(alpha=0.3, which="both")
+    ax.set_title("LiDAR beam policy: single-query evaluation rate vs beams (median)", fontsize=9)
+    fig.tight_layout()
+    if drawn:
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
+    else:
+        ax.text(0.5, 0.5, "no LiDAR benchmark results (not run)", ha="center", va="center",
+                transform=ax.transAxes)
+    tmp = path + ".tmp.png"
+    fig.savefig(tmp, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    os.replace(tmp, path)
+    return drawn > 0
+
+
+def lidar_rate_table(root):
+    benches = lidar_bench(root)
+    if not benches:
+        return ["LiDAR rate benchmark: not run."]
+    L = ["| device | mode | beams | single-query rate [Hz] | beam policies/s | ≥ sensor rate |",
+         "|---|---|---:|---:|---:|---|"]
+    for dev, name, rows in benches:
+        for r in rows:
+            need = 20 if r["beams"] <= OS1_BEAMS else 10
+            L.append(f"| {dev} {name} | {r.get('mode')} | {r['beams']} | {r['rate_hz']:.4g} | "
+                     f"{r.get('beam_policies_per_s', 0):.3g} | {'yes' if r['rate_hz'] >= need else 'no'} ({need} Hz) |")
+    return L
+
+
+def lidar_trials(root, meta):
+    """(scenario, variant, sensor, set, [trial JSON or None per seed]) in the protocol's order."""
+    lid = meta.get("lidar")
+    if not lid:
+        return None
+    groups = {}
+    order = []
+    for t in lid.get("trials", []):
+        key = (t["scenario"], t["variant"])
+        if key not in groups:
+            groups[key] = {"sensor": t.get("sensor"), "set": t.get("set", []) + t.get("args", []), "runs": []}
+            order.append(key)
+        groups[key]["runs"].append(read_json(os.path.join(root, t["file"])))
+    by_scen = sorted(order, key=lambda k: (LIDAR_SCENARIOS.index(k[0]) if k[0] in LIDAR_SCENARIOS else 99))
+    return [(k[0], k[1], groups[k]["sensor"], groups[k]["set"], groups[k]["runs"]) for k in by_scen]
+
+
+def lidar_table(root, meta):
+    rows = lidar_trials(root, meta)
+    head = ["| scenario | task | sensor variant | runs | success | outcomes | min clearance [m] | "
+            "flight [s] | pushed aside (hold) [m] | policy eval median / p90 [µs] |",
+            "|---|---|---|---:|---|---|---:|---:|---:|---|"]
+    if rows is None:
+        return head + [f"| {s} | {'hold' if s == 'moving-obstacle' else 'reach'} | – | 0 | – | {LIDAR_NOT_RUN} | – | – | – | – |"
+                       for s in LIDAR_SCENARIOS]
+    out = []
+    for scen, variant, sensor, sets, runs in rows:
+        done = [r for r in runs if r]
+        task = "hold" if scen == "moving-obstacle" else "reach"
+        label = variant + (f" ({' '.join(sets)})" if sets else "")
+        if not done:
+            out.append(f"| {scen} | {task} | {label} | 0/{len(runs)} | – | not run | – | – | – | – |")
+            continue
+        task = done[0].get("task", task)
+        k = sum(1 for r in done if r.get("success", r.get("reached_goal")))
+        n = len(done)
+        lo, hi = wilson(k, n)
+        outcomes = {}
+        for r in done:
+            outcomes[r.get("outcome", "?")] = outcomes.get(r.get("outcome", "?"), 0) + 1
+        oc = ", ".join(f"{o} ×{c}" for o, c in sorted(outcomes.items()))
+        clear = min(r.get("min_clearance_m", float("nan")) for r in done)
+        dur = float(np.median([r.get("duration_s", 0) for r in done]))
+        disp = (f"{max(r.get('max_displacement_m', 0) for r in done):.2f}" if task == "hold" else "–")
+        med = float(np.median([r["policy_eval_s"]["median"] for r in done if r.get("policy_eval_s")])) * 1e6
+        p90 = float(np.median([r["policy_eval_s"]["p90"] for r in done if r.get("policy_eval_s")])) * 1e6
+        out.append(f"| {scen} | {task} | {label} | {n}{'' if n == len(runs) else f'/{len(runs)}'} | "
+                   f"{k}/{n} [{100 * lo:.0f}, {100 * hi:.0f}] % | {oc} | {clear:.3f} | {dur:.1f} | {disp} | "
+                   f"{med:.0f} / {p90:.0f} |")
+    present = {r[0] for r in rows}
+    for s in LIDAR_SCENARIOS:
+        if s not in present:
+            out.append(f"| {s} | – | – | 0 | – | not run (not in this protocol) | – | – | – | – |")
+    return head + out
+
+
+def lidar_figures(root, meta):
+    """[(rel png, caption)] of the scan figures that exist."""
+    figs = []
+    for f in (meta.get("lidar") or {}).get("figures", []):
+        if not png_ok(os.path.join(root, f["png"])):
+            continue
+        j = read_json(os.path.join(root, f["json"])) or {}
+        norm = lambda v: math.sqrt(sum(c * c for c in v)) if v else float("nan")  # noqa: E731
+        cap = (f"LiDAR scan figure ({j.get('scenario', f['name'])}, {j.get('sensor', '?')}, {j.get('preset', '?')}, "
+               f"t = {j.get('time_s', float('nan')):.2f} s): {j.get('weighted_beams', '?')} of {j.get('beams', '?')} beams "
+               f"carry metric weight (colour bar; grey = beyond the policy radius); arrows: goal "
+               f"{norm(j.get('acc_goal_mps2')):.2f}, obstacle {norm(j.get('acc_obstacle_mps2')):.2f}, combined "
+               f"{norm(j.get('acc_combined_mps2')):.2f} m/s²; clearance {j.get('clearance_m', float('nan')):.2f} m")
+        figs.append((f["png"], cap))
+    return figs
+
+
+def lidar_section(root, meta, figdir):
+    L = ["", "## LiDAR: one obstacle RMP per beam, no map (paper §III-E)", ""]
+    lid = meta.get("lidar")
+    if lid:
+        L.append(f"LiDAR stage: build `{lid.get('version')}` on host `{lid.get('host')}`, finished "
+                 f"{lid.get('finished')}, {lid.get('wall_s', 0):.0f} s; preset `{lid.get('preset')}`; "
+                 "each trial is `rmpbench lidar --scenario S --sensor … --seed N --json` "
+                 "(`lidar/<scenario>__<variant>__s<seed>.json`); docs/method.md §7.5.")
+    else:
+        L.append("LiDAR stage: " + LIDAR_NOT_RUN + ".")
+    L += ["", "### Closed loop per scenario", ""] + lidar_table(root, meta)
+    L += ["", "Success: *reach* tasks = at the goal (within the simulation's goal tolerance) without a "
+          "collision; the *hold* task (moving-obstacle: hold a point while a 0.7 m sphere is pulled past "
+          "it) = no collision for the whole 30 s and back within 0.1 m of the held point at the end "
+          "(outcome `held`). Interval: Wilson 95 %. The success rate over sensor noise seeds only; the "
+          "exact sensors are deterministic (one run)."]
+    office = [r for r in (lidar_trials(root, meta) or []) if r[0] == "office" and any(r[4])]
+    if office:
+        def desc(runs):
+            done = [x for x in runs if x]
+            return ", ".join(sorted({f"{x.get('outcome', '?')} after {x.get('duration_s', 0):.1f} s, "
+                                     f"{x.get('final_goal_distance_m', float('nan')):.3f} m from the goal"
+                                     for x in done}))
+        L += ["", "**Office (a finding, docs/method.md §7.5).** " + "; ".join(
+            f"{v}: {desc(runs)}" for _, v, _, _, runs in office) +
+            ". Not a perception gap: the OS-1 64's ±16.6° leave a blind cone below the robot (it flies "
+            "0.45 m above the edge of the meeting table, whose top it stops seeing within 1.5 m; no "
+            "collision), but that is not what stops it. It stops twice: (i) past the doorway it slides "
+            "slowly along the plant stand that stands on the straight line to the goal (scan figure "
+            "`office-stall`: the stand's beams nearly cancel the attractor) and gains less than 5 cm on the "
+            "goal in 5 s, the stuck test of `rmpbench lidar`; given 30 s (`os1-64-patient`) it gets round; "
+            "(ii) it then settles a few centimetres off the goal, outside the 5 cm tolerance: the stand is "
+            "1.14 m from the goal, inside the 1.3 m policy radius, so the equilibrium of its repulsion and "
+            "the attractor is not the goal. We keep the scenario as built (moving the stand lets one sensor "
+            "through and stops another in a new local minimum)."]
+    plot_lidar_rate(root, os.path.join(figdir, "lidar_rate.png"))
+    L += ["", "### Evaluation rate vs beams", ""]
+    if lidar_bench(root):
+        cap = "LiDAR beam-policy evaluation rate vs beams per device, with the sensors' scan rates"
+        L += [f"**{cap}**", "", f"![{cap}](figures/lidar_rate.png)", ""]
+    L += lidar_rate_table(root)
+    L += ["", "CPU rows: one core, `simd` = the planner's accumulator (accumulatePairsSimd), `scalar` = the "
+          "reference accumulator; GPU rows: pairs uploaded from pageable host memory, the range image from "
+          "pinned memory, or the scan simulated and evaluated on the device (docs/method.md §7.4, §7.6)."]
+    L += ["", "### Scan figures", ""]
+    figs = lidar_figures(root, meta)
+    if not figs:
+        L.append("Scan figures: not run.")
+    for rel, cap in figs:
+        L += [f"**{cap}**", "", f"![{cap}]({rel})", ""]
+    return L
+
+
 def main(argv):
     if len(argv) != 2:
         print(__doc__, file=sys.stderr)
@@ -525,6 +732,7 @@ def main(argv):
         L += ["Smoothness (paper's definition, docs/method.md §5.4): the mean over consecutive path segments "
               "a, b of 1 − angle(a, b)/π; 1 is a straight line, 0.5 a right angle at every vertex.", ""]
         L += ["## Evaluation rate", ""] + eval_table(root)
+        L += lidar_section(root, meta, figdir)
         L += ["", "## Density", ""]
         if density and density.get("rows"):
             L.append(f"Occupied voxels ({density.get('voxel_size_m')} m voxels; mean of the first worlds of each count): "

@@ -44,14 +44,14 @@ struct LidarArgs {
   std::string scenario, world_file, sensor = "os1-64", preset = "lidar-paper";
   std::vector<std::string> overrides;
   uint64_t seed = 0;
-  double dt_s = 0.01, max_time_s = 60, robot_radius_m = 0;
+  double dt_s = 0.01, max_time_s = 60, robot_radius_m = 0, stuck_s = 5;
   bool json = false;
   std::string trajectory_out, world_out;
   // --render
   std::string render_png;
   double at_s = -1;  // < 0: the time of the smallest clearance
   std::vector<int> size = {1200, 800};
-  std::vector<double> view = {-40, 35};
+  std::vector<double> view;  // empty: from behind the robot, 35° off the obstacle push
   double crop_m = 4.8;
   // --bench
   bool bench = false, quick = false;
@@ -87,7 +87,7 @@ Trial runTrial(const LidarArgs& a) {
   sim.dt_s = a.dt_s;
   sim.max_steps = static_cast<int>(std::ceil(a.max_time_s / a.dt_s));
   sim.robot_radius_m = a.robot_radius_m;
-  sim.stuck_window_steps = static_cast<int>(std::ceil(5.0 / a.dt_s));  // 5 s
+  sim.stuck_window_steps = static_cast<int>(std::ceil(a.stuck_s / a.dt_s));
   if (t.sc.hold_s > 0) {  // hold the position: never "arrive", never "stuck"
     sim.max_steps = static_cast<int>(std::ceil(t.sc.hold_s / a.dt_s));
     sim.goal_tolerance_m = -1;  // the goal test of the loop never passes
@@ -341,7 +341,7 @@ int renderScan(const LidarArgs& a) {
   if (a.size.size() != 2 || a.size[0] < 320 || a.size[1] < 240 || a.size[0] > 4096 ||
       a.size[1] > 4096)
     throw InputError("--size: expected W H, 320..4096 by 240..4096");
-  if (a.view.size() != 2 || !(std::abs(a.view[1]) < 90))
+  if (!a.view.empty() && (a.view.size() != 2 || !(std::abs(a.view[1]) < 90)))
     throw InputError("--view: expected AZIMUTH ELEVATION (degrees, |elevation| < 90)");
   if (!(a.crop_m > 0)) throw InputError("--crop: must be > 0");
   const Trial t = runTrial(a);
@@ -417,11 +417,19 @@ int renderScan(const LidarArgs& a) {
   fig.title.push_back(line);
   std::snprintf(line, sizeof line, "%s, t = %.2f s", a.preset.c_str(), t_s);
   fig.title.push_back(line);
-  std::snprintf(line, sizeof line, "%d of %d beams weighted", weighted, model.beams());
+  std::snprintf(line, sizeof line, "%d/%d beams weighted", weighted, model.beams());
   fig.title.push_back(line);
   double arrow_scale = 0;
-  const Image img = renderScanFigure(fig, scanFigureCamera(fig, a.view[0], a.view[1]), a.size[0],
-                                     a.size[1], 4, &arrow_scale);
+  // Default view: the camera behind the robot as the obstacles push it (so the weighted faces
+  // are seen), 35° to the side, 35° up.
+  double az = -40, el = 35;
+  if (!a.view.empty()) {
+    az = a.view[0], el = a.view[1];
+  } else if (std::hypot(acc_obs.x(), acc_obs.y()) > 1e-9) {
+    az = std::atan2(acc_obs.y(), acc_obs.x()) * 180.0 / M_PI + 35.0;
+  }
+  const Image img =
+      renderScanFigure(fig, scanFigureCamera(fig, az, el), a.size[0], a.size[1], 4, &arrow_scale);
   writePng(a.render_png, img);
   float wmax = 0;
   for (float w : fig.weights) wmax = std::max(wmax, w);
@@ -478,6 +486,10 @@ void addLidarCommand(CLI::App& sub, Action& action) {
   sub.add_option("--max-time", a->max_time_s, "time budget (s)")->check(CLI::Range(1e-3, 1e5));
   sub.add_option("--robot-radius", a->robot_radius_m, "robot sphere radius (m)")
       ->check(CLI::Range(0.0, 10.0));
+  sub.add_option("--stuck-time", a->stuck_s,
+                 "stuck when the best goal distance improves less than 5 cm in this long (s; "
+                 "default 5)")
+      ->check(CLI::Range(0.01, 1e5));
   sub.add_flag("--json", a->json, "print JSON");
   sub.add_option("--trajectory-out", a->trajectory_out, "write the path as CSV (t_s,x,y,z)");
   sub.add_option("--world-out", a->world_out, "write the scenario's world file and exit");
@@ -487,7 +499,9 @@ void addLidarCommand(CLI::App& sub, Action& action) {
                  "--render: the trial time shown (s; default: the step of the smallest clearance)")
       ->check(CLI::Range(0.0, 1e7));
   sub.add_option("--size", a->size, "--render: image W H (default 1200 800)")->expected(2);
-  sub.add_option("--view", a->view, "--render: camera azimuth and elevation (deg; default -40 35)")
+  sub.add_option("--view", a->view,
+                 "--render: camera azimuth and elevation (deg; default: behind the robot as the "
+                 "obstacles push it, 35° aside and up)")
       ->expected(2);
   sub.add_option("--crop", a->crop_m,
                  "--render: half side of the box around the robot that is drawn (m; default 4.8)");

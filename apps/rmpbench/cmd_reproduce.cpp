@@ -1,8 +1,10 @@
 // rmpbench reproduce [-o DIR] [--device auto|cpu|gpu] [--seeds N] [--quick]: the paper's protocol
 // end to end (docs/reproduce.md): the experiments of experiments/paper/protocol.json through
 // runExperiment (resumed when DIR already holds them), the evaluation-rate benchmark
-// (`rmpbench bench`), renders of stored paths (`rmpbench render --run`), the plots and the Halton
-// figure (scripts/plot_*.py), then DIR/REPORT.md (scripts/report_paper.py). Re-running continues
+// (`rmpbench bench`), the LiDAR stage (`rmpbench lidar`: closed loop per scenario and sensor
+// variant, the scan figures, the beam-policy rate benchmark), renders of stored paths (`rmpbench
+// render --run`), the plots and the Halton figure (scripts/plot_*.py), then DIR/REPORT.md
+// (scripts/report_paper.py). Re-running continues
 // where it stopped; stages whose output exists are skipped. Exit codes: 0 done, 1 a stage failed,
 // 2 bad input, 130 interrupted (the message says how to continue).
 #include <fcntl.h>
@@ -10,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -50,6 +53,7 @@ struct Options {
   std::string protocol;  // default: <source>/experiments/paper/protocol.json
   std::string python = "/usr/bin/python3";
   bool quiet = false;
+  bool lidar_only = false;  // only the LiDAR stage and the report, on a DIR that holds the rest
 };
 
 /// The repository root: $RMPBENCH_SOURCE_DIR, else the one this binary was configured from.
@@ -72,6 +76,7 @@ std::string commandLine(const Options& o) {
   std::string s = "rmpbench reproduce -o " + o.out_dir + " --device " + o.device;
   if (o.seeds > 0) s += " --seeds " + std::to_string(o.seeds);
   if (o.quick) s += " --quick";
+  if (o.lidar_only) s += " --lidar-only";
   return s;
 }
 
@@ -103,6 +108,68 @@ int runChild(const std::vector<std::string>& argv, const std::string& log) {
   }
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return WEXITSTATUS(status);
+}
+
+/// Starts argv with stdout to `out` (truncated; "" = the log) and stderr appended to `log`;
+/// returns the child's pid, or -1 if it could not be started.
+pid_t spawnChild(const std::vector<std::string>& argv, const std::string& out,
+                 const std::string& log) {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (out.empty())
+    posix_spawn_file_actions_adddup2(&fa, 2, 1);
+  else
+    posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  const int err = posix_spawn(&pid, args[0], &fa, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return err != 0 ? -1 : pid;
+}
+
+/// One child of a parallel stage: its command, where its stdout goes, and its exit status.
+struct ChildJob {
+  std::vector<std::string> argv;
+  std::string out;  ///< stdout file ("" = the log)
+  int rc = -1;
+};
+
+/// Runs the jobs, at most `parallel` at a time, stderr appended to `log`; stops starting new
+/// ones once g_stop is set (those not started keep rc = -1). `progress(done)` after each.
+template <class Progress>
+void runChildren(std::vector<ChildJob>& jobs, int parallel, const std::string& log,
+                 Progress&& progress) {
+  std::map<pid_t, size_t> running;
+  size_t next = 0, done = 0;
+  while (next < jobs.size() || !running.empty()) {
+    while (!g_stop.load() && next < jobs.size() &&
+           static_cast<int>(running.size()) < std::max(1, parallel)) {
+      const pid_t pid = spawnChild(jobs[next].argv, jobs[next].out, log);
+      if (pid < 0)
+        jobs[next].rc = 127;
+      else
+        running[pid] = next;
+      ++next;
+    }
+    if (running.empty()) {
+      if (g_stop.load()) break;
+      continue;
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    jobs[it->second].rc = WIFSIGNALED(status) ? 128 + WTERMSIG(status) : WEXITSTATUS(status);
+    running.erase(it);
+    progress(++done);
+  }
 }
 
 /// The planners of `doc` that this build accepts: one whose preset it does not know runs with the
@@ -219,20 +286,27 @@ int reproduce(const Options& o) {
                        meta.value("mode", nlohmann::json()).dump() + ", now " + mode.dump() +
                        "); use another -o DIR");
   }
+  if (o.lidar_only && !fs::exists(meta_path))
+    throw InputError("--lidar-only: " + meta_path +
+                     " not found (run the whole reproduction into this DIR first)");
   meta["mode"] = mode;
-  meta["command"] = commandLine(o);
-  meta["version"] = buildVersion();
-  meta["host"] = hostName();
-  meta["threads"] = o.threads > 0 ? static_cast<unsigned>(o.threads) : hardwareThreads();
-  meta["device_requested"] = o.device;
-  if (!meta.contains("started")) meta["started"] = utcNowIso8601();
-  meta["experiments"] = nlohmann::json::array();
+  if (o.lidar_only) {  // the rest of DIR stays as its own run wrote it
+    meta["lidar_command"] = commandLine(o);
+  } else {
+    meta["command"] = commandLine(o);
+    meta["version"] = buildVersion();
+    meta["host"] = hostName();
+    meta["threads"] = o.threads > 0 ? static_cast<unsigned>(o.threads) : hardwareThreads();
+    meta["device_requested"] = o.device;
+    if (!meta.contains("started")) meta["started"] = utcNowIso8601();
+    meta["experiments"] = nlohmann::json::array();
+  }
   auto saveMeta = [&]() { writeFileAtomic(meta_path, meta.dump(2) + "\n"); };
   saveMeta();
   const double t_all = monotonicSeconds();
   auto stage = [&](int k, const char* name, const std::string& what) {
     if (!o.quiet)
-      std::fprintf(stderr, "[reproduce %d/5 %s] %s (elapsed %s)\n", k, name, what.c_str(),
+      std::fprintf(stderr, "[reproduce %d/6 %s] %s (elapsed %s)\n", k, name, what.c_str(),
                    fmtSeconds(monotonicSeconds() - t_all).c_str());
   };
 
@@ -247,6 +321,7 @@ int reproduce(const Options& o) {
   std::vector<Planned> plan;
   size_t total = 0;
   for (const nlohmann::json& e : protocol["experiments"]) {
+    if (o.lidar_only) break;
     Planned p;
     p.entry = e;
     const std::string file = (proto_dir / e.at("file").get<std::string>()).string();
@@ -323,7 +398,7 @@ int reproduce(const Options& o) {
     meta["experiments"].push_back(rec);
     saveMeta();
   }
-  meta["runs_wall_s"] = monotonicSeconds() - t_runs;
+  if (!o.lidar_only) meta["runs_wall_s"] = monotonicSeconds() - t_runs;
   if (g_stop.load()) interrupted(o, "the runs");
 
   // Density: the occupied fraction of the maps of the first worlds of each obstacle count.
@@ -360,6 +435,7 @@ int reproduce(const Options& o) {
   std::vector<std::string> devices = {"cpu"};
   if (o.device != "cpu") devices.push_back(o.device);
   for (const std::string& dev : devices) {
+    if (o.lidar_only) break;
     const std::string name = dev == "cpu" ? "cpu" : "gpu";
     const std::string bench_json = o.out_dir + "/bench-" + name + ".json";
     if (fs::exists(bench_json)) {
@@ -385,7 +461,166 @@ int reproduce(const Options& o) {
       fs::remove(bench_json);  // auto fell back to the CPU: that is bench-cpu.json already
   }
 
-  // 3. Renders of stored paths.
+  // 3. LiDAR: the beam-policy rate benchmark, closed loop per scenario × sensor variant × seed,
+  // the scan figures (protocol "lidar"; docs/reproduce.md). Each output file that exists is kept.
+  if (protocol.contains("lidar")) {
+    const double t_lidar = monotonicSeconds();
+    const nlohmann::json& L = protocol["lidar"];
+    const nlohmann::json shrinkL = tiny      ? L.value("tiny", nlohmann::json::object())
+                                   : o.quick ? L.value("quick", nlohmann::json::object())
+                                             : nlohmann::json::object();
+    const std::string preset = L.value("preset", std::string("lidar-paper"));
+    makeDirectories(o.out_dir + "/lidar");
+    const std::string lidar_log = o.out_dir + "/logs/lidar.txt";
+    // Benchmark: the CPU always, the GPU unless --device cpu (auto without a GPU: CPU only).
+    for (const std::string& dev : devices) {
+      const std::string name = dev == "cpu" ? "cpu" : "gpu";
+      const std::string bench_json = o.out_dir + "/lidar-bench-" + name + ".json";
+      if (fs::exists(bench_json)) {
+        stage(3, "lidar", bench_json + " exists, kept");
+        continue;
+      }
+      stage(3, "lidar",
+            "beam-policy evaluation rate vs beams, --device " + dev + " (ETA under a minute)");
+      std::vector<std::string> args = {selfExe(),  "lidar", "--bench",      "--device", dev,
+                                       "--preset", preset,  "--bench-json", bench_json};
+      if (o.quick || tiny) args.push_back("--quick");
+      const int rc = runChild(args, lidar_log);
+      if (g_stop.load()) interrupted(o, "the LiDAR benchmark");
+      if (rc != 0) {
+        std::fprintf(stderr, "rmpbench: warning: lidar --bench --device %s exited %d (see %s)\n",
+                     dev.c_str(), rc, lidar_log.c_str());
+        if (dev == "cpu") ++failed;
+        continue;
+      }
+      if (name == "gpu" && readJsonFile(bench_json).value("device_kind", "") != "gpu")
+        fs::remove(bench_json);
+    }
+    // Closed loop.
+    std::vector<std::string> keep_variants;
+    for (const auto& v : shrinkL.value("variants", nlohmann::json::array()))
+      keep_variants.push_back(v.get<std::string>());
+    const int seeds_cap = shrinkL.value("seeds", 0);
+    nlohmann::json trials = nlohmann::json::array();
+    std::vector<ChildJob> jobs;
+    for (const auto& v : L.at("variants")) {
+      const std::string vname = v.at("name").get<std::string>();
+      if (!keep_variants.empty() &&
+          std::find(keep_variants.begin(), keep_variants.end(), vname) == keep_variants.end())
+        continue;
+      int seeds = v.value("seeds", 1);
+      if (seeds_cap > 0) seeds = std::min(seeds, seeds_cap);
+      for (const auto& sc : v.value("scenarios", L.at("scenarios"))) {
+        const std::string scen = sc.get<std::string>();
+        for (int seed = 0; seed < seeds; ++seed) {
+          const std::string rel =
+              "lidar/" + scen + "__" + vname + "__s" + std::to_string(seed) + ".json";
+          trials.push_back({{"scenario", scen},
+                            {"variant", vname},
+                            {"sensor", v.at("sensor")},
+                            {"set", v.value("set", nlohmann::json::array())},
+                            {"args", v.value("args", nlohmann::json::array())},
+                            {"seed", seed},
+                            {"file", rel}});
+          const std::string path = o.out_dir + "/" + rel;
+          if (fs::exists(path)) continue;
+          ChildJob j;
+          j.argv = {selfExe(),    "lidar",
+                    "--scenario", scen,
+                    "--sensor",   v.at("sensor").get<std::string>(),
+                    "--preset",   preset,
+                    "--seed",     std::to_string(seed),
+                    "--json"};
+          for (const auto& a : v.value("set", nlohmann::json::array())) {
+            j.argv.push_back("--set");
+            j.argv.push_back(a.get<std::string>());
+          }
+          for (const auto& a : v.value("args", nlohmann::json::array()))
+            j.argv.push_back(a.get<std::string>());
+          j.out = path + ".tmp";
+          jobs.push_back(std::move(j));
+        }
+      }
+    }
+    const int parallel = o.threads > 0 ? o.threads : static_cast<int>(hardwareThreads());
+    if (!jobs.empty()) {
+      stage(3, "lidar",
+            std::to_string(jobs.size()) + " closed-loop LiDAR trials (" +
+                std::to_string(trials.size() - jobs.size()) + " kept; " + std::to_string(parallel) +
+                " at a time; ETA about 2-20 s each, the OS-0 128 ones the slowest); log " +
+                lidar_log);
+      const double t0 = monotonicSeconds();
+      runChildren(jobs, parallel, lidar_log, [&](size_t done) {
+        if (o.quiet || done % std::max<size_t>(1, jobs.size() / 4) != 0) return;
+        const double el = monotonicSeconds() - t0;
+        std::fprintf(stderr, "[reproduce 3/6 lidar] %zu/%zu trials, ETA %s\n", done, jobs.size(),
+                     fmtSeconds(el / done * (jobs.size() - done)).c_str());
+      });
+      for (ChildJob& j : jobs) {
+        const std::string final_path = j.out.substr(0, j.out.size() - 4);
+        bool ok = j.rc == 0;
+        if (ok) {
+          try {
+            (void)readJsonFile(j.out);
+          } catch (const std::exception&) {
+            ok = false;
+          }
+        }
+        if (ok) {
+          fs::rename(j.out, final_path);
+        } else {
+          std::error_code ec;
+          fs::remove(j.out, ec);
+          if (j.rc != -1) {  // -1: not started (interrupted)
+            std::fprintf(stderr, "rmpbench: warning: %s exited %d (see %s)\n",
+                         (j.argv[3] + " " + j.argv[5]).c_str(), j.rc, lidar_log.c_str());
+            ++failed;
+          }
+        }
+      }
+      if (g_stop.load()) interrupted(o, "the LiDAR trials");
+    }
+    // Scan figures.
+    nlohmann::json figures = nlohmann::json::array();
+    for (const auto& f : L.value("figures", nlohmann::json::array())) {
+      const std::string name = f.at("name").get<std::string>();
+      const std::string rel = "figures/lidar_scan_" + name + ".png";
+      figures.push_back(
+          {{"name", name}, {"png", rel}, {"json", "figures/lidar_scan_" + name + ".json"}});
+      if (fs::exists(o.out_dir + "/" + rel)) continue;
+      stage(3, "lidar", "scan figure " + name + " (ETA ~5 s)");
+      std::vector<std::string> args = {selfExe(),    "lidar",
+                                       "--scenario", f.at("scenario").get<std::string>(),
+                                       "--sensor",   f.value("sensor", std::string("os1-64")),
+                                       "--preset",   preset,
+                                       "--render",   o.out_dir + "/" + rel};
+      if (f.contains("at_s")) {
+        args.push_back("--at");
+        args.push_back(std::to_string(f["at_s"].get<double>()));
+      }
+      if (o.quick || tiny) {
+        args.insert(args.end(), {"--size", "960", "640"});
+      }
+      const int rc = runChild(args, lidar_log);
+      if (g_stop.load()) interrupted(o, "the LiDAR figures");
+      if (rc != 0) {
+        std::fprintf(stderr, "rmpbench: warning: LiDAR figure %s exited %d (see %s)\n",
+                     name.c_str(), rc, lidar_log.c_str());
+        ++failed;
+      }
+    }
+    meta["lidar"] = {{"version", buildVersion()},
+                     {"host", hostName()},
+                     {"finished", utcNowIso8601()},
+                     {"wall_s", monotonicSeconds() - t_lidar},
+                     {"preset", preset},
+                     {"scenarios", L.at("scenarios")},
+                     {"trials", trials},
+                     {"figures", figures}};
+    saveMeta();
+  }
+
+  // 4. Renders of stored paths.
   const std::string renders_dir = o.out_dir + "/runs/renders";
   std::vector<std::string> render_worlds;
   for (const auto& w : protocol.value("renders", nlohmann::json::array())) {
@@ -403,7 +638,7 @@ int reproduce(const Options& o) {
     std::string eta = rendered > 0 ? "ETA " + fmtSeconds((monotonicSeconds() - t_render) /
                                                          rendered * (render_worlds.size() - i))
                                    : "ETA ~10 s each";
-    stage(3, "renders",
+    stage(4, "renders",
           w + " (" + std::to_string(i + 1) + "/" + std::to_string(render_worlds.size()) + ", " +
               eta + ")");
     const std::string size = o.quick || tiny ? "640" : "1000";
@@ -419,8 +654,8 @@ int reproduce(const Options& o) {
     ++rendered;
   }
 
-  // 4. Plots and the Halton figure.
-  stage(4, "plots", "success, smoothness, latency and throughput per experiment; Halton rays");
+  // 5. Plots and the Halton figure.
+  stage(5, "plots", "success, smoothness, latency and throughput per experiment; Halton rays");
   for (const Planned& p : plan) {
     if (!p.skipped.empty() || p.name == "renders") continue;
     const int rc = runChild(
@@ -430,18 +665,20 @@ int reproduce(const Options& o) {
     if (rc != 0) ++failed;
   }
   const std::string halton = o.out_dir + "/figures/halton.png";
-  if (!fs::exists(halton)) {
+  if (!o.lidar_only && !fs::exists(halton)) {
     const int rc = runChild({o.python, scripts + "/plot_halton.py", "--out", halton},
                             o.out_dir + "/logs/plots.txt");
     if (g_stop.load()) interrupted(o, "the Halton figure");
     if (rc != 0) ++failed;
   }
 
-  // 5. The report.
-  meta["finished"] = utcNowIso8601();
-  meta["wall_s"] = monotonicSeconds() - t_all + meta.value("wall_s_before", 0.0);
+  // 6. The report.
+  if (!o.lidar_only) {
+    meta["finished"] = utcNowIso8601();
+    meta["wall_s"] = monotonicSeconds() - t_all + meta.value("wall_s_before", 0.0);
+  }
   saveMeta();
-  stage(5, "report", o.out_dir + "/REPORT.md");
+  stage(6, "report", o.out_dir + "/REPORT.md");
   const int rc =
       runChild({o.python, scripts + "/report_paper.py", o.out_dir}, o.out_dir + "/logs/report.txt");
   if (g_stop.load()) interrupted(o, "the report");
@@ -479,6 +716,9 @@ void addReproduceCommand(CLI::App& sub, Action& action) {
                  "protocol file (default: experiments/paper/protocol.json of the source tree)");
   sub.add_option("--python", o->python, "Python with numpy and matplotlib")->capture_default_str();
   sub.add_flag("-q,--quiet", o->quiet, "no progress lines");
+  sub.add_flag("--lidar-only", o->lidar_only,
+               "run only the LiDAR stage and the report, in a DIR whose other stages are done "
+               "(e.g. made by an older build)");
   action = [o]() {
     installHandlers();
     return reproduce(*o);

@@ -92,7 +92,7 @@ int figureScale(int w) { return w >= 1800 ? 2 : 1; }
 ScanFigureLayout scanFigureLayout(int w, int h) {
   const int s = figureScale(w);
   ScanFigureLayout l;
-  l.legend_w = std::min(w / 3, 34 * 10 * s);
+  l.legend_w = std::min(w * 2 / 5, 34 * 10 * s);
   const int bar_panel = textWidth("0.000e+00", s) + 40 * s;
   l.view_x = l.legend_w;
   l.view_w = std::max(1, w - l.legend_w - bar_panel);
