@@ -1,6 +1,6 @@
 if(NOT TARGET rmpb_render)
   return()
 endif()
-add_executable(test_render test_mesh.cpp test_renderer.cpp)
+add_executable(test_render test_mesh.cpp test_renderer.cpp test_scan_figure.cpp)
 target_link_libraries(test_render PRIVATE rmpb_render PNG::PNG rmpb_test_main)
 gtest_discover_tests(test_render)

@@ -1,10 +1,15 @@
 #!/usr/bin/python3
 """Test of `rmpbench reproduce --quick` on the tiny protocol (RMPBENCH_REPRODUCE_TINY=1): it exits
 0 and writes REPORT.md whose every claim row (C1-C5) has a number and a verdict, and every
-figure it links exists and is a non-blank PNG; a second run resumes (runs nothing again).
+figure it links exists and is a non-blank PNG; a second run resumes (runs nothing again). The LiDAR
+section: a row per scenario with an outcome (moving-obstacle `held`), the rate figure and the scan
+figures linked; with the LiDAR stage's outputs removed the report still builds and says "not run",
+and `--lidar-only` adds them again.
 Usage: check_reproduce.py RMPBENCH_BINARY"""
+import json
 import os
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -15,6 +20,38 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from png_check import png_problem  # noqa: E402
 
 VERDICTS = {"holds", "fails", "inconclusive"}
+
+
+def check_lidar(report, out, what):
+    """Problems of the LiDAR section of REPORT.md in `out`."""
+    bad = []
+    a, b = report.find("## LiDAR"), report.find("## Density")
+    if a < 0 or b < a:
+        return [f"{what}: no LiDAR section"]
+    sec = report[a:b]
+    for scen in ("moving-obstacle", "garage", "crossing", "office"):
+        rows = [ln for ln in sec.splitlines() if ln.startswith(f"| {scen} |")]
+        if not rows:
+            bad.append(f"{what}: no LiDAR row for {scen}")
+        for ln in rows:
+            cols = [c.strip() for c in ln.strip("|").split("|")]
+            if len(cols) != 10 or "not run" in ln or not re.match(r"\d+/\d+", cols[4]):
+                bad.append(f"{what}: LiDAR row {ln!r}")
+    if not re.search(r"\| moving-obstacle \| hold \|.*\| held ×", sec):
+        bad.append(f"{what}: moving-obstacle is not labelled held")
+    links = re.findall(r"!\[[^\]]*\]\(([^)]+)\)", sec)
+    if "figures/lidar_rate.png" not in links:
+        bad.append(f"{what}: no LiDAR rate figure linked")
+    scans = [rel for rel in links if "lidar_scan_" in rel]
+    if len(scans) < 2:
+        bad.append(f"{what}: {len(scans)} scan figures linked")
+    for rel in links:
+        why = png_problem(os.path.join(out, rel))
+        if why:
+            bad.append(f"{what}: LiDAR figure {rel}: {why}")
+    if "| cpu " not in sec:
+        bad.append(f"{what}: no CPU row in the LiDAR rate table")
+    return bad
 
 
 def main():
@@ -73,12 +110,50 @@ def main():
         for must in ("## Parameters", "## Density", "Wilson", "bootstrap", "build `"):
             if must not in report:
                 failures.append(f"REPORT.md lacks {must!r}")
+        failures += check_lidar(report, out, "first run")
         # Resumable: a second run keeps every trial and finishes.
         r2 = subprocess.run(cmd, env=env, capture_output=True, text=True)
         if r2.returncode != 0:
             failures.append(f"second run exited {r2.returncode}: {r2.stderr[-500:]}")
         elif "kept" not in r2.stderr:
             failures.append("second run did not keep the benchmark")
+        # An older DIR without the LiDAR stage: the report says "not run"; --lidar-only adds it.
+        old = os.path.join(d, "old")
+        shutil.copytree(out, old)
+        shutil.rmtree(os.path.join(old, "lidar"))
+        for f in os.listdir(old):
+            if f.startswith("lidar-bench-"):
+                os.remove(os.path.join(old, f))
+        for f in os.listdir(os.path.join(old, "figures")):
+            if f.startswith("lidar_"):
+                os.remove(os.path.join(old, "figures", f))
+        meta_path = os.path.join(old, "reproduce.json")
+        meta = json.load(open(meta_path))
+        meta.pop("lidar", None)
+        json.dump(meta, open(meta_path, "w"))
+        script = os.path.join(os.environ["RMPBENCH_SOURCE_DIR"], "scripts", "report_paper.py")
+        r3 = subprocess.run([sys.executable, script, old], capture_output=True, text=True)
+        if r3.returncode != 0:
+            failures.append(f"report without LiDAR outputs exited {r3.returncode}: {r3.stderr[-500:]}")
+        else:
+            rep = open(os.path.join(old, "REPORT.md")).read()
+            sec = rep[rep.find("## LiDAR"):rep.find("## Density")]
+            for scen in ("moving-obstacle", "garage", "crossing", "office"):
+                if not re.search(r"\| " + re.escape(scen) + r" \|.*not run", sec):
+                    failures.append(f"report without LiDAR outputs: no 'not run' row for {scen}")
+            for rel in re.findall(r"!\[[^\]]*\]\(([^)]+)\)", rep):
+                if png_problem(os.path.join(old, rel)):
+                    failures.append(f"report without LiDAR outputs links a missing figure {rel}")
+        cmd_l = [exe, "reproduce", "--quick", "-o", old, "--device", "cpu", "--threads", "2", "--lidar-only"]
+        r4 = subprocess.run(cmd_l, env=env, capture_output=True, text=True)
+        if r4.returncode != 0:
+            failures.append(f"--lidar-only exited {r4.returncode}: {r4.stderr[-500:]}")
+        else:
+            if "[reproduce 1/6 runs]" in r4.stderr or "[reproduce 4/6 renders]" in r4.stderr:
+                failures.append("--lidar-only ran other stages")
+            failures += check_lidar(open(os.path.join(old, "REPORT.md")).read(), old, "--lidar-only")
+            if json.load(open(meta_path)).get("command") != meta.get("command"):
+                failures.append("--lidar-only rewrote the reproduction's command")
     for f in failures:
         print("FAIL:", f)
     print("ok" if not failures else f"{len(failures)} failure(s)")
