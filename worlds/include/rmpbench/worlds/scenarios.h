@@ -13,7 +13,8 @@ struct Scenario {
   std::string doc;
   World world;
   /// 0: fly from start to goal. > 0: hold the position `goal` for this long (start = goal) while
-  /// obstacles move through it; success = no collision for the whole time.
+  /// obstacles move through it; success (`held`) = no collision for the whole time and back within
+  /// 0.1 m of the held point at the end (docs/method.md §7.5).
   double hold_s = 0;
 };
 
