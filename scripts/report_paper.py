@@ -612,8 +612,8 @@ def lidar_section(root, meta, figdir):
     L += ["", "Success: *reach* tasks = at the goal (within the simulation's goal tolerance) without a "
           "collision; the *hold* task (moving-obstacle: hold a point while a 0.7 m sphere is pulled past "
           "it) = no collision for the whole 30 s and back within 0.1 m of the held point at the end "
-          "(outcome `held`). Interval: Wilson 95 %. The success rate over sensor noise seeds only; the "
-          "exact sensors are deterministic (one run)."]
+          "(outcome `held`). Interval: Wilson 95 %. Seeds vary the sensor noise only: an exact sensor "
+          "is deterministic (one run)."]
     office = [r for r in (lidar_trials(root, meta) or []) if r[0] == "office" and any(r[4])]
     if office:
         def desc(runs):

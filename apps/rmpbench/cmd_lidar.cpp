@@ -289,7 +289,8 @@ int runBench(const LidarArgs& a) {
       dist[i] = base_dist[i % base_dist.size()];
     }
     {
-      GpuLidar gpu(LidarModel(lidarSensorPreset("os0-128")), fw, 1, stream, max_n);
+      const LidarModel os0(lidarSensorPreset("os0-128"));  // GpuLidar keeps a pointer to it
+      GpuLidar gpu(os0, fw, 1, stream, max_n);
       for (int n : counts)
         rows.push_back(
             rateRow(n, "pairs-upload", timeIt(a.quick ? 200 : 1000, 50, [&] {
