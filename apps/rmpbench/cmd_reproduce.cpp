@@ -1,6 +1,7 @@
-// rmpbench reproduce [-o DIR] [--device auto|cpu|gpu] [--seeds N] [--quick]: the paper's protocol
-// end to end (docs/reproduce.md): the experiments of experiments/paper/protocol.json through
-// runExperiment (resumed when DIR already holds them), the evaluation-rate benchmark
+// rmpbench reproduce [-o DIR] [--device auto|cpu|gpu] [--seeds N] [--quick] [--lidar-only]:
+// the paper's protocol end to end (docs/reproduce.md): the experiments of
+// experiments/paper/protocol.json through runExperiment (resumed when DIR already holds them),
+// the evaluation-rate benchmark
 // (`rmpbench bench`), the LiDAR stage (`rmpbench lidar`: closed loop per scenario and sensor
 // variant, the scan figures, the beam-policy rate benchmark), renders of stored paths (`rmpbench
 // render --run`), the plots and the Halton figure (scripts/plot_*.py), then DIR/REPORT.md
