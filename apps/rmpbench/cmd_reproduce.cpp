@@ -274,6 +274,9 @@ int reproduce(const Options& o) {
                        ": not found (set RMPBENCH_SOURCE_DIR to the repository)");
   if (o.seeds < 0) throw InputError("--seeds: must be >= 1");
 
+  if (o.lidar_only && !fs::exists(o.out_dir + "/reproduce.json"))
+    throw InputError("--lidar-only: " + o.out_dir +
+                     "/reproduce.json not found (run the whole reproduction into this DIR first)");
   makeDirectories(o.out_dir + "/runs");
   makeDirectories(o.out_dir + "/figures");
   makeDirectories(o.out_dir + "/logs");
@@ -287,9 +290,6 @@ int reproduce(const Options& o) {
                        meta.value("mode", nlohmann::json()).dump() + ", now " + mode.dump() +
                        "); use another -o DIR");
   }
-  if (o.lidar_only && !fs::exists(meta_path))
-    throw InputError("--lidar-only: " + meta_path +
-                     " not found (run the whole reproduction into this DIR first)");
   meta["mode"] = mode;
   if (o.lidar_only) {  // the rest of DIR stays as its own run wrote it
     meta["lidar_command"] = commandLine(o);
