@@ -548,7 +548,7 @@ def lidar_table(root, meta):
             "flight [s] | pushed aside (hold) [m] | policy eval median / p90 [µs] |",
             "|---|---|---|---:|---|---|---:|---:|---:|---|"]
     if rows is None:
-        return head + [f"| {s} | {'hold' if s == 'moving-obstacle' else 'reach'} | – | 0 | – | {LIDAR_NOT_RUN} | – | – | – | – |"
+        return head + [f"| {s} | {'hold' if s == 'moving-obstacle' else 'reach'} | – | 0 | – | not run (see above) | – | – | – | – |"
                        for s in LIDAR_SCENARIOS]
     out = []
     for scen, variant, sensor, sets, runs in rows:
