@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "rmpbench/core/float_round.h"
 #include "rmpbench/core/hd.h"
 #include "rmpbench/lidar/beam.h"
 #include "rmpbench/policy/observation.h"
@@ -87,19 +88,6 @@ RMPB_HD flat::FlatWorldView lidarScanView(const LidarScanWorld& w, int scan) {
   return v;
 }
 
-/// x rounded to float and back (what a Vec3f hand-over does). NOTE: GCC 12.2 at -O2 drops a plain
-/// static_cast<double>(static_cast<float>(x)) of neighbouring array elements (its SLP vectorizer
-/// turns the pair of conversions into a copy: wrong code, seen in tests/lidar); a volatile float
-/// keeps the rounding on the host.
-RMPB_HD double lidarRoundToFloat(double x) {
-#if defined(__CUDA_ARCH__)
-  return static_cast<double>(static_cast<float>(x));
-#else
-  volatile float f = static_cast<float>(x);
-  return f;
-#endif
-}
-
 /// LidarScanSource::observe at the trial's current step (lib/sim/lidar_source.h), line by line:
 /// the position as the policy hands it over (floats), the velocity estimate, the sensor clock,
 /// the slot of a due scan (a free one, else the oldest), then the newest arrived scan becomes the
@@ -107,8 +95,8 @@ RMPB_HD double lidarRoundToFloat(double x) {
 /// buffer neither pending nor held (the caller casts them before the step's sum).
 RMPB_HD void lidarSensorPrep(const LidarTrialConfig& b, LidarTrialState& s) {
   const double t = loopTime(b.sim, s.loop.step);
-  const double xd[3] = {lidarRoundToFloat(s.loop.x_m[0]), lidarRoundToFloat(s.loop.x_m[1]),
-                        lidarRoundToFloat(s.loop.x_m[2])};
+  const double xd[3] = {roundToFloat(s.loop.x_m[0]), roundToFloat(s.loop.x_m[1]),
+                        roundToFloat(s.loop.x_m[2])};
   double v[3] = {0, 0, 0};
   if (s.have_prev && t > s.prev_t)
     for (int k = 0; k < 3; ++k) v[k] = (xd[k] - s.prev_x[k]) / (t - s.prev_t);
