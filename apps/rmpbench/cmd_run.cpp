@@ -62,6 +62,9 @@ void addRunCommand(CLI::App& sub, Action& action) {
       ->check(CLI::IsMember({"cpu", "gpu", "auto"}));
   sub.add_option("--limit-trials", opt->limit_trials,
                  "stop after this many new trials (for testing interrupted runs)");
+  sub.add_option("--batch-trials", opt->batch_trials,
+                 "batch planners: at most N trials per planner in one device launch (default 1024)")
+      ->check(integerIn(1, 1 << 20));
   sub.add_option("--shard", *shard,
                  "K/N: run the K-th of N disjoint parts of the trials (rmpbench merge joins them)");
   sub.add_flag("-q,--quiet", *quiet, "no progress line");

@@ -61,14 +61,19 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt, RunTimin
   pre.shard = opt.shard;
   pre.shards = opt.shards;
   pre.use_gpu = gpuRequested(opt.device);
+  if (opt.batch_trials < 1)
+    throw InputError("--batch-trials: expected >= 1, got " + std::to_string(opt.batch_trials));
   pre.threads = std::max(1, std::min<int>(opt.threads > 0 ? opt.threads : hardwareThreads(),
                                           static_cast<int>(cfg.worlds.size())));
   for (const auto& pc : cfg.planners) {
     const PlannerType& type = cfg.registry->get(pc.type);
     pre.types.push_back(&type);
     (void)type.make(pc.params);  // a factory that rejects its values fails here, not mid-run
-    pre.batches.push_back(pre.use_gpu && type.make_batch ? type.make_batch(pc.params, Device::Gpu)
-                                                         : nullptr);
+    // The device's batches; on the CPU only a type that batches on the CPU (the runner tests'
+    // toy batch planners; the built-in types batch on the GPU only).
+    pre.batches.push_back(type.make_batch
+                              ? type.make_batch(pc.params, pre.use_gpu ? Device::Gpu : Device::Cpu)
+                              : nullptr);
   }
   // Every world, in parallel; the first failing world in experiment order is reported.
   pre.worlds.resize(cfg.worlds.size());

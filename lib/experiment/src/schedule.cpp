@@ -1,7 +1,18 @@
-// Scheduling: worlds in chunks; per world one TrialWorld shared by every planner; CPU planners
-// run on worker threads (one planner instance per thread and type), then each batch planner
-// plans the chunk's trials at once. Every trial is claimed first (stop request, trial limit)
-// and any exception becomes that trial's "error" record: one error capture for CPU and device.
+// Scheduling: worlds in chunks; per world one TrialWorld shared by every planner. A chunk without
+// batch trials runs on the worker threads, map and CPU trials world by world. A chunk with batch
+// trials (at most RunOptions::batch_trials worlds, and a bounded map memory) builds its maps
+// first; then one batch thread plans the chunk's batches, one planner (and sweep variant) at a
+// time, while the workers run the chunk's CPU trials, so the device and the CPU overlap; each
+// finished batch is judged and recorded by the workers, ahead of the CPU trials left. Every trial
+// is claimed first (stop request, trial limit) and any exception becomes that trial's "error"
+// record: one error capture for CPU and device. docs/architecture.md "Runner".
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <thread>
+#include <tuple>
+
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
 #include "run_parts.h"
@@ -14,6 +25,22 @@ namespace {
 struct WorldJob {
   size_t world = 0;
   std::vector<size_t> cpu, batch;
+};
+
+/// Host bytes of a world's map (as checkMapFits counts them), to bound a chunk's maps.
+double mapBytes(const World& world, const MapOptions& map) {
+  double voxels = 1.0;
+  for (int a = 0; a < 3; ++a)
+    voxels *= std::max(1.0, std::ceil(world.bounds.extent()[a] / map.voxel_size_m - 1e-9));
+  return voxels * (1 + 4 + 4 + (map.build_tsdf ? 4 : 0));
+}
+
+/// The results of one batch launch, judged by the workers trial by trial.
+struct BatchOut {
+  size_t planner = 0;
+  std::vector<size_t> owners;  ///< job index of each result
+  std::vector<PlanResult> results;
+  std::string error;  ///< the launch threw: every trial of it is an error record
 };
 
 class Scheduler {
@@ -31,14 +58,33 @@ class Scheduler {
   }
 
   void run(const std::vector<WorldJob>& jobs) {
-    bool any_batch = false;
-    for (const auto& j : jobs) any_batch = any_batch || !j.batch.empty();
-    // Batches keep a chunk's worlds and maps alive; CPU-only runs need no chunking.
-    const size_t chunk = any_batch ? 64 : std::max<size_t>(1, jobs.size());
-    for (size_t c0 = 0; c0 < jobs.size() && !stopped(); c0 += chunk)
-      runChunk(std::vector<WorldJob>(jobs.begin() + c0,
-                                     jobs.begin() + std::min(jobs.size(), c0 + chunk)));
+    // Chunks: consecutive worlds; a chunk with batch trials holds at most batch_trials worlds
+    // (so at most that many trials per launch) and kChunkMapBytes of maps, since its maps stay
+    // alive until its batches are judged. CPU-only worlds need no chunking.
+    const size_t max_worlds = static_cast<size_t>(std::max(1, opt_.batch_trials));
+    size_t c0 = 0;
+    while (c0 < jobs.size() && !stopped()) {
+      size_t c1 = c0, batch_worlds = 0;
+      double bytes = 0;
+      for (; c1 < jobs.size(); ++c1) {
+        if (jobs[c1].batch.empty()) continue;
+        const double b =
+            mapBytes(pre_.worlds[jobs[c1].world], mapFor(cfg_, cfg_.worlds[jobs[c1].world]));
+        if (batch_worlds > 0 && (batch_worlds >= max_worlds || bytes + b > kChunkMapBytes)) break;
+        ++batch_worlds;
+        bytes += b;
+      }
+      const std::vector<WorldJob> chunk(jobs.begin() + c0, jobs.begin() + c1);
+      if (batch_worlds == 0)
+        runCpuChunk(chunk);
+      else
+        runBatchChunk(chunk);
+      c0 = c1;
+    }
   }
+
+  /// Map memory of one chunk with batch trials (our choice: 2 GiB; 1 600 worlds at 0.2 m).
+  static constexpr double kChunkMapBytes = 2.0 * (1 << 30);
 
  private:
   bool stopped() const {
@@ -53,33 +99,126 @@ class Scheduler {
   /// Takes one trial from the budget; false once stopped.
   bool claim() { return !(opt_.stop != nullptr && opt_.stop->load()) && budget_.fetch_sub(1) > 0; }
 
-  void runChunk(const std::vector<WorldJob>& jobs) {
-    std::vector<std::unique_ptr<TrialWorld>> kept(jobs.size());
-    std::vector<std::string> build_error(jobs.size());
+  const char* batchDevice() const { return pre_.use_gpu ? "gpu" : "cpu"; }
+
+  std::unique_ptr<TrialWorld> build(const WorldJob& job, std::string& error) {
+    try {
+      const RunTiming::Clock clock(timing_, RunTiming::kMaps);
+      return buildTrialWorld(pre_.worlds[job.world], mapFor(cfg_, cfg_.worlds[job.world]),
+                             cfg_.checker);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    return nullptr;
+  }
+
+  /// Worlds without batch trials: map and CPU trials world by world (one map per thread alive).
+  void runCpuChunk(const std::vector<WorldJob>& jobs) {
     parallelFor(jobs.size(), pre_.threads, [&](size_t k, int thread) {
       const WorldJob& job = jobs[k];
       if (stopped()) return;
-      std::unique_ptr<TrialWorld> tw;
-      try {
-        const RunTiming::Clock clock(timing_, RunTiming::kMaps);
-        tw = buildTrialWorld(pre_.worlds[job.world], mapFor(cfg_, cfg_.worlds[job.world]),
-                             cfg_.checker);
-      } catch (const std::exception& e) {
-        build_error[k] = e.what();
-      }
+      std::string error;
+      const std::unique_ptr<TrialWorld> tw = build(job, error);
       for (size_t pi : job.cpu) {
         if (!claim()) break;
-        record(withPoint(cpuTrial(pi, job.world, tw.get(), build_error[k], thread), pi, job.world));
+        record(withPoint(cpuTrial(pi, job.world, tw.get(), error, thread), pi, job.world));
       }
-      if (!job.batch.empty()) kept[k] = std::move(tw);
     });
-    // One batch per planner and sim variant of a sweep (a batch runs under one SimSettings).
+  }
+
+  /// Worlds with batch trials: maps first, then the batch thread and the CPU workers at once.
+  void runBatchChunk(const std::vector<WorldJob>& jobs) {
+    worlds_.clear();
+    worlds_.resize(jobs.size());
+    build_error_.assign(jobs.size(), std::string());
+    parallelFor(jobs.size(), pre_.threads, [&](size_t k, int) {
+      if (!stopped()) worlds_[k] = build(jobs[k], build_error_[k]);
+    });
+    cpu_tasks_.clear();
+    for (size_t k = 0; k < jobs.size(); ++k)
+      for (size_t pi : jobs[k].cpu) cpu_tasks_.emplace_back(k, pi);
+    next_cpu_ = 0;
+    judge_.clear();
+    batches_done_ = false;
+
+    std::exception_ptr batch_error;
+    std::thread batch_thread([&] {
+      try {
+        runBatches(jobs);
+      } catch (...) {
+        batch_error = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(mu_);
+      batches_done_ = true;
+      cv_.notify_all();
+    });
+    try {
+      parallelFor(static_cast<size_t>(pre_.threads), pre_.threads,
+                  [&](size_t, int thread) { work(jobs, thread); });
+    } catch (...) {
+      {  // the batch thread finishes its launch; its results are not recorded
+        std::lock_guard<std::mutex> lock(mu_);
+        abort_ = true;
+      }
+      batch_thread.join();
+      throw;
+    }
+    batch_thread.join();
+    if (batch_error) std::rethrow_exception(batch_error);
+    worlds_.clear();
+  }
+
+  /// A worker of a batch chunk: judges finished batches first, then takes CPU trials, until the
+  /// batch thread is done and nothing is left.
+  void work(const std::vector<WorldJob>& jobs, int thread) {
+    bool cpu_open = true;  // this worker still takes CPU trials (false once a claim fails)
+    for (;;) {
+      std::shared_ptr<const BatchOut> out;
+      size_t index = 0, cpu = cpu_tasks_.size();
+      {
+        std::unique_lock<std::mutex> lock(mu_);
+        cv_.wait(lock, [&] {
+          return abort_ || !judge_.empty() || (cpu_open && next_cpu_ < cpu_tasks_.size()) ||
+                 batches_done_;
+        });
+        if (abort_) return;
+        if (!judge_.empty()) {
+          std::tie(out, index) = judge_.front();
+          judge_.pop_front();
+        } else if (cpu_open && next_cpu_ < cpu_tasks_.size()) {
+          cpu = next_cpu_++;
+        } else {
+          return;  // batches done, nothing to judge, no CPU trial left
+        }
+      }
+      if (out) {
+        judgeBatchTrial(jobs, *out, index);
+      } else if (!claim()) {
+        cpu_open = false;
+      } else {
+        const auto [k, pi] = cpu_tasks_[cpu];
+        record(withPoint(cpuTrial(pi, jobs[k].world, worlds_[k].get(), build_error_[k], thread), pi,
+                         jobs[k].world));
+      }
+    }
+  }
+
+  /// The batch thread: one launch per planner and sim variant of a sweep (a batch runs under one
+  /// SimSettings), in planner order; each launch's trials are handed to the workers to judge.
+  void runBatches(const std::vector<WorldJob>& jobs) {
     std::vector<int> envs;
     for (const auto& j : jobs)
-      if (std::find(envs.begin(), envs.end(), cfg_.worlds[j.world].env) == envs.end())
+      if (!j.batch.empty() &&
+          std::find(envs.begin(), envs.end(), cfg_.worlds[j.world].env) == envs.end())
         envs.push_back(cfg_.worlds[j.world].env);
     for (size_t pi = 0; pi < cfg_.planners.size(); ++pi)
-      for (int env : envs) batchTrials(pi, env, jobs, kept, build_error);
+      for (int env : envs) {
+        {
+          std::lock_guard<std::mutex> lock(mu_);
+          if (abort_) return;
+        }
+        batchTrials(pi, env, jobs);
+      }
   }
 
   /// Stamps a record with its sweep point (records outside sweeps stay as they were).
@@ -108,49 +247,54 @@ class Scheduler {
     }
   }
 
-  void batchTrials(size_t pi, int env, const std::vector<WorldJob>& jobs,
-                   const std::vector<std::unique_ptr<TrialWorld>>& worlds,
-                   const std::vector<std::string>& build_error) {
+  /// Claims and launches the batch of planner `pi` on the chunk's worlds of sim variant `env`.
+  void batchTrials(size_t pi, int env, const std::vector<WorldJob>& jobs) {
     const PlannerConfig& pc = cfg_.planners[pi];
     std::vector<PlanningContext> ctxs;
-    std::vector<size_t> owners;  // job index of each context
+    auto out = std::make_shared<BatchOut>();
+    out->planner = pi;
     for (size_t k = 0; k < jobs.size(); ++k) {
       if (cfg_.worlds[jobs[k].world].env != env ||
           std::find(jobs[k].batch.begin(), jobs[k].batch.end(), pi) == jobs[k].batch.end())
         continue;
       if (!claim()) break;
-      if (!worlds[k]) {
-        record(withPoint(errorRecord(pc, cfg_.worlds[jobs[k].world], build_error[k], "gpu"), pi,
-                         jobs[k].world));
+      if (!worlds_[k]) {
+        record(
+            withPoint(errorRecord(pc, cfg_.worlds[jobs[k].world], build_error_[k], batchDevice()),
+                      pi, jobs[k].world));
         continue;
       }
       const WorldSpec& spec = cfg_.worlds[jobs[k].world];
-      ctxs.push_back(worlds[k]->context(simFor(cfg_, spec), trialSeed(pc, spec)));
-      owners.push_back(k);
+      ctxs.push_back(worlds_[k]->context(simFor(cfg_, spec), trialSeed(pc, spec)));
+      out->owners.push_back(k);
     }
     if (ctxs.empty()) return;
     std::vector<const PlanningContext*> ptrs;
     for (const auto& c : ctxs) ptrs.push_back(&c);
-    std::vector<PlanResult> results;
-    std::string error;
     try {
       const RunTiming::Clock clock(timing_, RunTiming::kGpuBatches);
-      results = pre_.batches[pi]->planBatch(ptrs);
-      RMPB_CHECK(results.size() == ptrs.size());
+      out->results = pre_.batches[pi]->planBatch(ptrs);
+      RMPB_CHECK(out->results.size() == ptrs.size());
     } catch (const std::exception& e) {
-      error = e.what();
+      out->error = e.what();
     }
-    parallelFor(owners.size(), pre_.threads, [&](size_t i, int) {
-      const size_t k = owners[i];
-      const WorldSpec& spec = cfg_.worlds[jobs[k].world];
-      nlohmann::json r;
-      {
-        const RunTiming::Clock clock(timing_, RunTiming::kJudging);
-        r = error.empty() ? trialRecord(cfg_, pc, spec, *worlds[k], results[i], "gpu")
-                          : errorRecord(pc, spec, error, "gpu");
-      }
-      record(withPoint(std::move(r), pi, jobs[k].world));
-    });
+    std::lock_guard<std::mutex> lock(mu_);
+    for (size_t i = 0; i < out->owners.size(); ++i) judge_.emplace_back(out, i);
+    cv_.notify_all();
+  }
+
+  void judgeBatchTrial(const std::vector<WorldJob>& jobs, const BatchOut& out, size_t i) {
+    const PlannerConfig& pc = cfg_.planners[out.planner];
+    const size_t k = out.owners[i];
+    const WorldSpec& spec = cfg_.worlds[jobs[k].world];
+    nlohmann::json r;
+    {
+      const RunTiming::Clock clock(timing_, RunTiming::kJudging);
+      r = out.error.empty()
+              ? trialRecord(cfg_, pc, spec, *worlds_[k], out.results[i], batchDevice())
+              : errorRecord(pc, spec, out.error, batchDevice());
+    }
+    record(withPoint(std::move(r), out.planner, jobs[k].world));
   }
 
   const ExperimentConfig& cfg_;
@@ -160,6 +304,17 @@ class Scheduler {
   RunTiming* timing_;
   std::atomic<long long> budget_;
   std::vector<std::vector<std::unique_ptr<Planner>>> instances_;  // [thread][planner]
+
+  // The chunk with batch trials in progress (runBatchChunk).
+  std::vector<std::unique_ptr<TrialWorld>> worlds_;  // per job; null = not built
+  std::vector<std::string> build_error_;
+  std::vector<std::pair<size_t, size_t>> cpu_tasks_;  // (job, planner), world-major
+  std::mutex mu_;                                     // guards the members below
+  std::condition_variable cv_;
+  size_t next_cpu_ = 0;
+  std::deque<std::pair<std::shared_ptr<const BatchOut>, size_t>> judge_;
+  bool batches_done_ = false;
+  bool abort_ = false;  // a worker threw: everyone stops
 };
 
 }  // namespace

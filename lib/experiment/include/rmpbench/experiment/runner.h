@@ -24,6 +24,10 @@ struct RunOptions {
   int shard = 1;          ///< --shard K/N: run the K-th of N disjoint parts of the trials (1-based)
   int shards = 1;         ///< N; 1 = every trial
   int limit_trials = -1;  ///< stop after this many new trials (testing interruption); -1 = all
+  /// Batch planners: at most this many worlds per chunk, so at most this many trials per planner
+  /// in one batch launch (docs/architecture.md "Runner"; our choice: 1024, above 7 trials per
+  /// SM of an H100). Also bounded by the chunk's map memory.
+  int batch_trials = 1024;
   /// Set (e.g. by a signal handler) to stop taking new trials; null = never.
   const std::atomic<bool>* stop = nullptr;
 };
