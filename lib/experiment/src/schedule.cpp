@@ -67,11 +67,12 @@ class Scheduler {
       size_t c1 = c0, batch_worlds = 0;
       double bytes = 0;
       for (; c1 < jobs.size(); ++c1) {
-        if (jobs[c1].batch.empty()) continue;
+        const bool batch = !jobs[c1].batch.empty();
         const double b =
             mapBytes(pre_.worlds[jobs[c1].world], mapFor(cfg_, cfg_.worlds[jobs[c1].world]));
-        if (batch_worlds > 0 && (batch_worlds >= max_worlds || bytes + b > kChunkMapBytes)) break;
-        ++batch_worlds;
+        if (batch && batch_worlds > 0 && (batch_worlds >= max_worlds || bytes + b > kChunkMapBytes))
+          break;
+        batch_worlds += batch ? 1 : 0;
         bytes += b;
       }
       const std::vector<WorldJob> chunk(jobs.begin() + c0, jobs.begin() + c1);
@@ -83,7 +84,8 @@ class Scheduler {
     }
   }
 
-  /// Map memory of one chunk with batch trials (our choice: 2 GiB; 1 600 worlds at 0.2 m).
+  /// Map memory of one chunk with batch trials (our choice: 2 GiB, e.g. 1 300 maps of 50³ voxels
+  /// at 13 bytes a voxel).
   static constexpr double kChunkMapBytes = 2.0 * (1 << 30);
 
  private:
@@ -139,7 +141,7 @@ class Scheduler {
       for (size_t pi : jobs[k].cpu) cpu_tasks_.emplace_back(k, pi);
     next_cpu_ = 0;
     judge_.clear();
-    batches_done_ = false;
+    batches_done_ = abort_ = false;
 
     std::exception_ptr batch_error;
     std::thread batch_thread([&] {
@@ -153,13 +155,17 @@ class Scheduler {
       cv_.notify_all();
     });
     try {
-      parallelFor(static_cast<size_t>(pre_.threads), pre_.threads,
-                  [&](size_t, int thread) { work(jobs, thread); });
+      parallelFor(static_cast<size_t>(pre_.threads), pre_.threads, [&](size_t, int thread) {
+        try {
+          work(jobs, thread);
+        } catch (...) {  // e.g. trials.jsonl unwritable: every worker stops, the batch thread
+          std::lock_guard<std::mutex> lock(mu_);  // after its launch in flight
+          abort_ = true;
+          cv_.notify_all();
+          throw;
+        }
+      });
     } catch (...) {
-      {  // the batch thread finishes its launch; its results are not recorded
-        std::lock_guard<std::mutex> lock(mu_);
-        abort_ = true;
-      }
       batch_thread.join();
       throw;
     }
