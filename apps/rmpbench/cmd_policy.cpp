@@ -97,8 +97,10 @@ void addPolicyCommand(CLI::App& sub, Action& action) {
       std::printf("rays hit %d / %d\n", e.rays_hit, a->rays);
       std::printf("obstacle  f = [% .6g % .6g % .6g] m/s^2\n", f_obs[0], f_obs[1], f_obs[2]);
       std::printf("attractor f = [% .6g % .6g % .6g] m/s^2\n", f_att[0], f_att[1], f_att[2]);
-      std::printf("combined  f = [% .6g % .6g % .6g] m/s^2 (the commanded acceleration)\n", f_c[0], f_c[1], f_c[2]);
-      std::printf("obstacle  A = %s (metric, dimensionless)\n", out["obstacle"]["A"].dump().c_str());
+      std::printf("combined  f = [% .6g % .6g % .6g] m/s^2 (the commanded acceleration)\n", f_c[0],
+                  f_c[1], f_c[2]);
+      std::printf("obstacle  A = %s (metric, dimensionless)\n",
+                  out["obstacle"]["A"].dump().c_str());
     }
     return 0;
   };

@@ -12,6 +12,7 @@
 
 #include "chomp/chomp_optimizer.h"
 #include "chomp/chomp_planner.h"
+#include "chomp_test_problems.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/sim/collision.h"
 #include "rmpbench/worlds/generator.h"
@@ -28,33 +29,9 @@ namespace cd = rmpbench::cuda_detail;
 
 namespace {
 
-struct Problem {
-  World world;
-  VoxelMap map;
-  Eigen::Vector3d start, goal;
-};
-
-std::vector<Problem> problems(int count, int obstacles) {
-  std::vector<Problem> out;
-  for (int s = 0; s < count; ++s) {
-    GeneratorConfig c;
-    c.kind = "reference";
-    c.obstacles = obstacles;
-    c.seed = static_cast<uint64_t>(s);
-    Problem p;
-    p.world = generateWorld(c);
-    MapOptions mo;
-    mo.voxel_size_m = 0.2;
-    mo.build_tsdf = false;
-    p.map = buildMap(p.world, mo);
-    const AnalyticChecker checker(p.world);
-    const PlanningContext ctx = makePlanningContext(p.world, p.map, checker);
-    p.start = ctx.start_m;
-    p.goal = ctx.goal_m;
-    out.push_back(std::move(p));
-  }
-  return out;
-}
+using rmpbench::chomp::test::optionsOf;
+using rmpbench::chomp::test::Problem;
+using rmpbench::chomp::test::problems;
 
 struct ChompRun {
   Eigen::Matrix3Xd xi;
@@ -134,10 +111,6 @@ void expectBitwise(const ChompRun& c, const ChompRun& g, const std::string& what
   EXPECT_EQ(g.final_cost.total, c.final_cost.total) << what;
   EXPECT_EQ(g.final_cost.smooth, c.final_cost.smooth) << what;
   EXPECT_EQ(g.final_cost.obstacle, c.final_cost.obstacle) << what;
-}
-
-ChompOptions optionsOf(const std::string& preset) {
-  return resolvedOptions(chompPreset(preset), 0.2, 0.0);
 }
 
 }  // namespace

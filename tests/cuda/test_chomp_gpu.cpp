@@ -19,6 +19,7 @@
 #include "../require_gpu.h"
 #include "chomp/chomp_optimizer.h"
 #include "chomp/chomp_planner.h"
+#include "chomp_test_problems.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/param_archive.h"
 #include "rmpbench/cuda/gpu.h"
@@ -34,33 +35,9 @@ using namespace rmpbench::chomp;
 
 namespace {
 
-struct Problem {
-  World world;
-  VoxelMap map;
-  Eigen::Vector3d start, goal;
-};
-
-std::vector<Problem> problems(int count, int obstacles) {
-  std::vector<Problem> out;
-  for (int s = 0; s < count; ++s) {
-    GeneratorConfig c;
-    c.kind = "reference";
-    c.obstacles = obstacles;
-    c.seed = static_cast<uint64_t>(s);
-    Problem p;
-    p.world = generateWorld(c);
-    MapOptions mo;
-    mo.voxel_size_m = 0.2;
-    mo.build_tsdf = false;
-    p.map = buildMap(p.world, mo);
-    const AnalyticChecker checker(p.world);
-    const PlanningContext ctx = makePlanningContext(p.world, p.map, checker);
-    p.start = ctx.start_m;
-    p.goal = ctx.goal_m;
-    out.push_back(std::move(p));
-  }
-  return out;
-}
+using rmpbench::chomp::test::optionsOf;
+using rmpbench::chomp::test::Problem;
+using rmpbench::chomp::test::problems;
 
 struct CpuRun {
   Eigen::Matrix3Xd xi;
@@ -90,11 +67,6 @@ std::vector<GpuChompResult> runGpu(const ChompOptions& o, const std::vector<Prob
     trials.push_back(t);
   }
   return runChompGpu(maps, trials, info);
-}
-
-ChompOptions optionsOf(const std::string& preset) {
-  ChompOptions o = chompPreset(preset);
-  return resolvedOptions(o, 0.2, 0.0);
 }
 
 void expectBitwise(const CpuRun& c, const GpuChompResult& g, const std::string& what) {

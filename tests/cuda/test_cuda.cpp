@@ -36,6 +36,7 @@
 #include "rmpbench/worlds/world.h"
 
 #include "../require_gpu.h"
+#include "trial_batch_120.h"
 
 using namespace rmpbench;
 
@@ -361,28 +362,11 @@ TEST(GpuTrials, OutcomesMatchCpuOnAtLeast118Of120) {
   const PolicyParams p = policyPreset("paper");
   SimSettings sim;
   int cpu_ok = 0, gpu_ok = 0, n = 0, same = 0, same_steps = 0;
-  std::vector<World> worlds;
-  std::vector<VoxelMap> maps;
-  const int kWorlds = 60;
-  for (int s = 0; s < kWorlds; ++s) {
-    worlds.push_back(referenceWorld(120, 1000 + s));
-    maps.push_back(buildMap(worlds.back(), MapOptions{}));
-  }
-  std::vector<GpuTrialWorld> gw;
-  std::vector<GpuTrialSpec> specs;
-  for (int s = 0; s < kWorlds; ++s) {
-    gw.push_back(GpuTrialWorld{&worlds[s], &maps[s], nullptr});
-    for (int rays : {64, 256}) {
-      GpuTrialSpec spec;
-      spec.num_rays = rays;
-      spec.policy = p;
-      spec.raycast = raycastFor(p, 0.2);
-      spec.start_m = worlds[s].start_m;
-      spec.goal_m = worlds[s].goal_m;
-      spec.world = s;
-      specs.push_back(spec);
-    }
-  }
+  const auto batch = rmpbench::test::trialBatch120(p);
+  const std::vector<World>& worlds = batch->worlds;
+  const std::vector<VoxelMap>& maps = batch->maps;
+  const std::vector<GpuTrialWorld>& gw = batch->gpu_worlds;
+  const std::vector<GpuTrialSpec>& specs = batch->specs;
   const std::vector<PlanResult> g = runTrialsGpuMulti(gw, specs, sim);
   for (size_t t = 0; t < specs.size(); ++t) {
     const World& w = worlds[specs[t].world];

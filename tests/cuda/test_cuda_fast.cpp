@@ -32,6 +32,7 @@
 #include "rmpbench/policy/ray_policy.h"
 #include "rmpbench/worlds/generator.h"
 #include "rmpbench/worlds/world.h"
+#include "trial_batch_120.h"
 
 using namespace rmpbench;
 
@@ -257,28 +258,9 @@ TEST(GpuTrialsFast, OutcomesOf120WithinNoiseOfExact) {
   REQUIRE_GPU();
   const PolicyParams p = policyPreset("paper");
   SimSettings sim;
-  std::vector<World> worlds;
-  std::vector<VoxelMap> maps;
-  const int kWorlds = 60;
-  for (int s = 0; s < kWorlds; ++s) {
-    worlds.push_back(fastWorld(120, 1000 + s));
-    maps.push_back(buildMap(worlds.back(), MapOptions{}));
-  }
-  std::vector<GpuTrialWorld> gw;
-  std::vector<GpuTrialSpec> specs;
-  for (int s = 0; s < kWorlds; ++s) {
-    gw.push_back(GpuTrialWorld{&worlds[s], &maps[s], nullptr});
-    for (int rays : {64, 256}) {
-      GpuTrialSpec spec;
-      spec.num_rays = rays;
-      spec.policy = p;
-      spec.raycast = defaultRaycastParams(p, 0.2);
-      spec.start_m = worlds[s].start_m;
-      spec.goal_m = worlds[s].goal_m;
-      spec.world = s;
-      specs.push_back(spec);
-    }
-  }
+  const auto batch = rmpbench::test::trialBatch120(p);
+  const std::vector<GpuTrialWorld>& gw = batch->gpu_worlds;
+  const std::vector<GpuTrialSpec>& specs = batch->specs;
   const std::vector<PlanResult> ex = runTrialsGpuMulti(gw, specs, sim);
   int ex_ok = 0;
   for (const PlanResult& r : ex) {
