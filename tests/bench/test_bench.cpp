@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "../run_child.h"
 #include "rmpbench/bench/fixtures.h"
 #include "rmpbench/bench/states.h"
 #include "rmpbench/core/error.h"
@@ -93,10 +94,7 @@ TEST(SampleStates, EmptyWindowIsAnInputError) {
   EXPECT_THROW(bench::sampleStates(s.world, s.map.esdfView(), 1, cfg), InputError);
 }
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using rmpbench::test::Result;
 
 class BenchCli : public ::testing::Test {
  protected:
@@ -110,12 +108,7 @@ class BenchCli : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  static std::string slurp(const std::string& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
+  static std::string slurp(const std::string& p) { return rmpbench::test::slurp(p); }
   /// The binary: RMPBENCH_BENCH_BIN (e.g. the device machine's copy) or the build's rmpbench.
   static const char* bin() {
     const char* env = std::getenv("RMPBENCH_BENCH_BIN");
@@ -123,24 +116,7 @@ class BenchCli : public ::testing::Test {
   }
   Result run(std::vector<std::string> args) const {
     args.insert(args.begin(), "bench");
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      const std::string out = dir_ + "/stdout", err = dir_ + "/stderr";
-      if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr))
-        ::_exit(127);
-      std::vector<char*> argv = {const_cast<char*>(bin())};
-      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      ::execv(bin(), argv.data());
-      ::_exit(127);
-    }
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = slurp(dir_ + "/stdout");
-    r.err = slurp(dir_ + "/stderr");
-    return r;
+    return rmpbench::test::runChild(bin(), args, dir_);
   }
   nlohmann::json readJson(const std::string& p) const { return nlohmann::json::parse(slurp(p)); }
 

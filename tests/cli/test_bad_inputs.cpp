@@ -18,6 +18,7 @@
 #include <set>
 #include <sstream>
 
+#include "../run_child.h"
 #include "rmpbench/worlds/world_io.h"
 
 namespace fs = std::filesystem;
@@ -25,38 +26,12 @@ using namespace rmpbench;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using rmpbench::test::Result;
+using rmpbench::test::slurp;
 
 /// Runs `rmpbench args...`; stdout and stderr go to files in `io_dir`.
 Result runRmpbench(const std::vector<std::string>& args, const std::string& io_dir) {
-  const std::string out = io_dir + "/stdout", err = io_dir + "/stderr";
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr))
-      ::_exit(127);
-    std::vector<char*> argv = {const_cast<char*>(RMPBENCH_BIN)};
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(RMPBENCH_BIN, argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  Result r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+  return rmpbench::test::runChild(RMPBENCH_BIN, args, io_dir);
 }
 
 /// Every path under `dir` (relative), with its size, to see what a failed command left behind.

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "../run_child.h"
 #include "rmpbench/worlds/world_io.h"
 
 namespace fs = std::filesystem;
@@ -20,17 +21,8 @@ using namespace rmpbench;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using rmpbench::test::Result;
+using rmpbench::test::slurp;
 
 class Cli : public ::testing::Test {
  protected:
@@ -52,28 +44,9 @@ class Cli : public ::testing::Test {
 
   /// Starts `rmpbench args...` with stdout/stderr to files; returns the child's pid.
   pid_t start(const std::vector<std::string>& args) const {
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      const std::string out = dir_ + "/stdout", err = dir_ + "/stderr";
-      if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr))
-        ::_exit(127);
-      std::vector<char*> argv = {const_cast<char*>(RMPBENCH_BIN)};
-      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      ::execv(RMPBENCH_BIN, argv.data());
-      ::_exit(127);
-    }
-    return pid;
+    return rmpbench::test::startChild(RMPBENCH_BIN, args, dir_);
   }
-  Result wait(pid_t pid) const {
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    Result r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = slurp(dir_ + "/stdout");
-    r.err = slurp(dir_ + "/stderr");
-    return r;
-  }
+  Result wait(pid_t pid) const { return rmpbench::test::waitChild(pid, dir_); }
   Result run(const std::vector<std::string>& args) const { return wait(start(args)); }
 
   std::string dir_;
