@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Device call of run 11 (2026-12-17, evening). Most important first, each step capped so the call
+# ends inside the per-call limit. The new binaries (.gpu/new, built from the commit in
+# .gpu/new/COMMIT) are checked first; `rmpbench reproduce` for results/paper runs with them when
+# their GPU tests pass, else with the binary of 006339b verified in run 9 (.gpu/bin + .gpu/src006).
+# Carry: .gpu/bin .gpu/lib .gpu/src006 .gpu/new .gpu/newlib. Preparation: ../run10/README.md.
+set -u
+: "${OUT:?}"
+START=$(date +%s)
+END=$((START + ${BUDGET_S:-570}))
+left() { local l=$((END - $(date +%s))); [ "$l" -lt 1 ] && l=1; [ "$l" -lt "$1" ] && echo "$l" || echo "$1"; }
+step() { echo "== $(date -u +%H:%M:%S) +$(( $(date +%s) - START ))s: $*"; }
+{ nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm,memory.total --format=csv
+  nproc; date -u +%FT%TZ; echo "new binaries: $(cat .gpu/new/COMMIT)"; } >"$OUT/device.txt" 2>&1
+cat "$OUT/device.txt"
+OLD="env LD_LIBRARY_PATH=$PWD/.gpu/lib"
+NEW="env LD_LIBRARY_PATH=$PWD/.gpu/newlib:$PWD/.gpu/lib"
+L=/tmp/logs; mkdir -p $L
+pack() { tar czf "$OUT/logs.tgz" -C /tmp logs 2>/dev/null; }
+
+step "1 test_cuda (new), RMPBENCH_REQUIRE_GPU=1"
+timeout "$(left 90)" $NEW RMPBENCH_REQUIRE_GPU=1 .gpu/new/test_cuda --gtest_color=no >$L/test_cuda.log 2>&1
+RC_CUDA=$?; echo "test_cuda rc=$RC_CUDA"
+grep -E "^\[ *(FAILED|PASSED|SKIPPED) |tests ran|^\[ info" $L/test_cuda.log | head -30
+step "2 test_lidar_gpu (new), RMPBENCH_REQUIRE_GPU=1"
+timeout "$(left 60)" $NEW RMPBENCH_REQUIRE_GPU=1 .gpu/new/test_lidar_gpu --gtest_color=no >$L/test_lidar_gpu.log 2>&1
+RC_LIDAR=$?; echo "test_lidar_gpu rc=$RC_LIDAR"
+grep -E "^\[ *(FAILED|PASSED|SKIPPED) |tests ran|^\[ info" $L/test_lidar_gpu.log | head -20
+pack
+
+step "3 reproduce -> results/paper"
+mkdir -p /tmp/paper
+if [ "$RC_CUDA" = 0 ] && [ "$RC_LIDAR" = 0 ]; then
+  echo "reproduce with the new binary $(cat .gpu/new/COMMIT)"
+  timeout -s INT "$(left 240)" $NEW RMPBENCH_SOURCE_DIR="$PWD" .gpu/new/rmpbench reproduce -o /tmp/paper \
+    --device gpu --threads 16 >/tmp/paper/reproduce_stdout.log 2>&1
+else
+  echo "reproduce with the old binary of 006339b (new GPU tests failed)"
+  timeout -s INT "$(left 240)" $OLD RMPBENCH_SOURCE_DIR="$PWD/.gpu/src006" .gpu/bin/rmpbench reproduce -o /tmp/paper \
+    --device gpu --threads 16 >/tmp/paper/reproduce_stdout.log 2>&1
+fi
+echo "reproduce rc=$?"
+grep -vE "ETA|^\[run\] [0-9]" /tmp/paper/reproduce_stdout.log | tail -n 25
+tar czf "$OUT/paper.tgz" -C /tmp paper
+
+step "4 bench (new): single query, batched per arithmetic mode; old per-ray kernel"
+timeout "$(left 50)" $NEW .gpu/new/rmpbench bench --device gpu --quick --json "$OUT/bench_gpu.json" >$L/bench.log 2>&1
+echo "bench rc=$?"; grep -E "gpu/" $L/bench.log | head -40
+timeout "$(left 20)" $NEW RMPB_BATCH_KERNEL=per_ray .gpu/new/rmpbench bench --device gpu --quick \
+  --filter 'gpu/batched/exact' --no-maps --json "$OUT/bench_gpu_per_ray.json" >$L/bench_per_ray.log 2>&1
+echo "bench per_ray rc=$?"; grep -E "gpu/batched" $L/bench_per_ray.log | head
+pack
+
+step "5 CHOMP on the GPU: experiments/chomp_gpu.json"
+timeout "$(left 40)" $NEW .gpu/new/rmpbench run experiments/chomp_gpu.json -o /tmp/cg_gpu --device gpu \
+  --threads 16 --force >$L/cg_gpu.log 2>&1
+echo "chomp_gpu rc=$?"; grep -v ETA $L/cg_gpu.log | tail -n 16
+gzip -c /tmp/cg_gpu/trials.jsonl >"$OUT/chomp_gpu_trials.jsonl.gz" 2>/dev/null
+cp /tmp/cg_gpu/summary.json "$OUT/chomp_gpu_summary.json" 2>/dev/null
+
+step "6 paper protocol: new (batch 1024), new --batch-trials 64, old 006339b"
+for v in new1024 new64 old; do
+  case $v in
+    new1024) cmd="$NEW .gpu/new/rmpbench run experiments/paper_protocol.json" ;;
+    new64) cmd="$NEW .gpu/new/rmpbench run experiments/paper_protocol.json --batch-trials 64" ;;
+    old) cmd="$OLD .gpu/bin/rmpbench run .gpu/src006/experiments/paper_protocol.json" ;;
+  esac
+  s=$(date +%s.%N)
+  timeout "$(left 45)" $cmd -o /tmp/pp_$v --device gpu --threads 16 --force -q >$L/pp_$v.log 2>&1
+  rc=$?; e=$(date +%s.%N); echo "pp_$v rc=$rc wall_s=$(awk "BEGIN{print $e - $s}")"; grep -E "^timing" $L/pp_$v.log
+  gzip -c /tmp/pp_$v/trials.jsonl >"$OUT/pp_${v}_trials.jsonl.gz" 2>/dev/null
+  cp /tmp/pp_$v/summary.json "$OUT/pp_${v}_summary.json" 2>/dev/null
+done
+pack
+
+step "7 memcheck (as time allows)"
+if [ "$(left 60)" -gt 25 ]; then
+  timeout "$(left 60)" $NEW compute-sanitizer --tool memcheck --error-exitcode 9 .gpu/new/test_cuda \
+    --gtest_color=no --gtest_filter='ChompGpu.*:GpuBatchExact.*:GpuBatchFast.*' >$L/memcheck.log 2>&1
+  echo "memcheck rc=$?"; tail -n 3 $L/memcheck.log
+fi
+if [ "$(left 40)" -gt 20 ]; then
+  timeout "$(left 40)" $NEW compute-sanitizer --tool memcheck --error-exitcode 9 .gpu/new/test_lidar_gpu \
+    --gtest_color=no >$L/memcheck_lidar.log 2>&1
+  echo "memcheck lidar rc=$?"; tail -n 3 $L/memcheck_lidar.log
+fi
+pack
+step "done"
