@@ -282,7 +282,8 @@ TEST(RayPolicySimd, EvaluationIgnoresAndRestoresTheCallersFloatingPointMode) {
 TEST(RayPolicySimd, GridsAboveTwoToTheTwentyFourVoxelsStayExact) {
   // Above 2^24 voxels the SIMD tracer forms voxel indices in int32 lanes (float would round odd
   // indices): every hit must be the per-ray sphereTrace() hit (counts equal, sums within the
-  // 1e-5 of InterleavedEvaluationEqualsPerRaySphereTrace), and SSE2 must equal AVX2 bitwise.
+  // 1e-5 of InterleavedEvaluationEqualsPerRaySphereTrace), and SSE2 must equal AVX2 and AVX-512
+  // bitwise.
   // 100 × 440 × 440 voxels at 0.1 m; the obstacles sit at i ≥ 87, where indices exceed 2^24.
   World w;
   w.bounds = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(10, 44, 44)};
@@ -320,6 +321,11 @@ TEST(RayPolicySimd, GridsAboveTwoToTheTwentyFourVoxelsStayExact) {
       for (int k = 0; k < 3; ++k)
         EXPECT_NEAR(e.obstacles.Af[k], ref.Af[k], 1e-5 * (1e-3 + std::fabs(ref.Af[k])));
       traced += hits > 0 && hits < n;
+      if (cpuHasAvx512()) {  // the AVX-512 build's int32 indices (its own tracer)
+        const RayPolicyEval c = rays.evaluate(esdf, x, v, CpuSimd::Avx512);
+        ASSERT_EQ(e.rays_hit, c.rays_hit);
+        EXPECT_EQ(std::memcmp(&e.obstacles, &c.obstacles, sizeof(RmpSum)), 0);
+      }
       if (!cpuHasAvx2()) continue;
       const RayPolicyEval b = rays.evaluate(esdf, x, v, CpuSimd::Avx2);
       ASSERT_EQ(e.rays_hit, b.rays_hit);

@@ -79,6 +79,8 @@ RayPolicyCpu::RayPolicyCpu(int num_rays, const PolicyParams& policy, const Rayca
 RayPolicyEval RayPolicyCpu::evaluate(const FieldView& esdf, Vec3f x, Vec3f v, CpuSimd simd) const {
   if (simd == CpuSimd::Avx2 && !detail::cpuHasAvx2())
     throw ResourceError("CpuSimd::Avx2 requested, but this CPU has no AVX2");
+  if (simd == CpuSimd::Avx512 && !detail::cpuHasAvx512())
+    throw ResourceError("CpuSimd::Avx512 requested, but this CPU has no AVX-512F (with AVX2, FMA)");
   // The same rounding whatever the caller set. The work is in a function the compiler may not
   // inline, so none of its arithmetic can be scheduled before the mode switch.
   const detail::FixedFpMode fp_mode;
@@ -133,13 +135,25 @@ __attribute__((noinline)) RayPolicyEval RayPolicyCpu::evaluateInFixedMode(const 
   job.policy = policy_;
   job.vel_mps = v;
   job.scale = scale;
-  const bool avx2 = simd == CpuSimd::Avx2 || (simd == CpuSimd::Auto && detail::cpuHasAvx2());
-  out.rays_hit =
-      avx2 ? detail::evaluateAvx2(job, &out.obstacles) : detail::evaluateSse2(job, &out.obstacles);
+  if (simd == CpuSimd::Auto)
+    simd = detail::cpuHasAvx512() ? CpuSimd::Avx512
+                                  : (detail::cpuHasAvx2() ? CpuSimd::Avx2 : CpuSimd::Sse2);
+  switch (simd) {
+    case CpuSimd::Avx512:
+      out.rays_hit = detail::evaluateAvx512(job, &out.obstacles);
+      break;
+    case CpuSimd::Avx2:
+      out.rays_hit = detail::evaluateAvx2(job, &out.obstacles);
+      break;
+    default:
+      out.rays_hit = detail::evaluateSse2(job, &out.obstacles);
+      break;
+  }
   return out;
 }
 
 bool cpuHasAvx2() { return detail::cpuHasAvx2(); }
+bool cpuHasAvx512() { return detail::cpuHasAvx512(); }
 
 void RayPolicyCpu::hitDistances(const FieldView& esdf, Vec3f x, std::vector<float>& out) const {
   out.resize(dirs_.size());

@@ -1,6 +1,7 @@
 #pragma once
 /// Internal to rmpb_policy: the vectorized evaluation behind RayPolicyCpu::evaluate, in an SSE2
-/// and an AVX2 build of one implementation (ray_kernels.h). Both give bitwise-identical results.
+/// and an AVX2 build of one implementation (ray_kernels.h) and an AVX-512 build that replays their
+/// schedule (ray_simd_avx512.cpp). All give bitwise-identical results.
 #include "rmpbench/policy/rmp_math.h"
 #include "rmpbench/policy/vec3.h"
 
@@ -36,11 +37,16 @@ struct RayJob {
 int evaluateSse2(const RayJob& job, RmpSum* sum);
 /// The same with AVX2; call only when cpuHasAvx2().
 int evaluateAvx2(const RayJob& job, RmpSum* sum);
+/// The same with AVX-512 (ray_simd_avx512.cpp: traced apart from the schedule, which is replayed;
+/// the same bits); call only when cpuHasAvx512().
+int evaluateAvx512(const RayJob& job, RmpSum* sum);
 /// The RMP terms of job.n pairs (directions job.ux/uy/uz, distances d; only job.policy, vel_mps,
 /// scale are read) added to *sum. Under FixedFpMode.
 void sumPairsSse2(const RayJob& job, const float* d, RmpSum* sum);
 void sumPairsAvx2(const RayJob& job, const float* d, RmpSum* sum);
 /// True if this CPU runs evaluateAvx2 (AVX2 and POPCNT).
 bool cpuHasAvx2();
+/// True if this CPU runs evaluateAvx512 (AVX-512F, AVX2, FMA, POPCNT, BMI1/2).
+bool cpuHasAvx512();
 
 }  // namespace rmpbench::detail

@@ -16,12 +16,14 @@ struct RayPolicyEval {
   int rays_hit = 0;
 };
 
-/// Instruction set of RayPolicyCpu's tracer. All give bitwise-identical results; Auto takes AVX2
-/// when the CPU has it (cpuHasAvx2()), SSE2 otherwise.
-enum class CpuSimd { Auto, Sse2, Avx2 };
+/// Instruction set of RayPolicyCpu's tracer. All give bitwise-identical results; Auto takes
+/// AVX-512 when the CPU has it (cpuHasAvx512()), else AVX2 (cpuHasAvx2()), else SSE2.
+enum class CpuSimd { Auto, Sse2, Avx2, Avx512 };
 
 /// True if this CPU can run the AVX2 tracer.
 bool cpuHasAvx2();
+/// True if this CPU can run the AVX-512 tracer (AVX-512F with AVX2, FMA, POPCNT, BMI1/2).
+bool cpuHasAvx512();
 
 class RayPolicyCpu {
  public:
@@ -30,8 +32,8 @@ class RayPolicyCpu {
   int numRays() const { return static_cast<int>(dirs_.size()); }
   const std::vector<Vec3f>& directions() const { return dirs_; }
   /// Sums the obstacle RMPs of all rays at (x, ẋ). No allocation. Runs round-to-nearest with
-  /// denormals flushed, whatever the caller's mode (restored on return). CpuSimd::Avx2 on a CPU
-  /// without it is a ResourceError.
+  /// denormals flushed, whatever the caller's mode (restored on return). CpuSimd::Avx2 or Avx512
+  /// on a CPU without it is a ResourceError.
   RayPolicyEval evaluate(const FieldView& esdf, Vec3f x_m, Vec3f v_mps,
                          CpuSimd simd = CpuSimd::Auto) const;
   /// Per-ray hit distances (negative = no hit within r), for tests and figures.

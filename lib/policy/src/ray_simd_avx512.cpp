@@ -1,0 +1,324 @@
+// The AVX-512 build of the ray policy (docs/method.md §4, "CPU implementation"). Same result bits
+// as the SSE2 and AVX2 builds (ray_kernels.h), by another route: those trace kRays rays in
+// flight and append each finished ray's hit to the hit buffer in (round, lane) order; the bits of
+// the sums are fixed by that order (slot = position in the buffer flush mod 4) and by the flush
+// points. A ray's own result, its step count k and its hit distance, does not depend on when it
+// is traced. So here
+//   1. trace: 16 consecutive rays per zmm vector, kGroups vectors in flight, each vector stepped
+//      until all its rays are finished (no refill, no compaction: the results land per ray), with
+//      the float operations of sphereTraceStep() in the order of ray_kernels.h's Tracer;
+//   2. replay: the kRays-lane schedule is rerun from the step counts alone (integers: each lane's
+//      finishing round), which gives the hit buffer the same entries in the same order and flushes
+//      it at the same rounds;
+//   3. sum: ray_kernels.h's HitTerms<V8> over that buffer, unchanged.
+// Rays are traced in windows of kWindow ahead of the replay (no allocation). Trilinear lookups,
+// grids above kMaxSimdVoxels and step budgets the replay's int32 rounds cannot hold take the AVX2
+// build (evaluateRays<V8>). The functions carry the AVX-512 target and run only after
+// cpuHasAvx512().
+#include <immintrin.h>
+
+#include <cstring>
+
+// GCC 12's AVX-512 intrinsics pass _mm512_undefined_*() as the unused merge source, which
+// -Wmaybe-uninitialized reports at every call site (a false positive: the full-width forms write
+// every lane); the window buffers are written by ensureAhead before any read, which it cannot see.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#include "ray_simd.h"
+#include "simd_v8.h"
+
+#define RMPB_AVX512_FN __attribute__((target("avx512f,avx2,fma,popcnt,bmi,bmi2")))
+#define RMPB_SIMD_FN RMPB_AVX512_FN
+#include "ray_kernels.h"
+
+namespace rmpbench::detail {
+namespace {
+
+constexpr int kDeadSteps = 1 << 30;  ///< step count of a ray index ≥ n: its lane never finishes
+constexpr int kWindow = 256;         ///< rays traced per window (a multiple of 16)
+constexpr int kTraceGroups = 4;      ///< zmm vectors of 16 rays traced at once
+/// Window buffers: up to kMaxRaysInFlight rays kept from the last window, kWindow traced, one
+/// vector of overshoot and the padding the replay's expand-loads may read past n.
+constexpr int kWindowBuf = kMaxRaysInFlight + kWindow + 16 + 2 * kMaxRaysInFlight + 16;
+
+/// Phase 1: the tracing constants of a job (zmm broadcasts).
+struct Trace16 {
+  const float *ux, *uy, *uz;
+  const float* data;
+  int n, max_steps;
+  __m512 ox, oy, oz, s, zero, nxf, nyf, nzf, stride_i, stride_j, eps, min_step, max_len, radius;
+  __m512 minus_one, t0;
+  __m512i nyi, nzi;
+
+  RMPB_AVX512_FN explicit Trace16(const RayJob& j)
+      : ux(j.ux),
+        uy(j.uy),
+        uz(j.uz),
+        data(j.data),
+        n(j.n),
+        max_steps(j.max_steps),
+        ox(_mm512_set1_ps(j.ox)),
+        oy(_mm512_set1_ps(j.oy)),
+        oz(_mm512_set1_ps(j.oz)),
+        s(_mm512_set1_ps(j.inv_voxel_size)),
+        zero(_mm512_setzero_ps()),
+        nxf(_mm512_set1_ps(static_cast<float>(j.nx))),
+        nyf(_mm512_set1_ps(static_cast<float>(j.ny))),
+        nzf(_mm512_set1_ps(static_cast<float>(j.nz))),
+        stride_i(_mm512_set1_ps(static_cast<float>(j.ny * j.nz))),
+        stride_j(_mm512_set1_ps(static_cast<float>(j.nz))),
+        eps(_mm512_set1_ps(j.surface_eps_m)),
+        min_step(_mm512_set1_ps(j.min_step_m)),
+        max_len(_mm512_set1_ps(j.max_length_m)),
+        radius(_mm512_set1_ps(j.policy.radius_m)),
+        minus_one(_mm512_set1_ps(-1.f)),
+        t0(_mm512_set1_ps(j.t0_m)),
+        nyi(_mm512_set1_epi32(j.ny)),
+        nzi(_mm512_set1_epi32(j.nz)) {}
+};
+
+/// One vector of 16 rays in flight.
+struct Rays16 {
+  __m512 t, dx, dy, dz, res;
+  __m512i k;
+  __mmask16 active;
+};
+
+/// Tracer::step() of ray_kernels.h for the active lanes of r at call number c (the c-th step of
+/// each of its rays after the shared first one): the same float operations on the same operands
+/// (grid point, bounds test, voxel index, lookup, next parameter, the three ways to finish, the
+/// result), masks instead of blends. A finished lane keeps k = c and its hit distance, or −1 when
+/// it does not hit within the radius.
+template <Lookup kLookup>
+RMPB_AVX512_FN inline __attribute__((always_inline)) void step16(const Trace16& c, Rays16& r,
+                                                                 bool out_of_steps, __m512i cv) {
+  const __mmask16 a = r.active;
+  const __m512 gx = _mm512_add_ps(c.ox, _mm512_mul_ps(r.t, r.dx));
+  const __m512 gy = _mm512_add_ps(c.oy, _mm512_mul_ps(r.t, r.dy));
+  const __m512 gz = _mm512_add_ps(c.oz, _mm512_mul_ps(r.t, r.dz));
+  __mmask16 in = _mm512_mask_cmp_ps_mask(a, gx, c.zero, _CMP_GE_OS);
+  in = _mm512_mask_cmp_ps_mask(in, gy, c.zero, _CMP_GE_OS);
+  in = _mm512_mask_cmp_ps_mask(in, gz, c.zero, _CMP_GE_OS);
+  in = _mm512_mask_cmp_ps_mask(in, gx, c.nxf, _CMP_LT_OS);
+  in = _mm512_mask_cmp_ps_mask(in, gy, c.nyf, _CMP_LT_OS);
+  in = _mm512_mask_cmp_ps_mask(in, gz, c.nzf, _CMP_LT_OS);
+  __m512i idx;
+  if constexpr (kLookup == Lookup::IntIndex) {  // (i·ny + j)·nz + k < 2^31 in int32
+    idx = _mm512_add_epi32(
+        _mm512_mullo_epi32(_mm512_add_epi32(_mm512_mullo_epi32(_mm512_cvttps_epi32(gx), c.nyi),
+                                            _mm512_cvttps_epi32(gy)),
+                           c.nzi),
+        _mm512_cvttps_epi32(gz));
+  } else {  // exact integers below 2^24 in float
+    const __m512 fi = _mm512_cvtepi32_ps(_mm512_cvttps_epi32(gx));
+    const __m512 fj = _mm512_cvtepi32_ps(_mm512_cvttps_epi32(gy));
+    const __m512 fk = _mm512_cvtepi32_ps(_mm512_cvttps_epi32(gz));
+    idx = _mm512_cvttps_epi32(_mm512_add_ps(
+        _mm512_add_ps(_mm512_mul_ps(fi, c.stride_i), _mm512_mul_ps(fj, c.stride_j)), fk));
+  }
+  const __m512 val = _mm512_mask_i32gather_ps(c.zero, in, idx, c.data, 4);  // lanes in only
+  const __mmask16 at_t = _kor_mask16(_kandn_mask16(in, a),  // left the map or on a surface
+                                     _mm512_mask_cmp_ps_mask(in, val, c.eps, _CMP_LT_OS));
+  const __m512 nt = _mm512_add_ps(r.t, _mm512_max_ps(val, c.min_step));
+  const __mmask16 miss = _mm512_mask_cmp_ps_mask(a, nt, c.max_len, _CMP_GE_OS);
+  const __mmask16 done = out_of_steps ? a : _kand_mask16(a, _kor_mask16(at_t, miss));
+  __m512 res = _mm512_mask_mov_ps(nt, miss, c.minus_one);
+  res = _mm512_mask_mov_ps(res, at_t, r.t);
+  __mmask16 hit = _mm512_mask_cmp_ps_mask(done, res, c.zero, _CMP_GE_OS);
+  hit = _mm512_mask_cmp_ps_mask(hit, res, c.radius, _CMP_LT_OS);
+  r.res = _mm512_mask_mov_ps(r.res, hit, res);
+  r.k = _mm512_mask_mov_epi32(r.k, done, cv);
+  r.t = nt;
+  r.active = _kandn_mask16(done, a);
+}
+
+/// Traces rays first .. first + count − 1 (count ≥ 1): their step counts to k_out[0 ..] and hit
+/// distances (−1: none) to d_out[0 ..], in whole vectors of 16; entries for ray indices ≥ n get
+/// kDeadSteps and −1.
+template <Lookup kLookup>
+RMPB_AVX512_FN void traceWindow(const Trace16& c, int first, int count, int* k_out, float* d_out) {
+  for (int v0 = 0; v0 < count; v0 += 16 * kTraceGroups) {
+    Rays16 r[kTraceGroups];
+    for (int g = 0; g < kTraceGroups; ++g) {
+      const int lane0 = v0 + 16 * g;
+      const int left = count - lane0;  // first + count ≤ n
+      r[g].active = left >= 16  ? __mmask16(0xFFFF)
+                    : left <= 0 ? __mmask16(0)
+                                : __mmask16((1u << left) - 1u);
+      r[g].t = c.t0;
+      r[g].res = c.minus_one;
+      r[g].k = _mm512_set1_epi32(kDeadSteps);
+      if (r[g].active == 0) {
+        r[g].dx = r[g].dy = r[g].dz = c.zero;
+        continue;
+      }
+      // directions times voxels per metre; reads past n see the zero padding (kSoaPadding)
+      const int ray = first + lane0;
+      r[g].dx = _mm512_mul_ps(_mm512_loadu_ps(c.ux + ray), c.s);
+      r[g].dy = _mm512_mul_ps(_mm512_loadu_ps(c.uy + ray), c.s);
+      r[g].dz = _mm512_mul_ps(_mm512_loadu_ps(c.uz + ray), c.s);
+    }
+    for (int call = 1;; ++call) {
+      const bool out_of_steps = call >= c.max_steps - 1;  // steps + 1 > max_steps − 1
+      const __m512i cv = _mm512_set1_epi32(call);
+      int any = 0;
+#pragma GCC unroll 4
+      for (int g = 0; g < kTraceGroups; ++g) {
+        if (r[g].active == 0) continue;
+        step16<kLookup>(c, r[g], out_of_steps, cv);
+        any |= r[g].active;
+      }
+      if (any == 0) break;
+    }
+    for (int g = 0; g < kTraceGroups; ++g) {
+      const int lane0 = v0 + 16 * g;
+      if (lane0 >= count) break;
+      _mm512_storeu_si512(k_out + lane0, r[g].k);
+      _mm512_storeu_ps(d_out + lane0, r[g].res);
+    }
+  }
+}
+
+/// The rays ahead of the replay: their step counts k[i] and hit distances d[i] for ray indices
+/// base + i, traced kWindow at a time.
+template <Lookup kLookup>
+struct TraceWindow {
+  const Trace16& tc;
+  int base = 0;    ///< ray index of k[0] and d[0]
+  int traced = 0;  ///< rays 0 .. traced − 1 are traced
+  bool padded = false;
+  alignas(64) int k[kWindowBuf];
+  alignas(64) float d[kWindowBuf];
+
+  RMPB_AVX512_FN explicit TraceWindow(const Trace16& c) : tc(c) {}
+
+  /// Makes rays next .. next + ahead − 1 available (ahead ≤ kMaxRaysInFlight); past n, entries
+  /// of dead rays (kDeadSteps, −1).
+  RMPB_AVX512_FN void ensureAhead(int next, int ahead) {
+    const int n = tc.n;
+    if (traced < n && traced - next < ahead) {
+      const int keep = traced - next;
+      std::memmove(k, k + (next - base), sizeof(int) * static_cast<size_t>(keep));
+      std::memmove(d, d + (next - base), sizeof(float) * static_cast<size_t>(keep));
+      base = next;
+      const int more = n - traced < kWindow ? n - traced : kWindow;
+      traceWindow<kLookup>(tc, traced, more, k + keep, d + keep);
+      traced += more;
+    }
+    if (traced == n && !padded) {
+      for (int i = n - base; i < n - base + kMaxRaysInFlight; ++i) {
+        k[i] = kDeadSteps;
+        d[i] = -1.f;
+      }
+      padded = true;
+    }
+  }
+};
+
+/// Phase 2 and 3: the kRays-lane schedule of ray_kernels.h's traceAndSum replayed from the step
+/// counts, its hit buffer summed by HitTerms<V8>. Lanes 0–15 in one vector (a), 16–23 in another
+/// (b, kRays = 24 only). A lane holds a ray index, its hit distance and the round in which it
+/// finishes; a ray taken at the end of round R with k steps finishes in round R + k (the first
+/// rays: R = −1). In each round the finishing lanes' hits go to the buffer in lane order (a, then
+/// b: compress), and the same lanes take the next rays in lane order (expand).
+template <int kRays, Lookup kLookup>
+RMPB_AVX512_FN int replayAndSum(const RayJob& job, RmpSum* sum) {
+  static_assert(kRays == 8 || kRays == 16 || kRays == 24, "the schedules of traceAndSum");
+  const Trace16 tc(job);
+  HitTerms<V8> terms(job);
+  alignas(64) int hit_idx[kHitCap + 16];  // whole-vector stores past the entries
+  alignas(64) float hit_d[kHitCap + 16];
+  const int n = job.n;
+  TraceWindow<kLookup> w(tc);
+  w.ensureAhead(0, kRays);
+  const int* kbuf = w.k;
+  const float* dbuf = w.d;
+  constexpr __mmask16 kMaskA = kRays >= 16 ? 0xFFFF : 0x00FF;
+  constexpr __mmask16 kMaskB = kRays == 24 ? 0x00FF : 0x0000;
+  const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i dead = _mm512_set1_epi32(kDeadSteps);
+  const __m512i minus1 = _mm512_set1_epi32(-1);
+  const __m512 zero = _mm512_setzero_ps();
+  // Round −1: lanes 0 .. kRays − 1 take rays 0 .. kRays − 1.
+  __m512i idx_a = iota, idx_b = _mm512_add_epi32(iota, _mm512_set1_epi32(16));
+  __m512i end_a =
+      _mm512_mask_add_epi32(dead, kMaskA, _mm512_maskz_loadu_epi32(kMaskA, kbuf), minus1);
+  __m512i end_b =
+      _mm512_mask_add_epi32(dead, kMaskB, _mm512_maskz_loadu_epi32(kMaskB, kbuf + 16), minus1);
+  __m512 d_a = _mm512_maskz_loadu_ps(kMaskA, dbuf), d_b = _mm512_maskz_loadu_ps(kMaskB, dbuf + 16);
+  int next = kRays, finished = 0, num_hits = 0, total = 0;
+  for (int round = 0; finished < n; ++round) {
+    const __m512i rv = _mm512_set1_epi32(round);
+    const __mmask16 fa = _mm512_cmpeq_epi32_mask(end_a, rv);
+    const __mmask16 fb = kRays == 24 ? _mm512_cmpeq_epi32_mask(end_b, rv) : __mmask16(0);
+    if ((fa | fb) == 0) continue;
+    // hits of the finishing lanes, in lane order
+    const __mmask16 ha = _mm512_mask_cmp_ps_mask(fa, d_a, zero, _CMP_GE_OS);
+    _mm512_storeu_si512(hit_idx + num_hits, _mm512_maskz_compress_epi32(ha, idx_a));
+    _mm512_storeu_ps(hit_d + num_hits, _mm512_maskz_compress_ps(ha, d_a));
+    num_hits += __builtin_popcount(ha);
+    const int ca = __builtin_popcount(fa);
+    finished += ca;
+    w.ensureAhead(next, kRays);
+    // refill a: the finishing lanes take rays next, next + 1, … in lane order
+    {
+      const int o = next - w.base;
+      const __m512i k_new = _mm512_maskz_expandloadu_epi32(fa, kbuf + o);
+      end_a = _mm512_mask_add_epi32(end_a, fa, k_new, rv);
+      d_a = _mm512_mask_expandloadu_ps(d_a, fa, dbuf + o);
+      idx_a = _mm512_mask_expand_epi32(idx_a, fa, _mm512_add_epi32(_mm512_set1_epi32(next), iota));
+      next += ca;
+    }
+    if constexpr (kRays == 24) {
+      const __mmask16 hb = _mm512_mask_cmp_ps_mask(fb, d_b, zero, _CMP_GE_OS);
+      _mm512_storeu_si512(hit_idx + num_hits, _mm512_maskz_compress_epi32(hb, idx_b));
+      _mm512_storeu_ps(hit_d + num_hits, _mm512_maskz_compress_ps(hb, d_b));
+      num_hits += __builtin_popcount(hb);
+      const int cb = __builtin_popcount(fb);
+      finished += cb;
+      const int o = next - w.base;
+      const __m512i k_new = _mm512_maskz_expandloadu_epi32(fb, kbuf + o);
+      end_b = _mm512_mask_add_epi32(end_b, fb, k_new, rv);
+      d_b = _mm512_mask_expandloadu_ps(d_b, fb, dbuf + o);
+      idx_b = _mm512_mask_expand_epi32(idx_b, fb, _mm512_add_epi32(_mm512_set1_epi32(next), iota));
+      next += cb;
+    }
+    if (num_hits > kHitFlushAt) {
+      total += num_hits;
+      terms.run(hit_idx, hit_d, num_hits);
+      num_hits = 0;
+    }
+  }
+  total += num_hits;
+  terms.run(hit_idx, hit_d, num_hits);
+  terms.finish(sum);
+  return total;
+}
+
+template <Lookup kLookup>
+RMPB_AVX512_FN int replayWith(const RayJob& job, RmpSum* sum) {
+  if (job.n <= 8) return replayAndSum<8, kLookup>(job, sum);
+  if (job.n <= 16) return replayAndSum<16, kLookup>(job, sum);
+  return replayAndSum<kMaxRaysInFlight, kLookup>(job, sum);
+}
+
+}  // namespace
+
+RMPB_AVX512_FN int evaluateAvx512(const RayJob& job, RmpSum* sum) {
+  static_assert(kMaxRaysInFlight == 24, "the replay holds 24 lanes in two vectors");
+  const long long voxels = static_cast<long long>(job.nx) * job.ny * job.nz;
+  // The replay's rounds stay below kDeadSteps: at most (n / 8 + 1) · max_steps of them.
+  const bool rounds_fit = (static_cast<long long>(job.n) / 8 + 2) * job.max_steps < kDeadSteps / 2;
+  if (job.trilinear || !rounds_fit) return evaluateRays<V8>(job, sum);
+  return voxels > kMaxFloatIndexVoxels ? replayWith<Lookup::IntIndex>(job, sum)
+                                       : replayWith<Lookup::FloatIndex>(job, sum);
+}
+
+bool cpuHasAvx512() {
+  static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx2") &&
+                          __builtin_cpu_supports("fma") && __builtin_cpu_supports("popcnt") &&
+                          __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2");
+  return has;
+}
+
+}  // namespace rmpbench::detail
