@@ -35,7 +35,7 @@ namespace rmpbench::detail {
 namespace {
 
 constexpr int kDeadSteps = 1 << 30;  ///< step count of a ray index ≥ n: its lane never finishes
-constexpr int kWindow = 256;         ///< rays traced per window (a multiple of 16)
+constexpr int kWindow = 1024;        ///< rays traced per window
 constexpr int kTraceGroups = 4;      ///< zmm vectors of 16 rays traced at once
 /// Window buffers: up to kMaxRaysInFlight rays kept from the last window, kWindow traced, one
 /// vector of overshoot and the padding the replay's expand-loads may read past n.
@@ -48,7 +48,7 @@ struct Trace16 {
   int n, max_steps;
   __m512 ox, oy, oz, s, zero, nxf, nyf, nzf, stride_i, stride_j, eps, min_step, max_len, radius;
   __m512 minus_one, t0;
-  __m512i nyi, nzi;
+  __m512i nyi, nzi, one_i, last_call;
 
   RMPB_AVX512_FN explicit Trace16(const RayJob& j)
       : ux(j.ux),
@@ -74,34 +74,37 @@ struct Trace16 {
         minus_one(_mm512_set1_ps(-1.f)),
         t0(_mm512_set1_ps(j.t0_m)),
         nyi(_mm512_set1_epi32(j.ny)),
-        nzi(_mm512_set1_epi32(j.nz)) {}
+        nzi(_mm512_set1_epi32(j.nz)),
+        one_i(_mm512_set1_epi32(1)),
+        last_call(_mm512_set1_epi32(j.max_steps - 1)) {}
 };
 
-/// One vector of 16 rays in flight.
-struct Rays16 {
-  __m512 t, dx, dy, dz, res;
-  __m512i k;
+/// Up to 16 rays in flight in one vector; a lane whose ray ends takes the next ray of the window.
+struct Lanes16 {
+  __m512 t, dx, dy, dz;  ///< ray parameter (metres), direction in voxels per metre
+  __m512i ray, call;     ///< ray offset in the window; the number of the lane's next step call
   __mmask16 active;
 };
 
-/// Tracer::step() of ray_kernels.h for the active lanes of r at call number c (the c-th step of
-/// each of its rays after the shared first one): the same float operations on the same operands
-/// (grid point, bounds test, voxel index, lookup, next parameter, the three ways to finish, the
-/// result), masks instead of blends. A finished lane keeps k = c and its hit distance, or −1 when
-/// it does not hit within the radius.
+/// Tracer::step() of ray_kernels.h for the active lanes of l: the same float operations on the
+/// same operands (grid point, bounds test, voxel index, lookup, next parameter, the three ways
+/// to finish, the result), masks instead of blends. Returns the lanes whose ray ended, with
+/// *out = its hit distance, or −1 where it does not hit within the radius.
 template <Lookup kLookup>
-RMPB_AVX512_FN inline __attribute__((always_inline)) void step16(const Trace16& c, Rays16& r,
-                                                                 bool out_of_steps, __m512i cv) {
-  const __mmask16 a = r.active;
-  const __m512 gx = _mm512_add_ps(c.ox, _mm512_mul_ps(r.t, r.dx));
-  const __m512 gy = _mm512_add_ps(c.oy, _mm512_mul_ps(r.t, r.dy));
-  const __m512 gz = _mm512_add_ps(c.oz, _mm512_mul_ps(r.t, r.dz));
-  __mmask16 in = _mm512_mask_cmp_ps_mask(a, gx, c.zero, _CMP_GE_OS);
-  in = _mm512_mask_cmp_ps_mask(in, gy, c.zero, _CMP_GE_OS);
-  in = _mm512_mask_cmp_ps_mask(in, gz, c.zero, _CMP_GE_OS);
-  in = _mm512_mask_cmp_ps_mask(in, gx, c.nxf, _CMP_LT_OS);
-  in = _mm512_mask_cmp_ps_mask(in, gy, c.nyf, _CMP_LT_OS);
-  in = _mm512_mask_cmp_ps_mask(in, gz, c.nzf, _CMP_LT_OS);
+RMPB_AVX512_FN inline __attribute__((always_inline)) __mmask16 step16(const Trace16& c,
+                                                                      Lanes16& l, __m512* out) {
+  const __mmask16 a = l.active;
+  const __m512 gx = _mm512_add_ps(c.ox, _mm512_mul_ps(l.t, l.dx));
+  const __m512 gy = _mm512_add_ps(c.oy, _mm512_mul_ps(l.t, l.dy));
+  const __m512 gz = _mm512_add_ps(c.oz, _mm512_mul_ps(l.t, l.dz));
+  const __mmask16 in =
+      _kand_mask16(_kand_mask16(_kand_mask16(_mm512_cmp_ps_mask(gx, c.zero, _CMP_GE_OS),
+                                             _mm512_cmp_ps_mask(gy, c.zero, _CMP_GE_OS)),
+                                _kand_mask16(_mm512_cmp_ps_mask(gz, c.zero, _CMP_GE_OS),
+                                             _mm512_cmp_ps_mask(gx, c.nxf, _CMP_LT_OS))),
+                   _kand_mask16(_kand_mask16(_mm512_cmp_ps_mask(gy, c.nyf, _CMP_LT_OS),
+                                             _mm512_cmp_ps_mask(gz, c.nzf, _CMP_LT_OS)),
+                                a));
   __m512i idx;
   if constexpr (kLookup == Lookup::IntIndex) {  // (i·ny + j)·nz + k < 2^31 in int32
     idx = _mm512_add_epi32(
@@ -109,73 +112,91 @@ RMPB_AVX512_FN inline __attribute__((always_inline)) void step16(const Trace16& 
                                             _mm512_cvttps_epi32(gy)),
                            c.nzi),
         _mm512_cvttps_epi32(gz));
-  } else {  // exact integers below 2^24 in float
+  } else {  // (i·ny·nz + j·nz) + k: exact integers below 2^24, so the fused form is the same
     const __m512 fi = _mm512_cvtepi32_ps(_mm512_cvttps_epi32(gx));
     const __m512 fj = _mm512_cvtepi32_ps(_mm512_cvttps_epi32(gy));
     const __m512 fk = _mm512_cvtepi32_ps(_mm512_cvttps_epi32(gz));
-    idx = _mm512_cvttps_epi32(_mm512_add_ps(
-        _mm512_add_ps(_mm512_mul_ps(fi, c.stride_i), _mm512_mul_ps(fj, c.stride_j)), fk));
+    idx = _mm512_cvttps_epi32(
+        _mm512_add_ps(_mm512_fmadd_ps(fi, c.stride_i, _mm512_mul_ps(fj, c.stride_j)), fk));
   }
   const __m512 val = _mm512_mask_i32gather_ps(c.zero, in, idx, c.data, 4);  // lanes in only
   const __mmask16 at_t = _kor_mask16(_kandn_mask16(in, a),  // left the map or on a surface
                                      _mm512_mask_cmp_ps_mask(in, val, c.eps, _CMP_LT_OS));
-  const __m512 nt = _mm512_add_ps(r.t, _mm512_max_ps(val, c.min_step));
+  const __m512 nt = _mm512_add_ps(l.t, _mm512_max_ps(val, c.min_step));
   const __mmask16 miss = _mm512_mask_cmp_ps_mask(a, nt, c.max_len, _CMP_GE_OS);
-  const __mmask16 done = out_of_steps ? a : _kand_mask16(a, _kor_mask16(at_t, miss));
+  const __mmask16 out_of_steps = _mm512_mask_cmpge_epi32_mask(a, l.call, c.last_call);
+  const __mmask16 done = _kor_mask16(_kand_mask16(a, _kor_mask16(at_t, miss)), out_of_steps);
   __m512 res = _mm512_mask_mov_ps(nt, miss, c.minus_one);
-  res = _mm512_mask_mov_ps(res, at_t, r.t);
+  res = _mm512_mask_mov_ps(res, at_t, l.t);
   __mmask16 hit = _mm512_mask_cmp_ps_mask(done, res, c.zero, _CMP_GE_OS);
   hit = _mm512_mask_cmp_ps_mask(hit, res, c.radius, _CMP_LT_OS);
-  r.res = _mm512_mask_mov_ps(r.res, hit, res);
-  r.k = _mm512_mask_mov_epi32(r.k, done, cv);
-  r.t = nt;
-  r.active = _kandn_mask16(done, a);
+  *out = _mm512_mask_mov_ps(c.minus_one, hit, res);
+  l.t = nt;
+  l.call = _mm512_add_epi32(l.call, c.one_i);
+  l.active = _kandn_mask16(done, a);
+  return done;
 }
 
-/// Traces rays first .. first + count − 1 (count ≥ 1): their step counts to k_out[0 ..] and hit
-/// distances (−1: none) to d_out[0 ..], in whole vectors of 16; entries for ray indices ≥ n get
-/// kDeadSteps and −1.
+/// Traces rays first .. first + count − 1 (1 ≤ count ≤ kWindow): ray first + i's step count
+/// (the number of step calls after the shared first step, the last one included) to k_out[i]
+/// and its hit distance (−1: none) to d_out[i]. kTraceGroups vectors in flight; a finished lane
+/// takes the next ray (expand), the finished rays go to lists (compress) that are then scattered.
 template <Lookup kLookup>
 RMPB_AVX512_FN void traceWindow(const Trace16& c, int first, int count, int* k_out, float* d_out) {
-  for (int v0 = 0; v0 < count; v0 += 16 * kTraceGroups) {
-    Rays16 r[kTraceGroups];
-    for (int g = 0; g < kTraceGroups; ++g) {
-      const int lane0 = v0 + 16 * g;
-      const int left = count - lane0;  // first + count ≤ n
-      r[g].active = left >= 16  ? __mmask16(0xFFFF)
-                    : left <= 0 ? __mmask16(0)
-                                : __mmask16((1u << left) - 1u);
-      r[g].t = c.t0;
-      r[g].res = c.minus_one;
-      r[g].k = _mm512_set1_epi32(kDeadSteps);
-      if (r[g].active == 0) {
-        r[g].dx = r[g].dy = r[g].dz = c.zero;
-        continue;
-      }
-      // directions times voxels per metre; reads past n see the zero padding (kSoaPadding)
-      const int ray = first + lane0;
-      r[g].dx = _mm512_mul_ps(_mm512_loadu_ps(c.ux + ray), c.s);
-      r[g].dy = _mm512_mul_ps(_mm512_loadu_ps(c.uy + ray), c.s);
-      r[g].dz = _mm512_mul_ps(_mm512_loadu_ps(c.uz + ray), c.s);
-    }
-    for (int call = 1;; ++call) {
-      const bool out_of_steps = call >= c.max_steps - 1;  // steps + 1 > max_steps − 1
-      const __m512i cv = _mm512_set1_epi32(call);
-      int any = 0;
+  alignas(64) int fin_ray[kWindow + 16];
+  alignas(64) int fin_k[kWindow + 16];
+  alignas(64) float fin_d[kWindow + 16];
+  const float *ux = c.ux + first, *uy = c.uy + first, *uz = c.uz + first;
+  const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  int next = 0, num_fin = 0;
+  Lanes16 l[kTraceGroups];
+  for (int g = 0; g < kTraceGroups; ++g) {
+    const int take = count - next < 16 ? (count - next > 0 ? count - next : 0) : 16;
+    const __mmask16 m = take == 16 ? __mmask16(0xFFFF) : __mmask16((1u << take) - 1u);
+    l[g].t = c.t0;
+    l[g].dx = _mm512_mul_ps(_mm512_maskz_loadu_ps(m, ux + next), c.s);
+    l[g].dy = _mm512_mul_ps(_mm512_maskz_loadu_ps(m, uy + next), c.s);
+    l[g].dz = _mm512_mul_ps(_mm512_maskz_loadu_ps(m, uz + next), c.s);
+    l[g].ray = _mm512_add_epi32(_mm512_set1_epi32(next), iota);
+    l[g].call = c.one_i;
+    l[g].active = m;
+    next += take;
+  }
+  for (;;) {
+    int any = 0;
 #pragma GCC unroll 4
-      for (int g = 0; g < kTraceGroups; ++g) {
-        if (r[g].active == 0) continue;
-        step16<kLookup>(c, r[g], out_of_steps, cv);
-        any |= r[g].active;
-      }
-      if (any == 0) break;
-    }
     for (int g = 0; g < kTraceGroups; ++g) {
-      const int lane0 = v0 + 16 * g;
-      if (lane0 >= count) break;
-      _mm512_storeu_si512(k_out + lane0, r[g].k);
-      _mm512_storeu_ps(d_out + lane0, r[g].res);
+      if (l[g].active == 0) continue;
+      __m512 out;
+      const __m512i call = l[g].call;
+      const __mmask16 done = step16<kLookup>(c, l[g], &out);
+      _mm512_storeu_si512(fin_ray + num_fin, _mm512_maskz_compress_epi32(done, l[g].ray));
+      _mm512_storeu_si512(fin_k + num_fin, _mm512_maskz_compress_epi32(done, call));
+      _mm512_storeu_ps(fin_d + num_fin, _mm512_maskz_compress_ps(done, out));
+      const int ended = __builtin_popcount(done);
+      num_fin += ended;
+      const int take = ended < count - next ? ended : count - next;
+      const __mmask16 fresh =
+          take == ended ? done : __mmask16(_pdep_u32((1u << take) - 1u, done));  // the first
+      l[g].ray = _mm512_mask_expand_epi32(l[g].ray, fresh,
+                                          _mm512_add_epi32(_mm512_set1_epi32(next), iota));
+      l[g].dx = _mm512_mask_mul_ps(l[g].dx, fresh, _mm512_maskz_expandloadu_ps(fresh, ux + next),
+                                   c.s);
+      l[g].dy = _mm512_mask_mul_ps(l[g].dy, fresh, _mm512_maskz_expandloadu_ps(fresh, uy + next),
+                                   c.s);
+      l[g].dz = _mm512_mask_mul_ps(l[g].dz, fresh, _mm512_maskz_expandloadu_ps(fresh, uz + next),
+                                   c.s);
+      l[g].t = _mm512_mask_mov_ps(l[g].t, fresh, c.t0);
+      l[g].call = _mm512_mask_mov_epi32(l[g].call, fresh, c.one_i);
+      l[g].active = _kor_mask16(l[g].active, fresh);
+      next += take;
+      any |= l[g].active;
     }
+    if (any == 0) break;
+  }
+  for (int i = 0; i < num_fin; ++i) {
+    k_out[fin_ray[i]] = fin_k[i];
+    d_out[fin_ray[i]] = fin_d[i];
   }
 }
 
