@@ -12,7 +12,8 @@
 /// IEEE-rounded, no FMA: the library builds with -ffp-contract=off) except e^x and ln(1 + x)
 /// (simd_math.h) and the flush-to-zero mode (fp_mode.h); the schedule and the double sums (4
 /// slots: the i-th hit of a buffer flush into slot i mod 4) do not depend on V, so V4 and V8
-/// give the same bits.
+/// give the same bits. HitTerms also runs with V16 (simd_v16.h, the AVX-512 build: comparisons
+/// give lane masks, which and_/andnot/select take first), the same operations and slot order.
 #include "ray_simd.h"
 #include "simd_math.h"
 
@@ -43,7 +44,7 @@ struct HitTerms {
       idx[i] = idx[count - 1];
       d[i] = d[count - 1];
     }
-    alignas(32) float ux_s[kHitCap], uy_s[kHitCap], uz_s[kHitCap], fm_s[kHitCap], gq_s[kHitCap];
+    alignas(64) float ux_s[kHitCap], uy_s[kHitCap], uz_s[kHitCap], fm_s[kHitCap], gq_s[kHitCap];
     const PolicyParams& p = job.policy;
     const F zero = V::zero();
     {  // pass 1: directions, f_rep, f_damp, f = f_rep + f_damp, g (the metric's argument)
@@ -95,18 +96,18 @@ struct HitTerms {
       F w = V::select(V::le(dm, zero), one, wv);
       w = V::andnot(V::ge(dm, r), w);
       F a = V::mul(V::mul(V::mul(w, q), q), sc);
-      if (i + V::kWidth > count) a = V::and_(a, V::firstLanes(count - i));  // padding: nothing
+      if (i + V::kWidth > count) a = V::and_(V::firstLanes(count - i), a);  // padding: nothing
       const F ax = V::mul(a, ux), ay = V::mul(a, uy), az = V::mul(a, uz);
-      const bool upper = i + 4 < count;  // V8: lanes 4–7 hold a hit
-      V::accAdd(acc_l[0], V::mul(ax, ux), upper);
-      V::accAdd(acc_l[1], V::mul(ax, uy), upper);
-      V::accAdd(acc_l[2], V::mul(ax, uz), upper);
-      V::accAdd(acc_l[3], V::mul(ay, uy), upper);
-      V::accAdd(acc_l[4], V::mul(ay, uz), upper);
-      V::accAdd(acc_l[5], V::mul(az, uz), upper);
-      V::accSub(acc_l[6], V::mul(fm, ax), upper);
-      V::accSub(acc_l[7], V::mul(fm, ay), upper);
-      V::accSub(acc_l[8], V::mul(fm, az), upper);
+      const int live = count - i;  // lanes holding a hit (V8, V16: which lane quads are added)
+      V::accAdd(acc_l[0], V::mul(ax, ux), live);
+      V::accAdd(acc_l[1], V::mul(ax, uy), live);
+      V::accAdd(acc_l[2], V::mul(ax, uz), live);
+      V::accAdd(acc_l[3], V::mul(ay, uy), live);
+      V::accAdd(acc_l[4], V::mul(ay, uz), live);
+      V::accAdd(acc_l[5], V::mul(az, uz), live);
+      V::accSub(acc_l[6], V::mul(fm, ax), live);
+      V::accSub(acc_l[7], V::mul(fm, ay), live);
+      V::accSub(acc_l[8], V::mul(fm, az), live);
     }
     for (int k = 0; k < 9; ++k) acc[k] = acc_l[k];
   }
@@ -131,8 +132,8 @@ struct HitTerms {
 template <class V>
 RMPB_SIMD_FN void sumPairs(const RayJob& job, const float* d, int n, RmpSum* sum) {
   HitTerms<V> terms(job);
-  alignas(32) int idx[kHitCap];
-  alignas(32) float dd[kHitCap];
+  alignas(64) int idx[kHitCap];
+  alignas(64) float dd[kHitCap];
   for (int i0 = 0; i0 < n; i0 += kHitFlushAt) {
     const int m = n - i0 < kHitFlushAt ? n - i0 : kHitFlushAt;
     for (int i = 0; i < m; ++i) {

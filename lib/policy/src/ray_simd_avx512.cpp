@@ -25,6 +25,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
 #include "ray_simd.h"
+#include "simd_v16.h"
 #include "simd_v8.h"
 
 #define RMPB_AVX512_FN __attribute__((target("avx512f,avx2,fma,popcnt,bmi,bmi2")))
@@ -48,7 +49,7 @@ struct Trace16 {
   int n, max_steps;
   __m512 ox, oy, oz, s, zero, nxf, nyf, nzf, stride_i, stride_j, eps, min_step, max_len, radius;
   __m512 minus_one, t0;
-  __m512i nyi, nzi, one_i, last_call;
+  __m512i nyi, nzi, one_i, last_call, radius_bits;
 
   RMPB_AVX512_FN explicit Trace16(const RayJob& j)
       : ux(j.ux),
@@ -76,7 +77,8 @@ struct Trace16 {
         nyi(_mm512_set1_epi32(j.ny)),
         nzi(_mm512_set1_epi32(j.nz)),
         one_i(_mm512_set1_epi32(1)),
-        last_call(_mm512_set1_epi32(j.max_steps - 1)) {}
+        last_call(_mm512_set1_epi32(j.max_steps - 1)),
+        radius_bits(_mm512_castps_si512(radius)) {}
 };
 
 /// Up to 16 rays in flight in one vector; a lane whose ray ends takes the next ray of the window.
@@ -91,20 +93,18 @@ struct Lanes16 {
 /// to finish, the result), masks instead of blends. Returns the lanes whose ray ended, with
 /// *out = its hit distance, or −1 where it does not hit within the radius.
 template <Lookup kLookup>
-RMPB_AVX512_FN inline __attribute__((always_inline)) __mmask16 step16(const Trace16& c,
-                                                                      Lanes16& l, __m512* out) {
+RMPB_AVX512_FN inline __attribute__((always_inline)) __mmask16 step16(const Trace16& c, Lanes16& l,
+                                                                      __m512* out) {
   const __mmask16 a = l.active;
   const __m512 gx = _mm512_add_ps(c.ox, _mm512_mul_ps(l.t, l.dx));
   const __m512 gy = _mm512_add_ps(c.oy, _mm512_mul_ps(l.t, l.dy));
   const __m512 gz = _mm512_add_ps(c.oz, _mm512_mul_ps(l.t, l.dz));
-  const __mmask16 in =
-      _kand_mask16(_kand_mask16(_kand_mask16(_mm512_cmp_ps_mask(gx, c.zero, _CMP_GE_OS),
-                                             _mm512_cmp_ps_mask(gy, c.zero, _CMP_GE_OS)),
-                                _kand_mask16(_mm512_cmp_ps_mask(gz, c.zero, _CMP_GE_OS),
-                                             _mm512_cmp_ps_mask(gx, c.nxf, _CMP_LT_OS))),
-                   _kand_mask16(_kand_mask16(_mm512_cmp_ps_mask(gy, c.nyf, _CMP_LT_OS),
-                                             _mm512_cmp_ps_mask(gz, c.nzf, _CMP_LT_OS)),
-                                a));
+  __mmask16 in = _mm512_mask_cmp_ps_mask(a, gx, c.zero, _CMP_GE_OS);
+  in = _mm512_mask_cmp_ps_mask(in, gy, c.zero, _CMP_GE_OS);
+  in = _mm512_mask_cmp_ps_mask(in, gz, c.zero, _CMP_GE_OS);
+  in = _mm512_mask_cmp_ps_mask(in, gx, c.nxf, _CMP_LT_OS);
+  in = _mm512_mask_cmp_ps_mask(in, gy, c.nyf, _CMP_LT_OS);
+  in = _mm512_mask_cmp_ps_mask(in, gz, c.nzf, _CMP_LT_OS);
   __m512i idx;
   if constexpr (kLookup == Lookup::IntIndex) {  // (i·ny + j)·nz + k < 2^31 in int32
     idx = _mm512_add_epi32(
@@ -112,12 +112,11 @@ RMPB_AVX512_FN inline __attribute__((always_inline)) __mmask16 step16(const Trac
                                             _mm512_cvttps_epi32(gy)),
                            c.nzi),
         _mm512_cvttps_epi32(gz));
-  } else {  // (i·ny·nz + j·nz) + k: exact integers below 2^24, so the fused form is the same
+  } else {  // i·ny·nz + (j·nz + k): exact integers below 2^24, so fused = unfused, any order
     const __m512 fi = _mm512_cvtepi32_ps(_mm512_cvttps_epi32(gx));
     const __m512 fj = _mm512_cvtepi32_ps(_mm512_cvttps_epi32(gy));
     const __m512 fk = _mm512_cvtepi32_ps(_mm512_cvttps_epi32(gz));
-    idx = _mm512_cvttps_epi32(
-        _mm512_add_ps(_mm512_fmadd_ps(fi, c.stride_i, _mm512_mul_ps(fj, c.stride_j)), fk));
+    idx = _mm512_cvttps_epi32(_mm512_fmadd_ps(fi, c.stride_i, _mm512_fmadd_ps(fj, c.stride_j, fk)));
   }
   const __m512 val = _mm512_mask_i32gather_ps(c.zero, in, idx, c.data, 4);  // lanes in only
   const __mmask16 at_t = _kor_mask16(_kandn_mask16(in, a),  // left the map or on a surface
@@ -125,11 +124,11 @@ RMPB_AVX512_FN inline __attribute__((always_inline)) __mmask16 step16(const Trac
   const __m512 nt = _mm512_add_ps(l.t, _mm512_max_ps(val, c.min_step));
   const __mmask16 miss = _mm512_mask_cmp_ps_mask(a, nt, c.max_len, _CMP_GE_OS);
   const __mmask16 out_of_steps = _mm512_mask_cmpge_epi32_mask(a, l.call, c.last_call);
-  const __mmask16 done = _kor_mask16(_kand_mask16(a, _kor_mask16(at_t, miss)), out_of_steps);
+  const __mmask16 done = _kor_mask16(_kor_mask16(at_t, miss), out_of_steps);  // all within a
   __m512 res = _mm512_mask_mov_ps(nt, miss, c.minus_one);
   res = _mm512_mask_mov_ps(res, at_t, l.t);
-  __mmask16 hit = _mm512_mask_cmp_ps_mask(done, res, c.zero, _CMP_GE_OS);
-  hit = _mm512_mask_cmp_ps_mask(hit, res, c.radius, _CMP_LT_OS);
+  // A hit: 0 ≤ res < radius. res is t > 0, nt > 0 or −1, so the float bits compare as unsigned.
+  const __mmask16 hit = _mm512_mask_cmplt_epu32_mask(done, _mm512_castps_si512(res), c.radius_bits);
   *out = _mm512_mask_mov_ps(c.minus_one, hit, res);
   l.t = nt;
   l.call = _mm512_add_epi32(l.call, c.one_i);
@@ -146,7 +145,13 @@ RMPB_AVX512_FN void traceWindow(const Trace16& c, int first, int count, int* k_o
   alignas(64) int fin_ray[kWindow + 16];
   alignas(64) int fin_k[kWindow + 16];
   alignas(64) float fin_d[kWindow + 16];
-  const float *ux = c.ux + first, *uy = c.uy + first, *uz = c.uz + first;
+  // The window's directions in voxels per metre (GridRay's dir · inv_voxel_size), once per ray.
+  alignas(64) float dx[kWindow + 16], dy[kWindow + 16], dz[kWindow + 16];
+  for (int i = 0; i < count; i += 16) {
+    _mm512_store_ps(dx + i, _mm512_mul_ps(_mm512_loadu_ps(c.ux + first + i), c.s));
+    _mm512_store_ps(dy + i, _mm512_mul_ps(_mm512_loadu_ps(c.uy + first + i), c.s));
+    _mm512_store_ps(dz + i, _mm512_mul_ps(_mm512_loadu_ps(c.uz + first + i), c.s));
+  }
   const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   int next = 0, num_fin = 0;
   Lanes16 l[kTraceGroups];
@@ -154,9 +159,9 @@ RMPB_AVX512_FN void traceWindow(const Trace16& c, int first, int count, int* k_o
     const int take = count - next < 16 ? (count - next > 0 ? count - next : 0) : 16;
     const __mmask16 m = take == 16 ? __mmask16(0xFFFF) : __mmask16((1u << take) - 1u);
     l[g].t = c.t0;
-    l[g].dx = _mm512_mul_ps(_mm512_maskz_loadu_ps(m, ux + next), c.s);
-    l[g].dy = _mm512_mul_ps(_mm512_maskz_loadu_ps(m, uy + next), c.s);
-    l[g].dz = _mm512_mul_ps(_mm512_maskz_loadu_ps(m, uz + next), c.s);
+    l[g].dx = _mm512_maskz_loadu_ps(m, dx + next);
+    l[g].dy = _mm512_maskz_loadu_ps(m, dy + next);
+    l[g].dz = _mm512_maskz_loadu_ps(m, dz + next);
     l[g].ray = _mm512_add_epi32(_mm512_set1_epi32(next), iota);
     l[g].call = c.one_i;
     l[g].active = m;
@@ -180,12 +185,9 @@ RMPB_AVX512_FN void traceWindow(const Trace16& c, int first, int count, int* k_o
           take == ended ? done : __mmask16(_pdep_u32((1u << take) - 1u, done));  // the first
       l[g].ray = _mm512_mask_expand_epi32(l[g].ray, fresh,
                                           _mm512_add_epi32(_mm512_set1_epi32(next), iota));
-      l[g].dx = _mm512_mask_mul_ps(l[g].dx, fresh, _mm512_maskz_expandloadu_ps(fresh, ux + next),
-                                   c.s);
-      l[g].dy = _mm512_mask_mul_ps(l[g].dy, fresh, _mm512_maskz_expandloadu_ps(fresh, uy + next),
-                                   c.s);
-      l[g].dz = _mm512_mask_mul_ps(l[g].dz, fresh, _mm512_maskz_expandloadu_ps(fresh, uz + next),
-                                   c.s);
+      l[g].dx = _mm512_mask_expandloadu_ps(l[g].dx, fresh, dx + next);
+      l[g].dy = _mm512_mask_expandloadu_ps(l[g].dy, fresh, dy + next);
+      l[g].dz = _mm512_mask_expandloadu_ps(l[g].dz, fresh, dz + next);
       l[g].t = _mm512_mask_mov_ps(l[g].t, fresh, c.t0);
       l[g].call = _mm512_mask_mov_epi32(l[g].call, fresh, c.one_i);
       l[g].active = _kor_mask16(l[g].active, fresh);
@@ -246,7 +248,7 @@ template <int kRays, Lookup kLookup>
 RMPB_AVX512_FN int replayAndSum(const RayJob& job, RmpSum* sum) {
   static_assert(kRays == 8 || kRays == 16 || kRays == 24, "the schedules of traceAndSum");
   const Trace16 tc(job);
-  HitTerms<V8> terms(job);
+  HitTerms<V16> terms(job);
   alignas(64) int hit_idx[kHitCap + 16];  // whole-vector stores past the entries
   alignas(64) float hit_d[kHitCap + 16];
   const int n = job.n;
@@ -330,7 +332,9 @@ RMPB_AVX512_FN int evaluateAvx512(const RayJob& job, RmpSum* sum) {
   const long long voxels = static_cast<long long>(job.nx) * job.ny * job.nz;
   // The replay's rounds stay below kDeadSteps: at most (n / 8 + 1) · max_steps of them.
   const bool rounds_fit = (static_cast<long long>(job.n) / 8 + 2) * job.max_steps < kDeadSteps / 2;
-  if (job.trilinear || !rounds_fit) return evaluateRays<V8>(job, sum);
+  // The hit test compares float bits as unsigned (step16), which needs radius_m > 0.
+  if (job.trilinear || !rounds_fit || !(job.policy.radius_m > 0.f))
+    return evaluateRays<V8>(job, sum);
   return voxels > kMaxFloatIndexVoxels ? replayWith<Lookup::IntIndex>(job, sum)
                                        : replayWith<Lookup::FloatIndex>(job, sum);
 }

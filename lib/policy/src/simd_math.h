@@ -12,7 +12,7 @@ namespace {
 template <class V>
 RMPB_SIMD_FN inline __attribute__((always_inline)) typename V::F expLanes(typename V::F x) {
   const typename V::F lo = V::set1(-87.33654f);
-  const typename V::F underflow = V::lt(x, lo);
+  const auto underflow = V::lt(x, lo);  // a lane mask (V16) or all-ones lanes
   x = V::min(V::max(x, lo), V::set1(88.f));
   // x = n·ln2 + r, |r| ≤ ln2/2, with ln2 in two parts (C1 has 9 significant bits: n·C1 is exact).
   const typename V::I n = V::roundToInt(V::mul(x, V::set1(1.44269504088896341f)));

@@ -109,12 +109,13 @@ struct V4 {
   }
 
   static D dzero() { return D{_mm_setzero_pd(), _mm_setzero_pd()}; }
-  /// acc slot j += lane j. `upper` (whether lanes 4–7 of a V8 block count) has no V4 meaning.
-  static void accAdd(D& acc, F v, bool /*upper*/) {
+  /// acc slot j += lane j. `live` (how many lanes of a V8/V16 block hold a hit) has no V4
+  /// meaning: a V4 block is one lane quad.
+  static void accAdd(D& acc, F v, int /*live*/) {
     acc.lo = _mm_add_pd(acc.lo, _mm_cvtps_pd(v));
     acc.hi = _mm_add_pd(acc.hi, _mm_cvtps_pd(_mm_movehl_ps(v, v)));
   }
-  static void accSub(D& acc, F v, bool /*upper*/) {
+  static void accSub(D& acc, F v, int /*live*/) {
     acc.lo = _mm_sub_pd(acc.lo, _mm_cvtps_pd(v));
     acc.hi = _mm_sub_pd(acc.hi, _mm_cvtps_pd(_mm_movehl_ps(v, v)));
   }

@@ -94,13 +94,14 @@ struct V8 {
   }
 
   RMPB_V8 D dzero() { return _mm256_setzero_pd(); }
-  RMPB_V8 void accAdd(D& acc, F v, bool upper) {
+  /// acc slot j += lane j, then lane j + 4 where lanes 4–7 hold a hit (live > 4).
+  RMPB_V8 void accAdd(D& acc, F v, int live) {
     acc = _mm256_add_pd(acc, _mm256_cvtps_pd(_mm256_castps256_ps128(v)));
-    if (upper) acc = _mm256_add_pd(acc, _mm256_cvtps_pd(_mm256_extractf128_ps(v, 1)));
+    if (live > 4) acc = _mm256_add_pd(acc, _mm256_cvtps_pd(_mm256_extractf128_ps(v, 1)));
   }
-  RMPB_V8 void accSub(D& acc, F v, bool upper) {
+  RMPB_V8 void accSub(D& acc, F v, int live) {
     acc = _mm256_sub_pd(acc, _mm256_cvtps_pd(_mm256_castps256_ps128(v)));
-    if (upper) acc = _mm256_sub_pd(acc, _mm256_cvtps_pd(_mm256_extractf128_ps(v, 1)));
+    if (live > 4) acc = _mm256_sub_pd(acc, _mm256_cvtps_pd(_mm256_extractf128_ps(v, 1)));
   }
   RMPB_V8 void accStore(double* out4, const D& acc) { _mm256_storeu_pd(out4, acc); }
 
