@@ -37,7 +37,7 @@ namespace {
 
 constexpr int kDeadSteps = 1 << 30;  ///< step count of a ray index ≥ n: its lane never finishes
 constexpr int kWindow = 1024;        ///< rays traced per window
-constexpr int kTraceGroups = 4;      ///< zmm vectors of 16 rays traced at once
+constexpr int kTraceGroups = 3;      ///< zmm vectors of 16 rays traced at once
 /// Window buffers: up to kMaxRaysInFlight rays kept from the last window, kWindow traced, one
 /// vector of overshoot and the padding the replay's expand-loads may read past n.
 constexpr int kWindowBuf = kMaxRaysInFlight + kWindow + 16 + 2 * kMaxRaysInFlight + 16;
