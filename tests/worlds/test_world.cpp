@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <thread>
+#include <vector>
 
 #include "rmpbench/worlds/generator.h"
 #include "rmpbench/worlds/rng.h"
@@ -82,6 +83,45 @@ TEST(World, AcceleratedQueriesEqualNaiveDefinitions) {
     }
     EXPECT_GT(occupied, 20000) << kind;  // non-trivial world
     EXPECT_LT(occupied, 90000) << kind;
+  }
+}
+
+TEST(World, LazyQueryGridGivesTheBvhValues) {
+  // The query grid is built by the 32 768-th isOccupied/signedDistance call of a world (the
+  // earlier ones take the BVH): the same points must give the same bits before and after, also
+  // when two threads query while one of them builds the grid.
+  for (const char* kind : {"reference", "csg"}) {
+    const World w = makeWorld(kind, 150, 7);
+    Rng rng(3);
+    Aabb region{w.bounds.min.array() - 0.5, w.bounds.max.array() + 0.5};
+    std::vector<V> pts;
+    for (int i = 0; i < 15000; ++i) pts.push_back(randomPoint(rng, region));
+    std::vector<double> sd(pts.size());
+    std::vector<char> occ(pts.size());
+    {
+      const World fresh = makeWorld(kind, 150, 7);  // 30 000 queries: below the grid's count
+      for (size_t i = 0; i < pts.size(); ++i) {
+        sd[i] = fresh.signedDistance(pts[i]);
+        occ[i] = fresh.isOccupied(pts[i]);
+      }
+      for (int i = 0; i < 20000; ++i) (void)fresh.signedDistance(randomPoint(rng, region));
+      int grid_differs = 0;  // the grid answers now
+      for (size_t i = 0; i < pts.size(); ++i)
+        grid_differs += fresh.signedDistance(pts[i]) != sd[i] || fresh.isOccupied(pts[i]) != occ[i];
+      EXPECT_EQ(grid_differs, 0) << kind;
+    }
+    const World shared = makeWorld(kind, 150, 7);
+    int differs[2] = {0, 0};
+    auto worker = [&](int t) {
+      for (int rep = 0; rep < 2; ++rep)
+        for (size_t i = t; i < pts.size(); i += 2)
+          differs[t] +=
+              shared.signedDistance(pts[i]) != sd[i] || shared.isOccupied(pts[i]) != occ[i];
+    };
+    std::thread a(worker, 0), b(worker, 1);
+    a.join();
+    b.join();
+    EXPECT_EQ(differs[0] + differs[1], 0) << kind;
   }
 }
 

@@ -1,6 +1,7 @@
 #include "rmpbench/worlds/world.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -244,7 +245,30 @@ struct WorldAccel {
     sorted.reserve(leaves.size());
     for (int i : idx) sorted.push_back(leaves[i]);
     leaves.swap(sorted);
-    if (!degenerate) buildGrid();
+  }
+
+  // The grid below is built lazily, by the query that makes the world's kGridAfterQueries-th
+  // isOccupied/signedDistance call: building it costs about as much as tens of thousands of
+  // BVH queries, and a trial's world (start/goal checks, the clearance metric) asks far fewer.
+  // Both paths return the same values (AcceleratedQueriesEqualNaiveDefinitions checks both:
+  // it asks 200 000). Other threads keep using the BVH while one builds; they read the grid
+  // only after grid_state is 2 (release/acquire).
+  static constexpr uint32_t kGridAfterQueries = 1u << 15;
+  mutable std::atomic<uint32_t> queries{0};
+  mutable std::atomic<int> grid_state{0};  ///< 0: not built, 1: building, 2: built (or gave up)
+
+  /// True if the grid answers this query; counts the query and builds the grid on the
+  /// kGridAfterQueries-th.
+  bool useGrid() const {
+    const int st = grid_state.load(std::memory_order_acquire);
+    if (st == 2) return grid;
+    if (st == 1 || degenerate || leaves.empty()) return false;
+    if (queries.fetch_add(1, std::memory_order_relaxed) + 1 < kGridAfterQueries) return false;
+    int expected = 0;
+    if (!grid_state.compare_exchange_strong(expected, 1, std::memory_order_acq_rel)) return false;
+    buildGrid();
+    grid_state.store(2, std::memory_order_release);
+    return grid;
   }
 
   // Uniform grid over the bounds (the hot path for per-voxel and per-step queries). Per cell:
@@ -253,11 +277,12 @@ struct WorldAccel {
   //  - sd list: leaves that can be the minimum anywhere in the cell. signedDistance is
   //    1-Lipschitz, so with centre value d_i and half-diagonal r, leaf i ranges over
   //    [d_i - r, d_i + r]; leaves with d_i - r > U = min_k (d_k + r) never win -> exact result.
-  bool grid = false;
-  Eigen::Vector3d g_origin, g_inv_cell, g_cell;
-  int g_n[3] = {1, 1, 1};
-  std::vector<uint8_t> g_full;
-  std::vector<uint32_t> g_occ_begin, g_occ, g_sd_begin, g_sd;
+  // Written once by buildGrid (under grid_state 1), read only after grid_state is 2.
+  mutable bool grid = false;
+  mutable Eigen::Vector3d g_origin, g_inv_cell, g_cell;
+  mutable int g_n[3] = {1, 1, 1};
+  mutable std::vector<uint8_t> g_full;
+  mutable std::vector<uint32_t> g_occ_begin, g_occ, g_sd_begin, g_sd;
 
   int cellOf(const Eigen::Vector3d& p) const {
     int idx[3];
@@ -315,7 +340,7 @@ struct WorldAccel {
     }
   }
 
-  void buildGrid() {
+  void buildGrid() const {
     constexpr int kCellsPerAxis = 24;
     constexpr size_t kMaxItems = size_t{1} << 24;  // memory guard: fall back to the BVH
     const Eigen::Vector3d ext = bounds.extent();
@@ -447,7 +472,7 @@ struct WorldAccel {
   /// p (the root union is the OR of its leaves, so skipping false ones keeps the answer).
   bool contains(const Eigen::Vector3d& p) const {
     if (flat::wallsContain(walls, p.data(), 0.0)) return true;
-    if (grid) {
+    if (useGrid()) {
       const int c = cellOf(p);
       if (g_full[c]) return true;
       for (uint32_t k = g_occ_begin[c]; k < g_occ_begin[c + 1]; ++k)
@@ -473,7 +498,7 @@ struct WorldAccel {
   }
 
   double signedDistance(const Eigen::Vector3d& p) const {
-    if (grid && bounds.contains(p)) {
+    if (bounds.contains(p) && useGrid()) {
       const int c = cellOf(p);
       double best = -boxSdf(p, in_c, in_h);
       for (uint32_t k = g_sd_begin[c]; k < g_sd_begin[c + 1]; ++k)
