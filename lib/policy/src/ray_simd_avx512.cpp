@@ -23,6 +23,7 @@
 // -Wmaybe-uninitialized reports at every call site (a false positive: the full-width forms write
 // every lane); the window buffers are written by ensureAhead before any read, which it cannot see.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 
 #include "ray_simd.h"
 #include "simd_v16.h"
