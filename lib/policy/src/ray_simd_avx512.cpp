@@ -4,13 +4,14 @@
 // the sums are fixed by that order (slot = position in the buffer flush mod 4) and by the flush
 // points. A ray's own result, its step count k and its hit distance, does not depend on when it
 // is traced. So here
-//   1. trace: 16 consecutive rays per zmm vector, kGroups vectors in flight, each vector stepped
-//      until all its rays are finished (no refill, no compaction: the results land per ray), with
+//   1. trace: kTraceGroups zmm vectors of 16 lanes, each lane refilled with the next ray when
+//      its ray ends (expand), the finished rays listed (compress) and then stored per ray, with
 //      the float operations of sphereTraceStep() in the order of ray_kernels.h's Tracer;
 //   2. replay: the kRays-lane schedule is rerun from the step counts alone (integers: each lane's
 //      finishing round), which gives the hit buffer the same entries in the same order and flushes
 //      it at the same rounds;
-//   3. sum: ray_kernels.h's HitTerms<V8> over that buffer, unchanged.
+//   3. sum: ray_kernels.h's HitTerms on 16 lanes (simd_v16.h) over that buffer: the same float
+//      operations, the lane quads added to the 4 double slots in buffer order.
 // Rays are traced in windows of kWindow ahead of the replay (no allocation). Trilinear lookups,
 // grids above kMaxSimdVoxels and step budgets the replay's int32 rounds cannot hold take the AVX2
 // build (evaluateRays<V8>). The functions carry the AVX-512 target and run only after
@@ -240,7 +241,7 @@ struct TraceWindow {
 };
 
 /// Phase 2 and 3: the kRays-lane schedule of ray_kernels.h's traceAndSum replayed from the step
-/// counts, its hit buffer summed by HitTerms<V8>. Lanes 0–15 in one vector (a), 16–23 in another
+/// counts, its hit buffer summed by HitTerms<V16>. Lanes 0–15 in one vector (a), 16–23 in another
 /// (b, kRays = 24 only). A lane holds a ray index, its hit distance and the round in which it
 /// finishes; a ray taken at the end of round R with k steps finishes in round R + k (the first
 /// rays: R = −1). In each round the finishing lanes' hits go to the buffer in lane order (a, then
