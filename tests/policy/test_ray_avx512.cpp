@@ -1,8 +1,9 @@
-// The AVX-512 build of the CPU ray policy (lib/policy/src/ray_simd_avx512.cpp) traces rays apart
-// from the schedule and replays the SSE2/AVX2 schedule from the step counts: its sums and hit
-// counts must be the SSE2 build's bits exactly, on every kind of state, ray count (the 8-, 16-
-// and 24-lane schedules, the 256-ray trace windows, the hit buffer's flushes), step budget,
-// voxel size and index form. Skipped on a CPU without AVX-512.
+// The AVX-512 build of the CPU ray policy (lib/policy/src/ray_simd_avx512.cpp) runs the SSE2/AVX2
+// schedule in zmm lanes (fused) or traces rays apart from it and replays it from the step counts
+// (replay): with either loop, its sums and hit counts must be the SSE2 build's bits exactly, on
+// every kind of state, ray count (the 8-, 16- and 24-lane schedules, the 1024-ray trace windows,
+// the hit buffer's flushes), step budget, voxel size and index form. Skipped on a CPU without
+// AVX-512.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "ray_simd.h"  // detail::setAvx512Schedule (lib/policy/src)
 #include "rmpbench/core/error.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/policy/presets.h"
@@ -45,37 +47,41 @@ struct Counts {
 void compareBuilds(const VoxelMap& map, const std::vector<Vec3f>& xs, const std::vector<int>& ns,
                    const std::vector<int>& budgets, Counts* c) {
   const FieldView esdf = map.esdfView();
-  for (const char* preset : {"paper", "reference"}) {
-    for (int max_steps : budgets) {
-      for (int n : ns) {
-        PolicyParams p = policyPreset(preset);
-        p.normalize_by_rays = n % 2 == 0;
-        RaycastParams rp;
-        rp.max_length_m = p.radius_m;
-        rp.max_steps = max_steps;
-        rp.surface_eps_m = 0.1f * esdf.voxel_size_m;
-        rp.min_step_m = 0.1f * esdf.voxel_size_m;
-        const RayPolicyCpu rays(n, p, rp);
-        for (size_t i = 0; i < xs.size(); ++i) {
-          const Vec3f v{0.4f - 0.1f * static_cast<float>(i % 9), 0.3f, -0.25f};
-          const RayPolicyEval a = rays.evaluate(esdf, xs[i], v, CpuSimd::Sse2);
-          const RayPolicyEval b = rays.evaluate(esdf, xs[i], v, CpuSimd::Avx512);
-          std::string why;
-          ASSERT_EQ(differences(a, b, &why), 0)
-              << why << ": " << n << " rays, " << max_steps << " steps, " << preset << ", state "
-              << i << " (" << xs[i].x << ", " << xs[i].y << ", " << xs[i].z << ") at "
-              << esdf.voxel_size_m << " m";
-          if (cpuHasAvx2()) {
-            const RayPolicyEval e = rays.evaluate(esdf, xs[i], v, CpuSimd::Avx2);
-            ASSERT_EQ(differences(a, e, &why), 0) << why << " (AVX2)";
+  for (auto schedule : {detail::Avx512Schedule::Fused, detail::Avx512Schedule::Replay})
+    for (const char* preset : {"paper", "reference"}) {
+      detail::setAvx512Schedule(schedule);
+      for (int max_steps : budgets) {
+        for (int n : ns) {
+          PolicyParams p = policyPreset(preset);
+          p.normalize_by_rays = n % 2 == 0;
+          RaycastParams rp;
+          rp.max_length_m = p.radius_m;
+          rp.max_steps = max_steps;
+          rp.surface_eps_m = 0.1f * esdf.voxel_size_m;
+          rp.min_step_m = 0.1f * esdf.voxel_size_m;
+          const RayPolicyCpu rays(n, p, rp);
+          for (size_t i = 0; i < xs.size(); ++i) {
+            const Vec3f v{0.4f - 0.1f * static_cast<float>(i % 9), 0.3f, -0.25f};
+            const RayPolicyEval a = rays.evaluate(esdf, xs[i], v, CpuSimd::Sse2);
+            const RayPolicyEval b = rays.evaluate(esdf, xs[i], v, CpuSimd::Avx512);
+            std::string why;
+            ASSERT_EQ(differences(a, b, &why), 0)
+                << why << ": " << (schedule == detail::Avx512Schedule::Fused ? "fused" : "replay")
+                << ", " << n << " rays, " << max_steps << " steps, " << preset << ", state " << i
+                << " (" << xs[i].x << ", " << xs[i].y << ", " << xs[i].z << ") at "
+                << esdf.voxel_size_m << " m";
+            if (cpuHasAvx2()) {
+              const RayPolicyEval e = rays.evaluate(esdf, xs[i], v, CpuSimd::Avx2);
+              ASSERT_EQ(differences(a, e, &why), 0) << why << " (AVX2)";
+            }
+            ++c->compared;
+            c->traced += a.rays_hit > 0 && a.rays_hit < n;
+            c->flushed += a.rays_hit > 228;
           }
-          ++c->compared;
-          c->traced += a.rays_hit > 0 && a.rays_hit < n;
-          c->flushed += a.rays_hit > 228;
         }
       }
     }
-  }
+  detail::setAvx512Schedule(detail::Avx512Schedule::Auto);
 }
 
 std::vector<Vec3f> randomStates(const World& w, int count, uint64_t seed) {

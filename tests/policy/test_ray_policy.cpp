@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "ray_simd.h"  // detail::setAvx512Schedule (lib/policy/src)
 #include "rmpbench/core/error.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/policy/halton.h"
@@ -321,10 +322,14 @@ TEST(RayPolicySimd, GridsAboveTwoToTheTwentyFourVoxelsStayExact) {
       for (int k = 0; k < 3; ++k)
         EXPECT_NEAR(e.obstacles.Af[k], ref.Af[k], 1e-5 * (1e-3 + std::fabs(ref.Af[k])));
       traced += hits > 0 && hits < n;
-      if (cpuHasAvx512()) {  // the AVX-512 build's int32 indices (its own tracer)
-        const RayPolicyEval c = rays.evaluate(esdf, x, v, CpuSimd::Avx512);
-        ASSERT_EQ(e.rays_hit, c.rays_hit);
-        EXPECT_EQ(std::memcmp(&e.obstacles, &c.obstacles, sizeof(RmpSum)), 0);
+      if (cpuHasAvx512()) {  // the AVX-512 build's int32 indices, in both of its loops
+        for (auto s : {detail::Avx512Schedule::Fused, detail::Avx512Schedule::Replay}) {
+          detail::setAvx512Schedule(s);
+          const RayPolicyEval c = rays.evaluate(esdf, x, v, CpuSimd::Avx512);
+          detail::setAvx512Schedule(detail::Avx512Schedule::Auto);
+          ASSERT_EQ(e.rays_hit, c.rays_hit);
+          EXPECT_EQ(std::memcmp(&e.obstacles, &c.obstacles, sizeof(RmpSum)), 0);
+        }
       }
       if (!cpuHasAvx2()) continue;
       const RayPolicyEval b = rays.evaluate(esdf, x, v, CpuSimd::Avx2);

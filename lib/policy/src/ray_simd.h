@@ -37,9 +37,14 @@ struct RayJob {
 int evaluateSse2(const RayJob& job, RmpSum* sum);
 /// The same with AVX2; call only when cpuHasAvx2().
 int evaluateAvx2(const RayJob& job, RmpSum* sum);
-/// The same with AVX-512 (ray_simd_avx512.cpp: traced apart from the schedule, which is replayed;
-/// the same bits); call only when cpuHasAvx512().
+/// The same with AVX-512 (ray_simd_avx512.cpp: the schedule in zmm lanes, or, for long rays,
+/// traced apart from the schedule, which is then replayed; the same bits); call only when
+/// cpuHasAvx512().
 int evaluateAvx512(const RayJob& job, RmpSum* sum);
+/// Which of evaluateAvx512's two loops runs: by ray length (Auto, the default), or one of them
+/// for every job (tests: both must give the SSE2 bits). Process-wide.
+enum class Avx512Schedule { Auto, Fused, Replay };
+void setAvx512Schedule(Avx512Schedule s);
 /// The RMP terms of job.n pairs (directions job.ux/uy/uz, distances d; only job.policy, vel_mps,
 /// scale are read) added to *sum. Under FixedFpMode.
 void sumPairsSse2(const RayJob& job, const float* d, RmpSum* sum);

@@ -18,6 +18,7 @@
 // cpuHasAvx512().
 #include <immintrin.h>
 
+#include <atomic>
 #include <cstring>
 
 // GCC 12's AVX-512 intrinsics pass _mm512_undefined_*() as the unused merge source, which
@@ -95,8 +96,8 @@ struct Lanes16 {
 /// to finish, the result), masks instead of blends. Returns the lanes whose ray ended, with
 /// *out = its hit distance, or −1 where it does not hit within the radius.
 template <Lookup kLookup>
-RMPB_AVX512_FN inline __attribute__((always_inline)) __mmask16 step16(const Trace16& c, Lanes16& l,
-                                                                      __m512* out) {
+RMPB_AVX512_FN inline __attribute__((always_inline)) __mmask16 step16(
+    const Trace16& c, Lanes16& l, __m512* out, __mmask16* hit_out = nullptr) {
   const __mmask16 a = l.active;
   const __m512 gx = _mm512_add_ps(c.ox, _mm512_mul_ps(l.t, l.dx));
   const __m512 gy = _mm512_add_ps(c.oy, _mm512_mul_ps(l.t, l.dy));
@@ -132,6 +133,7 @@ RMPB_AVX512_FN inline __attribute__((always_inline)) __mmask16 step16(const Trac
   // A hit: 0 ≤ res < radius. res is t > 0, nt > 0 or −1, so the float bits compare as unsigned.
   const __mmask16 hit = _mm512_mask_cmplt_epu32_mask(done, _mm512_castps_si512(res), c.radius_bits);
   *out = _mm512_mask_mov_ps(c.minus_one, hit, res);
+  if (hit_out) *hit_out = hit;
   l.t = nt;
   l.call = _mm512_add_epi32(l.call, c.one_i);
   l.active = _kandn_mask16(done, a);
@@ -320,6 +322,82 @@ RMPB_AVX512_FN int replayAndSum(const RayJob& job, RmpSum* sum) {
   return total;
 }
 
+/// One step of the fused schedule for lanes l (lane numbers base .. base + 15): the hits go to
+/// the buffer in lane order, the finished lanes take rays next, next + 1, … in lane order.
+template <Lookup kLookup>
+RMPB_AVX512_FN inline __attribute__((always_inline)) void fusedStep(const Trace16& c, Lanes16& l,
+                                                                    int& next, int& num_hits,
+                                                                    int* hit_idx, float* hit_d,
+                                                                    __m512i iota) {
+  __m512 out;
+  __mmask16 hit;
+  const __mmask16 done = step16<kLookup>(c, l, &out, &hit);
+  _mm512_storeu_si512(hit_idx + num_hits, _mm512_maskz_compress_epi32(hit, l.ray));
+  _mm512_storeu_ps(hit_d + num_hits, _mm512_maskz_compress_ps(hit, out));
+  num_hits += __builtin_popcount(hit);
+  const int ended = __builtin_popcount(done);
+  const int left = c.n - next > 0 ? c.n - next : 0;
+  const int take = ended < left ? ended : left;
+  const __mmask16 fresh =
+      take == ended ? done : __mmask16(_pdep_u32((1u << take) - 1u, done));  // rays below n
+  l.ray = _mm512_mask_expand_epi32(l.ray, done, _mm512_add_epi32(_mm512_set1_epi32(next), iota));
+  l.dx = _mm512_mask_mul_ps(l.dx, fresh, _mm512_maskz_expandloadu_ps(fresh, c.ux + next), c.s);
+  l.dy = _mm512_mask_mul_ps(l.dy, fresh, _mm512_maskz_expandloadu_ps(fresh, c.uy + next), c.s);
+  l.dz = _mm512_mask_mul_ps(l.dz, fresh, _mm512_maskz_expandloadu_ps(fresh, c.uz + next), c.s);
+  l.t = _mm512_mask_mov_ps(l.t, fresh, c.t0);
+  l.call = _mm512_mask_mov_epi32(l.call, fresh, c.one_i);
+  l.active = _kor_mask16(l.active, fresh);
+  next += ended;
+}
+
+/// traceAndSum of ray_kernels.h with kRays lanes in one or two zmm vectors (lanes 0–15, 16–23).
+template <int kRays, Lookup kLookup>
+RMPB_AVX512_FN int fusedAndSum(const RayJob& job, RmpSum* sum) {
+  const Trace16 c(job);
+  HitTerms<V16> terms(job);
+  alignas(64) int hit_idx[kHitCap + 16];
+  alignas(64) float hit_d[kHitCap + 16];
+  const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const int n = job.n;
+  auto lanesBelow = [](int k) {
+    return k >= 16 ? __mmask16(0xFFFF) : k <= 0 ? __mmask16(0) : __mmask16((1u << k) - 1u);
+  };
+  Lanes16 a, b;
+  a.active = __mmask16(lanesBelow(kRays) & lanesBelow(n));
+  b.active = __mmask16(lanesBelow(kRays - 16) & lanesBelow(n - 16));
+  a.ray = iota;
+  b.ray = _mm512_add_epi32(iota, _mm512_set1_epi32(16));
+  a.dx = _mm512_mul_ps(_mm512_maskz_loadu_ps(a.active, c.ux), c.s);
+  a.dy = _mm512_mul_ps(_mm512_maskz_loadu_ps(a.active, c.uy), c.s);
+  a.dz = _mm512_mul_ps(_mm512_maskz_loadu_ps(a.active, c.uz), c.s);
+  b.dx = _mm512_mul_ps(_mm512_maskz_loadu_ps(b.active, c.ux + 16), c.s);
+  b.dy = _mm512_mul_ps(_mm512_maskz_loadu_ps(b.active, c.uy + 16), c.s);
+  b.dz = _mm512_mul_ps(_mm512_maskz_loadu_ps(b.active, c.uz + 16), c.s);
+  a.t = b.t = c.t0;
+  a.call = b.call = c.one_i;
+  int next = kRays, num_hits = 0, total = 0;
+  while ((a.active | b.active) != 0) {
+    if (a.active) fusedStep<kLookup>(c, a, next, num_hits, hit_idx, hit_d, iota);
+    if (kRays == 24 && b.active) fusedStep<kLookup>(c, b, next, num_hits, hit_idx, hit_d, iota);
+    if (num_hits > kHitFlushAt) {
+      total += num_hits;
+      terms.run(hit_idx, hit_d, num_hits);
+      num_hits = 0;
+    }
+  }
+  total += num_hits;
+  terms.run(hit_idx, hit_d, num_hits);
+  terms.finish(sum);
+  return total;
+}
+
+template <Lookup kLookup>
+RMPB_AVX512_FN int fusedWith(const RayJob& job, RmpSum* sum) {
+  if (job.n <= 8) return fusedAndSum<8, kLookup>(job, sum);
+  if (job.n <= 16) return fusedAndSum<16, kLookup>(job, sum);
+  return fusedAndSum<kMaxRaysInFlight, kLookup>(job, sum);
+}
+
 template <Lookup kLookup>
 RMPB_AVX512_FN int replayWith(const RayJob& job, RmpSum* sum) {
   if (job.n <= 8) return replayAndSum<8, kLookup>(job, sum);
@@ -327,7 +405,15 @@ RMPB_AVX512_FN int replayWith(const RayJob& job, RmpSum* sum) {
   return replayAndSum<kMaxRaysInFlight, kLookup>(job, sum);
 }
 
+std::atomic<Avx512Schedule> g_avx512_schedule{Avx512Schedule::Auto};
+
+/// Rays up to this many voxels long take the fused loop [ours: measured on the project's VM,
+/// 4096 rays: fused 6 % faster at 12 voxels (0.2 m), the replay 11 % faster at 48 (0.05 m)].
+constexpr float kFusedMaxRayVoxels = 24.f;
+
 }  // namespace
+
+void setAvx512Schedule(Avx512Schedule s) { g_avx512_schedule.store(s); }
 
 RMPB_AVX512_FN int evaluateAvx512(const RayJob& job, RmpSum* sum) {
   static_assert(kMaxRaysInFlight == 24, "the replay holds 24 lanes in two vectors");
@@ -337,6 +423,15 @@ RMPB_AVX512_FN int evaluateAvx512(const RayJob& job, RmpSum* sum) {
   // The hit test compares float bits as unsigned (step16), which needs radius_m > 0.
   if (job.trilinear || !rounds_fit || !(job.policy.radius_m > 0.f))
     return evaluateRays<V8>(job, sum);
+  // Short rays (at most kFusedMaxRayVoxels voxels long): the fused loop; longer rays, whose
+  // 24-lane loop is bound by the per-ray latency chain: trace apart and replay. Same bits.
+  const Avx512Schedule forced = g_avx512_schedule.load(std::memory_order_relaxed);
+  const bool fused = forced == Avx512Schedule::Auto
+                         ? job.max_length_m * job.inv_voxel_size <= kFusedMaxRayVoxels
+                         : forced == Avx512Schedule::Fused;
+  if (fused)
+    return voxels > kMaxFloatIndexVoxels ? fusedWith<Lookup::IntIndex>(job, sum)
+                                         : fusedWith<Lookup::FloatIndex>(job, sum);
   return voxels > kMaxFloatIndexVoxels ? replayWith<Lookup::IntIndex>(job, sum)
                                        : replayWith<Lookup::FloatIndex>(job, sum);
 }
