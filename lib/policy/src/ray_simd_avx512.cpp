@@ -1,21 +1,24 @@
-// The AVX-512 build of the ray policy (docs/method.md §4, "CPU implementation"). Same result bits
-// as the SSE2 and AVX2 builds (ray_kernels.h), by another route: those trace kRays rays in
-// flight and append each finished ray's hit to the hit buffer in (round, lane) order; the bits of
-// the sums are fixed by that order (slot = position in the buffer flush mod 4) and by the flush
-// points. A ray's own result, its step count k and its hit distance, does not depend on when it
-// is traced. So here
-//   1. trace: kTraceGroups zmm vectors of 16 lanes, each lane refilled with the next ray when
-//      its ray ends (expand), the finished rays listed (compress) and then stored per ray, with
-//      the float operations of sphereTraceStep() in the order of ray_kernels.h's Tracer;
-//   2. replay: the kRays-lane schedule is rerun from the step counts alone (integers: each lane's
-//      finishing round), which gives the hit buffer the same entries in the same order and flushes
-//      it at the same rounds;
-//   3. sum: ray_kernels.h's HitTerms on 16 lanes (simd_v16.h) over that buffer: the same float
-//      operations, the lane quads added to the 4 double slots in buffer order.
-// Rays are traced in windows of kWindow ahead of the replay (no allocation). Trilinear lookups,
-// grids above kMaxSimdVoxels and step budgets the replay's int32 rounds cannot hold take the AVX2
-// build (evaluateRays<V8>). The functions carry the AVX-512 target and run only after
-// cpuHasAvx512().
+// The AVX-512 build of the ray policy (docs/method.md §4, "CPU implementation"), the result bits
+// of the SSE2 and AVX2 builds (ray_kernels.h): those trace kRays rays in flight and append each
+// finished ray's hit to the hit buffer in (round, lane) order; the bits of the sums are fixed by
+// that order (slot = position in the buffer flush mod 4) and by the flush points. Two loops:
+// - fused (rays up to kFusedMaxRayVoxels long): that schedule itself in one or two zmm vectors
+//   (lanes 0–15, 16–23), mask registers instead of blends, compress for the hits, expand for
+//   the refill;
+// - trace + replay (longer rays, for which the fused loop is bound by each ray's step latency):
+//   a ray's own result, its step count k and its hit distance, does not depend on when it is
+//   traced, so
+//   1. trace: 3 zmm vectors of 16 lanes, each lane refilled with the next ray when its ray ends
+//      (expand), the finished rays listed (compress) and then stored per ray, with the float
+//      operations of sphereTraceStep() in the order of ray_kernels.h's Tracer;
+//   2. replay: the kRays-lane schedule is rerun from the step counts alone (integers: each
+//      lane's finishing round), which gives the hit buffer the same entries in the same order
+//      and flushes it at the same rounds.
+// Both sum with ray_kernels.h's HitTerms on 16 lanes (simd_v16.h): the same float operations,
+// the lane quads added to the 4 double slots in buffer order. Rays are traced in windows of
+// kWindow ahead of the replay (no allocation). Trilinear lookups, grids above kMaxSimdVoxels and
+// step budgets the replay's int32 rounds cannot hold take the AVX2 build (evaluateRays<V8>). The
+// functions carry the AVX-512 target and run only after cpuHasAvx512().
 #include <immintrin.h>
 
 #include <atomic>
