@@ -3,7 +3,7 @@
 # ends inside the per-call limit. The new binaries (.gpu/new, built from the commit in
 # .gpu/new/COMMIT) are checked first; `rmpbench reproduce` for results/paper runs with them when
 # their GPU tests pass, else with the binary of 006339b verified in run 9 (.gpu/bin + .gpu/src006).
-# Carry: .gpu/bin .gpu/lib .gpu/src006 .gpu/new .gpu/newlib. Preparation: ../run10/README.md.
+# Carry: .gpu/bin .gpu/lib .gpu/src006 .gpu/new .gpu/newlib (.gpu/new also holds test_policy). Preparation: ../run10/README.md.
 set -u
 : "${OUT:?}"
 START=$(date +%s)
@@ -26,6 +26,10 @@ step "2 test_lidar_gpu (new), RMPBENCH_REQUIRE_GPU=1"
 timeout "$(left 60)" $NEW RMPBENCH_REQUIRE_GPU=1 .gpu/new/test_lidar_gpu --gtest_color=no >$L/test_lidar_gpu.log 2>&1
 RC_LIDAR=$?; echo "test_lidar_gpu rc=$RC_LIDAR"
 grep -E "^\[ *(FAILED|PASSED|SKIPPED) |tests ran|^\[ info" $L/test_lidar_gpu.log | head -20
+step "2b test_policy (new): the CPU ray policy's AVX-512 / AVX2 / SSE2 builds bitwise on this host's CPU"
+grep -o -m1 -w avx512f /proc/cpuinfo; grep -m1 "model name" /proc/cpuinfo
+timeout "$(left 20)" .gpu/new/test_policy --gtest_color=no >$L/test_policy.log 2>&1
+echo "test_policy rc=$?"; grep -E "^\[ *(FAILED|PASSED|SKIPPED) |tests ran" $L/test_policy.log | head
 pack
 
 step "3 reproduce -> results/paper"
