@@ -149,6 +149,31 @@ TEST(ParamSchema, EveryExperimentFileParsesFullyResolved) {
   EXPECT_GE(files, 4);
 }
 
+// The paper protocol (`rmpbench reproduce`'s experiments/paper/ and experiments/paper_protocol.json):
+// the step budget decides, as in the published code (docs/method.md §5.2), and every parameter is
+// resolved like the top-level files above.
+TEST(ParamSchema, PaperProtocolFilesLetTheStepBudgetDecide) {
+  std::vector<std::string> paths = {std::string(RMPBENCH_SOURCE_DIR) +
+                                    "/experiments/paper_protocol.json"};
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(RMPBENCH_SOURCE_DIR) +
+                                                               "/experiments/paper")) {
+    if (entry.path().extension() == ".json" && entry.path().filename() != "protocol.json")
+      paths.push_back(entry.path().string());
+  }
+  ASSERT_GE(paths.size(), 6u);
+  for (const std::string& path : paths) {
+    const ExperimentConfig cfg = loadExperiment(path);
+    EXPECT_FALSE(cfg.sim.stop_on_stuck) << path;
+    EXPECT_EQ(cfg.sim_values.at("stop_on_stuck"), false) << path;
+    for (auto it = cfg.sim_values.begin(); it != cfg.sim_values.end(); ++it)
+      EXPECT_FALSE(it.value().is_null()) << path << " sim." << it.key();
+    for (const auto& p : cfg.planners)
+      EXPECT_EQ(p.params.json().size(),
+                PlannerRegistry::instance().get(p.type).schema.decls().size())
+          << path << " " << p.name;
+  }
+}
+
 TEST(ParamSchema, RmpVsEsdfResolvesToItsPresets) {
   const ExperimentConfig cfg =
       loadExperiment(std::string(RMPBENCH_SOURCE_DIR) + "/experiments/rmp_vs_esdf.json");
