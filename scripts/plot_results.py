@@ -284,9 +284,12 @@ def plot_smoothness(summary, trials, planners, styles, path):
 
 def throughput_points(summary, trials, planners):
     """Per planner: trials per second of its batches, from a summary throughput column or the
-    trials' batch stats (batch_trials / batch_time_s per distinct batch); {} if none."""
+    trials' batch stats (batch_trials / batch_time_s per distinct batch); {} if none. Cells
+    with "batched_trials": 0 are left out: their throughput column is one CPU worker's rate."""
     out = {}
     for c in summary["cells"]:
+        if not c.get("batched_trials", 1):
+            continue  # no batch: the runner's CPU rate (trials per worker-second), not a batch's
         for key, v in c.items():
             if "throughput" in key and isinstance(v, (int, float)) and v > 0:
                 out.setdefault(c["planner"], []).append(v)

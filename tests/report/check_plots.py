@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Test of scripts/plot_results.py: 12 planners on a synthetic run, GPU batch trials without a
 per-trial latency; the figures exist and are not blank, the table says "median", and a bad --out
-is one line with exit 2 (not a traceback). Usage: check_plots.py PLOT_RESULTS_PY"""
+is one line with exit 2 (not a traceback); throughput.png shows the batched planners only
+and is not written for a run without batches. Usage: check_plots.py PLOT_RESULTS_PY"""
 import json
 import os
 import random
@@ -23,7 +24,8 @@ def wilson(k, n):
     return [max(0, c - h), min(1, c + h)]
 
 
-def make_run(d):
+def make_run(d, gpu=True):
+    """gpu=False: every planner on the CPU workers (no batch stats, "batched_trials": 0)."""
     rng = random.Random(3)
     planners = [f"rmp-{n}" for n in (4, 8, 16, 32, 64, 128, 256)] + ["esdf", "chomp-10", "chomp-100",
                                                                        "chomp-1000", "rrtconnect"]
@@ -38,14 +40,19 @@ def make_run(d):
                 t = {"planner": p, "world": f"o{obst}-s{s}", "obstacles": obst, "seed": s,
                      "success": ok, "outcome": "success" if ok else "collision",
                      "smoothness": 0.95 + 0.05 * rng.random(), "planning_time_s": 10 ** rng.uniform(-4, -1)}
-                if p.startswith("rmp-") and p != "rmp-4":  # GPU batch shares, no latency
+                batched = gpu and p.startswith("rmp-") and p != "rmp-4"
+                if batched:  # GPU batch shares, no latency
                     t["stats"] = {"gpu_batch_time_s": 0.25, "gpu_batch_trials": 400,
                                   "planning_time_attribution": "gpu batch time / trials in batch"}
                 trials.append(t)
             cells.append({"planner": p, "obstacles": obst, "trials": n, "success_rate": k / n,
                           "ci95": wilson(k, n), "outcomes": {"success": k},
                           "smoothness": {"n": k, "median": 0.97, "p10": 0.95, "p90": 0.99},
-                          "planning_time_s": {"median": 0.01, "p10": 0.001, "p90": 0.1}})
+                          "planning_time_s": {"median": 0.01, "p10": 0.001, "p90": 0.1},
+                          # as the runner writes them: a throughput for every cell (on the CPU,
+                          # one worker's trials per second), batched_trials says if it is a batch's
+                          "batched_trials": n if batched else 0,
+                          "throughput_trials_per_s": 1600.0 if batched else 100.0})
     with open(os.path.join(d, "summary.json"), "w") as f:
         json.dump({"cells": cells, "planner_order": planners}, f)
     with open(os.path.join(d, "trials.jsonl"), "w") as f:
@@ -74,6 +81,30 @@ def main():
             lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
             if r.returncode != 2 or len(lines) != 1 or "Traceback" in r.stderr or "--out" not in r.stderr:
                 failures.append(f"--out {bad}: exit {r.returncode}, stderr {r.stderr!r}")
+        # The bars are the batched planners only (not every cell with a throughput column).
+        import importlib.util
+        spec = importlib.util.spec_from_file_location("plot_results", script)
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
+        summary = json.load(open(os.path.join(d, "summary.json")))
+        got = sorted(mod.throughput_points(summary, None, summary["planner_order"]))
+        want = sorted(f"rmp-{n}" for n in (8, 16, 32, 64, 128, 256))
+        if got != want:
+            failures.append(f"throughput bars for {got}, expected the batched planners {want}")
+        # A CPU-only run has no batches: no throughput.png (its throughput column is a CPU
+        # worker's rate; a bar chart titled "device batches" of it would mislead), the others as usual.
+        cpu = os.path.join(d, "cpu")
+        os.makedirs(cpu)
+        make_run(cpu, gpu=False)
+        r = subprocess.run(["/usr/bin/python3", script, cpu], capture_output=True, text=True)
+        if r.returncode != 0:
+            failures.append(f"CPU-only run: plot_results.py exited {r.returncode}: {r.stderr}")
+        if os.path.exists(os.path.join(cpu, "throughput.png")):
+            failures.append("CPU-only run: throughput.png written, but no planner ran as a batch")
+        for f in ("success_rate.png", "smoothness_vs_time.png"):
+            why = png_problem(os.path.join(cpu, f))
+            if why:
+                failures.append(f"CPU-only run: {f}: {why}")
     for f in failures:
         print("FAIL:", f)
     print("ok" if not failures else f"{len(failures)} failure(s)")
