@@ -19,6 +19,14 @@ std::string show(const nlohmann::json& v) {
   return v.is_string() ? v.get<std::string>() : v.dump();
 }
 
+/// `s` padded with spaces to `width` characters, counting UTF-8 code points (units like m/s²),
+/// not bytes as printf's %-Ns does.
+std::string padded(const std::string& s, size_t width) {
+  size_t chars = 0;
+  for (const unsigned char c : s) chars += (c & 0xC0) != 0x80;
+  return chars >= width ? s : s + std::string(width - chars, ' ');
+}
+
 void printParams(const nlohmann::json& params) {
   for (const auto& p : params) {
     std::string value = show(p["default"]);
@@ -27,8 +35,8 @@ void printParams(const nlohmann::json& params) {
     if (p.contains("range")) domain = p["range"].get<std::string>();
     if (p.contains("choices"))
       for (const auto& c : p["choices"]) domain += (domain.empty() ? "" : "|") + show(c);
-    std::printf("    %-20s %-7s %-14s %-22s %s\n", p["name"].get<std::string>().c_str(),
-                p["type"].get<std::string>().c_str(), value.c_str(), domain.c_str(),
+    std::printf("    %-20s %-7s %s %-22s %s\n", p["name"].get<std::string>().c_str(),
+                p["type"].get<std::string>().c_str(), padded(value, 14).c_str(), domain.c_str(),
                 p["doc"].get<std::string>().c_str());
   }
   for (const auto& p : params) {

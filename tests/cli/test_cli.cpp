@@ -171,3 +171,34 @@ TEST_F(Cli, InterruptThenResumeEqualsAnUninterruptedRun) {
   EXPECT_EQ(deterministicTrials(part + "/trials.jsonl"),
             deterministicTrials(dir_ + "/full/trials.jsonl"));
 }
+
+namespace {
+
+/// Code points of `s` before byte offset `pos` (UTF-8).
+size_t column(const std::string& s, size_t pos) {
+  size_t chars = 0;
+  for (size_t i = 0; i < pos && i < s.size(); ++i)
+    chars += (static_cast<unsigned char>(s[i]) & 0xC0) != 0x80;
+  return chars;
+}
+
+}  // namespace
+
+// Kills: the default column padded in bytes, so a unit with a non-ASCII character (m/s²) shifts
+// the range and doc columns of its row one place left.
+TEST_F(Cli, PlannersTableColumnsLineUp) {
+  const Result r = run({"planners"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream in(r.out);
+  std::string alpha, beta;  // rmp-ray's first two rows: "10.0 m/s²" and "15.0 1/s"
+  for (std::string line; std::getline(in, line);) {
+    if (alpha.empty() && line.rfind("    alpha ", 0) == 0) alpha = line;
+    if (beta.empty() && line.rfind("    beta ", 0) == 0) beta = line;
+  }
+  ASSERT_NE(alpha.find("m/s²"), std::string::npos) << alpha;
+  ASSERT_NE(beta.find("1/s"), std::string::npos) << beta;
+  const size_t a = alpha.find("[0, "), b = beta.find("[0, ");
+  ASSERT_NE(a, std::string::npos) << alpha;
+  ASSERT_NE(b, std::string::npos) << beta;
+  EXPECT_EQ(column(alpha, a), column(beta, b)) << alpha << "\n" << beta;
+}
