@@ -100,9 +100,11 @@ World storedTrials(const std::string& run_dir, const std::vector<std::string>& k
     t.label = planner + " (" + r.value("outcome", std::string("?")) + ")";
     t.path_m = decodePath(r["path"], trials_path + ": " + planner + "|" + world_id + ".path");
     t.color = trajectoryColor(paths.size());
+    char smooth[32] = "-";  // as the re-planning branch prints it (%.4f); null when undefined
+    if (r.contains("smoothness") && r["smoothness"].is_number())
+      std::snprintf(smooth, sizeof smooth, "%.4f", r["smoothness"].get<double>());
     std::printf("%-24s %s, %zu points, smoothness %s, colour rgb(%d,%d,%d)\n", planner.c_str(),
-                r.value("outcome", std::string("?")).c_str(), t.path_m.size(),
-                r.contains("smoothness") ? r["smoothness"].dump().c_str() : "-",
+                r.value("outcome", std::string("?")).c_str(), t.path_m.size(), smooth,
                 static_cast<int>(255 * t.color.x()), static_cast<int>(255 * t.color.y()),
                 static_cast<int>(255 * t.color.z()));
     paths.push_back(std::move(t));
