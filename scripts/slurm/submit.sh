@@ -20,8 +20,10 @@ RMPBENCH="$(realpath "${RMPBENCH:-$here/../../build/apps/rmpbench}")"
 rm -rf "$OUT/.check"
 mkdir -p "$OUT/logs"
 export RMPBENCH EXPERIMENT OUT SHARDS="$N"
+command -v sbatch >/dev/null || { echo "$0: sbatch not found: run this where Slurm is installed" >&2; exit 3; }
 array=$(sbatch --parsable --export=ALL --array="1-$N" --output="$OUT/logs/shard-%a.log" \
-  --chdir="$OUT" "$@" "$here/run_shard.sbatch")
+  --chdir="$OUT" "$@" "$here/run_shard.sbatch") ||
+  { echo "$0: sbatch failed (its message above): no Slurm controller reachable from here?" >&2; exit 3; }
 array=${array%%;*}
 merge=$(sbatch --parsable --export=ALL --dependency="afterok:$array" --kill-on-invalid-dep=yes \
   --output="$OUT/logs/merge.log" --chdir="$OUT" "$@" "$here/merge.sbatch")
