@@ -205,6 +205,19 @@ std::vector<Case> cases() {
                },
                2,
                {"nowhere.json", "no such file"}});
+  // A world file and an experiment file mixed up: say which is which, not "unknown key".
+  c.push_back({"ExperimentGivenAsWorld",
+               [](auto& d) {
+                 return Args{"map", E(d, experiment()), "--voxel-size", "0.5"};
+               },
+               2,
+               {"e.json", "an experiment file", "not a world file", "rmpbench run"}});
+  c.push_back({"WorldGivenAsExperiment",
+               [](auto& d) {
+                 return Args{"run", W(d), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"w.json", "a world file", "not an experiment", "\"files\""}});
   c.push_back({"WorldIsADirectory",
                [](auto& d) {
                  return Args{"map", d, "--voxel-size", "0.5"};

@@ -134,6 +134,10 @@ CsgNode parseNode(const JsonIn& in, bool motion_allowed, bool under_union, int d
 }
 
 World parseWorld(const JsonIn& root) {
+  if (root.has("planners") && !root.has("geometry"))  // the likeliest mix-up: say what it is
+    throw InputError(
+        "an experiment file (it has \"planners\"), not a world file; rmpbench run "
+        "takes it, an experiment's \"world\" names world files");
   root.requireObject({"format_version", "bounds", "walls", "start", "goal", "geometry"});
   // Absent: the newest version. Only the integers 1 and 2: a file of another version may mean
   // something else by the same keys.

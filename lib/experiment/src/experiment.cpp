@@ -119,6 +119,10 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
   cfg.registry = registry != nullptr ? registry : &PlannerRegistry::instance();
   try {
     const JsonIn root(doc, "");
+    if (root.has("geometry") && !root.has("planners"))  // the likeliest mix-up: say what it is
+      throw InputError(
+          "a world file (it has \"geometry\"), not an experiment; name it in an "
+          "experiment's \"world\": {\"files\": [...]} (docs/formats.md)");
     root.requireObject({"format_version", "name", "description", "world", "map", "sim", "planners",
                         "checker", "output", "sweep"});
     if (root.has("format_version") && root.at("format_version").integer(0, 1000) != 1)
