@@ -226,6 +226,13 @@ TEST(Sweep, BadSweepsAreOneInputErrorNamingTheKey) {
     EXPECT_NE(e.find(c.expected), std::string::npos) << c.sweep.dump() << " -> " << e;
     EXPECT_EQ(e.find('\n'), std::string::npos) << e;
   }
+  // The key is named once ("sweep.rmp-8.eta_rpe: unknown sweep key: unknown parameter of rmp-8
+  // (known: ...)"), not again after "unknown sweep key:".
+  nlohmann::json d = base();
+  d["sweep"] = {{"rmp-8.eta_rpe", {1, 2}}};
+  const std::string e = inputError(d);
+  EXPECT_NE(e.find("unknown sweep key: unknown parameter of rmp-8"), std::string::npos) << e;
+  EXPECT_EQ(e.find("rmp-8.eta_rpe", e.find("rmp-8.eta_rpe") + 1), std::string::npos) << e;
 }
 
 // Kills: shards that overlap or miss trials, a merge that summarizes differently from the

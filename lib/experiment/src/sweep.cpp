@@ -90,7 +90,9 @@ void expandSweep(const JsonIn& sweep, const nlohmann::json& map_doc, const nlohm
       k.section = ref.section;
       k.decl = ref.decl;
     } catch (const InputError& e) {
-      where.fail(std::string("unknown sweep key: ") + e.what());
+      std::string why = e.what();  // "<dotted>: unknown ...": where.fail names the key already
+      if (why.rfind(dotted + ": ", 0) == 0) why.erase(0, dotted.size() + 2);
+      where.fail("unknown sweep key: " + why);
     }
     k.param = k.decl->name;
     k.env = k.section == "map" || k.section == "sim";
