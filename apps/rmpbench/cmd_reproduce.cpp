@@ -572,7 +572,8 @@ int reproduce(const Options& o) {
         } else {
           std::error_code ec;
           fs::remove(j.out, ec);
-          if (j.rc != -1) {  // -1: not started (interrupted)
+          // -1: not started; 130 after Ctrl-C: interrupted with us (run again on resume)
+          if (j.rc != -1 && !(g_stop.load() && j.rc == 130)) {
             std::fprintf(stderr, "rmpbench: warning: %s exited %d (see %s)\n",
                          (j.argv[3] + " " + j.argv[5]).c_str(), j.rc, lidar_log.c_str());
             ++failed;

@@ -72,6 +72,20 @@ def main():
         _, err = p.communicate()
         if p.returncode != 130 or "Continue with: rmpbench reproduce" not in err:
             failures.append(f"Ctrl-C: exit {p.returncode}, stderr tail {err[-400:]!r}")
+        # Ctrl-C again while LiDAR trials run (their *.json.tmp exist), sent as a terminal does, to
+        # the whole process group (the child trials too): exit 130, and the trials interrupted
+        # with it are no failures (no "warning: ... exited 130" lines).
+        p = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                             start_new_session=True)
+        lidar_dir = os.path.join(out, "lidar")
+        t0 = time.monotonic()
+        while p.poll() is None and time.monotonic() - t0 < 300 and not (
+                os.path.isdir(lidar_dir) and any(f.endswith(".tmp") for f in os.listdir(lidar_dir))):
+            time.sleep(0.02)
+        os.killpg(p.pid, signal.SIGINT)
+        _, err = p.communicate()
+        if p.returncode != 130 or "warning" in err:
+            failures.append(f"Ctrl-C in the LiDAR trials: exit {p.returncode}, stderr tail {err[-600:]!r}")
         r = subprocess.run(cmd, env=env, capture_output=True, text=True)
         if r.returncode != 0:
             print(r.stdout[-3000:], r.stderr[-3000:])
