@@ -363,6 +363,8 @@ def eval_table(root):
 
 
 def fmt_value(v):
+    if isinstance(v, bool) or v is None:  # as experiment files and `rmpbench planners` write them
+        return json.dumps(v)
     if isinstance(v, float):
         return f"{v:.6g}"
     if isinstance(v, (dict, list)):

@@ -17,6 +17,11 @@ def near(name, got, want, tol):
         fail.append(f"{name}: {got} != {want} ± {tol}")
 
 
+# Parameter values in the report's table are written as in experiment files (true, not True).
+for v, want in ((True, "true"), (False, "false"), (None, "null"), (0.1, "0.1"), ("dense", "dense")):
+    if rp.fmt_value(v) != want:
+        fail.append(f"fmt_value({v!r}) = {rp.fmt_value(v)!r}, want {want!r}")
+
 lo, hi = rp.wilson(0, 20)
 near("wilson(0,20).lo", lo, 0.0, 1e-12)
 near("wilson(0,20).hi", hi, 0.16113, 1e-4)  # 3.84/(20+3.84)
