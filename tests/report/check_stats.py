@@ -2,7 +2,7 @@
 """Reference values for the intervals of scripts/report_paper.py: Wilson (k = 0, and the value
 lib/experiment stats.cpp gives), Newcombe's method 10 on his own worked example (56/70 vs 48/80:
 0.2000, [0.0524, 0.3339], Newcombe 1998, Stat. Med. 17:873, table II), and a bootstrap interval
-of a median that contains the median. Usage: check_stats.py SCRIPTS_DIR"""
+of a median that contains the median; parameter values written as in experiment files. Usage: check_stats.py SCRIPTS_DIR"""
 import sys
 
 sys.path.insert(0, sys.argv[1])
