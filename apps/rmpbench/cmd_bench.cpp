@@ -278,7 +278,7 @@ void addBenchCommand(CLI::App& sub, Action& action) {
   sub.add_option(
       "--filter", o->filter,
       "regular expression over case names (cpu/single_query/voxel_m:0.2/rays:1024, ...)");
-  sub.add_option("--obstacles", o->obstacles, "obstacles of the reference world")
+  sub.add_option("--obstacles", o->obstacles, "obstacles of the reference world (default 100)")
       ->check(CLI::Range(0, 1000));
   sub.add_option("--seed", o->seed, "seed of the reference world (default 1)")->check(seedValue());
   action = [o]() -> int { return runBench(*o); };
