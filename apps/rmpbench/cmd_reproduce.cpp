@@ -285,10 +285,18 @@ int reproduce(const Options& o) {
   nlohmann::json meta = nlohmann::json::object();
   if (fs::exists(meta_path)) {
     meta = readJsonFile(meta_path);
-    if (meta.value("mode", nlohmann::json()) != mode)
-      throw InputError(o.out_dir + " holds a reproduction with other settings (" +
-                       meta.value("mode", nlohmann::json()).dump() + ", now " + mode.dump() +
-                       "); use another -o DIR");
+    // The settings as the options that give them: "--quick --seeds 3", "the full protocol".
+    const auto words = [](const nlohmann::json& m) {
+      std::string w;
+      if (m.value("quick", false)) w += " --quick";
+      if (m.value("seeds", 0) > 0) w += " --seeds " + std::to_string(m.value("seeds", 0));
+      if (m.value("tiny", false)) w += " RMPBENCH_REPRODUCE_TINY=1";
+      return w.empty() ? std::string("the full protocol") : w.substr(1);
+    };
+    const nlohmann::json stored = meta.value("mode", nlohmann::json::object());
+    if (stored != mode)
+      throw InputError(o.out_dir + " holds a reproduction made with " + words(stored) +
+                       ", not with " + words(mode) + "; use another -o DIR (or the same options)");
   }
   meta["mode"] = mode;
   if (o.lidar_only) {  // the rest of DIR stays as its own run wrote it

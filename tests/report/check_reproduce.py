@@ -91,6 +91,11 @@ def main():
             print(r.stdout[-3000:], r.stderr[-3000:])
             print(f"FAIL: reproduce exited {r.returncode}")
             return 1
+        # The same DIR with other settings: refused, in the options' own words.
+        other = subprocess.run(cmd + ["--seeds", "2"], env=env, capture_output=True, text=True)
+        if other.returncode != 2 or "made with --quick" not in other.stderr \
+                or "not with --quick --seeds 2" not in other.stderr or len(other.stderr.splitlines()) != 1:
+            failures.append(f"other settings: exit {other.returncode}, stderr {other.stderr!r}")
         if "ETA" not in r.stderr:
             failures.append("no ETA in the progress lines")
         report = open(os.path.join(out, "REPORT.md")).read()
