@@ -33,6 +33,10 @@
 #include "rmpbench/experiment/runner.h"
 #include "rmpbench/map/voxel_map.h"
 
+#if defined(RMPBENCH_WITH_CUDA)
+#include "rmpbench/cuda/gpu.h"
+#endif
+
 extern char** environ;
 
 namespace rmpbench::cli {
@@ -256,6 +260,14 @@ std::string fmtSeconds(double s) {
 }
 
 int reproduce(const Options& o) {
+  if (o.device == "gpu") {  // first: before DIR is made, not after the first stage has started
+#if defined(RMPBENCH_WITH_CUDA)
+    std::string why;
+    if (!gpuAvailable(&why)) throw ResourceError("--device gpu: " + why);
+#else
+    throw ResourceError("--device gpu: no CUDA GPU available (this build has no CUDA backend)");
+#endif
+  }
   const bool tiny = std::getenv("RMPBENCH_REPRODUCE_TINY") != nullptr &&
                     std::string(std::getenv("RMPBENCH_REPRODUCE_TINY")) == "1";
   const std::string src = sourceDir();

@@ -202,3 +202,16 @@ TEST_F(Cli, PlannersTableColumnsLineUp) {
   ASSERT_NE(b, std::string::npos) << beta;
   EXPECT_EQ(column(alpha, a), column(beta, b)) << alpha << "\n" << beta;
 }
+
+// Kills: reproduce --device gpu without a GPU making DIR (runs/, figures/, logs/,
+// reproduce.json) and printing its first stage's progress line before the error.
+TEST_F(Cli, ReproduceDeviceGpuWithoutAGpuFailsBeforeMakingDir) {
+  const Result probe =
+      run({"run", write("e.json", experiment(1)), "-o", dir_ + "/probe", "-q", "--device", "gpu"});
+  if (probe.code != 3) GTEST_SKIP() << "a GPU is present";
+  const std::string out = dir_ + "/rep";
+  const Result r = run({"reproduce", "-o", out, "--quick", "--device", "gpu"});
+  EXPECT_EQ(r.code, 3) << r.err;
+  expectOneLine(r, "--device gpu: no CUDA GPU available (");
+  EXPECT_FALSE(fs::exists(out));
+}
