@@ -33,6 +33,10 @@
 #include "rmpbench/experiment/runner.h"
 #include "rmpbench/map/voxel_map.h"
 
+#if defined(RMPBENCH_WITH_CUDA)
+#include "rmpbench/cuda/gpu.h"
+#endif
+
 extern char** environ;
 
 namespace rmpbench::cli {
@@ -256,6 +260,14 @@ std::string fmtSeconds(double s) {
 }
 
 int reproduce(const Options& o) {
+  if (o.device == "gpu") {  // first: before DIR is made, not after the first stage has started
+#if defined(RMPBENCH_WITH_CUDA)
+    std::string why;
+    if (!gpuAvailable(&why)) throw ResourceError("--device gpu: " + why);
+#else
+    throw ResourceError("--device gpu: no CUDA GPU available (this build has no CUDA backend)");
+#endif
+  }
   const bool tiny = std::getenv("RMPBENCH_REPRODUCE_TINY") != nullptr &&
                     std::string(std::getenv("RMPBENCH_REPRODUCE_TINY")) == "1";
   const std::string src = sourceDir();
@@ -285,10 +297,18 @@ int reproduce(const Options& o) {
   nlohmann::json meta = nlohmann::json::object();
   if (fs::exists(meta_path)) {
     meta = readJsonFile(meta_path);
-    if (meta.value("mode", nlohmann::json()) != mode)
-      throw InputError(o.out_dir + " holds a reproduction with other settings (" +
-                       meta.value("mode", nlohmann::json()).dump() + ", now " + mode.dump() +
-                       "); use another -o DIR");
+    // The settings as the options that give them: "--quick --seeds 3", "the full protocol".
+    const auto words = [](const nlohmann::json& m) {
+      std::string w;
+      if (m.value("quick", false)) w += " --quick";
+      if (m.value("seeds", 0) > 0) w += " --seeds " + std::to_string(m.value("seeds", 0));
+      if (m.value("tiny", false)) w += " RMPBENCH_REPRODUCE_TINY=1";
+      return w.empty() ? std::string("the full protocol") : w.substr(1);
+    };
+    const nlohmann::json stored = meta.value("mode", nlohmann::json::object());
+    if (stored != mode)
+      throw InputError(o.out_dir + " holds a reproduction made with " + words(stored) +
+                       ", not with " + words(mode) + "; use another -o DIR (or the same options)");
   }
   meta["mode"] = mode;
   if (o.lidar_only) {  // the rest of DIR stays as its own run wrote it
@@ -572,7 +592,8 @@ int reproduce(const Options& o) {
         } else {
           std::error_code ec;
           fs::remove(j.out, ec);
-          if (j.rc != -1) {  // -1: not started (interrupted)
+          // -1: not started; 130 after Ctrl-C: interrupted with us (run again on resume)
+          if (j.rc != -1 && !(g_stop.load() && j.rc == 130)) {
             std::fprintf(stderr, "rmpbench: warning: %s exited %d (see %s)\n",
                          (j.argv[3] + " " + j.argv[5]).c_str(), j.rc, lidar_log.c_str());
             ++failed;

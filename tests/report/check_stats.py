@@ -2,7 +2,7 @@
 """Reference values for the intervals of scripts/report_paper.py: Wilson (k = 0, and the value
 lib/experiment stats.cpp gives), Newcombe's method 10 on his own worked example (56/70 vs 48/80:
 0.2000, [0.0524, 0.3339], Newcombe 1998, Stat. Med. 17:873, table II), and a bootstrap interval
-of a median that contains the median. Usage: check_stats.py SCRIPTS_DIR"""
+of a median that contains the median; parameter values written as in experiment files. Usage: check_stats.py SCRIPTS_DIR"""
 import sys
 
 sys.path.insert(0, sys.argv[1])
@@ -16,6 +16,11 @@ def near(name, got, want, tol):
     if abs(got - want) > tol:
         fail.append(f"{name}: {got} != {want} ± {tol}")
 
+
+# Parameter values in the report's table are written as in experiment files (true, not True).
+for v, want in ((True, "true"), (False, "false"), (None, "null"), (0.1, "0.1"), ("dense", "dense")):
+    if rp.fmt_value(v) != want:
+        fail.append(f"fmt_value({v!r}) = {rp.fmt_value(v)!r}, want {want!r}")
 
 lo, hi = rp.wilson(0, 20)
 near("wilson(0,20).lo", lo, 0.0, 1e-12)
