@@ -23,6 +23,7 @@ without it (b) uses the per-cell percentiles of summary.json). Needs Debian's py
 python3-matplotlib, hence /usr/bin/python3.
 """
 import argparse
+import gzip
 import json
 import math
 import os
@@ -78,12 +79,15 @@ def load_summary(outdir):
 
 
 def load_trials(outdir):
-    """Trial records, or None if trials.jsonl is absent; lines cut off by a kill are skipped."""
+    """Trial records, or None if trials.jsonl (or trials.jsonl.gz, as committed runs keep them)
+    is absent; lines cut off by a kill are skipped."""
     path = os.path.join(outdir, "trials.jsonl")
     if not os.path.isfile(path):
-        return None
+        path += ".gz"
+        if not os.path.isfile(path):
+            return None
     trials = []
-    with open(path) as f:
+    with (gzip.open(path, "rt") if path.endswith(".gz") else open(path)) as f:
         for line in f:
             line = line.strip()
             if not line:

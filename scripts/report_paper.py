@@ -15,6 +15,7 @@ whose output is missing (e.g. a DIR made before the LiDAR stage existed) is repo
   medians, ratios    percentile bootstrap, 2000 resamples, fixed seed (numpy default_rng(1)).
 Needs Debian's python3-numpy and python3-matplotlib, hence /usr/bin/python3.
 """
+import gzip
 import json
 import math
 import os
@@ -92,10 +93,14 @@ def read_json(path):
 
 
 def read_trials(path):
+    """Trial records of PATH, or of PATH.gz when only the compressed file is there (committed
+    runs keep their trials gzipped, docs/reproduce.md); lines cut off by a kill are skipped."""
     out = []
     if not os.path.isfile(path):
-        return out
-    with open(path) as f:
+        if not os.path.isfile(path + ".gz"):
+            return out
+        path += ".gz"
+    with (gzip.open(path, "rt") if path.endswith(".gz") else open(path)) as f:
         for line in f:
             try:
                 out.append(json.loads(line))

@@ -2,7 +2,7 @@
 """Test of scripts/plot_results.py: 12 planners on a synthetic run, GPU batch trials without a
 per-trial latency; the figures exist and are not blank, the table says "median", and a bad --out
 is one line with exit 2 (not a traceback); throughput.png shows the batched planners only
-and is not written for a run without batches. Usage: check_plots.py PLOT_RESULTS_PY"""
+and is not written for a run without batches; trials.jsonl.gz is read like trials.jsonl. Usage: check_plots.py PLOT_RESULTS_PY"""
 import json
 import os
 import random
@@ -105,6 +105,19 @@ def main():
             why = png_problem(os.path.join(cpu, f))
             if why:
                 failures.append(f"CPU-only run: {f}: {why}")
+        # Committed runs keep trials.jsonl gzipped: load_trials reads trials.jsonl.gz alone, the
+        # same records as the plain file.
+        plain = mod.load_trials(d)
+        gz = os.path.join(d, "gz")
+        os.makedirs(gz)
+        import gzip
+        import shutil
+        shutil.copy(os.path.join(d, "summary.json"), gz)
+        with open(os.path.join(d, "trials.jsonl"), "rb") as src, \
+                gzip.open(os.path.join(gz, "trials.jsonl.gz"), "wb") as dst:
+            shutil.copyfileobj(src, dst)
+        if not plain or mod.load_trials(gz) != plain:
+            failures.append("trials.jsonl.gz alone: load_trials does not give the plain file's records")
     for f in failures:
         print("FAIL:", f)
     print("ok" if not failures else f"{len(failures)} failure(s)")
