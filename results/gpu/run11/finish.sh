@@ -26,4 +26,7 @@ for run in "$D"/runs/*/; do
 done
 [ -f "$D/figures/halton.png" ] || /usr/bin/python3 scripts/plot_halton.py --out "$D/figures/halton.png"
 /usr/bin/python3 scripts/report_paper.py "$D"
+for t in "$D"/runs/*/trials.jsonl; do  # committed runs keep their trials gzipped (README)
+  case "$t" in */renders/*) ;; *) gzip -9 "$t" ;; esac
+done
 du -sh "$D"; find "$D" -size +5M
