@@ -149,9 +149,9 @@ TEST(ParamSchema, EveryExperimentFileParsesFullyResolved) {
   EXPECT_GE(files, 4);
 }
 
-// The paper protocol (`rmpbench reproduce`'s experiments/paper/ and experiments/paper_protocol.json):
-// the step budget decides, as in the published code (docs/method.md §5.2), and every parameter is
-// resolved like the top-level files above.
+// The paper protocol (`rmpbench reproduce`'s experiments/paper/ and
+// experiments/paper_protocol.json): the step budget decides, as in the published code
+// (docs/method.md §5.2), and every parameter is resolved like the top-level files above.
 TEST(ParamSchema, PaperProtocolFilesLetTheStepBudgetDecide) {
   std::vector<std::string> paths = {std::string(RMPBENCH_SOURCE_DIR) +
                                     "/experiments/paper_protocol.json"};
