@@ -5,18 +5,8 @@
 # their GPU tests pass, else with the binary of 006339b verified in run 9 (.gpu/bin + .gpu/src006).
 # Carry: .gpu/bin .gpu/lib .gpu/src006 .gpu/new .gpu/newlib (.gpu/new also holds test_policy). Preparation: ../run10/README.md.
 set -u
-: "${OUT:?}"
-START=$(date +%s)
-END=$((START + ${BUDGET_S:-570}))
-left() { local l=$((END - $(date +%s))); [ "$l" -lt 1 ] && l=1; [ "$l" -lt "$1" ] && echo "$l" || echo "$1"; }
-step() { echo "== $(date -u +%H:%M:%S) +$(( $(date +%s) - START ))s: $*"; }
-{ nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm,memory.total --format=csv
-  nproc; date -u +%FT%TZ; echo "new binaries: $(cat .gpu/new/COMMIT)"; } >"$OUT/device.txt" 2>&1
-cat "$OUT/device.txt"
-OLD="env LD_LIBRARY_PATH=$PWD/.gpu/lib"
-NEW="env LD_LIBRARY_PATH=$PWD/.gpu/newlib:$PWD/.gpu/lib"
-L=/tmp/logs; mkdir -p $L
-pack() { tar czf "$OUT/logs.tgz" -C /tmp logs 2>/dev/null; }
+DEFAULT_BUDGET_S=570
+. "$(dirname "$0")/common.sh"
 
 step "1 test_cuda (new), RMPBENCH_REQUIRE_GPU=1"
 timeout "$(left 90)" $NEW RMPBENCH_REQUIRE_GPU=1 .gpu/new/test_cuda --gtest_color=no >$L/test_cuda.log 2>&1

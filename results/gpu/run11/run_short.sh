@@ -4,16 +4,8 @@
 # whatever time is left (interrupted with SIGINT it stays resumable: paper.tgz holds it). Carry as
 # run.sh.
 set -u
-: "${OUT:?}"
-START=$(date +%s); END=$((START + ${BUDGET_S:-300}))
-left() { local l=$((END - $(date +%s))); [ "$l" -lt 1 ] && l=1; [ "$l" -lt "$1" ] && echo "$l" || echo "$1"; }
-step() { echo "== $(date -u +%H:%M:%S) +$(( $(date +%s) - START ))s: $*"; }
-{ nvidia-smi --query-gpu=name,driver_version,clocks.sm,clocks.max.sm,memory.total --format=csv
-  nproc; grep -m1 "model name" /proc/cpuinfo; date -u +%FT%TZ; echo "new binaries: $(cat .gpu/new/COMMIT)"; } >"$OUT/device.txt" 2>&1
-cat "$OUT/device.txt"
-NEW="env LD_LIBRARY_PATH=$PWD/.gpu/newlib:$PWD/.gpu/lib"
-L=/tmp/logs; mkdir -p $L
-pack() { tar czf "$OUT/logs.tgz" -C /tmp logs 2>/dev/null; }
+DEFAULT_BUDGET_S=300
+. "$(dirname "$0")/common.sh"
 step "1 test_lidar_gpu, RMPBENCH_REQUIRE_GPU=1"
 timeout "$(left 50)" $NEW RMPBENCH_REQUIRE_GPU=1 .gpu/new/test_lidar_gpu --gtest_color=no >$L/test_lidar_gpu.log 2>&1
 RC_LIDAR=$?; echo "test_lidar_gpu rc=$RC_LIDAR"
