@@ -15,7 +15,6 @@ whose output is missing (e.g. a DIR made before the LiDAR stage existed) is repo
   medians, ratios    percentile bootstrap, 2000 resamples, fixed seed (numpy default_rng(1)).
 Needs Debian's python3-numpy and python3-matplotlib, hence /usr/bin/python3.
 """
-import gzip
 import json
 import math
 import os
@@ -92,23 +91,6 @@ def read_json(path):
         raise UsageError(f"{path}: not valid JSON ({e})")
 
 
-def read_trials(path):
-    """Trial records of PATH, or of PATH.gz when only the compressed file is there (committed
-    runs keep their trials gzipped, docs/reproduce.md); lines cut off by a kill are skipped."""
-    out = []
-    if not os.path.isfile(path):
-        if not os.path.isfile(path + ".gz"):
-            return out
-        path += ".gz"
-    with (gzip.open(path, "rt") if path.endswith(".gz") else open(path)) as f:
-        for line in f:
-            try:
-                out.append(json.loads(line))
-            except json.JSONDecodeError:
-                continue
-    return out
-
-
 class Run:
     def __init__(self, root, rec):
         self.name = rec["name"]
@@ -118,7 +100,7 @@ class Run:
         self.notes = rec.get("notes", [])
         self.summary = None if self.skipped else read_json(os.path.join(self.dir, "summary.json"))
         names = {p["name"] for p in (self.summary or {}).get("planners", [])}
-        self.trials = [t for t in read_trials(os.path.join(self.dir, "trials.jsonl"))
+        self.trials = [t for t in (plot_results.load_trials(self.dir) or [])
                        if t.get("planner") in names] if self.summary else []
         self.planners = {p["name"]: p for p in (self.summary or {}).get("planners", [])}
 
