@@ -245,6 +245,15 @@ struct TraceWindow {
   }
 };
 
+/// Sums the `count` buffered hits in buffer order (traceAndSum's flush, shared by both loops
+/// below), adds them to `total` and empties the buffer.
+RMPB_AVX512_FN inline void flushHits(HitTerms<V16>& terms, int* hit_idx, float* hit_d, int& count,
+                                     int& total) {
+  total += count;
+  terms.run(hit_idx, hit_d, count);
+  count = 0;
+}
+
 /// Phase 2 and 3: the kRays-lane schedule of ray_kernels.h's traceAndSum replayed from the step
 /// counts, its hit buffer summed by HitTerms<V16>. Lanes 0–15 in one vector (a), 16–23 in another
 /// (b, kRays = 24 only). A lane holds a ray index, its hit distance and the round in which it
@@ -313,14 +322,9 @@ RMPB_AVX512_FN int replayAndSum(const RayJob& job, RmpSum* sum) {
       idx_b = _mm512_mask_expand_epi32(idx_b, fb, _mm512_add_epi32(_mm512_set1_epi32(next), iota));
       next += cb;
     }
-    if (num_hits > kHitFlushAt) {
-      total += num_hits;
-      terms.run(hit_idx, hit_d, num_hits);
-      num_hits = 0;
-    }
+    if (num_hits > kHitFlushAt) flushHits(terms, hit_idx, hit_d, num_hits, total);
   }
-  total += num_hits;
-  terms.run(hit_idx, hit_d, num_hits);
+  flushHits(terms, hit_idx, hit_d, num_hits, total);
   terms.finish(sum);
   return total;
 }
@@ -382,14 +386,9 @@ RMPB_AVX512_FN int fusedAndSum(const RayJob& job, RmpSum* sum) {
   while ((a.active | b.active) != 0) {
     if (a.active) fusedStep<kLookup>(c, a, next, num_hits, hit_idx, hit_d, iota);
     if (kRays == 24 && b.active) fusedStep<kLookup>(c, b, next, num_hits, hit_idx, hit_d, iota);
-    if (num_hits > kHitFlushAt) {
-      total += num_hits;
-      terms.run(hit_idx, hit_d, num_hits);
-      num_hits = 0;
-    }
+    if (num_hits > kHitFlushAt) flushHits(terms, hit_idx, hit_d, num_hits, total);
   }
-  total += num_hits;
-  terms.run(hit_idx, hit_d, num_hits);
+  flushHits(terms, hit_idx, hit_d, num_hits, total);
   terms.finish(sum);
   return total;
 }
