@@ -124,27 +124,31 @@ TEST(ParamSchema, ExperimentErrorsNameThePath) {
   EXPECT_NE(e.find("sim.dt: unknown parameter"), std::string::npos) << e;
 }
 
+// Every value of the resolved sim, map and planner parameters is set (never null) and each planner
+// holds every parameter its type declares.
+void expectFullyResolved(const ExperimentConfig& cfg, const std::string& path) {
+  const auto noNull = [&](const json& values, const std::string& what) {
+    ASSERT_TRUE(values.is_object()) << path << " " << what;
+    for (auto it = values.begin(); it != values.end(); ++it)
+      EXPECT_FALSE(it.value().is_null()) << path << " " << what << "." << it.key();
+  };
+  noNull(cfg.sim_values, "sim");
+  noNull(cfg.map_values, "map");
+  EXPECT_EQ(cfg.map_values.at("voxel_size"), cfg.map.voxel_size_m) << path;
+  for (const auto& p : cfg.planners) {
+    noNull(p.params.json(), p.name);
+    EXPECT_EQ(p.params.json().size(), PlannerRegistry::instance().get(p.type).schema.decls().size())
+        << path << " " << p.name;
+  }
+}
+
 TEST(ParamSchema, EveryExperimentFileParsesFullyResolved) {
   int files = 0;
   for (const auto& entry :
        std::filesystem::directory_iterator(std::string(RMPBENCH_SOURCE_DIR) + "/experiments")) {
     if (entry.path().extension() != ".json") continue;
     ++files;
-    const ExperimentConfig cfg = loadExperiment(entry.path().string());
-    const auto noNull = [&](const json& values, const std::string& what) {
-      ASSERT_TRUE(values.is_object()) << what;
-      for (auto it = values.begin(); it != values.end(); ++it)
-        EXPECT_FALSE(it.value().is_null()) << entry.path() << " " << what << "." << it.key();
-    };
-    noNull(cfg.sim_values, "sim");
-    noNull(cfg.map_values, "map");
-    EXPECT_EQ(cfg.map_values.at("voxel_size"), cfg.map.voxel_size_m);
-    for (const auto& p : cfg.planners) {
-      noNull(p.params.json(), p.name);
-      EXPECT_EQ(p.params.json().size(),
-                PlannerRegistry::instance().get(p.type).schema.decls().size())
-          << p.name;
-    }
+    expectFullyResolved(loadExperiment(entry.path().string()), entry.path().string());
   }
   EXPECT_GE(files, 4);
 }
@@ -165,12 +169,7 @@ TEST(ParamSchema, PaperProtocolFilesLetTheStepBudgetDecide) {
     const ExperimentConfig cfg = loadExperiment(path);
     EXPECT_FALSE(cfg.sim.stop_on_stuck) << path;
     EXPECT_EQ(cfg.sim_values.at("stop_on_stuck"), false) << path;
-    for (auto it = cfg.sim_values.begin(); it != cfg.sim_values.end(); ++it)
-      EXPECT_FALSE(it.value().is_null()) << path << " sim." << it.key();
-    for (const auto& p : cfg.planners)
-      EXPECT_EQ(p.params.json().size(),
-                PlannerRegistry::instance().get(p.type).schema.decls().size())
-          << path << " " << p.name;
+    expectFullyResolved(cfg, path);
   }
 }
 
