@@ -14,3 +14,22 @@ OLD="env LD_LIBRARY_PATH=$PWD/.gpu/lib"
 NEW="env LD_LIBRARY_PATH=$PWD/.gpu/newlib:$PWD/.gpu/lib"
 L=/tmp/logs; mkdir -p $L
 pack() { tar czf "$OUT/logs.tgz" -C /tmp logs 2>/dev/null; }
+# gtest NAME CAP_S: .gpu/new/NAME with RMPBENCH_REQUIRE_GPU=1 (a GPU test that would skip fails),
+# at most CAP_S seconds, log $L/NAME.log; prints its rc and summary lines and returns the rc.
+gtest() {
+  timeout "$(left "$2")" $NEW RMPBENCH_REQUIRE_GPU=1 ".gpu/new/$1" --gtest_color=no >"$L/$1.log" 2>&1
+  local rc=$?
+  echo "$1 rc=$rc"
+  grep -E "^\[ *(FAILED|PASSED|SKIPPED) |tests ran|^\[ info" "$L/$1.log" | head -30
+  return $rc
+}
+# reproduce ENV BINARY SOURCE_DIR CAP_S: `rmpbench reproduce --device gpu` into /tmp/paper (SIGINT
+# at the cap, so it stays resumable), packed into $OUT/paper.tgz for finish.sh.
+reproduce() {
+  mkdir -p /tmp/paper
+  timeout -s INT "$4" $1 RMPBENCH_SOURCE_DIR="$3" "$2" reproduce -o /tmp/paper --device gpu \
+    --threads 16 >/tmp/paper/reproduce_stdout.log 2>&1
+  echo "reproduce rc=$?"
+  grep -vE "ETA|^\[run\] [0-9]" /tmp/paper/reproduce_stdout.log | tail -n 20
+  tar czf "$OUT/paper.tgz" -C /tmp paper
+}

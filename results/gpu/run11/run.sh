@@ -3,39 +3,29 @@
 # ends inside the per-call limit. The new binaries (.gpu/new, built from the commit in
 # .gpu/new/COMMIT) are checked first; `rmpbench reproduce` for results/paper runs with them when
 # their GPU tests pass, else with the binary of 006339b verified in run 9 (.gpu/bin + .gpu/src006).
-# Carry: .gpu/bin .gpu/lib .gpu/src006 .gpu/new .gpu/newlib (.gpu/new also holds test_policy). Preparation: ../run10/README.md.
+# Carry: .gpu/bin .gpu/lib .gpu/src006 .gpu/new .gpu/newlib (.gpu/new also holds
+# test_policy). Preparation: ../run10/README.md; helpers (left, step, gtest, reproduce): common.sh.
 set -u
 DEFAULT_BUDGET_S=570
 . "$(dirname "$0")/common.sh"
 
 step "1 test_cuda (new), RMPBENCH_REQUIRE_GPU=1"
-timeout "$(left 90)" $NEW RMPBENCH_REQUIRE_GPU=1 .gpu/new/test_cuda --gtest_color=no >$L/test_cuda.log 2>&1
-RC_CUDA=$?; echo "test_cuda rc=$RC_CUDA"
-grep -E "^\[ *(FAILED|PASSED|SKIPPED) |tests ran|^\[ info" $L/test_cuda.log | head -30
+gtest test_cuda 90; RC_CUDA=$?
 step "2 test_lidar_gpu (new), RMPBENCH_REQUIRE_GPU=1"
-timeout "$(left 60)" $NEW RMPBENCH_REQUIRE_GPU=1 .gpu/new/test_lidar_gpu --gtest_color=no >$L/test_lidar_gpu.log 2>&1
-RC_LIDAR=$?; echo "test_lidar_gpu rc=$RC_LIDAR"
-grep -E "^\[ *(FAILED|PASSED|SKIPPED) |tests ran|^\[ info" $L/test_lidar_gpu.log | head -20
+gtest test_lidar_gpu 60; RC_LIDAR=$?
 step "2b test_policy (new): the CPU ray policy's AVX-512 / AVX2 / SSE2 builds bitwise on this host's CPU"
-grep -o -m1 -w avx512f /proc/cpuinfo; grep -m1 "model name" /proc/cpuinfo
-timeout "$(left 20)" .gpu/new/test_policy --gtest_color=no >$L/test_policy.log 2>&1
-echo "test_policy rc=$?"; grep -E "^\[ *(FAILED|PASSED|SKIPPED) |tests ran" $L/test_policy.log | head
+grep -o -m1 -w avx512f /proc/cpuinfo
+gtest test_policy 20
 pack
 
 step "3 reproduce -> results/paper"
-mkdir -p /tmp/paper
 if [ "$RC_CUDA" = 0 ] && [ "$RC_LIDAR" = 0 ]; then
   echo "reproduce with the new binary $(cat .gpu/new/COMMIT)"
-  timeout -s INT "$(left 240)" $NEW RMPBENCH_SOURCE_DIR="$PWD" .gpu/new/rmpbench reproduce -o /tmp/paper \
-    --device gpu --threads 16 >/tmp/paper/reproduce_stdout.log 2>&1
+  reproduce "$NEW" .gpu/new/rmpbench "$PWD" "$(left 240)"
 else
   echo "reproduce with the old binary of 006339b (new GPU tests failed)"
-  timeout -s INT "$(left 240)" $OLD RMPBENCH_SOURCE_DIR="$PWD/.gpu/src006" .gpu/bin/rmpbench reproduce -o /tmp/paper \
-    --device gpu --threads 16 >/tmp/paper/reproduce_stdout.log 2>&1
+  reproduce "$OLD" .gpu/bin/rmpbench "$PWD/.gpu/src006" "$(left 240)"
 fi
-echo "reproduce rc=$?"
-grep -vE "ETA|^\[run\] [0-9]" /tmp/paper/reproduce_stdout.log | tail -n 25
-tar czf "$OUT/paper.tgz" -C /tmp paper
 
 step "4 bench (new): single query, batched per arithmetic mode; old per-ray kernel"
 timeout "$(left 50)" $NEW .gpu/new/rmpbench bench --device gpu --quick --json "$OUT/bench_gpu.json" >$L/bench.log 2>&1
