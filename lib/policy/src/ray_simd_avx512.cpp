@@ -245,6 +245,23 @@ struct TraceWindow {
   }
 };
 
+/// One lane group of the replay in one round: the lanes in `f` finish — their hits (d ≥ 0) go to
+/// the buffer in lane order — and take rays next, next + 1, … in lane order (step counts and
+/// distances from k_next / d_next), each ending its own step count after round `rv`. Returns the
+/// number of lanes that finished.
+RMPB_AVX512_FN inline __attribute__((always_inline)) int retireAndRefill(
+    __mmask16 f, __m512i rv, const int* k_next, const float* d_next, int next, __m512i iota,
+    __m512& d, __m512i& idx, __m512i& end, int* hit_idx, float* hit_d, int& num_hits) {
+  const __mmask16 h = _mm512_mask_cmp_ps_mask(f, d, _mm512_setzero_ps(), _CMP_GE_OS);
+  _mm512_storeu_si512(hit_idx + num_hits, _mm512_maskz_compress_epi32(h, idx));
+  _mm512_storeu_ps(hit_d + num_hits, _mm512_maskz_compress_ps(h, d));
+  num_hits += __builtin_popcount(h);
+  end = _mm512_mask_add_epi32(end, f, _mm512_maskz_expandloadu_epi32(f, k_next), rv);
+  d = _mm512_mask_expandloadu_ps(d, f, d_next);
+  idx = _mm512_mask_expand_epi32(idx, f, _mm512_add_epi32(_mm512_set1_epi32(next), iota));
+  return __builtin_popcount(f);
+}
+
 /// Sums the `count` buffered hits in buffer order (traceAndSum's flush, shared by both loops
 /// below), adds them to `total` and empties the buffer.
 RMPB_AVX512_FN inline void flushHits(HitTerms<V16>& terms, int* hit_idx, float* hit_d, int& count,
@@ -277,7 +294,6 @@ RMPB_AVX512_FN int replayAndSum(const RayJob& job, RmpSum* sum) {
   const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   const __m512i dead = _mm512_set1_epi32(kDeadSteps);
   const __m512i minus1 = _mm512_set1_epi32(-1);
-  const __m512 zero = _mm512_setzero_ps();
   // Round −1: lanes 0 .. kRays − 1 take rays 0 .. kRays − 1.
   __m512i idx_a = iota, idx_b = _mm512_add_epi32(iota, _mm512_set1_epi32(16));
   __m512i end_a =
@@ -291,36 +307,17 @@ RMPB_AVX512_FN int replayAndSum(const RayJob& job, RmpSum* sum) {
     const __mmask16 fa = _mm512_cmpeq_epi32_mask(end_a, rv);
     const __mmask16 fb = kRays == 24 ? _mm512_cmpeq_epi32_mask(end_b, rv) : __mmask16(0);
     if ((fa | fb) == 0) continue;
-    // hits of the finishing lanes, in lane order
-    const __mmask16 ha = _mm512_mask_cmp_ps_mask(fa, d_a, zero, _CMP_GE_OS);
-    _mm512_storeu_si512(hit_idx + num_hits, _mm512_maskz_compress_epi32(ha, idx_a));
-    _mm512_storeu_ps(hit_d + num_hits, _mm512_maskz_compress_ps(ha, d_a));
-    num_hits += __builtin_popcount(ha);
-    const int ca = __builtin_popcount(fa);
-    finished += ca;
     w.ensureAhead(next, kRays);
-    // refill a: the finishing lanes take rays next, next + 1, … in lane order
-    {
-      const int o = next - w.base;
-      const __m512i k_new = _mm512_maskz_expandloadu_epi32(fa, kbuf + o);
-      end_a = _mm512_mask_add_epi32(end_a, fa, k_new, rv);
-      d_a = _mm512_mask_expandloadu_ps(d_a, fa, dbuf + o);
-      idx_a = _mm512_mask_expand_epi32(idx_a, fa, _mm512_add_epi32(_mm512_set1_epi32(next), iota));
-      next += ca;
-    }
+    // lanes 0–15, then 16–23: hits and refills in lane order, as in the schedule
+    const int ca = retireAndRefill(fa, rv, kbuf + (next - w.base), dbuf + (next - w.base), next,
+                                   iota, d_a, idx_a, end_a, hit_idx, hit_d, num_hits);
+    next += ca;
+    finished += ca;
     if constexpr (kRays == 24) {
-      const __mmask16 hb = _mm512_mask_cmp_ps_mask(fb, d_b, zero, _CMP_GE_OS);
-      _mm512_storeu_si512(hit_idx + num_hits, _mm512_maskz_compress_epi32(hb, idx_b));
-      _mm512_storeu_ps(hit_d + num_hits, _mm512_maskz_compress_ps(hb, d_b));
-      num_hits += __builtin_popcount(hb);
-      const int cb = __builtin_popcount(fb);
-      finished += cb;
-      const int o = next - w.base;
-      const __m512i k_new = _mm512_maskz_expandloadu_epi32(fb, kbuf + o);
-      end_b = _mm512_mask_add_epi32(end_b, fb, k_new, rv);
-      d_b = _mm512_mask_expandloadu_ps(d_b, fb, dbuf + o);
-      idx_b = _mm512_mask_expand_epi32(idx_b, fb, _mm512_add_epi32(_mm512_set1_epi32(next), iota));
+      const int cb = retireAndRefill(fb, rv, kbuf + (next - w.base), dbuf + (next - w.base), next,
+                                     iota, d_b, idx_b, end_b, hit_idx, hit_d, num_hits);
       next += cb;
+      finished += cb;
     }
     if (num_hits > kHitFlushAt) flushHits(terms, hit_idx, hit_d, num_hits, total);
   }
