@@ -40,6 +40,34 @@ TEST(JsonStrict, SyntaxErrorNamesPathLineAndColumn) {
   EXPECT_EQ(message("").rfind("f.json: malformed JSON at line 1, column 1", 0), 0u) << message("");
 }
 
+TEST(JsonStrict, SyntaxErrorsAreDescribedInOurWords) {
+  // What the parser met, with a hint for the usual mistakes; never the JSON library's wording.
+  const auto after = [](const std::string& text) {
+    const std::string m = message(text);
+    const auto k = m.find(": ", m.find("column"));
+    return k == std::string::npos ? m : m.substr(k + 2);
+  };
+  const std::string nan_hint = " (NaN and Infinity are not JSON numbers: write a finite number)";
+  EXPECT_EQ(after(R"({"seed": NaN})"), "'NaN' is not a JSON value" + nan_hint);
+  EXPECT_EQ(after(R"({"r": -Infinity})"), "'-Infinity' is not a JSON value" + nan_hint);
+  EXPECT_EQ(after(R"({"a": [1, 2,]})"),
+            "unexpected ']' (a comma before it: JSON allows no trailing comma)");
+  EXPECT_EQ(after(R"({"a": 1,})"),
+            "unexpected '}' (a comma before it: JSON allows no trailing comma)");
+  EXPECT_EQ(after(R"({'a': 1})"), "unexpected ''' (JSON strings take double quotes)");
+  EXPECT_EQ(after("{\"a\": 1 // seconds\n}"), "unexpected '/' (JSON has no comments)");
+  EXPECT_EQ(after(R"({"a": tru})"), "'tru' is not a JSON value");
+  const std::string early =
+      "the text ends before the JSON value is complete (an unclosed '[', '{' or string?)";
+  EXPECT_EQ(after(R"({"a": [1, 2)"), early);
+  EXPECT_EQ(after(R"({"a": "abc)"), early);
+  EXPECT_EQ(after(""), early);
+  EXPECT_EQ(after(R"({"a": 1 "b": 2})"), "unexpected '\"' (a missing ',' or ':' before it?)");
+  EXPECT_EQ(after("{\"a\": \"x\ny\"}"), "a string holds a raw control character or a bad escape");
+  for (const char* text : {R"({"seed": NaN})", R"({"a": [1, 2,]})", R"({"a": 1 "b": 2})", ""})
+    EXPECT_EQ(message(text).find("syntax error"), std::string::npos) << message(text);
+}
+
 TEST(JsonStrict, NumberBeyondDoubleNamesItsPath) {
   EXPECT_EQ(message(R"({"g": {"c": [{"r": 1}, {"r": 1e400}]}})"),
             "f.json: g.c[1].r: number out of range (beyond +-1.8e308)");

@@ -1,5 +1,6 @@
 #include "rmpbench/core/json_check.h"
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -206,7 +207,8 @@ std::string lineColumn(const std::string& text, size_t byte) {
   return "line " + std::to_string(line) + ", column " + std::to_string(col);
 }
 
-/// The library's message without its "[json.exception.x.y] parse error at ...: " prefix.
+/// The library's message without its "[json.exception.x.y] parse error at ...: " prefix (for
+/// the errors that are not syntax errors, which have no wording of our own).
 std::string reason(const std::string& what) {
   const auto colon = what.find(": ");
   std::string r = what.rfind("[json.exception", 0) == 0 && colon != std::string::npos
@@ -217,6 +219,52 @@ std::string reason(const std::string& what) {
   return r;
 }
 
+bool isWordChar(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '+' || c == '-' || c == '.' ||
+         c == '_';
+}
+
+/// What is wrong at 1-based byte `byte` (where the parser stopped), in our words
+/// (docs/formats.md, Strictness): the text ended early, or the token there, with a hint for the
+/// usual mistakes (NaN / Infinity, a trailing comma, single quotes, comments).
+std::string syntaxProblem(const std::string& text, size_t byte, const std::string& what) {
+  const bool unclosed_string = what.find("missing closing quote") != std::string::npos;
+  if (!unclosed_string && what.find("invalid string") != std::string::npos)
+    return "a string holds a raw control character or a bad escape";
+  size_t at = unclosed_string ? text.size() : byte == 0 ? 0 : byte - 1;
+  // A bad literal ("tru}") stops one past its last letter.
+  if (what.find("invalid literal") != std::string::npos && at > 0 && at < text.size() &&
+      !isWordChar(text[at]) && isWordChar(text[at - 1]))
+    --at;
+  while (at < text.size() && std::isspace(static_cast<unsigned char>(text[at])) != 0) ++at;
+  if (at >= text.size())
+    return "the text ends before the JSON value is complete (an unclosed '[', '{' or string?)";
+  size_t begin = at, end = at + 1;
+  if (isWordChar(text[at])) {
+    while (begin > 0 && isWordChar(text[begin - 1])) --begin;
+    while (end < text.size() && isWordChar(text[end]) && end - begin < 24) ++end;
+  }
+  const std::string token = text.substr(begin, end - begin);
+  std::string lower;
+  for (char c : token) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  std::string hint;
+  if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos) {
+    hint = " (NaN and Infinity are not JSON numbers: write a finite number)";
+  } else if (token == "]" || token == "}") {
+    size_t k = begin;
+    while (k > 0 && std::isspace(static_cast<unsigned char>(text[k - 1])) != 0) --k;
+    if (k > 0 && text[k - 1] == ',') hint = " (a comma before it: JSON allows no trailing comma)";
+  } else if (token == "'") {
+    hint = " (JSON strings take double quotes)";
+  } else if (token == "/" || token == "#") {
+    hint = " (JSON has no comments)";
+  } else if (token == "\"") {
+    hint = " (a missing ',' or ':' before it?)";
+  }
+  if (token.size() == 1 && !isWordChar(token[0])) return "unexpected '" + token + "'" + hint;
+  return "'" + token + "' is not a JSON value" + hint;
+}
+
 nlohmann::json parseWatched(const std::string& text, const std::string& source) {
   ParseWatch watch;
   try {
@@ -225,7 +273,7 @@ nlohmann::json parseWatched(const std::string& text, const std::string& source) 
     throw InputError(source + ": " + e.what());
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(source + ": " + watch.where() + "malformed JSON at " +
-                     lineColumn(text, e.byte) + ": " + reason(e.what()));
+                     lineColumn(text, e.byte) + ": " + syntaxProblem(text, e.byte, e.what()));
   } catch (const nlohmann::json::out_of_range& e) {
     // 406: a number beyond the range of double (e.g. 1e999).
     throw InputError(source + ": " + watch.where() +
