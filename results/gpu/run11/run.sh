@@ -3,8 +3,9 @@
 # ends inside the per-call limit. The new binaries (.gpu/new, built from the commit in
 # .gpu/new/COMMIT) are checked first; `rmpbench reproduce` for results/paper runs with them when
 # their GPU tests pass, else with the binary of 006339b verified in run 9 (.gpu/bin + .gpu/src006).
-# Carry: .gpu/bin .gpu/lib .gpu/src006 .gpu/new .gpu/newlib (.gpu/new also holds
-# test_policy). Preparation: ../run10/README.md; helpers (left, step, gtest, reproduce): common.sh.
+# Carry: .gpu/lib .gpu/new .gpu/newlib (.gpu/new also holds test_policy); with .gpu/bin and
+# .gpu/src006 too the old-binary fallback and the old protocol timing run (the tree + carry must stay
+# under 64 MiB: 2026-12-17 night they did not fit and were left out). Preparation: ../run10/README.md; helpers (left, step, gtest, reproduce): common.sh.
 set -u
 DEFAULT_BUDGET_S=570
 . "$(dirname "$0")/common.sh"
@@ -16,6 +17,10 @@ gtest test_lidar_gpu 60; RC_LIDAR=$?
 step "2b test_policy (new): the CPU ray policy's AVX-512 / AVX2 / SSE2 builds bitwise on this host's CPU"
 grep -o -m1 -w avx512f /proc/cpuinfo
 gtest test_policy 20
+step "2c LiDAR rate: rmpbench lidar --bench --device gpu"
+timeout "$(left 25)" $NEW .gpu/new/rmpbench lidar --bench --device gpu --quick \
+  --bench-json "$OUT/lidar_bench_gpu.json" >$L/lidar_bench.log 2>&1
+echo "lidar bench rc=$?"; tail -n 15 $L/lidar_bench.log
 pack
 
 step "3 reproduce -> results/paper"
