@@ -354,40 +354,82 @@ RMPB_AVX512_FN inline __attribute__((always_inline)) void fusedStep(const Trace1
   next += ended;
 }
 
-/// traceAndSum of ray_kernels.h with kRays lanes in one or two zmm vectors (lanes 0–15, 16–23).
+/// One evaluation's fused loop: its kRays lanes in one or two zmm vectors (lanes 0–15, 16–23),
+/// the next ray to take, the hit buffer's fill and the hits summed so far. Values only (kept in
+/// registers); the constants (Trace16), the hit buffer's arrays and the sums (HitTerms) are the
+/// caller's.
+template <int kRays, Lookup kLookup>
+struct Fused {
+  static_assert(kRays == 8 || kRays == 16 || kRays == 24, "the schedules of traceAndSum");
+  Lanes16 a, b;
+  int next = kRays, num_hits = 0, total = 0;
+
+  RMPB_AVX512_FN inline __attribute__((always_inline)) explicit Fused(const Trace16& c) {
+    const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    auto lanesBelow = [](int k) {
+      return k >= 16 ? __mmask16(0xFFFF) : k <= 0 ? __mmask16(0) : __mmask16((1u << k) - 1u);
+    };
+    a.active = __mmask16(lanesBelow(kRays) & lanesBelow(c.n));
+    b.active = __mmask16(lanesBelow(kRays - 16) & lanesBelow(c.n - 16));
+    a.ray = iota;
+    b.ray = _mm512_add_epi32(iota, _mm512_set1_epi32(16));
+    a.dx = _mm512_mul_ps(_mm512_maskz_loadu_ps(a.active, c.ux), c.s);
+    a.dy = _mm512_mul_ps(_mm512_maskz_loadu_ps(a.active, c.uy), c.s);
+    a.dz = _mm512_mul_ps(_mm512_maskz_loadu_ps(a.active, c.uz), c.s);
+    b.dx = _mm512_mul_ps(_mm512_maskz_loadu_ps(b.active, c.ux + 16), c.s);
+    b.dy = _mm512_mul_ps(_mm512_maskz_loadu_ps(b.active, c.uy + 16), c.s);
+    b.dz = _mm512_mul_ps(_mm512_maskz_loadu_ps(b.active, c.uz + 16), c.s);
+    a.t = b.t = c.t0;
+    a.call = b.call = c.one_i;
+  }
+  RMPB_AVX512_FN inline __attribute__((always_inline)) bool running() const {
+    return (a.active | b.active) != 0;
+  }
+  /// One round of the schedule: lanes 0–15, then 16–23; the buffer summed when nearly full.
+  RMPB_AVX512_FN inline __attribute__((always_inline)) void round(const Trace16& c,
+                                                                  HitTerms<V16>& terms,
+                                                                  int* hit_idx, float* hit_d) {
+    const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    if (a.active) fusedStep<kLookup>(c, a, next, num_hits, hit_idx, hit_d, iota);
+    if (kRays == 24 && b.active) fusedStep<kLookup>(c, b, next, num_hits, hit_idx, hit_d, iota);
+    if (num_hits > kHitFlushAt) flushHits(terms, hit_idx, hit_d, num_hits, total);
+  }
+  /// After the last round: the rest of the buffer summed, the sums added to *sum; the hit count.
+  RMPB_AVX512_FN int finish(HitTerms<V16>& terms, int* hit_idx, float* hit_d, RmpSum* sum) {
+    flushHits(terms, hit_idx, hit_d, num_hits, total);
+    terms.finish(sum);
+    return total;
+  }
+};
+
+/// traceAndSum of ray_kernels.h with kRays lanes in zmm vectors.
 template <int kRays, Lookup kLookup>
 RMPB_AVX512_FN int fusedAndSum(const RayJob& job, RmpSum* sum) {
   const Trace16 c(job);
   HitTerms<V16> terms(job);
   alignas(64) int hit_idx[kHitCap + 16];
   alignas(64) float hit_d[kHitCap + 16];
-  const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const int n = job.n;
-  auto lanesBelow = [](int k) {
-    return k >= 16 ? __mmask16(0xFFFF) : k <= 0 ? __mmask16(0) : __mmask16((1u << k) - 1u);
-  };
-  Lanes16 a, b;
-  a.active = __mmask16(lanesBelow(kRays) & lanesBelow(n));
-  b.active = __mmask16(lanesBelow(kRays - 16) & lanesBelow(n - 16));
-  a.ray = iota;
-  b.ray = _mm512_add_epi32(iota, _mm512_set1_epi32(16));
-  a.dx = _mm512_mul_ps(_mm512_maskz_loadu_ps(a.active, c.ux), c.s);
-  a.dy = _mm512_mul_ps(_mm512_maskz_loadu_ps(a.active, c.uy), c.s);
-  a.dz = _mm512_mul_ps(_mm512_maskz_loadu_ps(a.active, c.uz), c.s);
-  b.dx = _mm512_mul_ps(_mm512_maskz_loadu_ps(b.active, c.ux + 16), c.s);
-  b.dy = _mm512_mul_ps(_mm512_maskz_loadu_ps(b.active, c.uy + 16), c.s);
-  b.dz = _mm512_mul_ps(_mm512_maskz_loadu_ps(b.active, c.uz + 16), c.s);
-  a.t = b.t = c.t0;
-  a.call = b.call = c.one_i;
-  int next = kRays, num_hits = 0, total = 0;
-  while ((a.active | b.active) != 0) {
-    if (a.active) fusedStep<kLookup>(c, a, next, num_hits, hit_idx, hit_d, iota);
-    if (kRays == 24 && b.active) fusedStep<kLookup>(c, b, next, num_hits, hit_idx, hit_d, iota);
-    if (num_hits > kHitFlushAt) flushHits(terms, hit_idx, hit_d, num_hits, total);
+  Fused<kRays, kLookup> f(c);
+  while (f.running()) f.round(c, terms, hit_idx, hit_d);
+  return f.finish(terms, hit_idx, hit_d, sum);
+}
+
+/// Two fusedAndSum of the same ray count interleaved: a round of a, then a round of b, until
+/// both end. Each keeps its own lanes, buffer and sums, so each gets fusedAndSum's bits.
+template <int kRays, Lookup kLookup>
+RMPB_AVX512_FN void fusedPairAndSum(const RayJob& job_a, const RayJob& job_b, RmpSum* sum_a,
+                                    RmpSum* sum_b, int* hits_a, int* hits_b) {
+  const Trace16 ca(job_a), cb(job_b);
+  HitTerms<V16> terms_a(job_a), terms_b(job_b);
+  alignas(64) int idx_a[kHitCap + 16], idx_b[kHitCap + 16];
+  alignas(64) float d_a[kHitCap + 16], d_b[kHitCap + 16];
+  Fused<kRays, kLookup> a(ca), b(cb);
+  while (a.running() || b.running()) {
+    if (a.running()) a.round(ca, terms_a, idx_a, d_a);
+    if (b.running()) b.round(cb, terms_b, idx_b, d_b);
   }
-  flushHits(terms, hit_idx, hit_d, num_hits, total);
-  terms.finish(sum);
-  return total;
+  *hits_a = a.finish(terms_a, idx_a, d_a, sum_a);
+  *hits_b = b.finish(terms_b, idx_b, d_b, sum_b);
 }
 
 template <Lookup kLookup>
@@ -410,29 +452,65 @@ std::atomic<Avx512Schedule> g_avx512_schedule{Avx512Schedule::Auto};
 /// 4096 rays: fused 6 % faster at 12 voxels (0.2 m), the replay 11 % faster at 48 (0.05 m)].
 constexpr float kFusedMaxRayVoxels = 24.f;
 
-}  // namespace
+enum class Loop { Ray8, Fused, Replay };  // Ray8: the AVX2 build's evaluateRays<V8>
 
-void setAvx512Schedule(Avx512Schedule s) { g_avx512_schedule.store(s); }
-
-RMPB_AVX512_FN int evaluateAvx512(const RayJob& job, RmpSum* sum) {
-  static_assert(kMaxRaysInFlight == 24, "the replay holds 24 lanes in two vectors");
-  const long long voxels = static_cast<long long>(job.nx) * job.ny * job.nz;
+Loop loopFor(const RayJob& job) {
   // The replay's rounds stay below kDeadSteps: at most (n / 8 + 1) · max_steps of them.
   const bool rounds_fit = (static_cast<long long>(job.n) / 8 + 2) * job.max_steps < kDeadSteps / 2;
   // The hit test compares float bits as unsigned (step16), which needs radius_m > 0.
-  if (job.trilinear || !rounds_fit || !(job.policy.radius_m > 0.f))
-    return evaluateRays<V8>(job, sum);
+  if (job.trilinear || !rounds_fit || !(job.policy.radius_m > 0.f)) return Loop::Ray8;
   // Short rays (at most kFusedMaxRayVoxels voxels long): the fused loop; longer rays, whose
   // 24-lane loop is bound by the per-ray latency chain: trace apart and replay. Same bits.
   const Avx512Schedule forced = g_avx512_schedule.load(std::memory_order_relaxed);
   const bool fused = forced == Avx512Schedule::Auto
                          ? job.max_length_m * job.inv_voxel_size <= kFusedMaxRayVoxels
                          : forced == Avx512Schedule::Fused;
-  if (fused)
-    return voxels > kMaxFloatIndexVoxels ? fusedWith<Lookup::IntIndex>(job, sum)
-                                         : fusedWith<Lookup::FloatIndex>(job, sum);
-  return voxels > kMaxFloatIndexVoxels ? replayWith<Lookup::IntIndex>(job, sum)
-                                       : replayWith<Lookup::FloatIndex>(job, sum);
+  return fused ? Loop::Fused : Loop::Replay;
+}
+
+bool intIndex(const RayJob& job) {
+  return static_cast<long long>(job.nx) * job.ny * job.nz > kMaxFloatIndexVoxels;
+}
+
+template <Lookup kLookup>
+RMPB_AVX512_FN void fusedPairWith(const RayJob& a, const RayJob& b, RmpSum* sum_a, RmpSum* sum_b,
+                                  int* hits_a, int* hits_b) {
+  if (a.n <= 8) return fusedPairAndSum<8, kLookup>(a, b, sum_a, sum_b, hits_a, hits_b);
+  if (a.n <= 16) return fusedPairAndSum<16, kLookup>(a, b, sum_a, sum_b, hits_a, hits_b);
+  return fusedPairAndSum<kMaxRaysInFlight, kLookup>(a, b, sum_a, sum_b, hits_a, hits_b);
+}
+
+}  // namespace
+
+void setAvx512Schedule(Avx512Schedule s) { g_avx512_schedule.store(s); }
+
+RMPB_AVX512_FN int evaluateAvx512(const RayJob& job, RmpSum* sum) {
+  static_assert(kMaxRaysInFlight == 24, "the replay holds 24 lanes in two vectors");
+  switch (loopFor(job)) {
+    case Loop::Ray8:
+      return evaluateRays<V8>(job, sum);
+    case Loop::Fused:
+      return intIndex(job) ? fusedWith<Lookup::IntIndex>(job, sum)
+                           : fusedWith<Lookup::FloatIndex>(job, sum);
+    default:
+      return intIndex(job) ? replayWith<Lookup::IntIndex>(job, sum)
+                           : replayWith<Lookup::FloatIndex>(job, sum);
+  }
+}
+
+RMPB_AVX512_FN void evaluatePairAvx512(const RayJob& a, const RayJob& b, RmpSum* sum_a,
+                                       RmpSum* sum_b, int* hits_a, int* hits_b) {
+  // The schedule depends on n only, so both jobs (one RayPolicyCpu) have the same lane count.
+  if (a.n == b.n && loopFor(a) == Loop::Fused && loopFor(b) == Loop::Fused &&
+      intIndex(a) == intIndex(b)) {
+    if (intIndex(a))
+      fusedPairWith<Lookup::IntIndex>(a, b, sum_a, sum_b, hits_a, hits_b);
+    else
+      fusedPairWith<Lookup::FloatIndex>(a, b, sum_a, sum_b, hits_a, hits_b);
+    return;
+  }
+  *hits_a = evaluateAvx512(a, sum_a);
+  *hits_b = evaluateAvx512(b, sum_b);
 }
 
 bool cpuHasAvx512() {
