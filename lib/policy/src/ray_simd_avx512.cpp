@@ -14,15 +14,18 @@
 //   2. replay: the kRays-lane schedule is rerun from the step counts alone (integers: each
 //      lane's finishing round), which gives the hit buffer the same entries in the same order
 //      and flushes it at the same rounds.
-// Both sum with ray_kernels.h's HitTerms on 16 lanes (simd_v16.h): the same float operations,
-// the lane quads added to the 4 double slots in buffer order. Rays are traced in windows of
-// kWindow ahead of the replay (no allocation). Trilinear lookups, grids above kMaxSimdVoxels and
-// step budgets the replay's int32 rounds cannot hold take the AVX2 build (evaluateRays<V8>). The
-// functions carry the AVX-512 target and run only after cpuHasAvx512().
+// evaluatePairAvx512 runs two fused evaluations interleaved (fusedPairAndSum), each with these
+// bits (lanes 16–23 of both in one vector). Both loops sum with ray_kernels.h's HitTerms on 16
+// lanes (simd_v16.h): the same float operations, the lane quads added to the 4 double slots in
+// buffer order. Rays are traced in windows of kWindow ahead of the replay (no allocation).
+// Trilinear lookups, grids above kMaxSimdVoxels and step budgets the replay's int32 rounds cannot
+// hold take the AVX2 build (evaluateRays<V8>). The functions carry the AVX-512 target and run only
+// after cpuHasAvx512().
 #include <immintrin.h>
 
 #include <atomic>
 #include <cstring>
+#include <initializer_list>
 
 // GCC 12's AVX-512 intrinsics pass _mm512_undefined_*() as the unused merge source, which
 // -Wmaybe-uninitialized reports at every call site (a false positive: the full-width forms write
@@ -48,10 +51,12 @@ constexpr int kTraceGroups = 3;      ///< zmm vectors of 16 rays traced at once
 /// vector of overshoot and the padding the replay's expand-loads may read past n.
 constexpr int kWindowBuf = kMaxRaysInFlight + kWindow + 16 + 2 * kMaxRaysInFlight + 16;
 
-/// Phase 1: the tracing constants of a job (zmm broadcasts).
+/// Phase 1: the tracing constants of a job (zmm broadcasts), or of two jobs in the lower and upper
+/// 8 lanes (the merged group of fusedPairAndSum; `data` is then lanes 0–7's field, `data_hi`
+/// lanes 8–15's).
 struct Trace16 {
   const float *ux, *uy, *uz;
-  const float* data;
+  const float *data, *data_hi;
   int n, max_steps;
   __m512 ox, oy, oz, s, zero, nxf, nyf, nzf, stride_i, stride_j, eps, min_step, max_len, radius;
   __m512 minus_one, t0;
@@ -62,6 +67,7 @@ struct Trace16 {
         uy(j.uy),
         uz(j.uz),
         data(j.data),
+        data_hi(j.data),
         n(j.n),
         max_steps(j.max_steps),
         ox(_mm512_set1_ps(j.ox)),
@@ -85,6 +91,19 @@ struct Trace16 {
         one_i(_mm512_set1_epi32(1)),
         last_call(_mm512_set1_epi32(j.max_steps - 1)),
         radius_bits(_mm512_castps_si512(radius)) {}
+
+  /// Lanes 0–7 from lo, 8–15 from hi (the same rays: ux, uy, uz, n, max_steps from lo).
+  RMPB_AVX512_FN Trace16(const Trace16& lo, const Trace16& hi) : Trace16(lo) {
+    data_hi = hi.data;
+    constexpr __mmask16 h = 0xFF00;
+    for (auto m :
+         {&Trace16::ox, &Trace16::oy, &Trace16::oz, &Trace16::s, &Trace16::nxf, &Trace16::nyf,
+          &Trace16::nzf, &Trace16::stride_i, &Trace16::stride_j, &Trace16::eps, &Trace16::min_step,
+          &Trace16::max_len, &Trace16::radius, &Trace16::t0})
+      this->*m = _mm512_mask_blend_ps(h, lo.*m, hi.*m);
+    for (auto m : {&Trace16::nyi, &Trace16::nzi, &Trace16::last_call, &Trace16::radius_bits})
+      this->*m = _mm512_mask_blend_epi32(h, lo.*m, hi.*m);
+  }
 };
 
 /// Up to 16 rays in flight in one vector; a lane whose ray ends takes the next ray of the window.
@@ -98,7 +117,7 @@ struct Lanes16 {
 /// same operands (grid point, bounds test, voxel index, lookup, next parameter, the three ways
 /// to finish, the result), masks instead of blends. Returns the lanes whose ray ended, with
 /// *out = its hit distance, or −1 where it does not hit within the radius.
-template <Lookup kLookup>
+template <Lookup kLookup, bool kHalves = false>
 RMPB_AVX512_FN inline __attribute__((always_inline)) __mmask16 step16(
     const Trace16& c, Lanes16& l, __m512* out, __mmask16* hit_out = nullptr) {
   const __mmask16 a = l.active;
@@ -124,7 +143,11 @@ RMPB_AVX512_FN inline __attribute__((always_inline)) __mmask16 step16(
     const __m512 fk = _mm512_cvtepi32_ps(_mm512_cvttps_epi32(gz));
     idx = _mm512_cvttps_epi32(_mm512_fmadd_ps(fi, c.stride_i, _mm512_fmadd_ps(fj, c.stride_j, fk)));
   }
-  const __m512 val = _mm512_mask_i32gather_ps(c.zero, in, idx, c.data, 4);  // lanes in only
+  // lanes in only; with kHalves lanes 8–15 from their own field
+  __m512 val =
+      _mm512_mask_i32gather_ps(c.zero, kHalves ? __mmask16(in & 0x00FF) : in, idx, c.data, 4);
+  if constexpr (kHalves)
+    val = _mm512_mask_i32gather_ps(val, __mmask16(in & 0xFF00), idx, c.data_hi, 4);
   const __mmask16 at_t = _kor_mask16(_kandn_mask16(in, a),  // left the map or on a surface
                                      _mm512_mask_cmp_ps_mask(in, val, c.eps, _CMP_LT_OS));
   const __m512 nt = _mm512_add_ps(l.t, _mm512_max_ps(val, c.min_step));
@@ -326,16 +349,16 @@ RMPB_AVX512_FN int replayAndSum(const RayJob& job, RmpSum* sum) {
   return total;
 }
 
-/// One step of the fused schedule for lanes l (lane numbers base .. base + 15): the hits go to
-/// the buffer in lane order, the finished lanes take rays next, next + 1, … in lane order.
-template <Lookup kLookup>
-RMPB_AVX512_FN inline __attribute__((always_inline)) void fusedStep(const Trace16& c, Lanes16& l,
-                                                                    int& next, int& num_hits,
-                                                                    int* hit_idx, float* hit_d,
-                                                                    __m512i iota) {
-  __m512 out;
-  __mmask16 hit;
-  const __mmask16 done = step16<kLookup>(c, l, &out, &hit);
+/// After a step of l (done, hit, out: step16's), the lanes kHalf of l, which belong to one
+/// evaluation: its hits go to its buffer in lane order, its finished lanes take its rays next,
+/// next + 1, … in lane order.
+template <unsigned kHalf>
+RMPB_AVX512_FN inline __attribute__((always_inline)) void retire(const Trace16& c, Lanes16& l,
+                                                                 __mmask16 done_l, __mmask16 hit_l,
+                                                                 __m512 out, int& next,
+                                                                 int& num_hits, int* hit_idx,
+                                                                 float* hit_d, __m512i iota) {
+  const __mmask16 done = done_l & kHalf, hit = hit_l & kHalf;
   _mm512_storeu_si512(hit_idx + num_hits, _mm512_maskz_compress_epi32(hit, l.ray));
   _mm512_storeu_ps(hit_d + num_hits, _mm512_maskz_compress_ps(hit, out));
   num_hits += __builtin_popcount(hit);
@@ -352,6 +375,18 @@ RMPB_AVX512_FN inline __attribute__((always_inline)) void fusedStep(const Trace1
   l.call = _mm512_mask_mov_epi32(l.call, fresh, c.one_i);
   l.active = _kor_mask16(l.active, fresh);
   next += ended;
+}
+
+/// One step of the fused schedule for lanes l (lane numbers base .. base + 15) of one evaluation.
+template <Lookup kLookup>
+RMPB_AVX512_FN inline __attribute__((always_inline)) void fusedStep(const Trace16& c, Lanes16& l,
+                                                                    int& next, int& num_hits,
+                                                                    int* hit_idx, float* hit_d,
+                                                                    __m512i iota) {
+  __m512 out;
+  __mmask16 hit;
+  const __mmask16 done = step16<kLookup>(c, l, &out, &hit);
+  retire<0xFFFF>(c, l, done, hit, out, next, num_hits, hit_idx, hit_d, iota);
 }
 
 /// One evaluation's fused loop: its kRays lanes in one or two zmm vectors (lanes 0–15, 16–23),
@@ -388,11 +423,12 @@ struct Fused {
   /// One round of the schedule: lanes 0–15, then 16–23; the buffer summed when nearly full.
   RMPB_AVX512_FN inline __attribute__((always_inline)) void round(const Trace16& c,
                                                                   HitTerms<V16>& terms,
-                                                                  int* hit_idx, float* hit_d) {
+                                                                  int* hit_idx, float* hit_d,
+                                                                  bool flush = true) {
     const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     if (a.active) fusedStep<kLookup>(c, a, next, num_hits, hit_idx, hit_d, iota);
     if (kRays == 24 && b.active) fusedStep<kLookup>(c, b, next, num_hits, hit_idx, hit_d, iota);
-    if (num_hits > kHitFlushAt) flushHits(terms, hit_idx, hit_d, num_hits, total);
+    if (flush && num_hits > kHitFlushAt) flushHits(terms, hit_idx, hit_d, num_hits, total);
   }
   /// After the last round: the rest of the buffer summed, the sums added to *sum; the hit count.
   RMPB_AVX512_FN int finish(HitTerms<V16>& terms, int* hit_idx, float* hit_d, RmpSum* sum) {
@@ -414,19 +450,58 @@ RMPB_AVX512_FN int fusedAndSum(const RayJob& job, RmpSum* sum) {
   return f.finish(terms, hit_idx, hit_d, sum);
 }
 
-/// Two fusedAndSum of the same ray count interleaved: a round of a, then a round of b, until
-/// both end. Each keeps its own lanes, buffer and sums, so each gets fusedAndSum's bits.
+/// Direction component u of rays 16–23 in lanes 0–7 and again in lanes 8–15 (where `active`),
+/// times s (each half's voxels per metre).
+RMPB_AVX512_FN inline __m512 upperRaysTwice(const float* u, __mmask16 active, __m512 s) {
+  const __m512 lo = _mm512_maskz_loadu_ps(__mmask16(active & 0x00FF), u + 16);
+  return _mm512_mul_ps(_mm512_mask_expandloadu_ps(lo, __mmask16(active & 0xFF00), u + 16), s);
+}
+
+/// Two fusedAndSum of the same ray count interleaved round by round until both end: each keeps
+/// its own schedule, buffer, flush points and sums, so each gets fusedAndSum's bits. With 8 or
+/// 16 lanes a round of a, then a round of b. With 24, the two evaluations' lanes 16–23 (8 rays
+/// each, a half-empty vector in fusedAndSum; the loop is bound by the two 512-bit ports, so that
+/// half is worth saving) share one vector m, a's in lanes 0–7 and b's in 8–15 with their
+/// constants blended (cm): a round is a's lanes 0–15, b's lanes 0–15, then m, so each evaluation
+/// still steps its lanes 0–15 before its lanes 16–23.
 template <int kRays, Lookup kLookup>
 RMPB_AVX512_FN void fusedPairAndSum(const RayJob& job_a, const RayJob& job_b, RmpSum* sum_a,
                                     RmpSum* sum_b, int* hits_a, int* hits_b) {
-  const Trace16 ca(job_a), cb(job_b);
+  const Trace16 ca(job_a), cb(job_b), cm(ca, cb);
   HitTerms<V16> terms_a(job_a), terms_b(job_b);
   alignas(64) int idx_a[kHitCap + 16], idx_b[kHitCap + 16];
   alignas(64) float d_a[kHitCap + 16], d_b[kHitCap + 16];
   Fused<kRays, kLookup> a(ca), b(cb);
-  while (a.running() || b.running()) {
-    if (a.running()) a.round(ca, terms_a, idx_a, d_a);
-    if (b.running()) b.round(cb, terms_b, idx_b, d_b);
+  Lanes16 m;  // lanes 16–23 of a (0–7) and of b (8–15)
+  if constexpr (kRays == 24) {
+    const __m512i iota8 =
+        _mm512_setr_epi32(16, 17, 18, 19, 20, 21, 22, 23, 16, 17, 18, 19, 20, 21, 22, 23);
+    m.active = __mmask16(a.b.active | (b.b.active << 8));
+    a.b.active = b.b.active = 0;
+    m.ray = iota8;
+    m.dx = upperRaysTwice(ca.ux, m.active, cm.s);
+    m.dy = upperRaysTwice(ca.uy, m.active, cm.s);
+    m.dz = upperRaysTwice(ca.uz, m.active, cm.s);
+    m.t = cm.t0;
+    m.call = cm.one_i;
+  } else {
+    m.active = 0;
+  }
+  const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  while (a.running() || b.running() || m.active) {
+    if (a.running()) a.round(ca, terms_a, idx_a, d_a, /*flush=*/kRays != 24);
+    if (b.running()) b.round(cb, terms_b, idx_b, d_b, /*flush=*/kRays != 24);
+    if constexpr (kRays == 24) {
+      if (m.active) {
+        __m512 out;
+        __mmask16 hit;
+        const __mmask16 done = step16<kLookup, true>(cm, m, &out, &hit);
+        retire<0x00FF>(cm, m, done, hit, out, a.next, a.num_hits, idx_a, d_a, iota);
+        retire<0xFF00>(cm, m, done, hit, out, b.next, b.num_hits, idx_b, d_b, iota);
+      }
+      if (a.num_hits > kHitFlushAt) flushHits(terms_a, idx_a, d_a, a.num_hits, a.total);
+      if (b.num_hits > kHitFlushAt) flushHits(terms_b, idx_b, d_b, b.num_hits, b.total);
+    }
   }
   *hits_a = a.finish(terms_a, idx_a, d_a, sum_a);
   *hits_b = b.finish(terms_b, idx_b, d_b, sum_b);
