@@ -153,8 +153,8 @@ TEST(RayPolicyPair, OneEvaluationEndingLongBeforeTheOther) {
   // The traced states with the shortest and the longest mean ray length paired, both orders: one
   // evaluation runs many rounds more than the other (which one is not visible from here: near
   // surfaces rays take small steps), and the interleaved loop must run it alone to its end (a
-  // mutant that stops when either ends fails here). Also at 0.05 m (rays of 48 voxels: the trace
-  // + replay loop under Auto, the fused pair when forced) on a small world.
+  // mutant that stops when either ends fails here). Also at 0.05 m (rays of 48 voxels: evaluate()
+  // takes the trace + replay loop under Auto, evaluatePair the fused pair) on a small world.
   for (double voxel_m : {0.2, 0.05}) {
     const Scene s = voxel_m > 0.1 ? scene(5, voxel_m, 40) : scene(8, voxel_m, 20, 25);
     const FieldView f = s.map.esdfView();

@@ -529,16 +529,20 @@ constexpr float kFusedMaxRayVoxels = 24.f;
 
 enum class Loop { Ray8, Fused, Replay };  // Ray8: the AVX2 build's evaluateRays<V8>
 
-Loop loopFor(const RayJob& job) {
+/// The loop of one job; `pair`: of a job of evaluatePairAvx512.
+Loop loopFor(const RayJob& job, bool pair = false) {
   // The replay's rounds stay below kDeadSteps: at most (n / 8 + 1) · max_steps of them.
   const bool rounds_fit = (static_cast<long long>(job.n) / 8 + 2) * job.max_steps < kDeadSteps / 2;
   // The hit test compares float bits as unsigned (step16), which needs radius_m > 0.
   if (job.trilinear || !rounds_fit || !(job.policy.radius_m > 0.f)) return Loop::Ray8;
   // Short rays (at most kFusedMaxRayVoxels voxels long): the fused loop; longer rays, whose
-  // 24-lane loop is bound by the per-ray latency chain: trace apart and replay. Same bits.
+  // 24-lane loop is bound by the per-ray latency chain: trace apart and replay. Same bits. Two
+  // evaluations interleaved hide each other's chain: the fused pair at any length [ours:
+  // measured on the project's VM, 0.05 m (48 voxels), 1024 and 4096 rays: 1.03-1.2x faster than
+  // two replays].
   const Avx512Schedule forced = g_avx512_schedule.load(std::memory_order_relaxed);
   const bool fused = forced == Avx512Schedule::Auto
-                         ? job.max_length_m * job.inv_voxel_size <= kFusedMaxRayVoxels
+                         ? pair || job.max_length_m * job.inv_voxel_size <= kFusedMaxRayVoxels
                          : forced == Avx512Schedule::Fused;
   return fused ? Loop::Fused : Loop::Replay;
 }
@@ -576,7 +580,7 @@ RMPB_AVX512_FN int evaluateAvx512(const RayJob& job, RmpSum* sum) {
 RMPB_AVX512_FN void evaluatePairAvx512(const RayJob& a, const RayJob& b, RmpSum* sum_a,
                                        RmpSum* sum_b, int* hits_a, int* hits_b) {
   // The schedule depends on n only, so both jobs (one RayPolicyCpu) have the same lane count.
-  if (a.n == b.n && loopFor(a) == Loop::Fused && loopFor(b) == Loop::Fused &&
+  if (a.n == b.n && loopFor(a, true) == Loop::Fused && loopFor(b, true) == Loop::Fused &&
       intIndex(a) == intIndex(b)) {
     if (intIndex(a))
       fusedPairWith<Lookup::IntIndex>(a, b, sum_a, sum_b, hits_a, hits_b);

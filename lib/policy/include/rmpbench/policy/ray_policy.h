@@ -42,10 +42,11 @@ class RayPolicyCpu {
   RayPolicyEval evaluate(const FieldView& esdf, Vec3f x_m, Vec3f v_mps,
                          CpuSimd simd = CpuSimd::Auto) const;
   /// Two independent evaluations in one call: evaluate(esdf_a, x_a, v_a, simd) and
-  /// evaluate(esdf_b, x_b, v_b, simd), the same bits each, in that order in the result. On the
-  /// AVX-512 fused loop the two run interleaved round by round (each with its own schedule and
-  /// sums), so each hides the other's step latency; elsewhere they run one after the other. The
-  /// maps may differ. No allocation; the FP mode and errors as evaluate.
+  /// evaluate(esdf_b, x_b, v_b, simd), the same bits each, in that order in the result. With
+  /// AVX-512 the two run interleaved round by round in one loop (each with its own schedule and
+  /// sums), so each hides the other's step latency (results/cpu/NOTES.md, round four: ≈ 1.15×
+  /// at 0.2 m); elsewhere one after the other. The maps may differ. No allocation; the FP mode
+  /// and errors as evaluate.
   std::array<RayPolicyEval, 2> evaluatePair(const FieldView& esdf_a, Vec3f x_a, Vec3f v_a,
                                             const FieldView& esdf_b, Vec3f x_b, Vec3f v_b,
                                             CpuSimd simd = CpuSimd::Auto) const;
