@@ -538,8 +538,8 @@ Loop loopFor(const RayJob& job, bool pair = false) {
   // Short rays (at most kFusedMaxRayVoxels voxels long): the fused loop; longer rays, whose
   // 24-lane loop is bound by the per-ray latency chain: trace apart and replay. Same bits. Two
   // evaluations interleaved hide each other's chain: the fused pair at any length [ours:
-  // measured on the project's VM, 0.05 m (48 voxels), 1024 and 4096 rays: 1.03-1.2x faster than
-  // two replays].
+  // measured on the project's VM, 0.05 m (48 voxels), 4096 rays: 0.97-1.4x the speed of two
+  // replays, typically 1.1x; 1024 rays: 0.97-1.09x].
   const Avx512Schedule forced = g_avx512_schedule.load(std::memory_order_relaxed);
   const bool fused = forced == Avx512Schedule::Auto
                          ? pair || job.max_length_m * job.inv_voxel_size <= kFusedMaxRayVoxels
