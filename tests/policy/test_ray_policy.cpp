@@ -298,16 +298,6 @@ TEST(RayPolicySimd, GridsAboveTwoToTheTwentyFourVoxelsStayExact) {
   const VoxelMap map = buildMap(w, mo);
   const FieldView esdf = map.esdfView();
   ASSERT_GT(static_cast<long long>(esdf.nx) * esdf.ny * esdf.nz, 1LL << 24);
-  // For evaluatePair: the same obstacles in a box 1.5 m lower (another nz, also above 2^24
-  // voxels), and a small map of float indices.
-  World w_low = w;
-  w_low.bounds.max.z() = 42.5;
-  const VoxelMap low_map = buildMap(w_low, mo);
-  const FieldView low_esdf = low_map.esdfView();
-  ASSERT_GT(static_cast<long long>(low_esdf.nx) * low_esdf.ny * low_esdf.nz, 1LL << 24);
-  ASSERT_NE(low_esdf.nz, esdf.nz);
-  const VoxelMap small_map = buildMap(fewPrimitives(), MapOptions{});
-  const FieldView small_esdf = small_map.esdfView();
   const PolicyParams p = policyPreset("paper");
   RaycastParams rp;
   rp.max_length_m = p.radius_m;
@@ -340,19 +330,6 @@ TEST(RayPolicySimd, GridsAboveTwoToTheTwentyFourVoxelsStayExact) {
           ASSERT_EQ(e.rays_hit, c.rays_hit);
           EXPECT_EQ(std::memcmp(&e.obstacles, &c.obstacles, sizeof(RmpSum)), 0);
         }
-      }
-      // evaluatePair (test_ray_pair.cpp) with int32 indices on two maps of other sizes, and with
-      // this map next to one of float indices (the two index forms: one after the other).
-      const Vec3f x2{9.3f, 40.5f, 40.9f}, v2{-0.1f, 0.2f, 0.3f}, xs{2.6f, 4.2f, 3.6f};
-      const RayPolicyEval e2 = rays.evaluate(low_esdf, x2, v2, CpuSimd::Sse2);
-      const RayPolicyEval s2 = rays.evaluate(small_esdf, xs, v2, CpuSimd::Sse2);
-      EXPECT_TRUE(e2.rays_hit > 0 && e2.rays_hit < n) << e2.rays_hit;
-      const auto big = rays.evaluatePair(esdf, x, v, low_esdf, x2, v2);
-      const auto mixed = rays.evaluatePair(small_esdf, xs, v2, esdf, x, v);
-      for (const auto& [got, want] : {std::pair{big[0], e}, std::pair{big[1], e2},
-                                      std::pair{mixed[0], s2}, std::pair{mixed[1], e}}) {
-        ASSERT_EQ(got.rays_hit, want.rays_hit);
-        EXPECT_EQ(std::memcmp(&got.obstacles, &want.obstacles, sizeof(RmpSum)), 0);
       }
       if (!cpuHasAvx2()) continue;
       const RayPolicyEval b = rays.evaluate(esdf, x, v, CpuSimd::Avx2);

@@ -76,78 +76,21 @@ RayPolicyCpu::RayPolicyCpu(int num_rays, const PolicyParams& policy, const Rayca
   }
 }
 
-namespace {
-
-void requireSimd(CpuSimd simd) {
+RayPolicyEval RayPolicyCpu::evaluate(const FieldView& esdf, Vec3f x, Vec3f v, CpuSimd simd) const {
   if (simd == CpuSimd::Avx2 && !detail::cpuHasAvx2())
     throw ResourceError("CpuSimd::Avx2 requested, but this CPU has no AVX2");
   if (simd == CpuSimd::Avx512 && !detail::cpuHasAvx512())
     throw ResourceError("CpuSimd::Avx512 requested, but this CPU has no AVX-512F (with AVX2, FMA)");
-}
-
-CpuSimd resolve(CpuSimd simd) {
-  if (simd != CpuSimd::Auto) return simd;
-  return detail::cpuHasAvx512() ? CpuSimd::Avx512
-                                : (detail::cpuHasAvx2() ? CpuSimd::Avx2 : CpuSimd::Sse2);
-}
-
-int runJob(const detail::RayJob& job, CpuSimd simd, RmpSum* sum) {
-  switch (resolve(simd)) {
-    case CpuSimd::Avx512:
-      return detail::evaluateAvx512(job, sum);
-    case CpuSimd::Avx2:
-      return detail::evaluateAvx2(job, sum);
-    default:
-      return detail::evaluateSse2(job, sum);
-  }
-}
-
-}  // namespace
-
-RayPolicyEval RayPolicyCpu::evaluate(const FieldView& esdf, Vec3f x, Vec3f v, CpuSimd simd) const {
-  requireSimd(simd);
   // The same rounding whatever the caller set. The work is in a function the compiler may not
   // inline, so none of its arithmetic can be scheduled before the mode switch.
   const detail::FixedFpMode fp_mode;
   return evaluateInFixedMode(esdf, x, v, simd);
 }
 
-std::array<RayPolicyEval, 2> RayPolicyCpu::evaluatePair(const FieldView& esdf_a, Vec3f x_a,
-                                                        Vec3f v_a, const FieldView& esdf_b,
-                                                        Vec3f x_b, Vec3f v_b, CpuSimd simd) const {
-  requireSimd(simd);
-  const detail::FixedFpMode fp_mode;  // as evaluate
-  return evaluatePairInFixedMode(esdf_a, x_a, v_a, esdf_b, x_b, v_b, simd);
-}
-
 __attribute__((noinline)) RayPolicyEval RayPolicyCpu::evaluateInFixedMode(const FieldView& esdf,
                                                                           Vec3f x, Vec3f v,
                                                                           CpuSimd simd) const {
   RayPolicyEval out;
-  detail::RayJob job{};
-  if (!evaluateDirectly(esdf, x, v, &out, &job)) out.rays_hit = runJob(job, simd, &out.obstacles);
-  return out;
-}
-
-__attribute__((noinline)) std::array<RayPolicyEval, 2> RayPolicyCpu::evaluatePairInFixedMode(
-    const FieldView& esdf_a, Vec3f x_a, Vec3f v_a, const FieldView& esdf_b, Vec3f x_b, Vec3f v_b,
-    CpuSimd simd) const {
-  std::array<RayPolicyEval, 2> out;
-  detail::RayJob job_a{}, job_b{};
-  const bool done_a = evaluateDirectly(esdf_a, x_a, v_a, &out[0], &job_a);
-  const bool done_b = evaluateDirectly(esdf_b, x_b, v_b, &out[1], &job_b);
-  if (!done_a && !done_b && resolve(simd) == CpuSimd::Avx512) {
-    detail::evaluatePairAvx512(job_a, job_b, &out[0].obstacles, &out[1].obstacles, &out[0].rays_hit,
-                               &out[1].rays_hit);
-    return out;
-  }
-  if (!done_a) out[0].rays_hit = runJob(job_a, simd, &out[0].obstacles);
-  if (!done_b) out[1].rays_hit = runJob(job_b, simd, &out[1].obstacles);
-  return out;
-}
-
-bool RayPolicyCpu::evaluateDirectly(const FieldView& esdf, Vec3f x, Vec3f v, RayPolicyEval* out,
-                                    detail::RayJob* job) const {
   const int n = numRays();
   const float scale = policy_.normalize_by_rays ? 1.f / static_cast<float>(n) : 1.f;
   // The first step samples the field at x for every ray: take it once. It decides all rays when
@@ -156,43 +99,57 @@ bool RayPolicyCpu::evaluateDirectly(const FieldView& esdf, Vec3f x, Vec3f v, Ray
   float t0;
   const GridRay ray0 = toGridRay(esdf, x, dirs_[0]);
   const bool first_done = sphereTraceStep(esdf, raycast_, ray0, 0.f, &t0);
-  if (first_done && t0 < 0.f) return true;
+  if (first_done && t0 < 0.f) return out;
   if (first_done || raycast_.max_steps <= 1) {  // a hit at t0 (or out of steps after one)
     const float hit = t0;
-    if (hit >= policy_.radius_m) return true;
-    for (int i = 0; i < n; ++i) accumulateRay(policy_, dirs_[i], hit, v, scale, &out->obstacles);
-    out->rays_hit = n;
-    return true;
+    if (hit >= policy_.radius_m) return out;
+    for (int i = 0; i < n; ++i) accumulateRay(policy_, dirs_[i], hit, v, scale, &out.obstacles);
+    out.rays_hit = n;
+    return out;
   }
   const long long voxels = static_cast<long long>(esdf.nx) * esdf.ny * esdf.nz;
-  if (voxels > detail::kMaxSimdVoxels) {
-    *out = evaluateScalar(dirs_, policy_, raycast_, esdf, x, v, t0, scale);
-    return true;
+  if (voxels > detail::kMaxSimdVoxels)
+    return evaluateScalar(dirs_, policy_, raycast_, esdf, x, v, t0, scale);
+
+  detail::RayJob job{};
+  job.ux = dirs_soa_.data();
+  job.uy = job.ux + dirs_soa_stride_;
+  job.uz = job.uy + dirs_soa_stride_;
+  job.n = n;
+  job.data = esdf.data;
+  job.nx = esdf.nx;
+  job.ny = esdf.ny;
+  job.nz = esdf.nz;
+  job.ox = ray0.ox;
+  job.oy = ray0.oy;
+  job.oz = ray0.oz;
+  job.inv_voxel_size = esdf.inv_voxel_size;
+  for (int a = 0; a < 3; ++a) job.origin_m[a] = esdf.origin_m[a];
+  job.voxel_size_m = esdf.voxel_size_m;
+  job.trilinear = raycast_.trilinear;
+  job.surface_eps_m = raycast_.surface_eps_m;
+  job.min_step_m = raycast_.min_step_m;
+  job.max_length_m = raycast_.max_length_m;
+  job.max_steps = raycast_.max_steps;
+  job.t0_m = t0;
+  job.policy = policy_;
+  job.vel_mps = v;
+  job.scale = scale;
+  if (simd == CpuSimd::Auto)
+    simd = detail::cpuHasAvx512() ? CpuSimd::Avx512
+                                  : (detail::cpuHasAvx2() ? CpuSimd::Avx2 : CpuSimd::Sse2);
+  switch (simd) {
+    case CpuSimd::Avx512:
+      out.rays_hit = detail::evaluateAvx512(job, &out.obstacles);
+      break;
+    case CpuSimd::Avx2:
+      out.rays_hit = detail::evaluateAvx2(job, &out.obstacles);
+      break;
+    default:
+      out.rays_hit = detail::evaluateSse2(job, &out.obstacles);
+      break;
   }
-  job->ux = dirs_soa_.data();
-  job->uy = job->ux + dirs_soa_stride_;
-  job->uz = job->uy + dirs_soa_stride_;
-  job->n = n;
-  job->data = esdf.data;
-  job->nx = esdf.nx;
-  job->ny = esdf.ny;
-  job->nz = esdf.nz;
-  job->ox = ray0.ox;
-  job->oy = ray0.oy;
-  job->oz = ray0.oz;
-  job->inv_voxel_size = esdf.inv_voxel_size;
-  for (int a = 0; a < 3; ++a) job->origin_m[a] = esdf.origin_m[a];
-  job->voxel_size_m = esdf.voxel_size_m;
-  job->trilinear = raycast_.trilinear;
-  job->surface_eps_m = raycast_.surface_eps_m;
-  job->min_step_m = raycast_.min_step_m;
-  job->max_length_m = raycast_.max_length_m;
-  job->max_steps = raycast_.max_steps;
-  job->t0_m = t0;
-  job->policy = policy_;
-  job->vel_mps = v;
-  job->scale = scale;
-  return false;
+  return out;
 }
 
 bool cpuHasAvx2() { return detail::cpuHasAvx2(); }

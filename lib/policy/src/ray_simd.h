@@ -41,14 +41,6 @@ int evaluateAvx2(const RayJob& job, RmpSum* sum);
 /// traced apart from the schedule, which is then replayed; the same bits); call only when
 /// cpuHasAvx512().
 int evaluateAvx512(const RayJob& job, RmpSum* sum);
-/// Two independent jobs (the same n, rays and policy; the maps and states may differ): the results
-/// of evaluateAvx512(a, sum_a) and evaluateAvx512(b, sum_b), bit for bit. Where both can take the
-/// fused loop (under Avx512Schedule::Auto at any ray length) with the same index form, it runs
-/// the two fused loops interleaved round by round (each its own schedule, hit buffer and sums;
-/// with 24 lanes, the two evaluations' lanes 16–23 share one vector); otherwise one after the
-/// other.
-void evaluatePairAvx512(const RayJob& a, const RayJob& b, RmpSum* sum_a, RmpSum* sum_b, int* hits_a,
-                        int* hits_b);
 /// Which of evaluateAvx512's two loops runs: by ray length (Auto, the default), or one of them
 /// for every job (tests: both must give the SSE2 bits). Process-wide.
 enum class Avx512Schedule { Auto, Fused, Replay };

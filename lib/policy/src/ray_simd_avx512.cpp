@@ -14,18 +14,15 @@
 //   2. replay: the kRays-lane schedule is rerun from the step counts alone (integers: each
 //      lane's finishing round), which gives the hit buffer the same entries in the same order
 //      and flushes it at the same rounds.
-// evaluatePairAvx512 runs two fused evaluations interleaved (fusedPairAndSum), each with these
-// bits (lanes 16–23 of both in one vector). Both loops sum with ray_kernels.h's HitTerms on 16
-// lanes (simd_v16.h): the same float operations, the lane quads added to the 4 double slots in
-// buffer order. Rays are traced in windows of kWindow ahead of the replay (no allocation).
-// Trilinear lookups, grids above kMaxSimdVoxels and step budgets the replay's int32 rounds cannot
-// hold take the AVX2 build (evaluateRays<V8>). The functions carry the AVX-512 target and run only
-// after cpuHasAvx512().
+// Both sum with ray_kernels.h's HitTerms on 16 lanes (simd_v16.h): the same float operations,
+// the lane quads added to the 4 double slots in buffer order. Rays are traced in windows of
+// kWindow ahead of the replay (no allocation). Trilinear lookups, grids above kMaxSimdVoxels and
+// step budgets the replay's int32 rounds cannot hold take the AVX2 build (evaluateRays<V8>). The
+// functions carry the AVX-512 target and run only after cpuHasAvx512().
 #include <immintrin.h>
 
 #include <atomic>
 #include <cstring>
-#include <initializer_list>
 
 // GCC 12's AVX-512 intrinsics pass _mm512_undefined_*() as the unused merge source, which
 // -Wmaybe-uninitialized reports at every call site (a false positive: the full-width forms write
@@ -51,12 +48,10 @@ constexpr int kTraceGroups = 3;      ///< zmm vectors of 16 rays traced at once
 /// vector of overshoot and the padding the replay's expand-loads may read past n.
 constexpr int kWindowBuf = kMaxRaysInFlight + kWindow + 16 + 2 * kMaxRaysInFlight + 16;
 
-/// Phase 1: the tracing constants of a job (zmm broadcasts), or of two jobs in the lower and upper
-/// 8 lanes (the merged group of fusedPairAndSum; `data` is then lanes 0–7's field, `data_hi`
-/// lanes 8–15's).
+/// Phase 1: the tracing constants of a job (zmm broadcasts).
 struct Trace16 {
   const float *ux, *uy, *uz;
-  const float *data, *data_hi;
+  const float* data;
   int n, max_steps;
   __m512 ox, oy, oz, s, zero, nxf, nyf, nzf, stride_i, stride_j, eps, min_step, max_len, radius;
   __m512 minus_one, t0;
@@ -67,7 +62,6 @@ struct Trace16 {
         uy(j.uy),
         uz(j.uz),
         data(j.data),
-        data_hi(j.data),
         n(j.n),
         max_steps(j.max_steps),
         ox(_mm512_set1_ps(j.ox)),
@@ -91,19 +85,6 @@ struct Trace16 {
         one_i(_mm512_set1_epi32(1)),
         last_call(_mm512_set1_epi32(j.max_steps - 1)),
         radius_bits(_mm512_castps_si512(radius)) {}
-
-  /// Lanes 0–7 from lo, 8–15 from hi (the same rays: ux, uy, uz, n, max_steps from lo).
-  RMPB_AVX512_FN Trace16(const Trace16& lo, const Trace16& hi) : Trace16(lo) {
-    data_hi = hi.data;
-    constexpr __mmask16 h = 0xFF00;
-    for (auto m :
-         {&Trace16::ox, &Trace16::oy, &Trace16::oz, &Trace16::s, &Trace16::nxf, &Trace16::nyf,
-          &Trace16::nzf, &Trace16::stride_i, &Trace16::stride_j, &Trace16::eps, &Trace16::min_step,
-          &Trace16::max_len, &Trace16::radius, &Trace16::t0})
-      this->*m = _mm512_mask_blend_ps(h, lo.*m, hi.*m);
-    for (auto m : {&Trace16::nyi, &Trace16::nzi, &Trace16::last_call, &Trace16::radius_bits})
-      this->*m = _mm512_mask_blend_epi32(h, lo.*m, hi.*m);
-  }
 };
 
 /// Up to 16 rays in flight in one vector; a lane whose ray ends takes the next ray of the window.
@@ -117,7 +98,7 @@ struct Lanes16 {
 /// same operands (grid point, bounds test, voxel index, lookup, next parameter, the three ways
 /// to finish, the result), masks instead of blends. Returns the lanes whose ray ended, with
 /// *out = its hit distance, or −1 where it does not hit within the radius.
-template <Lookup kLookup, bool kHalves = false>
+template <Lookup kLookup>
 RMPB_AVX512_FN inline __attribute__((always_inline)) __mmask16 step16(
     const Trace16& c, Lanes16& l, __m512* out, __mmask16* hit_out = nullptr) {
   const __mmask16 a = l.active;
@@ -143,11 +124,7 @@ RMPB_AVX512_FN inline __attribute__((always_inline)) __mmask16 step16(
     const __m512 fk = _mm512_cvtepi32_ps(_mm512_cvttps_epi32(gz));
     idx = _mm512_cvttps_epi32(_mm512_fmadd_ps(fi, c.stride_i, _mm512_fmadd_ps(fj, c.stride_j, fk)));
   }
-  // lanes in only; with kHalves lanes 8–15 from their own field
-  __m512 val =
-      _mm512_mask_i32gather_ps(c.zero, kHalves ? __mmask16(in & 0x00FF) : in, idx, c.data, 4);
-  if constexpr (kHalves)
-    val = _mm512_mask_i32gather_ps(val, __mmask16(in & 0xFF00), idx, c.data_hi, 4);
+  const __m512 val = _mm512_mask_i32gather_ps(c.zero, in, idx, c.data, 4);  // lanes in only
   const __mmask16 at_t = _kor_mask16(_kandn_mask16(in, a),  // left the map or on a surface
                                      _mm512_mask_cmp_ps_mask(in, val, c.eps, _CMP_LT_OS));
   const __m512 nt = _mm512_add_ps(l.t, _mm512_max_ps(val, c.min_step));
@@ -349,16 +326,16 @@ RMPB_AVX512_FN int replayAndSum(const RayJob& job, RmpSum* sum) {
   return total;
 }
 
-/// After a step of l (done, hit, out: step16's), the lanes kHalf of l, which belong to one
-/// evaluation: its hits go to its buffer in lane order, its finished lanes take its rays next,
-/// next + 1, … in lane order.
-template <unsigned kHalf>
-RMPB_AVX512_FN inline __attribute__((always_inline)) void retire(const Trace16& c, Lanes16& l,
-                                                                 __mmask16 done_l, __mmask16 hit_l,
-                                                                 __m512 out, int& next,
-                                                                 int& num_hits, int* hit_idx,
-                                                                 float* hit_d, __m512i iota) {
-  const __mmask16 done = done_l & kHalf, hit = hit_l & kHalf;
+/// One step of the fused schedule for lanes l (lane numbers base .. base + 15): the hits go to
+/// the buffer in lane order, the finished lanes take rays next, next + 1, … in lane order.
+template <Lookup kLookup>
+RMPB_AVX512_FN inline __attribute__((always_inline)) void fusedStep(const Trace16& c, Lanes16& l,
+                                                                    int& next, int& num_hits,
+                                                                    int* hit_idx, float* hit_d,
+                                                                    __m512i iota) {
+  __m512 out;
+  __mmask16 hit;
+  const __mmask16 done = step16<kLookup>(c, l, &out, &hit);
   _mm512_storeu_si512(hit_idx + num_hits, _mm512_maskz_compress_epi32(hit, l.ray));
   _mm512_storeu_ps(hit_d + num_hits, _mm512_maskz_compress_ps(hit, out));
   num_hits += __builtin_popcount(hit);
@@ -377,134 +354,40 @@ RMPB_AVX512_FN inline __attribute__((always_inline)) void retire(const Trace16& 
   next += ended;
 }
 
-/// One step of the fused schedule for lanes l (lane numbers base .. base + 15) of one evaluation.
-template <Lookup kLookup>
-RMPB_AVX512_FN inline __attribute__((always_inline)) void fusedStep(const Trace16& c, Lanes16& l,
-                                                                    int& next, int& num_hits,
-                                                                    int* hit_idx, float* hit_d,
-                                                                    __m512i iota) {
-  __m512 out;
-  __mmask16 hit;
-  const __mmask16 done = step16<kLookup>(c, l, &out, &hit);
-  retire<0xFFFF>(c, l, done, hit, out, next, num_hits, hit_idx, hit_d, iota);
-}
-
-/// One evaluation's fused loop: its kRays lanes in one or two zmm vectors (lanes 0–15, 16–23),
-/// the next ray to take, the hit buffer's fill and the hits summed so far. Values only (kept in
-/// registers); the constants (Trace16), the hit buffer's arrays and the sums (HitTerms) are the
-/// caller's.
-template <int kRays, Lookup kLookup>
-struct Fused {
-  static_assert(kRays == 8 || kRays == 16 || kRays == 24, "the schedules of traceAndSum");
-  Lanes16 a, b;
-  int next = kRays, num_hits = 0, total = 0;
-
-  RMPB_AVX512_FN inline __attribute__((always_inline)) explicit Fused(const Trace16& c) {
-    const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    auto lanesBelow = [](int k) {
-      return k >= 16 ? __mmask16(0xFFFF) : k <= 0 ? __mmask16(0) : __mmask16((1u << k) - 1u);
-    };
-    a.active = __mmask16(lanesBelow(kRays) & lanesBelow(c.n));
-    b.active = __mmask16(lanesBelow(kRays - 16) & lanesBelow(c.n - 16));
-    a.ray = iota;
-    b.ray = _mm512_add_epi32(iota, _mm512_set1_epi32(16));
-    a.dx = _mm512_mul_ps(_mm512_maskz_loadu_ps(a.active, c.ux), c.s);
-    a.dy = _mm512_mul_ps(_mm512_maskz_loadu_ps(a.active, c.uy), c.s);
-    a.dz = _mm512_mul_ps(_mm512_maskz_loadu_ps(a.active, c.uz), c.s);
-    b.dx = _mm512_mul_ps(_mm512_maskz_loadu_ps(b.active, c.ux + 16), c.s);
-    b.dy = _mm512_mul_ps(_mm512_maskz_loadu_ps(b.active, c.uy + 16), c.s);
-    b.dz = _mm512_mul_ps(_mm512_maskz_loadu_ps(b.active, c.uz + 16), c.s);
-    a.t = b.t = c.t0;
-    a.call = b.call = c.one_i;
-  }
-  RMPB_AVX512_FN inline __attribute__((always_inline)) bool running() const {
-    return (a.active | b.active) != 0;
-  }
-  /// One round of the schedule: lanes 0–15, then 16–23; the buffer summed when nearly full.
-  RMPB_AVX512_FN inline __attribute__((always_inline)) void round(const Trace16& c,
-                                                                  HitTerms<V16>& terms,
-                                                                  int* hit_idx, float* hit_d,
-                                                                  bool flush = true) {
-    const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-    if (a.active) fusedStep<kLookup>(c, a, next, num_hits, hit_idx, hit_d, iota);
-    if (kRays == 24 && b.active) fusedStep<kLookup>(c, b, next, num_hits, hit_idx, hit_d, iota);
-    if (flush && num_hits > kHitFlushAt) flushHits(terms, hit_idx, hit_d, num_hits, total);
-  }
-  /// After the last round: the rest of the buffer summed, the sums added to *sum; the hit count.
-  RMPB_AVX512_FN int finish(HitTerms<V16>& terms, int* hit_idx, float* hit_d, RmpSum* sum) {
-    flushHits(terms, hit_idx, hit_d, num_hits, total);
-    terms.finish(sum);
-    return total;
-  }
-};
-
-/// traceAndSum of ray_kernels.h with kRays lanes in zmm vectors.
+/// traceAndSum of ray_kernels.h with kRays lanes in one or two zmm vectors (lanes 0–15, 16–23).
 template <int kRays, Lookup kLookup>
 RMPB_AVX512_FN int fusedAndSum(const RayJob& job, RmpSum* sum) {
   const Trace16 c(job);
   HitTerms<V16> terms(job);
   alignas(64) int hit_idx[kHitCap + 16];
   alignas(64) float hit_d[kHitCap + 16];
-  Fused<kRays, kLookup> f(c);
-  while (f.running()) f.round(c, terms, hit_idx, hit_d);
-  return f.finish(terms, hit_idx, hit_d, sum);
-}
-
-/// Direction component u of rays 16–23 in lanes 0–7 and again in lanes 8–15 (where `active`),
-/// times s (each half's voxels per metre).
-RMPB_AVX512_FN inline __m512 upperRaysTwice(const float* u, __mmask16 active, __m512 s) {
-  const __m512 lo = _mm512_maskz_loadu_ps(__mmask16(active & 0x00FF), u + 16);
-  return _mm512_mul_ps(_mm512_mask_expandloadu_ps(lo, __mmask16(active & 0xFF00), u + 16), s);
-}
-
-/// Two fusedAndSum of the same ray count interleaved round by round until both end: each keeps
-/// its own schedule, buffer, flush points and sums, so each gets fusedAndSum's bits. With 8 or
-/// 16 lanes a round of a, then a round of b. With 24, the two evaluations' lanes 16–23 (8 rays
-/// each, a half-empty vector in fusedAndSum; the loop is bound by the two 512-bit ports, so that
-/// half is worth saving) share one vector m, a's in lanes 0–7 and b's in 8–15 with their
-/// constants blended (cm): a round is a's lanes 0–15, b's lanes 0–15, then m, so each evaluation
-/// still steps its lanes 0–15 before its lanes 16–23.
-template <int kRays, Lookup kLookup>
-RMPB_AVX512_FN void fusedPairAndSum(const RayJob& job_a, const RayJob& job_b, RmpSum* sum_a,
-                                    RmpSum* sum_b, int* hits_a, int* hits_b) {
-  const Trace16 ca(job_a), cb(job_b), cm(ca, cb);
-  HitTerms<V16> terms_a(job_a), terms_b(job_b);
-  alignas(64) int idx_a[kHitCap + 16], idx_b[kHitCap + 16];
-  alignas(64) float d_a[kHitCap + 16], d_b[kHitCap + 16];
-  Fused<kRays, kLookup> a(ca), b(cb);
-  Lanes16 m;  // lanes 16–23 of a (0–7) and of b (8–15)
-  if constexpr (kRays == 24) {
-    const __m512i iota8 =
-        _mm512_setr_epi32(16, 17, 18, 19, 20, 21, 22, 23, 16, 17, 18, 19, 20, 21, 22, 23);
-    m.active = __mmask16(a.b.active | (b.b.active << 8));
-    a.b.active = b.b.active = 0;
-    m.ray = iota8;
-    m.dx = upperRaysTwice(ca.ux, m.active, cm.s);
-    m.dy = upperRaysTwice(ca.uy, m.active, cm.s);
-    m.dz = upperRaysTwice(ca.uz, m.active, cm.s);
-    m.t = cm.t0;
-    m.call = cm.one_i;
-  } else {
-    m.active = 0;
-  }
   const __m512i iota = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  while (a.running() || b.running() || m.active) {
-    if (a.running()) a.round(ca, terms_a, idx_a, d_a, /*flush=*/kRays != 24);
-    if (b.running()) b.round(cb, terms_b, idx_b, d_b, /*flush=*/kRays != 24);
-    if constexpr (kRays == 24) {
-      if (m.active) {
-        __m512 out;
-        __mmask16 hit;
-        const __mmask16 done = step16<kLookup, true>(cm, m, &out, &hit);
-        retire<0x00FF>(cm, m, done, hit, out, a.next, a.num_hits, idx_a, d_a, iota);
-        retire<0xFF00>(cm, m, done, hit, out, b.next, b.num_hits, idx_b, d_b, iota);
-      }
-      if (a.num_hits > kHitFlushAt) flushHits(terms_a, idx_a, d_a, a.num_hits, a.total);
-      if (b.num_hits > kHitFlushAt) flushHits(terms_b, idx_b, d_b, b.num_hits, b.total);
-    }
+  const int n = job.n;
+  auto lanesBelow = [](int k) {
+    return k >= 16 ? __mmask16(0xFFFF) : k <= 0 ? __mmask16(0) : __mmask16((1u << k) - 1u);
+  };
+  Lanes16 a, b;
+  a.active = __mmask16(lanesBelow(kRays) & lanesBelow(n));
+  b.active = __mmask16(lanesBelow(kRays - 16) & lanesBelow(n - 16));
+  a.ray = iota;
+  b.ray = _mm512_add_epi32(iota, _mm512_set1_epi32(16));
+  a.dx = _mm512_mul_ps(_mm512_maskz_loadu_ps(a.active, c.ux), c.s);
+  a.dy = _mm512_mul_ps(_mm512_maskz_loadu_ps(a.active, c.uy), c.s);
+  a.dz = _mm512_mul_ps(_mm512_maskz_loadu_ps(a.active, c.uz), c.s);
+  b.dx = _mm512_mul_ps(_mm512_maskz_loadu_ps(b.active, c.ux + 16), c.s);
+  b.dy = _mm512_mul_ps(_mm512_maskz_loadu_ps(b.active, c.uy + 16), c.s);
+  b.dz = _mm512_mul_ps(_mm512_maskz_loadu_ps(b.active, c.uz + 16), c.s);
+  a.t = b.t = c.t0;
+  a.call = b.call = c.one_i;
+  int next = kRays, num_hits = 0, total = 0;
+  while ((a.active | b.active) != 0) {
+    if (a.active) fusedStep<kLookup>(c, a, next, num_hits, hit_idx, hit_d, iota);
+    if (kRays == 24 && b.active) fusedStep<kLookup>(c, b, next, num_hits, hit_idx, hit_d, iota);
+    if (num_hits > kHitFlushAt) flushHits(terms, hit_idx, hit_d, num_hits, total);
   }
-  *hits_a = a.finish(terms_a, idx_a, d_a, sum_a);
-  *hits_b = b.finish(terms_b, idx_b, d_b, sum_b);
+  flushHits(terms, hit_idx, hit_d, num_hits, total);
+  terms.finish(sum);
+  return total;
 }
 
 template <Lookup kLookup>
@@ -527,69 +410,29 @@ std::atomic<Avx512Schedule> g_avx512_schedule{Avx512Schedule::Auto};
 /// 4096 rays: fused 6 % faster at 12 voxels (0.2 m), the replay 11 % faster at 48 (0.05 m)].
 constexpr float kFusedMaxRayVoxels = 24.f;
 
-enum class Loop { Ray8, Fused, Replay };  // Ray8: the AVX2 build's evaluateRays<V8>
-
-/// The loop of one job; `pair`: of a job of evaluatePairAvx512.
-Loop loopFor(const RayJob& job, bool pair = false) {
-  // The replay's rounds stay below kDeadSteps: at most (n / 8 + 1) · max_steps of them.
-  const bool rounds_fit = (static_cast<long long>(job.n) / 8 + 2) * job.max_steps < kDeadSteps / 2;
-  // The hit test compares float bits as unsigned (step16), which needs radius_m > 0.
-  if (job.trilinear || !rounds_fit || !(job.policy.radius_m > 0.f)) return Loop::Ray8;
-  // Short rays (at most kFusedMaxRayVoxels voxels long): the fused loop; longer rays, whose
-  // 24-lane loop is bound by the per-ray latency chain: trace apart and replay. Same bits. Two
-  // evaluations interleaved hide each other's chain: the fused pair at any length [ours:
-  // measured on the project's VM, 0.05 m (48 voxels), 4096 rays: 0.97-1.4x the speed of two
-  // replays, typically 1.1x; 1024 rays: 0.97-1.09x].
-  const Avx512Schedule forced = g_avx512_schedule.load(std::memory_order_relaxed);
-  const bool fused = forced == Avx512Schedule::Auto
-                         ? pair || job.max_length_m * job.inv_voxel_size <= kFusedMaxRayVoxels
-                         : forced == Avx512Schedule::Fused;
-  return fused ? Loop::Fused : Loop::Replay;
-}
-
-bool intIndex(const RayJob& job) {
-  return static_cast<long long>(job.nx) * job.ny * job.nz > kMaxFloatIndexVoxels;
-}
-
-template <Lookup kLookup>
-RMPB_AVX512_FN void fusedPairWith(const RayJob& a, const RayJob& b, RmpSum* sum_a, RmpSum* sum_b,
-                                  int* hits_a, int* hits_b) {
-  if (a.n <= 8) return fusedPairAndSum<8, kLookup>(a, b, sum_a, sum_b, hits_a, hits_b);
-  if (a.n <= 16) return fusedPairAndSum<16, kLookup>(a, b, sum_a, sum_b, hits_a, hits_b);
-  return fusedPairAndSum<kMaxRaysInFlight, kLookup>(a, b, sum_a, sum_b, hits_a, hits_b);
-}
-
 }  // namespace
 
 void setAvx512Schedule(Avx512Schedule s) { g_avx512_schedule.store(s); }
 
 RMPB_AVX512_FN int evaluateAvx512(const RayJob& job, RmpSum* sum) {
   static_assert(kMaxRaysInFlight == 24, "the replay holds 24 lanes in two vectors");
-  switch (loopFor(job)) {
-    case Loop::Ray8:
-      return evaluateRays<V8>(job, sum);
-    case Loop::Fused:
-      return intIndex(job) ? fusedWith<Lookup::IntIndex>(job, sum)
-                           : fusedWith<Lookup::FloatIndex>(job, sum);
-    default:
-      return intIndex(job) ? replayWith<Lookup::IntIndex>(job, sum)
-                           : replayWith<Lookup::FloatIndex>(job, sum);
-  }
-}
-
-RMPB_AVX512_FN void evaluatePairAvx512(const RayJob& a, const RayJob& b, RmpSum* sum_a,
-                                       RmpSum* sum_b, int* hits_a, int* hits_b) {
-  // The schedule depends on n only, so both jobs (one RayPolicyCpu) have the same lane count.
-  if (a.n == b.n && loopFor(a, true) == Loop::Fused && loopFor(b, true) == Loop::Fused &&
-      intIndex(a) == intIndex(b)) {
-    if (intIndex(a))
-      fusedPairWith<Lookup::IntIndex>(a, b, sum_a, sum_b, hits_a, hits_b);
-    else
-      fusedPairWith<Lookup::FloatIndex>(a, b, sum_a, sum_b, hits_a, hits_b);
-    return;
-  }
-  *hits_a = evaluateAvx512(a, sum_a);
-  *hits_b = evaluateAvx512(b, sum_b);
+  const long long voxels = static_cast<long long>(job.nx) * job.ny * job.nz;
+  // The replay's rounds stay below kDeadSteps: at most (n / 8 + 1) · max_steps of them.
+  const bool rounds_fit = (static_cast<long long>(job.n) / 8 + 2) * job.max_steps < kDeadSteps / 2;
+  // The hit test compares float bits as unsigned (step16), which needs radius_m > 0.
+  if (job.trilinear || !rounds_fit || !(job.policy.radius_m > 0.f))
+    return evaluateRays<V8>(job, sum);
+  // Short rays (at most kFusedMaxRayVoxels voxels long): the fused loop; longer rays, whose
+  // 24-lane loop is bound by the per-ray latency chain: trace apart and replay. Same bits.
+  const Avx512Schedule forced = g_avx512_schedule.load(std::memory_order_relaxed);
+  const bool fused = forced == Avx512Schedule::Auto
+                         ? job.max_length_m * job.inv_voxel_size <= kFusedMaxRayVoxels
+                         : forced == Avx512Schedule::Fused;
+  if (fused)
+    return voxels > kMaxFloatIndexVoxels ? fusedWith<Lookup::IntIndex>(job, sum)
+                                         : fusedWith<Lookup::FloatIndex>(job, sum);
+  return voxels > kMaxFloatIndexVoxels ? replayWith<Lookup::IntIndex>(job, sum)
+                                       : replayWith<Lookup::FloatIndex>(job, sum);
 }
 
 bool cpuHasAvx512() {

@@ -1,7 +1,6 @@
 #pragma once
 /// CPU ray policy (paper eq. 8): N Halton rays sphere-traced through the ESDF, one obstacle RMP
 /// per ray, summed. Directions are precomputed; evaluate() does not allocate.
-#include <array>
 #include <vector>
 
 #include "rmpbench/map/field_view.h"
@@ -10,10 +9,6 @@
 #include "rmpbench/policy/rmp_math.h"
 
 namespace rmpbench {
-
-namespace detail {
-struct RayJob;  // lib/policy/src/ray_simd.h
-}
 
 /// Result of one evaluation: the (normalized) obstacle sum and how many rays hit within r.
 struct RayPolicyEval {
@@ -41,15 +36,6 @@ class RayPolicyCpu {
   /// on a CPU without it is a ResourceError.
   RayPolicyEval evaluate(const FieldView& esdf, Vec3f x_m, Vec3f v_mps,
                          CpuSimd simd = CpuSimd::Auto) const;
-  /// Two independent evaluations in one call: evaluate(esdf_a, x_a, v_a, simd) and
-  /// evaluate(esdf_b, x_b, v_b, simd), the same bits each, in that order in the result. With
-  /// AVX-512 the two run interleaved round by round in one loop (each with its own schedule and
-  /// sums), so each hides the other's step latency (results/cpu/NOTES.md, round four: ≈ 1.15×
-  /// at 0.2 m); elsewhere one after the other. The maps may differ. No allocation; the FP mode
-  /// and errors as evaluate.
-  std::array<RayPolicyEval, 2> evaluatePair(const FieldView& esdf_a, Vec3f x_a, Vec3f v_a,
-                                            const FieldView& esdf_b, Vec3f x_b, Vec3f v_b,
-                                            CpuSimd simd = CpuSimd::Auto) const;
   /// Per-ray hit distances (negative = no hit within r), for tests and figures.
   void hitDistances(const FieldView& esdf, Vec3f x_m, std::vector<float>& out) const;
   const PolicyParams& policy() const { return policy_; }
@@ -58,13 +44,6 @@ class RayPolicyCpu {
  private:
   RayPolicyEval evaluateInFixedMode(const FieldView& esdf, Vec3f x_m, Vec3f v_mps,
                                     CpuSimd simd) const;
-  std::array<RayPolicyEval, 2> evaluatePairInFixedMode(const FieldView& esdf_a, Vec3f x_a,
-                                                       Vec3f v_a, const FieldView& esdf_b,
-                                                       Vec3f x_b, Vec3f v_b, CpuSimd simd) const;
-  /// The shortcuts and the scalar path of an evaluation: true if *out is its result, else false
-  /// with *job the vectorized evaluation to run.
-  bool evaluateDirectly(const FieldView& esdf, Vec3f x_m, Vec3f v_mps, RayPolicyEval* out,
-                        detail::RayJob* job) const;
   std::vector<Vec3f> dirs_;
   std::vector<float> dirs_soa_;  // x, y, z blocks of dirs_soa_stride_ floats (n + zero padding)
   int dirs_soa_stride_ = 0;
