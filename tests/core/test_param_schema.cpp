@@ -1,9 +1,13 @@
 // ParamSchema: the printed description round-trips, errors name the JSON path, experiment files
-// parse to fully resolved values, and dotted names find their declaration.
+// parse to fully resolved values, every declared parameter is named in docs/, and dotted names
+// find their declaration.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 
 #include "rmpbench/core/error.h"
@@ -199,6 +203,46 @@ TEST(ParamSchema, RmpVsEsdfResolvesToItsPresets) {
     }
   }
   EXPECT_EQ(cfg.map_values.at("voxel_size"), 0.2);
+}
+
+TEST(ParamSchema, EveryDeclaredParameterIsDocumented) {
+  // docs/ is the reference a user has (the repository stands alone): every parameter a user can
+  // set appears there in backticks, alone or inside a code span (e.g. `sim.dt_s` or
+  // `rays: 4096`), so a new declaration without a line in docs/ fails here.
+  std::string docs;
+  for (const char* file : {"method.md", "formats.md", "architecture.md", "reproduce.md"}) {
+    std::ifstream in(std::string(RMPBENCH_SOURCE_DIR) + "/docs/" + file);
+    ASSERT_TRUE(in) << file;
+    docs += std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  std::vector<std::string> spans;
+  for (size_t a = docs.find('`'); a != std::string::npos; a = docs.find('`', a + 1)) {
+    const size_t b = docs.find('`', a + 1);
+    if (b == std::string::npos) break;
+    spans.push_back(docs.substr(a + 1, b - a - 1));
+    a = b;
+  }
+  const auto isNameChar = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  };
+  const auto inSomeSpan = [&](const std::string& name) {
+    for (const std::string& s : spans)
+      for (size_t k = s.find(name); k != std::string::npos; k = s.find(name, k + 1)) {
+        const bool left = k == 0 || !isNameChar(s[k - 1]);
+        const bool right = k + name.size() == s.size() || !isNameChar(s[k + name.size()]);
+        if (left && right) return true;
+      }
+    return false;
+  };
+  AllSchemas all;
+  int checked = 0;
+  for (const ParamSection& section : all.sections())
+    for (const ParamDecl& d : section.schema->decls()) {
+      ++checked;
+      EXPECT_TRUE(inSomeSpan(d.name)) << section.name << "." << d.name
+                                      << " is declared but docs/*.md never name it in backticks";
+    }
+  EXPECT_GT(checked, 60) << "the schemas were not all visited";
 }
 
 TEST(ParamSchema, DottedNamesFindTheirDeclaration) {
