@@ -61,7 +61,8 @@ void addRunCommand(CLI::App& sub, Action& action) {
   sub.add_option("--device", opt->device, "cpu | gpu | auto")
       ->check(CLI::IsMember({"cpu", "gpu", "auto"}));
   sub.add_option("--limit-trials", opt->limit_trials,
-                 "stop after this many new trials (for testing interrupted runs)");
+                 "stop after this many new trials (for testing interrupted runs)")
+      ->check(integerIn(0, 2147483647));
   sub.add_option("--batch-trials", opt->batch_trials,
                  "batch planners: at most N trials per planner in one device launch (default 1024)")
       ->check(integerIn(1, 1 << 20));

@@ -164,6 +164,20 @@ std::vector<Case> cases() {
                },
                2,
                {"--threads", "[0, 4096]"}});
+  c.push_back({"NegativeLimitTrials",  // once taken as "no limit": exit 0 after every trial
+               [](auto& d) {
+                 return Args{"run", E(d, experiment()), "-o", d + "/out",
+                             "-q",  "--limit-trials",   "-5"};
+               },
+               2,
+               {"--limit-trials", "[0, 2147483647]", "got -5"}});
+  c.push_back({"LimitTrialsNotANumber",  // once CLI11's raw "Could not convert: ..."
+               [](auto& d) {
+                 return Args{"run", E(d, experiment()), "-o", d + "/out",
+                             "-q",  "--limit-trials",   "abc"};
+               },
+               2,
+               {"--limit-trials", "expected an integer", "'abc'"}});
   c.push_back({"UnknownDevice",
                [](auto& d) {
                  return Args{"run", E(d, experiment()), "-o", d + "/out", "-q", "--device", "tpu"};
