@@ -178,6 +178,12 @@ std::vector<Case> cases() {
                },
                2,
                {"--limit-trials", "expected an integer", "'abc'"}});
+  c.push_back({"EmptyCompareGate",  // once gated nothing: exit 0 whatever the runs
+               [](auto& d) {
+                 return Args{"compare", d + "/base", d + "/out", "--gate", ","};
+               },
+               2,
+               {"--gate", "at least one metric", "','"}});
   c.push_back({"UnknownDevice",
                [](auto& d) {
                  return Args{"run", E(d, experiment()), "-o", d + "/out", "-q", "--device", "tpu"};
