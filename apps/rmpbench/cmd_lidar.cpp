@@ -83,6 +83,7 @@ Trial runTrial(const LidarArgs& a) {
   const PlannerType& type = PlannerRegistry::instance().get("lidar");
   const nlohmann::json base = {{"sensor", a.sensor}, {"preset", a.preset}};
   t.values = type.schema.override(type.schema.parse(JsonIn(base, "lidar")), a.overrides);
+  if (a.scenario.empty()) checkEndpoints(world, a.robot_radius_m, a.world_file);
   SimSettings& sim = t.sim;
   sim.dt_s = a.dt_s;
   sim.max_steps = static_cast<int>(std::ceil(a.max_time_s / a.dt_s));

@@ -225,6 +225,7 @@ void addRenderCommand(CLI::App& sub, Action& action) {
       const nlohmann::json empty = nlohmann::json::object();
       const SimSettings sim =
           simSettingsFrom(sim_schema.override(sim_schema.parse(JsonIn(empty, "sim")), opt->sim));
+      checkEndpoints(world, sim.robot_radius_m, opt->run_dir.empty() ? opt->world : opt->run_dir);
       MapOptions mo;
       mo.voxel_size_m = opt->voxel_size_m;
       const VoxelMap map = buildMap(world, mo);

@@ -387,6 +387,24 @@ std::vector<Case> cases() {
                },
                2,
                {"inside.json: start", "inside an obstacle"}});
+  c.push_back({"LidarStartInsideAnObstacle",  // once ran the trial and exited 0
+               [](auto& d) {
+                 World w = smallWorld();
+                 w.start_m = {2, 2, 2};
+                 saveWorld(d + "/inside.json", w);
+                 return Args{"lidar", "--world", d + "/inside.json", "--max-time", "0.01"};
+               },
+               2,
+               {"inside.json: start", "inside an obstacle"}});
+  c.push_back({"RenderGoalInsideAnObstacle",  // once planned from it and exited 0
+               [](auto& d) {
+                 World w = smallWorld();
+                 w.goal_m = {2, 2, 2.2};
+                 saveWorld(d + "/inside.json", w);
+                 return Args{"render", d + "/inside.json", "-o", d + "/r.png", "--planner", "esdf"};
+               },
+               2,
+               {"inside.json: goal", "inside an obstacle"}});
   c.push_back({"WorldFileIsADevice",
                [](auto& d) {
                  auto e = experiment();

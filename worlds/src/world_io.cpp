@@ -288,6 +288,20 @@ nlohmann::json movingGeneratorToJson(const GeneratorConfig& g) {
 
 World loadWorld(const std::string& path) { return worldFromJson(readJsonFile(path), path); }
 
+void checkEndpoints(const World& world, double robot_radius_m, const std::string& label) {
+  auto point = [](const Eigen::Vector3d& p) {
+    return "(" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
+           std::to_string(p.z()) + ")";
+  };
+  for (const auto& [what, p] :
+       {std::make_pair("start", world.start_m), std::make_pair("goal", world.goal_m)}) {
+    if (!world.interior().contains(p))
+      throw InputError(label + ": " + what + " " + point(p) + " is outside the arena");
+    if (world.signedDistance(p) <= robot_radius_m)
+      throw InputError(label + ": " + what + " " + point(p) + " is inside an obstacle");
+  }
+}
+
 void saveWorld(const std::string& path, const World& world) {
   writeFileAtomic(path, worldToJson(world).dump(2) + "\n");
 }

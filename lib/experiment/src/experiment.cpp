@@ -197,18 +197,7 @@ World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {
     world = generateWorld(g);
     label = "world " + spec.id;
   }
-  const double rho = simFor(cfg, spec).robot_radius_m;
-  auto point = [](const Eigen::Vector3d& p) {
-    return "(" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
-           std::to_string(p.z()) + ")";
-  };
-  for (const auto& [what, p] :
-       {std::make_pair("start", world.start_m), std::make_pair("goal", world.goal_m)}) {
-    if (!world.interior().contains(p))
-      throw InputError(label + ": " + what + " " + point(p) + " is outside the arena");
-    if (world.signedDistance(p) <= rho)
-      throw InputError(label + ": " + what + " " + point(p) + " is inside an obstacle");
-  }
+  checkEndpoints(world, simFor(cfg, spec).robot_radius_m, label);
   return world;
 }
 

@@ -27,6 +27,10 @@ World worldFromJson(const nlohmann::json& doc, const std::string& source = "worl
 /// with `"format_version": 1`.
 nlohmann::json worldToJson(const World& world);
 World loadWorld(const std::string& path);
+/// InputError "LABEL: start (x, y, z) is outside the arena" / "... is inside an obstacle" unless
+/// start and goal lie in the free interior with more than `robot_radius_m` clearance at t = 0
+/// (what every command that plans a trial in a world requires; docs/architecture.md "Errors").
+void checkEndpoints(const World& world, double robot_radius_m, const std::string& label);
 /// Writes atomically (temp file + rename), 2-space indented, trailing newline.
 void saveWorld(const std::string& path, const World& world);
 
