@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,25 @@
 
 namespace rmpbench::cli {
 namespace {
+
+/// InputError naming --filter for a regular expression Google Benchmark cannot compile or one
+/// that selects no case (the library only prints a line of its own and runs nothing). A leading
+/// '-' is the library's negative filter: only compiled. Google Benchmark compiles it as POSIX
+/// extended (std::regex_constants::extended).
+void checkFilter(const std::string& spec, const std::vector<std::string>& names) {
+  const bool negative = !spec.empty() && spec[0] == '-';
+  std::regex re;
+  try {
+    re = std::regex(negative ? spec.substr(1) : spec, std::regex_constants::extended);
+  } catch (const std::regex_error&) {
+    throw InputError("--filter: '" + spec + "' is not a valid regular expression");
+  }
+  if (negative) return;
+  for (const std::string& n : names)
+    if (std::regex_search(n, re)) return;
+  throw InputError("--filter: '" + spec +
+                   "' matches no case (names like cpu/single_query/voxel_m:0.2/rays:1024)");
+}
 
 struct BenchOptions {
   std::string device = "auto";
@@ -198,7 +218,11 @@ int runBench(const BenchOptions& o) {
   } release_gpu;
   Collector rep(c.repetitions > 1);
   const std::string spec = o.filter.empty() ? std::string(".") : o.filter;
-  benchmark::RunSpecifiedBenchmarks(&rep, spec);
+  checkFilter(spec, names);
+  if (benchmark::RunSpecifiedBenchmarks(&rep, spec) == 0)  // e.g. anchored before a suffix
+    throw InputError("--filter: '" + spec +
+                     "' matches no case (case names carry suffixes such as "
+                     "/repeats:N: do not anchor with '$')");
 
   std::map<std::string, CaseRuns> by_case;
   for (const benchmark::BenchmarkReporter::Run& r : rep.runs()) {

@@ -184,6 +184,19 @@ std::vector<Case> cases() {
                },
                2,
                {"--gate", "at least one metric", "','"}});
+  c.push_back({"BenchFilterNotARegex",  // once Google Benchmark's own line and exit 0
+               [](auto&) {
+                 return Args{"bench", "--quick", "--no-maps", "--device", "cpu", "--filter", "("};
+               },
+               2,
+               {"--filter", "'('", "not a valid regular expression"}});
+  c.push_back({"BenchFilterMatchesNothing",  // likewise
+               [](auto&) {
+                 return Args{"bench", "--quick",  "--no-maps", "--device",
+                             "cpu",   "--filter", "nosuchcase"};
+               },
+               2,
+               {"--filter", "'nosuchcase'", "matches no case"}});
   c.push_back({"UnknownDevice",
                [](auto& d) {
                  return Args{"run", E(d, experiment()), "-o", d + "/out", "-q", "--device", "tpu"};
