@@ -268,6 +268,12 @@ int reproduce(const Options& o) {
     throw ResourceError("--device gpu: no CUDA GPU available (this build has no CUDA backend)");
 #endif
   }
+  // The plots and the report need it last, after the runs: check it before anything runs.
+  std::error_code ec;
+  if (!fs::is_regular_file(o.python, ec) || access(o.python.c_str(), X_OK) != 0)
+    throw InputError("--python: '" + o.python + "' is not an executable file");
+  if (runChild({o.python, "-c", "import numpy, matplotlib"}, "/dev/null") != 0)
+    throw ResourceError("--python: " + o.python + " cannot import numpy and matplotlib");
   const bool tiny = std::getenv("RMPBENCH_REPRODUCE_TINY") != nullptr &&
                     std::string(std::getenv("RMPBENCH_REPRODUCE_TINY")) == "1";
   const std::string src = sourceDir();

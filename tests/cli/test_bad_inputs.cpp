@@ -197,6 +197,12 @@ std::vector<Case> cases() {
                },
                2,
                {"--filter", "'nosuchcase'", "matches no case"}});
+  c.push_back({"ReproducePythonMissing",  // once found only after every run of the protocol
+               [](auto& d) {
+                 return Args{"reproduce", "-o", d + "/rep", "--quick", "--python", d + "/nosuch"};
+               },
+               2,
+               {"--python", "nosuch", "not an executable file"}});
   c.push_back({"UnknownDevice",
                [](auto& d) {
                  return Args{"run", E(d, experiment()), "-o", d + "/out", "-q", "--device", "tpu"};
