@@ -86,6 +86,16 @@ Trial runTrial(const LidarArgs& a) {
   if (a.scenario.empty()) checkEndpoints(world, a.robot_radius_m, a.world_file);
   SimSettings& sim = t.sim;
   sim.dt_s = a.dt_s;
+  // The step counts within sim.max_steps' declared range [1, 1e7] (an int beyond it overflowed
+  // to "timeout after 0 steps"; within it a trial is minutes, not hours).
+  for (const auto& [opt, s] :
+       {std::make_pair("--max-time", a.max_time_s), std::make_pair("--stuck-time", a.stuck_s)})
+    if (std::ceil(s / a.dt_s) > 1e7) {
+      char msg[160];
+      std::snprintf(msg, sizeof msg, "%s: %g s at --dt %g s is more than 1e7 steps", opt, s,
+                    a.dt_s);
+      throw InputError(msg);
+    }
   sim.max_steps = static_cast<int>(std::ceil(a.max_time_s / a.dt_s));
   sim.robot_radius_m = a.robot_radius_m;
   sim.stuck_window_steps = static_cast<int>(std::ceil(a.stuck_s / a.dt_s));

@@ -203,6 +203,12 @@ std::vector<Case> cases() {
                },
                2,
                {"--python", "nosuch", "not an executable file"}});
+  c.push_back({"LidarStepsBeyondInt",  // 1e10 steps once overflowed: "timeout after 0 steps"
+               [](auto&) {
+                 return Args{"lidar", "--scenario", "garage", "--dt", "1e-5", "--max-time", "1e5"};
+               },
+               2,
+               {"--max-time", "more than 1e7 steps"}});
   c.push_back({"UnknownDevice",
                [](auto& d) {
                  return Args{"run", E(d, experiment()), "-o", d + "/out", "-q", "--device", "tpu"};
