@@ -430,6 +430,17 @@ std::vector<Case> cases() {
                },
                2,
                {"inside.json: goal", "inside an obstacle"}});
+  c.push_back({"HugeBoxInAWorldFile",  // a box of size 1e300 once crashed FCL (SIGSEGV)
+               [](auto& d) {
+                 writeText(d + "/huge.json",
+                           std::string(kWorldHead) + R"("geometry": {"type": "union", "children": [
+ {"type": "box", "center": [2, 2, 2], "size": [1e300, 1, 1]}]}})");
+                 auto e = experiment();
+                 e["world"] = {{"files", {"huge.json"}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"huge.json: geometry.children[0].size[0]", "[-1e6, 1e6]"}});
   c.push_back({"WorldFileIsADevice",
                [](auto& d) {
                  auto e = experiment();

@@ -23,11 +23,27 @@ std::string axisName(int i) { return std::string(1, "xyz"[i]); }
 
 std::string num(double x) { return json(x).dump(); }
 
-/// Array of three finite numbers, each > 0; errors name the element ("size[1]").
-Eigen::Vector3d positiveVec3(const JsonIn& in) {
-  if (in.arraySize() != 3) in.fail("expected an array of 3 numbers");
-  return Eigen::Vector3d(in.at(size_t{0}).positive(), in.at(1).positive(), in.at(2).positive());
+/// Largest magnitude of a length (m), coordinate or speed (m/s) in a world file (our choice,
+/// docs/formats.md): far beyond any arena, and small enough that boxes, bounding volumes and
+/// motions stay finite (a box of size 1e300 crashed FCL's bounding-volume tree).
+constexpr double kMaxMagnitude = 1e6;
+
+/// A finite number (> 0 where `positive`) of magnitude at most kMaxMagnitude.
+double bounded(const JsonIn& in, bool positive = false) {
+  const double x = positive ? in.positive() : in.number();
+  if (std::abs(x) > kMaxMagnitude) in.fail("must be within [-1e6, 1e6], got " + num(x));
+  return x;
 }
+
+/// Array of three such numbers; errors name the element ("size[1]").
+Eigen::Vector3d boundedVec3(const JsonIn& in, bool positive = false) {
+  if (in.arraySize() != 3) in.fail("expected an array of 3 numbers");
+  return Eigen::Vector3d(bounded(in.at(size_t{0}), positive), bounded(in.at(1), positive),
+                         bounded(in.at(2), positive));
+}
+
+/// Array of three finite numbers, each > 0 and at most kMaxMagnitude.
+Eigen::Vector3d positiveVec3(const JsonIn& in) { return boundedVec3(in, true); }
 
 /// A motion object (docs/formats.md "Moving primitives").
 Motion parseMotion(const JsonIn& in) {
@@ -37,10 +53,10 @@ Motion parseMotion(const JsonIn& in) {
   Motion m;
   if (type == "linear") {
     in.requireObject({"type", "velocity"});
-    m = Motion::linear(in.at("velocity").vec3());
+    m = Motion::linear(boundedVec3(in.at("velocity")));
   } else if (type == "back-and-forth") {
     in.requireObject({"type", "displacement", "period", "speed"});
-    const Eigen::Vector3d d = in.at("displacement").vec3();
+    const Eigen::Vector3d d = boundedVec3(in.at("displacement"));
     if (in.has("period") == in.has("speed"))
       in.fail("give exactly one of \"period\" (s) and \"speed\" (m/s)");
     if (in.has("period")) {
@@ -64,7 +80,7 @@ Motion parseMotion(const JsonIn& in) {
     for (size_t i = 0; i < n; ++i) {
       t.push_back(times.at(i).number());
       if (i > 0 && !(t[i] > t[i - 1])) times.at(i).fail("times must be strictly increasing");
-      o.push_back(offsets.at(i).vec3());
+      o.push_back(boundedVec3(offsets.at(i)));
     }
     const bool loop = in.has("loop") && in.at("loop").boolean();
     if (loop && n < 2) in.at("loop").fail("a looped track needs at least two keys");
@@ -101,10 +117,10 @@ CsgNode parseNode(const JsonIn& in, bool motion_allowed, bool under_union, int d
     CsgNode n;
     if (type == "sphere") {
       in.requireObject({"type", "center", "radius", "motion"});
-      n = CsgNode::sphere(in.at("center").vec3(), in.at("radius").positive());
+      n = CsgNode::sphere(boundedVec3(in.at("center")), bounded(in.at("radius"), true));
     } else {
       in.requireObject({"type", "center", "size", "motion"});
-      const Eigen::Vector3d c = in.at("center").vec3();
+      const Eigen::Vector3d c = boundedVec3(in.at("center"));
       n = CsgNode::box(c, positiveVec3(in.at("size")));
     }
     if (in.has("motion")) n.motion = parseMotion(in.at("motion"));
@@ -154,8 +170,8 @@ World parseWorld(const JsonIn& root) {
   World w;
   const JsonIn b = root.at("bounds");
   b.requireObject({"min", "max"});
-  w.bounds.min = b.at("min").vec3();
-  w.bounds.max = b.at("max").vec3();
+  w.bounds.min = boundedVec3(b.at("min"));
+  w.bounds.max = boundedVec3(b.at("max"));
   for (int i = 0; i < 3; ++i)
     if (!(w.bounds.min[i] < w.bounds.max[i]))
       b.at("max").fail("must exceed bounds.min on every axis (" + axisName(i) + ": max " +
@@ -164,7 +180,7 @@ World parseWorld(const JsonIn& root) {
     const JsonIn walls = root.at("walls");
     walls.requireObject({"thickness"});
     const JsonIn t = walls.at("thickness");
-    w.wall_thickness_m = t.positive();
+    w.wall_thickness_m = bounded(t, true);
     const double extent = w.bounds.extent().minCoeff();
     if (!(2.0 * w.wall_thickness_m < extent))
       t.fail("walls too thick for the bounds: 2 * " + num(w.wall_thickness_m) +
@@ -172,7 +188,7 @@ World parseWorld(const JsonIn& root) {
   }
   for (const char* key : {"start", "goal"}) {
     const JsonIn in = root.at(key);
-    const Eigen::Vector3d p = in.vec3();
+    const Eigen::Vector3d p = boundedVec3(in);
     if (!w.bounds.contains(p)) in.fail("outside bounds");
     (std::string(key) == "start" ? w.start_m : w.goal_m) = p;
   }
