@@ -48,8 +48,13 @@ void addPolicyCommand(CLI::App& sub, Action& action) {
   action = [a]() {
     for (double x : a->position)
       if (!std::isfinite(x)) throw InputError("--position: must be finite");
-    for (double x : a->velocity)
+    for (double x : a->velocity) {
       if (!std::isfinite(x)) throw InputError("--velocity: must be finite");
+      // Our bound, far above any MAV: 1e300 became inf in the float policy and printed nulls.
+      if (std::abs(x) > 1e3)
+        throw InputError("--velocity: each component must be within [-1000, 1000] m/s, got " +
+                         nlohmann::json(x).dump());
+    }
     const World world = loadWorld(a->world);
     const Eigen::Vector3d pos(a->position[0], a->position[1], a->position[2]);
     if (!world.bounds.contains(pos)) {

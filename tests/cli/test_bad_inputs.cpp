@@ -231,6 +231,13 @@ std::vector<Case> cases() {
                [](auto& d) { return Args{"policy", W(d), "--position", "9", "1", "1"}; },
                2,
                {"--position", "outside the arena", "w.json"}});
+  c.push_back({"PolicyVelocityBeyondFloat",  // once exit 0 with NaN ("null") forces and metrics
+               [](auto& d) {
+                 return Args{"policy", W(d),         "--position", "1", "1",
+                             "1",      "--velocity", "1e300",      "0", "0"};
+               },
+               2,
+               {"--velocity", "[-1000, 1000]", "1e+300"}});
   c.push_back({"UnknownPolicyOverride",
                [](auto& d) {
                  return Args{"policy", W(d), "--position", "1", "1", "1", "--set", "nosuch=3"};
