@@ -151,6 +151,14 @@ std::vector<Case> cases() {
                },
                2,
                {"--p-sphere", "[0, 1]"}});
+  c.push_back({"MovingSpeedBeyondTheFileBound",  // once wrote a period of 5e-299 s, exit 0
+               [](auto& d) {
+                 return Args{
+                     "world", "-o", d + "/o.json", "--moving-fraction", "0.5", "--moving-speed-max",
+                     "1e300"};
+               },
+               2,
+               {"moving_speed_max_mps", "<= 1e6", "1e+300"}});
   c.push_back({"MissingRequiredOption", [](auto&) { return Args{"world"}; }, 2, {"--output"}});
   c.push_back({"UnknownOption",
                [](auto& d) {

@@ -73,6 +73,10 @@ void validate(const GeneratorConfig& c) {
   if (!(c.moving_speed_max_mps >= c.moving_speed_min_mps))
     bad("moving_speed_max_mps", "must be >= moving_speed_min_mps");
   requirePositive("moving_range_m", c.moving_range_m);
+  // The world-file bound on speeds and lengths (docs/formats.md): a world written here reads back.
+  for (const auto& [field, x] : {std::make_pair("moving_speed_max_mps", c.moving_speed_max_mps),
+                                 std::make_pair("moving_range_m", c.moving_range_m)})
+    if (x > 1e6) bad(field, "must be <= 1e6, got " + num(x));
 }
 
 /// A uniformly random unit vector (normalized Gaussian triple; redrawn if tiny).
