@@ -151,6 +151,14 @@ std::vector<Case> cases() {
                },
                2,
                {"--p-sphere", "[0, 1]"}});
+  c.push_back({"MovingSpeedBeyondTheFileBound",  // once wrote a period of 5e-299 s, exit 0
+               [](auto& d) {
+                 return Args{
+                     "world", "-o", d + "/o.json", "--moving-fraction", "0.5", "--moving-speed-max",
+                     "1e300"};
+               },
+               2,
+               {"moving_speed_max_mps", "<= 1e6", "1e+300"}});
   c.push_back({"MissingRequiredOption", [](auto&) { return Args{"world"}; }, 2, {"--output"}});
   c.push_back({"UnknownOption",
                [](auto& d) {
@@ -164,6 +172,51 @@ std::vector<Case> cases() {
                },
                2,
                {"--threads", "[0, 4096]"}});
+  c.push_back({"NegativeLimitTrials",  // once taken as "no limit": exit 0 after every trial
+               [](auto& d) {
+                 return Args{"run", E(d, experiment()), "-o", d + "/out",
+                             "-q",  "--limit-trials",   "-5"};
+               },
+               2,
+               {"--limit-trials", "[0, 2147483647]", "got -5"}});
+  c.push_back({"LimitTrialsNotANumber",  // once CLI11's raw "Could not convert: ..."
+               [](auto& d) {
+                 return Args{"run", E(d, experiment()), "-o", d + "/out",
+                             "-q",  "--limit-trials",   "abc"};
+               },
+               2,
+               {"--limit-trials", "expected an integer", "'abc'"}});
+  c.push_back({"EmptyCompareGate",  // once gated nothing: exit 0 whatever the runs
+               [](auto& d) {
+                 return Args{"compare", d + "/base", d + "/out", "--gate", ","};
+               },
+               2,
+               {"--gate", "at least one metric", "','"}});
+  c.push_back({"BenchFilterNotARegex",  // once Google Benchmark's own line and exit 0
+               [](auto&) {
+                 return Args{"bench", "--quick", "--no-maps", "--device", "cpu", "--filter", "("};
+               },
+               2,
+               {"--filter", "'('", "not a valid regular expression"}});
+  c.push_back({"BenchFilterMatchesNothing",  // likewise
+               [](auto&) {
+                 return Args{"bench", "--quick",  "--no-maps", "--device",
+                             "cpu",   "--filter", "nosuchcase"};
+               },
+               2,
+               {"--filter", "'nosuchcase'", "matches no case"}});
+  c.push_back({"ReproducePythonMissing",  // once found only after every run of the protocol
+               [](auto& d) {
+                 return Args{"reproduce", "-o", d + "/rep", "--quick", "--python", d + "/nosuch"};
+               },
+               2,
+               {"--python", "nosuch", "not an executable file"}});
+  c.push_back({"LidarStepsBeyondInt",  // 1e10 steps once overflowed: "timeout after 0 steps"
+               [](auto&) {
+                 return Args{"lidar", "--scenario", "garage", "--dt", "1e-5", "--max-time", "1e5"};
+               },
+               2,
+               {"--max-time", "more than 1e7 steps"}});
   c.push_back({"UnknownDevice",
                [](auto& d) {
                  return Args{"run", E(d, experiment()), "-o", d + "/out", "-q", "--device", "tpu"};
@@ -186,6 +239,13 @@ std::vector<Case> cases() {
                [](auto& d) { return Args{"policy", W(d), "--position", "9", "1", "1"}; },
                2,
                {"--position", "outside the arena", "w.json"}});
+  c.push_back({"PolicyVelocityBeyondFloat",  // once exit 0 with NaN ("null") forces and metrics
+               [](auto& d) {
+                 return Args{"policy", W(d),         "--position", "1", "1",
+                             "1",      "--velocity", "1e300",      "0", "0"};
+               },
+               2,
+               {"--velocity", "[-1000, 1000]", "1e+300"}});
   c.push_back({"UnknownPolicyOverride",
                [](auto& d) {
                  return Args{"policy", W(d), "--position", "1", "1", "1", "--set", "nosuch=3"};
@@ -367,6 +427,35 @@ std::vector<Case> cases() {
                },
                2,
                {"inside.json: start", "inside an obstacle"}});
+  c.push_back({"LidarStartInsideAnObstacle",  // once ran the trial and exited 0
+               [](auto& d) {
+                 World w = smallWorld();
+                 w.start_m = {2, 2, 2};
+                 saveWorld(d + "/inside.json", w);
+                 return Args{"lidar", "--world", d + "/inside.json", "--max-time", "0.01"};
+               },
+               2,
+               {"inside.json: start", "inside an obstacle"}});
+  c.push_back({"RenderGoalInsideAnObstacle",  // once planned from it and exited 0
+               [](auto& d) {
+                 World w = smallWorld();
+                 w.goal_m = {2, 2, 2.2};
+                 saveWorld(d + "/inside.json", w);
+                 return Args{"render", d + "/inside.json", "-o", d + "/r.png", "--planner", "esdf"};
+               },
+               2,
+               {"inside.json: goal", "inside an obstacle"}});
+  c.push_back({"HugeBoxInAWorldFile",  // a box of size 1e300 once crashed FCL (SIGSEGV)
+               [](auto& d) {
+                 writeText(d + "/huge.json",
+                           std::string(kWorldHead) + R"("geometry": {"type": "union", "children": [
+ {"type": "box", "center": [2, 2, 2], "size": [1e300, 1, 1]}]}})");
+                 auto e = experiment();
+                 e["world"] = {{"files", {"huge.json"}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"huge.json: geometry.children[0].size[0]", "[-1e6, 1e6]"}});
   c.push_back({"WorldFileIsADevice",
                [](auto& d) {
                  auto e = experiment();
