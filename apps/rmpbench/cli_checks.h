@@ -83,4 +83,10 @@ inline CLI::Validator seedValue() {
       "integer in [0, 2^64-1]");
 }
 
+/// A path that is not the empty string (an empty -o once surfaced as ": cannot create directory").
+inline CLI::Validator nonEmptyPath() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string { return s.empty() ? "must not be empty" : ""; }, "PATH");
+}
+
 }  // namespace rmpbench::cli

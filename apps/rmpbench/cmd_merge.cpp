@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "rmpbench/experiment/merge.h"
 #include "rmpbench/experiment/runner.h"
@@ -15,7 +16,9 @@ void addMergeCommand(CLI::App& sub, Action& action) {
   auto opt = std::make_shared<MergeOptions>();
   auto quiet = std::make_shared<bool>(false);
   sub.add_option("inputs", opt->inputs, "output directories of rmpbench run (shards)")->required();
-  sub.add_option("-o,--out", opt->out_dir, "directory of the merged run")->required();
+  sub.add_option("-o,--out", opt->out_dir, "directory of the merged run")
+      ->required()
+      ->check(cli::nonEmptyPath());
   sub.add_flag("--force", opt->force, "replace a merged run already in OUT");
   sub.add_flag("-q,--quiet", *quiet, "no summary table");
   action = [opt, quiet]() {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "rmpbench/core/atomic_file.h"
 #include "rmpbench/core/error.h"
@@ -154,7 +155,9 @@ void addRenderCommand(CLI::App& sub, Action& action) {
                  "'rmp-64|o100-s7' (repeatable, one world)")
       ->allow_extra_args(false);
   sub.add_flag("--no-legend", opt->no_legend, "no colour legend in the image");
-  sub.add_option("-o,--output", opt->output, "PNG file to write (atomically)")->required();
+  sub.add_option("-o,--output", opt->output, "PNG file to write (atomically)")
+      ->required()
+      ->check(cli::nonEmptyPath());
   sub.add_option("--planner", opt->planners,
                  "planner whose path to draw: TYPE, TYPE:RAYS or TYPE:key=value,... (repeatable; "
                  "default rmp-ray:4096, the paper's 64² rays)")

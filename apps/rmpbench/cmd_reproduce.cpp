@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "rmpbench/core/atomic_file.h"
 #include "rmpbench/core/error.h"
@@ -730,6 +731,7 @@ int reproduce(const Options& o) {
 void addReproduceCommand(CLI::App& sub, Action& action) {
   auto o = std::make_shared<Options>();
   sub.add_option("-o,--out", o->out_dir, "output directory (resumed when it exists)")
+      ->check(cli::nonEmptyPath())
       ->capture_default_str();
   sub.add_option("--device", o->device, "cpu | gpu | auto, for the RMP runs and the benchmark")
       ->check(CLI::IsMember({"cpu", "gpu", "auto"}))

@@ -52,7 +52,9 @@ void addRunCommand(CLI::App& sub, Action& action) {
   auto quiet = std::make_shared<bool>(false);
   auto shard = std::make_shared<std::string>();
   sub.add_option("experiment", *file, "experiment JSON file")->required();
-  sub.add_option("-o,--out", opt->out_dir, "output directory")->required();
+  sub.add_option("-o,--out", opt->out_dir, "output directory")
+      ->required()
+      ->check(cli::nonEmptyPath());
   sub.add_option("--threads", opt->threads, "worker threads (0 = all cores)")
       ->check(integerIn(0, 4096));
   sub.add_flag("--resume", opt->resume,

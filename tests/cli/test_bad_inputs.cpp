@@ -186,6 +186,19 @@ std::vector<Case> cases() {
                },
                2,
                {"--limit-trials", "expected an integer", "'abc'"}});
+  c.push_back({"EmptyOutputDirectory",  // once ": cannot create directory ..." (no option named)
+               [](auto& d) {
+                 return Args{"run", E(d, experiment()), "-o", "", "-q"};
+               },
+               2,
+               {"--out: must not be empty"}});
+  c.push_back({"EmptyRenderOutput",
+               [](auto& d) {
+                 saveWorld(d + "/w.json", smallWorld());
+                 return Args{"render", d + "/w.json", "-o", ""};
+               },
+               2,
+               {"--output: must not be empty"}});
   c.push_back({"EmptyCompareGate",  // once gated nothing: exit 0 whatever the runs
                [](auto& d) {
                  return Args{"compare", d + "/base", d + "/out", "--gate", ","};
