@@ -27,6 +27,11 @@
 namespace rmpbench::cli {
 namespace {
 
+/// The error of a --filter that selects no benchmark case, with a hint.
+InputError noCaseMatches(const std::string& spec, const std::string& hint) {
+  return InputError("--filter: '" + spec + "' matches no case (" + hint + ")");
+}
+
 /// InputError naming --filter for a regular expression Google Benchmark cannot compile or one
 /// that selects no case (the library only prints a line of its own and runs nothing). A leading
 /// '-' is the library's negative filter: only compiled. Google Benchmark compiles it as POSIX
@@ -42,8 +47,7 @@ void checkFilter(const std::string& spec, const std::vector<std::string>& names)
   if (negative) return;
   for (const std::string& n : names)
     if (std::regex_search(n, re)) return;
-  throw InputError("--filter: '" + spec +
-                   "' matches no case (names like cpu/single_query/voxel_m:0.2/rays:1024)");
+  throw noCaseMatches(spec, "names like cpu/single_query/voxel_m:0.2/rays:1024");
 }
 
 struct BenchOptions {
@@ -220,9 +224,8 @@ int runBench(const BenchOptions& o) {
   const std::string spec = o.filter.empty() ? std::string(".") : o.filter;
   checkFilter(spec, names);
   if (benchmark::RunSpecifiedBenchmarks(&rep, spec) == 0)  // e.g. anchored before a suffix
-    throw InputError("--filter: '" + spec +
-                     "' matches no case (case names carry suffixes such as "
-                     "/repeats:N: do not anchor with '$')");
+    throw noCaseMatches(spec,
+                        "case names carry suffixes such as /repeats:N: do not anchor with '$'");
 
   std::map<std::string, CaseRuns> by_case;
   for (const benchmark::BenchmarkReporter::Run& r : rep.runs()) {

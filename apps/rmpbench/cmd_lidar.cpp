@@ -71,6 +71,20 @@ struct Trial {
   double final_goal_m = 0;
 };
 
+/// ceil(seconds / dt) as a step count, InputError naming `what` beyond 1e7 steps, the declared
+/// maximum of sim.max_steps (lib/sim sim_settings.h): an int beyond it overflowed to "timeout
+/// after 0 steps"; within it a trial is minutes, not hours.
+int stepsOf(double seconds, double dt_s, const char* what) {
+  const double steps = std::ceil(seconds / dt_s);
+  if (steps > 1e7) {
+    char msg[200];
+    std::snprintf(msg, sizeof msg, "%s: %g s at --dt %g s is more than 1e7 steps", what, seconds,
+                  dt_s);
+    throw InputError(msg);
+  }
+  return static_cast<int>(steps);
+}
+
 Trial runTrial(const LidarArgs& a) {
   Trial t;
   if (!a.scenario.empty()) {
@@ -86,21 +100,11 @@ Trial runTrial(const LidarArgs& a) {
   if (a.scenario.empty()) checkEndpoints(world, a.robot_radius_m, a.world_file);
   SimSettings& sim = t.sim;
   sim.dt_s = a.dt_s;
-  // The step counts within sim.max_steps' declared range [1, 1e7] (an int beyond it overflowed
-  // to "timeout after 0 steps"; within it a trial is minutes, not hours).
-  for (const auto& [opt, s] :
-       {std::make_pair("--max-time", a.max_time_s), std::make_pair("--stuck-time", a.stuck_s)})
-    if (std::ceil(s / a.dt_s) > 1e7) {
-      char msg[160];
-      std::snprintf(msg, sizeof msg, "%s: %g s at --dt %g s is more than 1e7 steps", opt, s,
-                    a.dt_s);
-      throw InputError(msg);
-    }
-  sim.max_steps = static_cast<int>(std::ceil(a.max_time_s / a.dt_s));
+  sim.max_steps = stepsOf(a.max_time_s, a.dt_s, "--max-time");
   sim.robot_radius_m = a.robot_radius_m;
-  sim.stuck_window_steps = static_cast<int>(std::ceil(a.stuck_s / a.dt_s));
+  sim.stuck_window_steps = stepsOf(a.stuck_s, a.dt_s, "--stuck-time");
   if (t.sc.hold_s > 0) {  // hold the position: never "arrive", never "stuck"
-    sim.max_steps = static_cast<int>(std::ceil(t.sc.hold_s / a.dt_s));
+    sim.max_steps = stepsOf(t.sc.hold_s, a.dt_s, "the scenario's hold time");
     sim.goal_tolerance_m = -1;  // the goal test of the loop never passes
     sim.stuck_window_steps = sim.max_steps + 1;
   }

@@ -55,6 +55,13 @@ World smallWorld() {
   return w;
 }
 
+/// Writes DIR/inside.json: smallWorld() with its "start" or "goal" inside the sphere.
+void saveInsideWorld(const std::string& dir, const std::string& which) {
+  World w = smallWorld();
+  (which == "start" ? w.start_m : w.goal_m) = Eigen::Vector3d(2, 2, which == "start" ? 2 : 2.2);
+  saveWorld(dir + "/inside.json", w);
+}
+
 /// A quick valid experiment on generated worlds.
 nlohmann::json experiment() {
   return {{"name", "bad-inputs"},
@@ -431,9 +438,7 @@ std::vector<Case> cases() {
                {"e.json: world", "the limit is 1000000"}});
   c.push_back({"StartInsideAnObstacle",
                [](auto& d) {
-                 World w = smallWorld();
-                 w.start_m = {2, 2, 2};
-                 saveWorld(d + "/inside.json", w);
+                 saveInsideWorld(d, "start");
                  auto e = experiment();
                  e["world"] = {{"files", {"inside.json"}}};
                  return Args{"run", E(d, e), "-o", d + "/out", "-q"};
@@ -442,18 +447,14 @@ std::vector<Case> cases() {
                {"inside.json: start", "inside an obstacle"}});
   c.push_back({"LidarStartInsideAnObstacle",  // once ran the trial and exited 0
                [](auto& d) {
-                 World w = smallWorld();
-                 w.start_m = {2, 2, 2};
-                 saveWorld(d + "/inside.json", w);
+                 saveInsideWorld(d, "start");
                  return Args{"lidar", "--world", d + "/inside.json", "--max-time", "0.01"};
                },
                2,
                {"inside.json: start", "inside an obstacle"}});
   c.push_back({"RenderGoalInsideAnObstacle",  // once planned from it and exited 0
                [](auto& d) {
-                 World w = smallWorld();
-                 w.goal_m = {2, 2, 2.2};
-                 saveWorld(d + "/inside.json", w);
+                 saveInsideWorld(d, "goal");
                  return Args{"render", d + "/inside.json", "-o", d + "/r.png", "--planner", "esdf"};
                },
                2,

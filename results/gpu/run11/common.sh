@@ -1,6 +1,7 @@
 # Sourced by run.sh and run_short.sh (device side of run 11): the time budget (BUDGET_S seconds from
 # now; `left N` = min(N, seconds left)), step headers, device.txt, the binaries' environments
-# (OLD = 006339b in .gpu/bin, NEW = .gpu/new) and `pack` (logs into $OUT/logs.tgz).
+# (OLD = 006339b in .gpu/bin, NEW = .gpu/new), `pack` (logs into $OUT/logs.tgz), and the steps both
+# scripts run: gtest, reproduce, lidar_bench.
 : "${OUT:?}"
 START=$(date +%s)
 END=$((START + ${BUDGET_S:-${DEFAULT_BUDGET_S:-570}}))
@@ -32,4 +33,11 @@ reproduce() {
   echo "reproduce rc=$?"
   grep -vE "ETA|^\[run\] [0-9]" /tmp/paper/reproduce_stdout.log | tail -n 20
   tar czf "$OUT/paper.tgz" -C /tmp paper
+}
+# lidar_bench: `rmpbench lidar --bench --device gpu` (the LiDAR GPU rate), at most 25 s, into
+# $OUT/lidar_bench_gpu.json; log $L/lidar_bench.log.
+lidar_bench() {
+  timeout "$(left 25)" $NEW .gpu/new/rmpbench lidar --bench --device gpu --quick \
+    --bench-json "$OUT/lidar_bench_gpu.json" >$L/lidar_bench.log 2>&1
+  echo "lidar bench rc=$?"; tail -n 15 $L/lidar_bench.log
 }

@@ -18,9 +18,7 @@ step "2b test_policy (new): the CPU ray policy's AVX-512 / AVX2 / SSE2 builds bi
 grep -o -m1 -w avx512f /proc/cpuinfo
 gtest test_policy 20
 step "2c LiDAR rate: rmpbench lidar --bench --device gpu"
-timeout "$(left 25)" $NEW .gpu/new/rmpbench lidar --bench --device gpu --quick \
-  --bench-json "$OUT/lidar_bench_gpu.json" >$L/lidar_bench.log 2>&1
-echo "lidar bench rc=$?"; tail -n 15 $L/lidar_bench.log
+lidar_bench
 pack
 
 step "3 reproduce -> results/paper"

@@ -9,9 +9,7 @@ DEFAULT_BUDGET_S=300
 step "1 test_lidar_gpu, RMPBENCH_REQUIRE_GPU=1"
 gtest test_lidar_gpu 50; RC_LIDAR=$?
 step "2 LiDAR rate: rmpbench lidar --bench --device gpu"
-timeout "$(left 25)" $NEW .gpu/new/rmpbench lidar --bench --device gpu --quick \
-  --bench-json "$OUT/lidar_bench_gpu.json" >$L/lidar_bench.log 2>&1
-echo "lidar bench rc=$?"; tail -n 15 $L/lidar_bench.log
+lidar_bench
 pack
 step "3 test_cuda, RMPBENCH_REQUIRE_GPU=1"
 gtest test_cuda 80; RC_CUDA=$?
