@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Device call for issue 13 (2026-12-17, late; issues 10 and 11 had ended blocked, 13 is the open
 # one): the GPU tests, then issue 13's measurements first (single query per launch mode, batched per
-# arithmetic mode, the per-ray A/B, CHOMP on the GPU, the paper protocol's wall time), memcheck of
+# arithmetic mode, the per-ray A/B, CHOMP on the GPU, the paper protocol's wall time, the fast modes' deviation), memcheck of
 # the kernels they use, then the LiDAR GPU tests and rate, then `rmpbench reproduce --device gpu`
 # with whatever is left. Same binaries, carry and helpers as run.sh (common.sh); finish.sh as there.
 set -u
@@ -36,6 +36,13 @@ for v in new1024 new64; do
   gzip -c /tmp/pp_$v/trials.jsonl >"$OUT/pp_${v}_trials.jsonl.gz" 2>/dev/null
   cp /tmp/pp_$v/summary.json "$OUT/pp_${v}_summary.json" 2>/dev/null
 done
+pack
+step "4b GPU arithmetic modes: experiments/gpu_math.json (16 800 paired trials), compare_gpu_math.py here"
+timeout "$(left 45)" $NEW .gpu/new/rmpbench run experiments/gpu_math.json -o /tmp/gm --device gpu \
+  --threads 16 --force -q >$L/gpu_math.log 2>&1
+echo "gpu_math rc=$?"; grep -E "^timing|rror" $L/gpu_math.log | head -5
+gzip -c /tmp/gm/trials.jsonl >"$OUT/gpu_math_trials.jsonl.gz" 2>/dev/null
+cp /tmp/gm/summary.json "$OUT/gpu_math_summary.json" 2>/dev/null
 pack
 step "5 memcheck of the batched and CHOMP kernels"
 if [ "$(left 60)" -gt 25 ]; then
