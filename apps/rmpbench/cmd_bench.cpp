@@ -13,7 +13,10 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cli_checks.h"
@@ -32,11 +35,13 @@ InputError noCaseMatches(const std::string& spec, const std::string& hint) {
   return InputError("--filter: '" + spec + "' matches no case (" + hint + ")");
 }
 
-/// InputError naming --filter for a regular expression Google Benchmark cannot compile or one
-/// that selects no case (the library only prints a line of its own and runs nothing). A leading
-/// '-' is the library's negative filter: only compiled. Google Benchmark compiles it as POSIX
-/// extended (std::regex_constants::extended).
-void checkFilter(const std::string& spec, const std::vector<std::string>& names) {
+/// The Google Benchmark filter that runs exactly the cases whose name (as the JSON rows carry it,
+/// cpu/single_query/voxel_m:0.2/rays:1024) `spec` selects: a POSIX extended regular expression
+/// searched anywhere in the name, or with a leading '-' the cases it does not match. The
+/// library's own names carry suffixes (/min_time:0.050/repeats:3/manual_time), so its filter
+/// would miss 'rays:1024$' and print a line of its own; it gets the selected names instead,
+/// anchored. InputError naming --filter for a spec that does not compile or selects no case.
+std::string casesFilter(const std::string& spec, const std::vector<std::string>& names) {
   const bool negative = !spec.empty() && spec[0] == '-';
   std::regex re;
   try {
@@ -44,10 +49,19 @@ void checkFilter(const std::string& spec, const std::vector<std::string>& names)
   } catch (const std::regex_error&) {
     throw InputError("--filter: '" + spec + "' is not a valid regular expression");
   }
-  if (negative) return;
-  for (const std::string& n : names)
-    if (std::regex_search(n, re)) return;
-  throw noCaseMatches(spec, "names like cpu/single_query/voxel_m:0.2/rays:1024");
+  std::string alternatives;
+  for (const std::string& n : names) {
+    if (std::regex_search(n, re) == negative) continue;
+    alternatives += alternatives.empty() ? "" : "|";
+    for (char ch : n) {  // names are [a-z0-9_:./]; escape whatever is special in ERE
+      if (std::string_view(".[]{}()\\*+?^$|").find(ch) != std::string_view::npos)
+        alternatives += '\\';
+      alternatives += ch;
+    }
+  }
+  if (alternatives.empty())
+    throw noCaseMatches(spec, "names like cpu/single_query/voxel_m:0.2/rays:1024");
+  return "^(" + alternatives + ")(/|$)";
 }
 
 struct BenchOptions {
@@ -222,10 +236,13 @@ int runBench(const BenchOptions& o) {
   } release_gpu;
   Collector rep(c.repetitions > 1);
   const std::string spec = o.filter.empty() ? std::string(".") : o.filter;
-  checkFilter(spec, names);
-  if (benchmark::RunSpecifiedBenchmarks(&rep, spec) == 0)  // e.g. anchored before a suffix
-    throw noCaseMatches(spec,
-                        "case names carry suffixes such as /repeats:N: do not anchor with '$'");
+  // What the library says of its filter (it matched nothing, it did not compile) is not shown:
+  // the case selection is ours and its errors are one line naming --filter.
+  std::ostringstream library_errors;
+  rep.SetErrorStream(&library_errors);
+  if (benchmark::RunSpecifiedBenchmarks(&rep, casesFilter(spec, names)) == 0)  // not expected
+    throw std::runtime_error("--filter: the benchmark library ran none of the selected cases");
+  std::fputs(library_errors.str().c_str(), stderr);
 
   std::map<std::string, CaseRuns> by_case;
   for (const benchmark::BenchmarkReporter::Run& r : rep.runs()) {
