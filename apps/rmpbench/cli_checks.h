@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 
 namespace rmpbench::cli {
@@ -84,9 +85,26 @@ inline CLI::Validator seedValue() {
 }
 
 /// A path that is not the empty string (an empty -o once surfaced as ": cannot create directory").
+/// For the output directories of run, merge and reproduce.
 inline CLI::Validator nonEmptyPath() {
   return CLI::Validator(
       [](std::string& s) -> std::string { return s.empty() ? "must not be empty" : ""; }, "PATH");
+}
+
+/// The path of an output file: not empty, not an existing directory and not ending in '/'
+/// (written atomically, such a path once failed after the work with "rename failed: Is a
+/// directory", naming no option). Every option that names a file to write uses this one.
+inline CLI::Validator outputFile() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        if (s.empty()) return "must not be empty";
+        std::error_code ec;
+        if (std::filesystem::is_directory(s, ec))
+          return s + " is a directory, expected a file path";
+        if (s.back() == '/') return s + " ends in '/', expected a file path";
+        return {};
+      },
+      "FILE");
 }
 
 }  // namespace rmpbench::cli

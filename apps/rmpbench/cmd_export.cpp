@@ -23,7 +23,7 @@ void addExportCommand(CLI::App& sub, Action& action) {
   auto* ompl = sub.add_flag(
       "--ompl", a->ompl, "OMPL benchmark log(s), for ompl_benchmark_statistics.py / Planner Arena");
   sub.add_flag("--csv", a->csv, "CSV table of the trials (.gz: gzip-compressed)")->excludes(ompl);
-  sub.add_option("-o,--out", a->out, "output file")->required()->check(cli::nonEmptyPath());
+  sub.add_option("-o,--out", a->out, "output file")->required()->check(cli::outputFile());
   action = [a]() {
     if (!a->ompl && !a->csv) throw InputError("export: name a format: --ompl or --csv");
     const RunData run = loadRun(a->run, /*need_trials=*/true);

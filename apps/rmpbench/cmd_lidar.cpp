@@ -13,6 +13,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "rmpbench/core/atomic_file.h"
 #include "rmpbench/core/error.h"
@@ -507,10 +508,13 @@ void addLidarCommand(CLI::App& sub, Action& action) {
                  "default 5)")
       ->check(CLI::Range(0.01, 1e5));
   sub.add_flag("--json", a->json, "print JSON");
-  sub.add_option("--trajectory-out", a->trajectory_out, "write the path as CSV (t_s,x,y,z)");
-  sub.add_option("--world-out", a->world_out, "write the scenario's world file and exit");
+  sub.add_option("--trajectory-out", a->trajectory_out, "write the path as CSV (t_s,x,y,z)")
+      ->check(outputFile());
+  sub.add_option("--world-out", a->world_out, "write the scenario's world file and exit")
+      ->check(outputFile());
   sub.add_option("--render", a->render_png,
-                 "write the scan figure of the trial to this PNG (and its facts to .json beside)");
+                 "write the scan figure of the trial to this PNG (and its facts to .json beside)")
+      ->check(outputFile());
   sub.add_option("--at", a->at_s,
                  "--render: the trial time shown (s; default: the step of the smallest clearance)")
       ->check(CLI::Range(0.0, 1e7));
@@ -525,7 +529,8 @@ void addLidarCommand(CLI::App& sub, Action& action) {
   sub.add_option("--device", a->device, "--bench: cpu | gpu | auto (default cpu)")
       ->check(CLI::IsMember({"cpu", "gpu", "auto"}));
   sub.add_flag("--quick", a->quick, "--bench: three beam counts, fewer repetitions");
-  sub.add_option("--bench-json", a->bench_json, "--bench: write the results as JSON here");
+  sub.add_option("--bench-json", a->bench_json, "--bench: write the results as JSON here")
+      ->check(outputFile());
   action = [a]() {
     if (a->bench) return runBench(*a);
     if (a->scenario.empty() == a->world_file.empty())

@@ -157,7 +157,7 @@ void addRenderCommand(CLI::App& sub, Action& action) {
   sub.add_flag("--no-legend", opt->no_legend, "no colour legend in the image");
   sub.add_option("-o,--output", opt->output, "PNG file to write (atomically)")
       ->required()
-      ->check(cli::nonEmptyPath());
+      ->check(cli::outputFile());
   sub.add_option("--planner", opt->planners,
                  "planner whose path to draw: TYPE, TYPE:RAYS or TYPE:key=value,... (repeatable; "
                  "default rmp-ray:4096, the paper's 64² rays)")

@@ -53,7 +53,9 @@ void addWorldCommand(CLI::App& sub, Action& action) {
   sub.add_option("--moving-range", c.moving_range_m, "back-and-forth track length [m]")
       ->capture_default_str();
   sub.add_flag("--no-walls", opt->no_walls, "no floor, ceiling or walls");
-  sub.add_option("--output,-o", opt->output, "world file to write (JSON)")->required();
+  sub.add_option("--output,-o", opt->output, "world file to write (JSON)")
+      ->required()
+      ->check(outputFile());
   action = [opt]() -> int {
     GeneratorConfig config = opt->config;
     if (opt->no_walls) config.wall_thickness_m = 0.0;

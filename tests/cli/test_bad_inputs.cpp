@@ -206,6 +206,40 @@ std::vector<Case> cases() {
                },
                2,
                {"--output: must not be empty"}});
+  // An output file that is an existing directory: once "d: rename failed: Is a directory" after
+  // the work (a whole benchmark, trial or render), naming no option. One row per option.
+  const std::vector<std::pair<std::string, Args>> file_outputs = {
+      {"WorldOutput", {"world", "-o", "@"}},
+      {"MapEsdfNpy", {"map", "#", "--voxel-size", "0.5", "--esdf-npy", "@"}},
+      {"MapTsdfNpy", {"map", "#", "--voxel-size", "0.5", "--tsdf-npy", "@"}},
+      {"MapOccupancyNpy", {"map", "#", "--voxel-size", "0.5", "--occupancy-npy", "@"}},
+      {"BenchJson", {"bench", "--quick", "--no-maps", "--device", "cpu", "--json", "@"}},
+      {"ExportOut", {"export", "#", "--csv", "-o", "@"}},
+      {"RenderOutput", {"render", "#", "-o", "@"}},
+      {"LidarTrajectoryOut", {"lidar", "--scenario", "garage", "--trajectory-out", "@"}},
+      {"LidarWorldOut", {"lidar", "--scenario", "garage", "--world-out", "@"}},
+      {"LidarRender", {"lidar", "--scenario", "garage", "--render", "@"}},
+      {"LidarBenchJson", {"lidar", "--bench", "--quick", "--bench-json", "@"}}};
+  for (const auto& [what, args] : file_outputs) {
+    const std::string option = args[args.size() - 2];
+    const std::string named =
+        option == "-o" ? (args[0] == "export" ? "--out" : "--output") : option;
+    c.push_back({what + "IsADirectory",
+                 [args = args](auto& d) {
+                   fs::create_directories(d + "/adir");
+                   Args a = args;
+                   for (auto& x : a) x = x == "@" ? d + "/adir" : x == "#" ? W(d) : x;
+                   return a;
+                 },
+                 2,
+                 {named + ": ", "adir is a directory, expected a file path"}});
+  }
+  c.push_back({"OutputFileEndsInSlash",
+               [](auto& d) {
+                 return Args{"world", "-o", d + "/nosuch/"};
+               },
+               2,
+               {"--output: ", "nosuch/ ends in '/', expected a file path"}});
   c.push_back({"EmptyCompareGate",  // once gated nothing: exit 0 whatever the runs
                [](auto& d) {
                  return Args{"compare", d + "/base", d + "/out", "--gate", ","};
