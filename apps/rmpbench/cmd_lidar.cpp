@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -354,7 +355,17 @@ std::string fmtAcc(const char* what, const Eigen::Vector3d& v) {
   return b;
 }
 
+/// The facts file written beside --render's PNG: its name with .json for .png.
+std::string factsPath(std::string png) {
+  if (png.size() > 4 && png.substr(png.size() - 4) == ".png") png.resize(png.size() - 4);
+  return png + ".json";
+}
+
 int renderScan(const LidarArgs& a) {
+  // Before the trial: the PNG itself is checked as the command line is read (cli::outputFile).
+  if (std::filesystem::is_directory(factsPath(a.render_png)))
+    throw InputError("--render: " + factsPath(a.render_png) +
+                     " (the facts beside the PNG) is a directory, expected a file path");
   if (a.size.size() != 2 || a.size[0] < 320 || a.size[1] < 240 || a.size[0] > 4096 ||
       a.size[1] > 4096)
     throw InputError("--size: expected W H, 320..4096 by 240..4096");
@@ -472,9 +483,7 @@ int renderScan(const LidarArgs& a) {
                                 {"arrow_m_per_mps2", arrow_scale},
                                 {"trial", trialJson(a, t)},
                                 {"png", a.render_png}};
-  std::string side = a.render_png;
-  if (side.size() > 4 && side.substr(side.size() - 4) == ".png") side.resize(side.size() - 4);
-  writeFileAtomic(side + ".json", facts.dump(2) + "\n");
+  writeFileAtomic(factsPath(a.render_png), facts.dump(2) + "\n");
   if (a.json)
     std::printf("%s\n", facts.dump().c_str());
   else

@@ -234,6 +234,13 @@ std::vector<Case> cases() {
                  2,
                  {named + ": ", "adir is a directory, expected a file path"}});
   }
+  c.push_back({"LidarRenderFactsIsADirectory",  // found only after the trial and the render
+               [](auto& d) {
+                 fs::create_directories(d + "/scan.json");
+                 return Args{"lidar", "--scenario", "garage", "--render", d + "/scan.png"};
+               },
+               2,
+               {"--render: ", "scan.json (the facts beside the PNG) is a directory"}});
   c.push_back({"OutputFileEndsInSlash",
                [](auto& d) {
                  return Args{"world", "-o", d + "/nosuch/"};
