@@ -266,6 +266,17 @@ std::vector<Case> cases() {
                },
                2,
                {"--filter", "'nosuchcase'", "matches no case"}});
+  // One run directory twice (once exit 0, every trial a "duplicate"), here as A and ./A/.
+  c.push_back({"MergeSameDirectoryTwice",
+               [](auto& d) {
+                 fs::create_directories(d + "/setup-io");
+                 const Result r = runRmpbench({"run", E(d, experiment()), "-o", d + "/A", "-q"},
+                                              d + "/setup-io");
+                 EXPECT_EQ(r.code, 0) << r.err;
+                 return Args{"merge", d + "/A", d + "/./A/", "-o", d + "/merged"};
+               },
+               2,
+               {"/./A/: the same directory as the input ", "/A (give each run directory once)"}});
   c.push_back({"ReproducePythonMissing",  // once found only after every run of the protocol
                [](auto& d) {
                  return Args{"reproduce", "-o", d + "/rep", "--quick", "--python", d + "/nosuch"};

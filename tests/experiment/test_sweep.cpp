@@ -272,8 +272,9 @@ TEST(Shard, ShardsAreDisjointCompleteAndMergeLikeTheUnshardedRun) {
   EXPECT_EQ(byKey(readTrials(m.out_dir + "/trials.jsonl")),
             byKey(readTrials(root + "/whole/trials.jsonl")));
 
-  // A shard twice and one missing: counted, incomplete.
-  m.inputs = {dirs[0], dirs[0], dirs[1]};
+  // A shard and a copy of it, and one missing: the duplicates counted, incomplete.
+  std::filesystem::copy(dirs[0], root + "/copy-1");
+  m.inputs = {dirs[0], root + "/copy-1", dirs[1]};
   m.out_dir = root + "/merged2";
   const MergeResult r2 = mergeRuns(m);
   EXPECT_GT(r2.duplicates, 0u);
@@ -284,6 +285,21 @@ TEST(Shard, ShardsAreDisjointCompleteAndMergeLikeTheUnshardedRun) {
   m.force = true;
   EXPECT_NO_THROW(mergeRuns(m));
 
+  // One directory twice, also spelled differently or through a symlink: refused, naming both.
+  std::filesystem::create_directory_symlink(dirs[0], root + "/link-1");
+  for (const std::string& again : {dirs[0], dirs[0] + "/", root + "/./shard-1", root + "/link-1"}) {
+    m.inputs = {dirs[0], dirs[1], again};
+    m.out_dir = root + "/merged-twice";
+    try {
+      mergeRuns(m);
+      ADD_FAILURE() << "merged " << dirs[0] << " with itself as " << again;
+    } catch (const InputError& e) {
+      const std::string why = again == dirs[0] ? ": given twice as an input"
+                                               : ": the same directory as the input " + dirs[0];
+      EXPECT_EQ(std::string(e.what()), again + why + " (give each run directory once)");
+    }
+    EXPECT_FALSE(std::filesystem::exists(m.out_dir));
+  }
   // A shard of another experiment: refused, naming it.
   nlohmann::json other = doc;
   other["sim"]["max_steps"] = 299;

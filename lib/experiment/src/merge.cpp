@@ -62,9 +62,20 @@ MergeResult mergeRuns(const MergeOptions& opt) {
   if (opt.out_dir.empty()) throw InputError("merge: -o/--out is required");
   std::vector<Input> inputs;
   const auto out_abs = std::filesystem::weakly_canonical(opt.out_dir);
-  for (const auto& d : opt.inputs) {
+  for (size_t i = 0; i < opt.inputs.size(); ++i) {
+    const std::string& d = opt.inputs[i];
     if (std::filesystem::exists(d) && std::filesystem::weakly_canonical(d) == out_abs)
       throw InputError(d + ": is the output directory too (merge into a new directory)");
+    // One directory twice (A A, A ./A/, a symlink to A): every trial of it a duplicate.
+    for (size_t j = 0; j < i; ++j) {
+      std::error_code ec;
+      if (std::filesystem::equivalent(d, opt.inputs[j], ec))
+        throw InputError(d +
+                         (d == opt.inputs[j]
+                              ? ": given twice as an input"
+                              : ": the same directory as the input " + opt.inputs[j]) +
+                         " (give each run directory once)");
+    }
     inputs.push_back(readInput(d));
   }
   const Input& first = inputs.front();

@@ -21,11 +21,13 @@ struct MergeResult {
   size_t missing = 0;              ///< trials of the experiment found in no input
 };
 
-/// Checks that every input holds the same experiment (experiment hash) run by the same build
-/// (build.version of its summary.json): InputError naming the first that differs. Trials found
-/// twice with different outcomes or step counts are an InputError too (a deterministic run
-/// never disagrees with itself); equal duplicates are kept once and counted; missing trials are
-/// counted and the merged summary is incomplete. Files are written atomically.
+/// Refuses an input given twice (the same directory by std::filesystem::equivalent: A and ./A/,
+/// a symlink) with an InputError naming both spellings. Checks that every input holds the same
+/// experiment (experiment hash) run by the same build (build.version of its summary.json):
+/// InputError naming the first that differs. Trials found twice with different outcomes or step
+/// counts are an InputError too (a deterministic run never disagrees with itself); equal duplicates
+/// are kept once and counted; missing trials are counted and the merged summary is incomplete.
+/// Files are written atomically.
 MergeResult mergeRuns(const MergeOptions& options);
 
 }  // namespace rmpbench
