@@ -1,7 +1,10 @@
 #pragma once
-/// Validators for command-line values with readable messages ("must be an integer in [0, 4096],
-/// got -1"): CLI11's own ranges print limits such as the largest double in full (310 digits),
-/// and an unsigned option takes "-1" as 2^64 - 1. CLI11 prefixes the option's name.
+/// Validators for command-line values with readable messages, one wording for every option
+/// (docs/architecture.md "Errors"): "--dt: 1e-09 s is outside [1e-05, 10] s", "--threads: -1 is
+/// outside [0, 4096]", "--voxel-size: 0 m is not > 0". CLI11's own ranges (CLI::Range) print
+/// "Value 1e-9 not in range 0.000010 to 10.000000", limits such as the largest double in full
+/// (310 digits), and an unsigned option takes "-1" as 2^64 - 1: every numeric option of every
+/// command is checked by one of these instead. CLI11 prefixes the option's name.
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cmath>
@@ -9,9 +12,20 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <string>
 
 namespace rmpbench::cli {
+
+/// The values a number option takes: [lo, hi], or with an open end, (lo, hi) or (lo, hi]. An
+/// infinite hi is no upper bound ("> 0").
+struct Interval {
+  double lo, hi;
+  bool open_lo = false, open_hi = false;
+};
+inline Interval closedInterval(double lo, double hi) { return {lo, hi, false, false}; }
+inline Interval openInterval(double lo, double hi) { return {lo, hi, true, true}; }
+inline Interval aboveUpTo(double lo, double hi) { return {lo, hi, true, false}; }  ///< (lo, hi]
 
 namespace check_detail {
 inline std::string fmt(double x) {
@@ -27,34 +41,48 @@ inline bool readNumber(const std::string& s, double* out) {
   *out = std::strtod(s.c_str(), &end);
   return *end == '\0' && errno != ERANGE && std::isfinite(*out);
 }
+/// " s" for unit "s", "" for none.
+inline std::string withUnit(const std::string& unit) { return unit.empty() ? "" : " " + unit; }
+/// "[1e-05, 10] s", "(0, 1)", "> 0 m".
+inline std::string text(const Interval& r, const std::string& unit) {
+  if (std::isinf(r.hi)) return (r.open_lo ? "> " : ">= ") + fmt(r.lo) + withUnit(unit);
+  return (r.open_lo ? "(" : "[") + fmt(r.lo) + ", " + fmt(r.hi) + (r.open_hi ? ")" : "]") +
+         withUnit(unit);
+}
+inline bool contains(const Interval& r, double x) {
+  return (r.open_lo ? x > r.lo : x >= r.lo) && (r.open_hi ? x < r.hi : x <= r.hi);
+}
 }  // namespace check_detail
 
-/// A finite number in [lo, hi].
-inline CLI::Validator numberIn(double lo, double hi) {
+/// A finite number in `range`, in `unit` (a word such as "s", "m", "m/s", "deg"; "" for none):
+/// "1e-09 s is outside [1e-05, 10] s", "0 m is not > 0".
+inline CLI::Validator numberIn(Interval range, const std::string& unit = "") {
+  using namespace check_detail;
   return CLI::Validator(
-      [lo, hi](std::string& s) -> std::string {
-        using namespace check_detail;
+      [range, unit](std::string& s) -> std::string {
         double x = 0;
-        if (!readNumber(s, &x)) return "expected a finite number, got '" + s + "'";
-        if (!(x >= lo && x <= hi)) return "must be in [" + fmt(lo) + ", " + fmt(hi) + "], got " + s;
-        return {};
+        if (!readNumber(s, &x))
+          return "expected a finite number " + std::string(std::isinf(range.hi) ? "" : "in ") +
+                 text(range, unit) + ", got '" + s + "'";
+        if (contains(range, x)) return {};
+        const std::string value = fmt(x) + withUnit(unit);
+        if (std::isinf(range.hi)) return value + " is not " + text(range, "");
+        return value + " is outside " + text(range, unit);
       },
-      "in [" + check_detail::fmt(lo) + ", " + check_detail::fmt(hi) + "]");
+      (std::isinf(range.hi) ? "" : "in ") + text(range, unit));
 }
 
-/// A finite number > 0.
-inline CLI::Validator positiveNumber() {
-  return CLI::Validator(
-      [](std::string& s) -> std::string {
-        double x = 0;
-        if (!check_detail::readNumber(s, &x)) return "expected a finite number, got '" + s + "'";
-        if (!(x > 0)) return "must be > 0, got " + s;
-        return {};
-      },
-      "> 0");
+/// A finite number in [lo, hi] `unit`.
+inline CLI::Validator numberIn(double lo, double hi, const std::string& unit = "") {
+  return numberIn(closedInterval(lo, hi), unit);
 }
 
-/// An integer in [lo, hi] (decimal digits, optional leading '-').
+/// A finite number > 0 `unit`.
+inline CLI::Validator positiveNumber(const std::string& unit = "") {
+  return numberIn(openInterval(0, std::numeric_limits<double>::infinity()), unit);
+}
+
+/// An integer in [lo, hi] (decimal digits, optional leading '-'): "-1 is outside [0, 4096]".
 inline CLI::Validator integerIn(long long lo, long long hi) {
   return CLI::Validator(
       [lo, hi](std::string& s) -> std::string {
@@ -64,7 +92,7 @@ inline CLI::Validator integerIn(long long lo, long long hi) {
         const long long v = std::strtoll(s.c_str(), &end, 10);
         if (s.empty() || *end != '\0' || errno == ERANGE)
           return "expected an integer in " + range + ", got '" + s + "'";
-        if (v < lo || v > hi) return "must be an integer in " + range + ", got " + s;
+        if (v < lo || v > hi) return std::to_string(v) + " is outside " + range;
         return {};
       },
       "integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");

@@ -306,7 +306,7 @@ void addBenchCommand(CLI::App& sub, Action& action) {
   sub.add_option("--voxel-size", o->voxel_sizes_m,
                  "voxel sizes of the maps [m], one or more (default 0.2 0.05)")
       ->expected(1, 16)
-      ->check(numberIn(0.01, 2.0));
+      ->check(numberIn(0.01, 2.0, "m"));
   sub.add_option("--rays", o->rays,
                  "ray counts of the single-query cases, one or more (default 16 ... 262144; "
                  "--quick 16 1024 65536)")
@@ -318,13 +318,13 @@ void addBenchCommand(CLI::App& sub, Action& action) {
       ->check(integerIn(1, 1000));
   sub.add_option("--min-time", o->min_time_s,
                  "minimum seconds per repetition (default 0.2, --quick 0.05)")
-      ->check(numberIn(0.001, 60));
+      ->check(numberIn(0.001, 60, "s"));
   sub.add_flag("--no-maps", o->no_maps, "skip the map build cases");
   sub.add_option(
       "--filter", o->filter,
       "regular expression over case names (cpu/single_query/voxel_m:0.2/rays:1024, ...)");
   sub.add_option("--obstacles", o->obstacles, "obstacles of the reference world (default 100)")
-      ->check(CLI::Range(0, 1000));
+      ->check(integerIn(0, 1000));
   sub.add_option("--seed", o->seed, "seed of the reference world (default 1)")->check(seedValue());
   action = [o]() -> int { return runBench(*o); };
 }

@@ -5,6 +5,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/regress/compare.h"
@@ -25,7 +26,9 @@ void addCompareCommand(CLI::App& sub, Action& action) {
   auto* json = sub.add_flag("--json", a->json, "print the report as JSON");
   sub.add_flag("--markdown", a->markdown, "print a Markdown table (a pull-request comment)")
       ->excludes(json);
-  sub.add_option("--alpha", a->alpha, "family-wise error rate (Holm)")->capture_default_str();
+  sub.add_option("--alpha", a->alpha, "family-wise error rate (Holm)")
+      ->check(cli::numberIn(cli::openInterval(0, 1)))
+      ->capture_default_str();
   sub.add_option("--gate", a->gate,
                  "metrics whose significant worsening fails (exit 1): comma list of success, "
                  "smoothness, time")

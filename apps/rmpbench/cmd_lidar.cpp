@@ -506,16 +506,16 @@ void addLidarCommand(CLI::App& sub, Action& action) {
   sub.add_option("--preset", a->preset, "policy preset (default lidar-paper)");
   sub.add_option("--set", a->overrides,
                  "override a planner field (policy, sensor): name=value (repeatable)");
-  sub.add_option("--seed", a->seed, "noise seed");
+  sub.add_option("--seed", a->seed, "noise seed")->check(seedValue());
   sub.add_option("--dt", a->dt_s, "control period (s); 0.01 = 100 Hz")
-      ->check(CLI::Range(1e-5, 10.0));
-  sub.add_option("--max-time", a->max_time_s, "time budget (s)")->check(CLI::Range(1e-3, 1e5));
+      ->check(numberIn(1e-5, 10.0, "s"));
+  sub.add_option("--max-time", a->max_time_s, "time budget (s)")->check(numberIn(1e-3, 1e5, "s"));
   sub.add_option("--robot-radius", a->robot_radius_m, "robot sphere radius (m)")
-      ->check(CLI::Range(0.0, 10.0));
+      ->check(numberIn(0.0, 10.0, "m"));
   sub.add_option("--stuck-time", a->stuck_s,
                  "stuck when the best goal distance improves less than 5 cm in this long (s; "
                  "default 5)")
-      ->check(CLI::Range(0.01, 1e5));
+      ->check(numberIn(0.01, 1e5, "s"));
   sub.add_flag("--json", a->json, "print JSON");
   sub.add_option("--trajectory-out", a->trajectory_out, "write the path as CSV (t_s,x,y,z)")
       ->check(outputFile());
@@ -526,14 +526,15 @@ void addLidarCommand(CLI::App& sub, Action& action) {
       ->check(outputFile());
   sub.add_option("--at", a->at_s,
                  "--render: the trial time shown (s; default: the step of the smallest clearance)")
-      ->check(CLI::Range(0.0, 1e7));
+      ->check(numberIn(0.0, 1e7, "s"));
   sub.add_option("--size", a->size, "--render: image W H (default 1200 800)")->expected(2);
   sub.add_option("--view", a->view,
                  "--render: camera azimuth and elevation (deg; default: behind the robot as the "
                  "obstacles push it, 35° aside and up)")
       ->expected(2);
   sub.add_option("--crop", a->crop_m,
-                 "--render: half side of the box around the robot that is drawn (m; default 4.8)");
+                 "--render: half side of the box around the robot that is drawn (m; default 4.8)")
+      ->check(positiveNumber("m"));
   sub.add_flag("--bench", a->bench, "benchmark the beam policy's evaluation rate vs beams");
   sub.add_option("--device", a->device, "--bench: cpu | gpu | auto (default cpu)")
       ->check(CLI::IsMember({"cpu", "gpu", "auto"}));

@@ -25,14 +25,14 @@ void addMapCommand(CLI::App& sub, Action& action) {
   auto opt = std::make_shared<Options>();
   sub.add_option("world", opt->world, "world file (JSON)")->required();
   sub.add_option("--voxel-size", opt->map.voxel_size_m, "voxel edge length [m]")
-      ->check(positiveNumber())
+      ->check(positiveNumber("m"))
       ->required();
   sub.add_option("--robot-radius", opt->map.robot_radius_m,
                  "inflate obstacles by this radius before the EDT [m]")
-      ->check(numberIn(0.0, 1e6))
+      ->check(numberIn(0.0, 1e6, "m"))
       ->capture_default_str();
   sub.add_option("--tsdf-truncation", opt->map.tsdf_truncation_vox, "TSDF truncation [voxels]")
-      ->check(positiveNumber())
+      ->check(positiveNumber("voxels"))
       ->capture_default_str();
   sub.add_option("--threads", opt->map.threads, "worker threads (0 = all hardware threads)")
       ->check(integerIn(0, 4096))

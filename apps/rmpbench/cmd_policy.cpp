@@ -35,12 +35,13 @@ void addPolicyCommand(CLI::App& sub, Action& action) {
   auto a = std::make_shared<PolicyArgs>();
   sub.add_option("world", a->world, "world JSON file")->required();
   sub.add_option("--voxel-size", a->voxel_m, "voxel size (m; default 0.2)")
-      ->check(positiveNumber());
+      ->check(positiveNumber("m"));
   sub.add_option("--rays", a->rays, "number of Halton rays (default 1024)")
       ->check(integerIn(1, 1 << 24));
   sub.add_option("--position", a->position, "robot position X Y Z (m)")->expected(3)->required();
   sub.add_option("--velocity", a->velocity, "robot velocity VX VY VZ (m/s; default 0 0 0)")
-      ->expected(3);
+      ->expected(3)
+      ->check(numberIn(-1e3, 1e3, "m/s"));  // our bound, far above any MAV (float policy)
   sub.add_option("--preset", a->preset,
                  "parameter preset (default paper; rmpbench planners lists them)");
   sub.add_option("--set", a->overrides, "override a policy field: name=value (repeatable)");

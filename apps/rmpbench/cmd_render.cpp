@@ -164,9 +164,11 @@ void addRenderCommand(CLI::App& sub, Action& action) {
       ->allow_extra_args(false);
   sub.add_flag("--no-paths", opt->no_paths, "draw the world only");
   sub.add_option("--voxel-size", opt->voxel_size_m, "voxel size of the planners' map [m]")
+      ->check(cli::positiveNumber("m"))
       ->capture_default_str();
   sub.add_option("--size", opt->size, "image width and height [px]")
       ->expected(2)
+      ->check(cli::integerIn(1, 8192))
       ->capture_default_str();
   sub.add_option("--camera", opt->camera,
                  "orbit camera: azimuth [deg], elevation [deg], distance [m] (default: the "
@@ -174,17 +176,23 @@ void addRenderCommand(CLI::App& sub, Action& action) {
       ->expected(3);
   sub.add_option("--target", opt->target, "point the camera looks at [m] (default: arena centre)")
       ->expected(3);
-  sub.add_option("--fov", opt->fov_deg, "vertical field of view [deg]")->capture_default_str();
+  sub.add_option("--fov", opt->fov_deg, "vertical field of view [deg]")
+      ->check(cli::numberIn(cli::openInterval(1, 170), "deg"))
+      ->capture_default_str();
   sub.add_option("--samples", opt->samples, "MSAA samples per pixel (1 = none)")
+      ->check(cli::integerIn(1, 16))
       ->capture_default_str();
   sub.add_option("--sphere-level", opt->sphere_level,
                  "icosphere subdivisions of sphere obstacles (20·4^L triangles)")
+      ->check(cli::integerIn(0, 7))
       ->capture_default_str();
   sub.add_option("--fallback-voxel", opt->fallback_voxel_m,
                  "grid spacing when a CSG boolean falls back to marching tetrahedra [m]")
+      ->check(cli::positiveNumber("m"))
       ->capture_default_str();
   sub.add_flag("--cull-backfaces", opt->cull, "cull back faces (as the paper's Fig. 5)");
   sub.add_option("--seed", opt->seed, "trial seed passed to stochastic planners")
+      ->check(cli::seedValue())
       ->capture_default_str();
   sub.add_option("--sim", opt->sim, "simulation override key=value (repeatable), e.g. dt_s=0.05")
       ->allow_extra_args(false);

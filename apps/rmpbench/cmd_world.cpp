@@ -31,7 +31,7 @@ void addWorldCommand(CLI::App& sub, Action& action) {
       ->capture_default_str();
   sub.add_option("--keepout", c.keepout_m,
                  "reject obstacles whose surface is closer than this to start/goal [m]")
-      ->check(numberIn(0.0, 1e6))
+      ->check(numberIn(0.0, 1e6, "m"))
       ->capture_default_str();
   sub.add_option("--p-sphere", c.p_sphere, "probability an obstacle is a sphere")
       ->check(numberIn(0.0, 1.0))
@@ -41,16 +41,19 @@ void addWorldCommand(CLI::App& sub, Action& action) {
       ->capture_default_str();
   sub.add_option("--moving-fraction", c.moving_fraction,
                  "fraction of the primitive obstacles that move (docs/method.md 2.8)")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(numberIn(0.0, 1.0))
       ->capture_default_str();
   sub.add_option("--moving-motion", c.moving_motion, "motion of moving obstacles")
       ->check(CLI::IsMember({"back-and-forth", "linear"}))
       ->capture_default_str();
   sub.add_option("--moving-speed-min", c.moving_speed_min_mps, "lowest speed [m/s]")
+      ->check(numberIn(aboveUpTo(0, 1e6), "m/s"))
       ->capture_default_str();
   sub.add_option("--moving-speed-max", c.moving_speed_max_mps, "highest speed [m/s]")
+      ->check(numberIn(aboveUpTo(0, 1e6), "m/s"))
       ->capture_default_str();
   sub.add_option("--moving-range", c.moving_range_m, "back-and-forth track length [m]")
+      ->check(numberIn(aboveUpTo(0, 1e6), "m"))
       ->capture_default_str();
   sub.add_flag("--no-walls", opt->no_walls, "no floor, ceiling or walls");
   sub.add_option("--output,-o", opt->output, "world file to write (JSON)")

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "../run_child.h"
 #include "rmpbench/worlds/world_io.h"
@@ -165,7 +166,7 @@ std::vector<Case> cases() {
                      "1e300"};
                },
                2,
-               {"moving_speed_max_mps", "<= 1e6", "1e+300"}});
+               {"--moving-speed-max: 1e+300 m/s is outside (0, 1000000] m/s"}});
   c.push_back({"MissingRequiredOption", [](auto&) { return Args{"world"}; }, 2, {"--output"}});
   c.push_back({"UnknownOption",
                [](auto& d) {
@@ -185,7 +186,7 @@ std::vector<Case> cases() {
                              "-q",  "--limit-trials",   "-5"};
                },
                2,
-               {"--limit-trials", "[0, 2147483647]", "got -5"}});
+               {"--limit-trials: -5 is outside [0, 2147483647]"}});
   c.push_back({"LimitTrialsNotANumber",  // once CLI11's raw "Could not convert: ..."
                [](auto& d) {
                  return Args{"run", E(d, experiment()), "-o", d + "/out",
@@ -289,6 +290,70 @@ std::vector<Case> cases() {
                },
                2,
                {"--max-time", "more than 1e7 steps"}});
+  // Numeric ranges, one wording (cli_checks.h): CLI::Range once printed "Value 1e-9 not in range
+  // 0.000010 to 10.000000", NonNegativeNumber the largest double in 310 digits, and render's
+  // --samples and --sphere-level were found only after the planning, without the option's name.
+  const std::vector<std::tuple<std::string, Args, std::string>> ranges = {
+      {"LidarDtOutOfRange",
+       {"lidar", "--scenario", "garage", "--dt", "1e-9"},
+       "--dt: 1e-09 s is outside [1e-05, 10] s"},
+      {"LidarDtNotANumber",
+       {"lidar", "--scenario", "garage", "--dt", "abc"},
+       "--dt: expected a finite number in [1e-05, 10] s, got 'abc'"},
+      {"LidarMaxTimeOutOfRange",
+       {"lidar", "--scenario", "garage", "--max-time", "1e9"},
+       "--max-time: 1000000000 s is outside [0.001, 100000] s"},
+      {"LidarRobotRadiusNegative",
+       {"lidar", "--scenario", "garage", "--robot-radius", "-1"},
+       "--robot-radius: -1 m is outside [0, 10] m"},
+      {"LidarStuckTimeZero",
+       {"lidar", "--scenario", "garage", "--stuck-time", "0"},
+       "--stuck-time: 0 s is outside [0.01, 100000] s"},
+      {"LidarAtNegative",
+       {"lidar", "--scenario", "garage", "--at", "-1"},
+       "--at: -1 s is outside [0, 10000000] s"},
+      {"LidarCropZero",
+       {"lidar", "--scenario", "garage", "--render", "@/s.png", "--crop", "0"},
+       "--crop: 0 m is not > 0"},
+      {"LidarNegativeSeed",
+       {"lidar", "--scenario", "garage", "--seed", "-1"},
+       "--seed: expected an integer in [0, 18446744073709551615], got '-1'"},
+      {"MovingFractionAboveOne",
+       {"world", "-o", "@/o.json", "--moving-fraction", "2"},
+       "--moving-fraction: 2 is outside [0, 1]"},
+      {"BenchObstaclesNotAnInteger",
+       {"bench", "--obstacles", "1.5"},
+       "--obstacles: expected an integer in [0, 1000], got '1.5'"},
+      {"ReproduceNegativeThreads",
+       {"reproduce", "-o", "@/rep", "--threads", "-1"},
+       "--threads: -1 is outside [0, 4096]"},
+      {"ReproduceZeroSeeds",
+       {"reproduce", "-o", "@/rep", "--seeds", "0"},
+       "--seeds: 0 is outside [1, 1000000]"},
+      {"RenderZeroSamples",
+       {"render", "#", "-o", "@/r.png", "--samples", "0"},
+       "--samples: 0 is outside [1, 16]"},
+      {"RenderSphereLevelOutOfRange",
+       {"render", "#", "-o", "@/r.png", "--sphere-level", "99"},
+       "--sphere-level: 99 is outside [0, 7]"},
+      {"RenderFovOutOfRange",
+       {"render", "#", "-o", "@/r.png", "--fov", "500"},
+       "--fov: 500 deg is outside (1, 170) deg"},
+      {"CompareAlphaAboveOne",
+       {"compare", "@/base", "@/out", "--alpha", "5"},
+       "--alpha: 5 is outside (0, 1)"}};
+  for (const auto& [name, args, message] : ranges)
+    c.push_back({name,
+                 [args = args](auto& d) {
+                   Args a = args;
+                   for (auto& x : a) {
+                     if (x == "#") x = W(d);
+                     if (x.rfind("@/", 0) == 0) x = d + x.substr(1);
+                   }
+                   return a;
+                 },
+                 2,
+                 {message}});
   c.push_back({"UnknownDevice",
                [](auto& d) {
                  return Args{"run", E(d, experiment()), "-o", d + "/out", "-q", "--device", "tpu"};
@@ -300,7 +365,7 @@ std::vector<Case> cases() {
                  return Args{"map", W(d), "--voxel-size", "0"};
                },
                2,
-               {"--voxel-size", "> 0"}});
+               {"--voxel-size: 0 m is not > 0"}});
   c.push_back({"PositionNeedsThreeNumbers",
                [](auto& d) {
                  return Args{"policy", W(d), "--position", "1", "2"};
@@ -317,7 +382,7 @@ std::vector<Case> cases() {
                              "1",      "--velocity", "1e300",      "0", "0"};
                },
                2,
-               {"--velocity", "[-1000, 1000]", "1e+300"}});
+               {"--velocity: 1e+300 m/s is outside [-1000, 1000] m/s"}});
   c.push_back({"UnknownPolicyOverride",
                [](auto& d) {
                  return Args{"policy", W(d), "--position", "1", "1", "1", "--set", "nosuch=3"};
