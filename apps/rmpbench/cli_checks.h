@@ -82,6 +82,17 @@ inline CLI::Validator positiveNumber(const std::string& unit = "") {
   return numberIn(openInterval(0, std::numeric_limits<double>::infinity()), unit);
 }
 
+/// Any finite number (a coordinate, an angle): CLI11 alone says "Could not convert: --target =
+/// 1,1,x".
+inline CLI::Validator finiteNumber() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        double x = 0;
+        return check_detail::readNumber(s, &x) ? "" : "expected a finite number, got '" + s + "'";
+      },
+      "finite");
+}
+
 /// An integer in [lo, hi] (decimal digits, optional leading '-'): "-1 is outside [0, 4096]".
 inline CLI::Validator integerIn(long long lo, long long hi) {
   return CLI::Validator(

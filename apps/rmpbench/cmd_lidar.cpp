@@ -527,11 +527,14 @@ void addLidarCommand(CLI::App& sub, Action& action) {
   sub.add_option("--at", a->at_s,
                  "--render: the trial time shown (s; default: the step of the smallest clearance)")
       ->check(numberIn(0.0, 1e7, "s"));
-  sub.add_option("--size", a->size, "--render: image W H (default 1200 800)")->expected(2);
+  sub.add_option("--size", a->size, "--render: image W H (default 1200 800)")
+      ->expected(2)
+      ->check(integerIn(1, 4096));
   sub.add_option("--view", a->view,
                  "--render: camera azimuth and elevation (deg; default: behind the robot as the "
                  "obstacles push it, 35° aside and up)")
-      ->expected(2);
+      ->expected(2)
+      ->check(finiteNumber());
   sub.add_option("--crop", a->crop_m,
                  "--render: half side of the box around the robot that is drawn (m; default 4.8)")
       ->check(positiveNumber("m"));

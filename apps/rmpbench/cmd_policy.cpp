@@ -38,7 +38,10 @@ void addPolicyCommand(CLI::App& sub, Action& action) {
       ->check(positiveNumber("m"));
   sub.add_option("--rays", a->rays, "number of Halton rays (default 1024)")
       ->check(integerIn(1, 1 << 24));
-  sub.add_option("--position", a->position, "robot position X Y Z (m)")->expected(3)->required();
+  sub.add_option("--position", a->position, "robot position X Y Z (m)")
+      ->expected(3)
+      ->required()
+      ->check(finiteNumber());
   sub.add_option("--velocity", a->velocity, "robot velocity VX VY VZ (m/s; default 0 0 0)")
       ->expected(3)
       ->check(numberIn(-1e3, 1e3, "m/s"));  // our bound, far above any MAV (float policy)

@@ -173,9 +173,11 @@ void addRenderCommand(CLI::App& sub, Action& action) {
   sub.add_option("--camera", opt->camera,
                  "orbit camera: azimuth [deg], elevation [deg], distance [m] (default: the "
                  "paper-like view of the arena)")
-      ->expected(3);
+      ->expected(3)
+      ->check(cli::finiteNumber());
   sub.add_option("--target", opt->target, "point the camera looks at [m] (default: arena centre)")
-      ->expected(3);
+      ->expected(3)
+      ->check(cli::finiteNumber());
   sub.add_option("--fov", opt->fov_deg, "vertical field of view [deg]")
       ->check(cli::numberIn(cli::openInterval(1, 170), "deg"))
       ->capture_default_str();

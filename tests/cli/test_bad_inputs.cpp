@@ -341,7 +341,17 @@ std::vector<Case> cases() {
        "--fov: 500 deg is outside (1, 170) deg"},
       {"CompareAlphaAboveOne",
        {"compare", "@/base", "@/out", "--alpha", "5"},
-       "--alpha: 5 is outside (0, 1)"}};
+       "--alpha: 5 is outside (0, 1)"},
+      // Numbers at all: CLI11 alone said "Could not convert: --camera = a,0,5".
+      {"RenderCameraNotANumber",
+       {"render", "#", "-o", "@/r.png", "--camera", "a", "0", "5"},
+       "--camera: expected a finite number, got 'a'"},
+      {"PolicyPositionNotANumber",
+       {"policy", "#", "--position", "1", "1", "x"},
+       "--position: expected a finite number, got 'x'"},
+      {"LidarViewNotANumber",
+       {"lidar", "--scenario", "garage", "--render", "@/s.png", "--view", "x", "5"},
+       "--view: expected a finite number, got 'x'"}};
   for (const auto& [name, args, message] : ranges)
     c.push_back({name,
                  [args = args](auto& d) {
