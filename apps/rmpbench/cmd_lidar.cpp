@@ -363,7 +363,8 @@ std::string factsPath(std::string png) {
 
 int renderScan(const LidarArgs& a) {
   // Before the trial: the PNG itself is checked as the command line is read (cli::outputFile).
-  if (std::filesystem::is_directory(factsPath(a.render_png)))
+  std::error_code ec;
+  if (std::filesystem::is_directory(factsPath(a.render_png), ec))
     throw InputError("--render: " + factsPath(a.render_png) +
                      " (the facts beside the PNG) is a directory, expected a file path");
   if (a.size.size() != 2 || a.size[0] < 320 || a.size[1] < 240 || a.size[0] > 4096 ||
