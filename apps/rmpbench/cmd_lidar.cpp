@@ -9,10 +9,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "rmpbench/core/atomic_file.h"
 #include "rmpbench/core/error.h"
@@ -353,7 +355,18 @@ std::string fmtAcc(const char* what, const Eigen::Vector3d& v) {
   return b;
 }
 
+/// The facts file written beside --render's PNG: its name with .json for .png.
+std::string factsPath(std::string png) {
+  if (png.size() > 4 && png.substr(png.size() - 4) == ".png") png.resize(png.size() - 4);
+  return png + ".json";
+}
+
 int renderScan(const LidarArgs& a) {
+  // Before the trial: the PNG itself is checked as the command line is read (cli::outputFile).
+  std::error_code ec;
+  if (std::filesystem::is_directory(factsPath(a.render_png), ec))
+    throw InputError("--render: " + factsPath(a.render_png) +
+                     " (the facts beside the PNG) is a directory, expected a file path");
   if (a.size.size() != 2 || a.size[0] < 320 || a.size[1] < 240 || a.size[0] > 4096 ||
       a.size[1] > 4096)
     throw InputError("--size: expected W H, 320..4096 by 240..4096");
@@ -471,9 +484,7 @@ int renderScan(const LidarArgs& a) {
                                 {"arrow_m_per_mps2", arrow_scale},
                                 {"trial", trialJson(a, t)},
                                 {"png", a.render_png}};
-  std::string side = a.render_png;
-  if (side.size() > 4 && side.substr(side.size() - 4) == ".png") side.resize(side.size() - 4);
-  writeFileAtomic(side + ".json", facts.dump(2) + "\n");
+  writeFileAtomic(factsPath(a.render_png), facts.dump(2) + "\n");
   if (a.json)
     std::printf("%s\n", facts.dump().c_str());
   else
@@ -496,36 +507,44 @@ void addLidarCommand(CLI::App& sub, Action& action) {
   sub.add_option("--preset", a->preset, "policy preset (default lidar-paper)");
   sub.add_option("--set", a->overrides,
                  "override a planner field (policy, sensor): name=value (repeatable)");
-  sub.add_option("--seed", a->seed, "noise seed");
+  sub.add_option("--seed", a->seed, "noise seed")->check(seedValue());
   sub.add_option("--dt", a->dt_s, "control period (s); 0.01 = 100 Hz")
-      ->check(CLI::Range(1e-5, 10.0));
-  sub.add_option("--max-time", a->max_time_s, "time budget (s)")->check(CLI::Range(1e-3, 1e5));
+      ->check(numberIn(1e-5, 10.0, "s"));
+  sub.add_option("--max-time", a->max_time_s, "time budget (s)")->check(numberIn(1e-3, 1e5, "s"));
   sub.add_option("--robot-radius", a->robot_radius_m, "robot sphere radius (m)")
-      ->check(CLI::Range(0.0, 10.0));
+      ->check(numberIn(0.0, 10.0, "m"));
   sub.add_option("--stuck-time", a->stuck_s,
                  "stuck when the best goal distance improves less than 5 cm in this long (s; "
                  "default 5)")
-      ->check(CLI::Range(0.01, 1e5));
+      ->check(numberIn(0.01, 1e5, "s"));
   sub.add_flag("--json", a->json, "print JSON");
-  sub.add_option("--trajectory-out", a->trajectory_out, "write the path as CSV (t_s,x,y,z)");
-  sub.add_option("--world-out", a->world_out, "write the scenario's world file and exit");
+  sub.add_option("--trajectory-out", a->trajectory_out, "write the path as CSV (t_s,x,y,z)")
+      ->check(outputFile());
+  sub.add_option("--world-out", a->world_out, "write the scenario's world file and exit")
+      ->check(outputFile());
   sub.add_option("--render", a->render_png,
-                 "write the scan figure of the trial to this PNG (and its facts to .json beside)");
+                 "write the scan figure of the trial to this PNG (and its facts to .json beside)")
+      ->check(outputFile());
   sub.add_option("--at", a->at_s,
                  "--render: the trial time shown (s; default: the step of the smallest clearance)")
-      ->check(CLI::Range(0.0, 1e7));
-  sub.add_option("--size", a->size, "--render: image W H (default 1200 800)")->expected(2);
+      ->check(numberIn(0.0, 1e7, "s"));
+  sub.add_option("--size", a->size, "--render: image W H (default 1200 800)")
+      ->expected(2)
+      ->check(integerIn(1, 4096));
   sub.add_option("--view", a->view,
                  "--render: camera azimuth and elevation (deg; default: behind the robot as the "
                  "obstacles push it, 35° aside and up)")
-      ->expected(2);
+      ->expected(2)
+      ->check(finiteNumber());
   sub.add_option("--crop", a->crop_m,
-                 "--render: half side of the box around the robot that is drawn (m; default 4.8)");
+                 "--render: half side of the box around the robot that is drawn (m; default 4.8)")
+      ->check(positiveNumber("m"));
   sub.add_flag("--bench", a->bench, "benchmark the beam policy's evaluation rate vs beams");
   sub.add_option("--device", a->device, "--bench: cpu | gpu | auto (default cpu)")
       ->check(CLI::IsMember({"cpu", "gpu", "auto"}));
   sub.add_flag("--quick", a->quick, "--bench: three beam counts, fewer repetitions");
-  sub.add_option("--bench-json", a->bench_json, "--bench: write the results as JSON here");
+  sub.add_option("--bench-json", a->bench_json, "--bench: write the results as JSON here")
+      ->check(outputFile());
   action = [a]() {
     if (a->bench) return runBench(*a);
     if (a->scenario.empty() == a->world_file.empty())
