@@ -198,8 +198,9 @@ TEST_F(BenchCli, AutoRecordsTheGpuOrWhyItWasSkipped) {
 
 TEST_F(BenchCli, GpuWithoutAGpuIsAResourceError) {
   const std::string out = dir_ + "/bench.json";
-  const Result r =
-      run({"--device", "gpu", "--no-maps", "--filter", "^no-such-case$", "--json", out});
+  const Result r = run({"--device", "gpu", "--no-maps", "--quick", "--voxel-size", "0.4", "--rays",
+                        "16", "--filter", "gpu/single_query/plain", "--repetitions", "1",
+                        "--min-time", "0.001", "--json", out});
   if (r.code == 0) {
     EXPECT_EQ(readJson(out).at("device_kind"), "gpu");  // a GPU is here
     return;
