@@ -206,6 +206,7 @@ TEST(Runner, SummaryTimingBlockCoversEveryStageOnce) {
     sum += t["cpu_planners_s"][type].get<double>();
   }
   EXPECT_LE(sum, 2.0 * t["wall_s"].get<double>()) << t.dump();
+  EXPECT_EQ(t["trials_run"], s["trials_saved"]) << t.dump();  // a fresh run plans every trial
   // The same block on disk, and its one-line rendering names every stage.
   std::ifstream in(opt.out_dir + "/summary.json");
   const nlohmann::json disk = nlohmann::json::parse(in);
@@ -216,4 +217,10 @@ TEST(Runner, SummaryTimingBlockCoversEveryStageOnce) {
        {"wall", "worlds", "maps", "GPU batches", "rmp-ray", "esdf", "judging", "output"})
     EXPECT_NE(line.find(word), std::string::npos) << word << ": " << line;
   EXPECT_EQ(formatRunTiming(nlohmann::json()), "");
+  // A resume of the finished run plans nothing: its timing block says so.
+  opt.resume = true;
+  const nlohmann::json again = runExperiment(cfg, opt);
+  EXPECT_EQ(again["timing"]["trials_run"], 0) << again["timing"].dump();
+  EXPECT_EQ(again["trials_saved"], s["trials_saved"]);
+  EXPECT_NE(formatRunTiming(again["timing"]).find("for 0 trials run"), std::string::npos);
 }

@@ -48,6 +48,8 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   }
   // Everything up to here; writing summary.json itself is the one part not counted.
   summary["timing"] = timing.json(cfg, monotonicSeconds() - t0, pre.threads);
+  // The timing is this invocation's: after --resume the trials of earlier ones are not in it.
+  summary["timing"]["trials_run"] = recorder.added();
   writeFileAtomic(opt.out_dir + "/summary.json", summary.dump(2) + "\n");
   return summary;
 }
