@@ -189,7 +189,12 @@ World parseWorld(const JsonIn& root) {
   for (const char* key : {"start", "goal"}) {
     const JsonIn in = root.at(key);
     const Eigen::Vector3d p = boundedVec3(in);
-    if (!w.bounds.contains(p)) in.fail("outside bounds");
+    if (!w.bounds.contains(p)) {
+      auto v3 = [](const Eigen::Vector3d& v) {
+        return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]";
+      };
+      in.fail(v3(p) + " is outside the bounds " + v3(w.bounds.min) + " .. " + v3(w.bounds.max));
+    }
     (std::string(key) == "start" ? w.start_m : w.goal_m) = p;
   }
   w.geometry = parseNode(root.at("geometry"), motion_allowed, true, 1);
