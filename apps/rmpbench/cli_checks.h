@@ -1,6 +1,6 @@
 #pragma once
 /// Validators for command-line values with readable messages, one wording for every option
-/// (docs/architecture.md "Errors"): "--dt: 1e-09 s is outside [1e-05, 10] s", "--threads: -1 is
+/// (docs/architecture.md "Errors"): "--dt: 1e-9 s is outside [1e-05, 10] s", "--threads: -1 is
 /// outside [0, 4096]", "--voxel-size: 0 m is not > 0". CLI11's own ranges (CLI::Range) print
 /// "Value 1e-9 not in range 0.000010 to 10.000000", limits such as the largest double in full
 /// (310 digits), and an unsigned option takes "-1" as 2^64 - 1: every numeric option of every
@@ -55,7 +55,8 @@ inline bool contains(const Interval& r, double x) {
 }  // namespace check_detail
 
 /// A finite number in `range`, in `unit` (a word such as "s", "m", "m/s", "deg"; "" for none):
-/// "1e-09 s is outside [1e-05, 10] s", "0 m is not > 0".
+/// "1e-9 s is outside [1e-05, 10] s", "0 m is not > 0". The value is echoed as typed: printed
+/// back with %.10g, 10.000000000000002 read "10 s is outside [1e-05, 10] s".
 inline CLI::Validator numberIn(Interval range, const std::string& unit = "") {
   using namespace check_detail;
   return CLI::Validator(
@@ -65,7 +66,7 @@ inline CLI::Validator numberIn(Interval range, const std::string& unit = "") {
           return "expected a finite number " + std::string(std::isinf(range.hi) ? "" : "in ") +
                  text(range, unit) + ", got '" + s + "'";
         if (contains(range, x)) return {};
-        const std::string value = fmt(x) + withUnit(unit);
+        const std::string value = s + withUnit(unit);
         if (std::isinf(range.hi)) return value + " is not " + text(range, "");
         return value + " is outside " + text(range, unit);
       },
@@ -103,7 +104,7 @@ inline CLI::Validator integerIn(long long lo, long long hi) {
         const long long v = std::strtoll(s.c_str(), &end, 10);
         if (s.empty() || *end != '\0' || errno == ERANGE)
           return "expected an integer in " + range + ", got '" + s + "'";
-        if (v < lo || v > hi) return std::to_string(v) + " is outside " + range;
+        if (v < lo || v > hi) return s + " is outside " + range;  // as typed, as numberIn
         return {};
       },
       "integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
@@ -130,9 +131,10 @@ inline CLI::Validator nonEmptyPath() {
       [](std::string& s) -> std::string { return s.empty() ? "must not be empty" : ""; }, "PATH");
 }
 
-/// The path of an output file: not empty, not an existing directory and not ending in '/'
-/// (written atomically, such a path once failed after the work with "rename failed: Is a
-/// directory", naming no option). Every option that names a file to write uses this one.
+/// The path of an output file: not empty, not an existing directory, not ending in '/', and in
+/// an existing folder (written atomically, such a path once failed after the work with "rename
+/// failed: Is a directory" or "cannot write: No such file or directory", naming no option).
+/// Every option that names a file to write uses this one.
 inline CLI::Validator outputFile() {
   return CLI::Validator(
       [](std::string& s) -> std::string {
@@ -141,6 +143,10 @@ inline CLI::Validator outputFile() {
         if (std::filesystem::is_directory(s, ec))
           return s + " is a directory, expected a file path";
         if (s.back() == '/') return s + " ends in '/', expected a file path";
+        std::string folder = std::filesystem::path(s).parent_path().string();
+        if (folder.empty()) folder = ".";
+        if (!std::filesystem::is_directory(folder, ec))
+          return folder + " is not a directory (the folder of " + s + ")";
         return {};
       },
       "FILE");

@@ -166,7 +166,7 @@ std::vector<Case> cases() {
                      "1e300"};
                },
                2,
-               {"--moving-speed-max: 1e+300 m/s is outside (0, 1000000] m/s"}});
+               {"--moving-speed-max: 1e300 m/s is outside (0, 1000000] m/s"}});
   c.push_back({"MissingRequiredOption", [](auto&) { return Args{"world"}; }, 2, {"--output"}});
   c.push_back({"UnknownOption",
                [](auto& d) {
@@ -234,7 +234,23 @@ std::vector<Case> cases() {
                  },
                  2,
                  {named + ": ", "adir is a directory, expected a file path"}});
+    // In a folder that does not exist: once the whole work, then "cannot write: No such file or
+    // directory" (13 lines with Google Benchmark's context), naming no option.
+    c.push_back({what + "InAMissingFolder",
+                 [args = args](auto& d) {
+                   Args a = args;
+                   for (auto& x : a) x = x == "@" ? d + "/nosuch/out.x" : x == "#" ? W(d) : x;
+                   return a;
+                 },
+                 2,
+                 {named + ": ", "/nosuch is not a directory (the folder of ", "/nosuch/out.x)"}});
   }
+  c.push_back({"OutputFileInsideAFile",  // once "Not a directory" after the work
+               [](auto& d) {
+                 return Args{"world", "-o", W(d) + "/x.json"};
+               },
+               2,
+               {"--output: ", "w.json is not a directory (the folder of ", "w.json/x.json)"}});
   c.push_back({"LidarRenderFactsIsADirectory",  // found only after the trial and the render
                [](auto& d) {
                  fs::create_directories(d + "/scan.json");
@@ -296,13 +312,16 @@ std::vector<Case> cases() {
   const std::vector<std::tuple<std::string, Args, std::string>> ranges = {
       {"LidarDtOutOfRange",
        {"lidar", "--scenario", "garage", "--dt", "1e-9"},
-       "--dt: 1e-09 s is outside [1e-05, 10] s"},
+       "--dt: 1e-9 s is outside [1e-05, 10] s"},
+      {"LidarDtJustAboveTheBound",  // once "10 s is outside [1e-05, 10] s" (%.10g of the value)
+       {"lidar", "--scenario", "garage", "--dt", "10.000000000000002"},
+       "--dt: 10.000000000000002 s is outside [1e-05, 10] s"},
       {"LidarDtNotANumber",
        {"lidar", "--scenario", "garage", "--dt", "abc"},
        "--dt: expected a finite number in [1e-05, 10] s, got 'abc'"},
       {"LidarMaxTimeOutOfRange",
        {"lidar", "--scenario", "garage", "--max-time", "1e9"},
-       "--max-time: 1000000000 s is outside [0.001, 100000] s"},
+       "--max-time: 1e9 s is outside [0.001, 100000] s"},
       {"LidarRobotRadiusNegative",
        {"lidar", "--scenario", "garage", "--robot-radius", "-1"},
        "--robot-radius: -1 m is outside [0, 10] m"},
@@ -398,7 +417,7 @@ std::vector<Case> cases() {
                              "1",      "--velocity", "1e300",      "0", "0"};
                },
                2,
-               {"--velocity: 1e+300 m/s is outside [-1000, 1000] m/s"}});
+               {"--velocity: 1e300 m/s is outside [-1000, 1000] m/s"}});
   c.push_back({"UnknownPolicyOverride",
                [](auto& d) {
                  return Args{"policy", W(d), "--position", "1", "1", "1", "--set", "nosuch=3"};
@@ -642,12 +661,13 @@ std::vector<Case> cases() {
                  fs::remove_all(d + "/probe");
                  return writable ? "read-only folders are writable here (running as root)" : "";
                }});
-  c.push_back({"WorldOutputInMissingFolder",
-               [](auto& d) {
-                 return Args{"world", "-o", d + "/no/such/dir/w.json"};
-               },
-               2,
-               {"no/such/dir/w.json", "cannot write"}});
+  c.push_back(
+      {"WorldOutputInMissingFolder",  // once "cannot write" after the work
+       [](auto& d) {
+         return Args{"world", "-o", d + "/no/such/dir/w.json"};
+       },
+       2,
+       {"--output: ", "no/such/dir is not a directory (the folder of ", "no/such/dir/w.json)"}});
   c.push_back({"TrialsExistWithoutResume",
                [](auto& d) {
                  fs::create_directories(d + "/out");
