@@ -94,20 +94,24 @@ inline CLI::Validator finiteNumber() {
       "finite");
 }
 
-/// An integer in [lo, hi] (decimal digits, optional leading '-'): "-1 is outside [0, 4096]".
-inline CLI::Validator integerIn(long long lo, long long hi) {
+/// An integer in [lo, hi] (decimal digits, optional leading '-'): "-1 is outside [0, 4096]";
+/// `what` names the element of a multi-value option ("height 100 is outside [240, 4096]").
+inline CLI::Validator integerIn(long long lo, long long hi, const std::string& what = "") {
   return CLI::Validator(
-      [lo, hi](std::string& s) -> std::string {
+      [lo, hi, what](std::string& s) -> std::string {
         const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
         char* end = nullptr;
         errno = 0;
         const long long v = std::strtoll(s.c_str(), &end, 10);
+        const std::string of = what.empty() ? "" : " " + what;
         if (s.empty() || *end != '\0' || errno == ERANGE)
-          return "expected an integer in " + range + ", got '" + s + "'";
-        if (v < lo || v > hi) return s + " is outside " + range;  // as typed, as numberIn
+          return "expected" + of + " an integer in " + range + ", got '" + s + "'";
+        if (v < lo || v > hi)
+          return (what.empty() ? "" : what + " ") + s + " is outside " + range;  // as typed
         return {};
       },
-      "integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      (what.empty() ? "" : what + " ") + "integer in [" + std::to_string(lo) + ", " +
+          std::to_string(hi) + "]");
 }
 
 /// A seed: an integer in [0, 2^64 - 1]; a negative one is an error, not 2^64 - 1.

@@ -5,6 +5,8 @@
 //     coloured by each beam's metric weight, the goal, obstacle and combined accelerations.
 //   --bench [--device cpu|gpu|auto] [--quick] [--bench-json F]: the beam policy's single-query
 //     evaluation rate vs beams (§7.6) from this binary, for `rmpbench reproduce`.
+//   --scenario NAME --world-out F: the scenario's world file. Each mode writes only its own
+//   outputs; any other output option with it is refused as the line is read (docs/formats.md).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -367,9 +369,6 @@ int renderScan(const LidarArgs& a) {
   if (std::filesystem::is_directory(factsPath(a.render_png), ec))
     throw InputError("--render: " + factsPath(a.render_png) +
                      " (the facts beside the PNG) is a directory, expected a file path");
-  if (a.size.size() != 2 || a.size[0] < 320 || a.size[1] < 240 || a.size[0] > 4096 ||
-      a.size[1] > 4096)
-    throw InputError("--size: expected W H, 320..4096 by 240..4096");
   if (!a.view.empty() && (a.view.size() != 2 || !(std::abs(a.view[1]) < 90)))
     throw InputError("--view: expected AZIMUTH ELEVATION (degrees, |elevation| < 90)");
   if (!(a.crop_m > 0)) throw InputError("--crop: must be > 0");
@@ -518,19 +517,27 @@ void addLidarCommand(CLI::App& sub, Action& action) {
                  "default 5)")
       ->check(numberIn(0.01, 1e5, "s"));
   sub.add_flag("--json", a->json, "print JSON");
-  sub.add_option("--trajectory-out", a->trajectory_out, "write the path as CSV (t_s,x,y,z)")
-      ->check(outputFile());
-  sub.add_option("--world-out", a->world_out, "write the scenario's world file and exit")
-      ->check(outputFile());
-  sub.add_option("--render", a->render_png,
-                 "write the scan figure of the trial to this PNG (and its facts to .json beside)")
-      ->check(outputFile());
+  CLI::Option* trajectory_out =
+      sub.add_option("--trajectory-out", a->trajectory_out, "write the path as CSV (t_s,x,y,z)")
+          ->check(outputFile());
+  CLI::Option* world_out =
+      sub.add_option("--world-out", a->world_out, "write the scenario's world file and exit")
+          ->check(outputFile());
+  CLI::Option* render =
+      sub.add_option("--render", a->render_png,
+                     "write the scan figure of the trial to this PNG (and its facts to .json "
+                     "beside)")
+          ->check(outputFile());
   sub.add_option("--at", a->at_s,
                  "--render: the trial time shown (s; default: the step of the smallest clearance)")
       ->check(numberIn(0.0, 1e7, "s"));
-  sub.add_option("--size", a->size, "--render: image W H (default 1200 800)")
+  // The bounds of the scan figure's image (render/scan_figure.h), per element, as the line is read.
+  sub.add_option("--size", a->size,
+                 "--render: image W H, W in [320, 4096], H in [240, 4096] (default 1200 800)")
       ->expected(2)
-      ->check(integerIn(1, 4096));
+      ->check(integerIn(320, 4096, "width").application_index(0).description(""))
+      ->check(integerIn(240, 4096, "height").application_index(1).description(""))
+      ->needs(render);
   sub.add_option("--view", a->view,
                  "--render: camera azimuth and elevation (deg; default: behind the robot as the "
                  "obstacles push it, 35° aside and up)")
@@ -539,12 +546,21 @@ void addLidarCommand(CLI::App& sub, Action& action) {
   sub.add_option("--crop", a->crop_m,
                  "--render: half side of the box around the robot that is drawn (m; default 4.8)")
       ->check(positiveNumber("m"));
-  sub.add_flag("--bench", a->bench, "benchmark the beam policy's evaluation rate vs beams");
+  CLI::Option* bench =
+      sub.add_flag("--bench", a->bench, "benchmark the beam policy's evaluation rate vs beams");
   sub.add_option("--device", a->device, "--bench: cpu | gpu | auto (default cpu)")
       ->check(CLI::IsMember({"cpu", "gpu", "auto"}));
   sub.add_flag("--quick", a->quick, "--bench: three beam counts, fewer repetitions");
   sub.add_option("--bench-json", a->bench_json, "--bench: write the results as JSON here")
-      ->check(outputFile());
+      ->check(outputFile())
+      ->needs(bench);
+  // One output per mode (the action below): --bench writes only --bench-json, --world-out only
+  // the world, --render the PNG and its facts; any other output asked with them would be
+  // silently not written, so the pair is a command-line error ("--render excludes
+  // --trajectory-out").
+  bench->excludes(render)->excludes(trajectory_out)->excludes(world_out);
+  world_out->excludes(render)->excludes(trajectory_out);
+  render->excludes(trajectory_out);
   action = [a]() {
     if (a->bench) return runBench(*a);
     if (a->scenario.empty() == a->world_file.empty())

@@ -389,6 +389,47 @@ std::vector<Case> cases() {
                  },
                  2,
                  {message}});
+  // lidar: --size checked per element with the figure's own bounds (once "integer in [1, 4096]"
+  // advertised, then "--size: expected W H, 320..4096 by 240..4096" after the parse, and without
+  // --render accepted silently); an output the mode would not write (once exit 0 without it).
+  const std::vector<std::tuple<std::string, Args, std::vector<std::string>>> lidar_modes = {
+      {"LidarSizeHeightBelowTheFigure",
+       {"lidar", "--scenario", "garage", "--render", "@/s.png", "--size", "400", "100"},
+       {"--size: height 100 is outside [240, 4096]"}},
+      {"LidarSizeWidthBelowTheFigure",
+       {"lidar", "--scenario", "garage", "--render", "@/s.png", "--size", "100", "800"},
+       {"--size: width 100 is outside [320, 4096]"}},
+      {"LidarSizeWithoutRender",
+       {"lidar", "--scenario", "garage", "--size", "400", "300"},
+       {"--size requires --render"}},
+      {"LidarRenderAndTrajectoryOut",
+       {"lidar", "--scenario", "moving-obstacle", "--render", "@/s.png", "--trajectory-out",
+        "@/t.csv"},
+       {"--render", "--trajectory-out", " excludes "}},
+      {"LidarWorldOutAndRender",
+       {"lidar", "--scenario", "garage", "--world-out", "@/ww.json", "--render", "@/s.png"},
+       {"--world-out", "--render", " excludes "}},
+      {"LidarWorldOutAndTrajectoryOut",
+       {"lidar", "--scenario", "garage", "--world-out", "@/ww.json", "--trajectory-out", "@/t.csv"},
+       {"--world-out", "--trajectory-out", " excludes "}},
+      {"LidarBenchAndRender",
+       {"lidar", "--bench", "--quick", "--render", "@/s.png"},
+       {"--bench", "--render", " excludes "}},
+      {"LidarBenchAndTrajectoryOut",
+       {"lidar", "--bench", "--quick", "--trajectory-out", "@/t.csv"},
+       {"--bench", "--trajectory-out", " excludes "}},
+      {"LidarBenchJsonWithoutBench",
+       {"lidar", "--scenario", "garage", "--bench-json", "@/b.json"},
+       {"--bench-json requires --bench"}}};
+  for (const auto& [name, args, mentions] : lidar_modes)
+    c.push_back({name,
+                 [args = args](auto& d) {
+                   Args a = args;
+                   for (auto& x : a)
+                     if (x.rfind("@/", 0) == 0) x = d + x.substr(1);
+                   return a;
+                 },
+                 2, mentions});
   c.push_back({"UnknownDevice",
                [](auto& d) {
                  return Args{"run", E(d, experiment()), "-o", d + "/out", "-q", "--device", "tpu"};
