@@ -218,23 +218,32 @@ TEST_F(Cli, ReproduceDeviceGpuWithoutAGpuFailsBeforeMakingDir) {
 
 // Kills: bench --filter matched against Google Benchmark's own names, which carry suffixes
 // (/min_time:0.002/repeats:1): 'rays:16$' printed the library's "Failed to match any
-// benchmarks" line before ours and exited 2. The filter is over the JSON rows' names.
+// benchmarks" line before ours and exited 2. The filter is over the JSON rows' names. With 16 and
+// 16384 rays the anchor matters: unanchored, 'rays:16' also selects rays:16384.
 TEST_F(Cli, BenchFilterAnchoredAtTheEndOfTheCaseName) {
   const std::string out = dir_ + "/bench.json";
   const Result r =
-      run({"bench", "--device", "cpu", "--no-maps", "--voxel-size", "0.4", "--rays", "16", "1024",
+      run({"bench", "--device", "cpu", "--no-maps", "--voxel-size", "0.4", "--rays", "16", "16384",
            "--repetitions", "1", "--min-time", "0.002", "--filter", "rays:16$", "--json", out});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err.find("Failed to match"), std::string::npos) << r.err;
   const nlohmann::json j = nlohmann::json::parse(slurp(out));
   ASSERT_EQ(j.at("cpu").at("single_query").size(), 1u) << j.dump(2);
   EXPECT_EQ(j["cpu"]["single_query"][0].at("name"), "cpu/single_query/voxel_m:0.4/rays:16");
+  // Only 16-ray cases anywhere in the file (no rays:16384 row in another group either).
+  EXPECT_EQ(slurp(out).find("rays:16384"), std::string::npos) << j.dump(2);
+  // The unanchored filter selects both: what the anchor is for.
+  const Result both =
+      run({"bench", "--device", "cpu", "--no-maps", "--voxel-size", "0.4", "--rays", "16", "16384",
+           "--repetitions", "1", "--min-time", "0.002", "--filter", "rays:16", "--json", out});
+  ASSERT_EQ(both.code, 0) << both.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(out)).at("cpu").at("single_query").size(), 2u);
   // The negative filter: every case but that one.
   const Result neg =
-      run({"bench", "--device", "cpu", "--no-maps", "--voxel-size", "0.4", "--rays", "16", "1024",
+      run({"bench", "--device", "cpu", "--no-maps", "--voxel-size", "0.4", "--rays", "16", "16384",
            "--repetitions", "1", "--min-time", "0.002", "--filter", "-rays:16$", "--json", out});
   ASSERT_EQ(neg.code, 0) << neg.err;
   const nlohmann::json n = nlohmann::json::parse(slurp(out));
   ASSERT_EQ(n.at("cpu").at("single_query").size(), 1u) << n.dump(2);
-  EXPECT_EQ(n["cpu"]["single_query"][0].at("name"), "cpu/single_query/voxel_m:0.4/rays:1024");
+  EXPECT_EQ(n["cpu"]["single_query"][0].at("name"), "cpu/single_query/voxel_m:0.4/rays:16384");
 }
