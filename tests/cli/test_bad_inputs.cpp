@@ -282,7 +282,21 @@ std::vector<Case> cases() {
                              "cpu",   "--filter", "nosuchcase"};
                },
                2,
-               {"--filter", "'nosuchcase'", "matches no case"}});
+               {"--filter", "'nosuchcase'", "matches no case", "(see 'rmpbench bench --help')"}});
+  // Errors the command finds itself (not the parser) end with the --help pointer too (once not).
+  c.push_back({"RunShardZero",
+               [](auto& d) {
+                 return Args{"run", E(d, experiment()), "-o", d + "/out", "-q", "--shard", "0/4"};
+               },
+               2,
+               {"--shard: ", "'0/4'", "(see 'rmpbench run --help')"}});
+  c.push_back({"LidarScenarioAndWorld",
+               [](auto& d) {
+                 return Args{"lidar", "--scenario", "garage", "--world", W(d)};
+               },
+               2,
+               {"--scenario: give exactly one of --scenario and --world",
+                "(see 'rmpbench lidar --help')"}});
   // One run directory twice (once exit 0, every trial a "duplicate"), here as A and ./A/.
   c.push_back({"MergeSameDirectoryTwice",
                [](auto& d) {
@@ -370,7 +384,8 @@ std::vector<Case> cases() {
        "--camera: distance -5 m is not > 0"},
       {"RenderCameraElevationAtThePole",
        {"render", "#", "-o", "@/r.png", "--camera", "0", "90", "5"},
-       "--camera: elevation 90 deg is outside (-90, 90) deg"},
+       // checked by the command, not the parser: the --help pointer all the same
+       "--camera: elevation 90 deg is outside (-90, 90) deg (see 'rmpbench render --help')"},
       {"PolicyPositionNotANumber",
        {"policy", "#", "--position", "1", "1", "x"},
        "--position: expected a finite number, got 'x'"},
@@ -759,6 +774,19 @@ TEST_P(BadInput, ExitCodeOneLineNoFilesLeft) {
     EXPECT_NE(r.err.find(m), std::string::npos) << m << "\n" << r.err;
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(listing(dir), before) << "the failed command left files behind";
+}
+
+// A file's error names the file, not an option: no --help pointer (docs/architecture.md).
+TEST(BadInputPointer, FileErrorHasNoHelpPointer) {
+  const std::string dir =
+      (fs::temp_directory_path() / ("rmpbench_ptr_" + std::to_string(::getpid()))).string();
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const Result r = runRmpbench({"map", dir + "/nosuch.json", "--voxel-size", "0.5"}, dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("nosuch.json"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("--help"), std::string::npos) << r.err;
+  fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, BadInput, ::testing::ValuesIn(cases()),
