@@ -530,7 +530,8 @@ void addLidarCommand(CLI::App& sub, Action& action) {
           ->check(outputFile());
   sub.add_option("--at", a->at_s,
                  "--render: the trial time shown (s; default: the step of the smallest clearance)")
-      ->check(numberIn(0.0, 1e7, "s"));
+      ->check(numberIn(0.0, 1e7, "s"))
+      ->needs(render);
   // The bounds of the scan figure's image (render/scan_figure.h), per element, as the line is read.
   sub.add_option("--size", a->size,
                  "--render: image W H, W in [320, 4096], H in [240, 4096] (default 1200 800)")
@@ -542,18 +543,22 @@ void addLidarCommand(CLI::App& sub, Action& action) {
                  "--render: camera azimuth and elevation (deg; default: behind the robot as the "
                  "obstacles push it, 35° aside and up)")
       ->expected(2)
-      ->check(finiteNumber());
+      ->check(finiteNumber())
+      ->needs(render);
   sub.add_option("--crop", a->crop_m,
                  "--render: half side of the box around the robot that is drawn (m; default 4.8)")
-      ->check(positiveNumber("m"));
+      ->check(positiveNumber("m"))
+      ->needs(render);
   CLI::Option* bench =
       sub.add_flag("--bench", a->bench, "benchmark the beam policy's evaluation rate vs beams");
   sub.add_option("--device", a->device, "--bench: cpu | gpu | auto (default cpu)")
-      ->check(CLI::IsMember({"cpu", "gpu", "auto"}));
-  sub.add_flag("--quick", a->quick, "--bench: three beam counts, fewer repetitions");
+      ->check(CLI::IsMember({"cpu", "gpu", "auto"}))
+      ->needs(bench);
+  sub.add_flag("--quick", a->quick, "--bench: three beam counts, fewer repetitions")->needs(bench);
   sub.add_option("--bench-json", a->bench_json, "--bench: write the results as JSON here")
       ->check(outputFile())
       ->needs(bench);
+  // The --render and --bench options above need their mode (once silently ignored without it).
   // One output per mode (the action below): --bench writes only --bench-json, --world-out only
   // the world, --render the PNG and its facts; any other output asked with them would be
   // silently not written, so the pair is a command-line error ("--render excludes
