@@ -166,7 +166,7 @@ std::vector<Case> cases() {
                      "1e300"};
                },
                2,
-               {"--moving-speed-max: 1e+300 m/s is outside (0, 1000000] m/s"}});
+               {"--moving-speed-max: 1e300 m/s is outside (0, 1000000] m/s"}});
   c.push_back({"MissingRequiredOption", [](auto&) { return Args{"world"}; }, 2, {"--output"}});
   c.push_back({"UnknownOption",
                [](auto& d) {
@@ -234,7 +234,23 @@ std::vector<Case> cases() {
                  },
                  2,
                  {named + ": ", "adir is a directory, expected a file path"}});
+    // In a folder that does not exist: once the whole work, then "cannot write: No such file or
+    // directory" (13 lines with Google Benchmark's context), naming no option.
+    c.push_back({what + "InAMissingFolder",
+                 [args = args](auto& d) {
+                   Args a = args;
+                   for (auto& x : a) x = x == "@" ? d + "/nosuch/out.x" : x == "#" ? W(d) : x;
+                   return a;
+                 },
+                 2,
+                 {named + ": ", "/nosuch is not a directory (the folder of ", "/nosuch/out.x)"}});
   }
+  c.push_back({"OutputFileInsideAFile",  // once "Not a directory" after the work
+               [](auto& d) {
+                 return Args{"world", "-o", W(d) + "/x.json"};
+               },
+               2,
+               {"--output: ", "w.json is not a directory (the folder of ", "w.json/x.json)"}});
   c.push_back({"LidarRenderFactsIsADirectory",  // found only after the trial and the render
                [](auto& d) {
                  fs::create_directories(d + "/scan.json");
@@ -266,7 +282,21 @@ std::vector<Case> cases() {
                              "cpu",   "--filter", "nosuchcase"};
                },
                2,
-               {"--filter", "'nosuchcase'", "matches no case"}});
+               {"--filter", "'nosuchcase'", "matches no case", "(see 'rmpbench bench --help')"}});
+  // Errors the command finds itself (not the parser) end with the --help pointer too (once not).
+  c.push_back({"RunShardZero",
+               [](auto& d) {
+                 return Args{"run", E(d, experiment()), "-o", d + "/out", "-q", "--shard", "0/4"};
+               },
+               2,
+               {"--shard: ", "'0/4'", "(see 'rmpbench run --help')"}});
+  c.push_back({"LidarScenarioAndWorld",
+               [](auto& d) {
+                 return Args{"lidar", "--scenario", "garage", "--world", W(d)};
+               },
+               2,
+               {"--scenario: give exactly one of --scenario and --world",
+                "(see 'rmpbench lidar --help')"}});
   // One run directory twice (once exit 0, every trial a "duplicate"), here as A and ./A/.
   c.push_back({"MergeSameDirectoryTwice",
                [](auto& d) {
@@ -296,13 +326,16 @@ std::vector<Case> cases() {
   const std::vector<std::tuple<std::string, Args, std::string>> ranges = {
       {"LidarDtOutOfRange",
        {"lidar", "--scenario", "garage", "--dt", "1e-9"},
-       "--dt: 1e-09 s is outside [1e-05, 10] s"},
+       "--dt: 1e-9 s is outside [1e-05, 10] s"},
+      {"LidarDtJustAboveTheBound",  // once "10 s is outside [1e-05, 10] s" (%.10g of the value)
+       {"lidar", "--scenario", "garage", "--dt", "10.000000000000002"},
+       "--dt: 10.000000000000002 s is outside [1e-05, 10] s"},
       {"LidarDtNotANumber",
        {"lidar", "--scenario", "garage", "--dt", "abc"},
        "--dt: expected a finite number in [1e-05, 10] s, got 'abc'"},
       {"LidarMaxTimeOutOfRange",
        {"lidar", "--scenario", "garage", "--max-time", "1e9"},
-       "--max-time: 1000000000 s is outside [0.001, 100000] s"},
+       "--max-time: 1e9 s is outside [0.001, 100000] s"},
       {"LidarRobotRadiusNegative",
        {"lidar", "--scenario", "garage", "--robot-radius", "-1"},
        "--robot-radius: -1 m is outside [0, 10] m"},
@@ -351,7 +384,8 @@ std::vector<Case> cases() {
        "--camera: distance -5 m is not > 0"},
       {"RenderCameraElevationAtThePole",
        {"render", "#", "-o", "@/r.png", "--camera", "0", "90", "5"},
-       "--camera: elevation 90 deg is outside (-90, 90) deg"},
+       // checked by the command, not the parser: the --help pointer all the same
+       "--camera: elevation 90 deg is outside (-90, 90) deg (see 'rmpbench render --help')"},
       {"PolicyPositionNotANumber",
        {"policy", "#", "--position", "1", "1", "x"},
        "--position: expected a finite number, got 'x'"},
@@ -370,6 +404,62 @@ std::vector<Case> cases() {
                  },
                  2,
                  {message}});
+  // lidar: --size checked per element with the figure's own bounds (once "integer in [1, 4096]"
+  // advertised, then "--size: expected W H, 320..4096 by 240..4096" after the parse, and without
+  // --render accepted silently); an output the mode would not write (once exit 0 without it).
+  const std::vector<std::tuple<std::string, Args, std::vector<std::string>>> lidar_modes = {
+      {"LidarSizeHeightBelowTheFigure",
+       {"lidar", "--scenario", "garage", "--render", "@/s.png", "--size", "400", "100"},
+       {"--size: height 100 is outside [240, 4096]"}},
+      {"LidarSizeWidthBelowTheFigure",
+       {"lidar", "--scenario", "garage", "--render", "@/s.png", "--size", "100", "800"},
+       {"--size: width 100 is outside [320, 4096]"}},
+      {"LidarSizeWithoutRender",
+       {"lidar", "--scenario", "garage", "--size", "400", "300"},
+       {"--size requires --render"}},
+      {"LidarRenderAndTrajectoryOut",
+       {"lidar", "--scenario", "moving-obstacle", "--render", "@/s.png", "--trajectory-out",
+        "@/t.csv"},
+       {"--render", "--trajectory-out", " excludes "}},
+      {"LidarWorldOutAndRender",
+       {"lidar", "--scenario", "garage", "--world-out", "@/ww.json", "--render", "@/s.png"},
+       {"--world-out", "--render", " excludes "}},
+      {"LidarWorldOutAndTrajectoryOut",
+       {"lidar", "--scenario", "garage", "--world-out", "@/ww.json", "--trajectory-out", "@/t.csv"},
+       {"--world-out", "--trajectory-out", " excludes "}},
+      {"LidarBenchAndRender",
+       {"lidar", "--bench", "--quick", "--render", "@/s.png"},
+       {"--bench", "--render", " excludes "}},
+      {"LidarBenchAndTrajectoryOut",
+       {"lidar", "--bench", "--quick", "--trajectory-out", "@/t.csv"},
+       {"--bench", "--trajectory-out", " excludes "}},
+      {"LidarAtWithoutRender",
+       {"lidar", "--scenario", "garage", "--at", "1"},
+       {"--at requires --render"}},
+      {"LidarViewWithoutRender",
+       {"lidar", "--scenario", "garage", "--view", "0", "30"},
+       {"--view requires --render"}},
+      {"LidarCropWithoutRender",
+       {"lidar", "--scenario", "garage", "--crop", "2"},
+       {"--crop requires --render"}},
+      {"LidarQuickWithoutBench",
+       {"lidar", "--scenario", "garage", "--quick"},
+       {"--quick requires --bench"}},
+      {"LidarDeviceWithoutBench",
+       {"lidar", "--scenario", "garage", "--device", "cpu"},
+       {"--device requires --bench"}},
+      {"LidarBenchJsonWithoutBench",
+       {"lidar", "--scenario", "garage", "--bench-json", "@/b.json"},
+       {"--bench-json requires --bench"}}};
+  for (const auto& [name, args, mentions] : lidar_modes)
+    c.push_back({name,
+                 [args = args](auto& d) {
+                   Args a = args;
+                   for (auto& x : a)
+                     if (x.rfind("@/", 0) == 0) x = d + x.substr(1);
+                   return a;
+                 },
+                 2, mentions});
   c.push_back({"UnknownDevice",
                [](auto& d) {
                  return Args{"run", E(d, experiment()), "-o", d + "/out", "-q", "--device", "tpu"};
@@ -398,7 +488,7 @@ std::vector<Case> cases() {
                              "1",      "--velocity", "1e300",      "0", "0"};
                },
                2,
-               {"--velocity: 1e+300 m/s is outside [-1000, 1000] m/s"}});
+               {"--velocity: 1e300 m/s is outside [-1000, 1000] m/s"}});
   c.push_back({"UnknownPolicyOverride",
                [](auto& d) {
                  return Args{"policy", W(d), "--position", "1", "1", "1", "--set", "nosuch=3"};
@@ -642,12 +732,13 @@ std::vector<Case> cases() {
                  fs::remove_all(d + "/probe");
                  return writable ? "read-only folders are writable here (running as root)" : "";
                }});
-  c.push_back({"WorldOutputInMissingFolder",
-               [](auto& d) {
-                 return Args{"world", "-o", d + "/no/such/dir/w.json"};
-               },
-               2,
-               {"no/such/dir/w.json", "cannot write"}});
+  c.push_back(
+      {"WorldOutputInMissingFolder",  // once "cannot write" after the work
+       [](auto& d) {
+         return Args{"world", "-o", d + "/no/such/dir/w.json"};
+       },
+       2,
+       {"--output: ", "no/such/dir is not a directory (the folder of ", "no/such/dir/w.json)"}});
   c.push_back({"TrialsExistWithoutResume",
                [](auto& d) {
                  fs::create_directories(d + "/out");
@@ -698,6 +789,19 @@ TEST_P(BadInput, ExitCodeOneLineNoFilesLeft) {
     EXPECT_NE(r.err.find(m), std::string::npos) << m << "\n" << r.err;
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(listing(dir), before) << "the failed command left files behind";
+}
+
+// A file's error names the file, not an option: no --help pointer (docs/architecture.md).
+TEST(BadInputPointer, FileErrorHasNoHelpPointer) {
+  const std::string dir =
+      (fs::temp_directory_path() / ("rmpbench_ptr_" + std::to_string(::getpid()))).string();
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const Result r = runRmpbench({"map", dir + "/nosuch.json", "--voxel-size", "0.5"}, dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("nosuch.json"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("--help"), std::string::npos) << r.err;
+  fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, BadInput, ::testing::ValuesIn(cases()),
