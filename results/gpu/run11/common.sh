@@ -1,7 +1,7 @@
 # Sourced by run.sh and run_short.sh (device side of run 11): the time budget (BUDGET_S seconds from
 # now; `left N` = min(N, seconds left)), step headers, device.txt, the binaries' environments
 # (OLD = 006339b in .gpu/bin, NEW = .gpu/new), `pack` (logs into $OUT/logs.tgz), and the steps both
-# scripts run: gtest, reproduce, lidar_bench.
+# scripts run: gtest, reproduce, lidar_bench, gpu_bench, chomp_gpu, protocol.
 : "${OUT:?}"
 START=$(date +%s)
 END=$((START + ${BUDGET_S:-${DEFAULT_BUDGET_S:-570}}))
@@ -40,4 +40,24 @@ lidar_bench() {
   timeout "$(left 25)" $NEW .gpu/new/rmpbench lidar --bench --device gpu --quick \
     --bench-json "$OUT/lidar_bench_gpu.json" >$L/lidar_bench.log 2>&1
   echo "lidar bench rc=$?"; tail -n 15 $L/lidar_bench.log
+}
+# gpu_bench: `rmpbench bench --device gpu --quick` (single query per launch mode, batched per
+# gpu_math) and the old per-ray kernel's batched exact row (RMPB_BATCH_KERNEL=per_ray), same card.
+gpu_bench() {
+  timeout "$(left 50)" $NEW .gpu/new/rmpbench bench --device gpu --quick --json "$OUT/bench_gpu.json" >$L/bench.log 2>&1
+  echo "bench rc=$?"; grep -E "gpu/" $L/bench.log | head -40
+  timeout "$(left 20)" $NEW RMPB_BATCH_KERNEL=per_ray .gpu/new/rmpbench bench --device gpu --quick \
+    --filter 'gpu/batched/exact' --no-maps --json "$OUT/bench_gpu_per_ray.json" >$L/bench_per_ray.log 2>&1
+  echo "bench per_ray rc=$?"; grep -E "gpu/batched" $L/bench_per_ray.log | head
+}
+# gpu_run NAME CAP_S CMD...: `CMD -o /tmp/NAME --device gpu --threads 16 --force -q` (an experiment
+# run), at most CAP_S seconds, wall time printed; trials (gzipped) and summary into $OUT.
+gpu_run() {
+  local name=$1 cap=$2; shift 2
+  local s e rc; s=$(date +%s.%N)
+  timeout "$(left "$cap")" "$@" -o /tmp/$name --device gpu --threads 16 --force -q >$L/$name.log 2>&1
+  rc=$?; e=$(date +%s.%N); echo "$name rc=$rc wall_s=$(awk "BEGIN{print $e - $s}")"
+  grep -E "^timing|rror" $L/$name.log | head -5
+  gzip -c /tmp/$name/trials.jsonl >"$OUT/${name}_trials.jsonl.gz" 2>/dev/null
+  cp /tmp/$name/summary.json "$OUT/${name}_summary.json" 2>/dev/null
 }

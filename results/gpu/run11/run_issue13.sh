@@ -13,36 +13,16 @@ gtest test_cuda 90; RC_CUDA=$?
 gtest test_policy 20
 pack
 step "2 bench (new): single query per launch mode, batched per arithmetic mode; per-ray kernel A/B"
-timeout "$(left 50)" $NEW .gpu/new/rmpbench bench --device gpu --quick --json "$OUT/bench_gpu.json" >$L/bench.log 2>&1
-echo "bench rc=$?"; grep -E "gpu/" $L/bench.log | head -40
-timeout "$(left 20)" $NEW RMPB_BATCH_KERNEL=per_ray .gpu/new/rmpbench bench --device gpu --quick \
-  --filter 'gpu/batched/exact' --no-maps --json "$OUT/bench_gpu_per_ray.json" >$L/bench_per_ray.log 2>&1
-echo "bench per_ray rc=$?"; grep -E "gpu/batched" $L/bench_per_ray.log | head
+gpu_bench
 pack
 step "3 CHOMP on the GPU: experiments/chomp_gpu.json"
-timeout "$(left 40)" $NEW .gpu/new/rmpbench run experiments/chomp_gpu.json -o /tmp/cg_gpu --device gpu \
-  --threads 16 --force >$L/cg_gpu.log 2>&1
-echo "chomp_gpu rc=$?"; grep -v ETA $L/cg_gpu.log | tail -n 16
-gzip -c /tmp/cg_gpu/trials.jsonl >"$OUT/chomp_gpu_trials.jsonl.gz" 2>/dev/null
-cp /tmp/cg_gpu/summary.json "$OUT/chomp_gpu_summary.json" 2>/dev/null
+gpu_run chomp_gpu 40 $NEW .gpu/new/rmpbench run experiments/chomp_gpu.json
 pack
 step "4 paper protocol: new (batch 1024), new --batch-trials 64"
-for v in new1024 new64; do
-  extra=""; [ $v = new64 ] && extra="--batch-trials 64"
-  s=$(date +%s.%N)
-  timeout "$(left 45)" $NEW .gpu/new/rmpbench run experiments/paper_protocol.json $extra -o /tmp/pp_$v \
-    --device gpu --threads 16 --force -q >$L/pp_$v.log 2>&1
-  rc=$?; e=$(date +%s.%N); echo "pp_$v rc=$rc wall_s=$(awk "BEGIN{print $e - $s}")"; grep -E "^timing" $L/pp_$v.log
-  gzip -c /tmp/pp_$v/trials.jsonl >"$OUT/pp_${v}_trials.jsonl.gz" 2>/dev/null
-  cp /tmp/pp_$v/summary.json "$OUT/pp_${v}_summary.json" 2>/dev/null
-done
-pack
+gpu_run pp_new1024 45 $NEW .gpu/new/rmpbench run experiments/paper_protocol.json
+gpu_run pp_new64 45 $NEW .gpu/new/rmpbench run experiments/paper_protocol.json --batch-trials 64
 step "4b GPU arithmetic modes: experiments/gpu_math.json (16 800 paired trials), compare_gpu_math.py here"
-timeout "$(left 45)" $NEW .gpu/new/rmpbench run experiments/gpu_math.json -o /tmp/gm --device gpu \
-  --threads 16 --force -q >$L/gpu_math.log 2>&1
-echo "gpu_math rc=$?"; grep -E "^timing|rror" $L/gpu_math.log | head -5
-gzip -c /tmp/gm/trials.jsonl >"$OUT/gpu_math_trials.jsonl.gz" 2>/dev/null
-cp /tmp/gm/summary.json "$OUT/gpu_math_summary.json" 2>/dev/null
+gpu_run gpu_math 45 $NEW .gpu/new/rmpbench run experiments/gpu_math.json
 pack
 step "5 memcheck of the batched and CHOMP kernels"
 if [ "$(left 60)" -gt 25 ]; then
