@@ -1,7 +1,7 @@
 # Sourced by run.sh and run_short.sh (device side of run 11): the time budget (BUDGET_S seconds from
 # now; `left N` = min(N, seconds left)), step headers, device.txt, the binaries' environments
 # (OLD = 006339b in .gpu/bin, NEW = .gpu/new), `pack` (logs into $OUT/logs.tgz), and the steps both
-# scripts run: gtest, reproduce, lidar_bench, gpu_bench, chomp_gpu, protocol.
+# scripts run: gtest, reproduce, lidar_bench, gpu_bench, gpu_run, memcheck.
 : "${OUT:?}"
 START=$(date +%s)
 END=$((START + ${BUDGET_S:-${DEFAULT_BUDGET_S:-570}}))
@@ -60,4 +60,13 @@ gpu_run() {
   grep -E "^timing|rror" $L/$name.log | head -5
   gzip -c /tmp/$name/trials.jsonl >"$OUT/${name}_trials.jsonl.gz" 2>/dev/null
   cp /tmp/$name/summary.json "$OUT/${name}_summary.json" 2>/dev/null
+}
+# memcheck NAME CAP_S MIN_S [gtest args]: compute-sanitizer memcheck of .gpu/new/NAME, at most
+# CAP_S seconds and only if at least MIN_S are left; log $L/memcheck_NAME.log.
+memcheck() {
+  local name=$1 cap=$2 min=$3; shift 3
+  [ "$(left "$cap")" -gt "$min" ] || { echo "memcheck $name: skipped (time)"; return; }
+  timeout "$(left "$cap")" $NEW compute-sanitizer --tool memcheck --error-exitcode 9 ".gpu/new/$name" \
+    --gtest_color=no "$@" >"$L/memcheck_$name.log" 2>&1
+  echo "memcheck $name rc=$?"; tail -n 3 "$L/memcheck_$name.log"
 }

@@ -44,15 +44,7 @@ gpu_run pp_old 45 $OLD .gpu/bin/rmpbench run .gpu/src006/experiments/paper_proto
 pack
 
 step "7 memcheck (as time allows)"
-if [ "$(left 60)" -gt 25 ]; then
-  timeout "$(left 60)" $NEW compute-sanitizer --tool memcheck --error-exitcode 9 .gpu/new/test_cuda \
-    --gtest_color=no --gtest_filter='ChompGpu.*:GpuBatchExact.*:GpuBatchFast.*' >$L/memcheck.log 2>&1
-  echo "memcheck rc=$?"; tail -n 3 $L/memcheck.log
-fi
-if [ "$(left 40)" -gt 20 ]; then
-  timeout "$(left 40)" $NEW compute-sanitizer --tool memcheck --error-exitcode 9 .gpu/new/test_lidar_gpu \
-    --gtest_color=no >$L/memcheck_lidar.log 2>&1
-  echo "memcheck lidar rc=$?"; tail -n 3 $L/memcheck_lidar.log
-fi
+memcheck test_cuda 60 25 --gtest_filter='ChompGpu.*:GpuBatchExact.*:GpuBatchFast.*'
+memcheck test_lidar_gpu 40 20
 pack
 step "done"

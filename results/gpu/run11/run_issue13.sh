@@ -25,11 +25,7 @@ step "4b GPU arithmetic modes: experiments/gpu_math.json (16 800 paired trials),
 gpu_run gpu_math 45 $NEW .gpu/new/rmpbench run experiments/gpu_math.json
 pack
 step "5 memcheck of the batched and CHOMP kernels"
-if [ "$(left 60)" -gt 25 ]; then
-  timeout "$(left 60)" $NEW compute-sanitizer --tool memcheck --error-exitcode 9 .gpu/new/test_cuda \
-    --gtest_color=no --gtest_filter='ChompGpu.*:GpuBatchExact.*:GpuBatchFast.*' >$L/memcheck.log 2>&1
-  echo "memcheck rc=$?"; tail -n 3 $L/memcheck.log
-fi
+memcheck test_cuda 60 25 --gtest_filter='ChompGpu.*:GpuBatchExact.*:GpuBatchFast.*'
 step "6 test_lidar_gpu and the LiDAR GPU rate"
 gtest test_lidar_gpu 60; RC_LIDAR=$?
 lidar_bench
