@@ -219,11 +219,6 @@ void addRenderCommand(CLI::App& sub, Action& action) {
     std::vector<Trajectory> paths;
     const World world = opt->run_dir.empty() ? loadWorld(opt->world)
                                              : storedTrials(opt->run_dir, opt->trials, paths);
-    if (opt->size.size() != 2 || opt->size[0] < 1 || opt->size[1] < 1 || opt->size[0] > 8192 ||
-        opt->size[1] > 8192)
-      throw InputError("--size: width and height must be within 1..8192");
-    if (!(opt->fov_deg > 1.0 && opt->fov_deg < 170.0))
-      throw InputError("--fov: must be within (1, 170) degrees");
     Camera cam = defaultCamera(world);
     if (opt->camera.empty()) {  // keep the arena filling the frame at any field of view
       cam.distance_m *= std::sin(0.5 * cam.fov_y_deg * M_PI / 180.0) /
