@@ -55,22 +55,26 @@ inline bool contains(const Interval& r, double x) {
 }  // namespace check_detail
 
 /// A finite number in `range`, in `unit` (a word such as "s", "m", "m/s", "deg"; "" for none):
-/// "1e-9 s is outside [1e-05, 10] s", "0 m is not > 0". The value is echoed as typed: printed
-/// back with %.10g, 10.000000000000002 read "10 s is outside [1e-05, 10] s".
-inline CLI::Validator numberIn(Interval range, const std::string& unit = "") {
+/// "1e-9 s is outside [1e-05, 10] s", "0 m is not > 0". The value is echoed as typed (printed
+/// back with %.10g, 10.000000000000002 would read "10 s is outside [1e-05, 10] s"). `what` names
+/// the element of a multi-value option ("elevation 90 deg is outside (-90, 90) deg").
+inline CLI::Validator numberIn(Interval range, const std::string& unit = "",
+                               const std::string& what = "") {
   using namespace check_detail;
+  const std::string of = what.empty() ? "" : what + " ";
   return CLI::Validator(
-      [range, unit](std::string& s) -> std::string {
+      [range, unit, of](std::string& s) -> std::string {
         double x = 0;
         if (!readNumber(s, &x))
-          return "expected a finite number " + std::string(std::isinf(range.hi) ? "" : "in ") +
-                 text(range, unit) + ", got '" + s + "'";
+          return "expected " + of + "a finite number " +
+                 std::string(std::isinf(range.hi) ? "" : "in ") + text(range, unit) + ", got '" +
+                 s + "'";
         if (contains(range, x)) return {};
-        const std::string value = s + withUnit(unit);
+        const std::string value = of + s + withUnit(unit);
         if (std::isinf(range.hi)) return value + " is not " + text(range, "");
         return value + " is outside " + text(range, unit);
       },
-      (std::isinf(range.hi) ? "" : "in ") + text(range, unit));
+      of + (std::isinf(range.hi) ? "" : "in ") + text(range, unit));
 }
 
 /// A finite number in [lo, hi] `unit`.
@@ -78,9 +82,9 @@ inline CLI::Validator numberIn(double lo, double hi, const std::string& unit = "
   return numberIn(closedInterval(lo, hi), unit);
 }
 
-/// A finite number > 0 `unit`.
-inline CLI::Validator positiveNumber(const std::string& unit = "") {
-  return numberIn(openInterval(0, std::numeric_limits<double>::infinity()), unit);
+/// A finite number > 0 `unit`; `what` as for numberIn.
+inline CLI::Validator positiveNumber(const std::string& unit = "", const std::string& what = "") {
+  return numberIn(openInterval(0, std::numeric_limits<double>::infinity()), unit, what);
 }
 
 /// Any finite number (a coordinate, an angle): CLI11 alone says "Could not convert: --target =

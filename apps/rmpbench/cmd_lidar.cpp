@@ -371,7 +371,6 @@ int renderScan(const LidarArgs& a) {
                      " (the facts beside the PNG) is a directory, expected a file path");
   if (!a.view.empty() && (a.view.size() != 2 || !(std::abs(a.view[1]) < 90)))
     throw InputError("--view: expected AZIMUTH ELEVATION (degrees, |elevation| < 90)");
-  if (!(a.crop_m > 0)) throw InputError("--crop: must be > 0");
   const Trial t = runTrial(a);
   const World& world = t.sc.world;
   const auto& path = t.r.path_m;

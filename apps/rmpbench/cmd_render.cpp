@@ -174,7 +174,11 @@ void addRenderCommand(CLI::App& sub, Action& action) {
                  "orbit camera: azimuth [deg], elevation [deg], distance [m] (default: the "
                  "paper-like view of the arena)")
       ->expected(3)
-      ->check(cli::finiteNumber());
+      ->check(cli::finiteNumber())
+      ->check(cli::numberIn(cli::openInterval(-90, 90), "deg", "elevation")
+                  .application_index(1)
+                  .description(""))
+      ->check(cli::positiveNumber("m", "distance").application_index(2).description(""));
   sub.add_option("--target", opt->target, "point the camera looks at [m] (default: arena centre)")
       ->expected(3)
       ->check(cli::finiteNumber());
@@ -208,14 +212,6 @@ void addRenderCommand(CLI::App& sub, Action& action) {
       throw InputError("--run: needs --trial PLANNER|WORLD or --trial WORLD");
     if (opt->run_dir.empty() && !opt->trials.empty())
       throw InputError("--trial: needs --run OUTDIR");
-    if (!opt->camera.empty()) {  // before any work; Camera::validate would not name the option
-      using cli::check_detail::fmt;
-      if (!(opt->camera[1] > -90.0 && opt->camera[1] < 90.0))
-        throw InputError("--camera: elevation " + fmt(opt->camera[1]) +
-                         " deg is outside (-90, 90) deg");
-      if (!(opt->camera[2] > 0.0))
-        throw InputError("--camera: distance " + fmt(opt->camera[2]) + " m is not > 0");
-    }
     std::vector<Trajectory> paths;
     const World world = opt->run_dir.empty() ? loadWorld(opt->world)
                                              : storedTrials(opt->run_dir, opt->trials, paths);
