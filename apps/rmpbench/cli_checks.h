@@ -14,6 +14,11 @@
 #include <filesystem>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
+
+#include "rmpbench/core/error.h"
+#include "rmpbench/core/params.h"
 
 namespace rmpbench::cli {
 
@@ -158,6 +163,71 @@ inline CLI::Validator outputFile() {
         return {};
       },
       "FILE");
+}
+
+/// The output-file options of one command name distinct files: two of them naming one file (as
+/// typed, or through ".", ".." or a symbolic link among the folders) once wrote one over the other
+/// and exited 0. Outputs are written atomically (a rename onto the name), so a file name that is
+/// itself a link, symbolic or hard, is replaced, not written through: only the folder is
+/// resolved. Checked once the line is read (CLI11's final callback of `sub`, so at most one call
+/// per command), after outputFile() has checked each: "--esdf-npy e.npy and --tsdf-npy ./e.npy
+/// are the same file (give each output its own)". Options not given are skipped.
+inline void distinctOutputFiles(CLI::App& sub, std::vector<CLI::Option*> outputs) {
+  sub.final_callback([outputs]() {
+    namespace fs = std::filesystem;
+    std::vector<std::pair<const CLI::Option*, std::string>> given;
+    for (const CLI::Option* o : outputs)
+      if (o->count() > 0) given.emplace_back(o, o->as<std::string>());
+    auto resolved = [](const std::string& p) {
+      const fs::path path(p);
+      const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+      std::error_code ec;
+      const fs::path real = fs::canonical(folder, ec);  // outputFile(): the folder exists
+      return (ec ? fs::absolute(folder, ec).lexically_normal() : real) / path.filename();
+    };
+    for (size_t i = 0; i < given.size(); ++i)
+      for (size_t j = i + 1; j < given.size(); ++j) {
+        const std::string &a = given[i].second, &b = given[j].second;
+        if (resolved(a) != resolved(b)) continue;
+        throw CLI::ValidationError(given[i].first->get_name() + " " + a + " and " +
+                                   given[j].first->get_name() + " " + b +
+                                   " are the same file (give each output its own)");
+      }
+  });
+}
+
+/// `assignments` (name=value, as --set, --sim and --planner TYPE:... give them) over `base`, by the
+/// schema's own checks, with the option named first: the schema says "eta_rep: must be in [0,
+/// 1e+06], got -1", the user reads "--set eta_rep: must be in [0, 1e+06], got -1".
+inline ParamValues overrideNamingOption(const ParamSchema& schema, const ParamValues& base,
+                                        const std::vector<std::string>& assignments,
+                                        const std::string& option) {
+  try {
+    return schema.override(base, assignments);
+  } catch (const InputError& e) {
+    throw InputError(option + " " + e.what());
+  }
+}
+
+/// The value of an option that sets one parameter of the schema (lidar's --sensor and --preset),
+/// by the schema's checks, the option named in place of the parameter: "--sensor: unknown value
+/// 'x' (expected os1-64|os0-128|generic)", not "lidar.sensor: ...".
+inline ParamValues overrideFromOption(const ParamSchema& schema, const ParamValues& base,
+                                      const std::string& param, const std::string& value,
+                                      const std::string& option) {
+  try {
+    return schema.override(base, {param + "=" + value});
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    throw InputError(option + ": " +
+                     (m.rfind(param + ": ", 0) == 0 ? m.substr(param.size() + 2) : m));
+  }
+}
+
+/// The note of a command asked for `--device auto` on a host without a usable GPU (bench,
+/// lidar --bench): one line on stderr, the same words for every command.
+inline void noteGpuSkipped(const std::string& why) {
+  std::fprintf(stderr, "rmpbench: note: GPU cases skipped: %s\n", why.c_str());
 }
 
 }  // namespace rmpbench::cli

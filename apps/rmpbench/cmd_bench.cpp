@@ -180,7 +180,7 @@ int runBench(const BenchOptions& o) {
   if (want_gpu) {
     gpu_ran = bench::registerGpuBenchmarks(c, &names, &gpu_why);
     if (!gpu_ran && o.device == "gpu") throw ResourceError("--device gpu: " + gpu_why);
-    if (!gpu_ran) std::fprintf(stderr, "rmpbench: note: GPU cases skipped: %s\n", gpu_why.c_str());
+    if (!gpu_ran) noteGpuSkipped(gpu_why);
   }
   if (want_cpu) {
     const std::vector<std::string> n = bench::registerCpuBenchmarks(c);

@@ -99,8 +99,11 @@ Trial runTrial(const LidarArgs& a) {
   }
   const World& world = t.sc.world;
   const PlannerType& type = PlannerRegistry::instance().get("lidar");
-  const nlohmann::json base = {{"sensor", a.sensor}, {"preset", a.preset}};
-  t.values = type.schema.override(type.schema.parse(JsonIn(base, "lidar")), a.overrides);
+  const nlohmann::json empty = nlohmann::json::object();
+  ParamValues v = type.schema.parse(JsonIn(empty, "lidar"));
+  v = overrideFromOption(type.schema, v, "sensor", a.sensor, "--sensor");
+  v = overrideFromOption(type.schema, v, "preset", a.preset, "--preset");
+  t.values = overrideNamingOption(type.schema, v, a.overrides, "--set");
   if (a.scenario.empty()) checkEndpoints(world, a.robot_radius_m, a.world_file);
   SimSettings& sim = t.sim;
   sim.dt_s = a.dt_s;
@@ -230,6 +233,7 @@ nlohmann::json rateRow(int beams, const std::string& mode, std::pair<double, int
 
 int runBench(const LidarArgs& a) {
   bool use_gpu = false;
+  std::string gpu_skipped;
   if (a.device == "gpu" || a.device == "auto") {
 #if defined(RMPBENCH_WITH_CUDA)
     std::string why;
@@ -237,10 +241,12 @@ int runBench(const LidarArgs& a) {
     if (a.device == "gpu" && !ok) throw ResourceError("--device gpu: " + why);
     use_gpu = ok;
 #else
-    if (a.device == "gpu")
-      throw ResourceError("--device gpu: no CUDA GPU available (this build has no CUDA backend)");
+    const std::string why = "no CUDA GPU available (this build has no CUDA backend)";
+    if (a.device == "gpu") throw ResourceError("--device gpu: " + why);
 #endif
+    if (!use_gpu) gpu_skipped = why;  // auto: the CPU rows only, and a note (as bench gives)
   }
+  if (!gpu_skipped.empty()) noteGpuSkipped(gpu_skipped);
   const std::vector<int> counts =
       a.quick ? std::vector<int>{1024, 32768, 262144}
               : std::vector<int>{1024, 4096, 16384, 32768, 65536, 131072, 262144};
@@ -256,6 +262,7 @@ int runBench(const LidarArgs& a) {
   j["date"] = utcNowIso8601();
   j["host"] = hostName();
   j["device_kind"] = use_gpu ? "gpu" : "cpu";
+  if (!gpu_skipped.empty()) j["gpu_skipped"] = gpu_skipped;
   j["quick"] = a.quick;
   j["preset"] = a.preset;
   j["pairs"] =
@@ -369,8 +376,6 @@ int renderScan(const LidarArgs& a) {
   if (std::filesystem::is_directory(factsPath(a.render_png), ec))
     throw InputError("--render: " + factsPath(a.render_png) +
                      " (the facts beside the PNG) is a directory, expected a file path");
-  if (!a.view.empty() && (a.view.size() != 2 || !(std::abs(a.view[1]) < 90)))
-    throw InputError("--view: expected AZIMUTH ELEVATION (degrees, |elevation| < 90)");
   const Trial t = runTrial(a);
   const World& world = t.sc.world;
   const auto& path = t.r.path_m;
@@ -543,6 +548,8 @@ void addLidarCommand(CLI::App& sub, Action& action) {
                  "obstacles push it, 35° aside and up)")
       ->expected(2)
       ->check(finiteNumber())
+      ->check(
+          numberIn(openInterval(-90, 90), "deg", "elevation").application_index(1).description(""))
       ->needs(render);
   sub.add_option("--crop", a->crop_m,
                  "--render: half side of the box around the robot that is drawn (m; default 4.8)")

@@ -37,12 +37,15 @@ void addMapCommand(CLI::App& sub, Action& action) {
   sub.add_option("--threads", opt->map.threads, "worker threads (0 = all hardware threads)")
       ->check(integerIn(0, 4096))
       ->capture_default_str();
-  sub.add_option("--esdf-npy", opt->esdf_npy, "write the signed ESDF (float32, metres) here")
-      ->check(outputFile());
-  sub.add_option("--tsdf-npy", opt->tsdf_npy, "write the TSDF (float32, metres) here")
-      ->check(outputFile());
-  sub.add_option("--occupancy-npy", opt->occupancy_npy, "write the occupancy (uint8) here")
-      ->check(outputFile());
+  // Three outputs of one run: each its own file (once the last written silently won).
+  distinctOutputFiles(
+      sub,
+      {sub.add_option("--esdf-npy", opt->esdf_npy, "write the signed ESDF (float32, metres) here")
+           ->check(outputFile()),
+       sub.add_option("--tsdf-npy", opt->tsdf_npy, "write the TSDF (float32, metres) here")
+           ->check(outputFile()),
+       sub.add_option("--occupancy-npy", opt->occupancy_npy, "write the occupancy (uint8) here")
+           ->check(outputFile())});
   sub.add_flag("--json", opt->json, "print one JSON line instead of the text report");
   action = [opt]() -> int {
     const World world = loadWorld(opt->world);

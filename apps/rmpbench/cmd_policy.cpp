@@ -50,15 +50,6 @@ void addPolicyCommand(CLI::App& sub, Action& action) {
   sub.add_option("--set", a->overrides, "override a policy field: name=value (repeatable)");
   sub.add_flag("--json", a->json, "print JSON");
   action = [a]() {
-    for (double x : a->position)
-      if (!std::isfinite(x)) throw InputError("--position: must be finite");
-    for (double x : a->velocity) {
-      if (!std::isfinite(x)) throw InputError("--velocity: must be finite");
-      // Our bound, far above any MAV: 1e300 became inf in the float policy and printed nulls.
-      if (std::abs(x) > 1e3)
-        throw InputError("--velocity: each component must be within [-1000, 1000] m/s, got " +
-                         nlohmann::json(x).dump());
-    }
     const World world = loadWorld(a->world);
     const Eigen::Vector3d pos(a->position[0], a->position[1], a->position[2]);
     if (!world.bounds.contains(pos)) {
@@ -76,8 +67,10 @@ void addPolicyCommand(CLI::App& sub, Action& action) {
     ParamSchema schema;
     declarePolicyParams(schema);
     declareRaycastParams(schema);
-    nlohmann::json base = {{"preset", a->preset}};
-    const ParamValues values = schema.override(schema.parse(JsonIn(base, "policy")), a->overrides);
+    const nlohmann::json empty = nlohmann::json::object();
+    const ParamValues preset = overrideFromOption(schema, schema.parse(JsonIn(empty, "policy")),
+                                                  "preset", a->preset, "--preset");
+    const ParamValues values = overrideNamingOption(schema, preset, a->overrides, "--set");
     const PolicyParams p = policyParamsFrom(values);
     const RayPolicyCpu rays(a->rays, p, raycastParamsFrom(values, p, a->voxel_m));
     const Vec3f x{static_cast<float>(a->position[0]), static_cast<float>(a->position[1]),

@@ -33,6 +33,9 @@ namespace rmpbench::cli {
 
 namespace {
 
+/// --camera's largest distance and --target's largest coordinate (see addRenderCommand).
+constexpr double kMaxCameraDistanceM = 1e7, kMaxTargetM = 1e6;
+
 /// "TYPE", "TYPE:N" (N rays) or "TYPE:key=value,key=value" → type and parameter assignments.
 std::pair<std::string, std::vector<std::string>> parsePlannerSpec(const std::string& spec) {
   const size_t colon = spec.find(':');
@@ -170,18 +173,28 @@ void addRenderCommand(CLI::App& sub, Action& action) {
       ->expected(2)
       ->check(cli::integerIn(1, 8192))
       ->capture_default_str();
+  // Bounds (docs/architecture.md "Errors"): world files hold coordinates within [-1e6, 1e6] m
+  // (docs/formats.md), so the target is there and a distance up to 1e7 m frames any world a file
+  // can hold; beyond, the float32 GL pipeline quantizes the eye to metres and, by 1e38, to inf
+  // (--camera 30 20 1e308 once wrote a blank PNG and exited 0). A distance within the bound at
+  // which the arena is less than a pixel is refused once the world is read (the action).
   sub.add_option("--camera", opt->camera,
-                 "orbit camera: azimuth [deg], elevation [deg], distance [m] (default: the "
-                 "paper-like view of the arena)")
+                 "orbit camera: azimuth [deg], elevation [deg] in (-90, 90), distance [m] in (0, "
+                 "1e7], the arena at least a pixel tall (default: the paper-like view of the "
+                 "arena)")
       ->expected(3)
       ->check(cli::finiteNumber())
       ->check(cli::numberIn(cli::openInterval(-90, 90), "deg", "elevation")
                   .application_index(1)
                   .description(""))
-      ->check(cli::positiveNumber("m", "distance").application_index(2).description(""));
-  sub.add_option("--target", opt->target, "point the camera looks at [m] (default: arena centre)")
+      ->check(cli::numberIn(cli::aboveUpTo(0, kMaxCameraDistanceM), "m", "distance")
+                  .application_index(2)
+                  .description(""));
+  sub.add_option("--target", opt->target,
+                 "point the camera looks at [m], each coordinate in [-1e6, 1e6] (default: arena "
+                 "centre)")
       ->expected(3)
-      ->check(cli::finiteNumber());
+      ->check(cli::numberIn(-kMaxTargetM, kMaxTargetM, "m"));
   sub.add_option("--fov", opt->fov_deg, "vertical field of view [deg]")
       ->check(cli::numberIn(cli::openInterval(1, 170), "deg"))
       ->capture_default_str();
@@ -228,6 +241,21 @@ void addRenderCommand(CLI::App& sub, Action& action) {
     if (!opt->target.empty())
       cam.target_m = Eigen::Vector3d(opt->target[0], opt->target[1], opt->target[2]);
     cam.validate();
+    if (!opt->camera.empty()) {  // the arena's bounding sphere at least a pixel of the height
+      const Aabb in = world.interior();
+      const double radius = 0.5 * in.extent().norm();
+      const double d = (cam.eye_m() - 0.5 * (in.min + in.max)).norm();
+      const double per_px = 2.0 * std::tan(0.5 * cam.fov_y_deg * M_PI / 180.0) / opt->size[1];
+      if (d > radius && 2.0 * radius / d < per_px) {
+        char msg[256];
+        std::snprintf(msg, sizeof msg,
+                      "--camera: at distance %g m the arena (radius %.3g m) is less than a pixel "
+                      "of the %d px image at --fov %g deg (the eye at most %.3g m from the arena "
+                      "centre)",
+                      cam.distance_m, radius, opt->size[1], cam.fov_y_deg, 2.0 * radius / per_px);
+        throw InputError(msg);
+      }
+    }
 
     std::vector<std::string> specs = opt->planners;
     if (specs.empty() && !opt->no_paths && opt->run_dir.empty()) specs.push_back("rmp-ray:4096");
@@ -235,8 +263,8 @@ void addRenderCommand(CLI::App& sub, Action& action) {
       ParamSchema sim_schema;
       declareSimParams(sim_schema);
       const nlohmann::json empty = nlohmann::json::object();
-      const SimSettings sim =
-          simSettingsFrom(sim_schema.override(sim_schema.parse(JsonIn(empty, "sim")), opt->sim));
+      const SimSettings sim = simSettingsFrom(overrideNamingOption(
+          sim_schema, sim_schema.parse(JsonIn(empty, "sim")), opt->sim, "--sim"));
       checkEndpoints(world, sim.robot_radius_m, opt->run_dir.empty() ? opt->world : opt->run_dir);
       MapOptions mo;
       mo.voxel_size_m = opt->voxel_size_m;
@@ -244,9 +272,16 @@ void addRenderCommand(CLI::App& sub, Action& action) {
       const AnalyticChecker checker(world);
       for (const std::string& spec : specs) {
         const auto [type, assignments] = parsePlannerSpec(spec);
-        const PlannerType& pt = PlannerRegistry::instance().get(type);
+        const PlannerType* found = nullptr;
+        try {
+          found = &PlannerRegistry::instance().get(type);
+        } catch (const InputError& e) {
+          throw InputError("--planner " + spec + ": " + e.what());
+        }
+        const PlannerType& pt = *found;
         const ParamValues values =
-            pt.schema.override(pt.schema.parse(JsonIn(empty, "planner")), assignments);
+            overrideNamingOption(pt.schema, pt.schema.parse(JsonIn(empty, "planner")), assignments,
+                                 "--planner " + type + ":");
         const std::unique_ptr<Planner> planner = pt.make(values);
         const PlanningContext ctx = makePlanningContext(world, map, checker, sim, opt->seed);
         const PlanResult r = planner->plan(ctx);

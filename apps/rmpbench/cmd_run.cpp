@@ -19,6 +19,10 @@ std::atomic<bool> g_stop{false};  // lock-free, so the signal handler may set it
 extern "C" void onStopSignal(int) { g_stop.store(true); }
 
 /// First SIGINT/SIGTERM: stop taking trials and finish cleanly; a second one kills (SA_RESETHAND).
+/// Installed as soon as the command line names `run` (before its options are read and the
+/// experiment loaded: once after the load, and a Ctrl-C in those milliseconds killed the process
+/// with no message), and unblocked: a stop already pending, or one arriving before the trials,
+/// ends the run before it writes anything, with one line.
 void installStopHandlers() {
   struct sigaction sa = {};
   sa.sa_handler = onStopSignal;
@@ -26,6 +30,11 @@ void installStopHandlers() {
   sa.sa_flags = SA_RESETHAND;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigset_t stops;
+  sigemptyset(&stops);
+  sigaddset(&stops, SIGINT);
+  sigaddset(&stops, SIGTERM);
+  sigprocmask(SIG_UNBLOCK, &stops, nullptr);
 }
 
 /// "K/N" with 1 <= K <= N <= 100000; InputError naming --shard otherwise.
@@ -71,12 +80,16 @@ void addRunCommand(CLI::App& sub, Action& action) {
   sub.add_option("--shard", *shard,
                  "K/N: run the K-th of N disjoint parts of the trials (rmpbench merge joins them)");
   sub.add_flag("-q,--quiet", *quiet, "no progress line");
+  sub.preparse_callback([](size_t) { installStopHandlers(); });
   action = [file, opt, quiet, shard]() {
     if (!shard->empty()) parseShard(*shard, opt->shard, opt->shards);
     const ExperimentConfig cfg = loadExperiment(*file);
     opt->progress = !*quiet;
     opt->stop = &g_stop;
-    installStopHandlers();
+    if (g_stop.load()) {  // from here on the runner stops cleanly and writes its summary
+      std::fprintf(stderr, "rmpbench: interrupted before any trial ran; nothing written\n");
+      return 130;
+    }
     const nlohmann::json summary = runExperiment(cfg, *opt);
     std::printf("%s", formatSummaryTable(summary).c_str());
     std::printf("results: %s/trials.jsonl, %s/summary.json%s\n", opt->out_dir.c_str(),

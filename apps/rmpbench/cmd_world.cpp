@@ -46,12 +46,14 @@ void addWorldCommand(CLI::App& sub, Action& action) {
   sub.add_option("--moving-motion", c.moving_motion, "motion of moving obstacles")
       ->check(CLI::IsMember({"back-and-forth", "linear"}))
       ->capture_default_str();
-  sub.add_option("--moving-speed-min", c.moving_speed_min_mps, "lowest speed [m/s]")
-      ->check(numberIn(aboveUpTo(0, 1e6), "m/s"))
-      ->capture_default_str();
-  sub.add_option("--moving-speed-max", c.moving_speed_max_mps, "highest speed [m/s]")
-      ->check(numberIn(aboveUpTo(0, 1e6), "m/s"))
-      ->capture_default_str();
+  CLI::Option* speed_min = sub.add_option("--moving-speed-min", c.moving_speed_min_mps,
+                                          "lowest speed [m/s], <= --moving-speed-max")
+                               ->check(numberIn(aboveUpTo(0, 1e6), "m/s"))
+                               ->capture_default_str();
+  CLI::Option* speed_max =
+      sub.add_option("--moving-speed-max", c.moving_speed_max_mps, "highest speed [m/s]")
+          ->check(numberIn(aboveUpTo(0, 1e6), "m/s"))
+          ->capture_default_str();
   sub.add_option("--moving-range", c.moving_range_m, "back-and-forth track length [m]")
       ->check(numberIn(aboveUpTo(0, 1e6), "m"))
       ->capture_default_str();
@@ -59,8 +61,24 @@ void addWorldCommand(CLI::App& sub, Action& action) {
   sub.add_option("--output,-o", opt->output, "world file to write (JSON)")
       ->required()
       ->check(outputFile());
-  action = [opt]() -> int {
+  action = [opt, speed_min, speed_max]() -> int {
     GeneratorConfig config = opt->config;
+    // The generator checks this too, in its own field names (moving_speed_max_mps): the options
+    // are named here, the one given first (once "generator: moving_speed_max_mps: must be >=
+    // moving_speed_min_mps" for --moving-speed-min 2 --moving-speed-max 1).
+    if (config.moving_speed_min_mps > config.moving_speed_max_mps) {
+      const bool max_given = speed_max->count() > 0;
+      auto typed = [](const CLI::Option* o, double x) {  // as typed, or the default
+        return o->count() > 0 ? o->as<std::string>() : check_detail::fmt(x);
+      };
+      const std::string lo = typed(speed_min, config.moving_speed_min_mps),
+                        hi = typed(speed_max, config.moving_speed_max_mps);
+      throw InputError(max_given
+                           ? "--moving-speed-max: " + hi + " m/s is below --moving-speed-min " +
+                                 lo + " m/s" + (speed_min->count() > 0 ? "" : " (its default)")
+                           : "--moving-speed-min: " + lo + " m/s is above --moving-speed-max " +
+                                 hi + " m/s (its default)");
+    }
     if (opt->no_walls) config.wall_thickness_m = 0.0;
     GeneratorStats stats;
     const double t0 = monotonicSeconds();

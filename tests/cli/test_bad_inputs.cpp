@@ -245,6 +245,30 @@ std::vector<Case> cases() {
                  2,
                  {named + ": ", "/nosuch is not a directory (the folder of ", "/nosuch/out.x)"}});
   }
+  // Two outputs of one command naming one file: once the last written won, exit 0.
+  c.push_back({"MapSameOutputTwice",
+               [](auto& d) {
+                 return Args{"map",        W(d),         "--voxel-size", "0.5",
+                             "--esdf-npy", d + "/e.npy", "--tsdf-npy",   d + "/./e.npy"};
+               },
+               2,
+               {"--esdf-npy ", "/e.npy and --tsdf-npy ", "/./e.npy are the same file",
+                "(see 'rmpbench map --help')"}});
+  c.push_back({"MapSameOutputThroughALinkedFolder",
+               [](auto& d) {
+                 fs::create_directories(d + "/real");
+                 fs::create_directory_symlink(d + "/real", d + "/link");
+                 return Args{"map",
+                             W(d),
+                             "--voxel-size",
+                             "0.5",
+                             "--occupancy-npy",
+                             d + "/real/o.npy",
+                             "--esdf-npy",
+                             d + "/link/o.npy"};
+               },
+               2,
+               {"--esdf-npy ", "link/o.npy and --occupancy-npy ", "real/o.npy are the same file"}});
   c.push_back({"OutputFileInsideAFile",  // once "Not a directory" after the work
                [](auto& d) {
                  return Args{"world", "-o", W(d) + "/x.json"};
@@ -384,11 +408,61 @@ std::vector<Case> cases() {
        "--camera: expected a finite number, got 'a'"},
       {"RenderCameraBehindTheTarget",
        {"render", "#", "-o", "@/r.png", "--camera", "0", "30", "-5"},
-       "--camera: distance -5 m is not > 0"},
+       "--camera: distance -5 m is outside (0, 10000000] m"},
       {"RenderCameraElevationAtThePole",
        {"render", "#", "-o", "@/r.png", "--camera", "0", "90", "5"},
        // checked by the command, not the parser: the --help pointer all the same
        "--camera: elevation 90 deg is outside (-90, 90) deg (see 'rmpbench render --help')"},
+      // Beyond the bound (world coordinates within 1e6 m, the distance 1e7 m): once a blank PNG
+      // and exit 0 (--camera 30 20 1e308; --target 1e300 0 0).
+      {"RenderCameraBeyondTheBound",
+       {"render", "#", "-o", "@/r.png", "--camera", "30", "20", "1e308"},
+       "--camera: distance 1e308 m is outside (0, 10000000] m (see 'rmpbench render --help')"},
+      {"RenderTargetBeyondTheBound",
+       {"render", "#", "-o", "@/r.png", "--target", "1e300", "0", "0"},
+       "--target: 1e300 m is outside [-1000000, 1000000] m"},
+      // Within the bound, the arena (radius 3.46 m) less than a pixel: found once the world is
+      // read, before any planning.
+      {"RenderCameraArenaBelowAPixel",
+       {"render", "#", "-o", "@/r.png", "--camera", "30", "20", "1e5"},
+       "--camera: at distance 100000 m the arena (radius 3.46 m) is less than a pixel of the "
+       "1024 px image at --fov 40 deg (the eye at most 9.75e+03 m from the arena centre)"},
+      {"LidarViewElevationAtThePole",  // once checked by the action, in words of its own
+       {"lidar", "--scenario", "garage", "--render", "@/s.png", "--view", "0", "90"},
+       "--view: elevation 90 deg is outside (-90, 90) deg (see 'rmpbench lidar --help')"},
+      // Named by the options, not the generator's fields (once "generator: moving_speed_max_mps:
+      // must be >= moving_speed_min_mps").
+      {"WorldMovingSpeedMinAboveMax",
+       {"world", "-o", "@/o.json", "--moving-speed-min", "2", "--moving-speed-max", "1"},
+       "--moving-speed-max: 1 m/s is below --moving-speed-min 2 m/s (see 'rmpbench world --help')"},
+      {"WorldMovingSpeedMinAboveTheDefaultMax",
+       {"world", "-o", "@/o.json", "--moving-speed-min", "2"},
+       "--moving-speed-min: 2 m/s is above --moving-speed-max 1 m/s (its default)"},
+      // The parameter schema's words, the option named first (once "eta_rep: must be ...").
+      {"PolicySetOutOfRange",
+       {"policy", "#", "--position", "1", "1", "1", "--set", "eta_rep=-1"},
+       "--set eta_rep: must be in [0, 1e+06], got -1 (see 'rmpbench policy --help')"},
+      {"PolicySetWithoutValue",
+       {"policy", "#", "--position", "1", "1", "1", "--set", "eta_rep"},
+       "--set 'eta_rep': expected name=value"},
+      {"PolicyUnknownPreset",
+       {"policy", "#", "--position", "1", "1", "1", "--preset", "nosuch"},
+       "--preset: unknown value 'nosuch' (expected paper|"},
+      {"LidarSetOutOfRange",
+       {"lidar", "--scenario", "garage", "--set", "eta_rep=-1"},
+       "--set eta_rep: must be in [0, 1e+06], got -1"},
+      {"LidarUnknownSensor",
+       {"lidar", "--scenario", "garage", "--sensor", "nosuch"},
+       "--sensor: unknown value 'nosuch' (expected os1-64|"},
+      {"RenderPlannerParameterOutOfRange",
+       {"render", "#", "-o", "@/r.png", "--planner", "esdf:eta_rep=-1"},
+       "--planner esdf: eta_rep: must be in [0, 1e+06], got -1"},
+      {"RenderUnknownPlannerType",
+       {"render", "#", "-o", "@/r.png", "--planner", "nosuch"},
+       "--planner nosuch: unknown planner type 'nosuch' (known: "},
+      {"RenderSimOutOfRange",
+       {"render", "#", "-o", "@/r.png", "--sim", "dt_s=-1"},
+       "--sim dt_s: must be in [1e-05, 10], got -1 (see 'rmpbench render --help')"},
       {"PolicyPositionNotANumber",
        {"policy", "#", "--position", "1", "1", "x"},
        "--position: expected a finite number, got 'x'"},
@@ -497,13 +571,13 @@ std::vector<Case> cases() {
                  return Args{"policy", W(d), "--position", "1", "1", "1", "--set", "nosuch=3"};
                },
                2,
-               {"nosuch", "unknown parameter"}});
+               {"--set nosuch: unknown parameter"}});
   c.push_back({"OverrideBeyondDouble",
                [](auto& d) {
                  return Args{"policy", W(d), "--position", "1", "1", "1", "--set", "alpha=1e400"};
                },
                2,
-               {"alpha", "out of range"}});
+               {"--set alpha: ", "out of range"}});
   // --- files ---
   c.push_back({"MissingWorldFile",
                [](auto& d) {

@@ -48,6 +48,28 @@ class Cli : public ::testing::Test {
   }
   Result wait(pid_t pid) const { return rmpbench::test::waitChild(pid, dir_); }
   Result run(const std::vector<std::string>& args) const { return wait(start(args)); }
+  /// As start(), with a SIGINT already pending when rmpbench starts: blocked and raised before
+  /// the exec (mask and pending signals survive it), so it arrives the moment rmpbench unblocks
+  /// it, deterministically: a Ctrl-C in the first milliseconds.
+  pid_t startInterrupted(const std::vector<std::string>& args) const {
+    const std::string out = dir_ + "/stdout", err = dir_ + "/stderr";
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr))
+        ::_exit(127);
+      sigset_t s;
+      sigemptyset(&s);
+      sigaddset(&s, SIGINT);
+      sigprocmask(SIG_BLOCK, &s, nullptr);
+      ::raise(SIGINT);
+      std::vector<char*> argv = {const_cast<char*>(RMPBENCH_BIN)};
+      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      ::execv(RMPBENCH_BIN, argv.data());
+      ::_exit(127);
+    }
+    return pid;
+  }
 
   std::string dir_;
 };
@@ -170,6 +192,43 @@ TEST_F(Cli, InterruptThenResumeEqualsAnUninterruptedRun) {
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   EXPECT_EQ(deterministicTrials(part + "/trials.jsonl"),
             deterministicTrials(dir_ + "/full/trials.jsonl"));
+}
+
+// Kills: handlers installed only after the experiment was loaded (a Ctrl-C before them killed
+// the process: 130 with no message), or a stop before any trial that still writes OUTDIR. The
+// old binary left SIGINT blocked, ran every trial and exited 0.
+TEST_F(Cli, InterruptBeforeAnyTrialSaysSoAndWritesNothing) {
+  const Result r =
+      wait(startInterrupted({"run", write("e.json", experiment(3)), "-o", dir_ + "/out", "-q"}));
+  EXPECT_EQ(r.code, 130) << r.err;
+  expectOneLine(r, "rmpbench: interrupted before any trial ran; nothing written");
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(fs::exists(dir_ + "/out"));
+}
+
+// Kills: lidar --bench --device auto on a host without a GPU silently measuring the CPU only,
+// where bench says so; the note in other words than bench's.
+TEST_F(Cli, LidarBenchAutoWithoutAGpuNotesItAsBenchDoes) {
+  const std::string out = dir_ + "/lb.json";
+  const Result r = run({"lidar", "--bench", "--quick", "--device", "auto", "--bench-json", out});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(slurp(out));
+  if (j.at("device_kind") == "gpu") {
+    EXPECT_TRUE(j.contains("gpu"));
+    EXPECT_FALSE(j.contains("gpu_skipped"));
+    EXPECT_EQ(r.err.find("GPU cases skipped"), std::string::npos) << r.err;
+    return;
+  }
+  const std::string why = j.at("gpu_skipped").get<std::string>();
+  EXPECT_FALSE(why.empty());
+  EXPECT_EQ(r.err, "rmpbench: note: GPU cases skipped: " + why + "\n");
+  // bench's note, word for word, on this host.
+  const Result b =
+      run({"bench", "--device", "auto", "--rays", "16", "--voxel-size", "0.4", "--no-maps",
+           "--repetitions", "1", "--min-time", "0.002", "--filter", "^cpu/"});
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_NE(b.err.find("rmpbench: note: GPU cases skipped: " + why + "\n"), std::string::npos)
+      << b.err;
 }
 
 namespace {

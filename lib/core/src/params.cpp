@@ -242,8 +242,7 @@ ParamValues ParamSchema::override(const ParamValues& base,
   nlohmann::json given = base.given();
   for (const auto& a : assignments) {
     const auto eq = a.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw InputError("override '" + a + "': expected name=value");
+    if (eq == std::string::npos || eq == 0) throw InputError("'" + a + "': expected name=value");
     const std::string name = a.substr(0, eq), text = a.substr(eq + 1);
     const ParamDecl* d = find(name);
     if (d == nullptr) throw InputError(name + ": unknown parameter");
