@@ -866,6 +866,21 @@ TEST_P(BadInput, ExitCodeOneLineNoFilesLeft) {
     EXPECT_NE(r.err.find(m), std::string::npos) << m << "\n" << r.err;
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(listing(dir), before) << "the failed command left files behind";
+  // The --help pointer (docs/architecture.md "Errors"): on every command-line error, whether the
+  // parser or the command finds it, so on each line that names an option or the command first;
+  // never on one that names a file first (nor on a missing resource, exit 3).
+  if (c.code != 2 || args.empty() || r.err.rfind("rmpbench: error: ", 0) != 0) return;
+  const std::string msg = r.err.substr(std::strlen("rmpbench: error: "));
+  const std::string pointer = "(see 'rmpbench " + args[0] + " --help')\n";
+  const bool ends_with_pointer =
+      msg.size() >= pointer.size() &&
+      msg.compare(msg.size() - pointer.size(), pointer.size(), pointer) == 0;
+  if (msg.rfind("--", 0) == 0 || msg.rfind(args[0] + ": ", 0) == 0) {
+    EXPECT_TRUE(ends_with_pointer) << r.err;
+  }
+  if (msg.rfind(root_, 0) == 0 || msg.rfind("/dev/", 0) == 0) {
+    EXPECT_EQ(msg.find("--help')"), std::string::npos) << r.err;
+  }
 }
 
 // A file's error names the file, not an option: no --help pointer (docs/architecture.md).
