@@ -205,7 +205,7 @@ inline ParamValues overrideNamingOption(const ParamSchema& schema, const ParamVa
   try {
     return schema.override(base, assignments);
   } catch (const InputError& e) {
-    throw InputError(option + " " + e.what());
+    throw UsageError(option + " " + e.what());
   }
 }
 
@@ -219,7 +219,7 @@ inline ParamValues overrideFromOption(const ParamSchema& schema, const ParamValu
     return schema.override(base, {param + "=" + value});
   } catch (const InputError& e) {
     const std::string m = e.what();
-    throw InputError(option + ": " +
+    throw UsageError(option + ": " +
                      (m.rfind(param + ": ", 0) == 0 ? m.substr(param.size() + 2) : m));
   }
 }

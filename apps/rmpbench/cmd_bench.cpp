@@ -31,8 +31,8 @@ namespace rmpbench::cli {
 namespace {
 
 /// The error of a --filter that selects no benchmark case, with a hint.
-InputError noCaseMatches(const std::string& spec, const std::string& hint) {
-  return InputError("--filter: '" + spec + "' matches no case (" + hint + ")");
+UsageError noCaseMatches(const std::string& spec, const std::string& hint) {
+  return UsageError("--filter: '" + spec + "' matches no case (" + hint + ")");
 }
 
 /// The Google Benchmark filter that runs exactly the cases whose name (as the JSON rows carry it,
@@ -47,7 +47,7 @@ std::string casesFilter(const std::string& spec, const std::vector<std::string>&
   try {
     re = std::regex(negative ? spec.substr(1) : spec, std::regex_constants::extended);
   } catch (const std::regex_error&) {
-    throw InputError("--filter: '" + spec + "' is not a valid regular expression");
+    throw UsageError("--filter: '" + spec + "' is not a valid regular expression");
   }
   std::string alternatives;
   for (const std::string& n : names) {

@@ -48,7 +48,7 @@ void addCompareCommand(CLI::App& sub, Action& action) {
     for (std::string item; std::getline(ss, item, ',');)
       if (!item.empty()) opt.gate.insert(item);
     if (opt.gate.empty())  // an empty gate would pass every comparison
-      throw InputError("--gate: name at least one metric (success, smoothness, time), got '" +
+      throw UsageError("--gate: name at least one metric (success, smoothness, time), got '" +
                        a->gate + "'");
     const RunData base = loadRun(a->base), out = loadRun(a->out);
     const nlohmann::json report = compareRuns(base, out, opt);

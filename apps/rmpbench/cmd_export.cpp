@@ -25,7 +25,7 @@ void addExportCommand(CLI::App& sub, Action& action) {
   sub.add_flag("--csv", a->csv, "CSV table of the trials (.gz: gzip-compressed)")->excludes(ompl);
   sub.add_option("-o,--out", a->out, "output file")->required()->check(cli::outputFile());
   action = [a]() {
-    if (!a->ompl && !a->csv) throw InputError("export: name a format: --ompl or --csv");
+    if (!a->ompl && !a->csv) throw UsageError("export: name a format: --ompl or --csv");
     const RunData run = loadRun(a->run, /*need_trials=*/true);
     if (a->ompl) {
       for (const auto& f : writeOmplLogs(run, a->out)) std::printf("wrote %s\n", f.c_str());

@@ -84,7 +84,7 @@ int stepsOf(double seconds, double dt_s, const char* what) {
     char msg[200];
     std::snprintf(msg, sizeof msg, "%s: %g s at --dt %g s is more than 1e7 steps", what, seconds,
                   dt_s);
-    throw InputError(msg);
+    throw UsageError(msg);
   }
   return static_cast<int>(steps);
 }
@@ -374,7 +374,7 @@ int renderScan(const LidarArgs& a) {
   // Before the trial: the PNG itself is checked as the command line is read (cli::outputFile).
   std::error_code ec;
   if (std::filesystem::is_directory(factsPath(a.render_png), ec))
-    throw InputError("--render: " + factsPath(a.render_png) +
+    throw UsageError("--render: " + factsPath(a.render_png) +
                      " (the facts beside the PNG) is a directory, expected a file path");
   const Trial t = runTrial(a);
   const World& world = t.sc.world;
@@ -575,7 +575,7 @@ void addLidarCommand(CLI::App& sub, Action& action) {
   action = [a]() {
     if (a->bench) return runBench(*a);
     if (a->scenario.empty() == a->world_file.empty())
-      throw InputError("--scenario: give exactly one of --scenario and --world");
+      throw UsageError("--scenario: give exactly one of --scenario and --world");
     if (!a->world_out.empty()) {
       const World w =
           a->scenario.empty() ? loadWorld(a->world_file) : builtinScenario(a->scenario).world;

@@ -58,7 +58,7 @@ void addPolicyCommand(CLI::App& sub, Action& action) {
         std::snprintf(buf, sizeof buf, "(%g, %g, %g)", q.x(), q.y(), q.z());
         return std::string(buf);
       };
-      throw InputError("--position: " + v(pos) + " is outside the arena of " + a->world +
+      throw UsageError("--position: " + v(pos) + " is outside the arena of " + a->world +
                        " (bounds " + v(world.bounds.min) + " to " + v(world.bounds.max) + ")");
     }
     MapOptions mo;

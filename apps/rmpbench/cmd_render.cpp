@@ -43,10 +43,10 @@ std::pair<std::string, std::vector<std::string>> parsePlannerSpec(const std::str
   std::vector<std::string> assignments;
   if (colon == std::string::npos) return {type, assignments};
   const std::string rest = spec.substr(colon + 1);
-  if (rest.empty()) throw InputError("--planner " + spec + ": nothing after ':'");
+  if (rest.empty()) throw UsageError("--planner " + spec + ": nothing after ':'");
   if (rest.find('=') == std::string::npos) {
     if (rest.find_first_not_of("0123456789") != std::string::npos)
-      throw InputError("--planner " + spec + ": expected TYPE:RAYS or TYPE:key=value,...");
+      throw UsageError("--planner " + spec + ": expected TYPE:RAYS or TYPE:key=value,...");
     assignments.push_back("rays=" + rest);
     return {type, assignments};
   }
@@ -77,7 +77,7 @@ World storedTrials(const std::string& run_dir, const std::vector<std::string>& k
     const std::string planner = bar == std::string::npos ? "" : k.substr(0, bar);
     const std::string world = bar == std::string::npos ? k : k.substr(bar + 1);
     if (!world_id.empty() && world != world_id)
-      throw InputError("--trial " + k + ": every --trial must name the same world (" + world_id +
+      throw UsageError("--trial " + k + ": every --trial must name the same world (" + world_id +
                        ")");
     world_id = world;
     wanted.emplace_back(planner, world);
@@ -86,7 +86,7 @@ World storedTrials(const std::string& run_dir, const std::vector<std::string>& k
   for (const WorldSpec& w : cfg.worlds)
     if (w.id == world_id) spec = &w;
   if (spec == nullptr)
-    throw InputError("--trial: world '" + world_id + "' is not part of the run in " + run_dir +
+    throw UsageError("--trial: world '" + world_id + "' is not part of the run in " + run_dir +
                      " (ids look like o100-s7)");
   const std::string trials_path = run_dir + "/trials.jsonl";
   size_t without_path = 0;
@@ -117,7 +117,7 @@ World storedTrials(const std::string& run_dir, const std::vector<std::string>& k
     bool found = false;
     for (const Trajectory& t : paths) found = found || p.empty() || t.label.rfind(p + " (", 0) == 0;
     if (!found)
-      throw InputError("--trial " + (p.empty() ? w : p + "|" + w) + ": no stored path in " +
+      throw UsageError("--trial " + (p.empty() ? w : p + "|" + w) + ": no stored path in " +
                        trials_path +
                        (without_path > 0 ? " (its trials were run without \"output\": "
                                            "{\"paths\": true})"
@@ -218,13 +218,13 @@ void addRenderCommand(CLI::App& sub, Action& action) {
   action = [opt]() -> int {
     const double t0 = monotonicSeconds();
     if (opt->run_dir.empty() == opt->world.empty())
-      throw InputError(opt->run_dir.empty()
+      throw UsageError(opt->run_dir.empty()
                            ? "render: give a world file, or --run OUTDIR --trial KEY"
                            : "render: a world file and --run exclude each other");
     if (!opt->run_dir.empty() && opt->trials.empty())
-      throw InputError("--run: needs --trial PLANNER|WORLD or --trial WORLD");
+      throw UsageError("--run: needs --trial PLANNER|WORLD or --trial WORLD");
     if (opt->run_dir.empty() && !opt->trials.empty())
-      throw InputError("--trial: needs --run OUTDIR");
+      throw UsageError("--trial: needs --run OUTDIR");
     std::vector<Trajectory> paths;
     const World world = opt->run_dir.empty() ? loadWorld(opt->world)
                                              : storedTrials(opt->run_dir, opt->trials, paths);
@@ -253,7 +253,7 @@ void addRenderCommand(CLI::App& sub, Action& action) {
                       "of the %d px image at --fov %g deg (the eye at most %.3g m from the arena "
                       "centre)",
                       cam.distance_m, radius, opt->size[1], cam.fov_y_deg, 2.0 * radius / per_px);
-        throw InputError(msg);
+        throw UsageError(msg);
       }
     }
 
@@ -276,7 +276,7 @@ void addRenderCommand(CLI::App& sub, Action& action) {
         try {
           found = &PlannerRegistry::instance().get(type);
         } catch (const InputError& e) {
-          throw InputError("--planner " + spec + ": " + e.what());
+          throw UsageError("--planner " + spec + ": " + e.what());
         }
         const PlannerType& pt = *found;
         const ParamValues values =

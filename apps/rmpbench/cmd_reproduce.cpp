@@ -272,7 +272,7 @@ int reproduce(const Options& o) {
   // The plots and the report need it last, after the runs: check it before anything runs.
   std::error_code ec;
   if (!fs::is_regular_file(o.python, ec) || access(o.python.c_str(), X_OK) != 0)
-    throw InputError("--python: '" + o.python + "' is not an executable file");
+    throw UsageError("--python: '" + o.python + "' is not an executable file");
   if (runChild({o.python, "-c", "import numpy, matplotlib"}, "/dev/null") != 0)
     throw ResourceError("--python: " + o.python + " cannot import numpy and matplotlib");
   const bool tiny = std::getenv("RMPBENCH_REPRODUCE_TINY") != nullptr &&
@@ -291,10 +291,10 @@ int reproduce(const Options& o) {
     if (!fs::exists(scripts + "/" + s))
       throw InputError(scripts + "/" + s +
                        ": not found (set RMPBENCH_SOURCE_DIR to the repository)");
-  if (o.seeds < 0) throw InputError("--seeds: must be >= 1");
+  if (o.seeds < 0) throw UsageError("--seeds: must be >= 1");
 
   if (o.lidar_only && !fs::exists(o.out_dir + "/reproduce.json"))
-    throw InputError("--lidar-only: " + o.out_dir +
+    throw UsageError("--lidar-only: " + o.out_dir +
                      "/reproduce.json not found (run the whole reproduction into this DIR first)");
   makeDirectories(o.out_dir + "/runs");
   makeDirectories(o.out_dir + "/figures");
@@ -407,6 +407,8 @@ int reproduce(const Options& o) {
     nlohmann::json summary;
     try {
       summary = runExperiment(*p.cfg, ro);
+    } catch (const UsageError& err) {  // --resume's (its runs': DIR/runs/...), as main reports it
+      throw UsageError(std::string(err.what()) + " [" + p.dir + "]");
     } catch (const InputError& err) {
       throw InputError(std::string(err.what()) + " [" + p.dir + "]");
     }

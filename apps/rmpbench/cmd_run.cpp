@@ -42,15 +42,15 @@ void parseShard(const std::string& text, int& k, int& n) {
   const auto slash = text.find('/');
   auto number = [&](const std::string& s) {
     if (s.empty() || s.size() > 6 || s.find_first_not_of("0123456789") != std::string::npos)
-      throw InputError("--shard: expected K/N (e.g. 2/4), got '" + text + "'");
+      throw UsageError("--shard: expected K/N (e.g. 2/4), got '" + text + "'");
     return std::stoi(s);
   };
   if (slash == std::string::npos)
-    throw InputError("--shard: expected K/N (e.g. 2/4), got '" + text + "'");
+    throw UsageError("--shard: expected K/N (e.g. 2/4), got '" + text + "'");
   k = number(text.substr(0, slash));
   n = number(text.substr(slash + 1));
   if (n < 1 || n > 100000 || k < 1 || k > n)
-    throw InputError("--shard: expected 1 <= K <= N <= 100000, got '" + text + "'");
+    throw UsageError("--shard: expected 1 <= K <= N <= 100000, got '" + text + "'");
 }
 
 }  // namespace

@@ -73,7 +73,7 @@ void addWorldCommand(CLI::App& sub, Action& action) {
       };
       const std::string lo = typed(speed_min, config.moving_speed_min_mps),
                         hi = typed(speed_max, config.moving_speed_max_mps);
-      throw InputError(max_given
+      throw UsageError(max_given
                            ? "--moving-speed-max: " + hi + " m/s is below --moving-speed-min " +
                                  lo + " m/s" + (speed_min->count() > 0 ? "" : " (its default)")
                            : "--moving-speed-min: " + lo + " m/s is above --moving-speed-max " +

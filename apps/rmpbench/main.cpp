@@ -95,14 +95,13 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < subs.size(); ++i)
       if (subs[i]->parsed() && actions[i]) return actions[i]();
     return 0;
-  } catch (const rmpbench::InputError& e) {
+  } catch (const rmpbench::UsageError& e) {
     // A command-line error the command finds itself (a combination of options, a filter that
-    // matches no case, --shard 0/4) names the option first, or the command: it ends with the
-    // --help to read, as the parser's own errors do. A file's error names the file first.
-    const std::string m = e.what();
-    if (m.rfind("--", 0) == 0 || (sub && m.rfind(std::string(sub) + ": ", 0) == 0))
-      return usageError(m, sub);
-    return fail(2, m);
+    // matches no case, --shard 0/4): it ends with the --help to read, as the parser's own errors
+    // do. Any other input error (a file's, a field's) does not.
+    return usageError(e.what(), sub);
+  } catch (const rmpbench::InputError& e) {
+    return fail(2, e.what());
   } catch (const rmpbench::ResourceError& e) {
     return fail(3, e.what());
   } catch (const std::bad_alloc&) {

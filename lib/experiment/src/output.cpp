@@ -80,11 +80,11 @@ std::string storedHash(const std::string& out_dir, const RunOptions& opt,
   const std::string stored_shard = stored.value("shard", std::string("1/1"));
   const std::string shard = std::to_string(opt.shard) + "/" + std::to_string(opt.shards);
   if (stored_shard != shard)
-    throw InputError("--resume: " + out_dir + " holds shard " + stored_shard + ", not " + shard +
+    throw UsageError("--resume: " + out_dir + " holds shard " + stored_shard + ", not " + shard +
                      " (resume each shard into its own directory)");
   const std::string why = resumeIncompatibility(stored["resolved"], resolved);
   if (!why.empty())
-    throw InputError("--resume: " + out_dir + " holds a different experiment (" + why +
+    throw UsageError("--resume: " + out_dir + " holds a different experiment (" + why +
                      "); run it into another directory, or use --force to start over");
   return stored["experiment_hash"].get<std::string>();
 }
@@ -95,7 +95,7 @@ OutputPlan planOutput(const ExperimentConfig& cfg, const RunOptions& opt,
                       const nlohmann::json& resolved) {
   (void)cfg;
   if (opt.resume && opt.force)
-    throw InputError("--resume and --force exclude each other (continue a run, or start over)");
+    throw UsageError("--resume and --force exclude each other (continue a run, or start over)");
   OutputPlan plan;
   plan.trials_path = opt.out_dir + "/trials.jsonl";
   plan.hash = experimentHash(resolved);

@@ -16,7 +16,7 @@ namespace {
 
 bool gpuRequested(const std::string& device) {
   if (device != "cpu" && device != "auto" && device != "gpu")
-    throw InputError("--device: expected cpu|gpu|auto, got '" + device + "'");
+    throw UsageError("--device: expected cpu|gpu|auto, got '" + device + "'");
 #ifdef RMPBENCH_WITH_CUDA
   if (device == "gpu") requireGpu("--device gpu");
   return device == "gpu" || (device == "auto" && gpuAvailable());
@@ -56,13 +56,13 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt, RunTimin
   RMPB_CHECK(cfg.registry != nullptr);
   Preflight pre;
   if (opt.shards < 1 || opt.shard < 1 || opt.shard > opt.shards)
-    throw InputError("--shard: expected K/N with 1 <= K <= N, got " + std::to_string(opt.shard) +
+    throw UsageError("--shard: expected K/N with 1 <= K <= N, got " + std::to_string(opt.shard) +
                      "/" + std::to_string(opt.shards));
   pre.shard = opt.shard;
   pre.shards = opt.shards;
   pre.use_gpu = gpuRequested(opt.device);
   if (opt.batch_trials < 1)
-    throw InputError("--batch-trials: expected >= 1, got " + std::to_string(opt.batch_trials));
+    throw UsageError("--batch-trials: expected >= 1, got " + std::to_string(opt.batch_trials));
   pre.threads = std::max(1, std::min<int>(opt.threads > 0 ? opt.threads : hardwareThreads(),
                                           static_cast<int>(cfg.worlds.size())));
   for (const auto& pc : cfg.planners) {

@@ -123,10 +123,10 @@ std::vector<std::string> resolvedDifferences(const nlohmann::json& base, const n
 }
 
 nlohmann::json compareRuns(const RunData& base, const RunData& out, const CompareOptions& opt) {
-  if (!(opt.alpha > 0 && opt.alpha < 1)) throw InputError("--alpha: must be in (0, 1)");
+  if (!(opt.alpha > 0 && opt.alpha < 1)) throw UsageError("--alpha: must be in (0, 1)");
   for (const auto& g : opt.gate)
     if (g != "success" && g != "smoothness" && g != "time")
-      throw InputError("--gate: unknown metric '" + g + "' (success, smoothness, time)");
+      throw UsageError("--gate: unknown metric '" + g + "' (success, smoothness, time)");
   nlohmann::json report;
   report["format_version"] = 1;
   auto side = [](const RunData& r) {

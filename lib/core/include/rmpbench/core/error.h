@@ -14,6 +14,15 @@ class InputError : public std::runtime_error {
   explicit InputError(const std::string& what) : std::runtime_error(what) {}
 };
 
+/// A command-line error found after the parse (a combination of options, --shard 0/4, a --filter
+/// that matches no case): an InputError whose message names the option, or the command, first.
+/// The CLI ends its line with the --help to read, as it does the parser's own errors; a plain
+/// InputError (a file, a field) gets none (docs/architecture.md "Errors").
+class UsageError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 /// A resource the run needs is missing (no GPU, not enough memory): also a one-line error.
 class ResourceError : public std::runtime_error {
  public:
