@@ -165,34 +165,62 @@ inline CLI::Validator outputFile() {
       "FILE");
 }
 
-/// The output-file options of one command name distinct files: two of them naming one file (as
-/// typed, or through ".", ".." or a symbolic link among the folders) once wrote one over the other
-/// and exited 0. Outputs are written atomically (a rename onto the name), so a file name that is
-/// itself a link, symbolic or hard, is replaced, not written through: only the folder is
-/// resolved. Checked once the line is read (CLI11's final callback of `sub`, so at most one call
-/// per command), after outputFile() has checked each: "--esdf-npy e.npy and --tsdf-npy ./e.npy
-/// are the same file (give each output its own)". Options not given are skipped.
-inline void distinctOutputFiles(CLI::App& sub, std::vector<CLI::Option*> outputs) {
-  sub.final_callback([outputs]() {
-    namespace fs = std::filesystem;
-    std::vector<std::pair<const CLI::Option*, std::string>> given;
-    for (const CLI::Option* o : outputs)
-      if (o->count() > 0) given.emplace_back(o, o->as<std::string>());
-    auto resolved = [](const std::string& p) {
-      const fs::path path(p);
-      const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-      std::error_code ec;
-      const fs::path real = fs::canonical(folder, ec);  // outputFile(): the folder exists
-      return (ec ? fs::absolute(folder, ec).lexically_normal() : real) / path.filename();
+namespace check_detail {
+/// The directory entry that writing `p` replaces: outputs are written atomically (a rename onto
+/// the name), so the folder is resolved (".", "..", linked folders) and the name kept as given (a
+/// link there, symbolic or hard, is replaced, not written through).
+inline std::filesystem::path writtenEntry(const std::string& p) {
+  namespace fs = std::filesystem;
+  const fs::path path(p);
+  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  std::error_code ec;
+  const fs::path real = fs::canonical(folder, ec);
+  return (ec ? fs::absolute(folder, ec).lexically_normal() : real) / path.filename();
+}
+}  // namespace check_detail
+
+/// Whether writing the output `out` replaces the input file `in` (named alike, through linked
+/// folders, or `in` a link to it): the input would be gone after the command.
+inline bool overwritesInput(const std::string& out, const std::string& in) {
+  const std::filesystem::path entry = check_detail::writtenEntry(out);
+  std::error_code ec;
+  const std::filesystem::path target = std::filesystem::canonical(in, ec);
+  return entry == check_detail::writtenEntry(in) || (!ec && entry == target);
+}
+
+/// The output-file options of one command name distinct files, none of them an input file of
+/// the command: two outputs naming one file once wrote one over the other and exited 0, an
+/// output naming the input world wrote over it. Checked once the line is read (CLI11's final
+/// callback of `sub`, so at most one call per command), after outputFile() has checked each:
+/// "--esdf-npy e.npy and --tsdf-npy ./e.npy are the same file (give each output its own)",
+/// "--esdf-npy w.json is the input world w.json (write the output elsewhere)". Options not given
+/// are skipped; files are compared as writtenEntry() and overwritesInput() say.
+inline void distinctOutputFiles(CLI::App& sub, std::vector<CLI::Option*> outputs,
+                                std::vector<CLI::Option*> inputs = {}) {
+  sub.final_callback([outputs, inputs]() {
+    using Given = std::vector<std::pair<const CLI::Option*, std::string>>;
+    auto given = [](const std::vector<CLI::Option*>& options) {
+      Given out;
+      for (const CLI::Option* o : options)
+        if (o->count() > 0) out.emplace_back(o, o->as<std::string>());
+      return out;
     };
-    for (size_t i = 0; i < given.size(); ++i)
-      for (size_t j = i + 1; j < given.size(); ++j) {
-        const std::string &a = given[i].second, &b = given[j].second;
-        if (resolved(a) != resolved(b)) continue;
-        throw CLI::ValidationError(given[i].first->get_name() + " " + a + " and " +
-                                   given[j].first->get_name() + " " + b +
+    const Given outs = given(outputs), ins = given(inputs);
+    for (size_t i = 0; i < outs.size(); ++i) {
+      const std::string& a = outs[i].second;
+      for (const auto& [in_option, in] : ins)
+        if (overwritesInput(a, in))
+          throw CLI::ValidationError(outs[i].first->get_name() + " " + a + " is the input " +
+                                     in_option->get_name() + " " + in +
+                                     " (write the output elsewhere)");
+      for (size_t j = i + 1; j < outs.size(); ++j) {
+        const std::string& b = outs[j].second;
+        if (check_detail::writtenEntry(a) != check_detail::writtenEntry(b)) continue;
+        throw CLI::ValidationError(outs[i].first->get_name() + " " + a + " and " +
+                                   outs[j].first->get_name() + " " + b +
                                    " are the same file (give each output its own)");
       }
+    }
   });
 }
 

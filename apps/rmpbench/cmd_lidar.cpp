@@ -376,6 +376,10 @@ int renderScan(const LidarArgs& a) {
   if (std::filesystem::is_directory(factsPath(a.render_png), ec))
     throw UsageError("--render: " + factsPath(a.render_png) +
                      " (the facts beside the PNG) is a directory, expected a file path");
+  if (!a.world_file.empty() && overwritesInput(factsPath(a.render_png), a.world_file))
+    throw UsageError("--render: " + factsPath(a.render_png) +
+                     " (the facts beside the PNG) is the input --world " + a.world_file +
+                     " (write the figure elsewhere)");
   const Trial t = runTrial(a);
   const World& world = t.sc.world;
   const auto& path = t.r.path_m;
@@ -505,7 +509,8 @@ void addLidarCommand(CLI::App& sub, Action& action) {
   auto a = std::make_shared<LidarArgs>();
   sub.add_option("--scenario", a->scenario,
                  "built-in scenario: garage | office | moving-obstacle | crossing");
-  sub.add_option("--world", a->world_file, "a world file instead of a scenario");
+  CLI::Option* world =
+      sub.add_option("--world", a->world_file, "a world file instead of a scenario");
   sub.add_option("--sensor", a->sensor, "LiDAR model: os1-64 | os0-128 | generic");
   sub.add_option("--preset", a->preset, "policy preset (default lidar-paper)");
   sub.add_option("--set", a->overrides,
@@ -561,9 +566,10 @@ void addLidarCommand(CLI::App& sub, Action& action) {
       ->check(CLI::IsMember({"cpu", "gpu", "auto"}))
       ->needs(bench);
   sub.add_flag("--quick", a->quick, "--bench: three beam counts, fewer repetitions")->needs(bench);
-  sub.add_option("--bench-json", a->bench_json, "--bench: write the results as JSON here")
-      ->check(outputFile())
-      ->needs(bench);
+  CLI::Option* bench_json =
+      sub.add_option("--bench-json", a->bench_json, "--bench: write the results as JSON here")
+          ->check(outputFile())
+          ->needs(bench);
   // The --render and --bench options above need their mode (once silently ignored without it).
   // One output per mode (the action below): --bench writes only --bench-json, --world-out only
   // the world, --render the PNG and its facts; any other output asked with them would be
@@ -572,6 +578,9 @@ void addLidarCommand(CLI::App& sub, Action& action) {
   bench->excludes(render)->excludes(trajectory_out)->excludes(world_out);
   world_out->excludes(render)->excludes(trajectory_out);
   render->excludes(trajectory_out);
+  // So no two outputs are asked together (the facts beside --render's PNG are checked with the
+  // PNG, renderScan); none may be the --world read.
+  distinctOutputFiles(sub, {trajectory_out, world_out, render, bench_json}, {world});
   action = [a]() {
     if (a->bench) return runBench(*a);
     if (a->scenario.empty() == a->world_file.empty())

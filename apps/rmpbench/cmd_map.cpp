@@ -23,7 +23,7 @@ void addMapCommand(CLI::App& sub, Action& action) {
     bool json = false;
   };
   auto opt = std::make_shared<Options>();
-  sub.add_option("world", opt->world, "world file (JSON)")->required();
+  CLI::Option* world = sub.add_option("world", opt->world, "world file (JSON)")->required();
   sub.add_option("--voxel-size", opt->map.voxel_size_m, "voxel edge length [m]")
       ->check(positiveNumber("m"))
       ->required();
@@ -37,7 +37,8 @@ void addMapCommand(CLI::App& sub, Action& action) {
   sub.add_option("--threads", opt->map.threads, "worker threads (0 = all hardware threads)")
       ->check(integerIn(0, 4096))
       ->capture_default_str();
-  // Three outputs of one run: each its own file (once the last written silently won).
+  // Three outputs of one run: each its own file (once the last written silently won), and none
+  // the world read.
   distinctOutputFiles(
       sub,
       {sub.add_option("--esdf-npy", opt->esdf_npy, "write the signed ESDF (float32, metres) here")
@@ -45,7 +46,8 @@ void addMapCommand(CLI::App& sub, Action& action) {
        sub.add_option("--tsdf-npy", opt->tsdf_npy, "write the TSDF (float32, metres) here")
            ->check(outputFile()),
        sub.add_option("--occupancy-npy", opt->occupancy_npy, "write the occupancy (uint8) here")
-           ->check(outputFile())});
+           ->check(outputFile())},
+      {world});
   sub.add_flag("--json", opt->json, "print one JSON line instead of the text report");
   action = [opt]() -> int {
     const World world = loadWorld(opt->world);

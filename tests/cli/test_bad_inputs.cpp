@@ -269,6 +269,29 @@ std::vector<Case> cases() {
                },
                2,
                {"--esdf-npy ", "link/o.npy and --occupancy-npy ", "real/o.npy are the same file"}});
+  // An output naming the input world: once written over it, exit 0.
+  c.push_back({"MapOutputOverTheWorld",
+               [](auto& d) {
+                 return Args{"map", W(d), "--voxel-size", "0.5", "--esdf-npy", d + "/./w.json"};
+               },
+               2,
+               {"--esdf-npy ", "/./w.json is the input world ",
+                "/w.json (write the output "
+                "elsewhere)"}});
+  c.push_back({"LidarWorldOutOverTheWorld",
+               [](auto& d) {
+                 return Args{"lidar", "--world", W(d), "--world-out", W(d)};
+               },
+               2,
+               {"--world-out ", "w.json is the input --world "}});
+  c.push_back({"LidarRenderFactsOverTheWorld",  // s.png's facts go to s.json, the world
+               [](auto& d) {
+                 saveWorld(d + "/s.json", smallWorld());
+                 return Args{"lidar",      "--world",    d + "/s.json", "--render",
+                             d + "/s.png", "--max-time", "0.01"};
+               },
+               2,
+               {"--render: ", "s.json (the facts beside the PNG) is the input --world "}});
   c.push_back({"OutputFileInsideAFile",  // once "Not a directory" after the work
                [](auto& d) {
                  return Args{"world", "-o", W(d) + "/x.json"};
