@@ -549,8 +549,8 @@ void addLidarCommand(CLI::App& sub, Action& action) {
       ->check(integerIn(240, 4096, "height").application_index(1).description(""))
       ->needs(render);
   sub.add_option("--view", a->view,
-                 "--render: camera azimuth and elevation (deg; default: behind the robot as the "
-                 "obstacles push it, 35° aside and up)")
+                 "--render: camera azimuth and elevation (deg, elevation in (-90, 90); default: "
+                 "behind the robot as the obstacles push it, 35° aside and up)")
       ->expected(2)
       ->check(finiteNumber())
       ->check(

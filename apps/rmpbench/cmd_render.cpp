@@ -241,18 +241,18 @@ void addRenderCommand(CLI::App& sub, Action& action) {
     if (!opt->target.empty())
       cam.target_m = Eigen::Vector3d(opt->target[0], opt->target[1], opt->target[2]);
     cam.validate();
-    if (!opt->camera.empty()) {  // the arena's bounding sphere at least a pixel of the height
+    if (!opt->camera.empty() || !opt->target.empty()) {  // the arena at least a pixel tall
       const Aabb in = world.interior();
-      const double radius = 0.5 * in.extent().norm();
+      const double radius = 0.5 * in.extent().norm();  // its bounding sphere
       const double d = (cam.eye_m() - 0.5 * (in.min + in.max)).norm();
       const double per_px = 2.0 * std::tan(0.5 * cam.fov_y_deg * M_PI / 180.0) / opt->size[1];
       if (d > radius && 2.0 * radius / d < per_px) {
-        char msg[256];
+        char msg[320];
         std::snprintf(msg, sizeof msg,
-                      "--camera: at distance %g m the arena (radius %.3g m) is less than a pixel "
-                      "of the %d px image at --fov %g deg (the eye at most %.3g m from the arena "
-                      "centre)",
-                      cam.distance_m, radius, opt->size[1], cam.fov_y_deg, 2.0 * radius / per_px);
+                      "%s: the arena (radius %.3g m) seen from %.3g m is less than a pixel of the "
+                      "%d px image at --fov %g deg (the eye must be within %.3g m of its centre)",
+                      opt->camera.empty() ? "--target" : "--camera", radius, d, opt->size[1],
+                      cam.fov_y_deg, 2.0 * radius / per_px);
         throw UsageError(msg);
       }
     }

@@ -448,8 +448,12 @@ std::vector<Case> cases() {
       // read, before any planning.
       {"RenderCameraArenaBelowAPixel",
        {"render", "#", "-o", "@/r.png", "--camera", "30", "20", "1e5"},
-       "--camera: at distance 100000 m the arena (radius 3.46 m) is less than a pixel of the "
-       "1024 px image at --fov 40 deg (the eye at most 9.75e+03 m from the arena centre)"},
+       "--camera: the arena (radius 3.46 m) seen from 1e+05 m is less than a pixel of the 1024 px "
+       "image at --fov 40 deg (the eye must be within 9.75e+03 m of its centre)"},
+      {"RenderTargetArenaBelowAPixel",  // the default camera distance, looking far away
+       {"render", "#", "-o", "@/r.png", "--target", "1e6", "1e6", "1e6", "--size", "512", "512"},
+       "--target: the arena (radius 3.46 m) seen from 1.73e+06 m is less than a pixel of the "
+       "512 px image at --fov 40 deg (the eye must be within 4.87e+03 m of its centre)"},
       {"LidarViewElevationAtThePole",  // once checked by the action, in words of its own
        {"lidar", "--scenario", "garage", "--render", "@/s.png", "--view", "0", "90"},
        "--view: elevation 90 deg is outside (-90, 90) deg (see 'rmpbench lidar --help')"},
