@@ -1,5 +1,6 @@
 // rmpbench world: generate a random world file (docs/method.md §2).
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <string>
 
@@ -11,6 +12,37 @@
 #include "rmpbench/worlds/world_io.h"
 
 namespace rmpbench::cli {
+
+namespace {
+
+/// generateWorld, its errors in the options' names: the generator speaks of its fields
+/// ("generator: cannot place 5 obstacles: ... (keepout_m too large for the bounds?)"), the user
+/// typed options ("world: ... (--keepout too large for the bounds?)"). Only the fields with an
+/// underscore are renamed (no English word has one); the generator's check stays the one check.
+World generatedNamingOptions(const GeneratorConfig& config, GeneratorStats* stats) {
+  static const std::pair<const char*, const char*> kOptionOf[] = {
+      {"keepout_m", "--keepout"},
+      {"p_sphere", "--p-sphere"},
+      {"p_csg", "--p-csg"},
+      {"moving_fraction", "--moving-fraction"},
+      {"moving_motion", "--moving-motion"},
+      {"moving_speed_min_mps", "--moving-speed-min"},
+      {"moving_speed_max_mps", "--moving-speed-max"},
+      {"moving_range_m", "--moving-range"}};
+  try {
+    return generateWorld(config, stats);
+  } catch (const InputError& e) {
+    std::string m = e.what();
+    if (m.rfind("generator: ", 0) != 0) throw;
+    m = "world: " + m.substr(std::strlen("generator: "));
+    for (const auto& [field, option] : kOptionOf)
+      for (size_t i; (i = m.find(field)) != std::string::npos;)
+        m.replace(i, std::strlen(field), option);
+    throw UsageError(m);
+  }
+}
+
+}  // namespace
 
 void addWorldCommand(CLI::App& sub, Action& action) {
   struct Options {
@@ -82,7 +114,7 @@ void addWorldCommand(CLI::App& sub, Action& action) {
     if (opt->no_walls) config.wall_thickness_m = 0.0;
     GeneratorStats stats;
     const double t0 = monotonicSeconds();
-    const World world = generateWorld(config, &stats);
+    const World world = generatedNamingOptions(config, &stats);
     const double gen_ms = 1e3 * (monotonicSeconds() - t0);
     saveWorld(opt->output, world);
     std::printf(

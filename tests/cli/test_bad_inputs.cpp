@@ -462,6 +462,10 @@ std::vector<Case> cases() {
       {"WorldMovingSpeedMinAboveMax",
        {"world", "-o", "@/o.json", "--moving-speed-min", "2", "--moving-speed-max", "1"},
        "--moving-speed-max: 1 m/s is below --moving-speed-min 2 m/s (see 'rmpbench world --help')"},
+      {"WorldKeepoutTooLarge",  // the generator's own check, the option named (once keepout_m)
+       {"world", "-o", "@/o.json", "--keepout", "1e6", "-n", "5"},
+       "world: cannot place 5 obstacles: 0 accepted after 15000 attempts (--keepout too large for "
+       "the bounds?) (see 'rmpbench world --help')"},
       {"WorldMovingSpeedMinAboveTheDefaultMax",
        {"world", "-o", "@/o.json", "--moving-speed-min", "2"},
        "--moving-speed-min: 2 m/s is above --moving-speed-max 1 m/s (its default)"},
