@@ -4,7 +4,9 @@
 /// outside [0, 4096]", "--voxel-size: 0 m is not > 0". CLI11's own ranges (CLI::Range) print
 /// "Value 1e-9 not in range 0.000010 to 10.000000", limits such as the largest double in full
 /// (310 digits), and an unsigned option takes "-1" as 2^64 - 1: every numeric option of every
-/// command is checked by one of these instead. CLI11 prefixes the option's name.
+/// command is checked by one of these instead. CLI11 prefixes the option's name. Below them, the
+/// checks across options (distinctOutputFiles), the parameter schema's errors with the option
+/// named (overrideNamingOption, overrideFromOption) and the shared GPU note (noteGpuSkipped).
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cmath>
