@@ -5,8 +5,9 @@
 /// "Value 1e-9 not in range 0.000010 to 10.000000", limits such as the largest double in full
 /// (310 digits), and an unsigned option takes "-1" as 2^64 - 1: every numeric option of every
 /// command is checked by one of these instead. CLI11 prefixes the option's name. Below them, the
-/// checks across options (distinctOutputFiles), the parameter schema's errors with the option
-/// named (overrideNamingOption, overrideFromOption) and the shared GPU note (noteGpuSkipped).
+/// checks across options (distinctOutputFiles, replacedRunRecord), the parameter schema's errors
+/// with the option named (overrideNamingOption, overrideFromOption) and the shared GPU note
+/// (noteGpuSkipped).
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cmath>
@@ -190,16 +191,45 @@ inline bool overwritesInput(const std::string& out, const std::string& in) {
   return entry == check_detail::writtenEntry(in) || (!ec && entry == target);
 }
 
+/// The record files of a run folder (docs/formats.md "Output folder of rmpbench run"): what `run`
+/// and `merge` write there and `export`, `render --run`, `compare`, `merge` and `run --resume`
+/// read. Reserved whether or not the folder holds each yet (a trials.jsonl.gz beside a
+/// trials.jsonl would be read in its place where the other is gone).
+inline const std::vector<std::string>& runRecordFiles() {
+  static const std::vector<std::string> names = {"experiment.json", "summary.json", "trials.jsonl",
+                                                 "trials.jsonl.gz"};
+  return names;
+}
+
+/// The record file of the run `run` that writing `out` replaces, "" if none: of a run folder,
+/// one of its runRecordFiles() (named alike, through linked folders, or a link to one); of a
+/// file (a summary.json as `compare` takes it), that file. Other files in the folder are not the
+/// run's (`render --run OUT -o OUT/o100-s7.png` and `export OUT --csv -o OUT/trials.csv` are
+/// fine; docs/architecture.md "Errors").
+inline std::string replacedRunRecord(const std::string& out, const std::string& run) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(run, ec)) return overwritesInput(out, run) ? run : "";
+  for (const std::string& name : runRecordFiles()) {
+    const std::string record = (std::filesystem::path(run) / name).string();
+    if (overwritesInput(out, record)) return record;
+  }
+  return {};
+}
+
 /// The output-file options of one command name distinct files, none of them an input file of
-/// the command: two outputs naming one file once wrote one over the other and exited 0, an
-/// output naming the input world wrote over it. Checked once the line is read (CLI11's final
-/// callback of `sub`, so at most one call per command), after outputFile() has checked each:
-/// "--esdf-npy e.npy and --tsdf-npy ./e.npy are the same file (give each output its own)",
-/// "--esdf-npy w.json is the input world w.json (write the output elsewhere)". Options not given
-/// are skipped; files are compared as writtenEntry() and overwritesInput() say.
+/// the command nor a record file of a run folder it reads: two outputs naming one file once
+/// wrote one over the other and exited 0, an output naming the input world wrote over it,
+/// `export RUN --csv -o RUN/trials.jsonl` replaced the run's trials with a CSV table. Checked
+/// once the line is read (CLI11's final callback of `sub`, so at most one call per command),
+/// after outputFile() has checked each: "--esdf-npy e.npy and --tsdf-npy ./e.npy are the same
+/// file (give each output its own)", "--esdf-npy w.json is the input world w.json (write the
+/// output elsewhere)", "--out R/trials.jsonl would replace R/trials.jsonl, a record file of the
+/// input run R (write the output elsewhere)". Options not given are skipped; files are compared
+/// as writtenEntry(), overwritesInput() and replacedRunRecord() say.
 inline void distinctOutputFiles(CLI::App& sub, std::vector<CLI::Option*> outputs,
-                                std::vector<CLI::Option*> inputs = {}) {
-  sub.final_callback([outputs, inputs]() {
+                                std::vector<CLI::Option*> inputs = {},
+                                std::vector<CLI::Option*> runs = {}) {
+  sub.final_callback([outputs, inputs, runs]() {
     using Given = std::vector<std::pair<const CLI::Option*, std::string>>;
     auto given = [](const std::vector<CLI::Option*>& options) {
       Given out;
@@ -207,9 +237,20 @@ inline void distinctOutputFiles(CLI::App& sub, std::vector<CLI::Option*> outputs
         if (o->count() > 0) out.emplace_back(o, o->as<std::string>());
       return out;
     };
-    const Given outs = given(outputs), ins = given(inputs);
+    const Given outs = given(outputs), ins = given(inputs), run_dirs = given(runs);
     for (size_t i = 0; i < outs.size(); ++i) {
       const std::string& a = outs[i].second;
+      for (const auto& [run_option, run] : run_dirs)
+        if (const std::string record = replacedRunRecord(a, run); !record.empty()) {
+          const std::string named =  // "--run OUT", or a positional's value alone
+              (run_option->get_name().rfind("-", 0) == 0 ? run_option->get_name() + " " : "") + run;
+          throw CLI::ValidationError(
+              outs[i].first->get_name() + " " + a +
+              (record == run
+                   ? " is the input run " + named
+                   : " would replace " + record + ", a record file of the input run " + named) +
+              " (write the output elsewhere)");
+        }
       for (const auto& [in_option, in] : ins)
         if (overwritesInput(a, in))
           throw CLI::ValidationError(outs[i].first->get_name() + " " + a + " is the input " +

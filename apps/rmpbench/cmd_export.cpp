@@ -18,12 +18,18 @@ void addExportCommand(CLI::App& sub, Action& action) {
     bool ompl = false, csv = false;
   };
   auto a = std::make_shared<Args>();
-  sub.add_option("run", a->run, "output folder of rmpbench run (summary.json + trials.jsonl[.gz])")
-      ->required();
+  CLI::Option* run =
+      sub.add_option("run", a->run,
+                     "output folder of rmpbench run (summary.json + trials.jsonl[.gz])")
+          ->required();
   auto* ompl = sub.add_flag(
       "--ompl", a->ompl, "OMPL benchmark log(s), for ompl_benchmark_statistics.py / Planner Arena");
   sub.add_flag("--csv", a->csv, "CSV table of the trials (.gz: gzip-compressed)")->excludes(ompl);
-  sub.add_option("-o,--out", a->out, "output file")->required()->check(cli::outputFile());
+  CLI::Option* out =
+      sub.add_option("-o,--out", a->out, "output file (not one of the run's record files)")
+          ->required()
+          ->check(cli::outputFile());
+  cli::distinctOutputFiles(sub, {out}, {}, {run});
   action = [a]() {
     if (!a->ompl && !a->csv) throw UsageError("export: name a format: --ompl or --csv");
     const RunData run = loadRun(a->run, /*need_trials=*/true);

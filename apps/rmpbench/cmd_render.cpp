@@ -149,18 +149,20 @@ void addRenderCommand(CLI::App& sub, Action& action) {
     bool no_legend = false;
   };
   auto opt = std::make_shared<Options>();
-  sub.add_option("world", opt->world, "world file (JSON); not with --run");
-  sub.add_option("--run", opt->run_dir,
-                 "draw stored paths of this run's OUTDIR (run with \"output\": {\"paths\": "
-                 "true}) instead of re-planning");
+  CLI::Option* world = sub.add_option("world", opt->world, "world file (JSON); not with --run");
+  CLI::Option* run =
+      sub.add_option("--run", opt->run_dir,
+                     "draw stored paths of this run's OUTDIR (run with \"output\": {\"paths\": "
+                     "true}) instead of re-planning");
   sub.add_option("--trial", opt->trials,
                  "with --run: PLANNER|WORLD (one trial) or WORLD (its every stored trial), e.g. "
                  "'rmp-64|o100-s7' (repeatable, one world)")
       ->allow_extra_args(false);
   sub.add_flag("--no-legend", opt->no_legend, "no colour legend in the image");
-  sub.add_option("-o,--output", opt->output, "PNG file to write (atomically)")
-      ->required()
-      ->check(cli::outputFile());
+  CLI::Option* output = sub.add_option("-o,--output", opt->output, "PNG file to write (atomically)")
+                            ->required()
+                            ->check(cli::outputFile());
+  cli::distinctOutputFiles(sub, {output}, {world}, {run});
   sub.add_option("--planner", opt->planners,
                  "planner whose path to draw: TYPE, TYPE:RAYS or TYPE:key=value,... (repeatable; "
                  "default rmp-ray:4096, the paper's 64² rays)")

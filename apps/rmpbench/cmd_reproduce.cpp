@@ -33,6 +33,7 @@
 #include "rmpbench/core/system.h"
 #include "rmpbench/experiment/runner.h"
 #include "rmpbench/map/voxel_map.h"
+#include "stop_signals.h"
 
 #if defined(RMPBENCH_WITH_CUDA)
 #include "rmpbench/cuda/gpu.h"
@@ -46,9 +47,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::atomic<bool> g_stop{false};
-
-extern "C" void onReproduceStop(int) { g_stop.store(true); }
+std::atomic<bool>& g_stop = stopRequested();
 
 struct Options {
   std::string out_dir = "reproduce";
@@ -240,15 +239,6 @@ nlohmann::json shrink(nlohmann::json doc, const nlohmann::json& entry, const nlo
   return doc;
 }
 
-void installHandlers() {
-  struct sigaction sa = {};
-  sa.sa_handler = onReproduceStop;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
-
 std::string fmtSeconds(double s) {
   char b[32];
   if (s < 90)
@@ -273,7 +263,9 @@ int reproduce(const Options& o) {
   std::error_code ec;
   if (!fs::is_regular_file(o.python, ec) || access(o.python.c_str(), X_OK) != 0)
     throw UsageError("--python: '" + o.python + "' is not an executable file");
-  if (runChild({o.python, "-c", "import numpy, matplotlib"}, "/dev/null") != 0)
+  const int python_rc = runChild({o.python, "-c", "import numpy, matplotlib"}, "/dev/null");
+  if (stoppedBeforeAny("stage")) return 130;  // a Ctrl-C stops the check's Python too
+  if (python_rc != 0)
     throw ResourceError("--python: " + o.python + " cannot import numpy and matplotlib");
   const bool tiny = std::getenv("RMPBENCH_REPRODUCE_TINY") != nullptr &&
                     std::string(std::getenv("RMPBENCH_REPRODUCE_TINY")) == "1";
@@ -296,6 +288,7 @@ int reproduce(const Options& o) {
   if (o.lidar_only && !fs::exists(o.out_dir + "/reproduce.json"))
     throw UsageError("--lidar-only: " + o.out_dir +
                      "/reproduce.json not found (run the whole reproduction into this DIR first)");
+  if (stoppedBeforeAny("stage")) return 130;  // from here on each stage says where it stopped
   makeDirectories(o.out_dir + "/runs");
   makeDirectories(o.out_dir + "/figures");
   makeDirectories(o.out_dir + "/logs");
@@ -751,10 +744,8 @@ void addReproduceCommand(CLI::App& sub, Action& action) {
   sub.add_flag("--lidar-only", o->lidar_only,
                "run only the LiDAR stage and the report, in a DIR whose other stages are done "
                "(e.g. made by an older build)");
-  action = [o]() {
-    installHandlers();
-    return reproduce(*o);
-  };
+  sub.preparse_callback([](size_t) { installStopHandlers(); });
+  action = [o]() { return reproduce(*o); };
 }
 
 }  // namespace rmpbench::cli

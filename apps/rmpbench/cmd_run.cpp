@@ -1,7 +1,6 @@
 // rmpbench run EXPERIMENT.json -o OUTDIR: every planner on every world, results streamed.
 // Exit codes: 0 done; 1 some trials errored (recorded with outcome "error"); 2 bad input;
 // 3 missing resource (e.g. --device gpu without a GPU); 130 interrupted (SIGINT/SIGTERM).
-#include <csignal>
 #include <cstdio>
 #include <memory>
 
@@ -9,33 +8,11 @@
 #include "commands.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/experiment/runner.h"
+#include "stop_signals.h"
 
 namespace rmpbench::cli {
 
 namespace {
-
-std::atomic<bool> g_stop{false};  // lock-free, so the signal handler may set it
-
-extern "C" void onStopSignal(int) { g_stop.store(true); }
-
-/// First SIGINT/SIGTERM: stop taking trials and finish cleanly; a second one kills (SA_RESETHAND).
-/// Installed as soon as the command line names `run` (before its options are read and the
-/// experiment loaded: once after the load, and a Ctrl-C in those milliseconds killed the process
-/// with no message), and unblocked: a stop already pending, or one arriving before the trials,
-/// ends the run before it writes anything, with one line.
-void installStopHandlers() {
-  struct sigaction sa = {};
-  sa.sa_handler = onStopSignal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  sigset_t stops;
-  sigemptyset(&stops);
-  sigaddset(&stops, SIGINT);
-  sigaddset(&stops, SIGTERM);
-  sigprocmask(SIG_UNBLOCK, &stops, nullptr);
-}
 
 /// "K/N" with 1 <= K <= N <= 100000; InputError naming --shard otherwise.
 void parseShard(const std::string& text, int& k, int& n) {
@@ -83,13 +60,15 @@ void addRunCommand(CLI::App& sub, Action& action) {
   sub.preparse_callback([](size_t) { installStopHandlers(); });
   action = [file, opt, quiet, shard]() {
     if (!shard->empty()) parseShard(*shard, opt->shard, opt->shards);
+    // The experiment file kept in OUT under a record's name: run would write over it.
+    if (const std::string record = replacedRunRecord(*file, opt->out_dir); !record.empty())
+      throw UsageError("--out " + opt->out_dir + " would write " + record +
+                       " over the experiment " + *file + " (keep the experiment elsewhere)");
     const ExperimentConfig cfg = loadExperiment(*file);
     opt->progress = !*quiet;
-    opt->stop = &g_stop;
-    if (g_stop.load()) {  // from here on the runner stops cleanly and writes its summary
-      std::fprintf(stderr, "rmpbench: interrupted before any trial ran; nothing written\n");
-      return 130;
-    }
+    opt->stop = &stopRequested();
+    // From here on the runner stops cleanly and writes its summary.
+    if (stoppedBeforeAny("trial")) return 130;
     const nlohmann::json summary = runExperiment(cfg, *opt);
     std::printf("%s", formatSummaryTable(summary).c_str());
     std::printf("results: %s/trials.jsonl, %s/summary.json%s\n", opt->out_dir.c_str(),
