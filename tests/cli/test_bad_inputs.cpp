@@ -114,6 +114,20 @@ std::string worldText(const std::string& dir, const std::string& text) {
   return p;
 }
 
+/// DIR/R: the output folder of a real `rmpbench run` of experiment() (stored paths, so `render
+/// --run` draws its trial o5-s0), for the rows of outputs over a run's record files.
+std::string R(const std::string& dir) {
+  const std::string run = dir + "/R";
+  if (fs::exists(run + "/summary.json")) return run;
+  nlohmann::json doc = experiment();
+  doc["output"] = {{"paths", true}};
+  const std::string exp = dir + "/run.json";
+  writeText(exp, doc.dump(2));
+  const Result r = runRmpbench({"run", exp, "-o", run, "-q"}, dir + "/../io");
+  if (r.code != 0) ADD_FAILURE() << "the run of the row's setup failed: " << r.err;
+  return run;
+}
+
 const char* kWorldHead =
     R"({"bounds": {"min": [0, 0, 0], "max": [4, 4, 4]}, "start": [1, 1, 1], "goal": [3, 3, 3], )";
 
@@ -292,6 +306,58 @@ std::vector<Case> cases() {
                },
                2,
                {"--render: ", "s.json (the facts beside the PNG) is the input --world "}});
+  // An output over a record file of the run folder the command reads (trials.jsonl,
+  // trials.jsonl.gz, summary.json, experiment.json): `export RUN --csv -o RUN/trials.jsonl` once
+  // replaced the run's trials with the CSV table and exited 0, `render --run OUT -o
+  // OUT/summary.json` its summary with a PNG. Other files in the folder stay allowed.
+  c.push_back(
+      {"ExportOverTheRunsTrials",
+       [](auto& d) {
+         return Args{"export", R(d), "--csv", "-o", R(d) + "/trials.jsonl"};
+       },
+       2,
+       {"--out ", "R/trials.jsonl would replace ",
+        "R/trials.jsonl, a record file of the input run ", "/R (write the output elsewhere)"}});
+  c.push_back({"ExportOverTheRunsSummaryThroughDotDot",
+               [](auto& d) {
+                 return Args{"export", R(d), "--csv", "-o", R(d) + "/../R/summary.json"};
+               },
+               2,
+               {"--out ", "R/../R/summary.json would replace ", "R/summary.json, a record file"}});
+  c.push_back({"ExportOmplOverTheRunsExperiment",
+               [](auto& d) {
+                 return Args{"export", R(d), "--ompl", "-o", R(d) + "/experiment.json"};
+               },
+               2,
+               {"--out ", "R/experiment.json would replace ", "a record file of the input run"}});
+  c.push_back({"ExportOverTheRunsGzName",  // compare and export would read it for the trials
+               [](auto& d) {
+                 return Args{"export", R(d), "--csv", "-o", R(d) + "/trials.jsonl.gz"};
+               },
+               2,
+               {"--out ", "R/trials.jsonl.gz would replace ", "a record file of the input run"}});
+  c.push_back({"RenderOverTheRunsSummary",
+               [](auto& d) {
+                 return Args{
+                     "render", "--run", R(d), "--trial", "o5-s0", "-o", R(d) + "/summary.json",
+                     "--size", "64",    "64"};
+               },
+               2,
+               {"--output ", "R/summary.json would replace ",
+                "a record file of the input run --run ", "/R (write the output elsewhere)"}});
+  c.push_back({"RenderOverTheWorld",  // once a PNG in place of the world, exit 0
+               [](auto& d) { return Args{"render", W(d), "-o", W(d), "--size", "64", "64"}; },
+               2,
+               {"--output ", "w.json is the input world ", "(write the output elsewhere)"}});
+  c.push_back({"RunExperimentUnderARecordNameOfOut",  // once written over by the resolved one
+               [](auto& d) {
+                 fs::create_directories(d + "/R");
+                 writeText(d + "/R/experiment.json", experiment().dump(2));
+                 return Args{"run", d + "/R/experiment.json", "-o", d + "/R", "-q"};
+               },
+               2,
+               {"--out ", "/R would write ", "/R/experiment.json over the experiment ",
+                "(keep the experiment elsewhere)"}});
   c.push_back({"OutputFileInsideAFile",  // once "Not a directory" after the work
                [](auto& d) {
                  return Args{"world", "-o", W(d) + "/x.json"};

@@ -48,20 +48,27 @@ class Cli : public ::testing::Test {
   }
   Result wait(pid_t pid) const { return rmpbench::test::waitChild(pid, dir_); }
   Result run(const std::vector<std::string>& args) const { return wait(start(args)); }
-  /// As start(), with a SIGINT already pending when rmpbench starts: blocked and raised before
-  /// the exec (mask and pending signals survive it), so it arrives the moment rmpbench unblocks
-  /// it, deterministically: a Ctrl-C in the first milliseconds.
-  pid_t startInterrupted(const std::vector<std::string>& args) const {
+  /// As start(), with a SIGINT (or `sig`) already pending when rmpbench starts: blocked and
+  /// raised before the exec (mask and pending signals survive it), so it arrives the moment
+  /// rmpbench unblocks it, deterministically: a Ctrl-C in the first milliseconds. With
+  /// `sigint_ignored`, rmpbench starts with SIGINT ignored, as a background job of a
+  /// non-interactive shell does (an ignored signal survives the exec too; blocked, Linux keeps it
+  /// pending, so it reaches a handler that rmpbench installs over the SIG_IGN).
+  pid_t startInterrupted(const std::vector<std::string>& args, int sig = SIGINT,
+                         bool sigint_ignored = false) const {
     const std::string out = dir_ + "/stdout", err = dir_ + "/stderr";
     const pid_t pid = ::fork();
     if (pid == 0) {
       if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr))
         ::_exit(127);
+      if (sigint_ignored) ::signal(SIGINT, SIG_IGN);
       sigset_t s;
       sigemptyset(&s);
       sigaddset(&s, SIGINT);
+      sigaddset(&s, sig);
       sigprocmask(SIG_BLOCK, &s, nullptr);
       ::raise(SIGINT);
+      ::raise(sig);
       std::vector<char*> argv = {const_cast<char*>(RMPBENCH_BIN)};
       for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
       argv.push_back(nullptr);
@@ -204,6 +211,60 @@ TEST_F(Cli, InterruptBeforeAnyTrialSaysSoAndWritesNothing) {
   expectOneLine(r, "rmpbench: interrupted before any trial ran; nothing written");
   EXPECT_EQ(r.out, "");
   EXPECT_FALSE(fs::exists(dir_ + "/out"));
+}
+
+// Kills: reproduce installing its handlers only when its action starts, and never unblocking
+// them (a stop pending at the start was held until the end: the whole protocol ran); a stop
+// before any stage that still reads the protocol, fails on it, or creates DIR.
+TEST_F(Cli, ReproduceInterruptBeforeAnyStageSaysSoAndWritesNothing) {
+  std::ofstream(dir_ + "/protocol.json") << "{ not json";
+  const Result r = wait(startInterrupted({"reproduce", "-o", dir_ + "/rep", "--device", "cpu",
+                                          "--protocol", dir_ + "/protocol.json", "-q"}));
+  if (r.code == 3 && r.err.find("--python") != std::string::npos)
+    GTEST_SKIP() << "no Python with numpy and matplotlib: " << r.err;
+  EXPECT_EQ(r.code, 130) << r.err;
+  expectOneLine(r, "rmpbench: interrupted before any stage ran; nothing written");
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(fs::exists(dir_ + "/rep"));
+}
+
+// Kills: a handler installed over an inherited SIG_IGN for SIGINT (a background job of `sh -c
+// '... &'`, where the shell's Ctrl-C is not meant for it, stopped on it), or SIGTERM no longer
+// handled where SIGINT is ignored (killed with no summary or message).
+TEST_F(Cli, RunStartedWithSigintIgnoredKeepsIgnoringItButStopsOnSigterm) {
+  const std::string exp = write("e.json", experiment(3));
+  const Result ignored =
+      wait(startInterrupted({"run", exp, "-o", dir_ + "/out", "-q"}, SIGINT, true));
+  EXPECT_EQ(ignored.code, 0) << ignored.err;
+  EXPECT_EQ(ignored.err, "");
+  EXPECT_EQ(lineCount(dir_ + "/out/trials.jsonl"), 3u);
+
+  const Result term =
+      wait(startInterrupted({"run", exp, "-o", dir_ + "/out2", "-q"}, SIGTERM, true));
+  EXPECT_EQ(term.code, 130) << term.err;
+  expectOneLine(term, "rmpbench: interrupted before any trial ran; nothing written");
+  EXPECT_FALSE(fs::exists(dir_ + "/out2"));
+}
+
+// The rule against outputs over a run (docs/architecture.md "Errors") is the run's record files,
+// not its folder: an export or a render kept beside the run it came from is fine. Kills a rule
+// refusing every file in the folder.
+TEST_F(Cli, OutputsBesideARunsRecordFilesAreWritten) {
+  nlohmann::json doc = experiment(1);
+  doc["output"] = {{"paths", true}};
+  const std::string out = dir_ + "/out";
+  ASSERT_EQ(run({"run", write("e.json", doc), "-o", out, "-q"}).code, 0);
+  const std::string trials = slurp(out + "/trials.jsonl");
+  const Result csv = run({"export", out, "--csv", "-o", out + "/trials.csv"});
+  EXPECT_EQ(csv.code, 0) << csv.err;
+  EXPECT_TRUE(fs::exists(out + "/trials.csv"));
+  const Result png = run({"render", "--run", out, "--trial", "o20-s0", "-o", out + "/o20-s0.png",
+                          "--size", "64", "64", "--samples", "1"});
+  if (png.err.find("unknown command 'render'") == std::string::npos) {
+    EXPECT_EQ(png.code, 0) << png.err;
+    EXPECT_TRUE(fs::exists(out + "/o20-s0.png"));
+  }
+  EXPECT_EQ(slurp(out + "/trials.jsonl"), trials);
 }
 
 // Kills: lidar --bench --device auto on a host without a GPU silently measuring the CPU only,
