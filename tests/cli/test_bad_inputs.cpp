@@ -349,6 +349,12 @@ std::vector<Case> cases() {
                [](auto& d) { return Args{"render", W(d), "-o", W(d), "--size", "64", "64"}; },
                2,
                {"--output ", "w.json is the input world ", "(write the output elsewhere)"}});
+  c.push_back({"MergeIntoAnInputRun",  // once "R: is the output directory too", no option named
+               [](auto& d) {
+                 return Args{"merge", R(d), "-o", R(d) + "/.", "-q"};
+               },
+               2,
+               {"--out ", "/R/. is the input run ", "/R (merge into a new directory)"}});
   c.push_back({"RunExperimentUnderARecordNameOfOut",  // once written over by the resolved one
                [](auto& d) {
                  fs::create_directories(d + "/R");
