@@ -2,6 +2,7 @@
 // Exit codes: 0 done; 1 some trials errored (recorded with outcome "error"); 2 bad input;
 // 3 missing resource (e.g. --device gpu without a GPU); 130 interrupted (SIGINT/SIGTERM).
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include "cli_checks.h"
@@ -60,8 +61,13 @@ void addRunCommand(CLI::App& sub, Action& action) {
   sub.preparse_callback([](size_t) { installStopHandlers(); });
   action = [file, opt, quiet, shard]() {
     if (!shard->empty()) parseShard(*shard, opt->shard, opt->shards);
-    // The experiment file kept in OUT under a record's name: run would write over it.
-    if (const std::string record = replacedRunRecord(*file, opt->out_dir); !record.empty())
+    // The experiment file kept in OUT under a record's name: run would write over it. (An OUT
+    // that is no folder is the runner's error: it cannot hold the experiment.)
+    std::error_code ec;
+    if (const std::string record = std::filesystem::is_directory(opt->out_dir, ec)
+                                       ? replacedRunRecord(*file, opt->out_dir)
+                                       : std::string();
+        !record.empty())
       throw UsageError("--out " + opt->out_dir + " would write " + record +
                        " over the experiment " + *file + " (keep the experiment elsewhere)");
     const ExperimentConfig cfg = loadExperiment(*file);
