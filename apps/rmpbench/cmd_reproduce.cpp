@@ -47,7 +47,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::atomic<bool>& g_stop = stopRequested();
+std::atomic<bool>& g_stop = stopRequested();  // the stop shared with run (stop_signals.h)
 
 struct Options {
   std::string out_dir = "reproduce";
