@@ -18,11 +18,13 @@ pack
 step "3 CHOMP on the GPU: experiments/chomp_gpu.json"
 gpu_run chomp_gpu 40 $NEW .gpu/new/rmpbench run experiments/chomp_gpu.json
 pack
-step "4 paper protocol: new (batch 1024), new --batch-trials 64"
+step "4 paper protocol: new (batch 1024)"
 gpu_run pp_new1024 45 $NEW .gpu/new/rmpbench run experiments/paper_protocol.json
-gpu_run pp_new64 45 $NEW .gpu/new/rmpbench run experiments/paper_protocol.json --batch-trials 64
 step "4b GPU arithmetic modes: experiments/gpu_math.json (16 800 paired trials), compare_gpu_math.py here"
 gpu_run gpu_math 45 $NEW .gpu/new/rmpbench run experiments/gpu_math.json
+pack
+step "4c paper protocol at --batch-trials 64 (after 4b: a short budget keeps the deviation run)"
+gpu_run pp_new64 45 $NEW .gpu/new/rmpbench run experiments/paper_protocol.json --batch-trials 64
 pack
 step "5 memcheck of the batched and CHOMP kernels"
 memcheck test_cuda 60 25 --gtest_filter='ChompGpu.*:GpuBatchExact.*:GpuBatchFast.*'
