@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -26,13 +27,16 @@ inline std::string slurp(const std::string& path) {
 }
 
 /// Starts `bin args...` with stdout/stderr to io_dir/stdout and io_dir/stderr; returns its pid.
+/// `before_exec` runs in the child just before the exec (e.g. to set its signal state).
 inline pid_t startChild(const char* bin, const std::vector<std::string>& args,
-                        const std::string& io_dir) {
+                        const std::string& io_dir,
+                        const std::function<void()>& before_exec = nullptr) {
   const std::string out = io_dir + "/stdout", err = io_dir + "/stderr";
   const pid_t pid = ::fork();
   if (pid == 0) {
     if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr))
       ::_exit(127);
+    if (before_exec) before_exec();
     std::vector<char*> argv = {const_cast<char*>(bin)};
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);

@@ -7,7 +7,6 @@
 
 #include "cli_checks.h"
 #include "commands.h"
-#include "rmpbench/core/error.h"
 #include "rmpbench/experiment/merge.h"
 #include "rmpbench/experiment/runner.h"
 
@@ -23,13 +22,6 @@ void addMergeCommand(CLI::App& sub, Action& action) {
   sub.add_flag("--force", opt->force, "replace a merged run already in OUT");
   sub.add_flag("-q,--quiet", *quiet, "no summary table");
   action = [opt, quiet]() {
-    // OUT one of the inputs: its records would be replaced by the merged ones (mergeRuns refuses
-    // it too, naming no option).
-    for (const std::string& in : opt->inputs)
-      if (const std::string record = replacedRunRecord(opt->out_dir + "/summary.json", in);
-          !record.empty())
-        throw UsageError("--out " + opt->out_dir + " is the input run " + in +
-                         " (merge into a new directory)");
     const MergeResult r = mergeRuns(*opt);
     for (const auto& note : r.notes) std::fprintf(stderr, "[merge] %s\n", note.c_str());
     if (!*quiet) std::printf("%s", formatSummaryTable(r.summary).c_str());

@@ -56,11 +56,7 @@ class Cli : public ::testing::Test {
   /// pending, so it reaches a handler that rmpbench installs over the SIG_IGN).
   pid_t startInterrupted(const std::vector<std::string>& args, int sig = SIGINT,
                          bool sigint_ignored = false) const {
-    const std::string out = dir_ + "/stdout", err = dir_ + "/stderr";
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      if (!std::freopen(out.c_str(), "w", stdout) || !std::freopen(err.c_str(), "w", stderr))
-        ::_exit(127);
+    return rmpbench::test::startChild(RMPBENCH_BIN, args, dir_, [sig, sigint_ignored]() {
       if (sigint_ignored) ::signal(SIGINT, SIG_IGN);
       sigset_t s;
       sigemptyset(&s);
@@ -69,13 +65,7 @@ class Cli : public ::testing::Test {
       sigprocmask(SIG_BLOCK, &s, nullptr);
       ::raise(SIGINT);
       ::raise(sig);
-      std::vector<char*> argv = {const_cast<char*>(RMPBENCH_BIN)};
-      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      ::execv(RMPBENCH_BIN, argv.data());
-      ::_exit(127);
-    }
-    return pid;
+    });
   }
 
   std::string dir_;

@@ -65,7 +65,8 @@ MergeResult mergeRuns(const MergeOptions& opt) {
   for (size_t i = 0; i < opt.inputs.size(); ++i) {
     const std::string& d = opt.inputs[i];
     if (std::filesystem::exists(d) && std::filesystem::weakly_canonical(d) == out_abs)
-      throw InputError(d + ": is the output directory too (merge into a new directory)");
+      throw UsageError("--out " + opt.out_dir + " is the input run " + d +
+                       " (merge into a new directory)");
     // One directory twice (A A, A ./A/, a symlink to A): every trial of it a duplicate.
     for (size_t j = 0; j < i; ++j) {
       std::error_code ec;
