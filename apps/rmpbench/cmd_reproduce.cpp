@@ -93,24 +93,46 @@ std::string commandLine(const Options& o) {
   std::exit(130);
 }
 
+/// Starts argv with the file actions `fa` in its own process group, registered for the stop
+/// (stop_signals.h: a stop reaches each child once, also when sent to reproduce alone); returns
+/// the child's pid, or -1 if it could not be started.
+pid_t spawnRegistered(const std::vector<std::string>& argv, posix_spawn_file_actions_t& fa) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attr, &none);  // not the mask of the guard below
+  posix_spawnattr_setpgroup(&attr, 0);       // a group of its own, led by the child
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETPGROUP);
+  ChildGuard guard;
+  pid_t pid = 0;
+  const int err = posix_spawn(&pid, args[0], &fa, &attr, args.data(), environ);
+  posix_spawnattr_destroy(&attr);
+  if (err != 0) return -1;
+  guard.add(pid);
+  return pid;
+}
+
 /// Runs argv with stdout and stderr appended to `log`; returns the exit status (128 + signal
 /// when killed).
 int runChild(const std::vector<std::string>& argv, const std::string& log) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);  // no terminal to read
   posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  const int err = posix_spawn(&pid, args[0], &fa, nullptr, args.data(), environ);
+  const pid_t pid = spawnRegistered(argv, fa);
   posix_spawn_file_actions_destroy(&fa);
-  if (err != 0) return 127;
+  if (pid < 0) return 127;
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return 127;
+  pid_t got = 0;
+  while ((got = waitpid(pid, &status, 0)) < 0 && errno == EINTR) {
   }
+  removeChild(pid);
+  if (got < 0) return 127;
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return WEXITSTATUS(status);
 }
@@ -121,18 +143,15 @@ pid_t spawnChild(const std::vector<std::string>& argv, const std::string& out,
                  const std::string& log) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);  // no terminal to read
   posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   if (out.empty())
     posix_spawn_file_actions_adddup2(&fa, 2, 1);
   else
     posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  const int err = posix_spawn(&pid, args[0], &fa, nullptr, args.data(), environ);
+  const pid_t pid = spawnRegistered(argv, fa);
   posix_spawn_file_actions_destroy(&fa);
-  return err != 0 ? -1 : pid;
+  return pid;
 }
 
 /// One child of a parallel stage: its command, where its stdout goes, and its exit status.
@@ -150,8 +169,9 @@ void runChildren(std::vector<ChildJob>& jobs, int parallel, const std::string& l
   std::map<pid_t, size_t> running;
   size_t next = 0, done = 0;
   while (next < jobs.size() || !running.empty()) {
-    while (!g_stop.load() && next < jobs.size() &&
-           static_cast<int>(running.size()) < std::max(1, parallel)) {
+    const size_t at_once =
+        std::min<size_t>(kMaxChildren, static_cast<size_t>(std::max(1, parallel)));
+    while (!g_stop.load() && next < jobs.size() && running.size() < at_once) {
       const pid_t pid = spawnChild(jobs[next].argv, jobs[next].out, log);
       if (pid < 0)
         jobs[next].rc = 127;
@@ -171,6 +191,7 @@ void runChildren(std::vector<ChildJob>& jobs, int parallel, const std::string& l
     }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
+    removeChild(pid);
     jobs[it->second].rc = WIFSIGNALED(status) ? 128 + WTERMSIG(status) : WEXITSTATUS(status);
     running.erase(it);
     progress(++done);
@@ -594,8 +615,9 @@ int reproduce(const Options& o) {
         } else {
           std::error_code ec;
           fs::remove(j.out, ec);
-          // -1: not started; 130 after Ctrl-C: interrupted with us (run again on resume)
-          if (j.rc != -1 && !(g_stop.load() && j.rc == 130)) {
+          // -1: not started; > 128 after a stop: ended by the stop passed on to it (SIGTERM,
+          // or SIGKILL on a second signal; run again on resume)
+          if (j.rc != -1 && !(g_stop.load() && j.rc > 128)) {
             std::fprintf(stderr, "rmpbench: warning: %s exited %d (see %s)\n",
                          (j.argv[3] + " " + j.argv[5]).c_str(), j.rc, lidar_log.c_str());
             ++failed;

@@ -191,6 +191,25 @@ TEST_F(Cli, InterruptThenResumeEqualsAnUninterruptedRun) {
             deterministicTrials(dir_ + "/full/trials.jsonl"));
 }
 
+// Kills: a second stop that only sets the flag again (SA_RESETHAND reset the first signal's
+// handler only, so a SIGTERM after a Ctrl-C waited for the trials in flight and exited 130).
+// docs/architecture.md "Exit codes": a second signal of either kind kills.
+TEST_F(Cli, ASecondStopSignalKills) {
+  const std::string out = dir_ + "/out";
+  const pid_t pid =
+      start({"run", write("e.json", experiment(30)), "-o", out, "-q", "--threads", "1"});
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (lineCount(out + "/trials.jsonl") < 1 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ::kill(pid, SIGINT);
+  ::kill(pid, SIGTERM);
+  const Result r = wait(pid);
+  // Killed by whichever of the two was handled second (waitChild: 128 + signal); a clean stop
+  // would also exit 130, but after its "N of M trials saved" line.
+  EXPECT_TRUE(r.code == 128 + SIGINT || r.code == 128 + SIGTERM) << r.code << ": " << r.err;
+  EXPECT_EQ(r.err.find("trials saved"), std::string::npos) << r.err;
+}
+
 // Kills: handlers installed only after the experiment was loaded (a Ctrl-C before them killed
 // the process: 130 with no message), or a stop before any trial that still writes OUTDIR. The
 // old binary left SIGINT blocked, ran every trial and exited 0.

@@ -4,7 +4,7 @@
 figure it links exists and is a non-blank PNG; a second run resumes (runs nothing again). The LiDAR
 section: a row per scenario with an outcome (moving-obstacle `held`), the rate figure and the scan
 figures linked; with the LiDAR stage's outputs removed the report still builds and says "not run",
-and `--lidar-only` adds them again.
+and `--lidar-only` adds them again. A SIGTERM sent to reproduce alone stops a running child too.
 Usage: check_reproduce.py RMPBENCH_BINARY"""
 import json
 import os
@@ -54,6 +54,44 @@ def check_lidar(report, out, what):
     return bad
 
 
+def check_stop_passed_on(exe, env, out, d):
+    """SIGTERM sent to reproduce alone (as `kill PID` or a batch scheduler does) while a stage's
+    child runs: the child is stopped too (it would sleep for 10 minutes), reproduce exits 130 with
+    the continue line, and no child is left running."""
+    marker = os.path.join(d, "plot_started")
+    wrapper = os.path.join(d, "python_wrapper.sh")
+    with open(wrapper, "w") as f:
+        f.write("#!/bin/sh\n"
+                "case \"$1\" in *plot_results.py) echo $$ > " + marker + "; exec sleep 600;; esac\n"
+                "exec /usr/bin/python3 \"$@\"\n")
+    os.chmod(wrapper, 0o755)
+    cmd = [exe, "reproduce", "--quick", "-o", out, "--device", "cpu", "--threads", "2",
+           "--python", wrapper]
+    p = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    t0 = time.monotonic()
+    while p.poll() is None and not os.path.exists(marker) and time.monotonic() - t0 < 300:
+        time.sleep(0.05)
+    if not os.path.exists(marker):
+        p.kill()
+        return [f"SIGTERM to reproduce alone: the plot child never started (exit {p.poll()})"]
+    time.sleep(0.2)  # the marker is written just before the exec
+    child = int(open(marker).read())
+    p.send_signal(signal.SIGTERM)
+    try:
+        _, err = p.communicate(timeout=120)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        os.kill(child, signal.SIGKILL)
+        return ["SIGTERM to reproduce alone: still waiting for its child after 120 s"]
+    bad = []
+    if p.returncode != 130 or "Continue with: rmpbench reproduce" not in err:
+        bad.append(f"SIGTERM to reproduce alone: exit {p.returncode}, stderr tail {err[-400:]!r}")
+    if os.path.exists(f"/proc/{child}") and "sleep" in open(f"/proc/{child}/cmdline").read():
+        os.kill(child, signal.SIGKILL)
+        bad.append("SIGTERM to reproduce alone: its child still runs after reproduce exited")
+    return bad
+
+
 def main():
     exe = sys.argv[1]
     env = dict(os.environ, RMPBENCH_REPRODUCE_TINY="1")
@@ -73,8 +111,9 @@ def main():
         if p.returncode != 130 or "Continue with: rmpbench reproduce" not in err:
             failures.append(f"Ctrl-C: exit {p.returncode}, stderr tail {err[-400:]!r}")
         # Ctrl-C again while LiDAR trials run (their *.json.tmp exist), sent as a terminal does, to
-        # the whole process group (the child trials too): exit 130, and the trials interrupted
-        # with it are no failures (no "warning: ... exited 130" lines).
+        # reproduce's process group (the child trials, in groups of their own, get it passed on
+        # once): exit 130, and the trials interrupted with it are no failures (no "warning: ...
+        # exited" lines).
         p = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                              start_new_session=True)
         lidar_dir = os.path.join(out, "lidar")
@@ -173,6 +212,7 @@ def main():
             failures += check_lidar(open(os.path.join(old, "REPORT.md")).read(), old, "--lidar-only")
             if json.load(open(meta_path)).get("command") != meta.get("command"):
                 failures.append("--lidar-only rewrote the reproduction's command")
+        failures += check_stop_passed_on(exe, env, out, d)
     for f in failures:
         print("FAIL:", f)
     print("ok" if not failures else f"{len(failures)} failure(s)")
