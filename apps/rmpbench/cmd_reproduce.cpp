@@ -280,6 +280,18 @@ int reproduce(const Options& o) {
     throw ResourceError("--device gpu: no CUDA GPU available (this build has no CUDA backend)");
 #endif
   }
+  // reproduce writes its records, runs and figures anywhere under DIR (reproduce.json among them).
+  if (!o.protocol.empty()) {
+    std::error_code ec1, ec2;
+    const fs::path proto = fs::weakly_canonical(o.protocol, ec1);
+    const fs::path dir = fs::weakly_canonical(o.out_dir, ec2);
+    if (!ec1 && !ec2) {
+      const auto [d, p] = std::mismatch(dir.begin(), dir.end(), proto.begin(), proto.end());
+      if (d == dir.end())
+        throw UsageError("--protocol " + o.protocol + " is inside -o " + o.out_dir +
+                         ", which reproduce writes (keep the protocol elsewhere)");
+    }
+  }
   // The plots and the report need it last, after the runs: check it before anything runs.
   std::error_code ec;
   if (!fs::is_regular_file(o.python, ec) || access(o.python.c_str(), X_OK) != 0)

@@ -433,6 +433,16 @@ std::vector<Case> cases() {
                },
                2,
                {"--python", "nosuch", "not an executable file"}});
+  c.push_back(
+      {"ReproduceProtocolInsideItsOutput",  // reproduce.json was written over it
+       [](auto& d) {
+         fs::create_directories(d + "/rep");
+         writeText(d + "/rep/reproduce.json", R"({"experiments": []})");
+         return Args{"reproduce", "-o", d + "/rep/", "--protocol", d + "/rep/./reproduce.json"};
+       },
+       2,
+       {"--protocol ", "/rep/./reproduce.json is inside -o ",
+        "which reproduce writes (keep the protocol elsewhere)"}});
   c.push_back({"LidarStepsBeyondInt",  // 1e10 steps once overflowed: "timeout after 0 steps"
                [](auto&) {
                  return Args{"lidar", "--scenario", "garage", "--dt", "1e-5", "--max-time", "1e5"};
