@@ -270,6 +270,8 @@ class OmplPlanner final : public Planner {
     result.stats["motion_checks"] = motion_validator->checks();
     result.stats["solve_time_s"] = t1 - t0;
     result.stats["simplify_time_s"] = simplify_s;
+    // The stages of planning_time_s, as the summary's timers_s takes them (docs/formats.md).
+    result.stats["timers"] = {{"ompl/solve", t1 - t0}, {"ompl/simplify", simplify_s}};
     result.stats["waypoints"] = result.path_m.size();
     result.stats["path_length_m"] = length_m;
     return result;

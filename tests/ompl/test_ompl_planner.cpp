@@ -60,6 +60,10 @@ void expectValidPath(const World& w, const PlanResult& r, double radius_m) {
   for (size_t i = 1; i < r.path_m.size(); ++i)
     EXPECT_FALSE(w.segmentCollides(r.path_m[i - 1], r.path_m[i], radius_m)) << "segment " << i;
   EXPECT_GT(r.planning_time_s, 0.0);
+  // Its stages, for the summary's timers_s: they make up the planning time.
+  const nlohmann::json& tm = r.stats.at("timers");
+  EXPECT_EQ(tm.at("ompl/solve").get<double>() + tm.at("ompl/simplify").get<double>(),
+            r.planning_time_s);
   EXPECT_TRUE(r.stats["exact_solution"].get<bool>());
   EXPECT_GT(r.stats["states"].get<int>(), 1);
 }
