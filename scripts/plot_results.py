@@ -249,8 +249,12 @@ def plot_smoothness(summary, trials, planners, styles, path):
         ax.set_title(title, fontsize=9)
         ax.grid(alpha=0.3, which="major")
         ax.xaxis.set_major_locator(matplotlib.ticker.LogLocator(base=10, numticks=6))
-        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        if xs and max(xs) / min(xs) > 30:  # several decades: decade labels only
+            ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
         ax.tick_params(axis="both", labelsize=8)
+        # Shared scales, but every panel labels its x ticks (sharex would keep them only on the
+        # bottom row, leaving a panel above an empty slot without any).
+        ax.xaxis.set_tick_params(which="both", labelbottom=True)
         if not any(v is not None for v in pts.values()):
             ax.text(0.5, 0.5, "no successful runs", ha="center", va="center", transform=ax.transAxes)
         missing = [p for p in planners if pts.get(p) is None and p not in batch_only]

@@ -2,7 +2,8 @@
 """Test of scripts/plot_results.py: 12 planners on a synthetic run, GPU batch trials without a
 per-trial latency; the figures exist and are not blank, the table says "median", and a bad --out
 is one line with exit 2 (not a traceback); throughput.png shows the batched planners only
-and is not written for a run without batches; trials.jsonl.gz is read like trials.jsonl. Usage: check_plots.py PLOT_RESULTS_PY"""
+and is not written for a run without batches; trials.jsonl.gz is read like trials.jsonl; and the figure checks of
+FIGURE_CHECKS (each says what it checks). Usage: check_plots.py PLOT_RESULTS_PY"""
 import json
 import os
 import random
@@ -60,9 +61,83 @@ def make_run(d, gpu=True):
             f.write(json.dumps(t) + "\n")
 
 
+def load_module(script):
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("plot_results_fig", script)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def captured(script, fn, *args):
+    """Run mod.<fn>(*args) with save() replaced: the figures it would have written."""
+    mod = load_module(script)
+    figs = []
+    mod.save = lambda fig, path: figs.append(fig)
+    args = list(args)
+    if "STYLE" in args:  # styles: the script's own for this summary (planner types, sweep points)
+        summary, planners = args[0], args[args.index("STYLE") - 1]
+        try:
+            args[args.index("STYLE")] = mod.style(planners, summary)
+        except TypeError:
+            args[args.index("STYLE")] = mod.style(planners)
+    getattr(mod, fn)(*args)
+    for f in figs:
+        f.canvas.draw()
+    return mod, figs
+
+
+def cell(planner, obst, k, n, point=None):
+    c = {"planner": planner, "obstacles": obst, "trials": n, "successes": k, "success_rate": k / n,
+         "ci95": wilson(k, n), "outcomes": {"success": k},
+         "smoothness": {"n": k, "median": 0.97, "p10": 0.95, "p90": 0.99},
+         "planning_time_s": {"median": 0.01, "p10": 0.001, "p90": 0.1}}
+    if point:
+        c["point"] = point
+    return c
+
+
+def sweep_summary():
+    """A sweep: 3 x 2 points of rmp-ray, 2 of esdf, one obstacle count."""
+    cells = []
+    for vs in (0.2, 0.4):
+        for eta in (44, 88, 176):
+            cells.append(cell("rmp-ray", 50, 2, 3, {"map.voxel_size": vs, "rmp-ray.eta_rep": eta}))
+        cells.append(cell("esdf", 50, 3, 3, {"map.voxel_size": vs}))
+    return {"cells": cells, "planner_order": ["rmp-ray", "esdf"], "complete": True,
+            "planners": [{"name": "rmp-ray", "type": "rmp-ray"}, {"name": "esdf", "type": "esdf"}]}
+
+
+def titles(fig):
+    """The figure's title and its axes' titles, one string."""
+    return "\n".join(([fig._suptitle.get_text()] if fig._suptitle else []) + [a.get_title() for a in fig.axes])
+
+
+def check_panel_ticks(script, failures):
+    """Five smoothness panels (pooled + 4 counts) in a 2 x 3 grid: each labels its x ticks."""
+    cells = [cell(p, o, 5, 10) for p in ("a", "b") for o in (25, 50, 100, 200)]
+    _, figs = captured(script, "plot_smoothness", {"cells": cells, "planner_order": ["a", "b"]}, None,
+                       ["a", "b"], "STYLE", "x.png")
+    for ax in figs[0].axes:
+        if not ax.axison:
+            continue
+        shown = [t.get_text() for t in ax.get_xticklabels(which="both") if t.get_visible() and t.get_text()]
+        if not shown:
+            failures.append(f"smoothness panel '{ax.get_title()}': no x tick labels")
+
+
+FIGURE_CHECKS = (check_panel_ticks,)
+
+
+def figure_checks(script, failures):
+    for check in FIGURE_CHECKS:
+        check(script, failures)
+
+
 def main():
     script = sys.argv[1]
     failures = []
+    figure_checks(script, failures)
     with tempfile.TemporaryDirectory() as d:
         make_run(d)
         out = os.path.join(d, "figs")
