@@ -122,6 +122,19 @@ def style(planners):
     return {p: (cmap(i % cmap.N), markers[i % len(markers)]) for i, p in enumerate(planners)}
 
 
+def incomplete_note(summary):
+    """"incomplete: N of M trials" (", interrupted") for a run that is not complete; "" else."""
+    total = summary.get("trials_total")
+    saved = summary.get("trials_saved", summary.get("trials"))
+    if saved is None:
+        saved = sum(c.get("trials", 0) for c in summary["cells"])
+    if summary.get("complete", True) is not False and not summary.get("interrupted") and \
+            not (isinstance(total, int) and saved < total):
+        return ""
+    note = f"incomplete: {saved} of {total if total is not None else '?'} trials"
+    return note + (", interrupted" if summary.get("interrupted") else "")
+
+
 def outside_legend(fig, ax_or_handles, ncol=1):
     """One legend right of the axes (never over data)."""
     handles, labels = ax_or_handles
@@ -161,7 +174,8 @@ def plot_success(summary, planners, styles, path):
     ax.set_xticks(counts)
     ax.set_ylim(-3, 103)
     ax.grid(alpha=0.3)
-    ax.set_title("Success rate (error bars: Wilson 95 % interval, "
+    note = incomplete_note(summary)
+    ax.set_title((note + "\n" if note else "") + "Success rate (error bars: Wilson 95 % interval, "
                  + (f"{n[0]} trials per point)" if len(n) == 1 else f"{n[0]}-{n[-1]} trials per point)"),
                  fontsize=10)
     if len(counts) > 10:  # keep tick labels apart
@@ -272,7 +286,9 @@ def plot_smoothness(summary, trials, planners, styles, path):
     for ax in axes[:len(panels)]:
         ax.yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%.3f"))
     fig.supylabel("smoothness", fontsize=9)
-    fig.suptitle("Smoothness vs per-trial latency of the successful runs: median; bars 10th-90th "
+    inc = incomplete_note(summary)
+    fig.suptitle((inc + "\n" if inc else "")
+                 + "Smoothness vs per-trial latency of the successful runs: median; bars 10th-90th "
                  f"percentile where n >= {MIN_N_BARS} (hollow marker: fewer runs, no bars)", fontsize=10)
     fig.tight_layout(rect=(0, 0.07, 1, 1))
     fig.supxlabel("per-trial latency [s] (log; the compute of one whole trial)", fontsize=9, y=0.035)
@@ -345,9 +361,13 @@ def fmt(x, spec):
 def write_table(summary, planners, path):
     rank = {p: i for i, p in enumerate(planners)}
     cells = sorted(summary["cells"], key=lambda c: (rank.get(c["planner"], 1 << 30), c["obstacles"]))
-    lines = ["| planner | obstacles | trials | success | Wilson 95 % | smoothness (successful runs): median [p10, p90] "
-             "| planning time (all runs): median [p10, p90] (s) | outcomes |",
-             "|---|---:|---:|---:|---|---|---|---|"]
+    lines = []
+    note = incomplete_note(summary)
+    if note:
+        lines += [f"**{note}** (the rows count the trials present)", ""]
+    lines += ["| planner | obstacles | trials | success | Wilson 95 % | smoothness (successful runs): median [p10, p90] "
+              "| planning time (all runs): median [p10, p90] (s) | outcomes |",
+              "|---|---:|---:|---:|---|---|---|---|"]
     for c in cells:
         sm = c.get("smoothness") or {}
         tm = c.get("planning_time_s") or {}

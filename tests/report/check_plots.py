@@ -113,6 +113,21 @@ def titles(fig):
     return "\n".join(([fig._suptitle.get_text()] if fig._suptitle else []) + [a.get_title() for a in fig.axes])
 
 
+def check_incomplete(script, failures):
+    """An incomplete run says so in the figures' titles and the table."""
+    inc = dict(sweep_summary(), complete=False, interrupted=True, trials_total=120, trials_saved=24)
+    _, figs = captured(script, "plot_success", inc, ["rmp-ray", "esdf"], "STYLE", "x.png")
+    if "incomplete: 24 of 120 trials" not in titles(figs[0]):
+        failures.append("incomplete run: success_rate.png title does not say 'incomplete: 24 of 120 trials'")
+    _, figs = captured(script, "plot_smoothness", inc, None, ["rmp-ray", "esdf"], "STYLE", "x.png")
+    if "incomplete: 24 of 120 trials" not in titles(figs[0]):
+        failures.append("incomplete run: smoothness_vs_time.png title does not say it")
+    with tempfile.TemporaryDirectory() as d:
+        load_module(script).write_table(inc, ["rmp-ray", "esdf"], os.path.join(d, "t.md"))
+        if "incomplete: 24 of 120 trials" not in open(os.path.join(d, "t.md")).read():
+            failures.append("incomplete run: summary.md does not say 'incomplete: 24 of 120 trials'")
+
+
 def check_panel_ticks(script, failures):
     """Five smoothness panels (pooled + 4 counts) in a 2 x 3 grid: each labels its x ticks."""
     cells = [cell(p, o, 5, 10) for p in ("a", "b") for o in (25, 50, 100, 200)]
@@ -126,7 +141,7 @@ def check_panel_ticks(script, failures):
             failures.append(f"smoothness panel '{ax.get_title()}': no x tick labels")
 
 
-FIGURE_CHECKS = (check_panel_ticks,)
+FIGURE_CHECKS = (check_panel_ticks, check_incomplete)
 
 
 def figure_checks(script, failures):
