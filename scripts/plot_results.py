@@ -135,6 +135,21 @@ def incomplete_note(summary):
     return note + (", interrupted" if summary.get("interrupted") else "")
 
 
+def dodge_offsets(n, step):
+    """x offsets of n series around a tick: 8 % of the tick spacing apart, 40 % of it at most."""
+    if n <= 1:
+        return [0.0]
+    width = min(0.4, 0.08 * (n - 1)) * step
+    return [width * (k / (n - 1) - 0.5) for k in range(n)]
+
+
+def tick_step(values):
+    """Spacing of sorted numeric ticks; one tick: a nominal spacing (a fifth of it, at least 1)."""
+    if len(values) > 1:
+        return float(min(np.diff(values)))
+    return max(1.0, 0.2 * abs(float(values[0]))) if values else 1.0
+
+
 def outside_legend(fig, ax_or_handles, ncol=1):
     """One legend right of the axes (never over data)."""
     handles, labels = ax_or_handles
@@ -154,14 +169,13 @@ def save(fig, path):
 def plot_success(summary, planners, styles, path):
     fig, ax = plt.subplots(figsize=(7.5, 4.8))
     counts = sorted({c["obstacles"] for c in summary["cells"]})
-    step = min(np.diff(counts)) if len(counts) > 1 else 1.0
-    spread = 0.25 * step  # small horizontal offsets keep overlapping error bars apart
+    step = tick_step(counts)
+    offs = dodge_offsets(len(planners), step)  # keep overlapping error bars apart, near the tick
     for k, p in enumerate(planners):
         cells = sorted((c for c in summary["cells"] if c["planner"] == p), key=lambda c: c["obstacles"])
         if not cells:
             continue
-        off = spread * ((k + 0.5) / len(planners) - 0.5)
-        x = np.array([c["obstacles"] for c in cells], float) + off
+        x = np.array([c["obstacles"] for c in cells], float) + offs[k]
         y = np.array([c["success_rate"] for c in cells])
         lo = np.array([c["ci95"][0] for c in cells])
         hi = np.array([c["ci95"][1] for c in cells])
@@ -180,6 +194,10 @@ def plot_success(summary, planners, styles, path):
                  fontsize=10)
     if len(counts) > 10:  # keep tick labels apart
         ax.set_xticks(counts[::int(math.ceil(len(counts) / 10))])
+    if len(counts) == 1:  # one tick: the dodged markers stay near it, not across the axis
+        ax.set_xlim(counts[0] - step, counts[0] + step)
+    else:
+        ax.set_xlim(counts[0] - 0.5 * step, counts[-1] + 0.5 * step)
     fig.tight_layout()
     outside_legend(fig, ax.get_legend_handles_labels())
     save(fig, path)

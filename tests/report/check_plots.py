@@ -113,6 +113,21 @@ def titles(fig):
     return "\n".join(([fig._suptitle.get_text()] if fig._suptitle else []) + [a.get_title() for a in fig.axes])
 
 
+def check_one_count(script, failures):
+    """One obstacle count: the dodged markers stay near the tick (within a quarter of the axis)."""
+    cells = [cell(p, 50, k, 12) for p, k in (("a", 3), ("b", 6), ("c", 9), ("d", 12))]
+    _, figs = captured(script, "plot_success", {"cells": cells, "planner_order": list("abcd")},
+                       list("abcd"), "STYLE", "x.png")
+    ax = figs[0].axes[0]
+    lo, hi = ax.get_xlim()
+    xs = [x for ln in ax.get_lines() for x in ln.get_xdata()]
+    far = max(abs(x - 50) for x in xs) / (hi - lo)
+    if far > 0.25:
+        failures.append(f"one obstacle count: markers up to {far:.0%} of the axis width from the tick")
+    if len({round(x, 9) for x in xs}) < 4:
+        failures.append("one obstacle count: the planners' markers are not dodged apart")
+
+
 def check_incomplete(script, failures):
     """An incomplete run says so in the figures' titles and the table."""
     inc = dict(sweep_summary(), complete=False, interrupted=True, trials_total=120, trials_saved=24)
@@ -141,7 +156,7 @@ def check_panel_ticks(script, failures):
             failures.append(f"smoothness panel '{ax.get_title()}': no x tick labels")
 
 
-FIGURE_CHECKS = (check_panel_ticks, check_incomplete)
+FIGURE_CHECKS = (check_panel_ticks, check_incomplete, check_one_count)
 
 
 def figure_checks(script, failures):
