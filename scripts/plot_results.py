@@ -116,10 +116,49 @@ def percentile(values, q):
     return v[lo] + (v[hi] - v[lo]) * (pos - lo)
 
 
-def style(planners):
-    cmap = plt.get_cmap("tab10" if len(planners) <= 10 else "tab20")
-    markers = "osD^v<>pPhX*"
-    return {p: (cmap(i % cmap.N), markers[i % len(markers)]) for i, p in enumerate(planners)}
+def point_text(point):
+    """A sweep point as docs/formats.md names it in tables: `rmp-ray.eta_rep=44 map.voxel_size=0.2`
+    (the keys in the point's order), "-" without a point."""
+    if not point:
+        return "-"
+    return " ".join(f"{k}={v if isinstance(v, str) else json.dumps(v)}" for k, v in point.items())
+
+
+def series_label(planner, point):
+    """Legend name of a planner at a sweep point, as `rmpbench export` names it (docs/formats.md):
+    `rmp-ray[eta_rep=44, map.voxel_size=0.2]`, the planner's own keys without their prefix."""
+    if not point:
+        return planner
+    parts = []
+    for k, v in point.items():
+        k = k[len(planner) + 1:] if k.startswith(planner + ".") else k
+        parts.append(f"{k}={v if isinstance(v, str) else json.dumps(v)}")
+    return f"{planner}[{', '.join(parts)}]"
+
+
+def cell_series(c):
+    return series_label(c["planner"], c.get("point"))
+
+
+def series_of(summary, planners):
+    """[(label, planner, point)] in planner order, then the cells' (sweep point) order."""
+    rank = {p: i for i, p in enumerate(planners)}
+    out, seen = [], set()
+    for c in sorted(summary["cells"], key=lambda c: rank.get(c["planner"], 1 << 30)):
+        lab = cell_series(c)
+        if lab not in seen:
+            seen.add(lab)
+            out.append((lab, c["planner"], c.get("point") or None))
+    return out
+
+
+MARKERS = "osD^v<>pPhX*"
+
+
+def style(names, summary=None, planner_of=None):
+    """name -> (colour, marker, linestyle). names: planner or series labels."""
+    cmap = plt.get_cmap("tab10" if len(names) <= 10 else "tab20")
+    return {n: (cmap(i % cmap.N), MARKERS[i % len(MARKERS)], "-") for i, n in enumerate(names)}
 
 
 def incomplete_note(summary):
@@ -154,7 +193,7 @@ def outside_legend(fig, ax_or_handles, ncol=1):
     """One legend right of the axes (never over data)."""
     handles, labels = ax_or_handles
     if handles:
-        fig.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.0, 0.97), fontsize=8,
+        fig.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.0, 0.9), fontsize=8,
                    ncol=ncol, borderaxespad=0.3, frameon=False)
 
 
@@ -167,49 +206,81 @@ def save(fig, path):
 
 
 def plot_success(summary, planners, styles, path):
-    fig, ax = plt.subplots(figsize=(7.5, 4.8))
+    """Success rate vs obstacle count, one line per planner (per planner and sweep point in
+    sweeps)."""
+    series = series_of(summary, planners)
+    labels = [lab for lab, _, _ in series]
+    planner_of = {lab: p for lab, p, _ in series}.get
+    if not styles or any(lab not in styles for lab in labels):
+        styles = style(labels, summary, planner_of)
+    panels = [(None, labels)]
     counts = sorted({c["obstacles"] for c in summary["cells"]})
     step = tick_step(counts)
-    offs = dodge_offsets(len(planners), step)  # keep overlapping error bars apart, near the tick
-    for k, p in enumerate(planners):
-        cells = sorted((c for c in summary["cells"] if c["planner"] == p), key=lambda c: c["obstacles"])
-        if not cells:
-            continue
-        x = np.array([c["obstacles"] for c in cells], float) + offs[k]
-        y = np.array([c["success_rate"] for c in cells])
-        lo = np.array([c["ci95"][0] for c in cells])
-        hi = np.array([c["ci95"][1] for c in cells])
-        color, marker = styles[p]
-        ax.errorbar(x, 100 * y, yerr=[100 * np.clip(y - lo, 0, None), 100 * np.clip(hi - y, 0, None)], color=color, marker=marker,
-                    ms=5, capsize=3, lw=1.5, label=p)
-    n = sorted({c["trials"] for c in summary["cells"]})
+    rows = len(panels)
+    fig, axes = plt.subplots(rows, 1, figsize=(7.5, 4.8 if rows == 1 else 2.5 * rows + 0.8),
+                             squeeze=False, sharex=True, sharey=True)
+    axes = axes[:, 0]
+    by_series = {}
+    for c in summary["cells"]:
+        by_series.setdefault(cell_series(c), []).append(c)
+    for ax, (kind, names) in zip(axes, panels):
+        offs = dodge_offsets(len(names), step)
+        for k, lab in enumerate(names):
+            cells = sorted(by_series.get(lab, []), key=lambda c: c["obstacles"])
+            if not cells:
+                continue
+            x = np.array([c["obstacles"] for c in cells], float) + offs[k]
+            y = np.array([c["success_rate"] for c in cells])
+            lo = np.array([c["ci95"][0] for c in cells])
+            hi = np.array([c["ci95"][1] for c in cells])
+            color, marker, ls = styles[lab]
+            ax.errorbar(x, 100 * y, yerr=[100 * np.clip(y - lo, 0, None), 100 * np.clip(hi - y, 0, None)],
+                        color=color, marker=marker, ls=ls, ms=5, capsize=3, lw=1.5, label=lab)
+        ax.set_ylim(-3, 103)
+        ax.grid(alpha=0.3)
+        ax.set_ylabel("success rate [%]")
+        ax.xaxis.set_tick_params(labelbottom=True)
+        if kind is not None:
+            ax.set_title(f"{kind} planners", fontsize=9, loc="left")
+        if len(panels) > 1:  # one legend per panel, right of it
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False,
+                      borderaxespad=0)
+    ax = axes[-1]
     ax.set_xlabel("number of obstacles")
-    ax.set_ylabel("success rate [%]")
     ax.set_xticks(counts)
-    ax.set_ylim(-3, 103)
-    ax.grid(alpha=0.3)
-    note = incomplete_note(summary)
-    ax.set_title((note + "\n" if note else "") + "Success rate (error bars: Wilson 95 % interval, "
-                 + (f"{n[0]} trials per point)" if len(n) == 1 else f"{n[0]}-{n[-1]} trials per point)"),
-                 fontsize=10)
     if len(counts) > 10:  # keep tick labels apart
         ax.set_xticks(counts[::int(math.ceil(len(counts) / 10))])
     if len(counts) == 1:  # one tick: the dodged markers stay near it, not across the axis
         ax.set_xlim(counts[0] - step, counts[0] + step)
     else:
         ax.set_xlim(counts[0] - 0.5 * step, counts[-1] + 0.5 * step)
+    n = sorted({c["trials"] for c in summary["cells"]})
+    title = ("Success rate (error bars: Wilson 95 % interval, "
+             + (f"{n[0]} trials per point)" if len(n) == 1 else f"{n[0]}-{n[-1]} trials per point)"))
+    if any(p for _, _, p in series):
+        title += "\none line per planner and sweep point; scripts/plot_sweep.py: success vs the swept parameters"
+    note = incomplete_note(summary)
+    if note:
+        title = note + "\n" + title
+    fig.suptitle(title, fontsize=10, color="black")
     fig.tight_layout()
-    outside_legend(fig, ax.get_legend_handles_labels())
+    if len(panels) == 1:
+        outside_legend(fig, axes[0].get_legend_handles_labels())
     save(fig, path)
 
 
+def trial_series(t):
+    return series_label(t.get("planner"), t.get("point"))
+
+
 def smoothness_points(summary, trials, planners):
-    """Per planner: (time median, p10, p90, smoothness median, p10, p90, n) of successful runs,
-    pooled over obstacle counts. None for planners without a success."""
+    """Per series (planner, or planner at a sweep point; `series_label`): (time median, p10, p90,
+    smoothness median, p10, p90, n) of successful runs, pooled over obstacle counts. None for
+    series without a success. planners: the series labels."""
     out = {}
     if trials is not None:
         for p in planners:
-            ok = [t for t in trials if t.get("planner") == p and t.get("success")]
+            ok = [t for t in trials if trial_series(t) == p and t.get("success")]
             ok = [t for t in ok if t.get("smoothness") is not None and trial_latency(t) is not None]
             if not ok:
                 out[p] = None
@@ -233,11 +304,16 @@ def cell_points(summary, trials, planners, count):
         tm = c.get("planning_time_success_s") or c.get("planning_time_s") or {}
         if not sm.get("n") or sm.get("median") is None or tm.get("median") is None:
             continue
-        pts[c["planner"]] = (tm["median"], tm["p10"], tm["p90"], sm["median"], sm["p10"], sm["p90"], sm["n"])
+        pts[cell_series(c)] = (tm["median"], tm["p10"], tm["p90"], sm["median"], sm["p10"], sm["p90"], sm["n"])
     return pts
 
 
 def plot_smoothness(summary, trials, planners, styles, path):
+    series = series_of(summary, planners)
+    planners = [lab for lab, _, _ in series]  # from here on: the series labels
+    planner_of = {lab: p for lab, p, _ in series}.get
+    if not styles or any(lab not in styles for lab in planners):
+        styles = style(planners, summary, planner_of)
     counts = sorted({c["obstacles"] for c in summary["cells"]})
     pooled = smoothness_points(summary, trials, planners)
     panels = [("all obstacle counts", pooled)] if pooled else []
@@ -258,7 +334,7 @@ def plot_smoothness(summary, trials, planners, styles, path):
             ys += [sm] + ([s10, s90] if n >= MIN_N_BARS else [])
     xs = [x for x in xs if x is not None and x > 0]
     # Planners with successes but no per-trial latency (GPU batch shares): said once, not plotted.
-    batch_only = sorted({t["planner"] for t in trials or [] if t.get("success") and trial_latency(t) is None},
+    batch_only = sorted({trial_series(t) for t in trials or [] if t.get("success") and trial_latency(t) is None},
                         key=lambda p: planners.index(p) if p in planners else 0)
     handles = {}
     for k, (title, pts) in enumerate(panels):
@@ -270,7 +346,7 @@ def plot_smoothness(summary, trials, planners, styles, path):
             tm, t10, t90, sm, s10, s90, n = pt
             if tm is None or tm <= 0:
                 continue
-            color, marker = styles[p]
+            color, marker, _ = styles[p]
             bars = n >= MIN_N_BARS
             h = ax.errorbar([tm], [sm], xerr=[[max(0.0, tm - t10)], [max(0.0, t90 - tm)]] if bars else None,
                             yerr=[[max(0.0, sm - s10)], [max(0.0, s90 - sm)]] if bars else None,
@@ -378,20 +454,26 @@ def fmt(x, spec):
 
 def write_table(summary, planners, path):
     rank = {p: i for i, p in enumerate(planners)}
-    cells = sorted(summary["cells"], key=lambda c: (rank.get(c["planner"], 1 << 30), c["obstacles"]))
+    # Sweeps: a `point` column after planner (docs/formats.md), rows in the cells' point order.
+    sweep = any(c.get("point") for c in summary["cells"])
+    order = {id(c): i for i, c in enumerate(summary["cells"])}
+    key = (lambda c: (rank.get(c["planner"], 1 << 30), order[id(c)])) if sweep else \
+        (lambda c: (rank.get(c["planner"], 1 << 30), c["obstacles"]))
+    cells = sorted(summary["cells"], key=key)
     lines = []
     note = incomplete_note(summary)
     if note:
         lines += [f"**{note}** (the rows count the trials present)", ""]
-    lines += ["| planner | obstacles | trials | success | Wilson 95 % | smoothness (successful runs): median [p10, p90] "
+    lines += ["| planner |" + (" point |" if sweep else "") + " obstacles | trials | success | Wilson 95 % "
+              "| smoothness (successful runs): median [p10, p90] "
               "| planning time (all runs): median [p10, p90] (s) | outcomes |",
-              "|---|---:|---:|---:|---|---|---|---|"]
+              "|---|" + ("---|" if sweep else "") + "---:|---:|---:|---|---|---|---|"]
     for c in cells:
         sm = c.get("smoothness") or {}
         tm = c.get("planning_time_s") or {}
         outcomes = ", ".join(f"{k} {v}" for k, v in sorted((c.get("outcomes") or {}).items()))
         lines.append(
-            f"| {c['planner']} | {c['obstacles']} | {c['trials']} | {100 * c['success_rate']:.1f} % "
+            f"| {c['planner']} | " + (f"{point_text(c.get('point'))} | " if sweep else "") + f"{c['obstacles']} | {c['trials']} | {100 * c['success_rate']:.1f} % "
             f"| [{100 * c['ci95'][0]:.1f}, {100 * c['ci95'][1]:.1f}] % "
             f"| {fmt(sm.get('median'), '.4f')} [{fmt(sm.get('p10'), '.4f')}, {fmt(sm.get('p90'), '.4f')}] "
             f"| {fmt(tm.get('median'), '.3g')} [{fmt(tm.get('p10'), '.3g')}, {fmt(tm.get('p90'), '.3g')}] "
@@ -425,7 +507,7 @@ def main():
         except OSError as e:
             raise UsageError(f"--out {out}: cannot create the directory ({e.strerror})")
         planners = planner_order(summary)
-        styles = style(planners)
+        styles = style(planners, summary)
         plot_success(summary, planners, styles, os.path.join(out, "success_rate.png"))
         plot_smoothness(summary, trials, planners, styles, os.path.join(out, "smoothness_vs_time.png"))
         plot_throughput(summary, trials, planners, styles, os.path.join(out, "throughput.png"))

@@ -113,6 +113,26 @@ def titles(fig):
     return "\n".join(([fig._suptitle.get_text()] if fig._suptitle else []) + [a.get_title() for a in fig.axes])
 
 
+def check_sweep_points(script, failures):
+    """A sweep's table has a point column and its rows differ; success_rate.png one legend
+    entry per planner and sweep point."""
+    summary = sweep_summary()
+    with tempfile.TemporaryDirectory() as d:
+        load_module(script).write_table(summary, ["rmp-ray", "esdf"], os.path.join(d, "t.md"))
+        rows = [ln for ln in open(os.path.join(d, "t.md")).read().splitlines() if ln.startswith("| rmp-ray")]
+        header = open(os.path.join(d, "t.md")).read().splitlines()[0]
+    if "| point |" not in header:
+        failures.append(f"sweep table: no point column: {header}")
+    if len(set(rows)) != 6 or not any("rmp-ray.eta_rep=176" in r and "map.voxel_size=0.4" in r for r in rows):
+        failures.append(f"sweep table: rows not told apart by their point: {rows}")
+    _, figs = captured(script, "plot_success", summary, ["rmp-ray", "esdf"], "STYLE", "x.png")
+    ax = figs[0].axes[0]
+    leg = [t.get_text() for lg in figs[0].legends + ([ax.get_legend()] if ax.get_legend() else [])
+           for t in lg.get_texts()]
+    if len(set(leg)) != 8 or "rmp-ray[map.voxel_size=0.4, eta_rep=176]" not in leg:
+        failures.append(f"sweep success_rate.png: legend {leg}, expected one entry per sweep point")
+
+
 def check_one_count(script, failures):
     """One obstacle count: the dodged markers stay near the tick (within a quarter of the axis)."""
     cells = [cell(p, 50, k, 12) for p, k in (("a", 3), ("b", 6), ("c", 9), ("d", 12))]
@@ -156,7 +176,7 @@ def check_panel_ticks(script, failures):
             failures.append(f"smoothness panel '{ax.get_title()}': no x tick labels")
 
 
-FIGURE_CHECKS = (check_panel_ticks, check_incomplete, check_one_count)
+FIGURE_CHECKS = (check_panel_ticks, check_incomplete, check_one_count, check_sweep_points)
 
 
 def figure_checks(script, failures):
