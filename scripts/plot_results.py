@@ -152,13 +152,42 @@ def series_of(summary, planners):
     return out
 
 
+def planner_types(summary):
+    """Planner name -> type (summary.json `planners`); a name not listed: its first word."""
+    types = {p.get("name"): p.get("type") for p in summary.get("planners") or [] if isinstance(p, dict)}
+    return lambda name: types.get(name) or name.split("-")[0]
+
+
+# One hue family per planner type (a sequential colour map); the planners of one type get
+# distinct shades, markers and line styles of it, so a figure of many planners reads by type.
+FAMILIES = ("Blues", "Oranges", "Greens", "Purples", "Reds", "Greys", "YlOrBr", "PuRd")
 MARKERS = "osD^v<>pPhX*"
+LINESTYLES = ("-", "--", "-.", ":")
 
 
 def style(names, summary=None, planner_of=None):
-    """name -> (colour, marker, linestyle). names: planner or series labels."""
-    cmap = plt.get_cmap("tab10" if len(names) <= 10 else "tab20")
-    return {n: (cmap(i % cmap.N), MARKERS[i % len(MARKERS)], "-") for i, n in enumerate(names)}
+    """name -> (colour, marker, linestyle). names: planner or series labels; planner_of maps a
+    name to its planner (default: itself); the type comes from summary's `planners`."""
+    planner_of = planner_of or (lambda n: n)
+    type_of = planner_types(summary or {})
+    groups = {}
+    for n in names:
+        groups.setdefault(type_of(planner_of(n)), []).append(n)
+    out = {}
+    for g, (t, members) in enumerate(groups.items()):
+        cmap = plt.get_cmap(FAMILIES[g % len(FAMILIES)])
+        shades = np.linspace(0.95, 0.45, len(members)) if len(members) > 1 else [0.75]
+        for j, n in enumerate(members):
+            out[n] = (cmap(shades[j]), MARKERS[j % len(MARKERS)], LINESTYLES[(j // 2) % len(LINESTYLES)])
+    return out
+
+
+def type_groups(names, summary, planner_of):
+    type_of = planner_types(summary or {})
+    groups = {}
+    for n in names:
+        groups.setdefault(type_of(planner_of(n)), []).append(n)
+    return groups
 
 
 def incomplete_note(summary):
@@ -207,13 +236,14 @@ def save(fig, path):
 
 def plot_success(summary, planners, styles, path):
     """Success rate vs obstacle count, one line per planner (per planner and sweep point in
-    sweeps)."""
+    sweeps). More than 8 lines of several planner types: one panel per type."""
     series = series_of(summary, planners)
     labels = [lab for lab, _, _ in series]
     planner_of = {lab: p for lab, p, _ in series}.get
     if not styles or any(lab not in styles for lab in labels):
         styles = style(labels, summary, planner_of)
-    panels = [(None, labels)]
+    groups = type_groups(labels, summary, planner_of)
+    panels = list(groups.items()) if len(labels) > 8 and len(groups) > 1 else [(None, labels)]
     counts = sorted({c["obstacles"] for c in summary["cells"]})
     step = tick_step(counts)
     rows = len(panels)

@@ -390,19 +390,20 @@ def param_table(runs):
 def combined_figures(runs, figdir):
     """success_rate.png, smoothness_vs_time.png (and throughput.png) of every planner of every
     run (renders excepted) in DIR/figures/all."""
-    cells, order, trials = [], [], []
+    cells, order, trials, planners = [], [], [], []
     for run in runs:
         if not run.summary or run.role == "renders":
             continue
         cells += run.summary.get("cells", [])
+        planners += run.summary.get("planners", [])  # their types: one hue family per type
         order += [p for p in run.summary.get("planner_order", list(run.planners)) if p not in order]
         trials += run.trials
     if not cells:
         return []
-    summary = {"cells": cells, "planner_order": order}
+    summary = {"cells": cells, "planner_order": order, "planners": planners}
     out = os.path.join(figdir, "all")
     os.makedirs(out, exist_ok=True)
-    styles = plot_results.style(order)
+    styles = plot_results.style(order, summary)
     made = []
     plot_results.plot_success(summary, order, styles, os.path.join(out, "success_rate.png"))
     made.append(("figures/all/success_rate.png", "success rate vs obstacles, every planner (Wilson 95 % bars)"))

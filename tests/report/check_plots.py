@@ -176,7 +176,44 @@ def check_panel_ticks(script, failures):
             failures.append(f"smoothness panel '{ax.get_title()}': no x tick labels")
 
 
-FIGURE_CHECKS = (check_panel_ticks, check_incomplete, check_one_count, check_sweep_points)
+def check_many_planners(script, failures):
+    """18 planners of 4 types: one panel per type, legends outside every axes, the planners of a
+    type share a hue (family), any two planners differ in colour, marker or line style."""
+    import matplotlib.colors as mcolors
+    names = ([(f"rmp-{n}", "rmp-ray") for n in (4, 8, 16, 32, 64, 128, 256, "p8", "p32", "p256")]
+             + [(f"esdf-{v}", "esdf") for v in ("reference", "paper", "metres")]
+             + [(f"chomp-{v}", "chomp") for v in ("d10", "d100", "b10", "b100")] + [("rrtconnect", "ompl")])
+    cells = [cell(n, o, 5, 10) for n, _ in names for o in (0, 50, 100)]
+    summ = {"cells": cells, "planner_order": [n for n, _ in names],
+            "planners": [{"name": n, "type": t} for n, t in names]}
+    mod, figs = captured(script, "plot_success", summ, summ["planner_order"], "STYLE", "x.png")
+    fig = figs[0]
+    axes = [a for a in fig.axes if a.axison]
+    if len(axes) != 4:
+        failures.append(f"18 planners of 4 types: {len(axes)} panels, expected one per type")
+    r = fig.canvas.get_renderer()
+    legends = list(fig.legends) + [a.get_legend() for a in axes if a.get_legend()]
+    for lg in legends:
+        lb = lg.get_window_extent(r)
+        for a in axes:
+            if lb.overlaps(a.get_window_extent(r)):
+                failures.append("18 planners: a legend overlaps an axes")
+    try:
+        st = mod.style([n for n, _ in names], summ)
+    except TypeError:
+        st = mod.style([n for n, _ in names])
+    hue = {n: mcolors.rgb_to_hsv(mcolors.to_rgb(st[n][0]))[0] for n, _ in names}
+    for t in ("rmp-ray", "esdf", "chomp"):
+        hs = [hue[n] for n, tt in names if tt == t]
+        if max(hs) - min(hs) > 0.08:
+            failures.append(f"planners of type {t}: hues {['%.2f' % h for h in hs]} not one family")
+    keys = [(tuple(round(v, 2) for v in mcolors.to_rgb(st[n][0])),) + tuple(st[n][1:]) for n, _ in names]
+    if len(set(keys)) != len(keys):
+        failures.append("18 planners: two planners with the same colour, marker and line style")
+
+
+FIGURE_CHECKS = (check_panel_ticks, check_incomplete, check_one_count, check_sweep_points,
+                 check_many_planners)
 
 
 def figure_checks(script, failures):
