@@ -10,8 +10,12 @@ dotted name (`rmp-ray.eta_rep`, `map.voxel_size`) or a parameter name alone (`et
 matches `<planner>.eta_rep` of every planner, so planners swept on their own keys share an axis.
 Trials are pooled over worlds, obstacle counts (unless --by-obstacles: one line per count) and
 over the swept keys not plotted, unless --fix selects one of their values. A planner without
-the key is drawn as a dashed line at its pooled rate (line plot) or left out (heat map). The
-default KEY is the alphabetically first swept key. Writes OUT/sweep_<keys>.png unless --out."""
+the key is drawn as a dashed line at its pooled rate (line plot) or left out (heat map). Without
+--x or --y: one panel per swept key (`<planner>.K` of several planners share the panel K),
+written to OUT/sweep.png; with --x: that key, OUT/sweep_<key>.png; with --y (x default: the
+alphabetically first key) OUT/sweep_<x>_<y>.png. Success rates in %; axis labels carry the unit
+of the key (the unit suffix of its name, `_m`, `_s`, `_deg`, ...; `map.voxel_size` in m); the
+lines of planners at the same x are dodged apart by a fraction of the x spacing."""
 import argparse, json, math, os, sys
 from collections import defaultdict
 
@@ -84,6 +88,102 @@ def label(v):
     return v if isinstance(v, str) else json.dumps(v)
 
 
+# Units of swept keys: a parameter's unit is the suffix of its name where it has one (the
+# project's naming rule: `radius_m`, `dt_s`, `vertical_min_deg`, `rate_hz`, `gravity_mps2`,
+# `surface_eps_vox`); `map.voxel_size` (docs/formats.md: metres) has none in its name.
+SUFFIX_UNITS = (("_mps2", "m/s²"), ("_deg", "°"), ("_hz", "Hz"), ("_vox", "voxels"),
+                ("_steps", "steps"), ("_m", "m"), ("_s", "s"))
+NAME_UNITS = {"voxel_size": "m"}
+
+
+def unit_of(key):
+    name = key.rsplit(".", 1)[-1]
+    if name in NAME_UNITS:
+        return NAME_UNITS[name]
+    for suffix, unit in SUFFIX_UNITS:
+        if name.endswith(suffix):
+            return unit
+    return None
+
+
+def axis_label(key):
+    u = unit_of(key)
+    return f"{key} [{u}]" if u else key
+
+
+def panel_keys(keys):
+    """The swept keys, one panel each; `<planner>.K` of several planners share one (K alone)."""
+    by_param = defaultdict(list)
+    for k in keys:
+        by_param[k.rsplit(".", 1)[-1] if not k.startswith(("map.", "sim.")) else k].append(k)
+    return [ks[0] if len(ks) == 1 else p for p, ks in sorted(by_param.items())]
+
+
+def dodge(n, k):
+    """Offset of series k of n, as a fraction of the spacing of the x values (8 % apart, 40 %
+    of it at most), so the error bars of planners at the same x stay apart."""
+    if n <= 1:
+        return 0.0
+    return min(0.4, 0.08 * (n - 1)) * (k / (n - 1) - 0.5)
+
+
+def line_panel(ax, trials, x, keys, by_obstacles, order):
+    """Success rate [%] vs swept key x, one line per planner (and obstacle count), pooled over
+    the other swept keys."""
+    groups = defaultdict(lambda: [0, 0])  # (planner, obstacles|None, x) -> [ok, n]
+    flat = defaultdict(lambda: [0, 0])    # planners without the key
+    for t in trials:
+        obs = t["obstacles"] if by_obstacles else None
+        xv = lookup(t.get("point"), x, t["planner"])
+        g = flat[(t["planner"], obs)] if xv is None else groups[(t["planner"], obs, json.dumps(xv))]
+        g[0] += 1 if t["success"] else 0
+        g[1] += 1
+    xs, numeric = sort_values([json.loads(s) for s in {k[2] for k in groups}])
+    logx = numeric and min(xs) > 0 and max(xs) / min(xs) >= 20
+    if logx:
+        ax.set_xscale("log")
+    pos = {json.dumps(v): (v if numeric else i) for i, v in enumerate(xs)}
+    if numeric and len(xs) > 1:
+        gaps = [math.log(b / a) if logx else b - a for a, b in zip(xs, xs[1:])]
+        step = min(gaps)
+    else:
+        step = 1.0 if not numeric else (math.log(2) if logx else max(abs(xs[0]) * 0.2, 1e-9))
+    series = sorted({(t["planner"], t["obstacles"] if by_obstacles else None) for t in trials},
+                    key=lambda s: (order.index(s[0]) if s[0] in order else len(order), s[1] or 0))
+    drawn = [s for s in series if any(k[:2] == s for k in groups)]
+    for planner, obs in series:
+        name = planner + (f" ({obs} obstacles)" if obs is not None else "")
+        if (planner, obs) not in drawn:
+            ok, n = flat[(planner, obs)]
+            ax.axhline(100 * ok / n, ls="--", lw=1, color="0.5")
+            ax.text(0.99, 100 * ok / n, f" {name} (not swept)", va="bottom", ha="right", fontsize=8,
+                    color="0.3", transform=ax.get_yaxis_transform())
+            continue
+        off = dodge(len(drawn), drawn.index((planner, obs))) * step
+        pts = sorted(((pos[k[2]], groups[k]) for k in groups if k[:2] == (planner, obs)), key=lambda p: p[0])
+        px = [p * math.exp(off) if logx else p + off for p, _ in pts]
+        rate = [100 * g[0] / g[1] for _, g in pts]
+        ci = [wilson(g[0], g[1]) for _, g in pts]
+        err = [[r - 100 * lo for r, (lo, hi) in zip(rate, ci)], [100 * hi - r for r, (lo, hi) in zip(rate, ci)]]
+        ci_ = series.index((planner, obs))  # one colour per planner (and count) in every panel
+        ax.errorbar(px, rate, yerr=err, marker="o", ms=5, capsize=3, label=name, color=f"C{ci_ % 10}")
+    if numeric:
+        ax.set_xticks(xs, [label(v) for v in xs])
+        ax.xaxis.set_minor_locator(__import__("matplotlib").ticker.NullLocator())
+    else:
+        ax.set_xticks(range(len(xs)), [label(v) for v in xs])
+    if numeric and len(xs) == 1 or not numeric:
+        lo, hi = (xs[0], xs[-1]) if numeric else (0, len(xs) - 1)
+        ax.set_xlim(lo - step, hi + step) if not logx else None
+    ax.set_xlabel(axis_label(x))
+    ax.set_ylabel("success rate [%]")
+    ax.set_ylim(-3, 103)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0, frameon=False)
+    pooled = [k for k in keys if not (k == x or k.endswith("." + x))]
+    ax.set_title(f"vs {x}" + (("\npooled over " + ", ".join(pooled)) if pooled else ""), fontsize=9)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("out_dir")
@@ -97,7 +197,7 @@ def main():
 
     trials, order = load(a.out_dir)
     keys = sorted({k for t in trials for k in (t.get("point") or {})})
-    x = a.x or keys[0]
+    x = a.x or (a.y and keys[0]) or keys[0]
     if not any(lookup(t.get("point"), x, t["planner"]) is not None for t in trials):
         die(f"--x {x}: not a swept key of this run (swept: {', '.join(keys)})")
     if a.y and not any(lookup(t.get("point"), a.y, t["planner"]) is not None for t in trials):
@@ -119,50 +219,26 @@ def main():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    out = a.out or os.path.join(a.out_dir, "sweep_" + "_".join(
-        s.replace(".", "-") for s in ([x] + ([a.y] if a.y else []))) + ".png")
+    if a.x or a.y:
+        out = a.out or os.path.join(a.out_dir, "sweep_" + "_".join(
+            s.replace(".", "-") for s in ([x] + ([a.y] if a.y else []))) + ".png")
+    else:  # every swept key, a panel each
+        out = a.out or os.path.join(a.out_dir, "sweep.png")
     pooled = [k for k in keys if not (k == x or k.endswith("." + x) or (a.y and (k == a.y or k.endswith("." + a.y))))]
     note = ("pooled over " + ", ".join(pooled)) if pooled else ""
 
     if not a.y:
-        groups = defaultdict(lambda: [0, 0])  # (planner, obstacles|None, x) -> [ok, n]
-        flat = defaultdict(lambda: [0, 0])    # planners without the key
-        for t in trials:
-            obs = t["obstacles"] if a.by_obstacles else None
-            xv = lookup(t.get("point"), x, t["planner"])
-            g = flat[(t["planner"], obs)] if xv is None else groups[(t["planner"], obs, json.dumps(xv))]
-            g[0] += 1 if t["success"] else 0
-            g[1] += 1
-        xs, numeric = sort_values([json.loads(s) for s in {k[2] for k in groups}])
-        fig, ax = plt.subplots(figsize=(7, 4.5))
-        pos = {json.dumps(v): (v if numeric else i) for i, v in enumerate(xs)}
-        if numeric and min(xs) > 0 and max(xs) / min(xs) >= 20:
-            ax.set_xscale("log")
-        series = sorted({(k[0], k[1]) for k in groups} | set(flat),
-                        key=lambda s: (order.index(s[0]) if s[0] in order else len(order), s[1] or 0))
-        for planner, obs in series:
-            name = planner + (f" ({obs} obstacles)" if obs is not None else "")
-            if (planner, obs) in flat and not any(k[:2] == (planner, obs) for k in groups):
-                ok, n = flat[(planner, obs)]
-                ax.axhline(ok / n, ls="--", lw=1, color="0.5")
-                ax.text(pos[json.dumps(xs[-1])], ok / n, f" {name} (not swept)", va="bottom",
-                        ha="right", fontsize=8, color="0.3")
-                continue
-            pts = sorted(((pos[k[2]], groups[k]) for k in groups if k[:2] == (planner, obs)),
-                         key=lambda p: p[0])
-            px = [p for p, _ in pts]
-            rate = [g[0] / g[1] for _, g in pts]
-            ci = [wilson(g[0], g[1]) for _, g in pts]
-            err = [[r - lo for r, (lo, hi) in zip(rate, ci)], [hi - r for r, (lo, hi) in zip(rate, ci)]]
-            ax.errorbar(px, rate, yerr=err, marker="o", capsize=3, label=name)
-        if not numeric:
-            ax.set_xticks(range(len(xs)), [label(v) for v in xs])
-        ax.set_xlabel(x)
-        ax.set_ylabel("success rate (Wilson 95 %)")
-        ax.set_ylim(-0.02, 1.02)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-        ax.set_title(("success rate vs " + x) + (f"\n{note}" if note else ""), fontsize=10)
+        xkeys = [x] if a.x else panel_keys(keys)
+        cols = min(len(xkeys), 2)
+        rows = int(math.ceil(len(xkeys) / cols))
+        fig, axes = plt.subplots(rows, cols, figsize=(6.4 * cols, 4.3 * rows), squeeze=False, sharey=True)
+        for ax, key in zip(axes.ravel(), xkeys):
+            line_panel(ax, trials, key, keys, a.by_obstacles, order)
+        for ax in axes.ravel()[len(xkeys):]:
+            ax.axis("off")
+        fig.suptitle("Sweep: success rate, error bars Wilson 95 % interval" +
+                     (" (one panel per swept key)" if len(xkeys) > 1 else ""), fontsize=10)
+        fig.tight_layout()
     else:
         cells = defaultdict(lambda: [0, 0])  # (planner, x, y) -> [ok, n]
         for t in trials:
@@ -188,17 +264,17 @@ def main():
                     c = cells.get((planner, json.dumps(xv), json.dumps(yv)))
                     if not c:
                         continue
-                    grid[i][j] = c[0] / c[1]
+                    grid[i][j] = 100 * c[0] / c[1]
                     lo, hi = wilson(*c)
-                    ax.text(j, i, f"{c[0] / c[1]:.2f}\n[{lo:.2f},{hi:.2f}]", ha="center", va="center",
+                    ax.text(j, i, f"{100 * c[0] / c[1]:.0f} %\n[{100 * lo:.0f}, {100 * hi:.0f}]", ha="center", va="center",
                             fontsize=7, color="black" if c[0] / c[1] > 0.5 else "white")
-            im = ax.imshow(grid, vmin=0, vmax=1, cmap="viridis", origin="lower", aspect="auto")
+            im = ax.imshow(grid, vmin=0, vmax=100, cmap="viridis", origin="lower", aspect="auto")
             ax.set_xticks(range(len(xs)), [label(v) for v in xs])
             ax.set_yticks(range(len(ys)), [label(v) for v in ys])
-            ax.set_xlabel(x)
-            ax.set_ylabel(a.y)
-            ax.set_title(planner, fontsize=10)
-        fig.colorbar(im, ax=list(axes[0]), label="success rate")
+            ax.set_xlabel(axis_label(x))
+            ax.set_ylabel(axis_label(a.y))
+            ax.set_title(f"{planner}: success rate [%], [Wilson 95 %]", fontsize=9)
+        fig.colorbar(im, ax=list(axes[0]), label="success rate [%]")
         if note:
             fig.suptitle(note, fontsize=9)
     try:
