@@ -143,6 +143,86 @@ TEST(ScanFigure, RenderHasColourBarLegendAndView) {
   EXPECT_GT(changed, 300);
 }
 
+// Points far beyond the view (a ring of returns 6 m out, as floor and wall hits of a real scan
+// are): nothing is cut by the view's edges, its first and last columns stay background.
+TEST(ScanFigure, NothingIsCutByTheViewEdges) {
+  ScanFigure f = sphereFigure();
+  for (int i = 0; i < 2000; ++i) {
+    const double a = 2 * M_PI * i / 2000;
+    f.points_m.push_back(f.robot_m + Eigen::Vector3d(6 * std::cos(a), 6 * std::sin(a), -0.5));
+    f.weights.push_back(0.f);
+  }
+  const int W = 800, H = 560;
+  const Camera cam = scanFigureCamera(f, 200, 30);
+  const Image img = renderScanFigure(f, cam, W, H, 1);
+  const ScanFigureLayout lay = scanFigureLayout(W, H);
+  int edge = 0;
+  for (int y = 0; y < H; ++y)
+    for (int x :
+         {lay.view_x, lay.view_x + 1, lay.view_x + lay.view_w - 2, lay.view_x + lay.view_w - 1}) {
+      const auto p = img.pixel(x, y);
+      edge += p[0] < 250 || p[1] < 250 || p[2] < 250;
+    }
+  EXPECT_EQ(edge, 0) << "pixels drawn on the view's edge columns";
+  // What is drawn lies inside the sphere the camera shows whole.
+  const double r = scanFigureViewRadius(cam, static_cast<double>(lay.view_w) / H);
+  EXPECT_GT(r, 1.5);
+  EXPECT_LT(r, 6.0);
+}
+
+// The colour bar's label stays inside the bar panel at every size, with a margin to the image's
+// right edge (no clipped letters), and the scale rings are in the legend and in the view.
+TEST(ScanFigure, BarLabelFitsAndRingsShowTheScale) {
+  for (const auto& wh : {std::pair{800, 560}, std::pair{1200, 800}, std::pair{1900, 1000}}) {
+    const int W = wh.first, H = wh.second;
+    ScanFigure f = sphereFigure();
+    f.weight_label = "beam metric weight (trace)";
+    const Camera cam = scanFigureCamera(f, 200, 30);
+    const Image img = renderScanFigure(f, cam, W, H, 1);
+    const ScanFigureLayout lay = scanFigureLayout(W, H, f.weight_label);
+    int label = 0, margin = 0;
+    for (int y = 0; y < lay.bar_y - 2; ++y)
+      for (int x = lay.view_x + lay.view_w; x < W; ++x) {
+        const auto p = img.pixel(x, y);
+        const bool dark = p[0] < 80 && p[1] < 80 && p[2] < 80;
+        label += dark;
+        margin += dark && x >= W - 6;
+      }
+    EXPECT_GT(label, 30) << W << "x" << H << ": no label above the bar";
+    EXPECT_EQ(margin, 0) << W << "x" << H << ": label within 6 px of the right edge";
+    int left_of_panel = 0;  // nothing of the label over the 3-D view
+    for (int y = 0; y < lay.bar_y - 2; ++y)
+      for (int x = lay.view_x + lay.view_w - 60; x < lay.view_x + lay.view_w; ++x) {
+        const auto p = img.pixel(x, y);
+        left_of_panel += p[0] < 80 && p[1] < 80 && p[2] < 80;
+      }
+    EXPECT_EQ(left_of_panel, 0) << W << "x" << H;
+    bool swatch = false;
+    for (int y = 0; y < H && !swatch; ++y)
+      for (int x = 0; x < lay.legend_w && !swatch; ++x)
+        swatch = near(img.pixel(x, y), rgb8(kRingColor), 0);
+    EXPECT_TRUE(swatch) << "no scale-ring entry in the legend";
+    ScanFigure plain = f;
+    plain.ring_step_m = 0;
+    const Image without = renderScanFigure(plain, cam, W, H, 1);
+    int changed = 0;
+    for (int y = 0; y < H; ++y)
+      for (int x = lay.view_x; x < lay.view_x + lay.view_w; ++x)
+        changed += img.pixel(x, y) != without.pixel(x, y);
+    EXPECT_GT(changed, 200) << "the rings are not drawn";
+  }
+}
+
+TEST(ScanFigure, RingIsClosed) {
+  const TriangleMesh m = meshRing(Eigen::Vector3d(0, 0, 1), 1.0, 0.02, 64, 8);
+  EXPECT_TRUE(meshIsClosed(m));
+  // Pappus: cross-section area (an octagon, 4 sin(π/4) r²) times the path of its centroid (the
+  // 64-gon of radius R, 64 · 2R sin(π/64)); the polygonal torus is within 1 % of that.
+  const double area = 4 * std::sin(M_PI / 4) * 0.02 * 0.02;
+  const double path = 64 * 2 * 1.0 * std::sin(M_PI / 64);
+  EXPECT_NEAR(meshVolume(m), area * path, 0.01 * area * path);
+}
+
 TEST(ScanFigure, TooSmallIsAnInputError) {
   EXPECT_THROW(renderScanFigure(sphereFigure(), Camera{}, 200, 100, 1), InputError);
 }

@@ -27,6 +27,62 @@ std::string fmt3(double v) {
 
 }  // namespace
 
+std::vector<std::string> splitWords(const std::string& text) {
+  std::vector<std::string> words;
+  size_t i = 0;
+  while (i < text.size()) {
+    while (i < text.size() && text[i] == ' ') ++i;
+    const size_t j = std::min(text.find(' ', i), text.size());
+    if (j > i) words.push_back(text.substr(i, j - i));
+    i = j;
+  }
+  return words;
+}
+
+std::vector<std::string> wrapWords(const std::string& text, int max_width_px, int scale) {
+  std::vector<std::string> lines;
+  for (const std::string& word : splitWords(text)) {
+    if (!lines.empty() && textWidth(lines.back() + " " + word, scale) <= max_width_px)
+      lines.back() += " " + word;
+    else
+      lines.push_back(word);
+  }
+  return lines;
+}
+
+double scanFigureViewRadius(const Camera& camera, double aspect) {
+  // A sphere of radius r at distance D from the eye lies inside a cone of half-angle θ iff
+  // r <= D sin θ; the view's narrower half-angle decides (3 % margin for the point cubes).
+  const double half_v = 0.5 * camera.fov_y_deg * M_PI / 180.0;
+  const double half_h = std::atan(std::tan(half_v) * aspect);
+  return 0.97 * camera.distance_m * std::sin(std::min(half_v, half_h));
+}
+
+TriangleMesh meshRing(const Eigen::Vector3d& center_m, double radius_m, double tube_radius_m,
+                      int segments, int sides) {
+  TriangleMesh m;
+  segments = std::max(3, segments);
+  sides = std::max(3, sides);
+  for (int i = 0; i < segments; ++i) {
+    const double u = 2 * M_PI * i / segments;
+    const V3 radial(std::cos(u), std::sin(u), 0);
+    for (int k = 0; k < sides; ++k) {
+      const double v = 2 * M_PI * k / sides;
+      m.vertices_m.push_back(center_m + (radius_m + tube_radius_m * std::cos(v)) * radial +
+                             V3(0, 0, tube_radius_m * std::sin(v)));
+    }
+  }
+  const auto at = [&](int i, int k) {
+    return static_cast<uint32_t>((i % segments) * sides + (k % sides));
+  };
+  for (int i = 0; i < segments; ++i)
+    for (int k = 0; k < sides; ++k) {  // outward: (next segment) × (next side) points out
+      m.triangles.push_back({at(i, k), at(i + 1, k), at(i + 1, k + 1)});
+      m.triangles.push_back({at(i, k), at(i + 1, k + 1), at(i, k + 1)});
+    }
+  return m;
+}
+
 Eigen::Vector3f scanWeightColor(float w, float w_max) {
   if (!(w > 0.f) || !(w_max > 0.f)) return kZeroWeightColor;
   // Five stops of matplotlib's viridis (dark purple → blue → teal → green → yellow).
@@ -89,11 +145,14 @@ namespace {
 int figureScale(int w) { return w >= 1800 ? 2 : 1; }
 }  // namespace
 
-ScanFigureLayout scanFigureLayout(int w, int h) {
+ScanFigureLayout scanFigureLayout(int w, int h, const std::string& bar_label) {
   const int s = figureScale(w);
   ScanFigureLayout l;
   l.legend_w = std::min(w * 2 / 5, 34 * 10 * s);
-  const int bar_panel = textWidth("0.000e+00", s) + 40 * s;
+  // The bar's panel: its tick labels, and every word of its label with a margin each side.
+  int bar_panel = textWidth("0.000e+00", s) + 40 * s;
+  for (const std::string& word : splitWords(bar_label))
+    bar_panel = std::max(bar_panel, textWidth(word, s) + 24 * s);
   l.view_x = l.legend_w;
   l.view_w = std::max(1, w - l.legend_w - bar_panel);
   l.bar_w = 18 * s;
@@ -133,17 +192,27 @@ Image renderScanFigure(const ScanFigure& fig, const Camera& camera, int width, i
   if (width < 320 || height < 240)
     throw InputError("scan figure: size " + std::to_string(width) + "x" + std::to_string(height) +
                      " below 320x240");
-  const ScanFigureLayout lay = scanFigureLayout(width, height);
+  const ScanFigureLayout lay = scanFigureLayout(width, height, fig.weight_label);
+  // What the camera sees whole: a sphere of this radius around the robot. Points beyond it are
+  // left out and the obstacles clipped to a box inside it, so that nothing is cut by the view's
+  // edges (a hard vertical line beside the legend); the crop box, if set, cuts further.
+  const double view_r =
+      scanFigureViewRadius(camera, static_cast<double>(lay.view_w) / static_cast<double>(height));
+  const V3 half_box(view_r / std::sqrt(2.0), view_r / std::sqrt(2.0), view_r / std::sqrt(2.0));
+  const V3 centre = camera.target_m;
+  Aabb region{centre - half_box, centre + half_box};
+  if (!emptyBox(fig.crop)) {
+    region.min = region.min.cwiseMax(fig.crop.min);
+    region.max = region.max.cwiseMin(fig.crop.max);
+  }
   const bool crop = !emptyBox(fig.crop);
   float wmax = fig.weight_max;
   if (!(wmax > 0.f))
     for (float w : fig.weights) wmax = std::max(wmax, w);
   Scene scene;
   scene.background = Eigen::Vector3f(1, 1, 1);
-  if (crop) {
-    scene.use_clip_box = true;
-    scene.clip_box = fig.crop;
-  }
+  scene.use_clip_box = true;
+  scene.clip_box = region;
   // Obstacles (inset so the points on them show), height-tinted like the world renders.
   const Eigen::Vector3f obstacle_color(0.62f, 0.66f, 0.74f);
   DrawItem obstacles;
@@ -161,6 +230,7 @@ Image renderScanFigure(const ScanFigure& fig, const Camera& camera, int width, i
   const V3 cube(fig.point_size_m, fig.point_size_m, fig.point_size_m);
   for (size_t i = 0; i < fig.points_m.size(); ++i) {
     if (crop && !fig.crop.contains(fig.points_m[i])) continue;
+    if ((fig.points_m[i] - centre).norm() > view_r) continue;
     const float w = i < fig.weights.size() ? fig.weights[i] : 0.f;
     const int b =
         w > 0.f && wmax > 0.f ? 1 + std::min(kBins - 1, static_cast<int>(w / wmax * kBins)) : 0;
@@ -187,6 +257,21 @@ Image renderScanFigure(const ScanFigure& fig, const Camera& camera, int width, i
     goal.clip = false;
     goal.xray_alpha = 0.7f;
     scene.items.push_back(std::move(goal));
+  }
+  // Scale: horizontal range rings around the robot every `ring_step_m` inside the view.
+  std::vector<double> rings;
+  if (fig.ring_step_m > 0)
+    for (double r = fig.ring_step_m;
+         r + (fig.robot_m - centre).norm() <= view_r - 0.02 && rings.size() < 8;
+         r += fig.ring_step_m)
+      rings.push_back(r);
+  for (double r : rings) {
+    DrawItem ring;
+    ring.mesh = meshRing(fig.robot_m, r, 0.012, 160, 6);
+    ring.color = kRingColor;
+    ring.clip = false;
+    ring.xray_alpha = 0.35f;
+    scene.items.push_back(std::move(ring));
   }
   double longest = 0;
   for (const FigureArrow& a : fig.arrows) longest = std::max(longest, a.vector.norm());
@@ -224,6 +309,11 @@ Image renderScanFigure(const ScanFigure& fig, const Camera& camera, int width, i
   legend.push_back({"arrows: 1 m = " + fmt3(1.0 / scale) + " m/s^2", Eigen::Vector3f(1, 1, 1)});
   legend.push_back({"point, weight 0 (beyond r)", kZeroWeightColor});
   legend.push_back({"point, weight > 0 (bar)", scanWeightColor(0.6f, 1.f)});
+  if (!rings.empty()) {
+    std::string radii;
+    for (double r : rings) radii += (radii.empty() ? "" : ", ") + fmt3(r);
+    legend.push_back({"rings: " + radii + " m from robot", kRingColor});
+  }
   Image panel;  // the legend drawn into the left panel only (it wraps to the panel's width)
   panel.width = lay.legend_w;
   panel.height = height;
@@ -252,13 +342,12 @@ Image renderScanFigure(const ScanFigure& fig, const Camera& camera, int width, i
     fillRect(img, lay.bar_x + lay.bar_w, y, 5 * s, s, black, 1.f);
     drawText(img, lay.bar_x + lay.bar_w + 7 * s, y - textHeight(s) / 2, fmt3(wmax * k / 2.0), s);
   }
-  // The bar's label above it: one line if it fits the panel, else split at the last space.
-  std::vector<std::string> lines = {fig.weight_label};
-  const size_t sp = fig.weight_label.rfind(' ');
-  if (textWidth(fig.weight_label, s) > width - lay.bar_x && sp != std::string::npos)
-    lines = {fig.weight_label.substr(0, sp), fig.weight_label.substr(sp + 1)};
+  // The bar's label above it, wrapped at spaces to the panel right of the view (the layout
+  // makes the panel as wide as the longest word), so no line reaches the image's edge.
+  const int label_x0 = lay.view_x + lay.view_w + 4 * s;
+  const std::vector<std::string> lines = wrapWords(fig.weight_label, width - 4 * s - label_x0, s);
   for (size_t i = 0; i < lines.size(); ++i) {
-    const int lx = std::max(0, std::min(lay.bar_x, width - textWidth(lines[i], s) - 4 * s));
+    const int lx = std::max(label_x0, std::min(lay.bar_x, width - textWidth(lines[i], s) - 12 * s));
     const int ly = lay.bar_y - static_cast<int>(lines.size() - i) * (textHeight(s) + 4 * s) - 4 * s;
     drawText(img, lx, ly, lines[i], s);
   }

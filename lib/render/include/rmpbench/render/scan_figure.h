@@ -45,12 +45,29 @@ struct ScanFigure {
   /// Obstacles are drawn this much inside their surface (spheres and boxes shrunk), so that the
   /// points on them stay visible.
   double obstacle_inset_m = 0.05;
+  /// Scale: horizontal rings around the robot at this spacing (m) inside the view; 0 = none.
+  double ring_step_m = 1.0;
 };
 
 /// Colour of weight w on the figure's map (a viridis-like ramp over [0, w_max]); grey for w <= 0.
 Eigen::Vector3f scanWeightColor(float w, float w_max);
 /// The grey of zero-weight points.
 inline const Eigen::Vector3f kZeroWeightColor{0.72f, 0.72f, 0.72f};
+/// The colour of the scale rings.
+inline const Eigen::Vector3f kRingColor{0.30f, 0.30f, 0.34f};
+
+/// Horizontal closed ring (torus) of `radius_m` around `center_m`, tube `tube_radius_m`.
+TriangleMesh meshRing(const Eigen::Vector3d& center_m, double radius_m, double tube_radius_m,
+                      int segments = 96, int sides = 6);
+
+/// The radius of the sphere around the camera's target that its view shows whole, for a view
+/// `aspect` (width / height) wide: the figure draws nothing beyond it (no cut at the edges).
+double scanFigureViewRadius(const Camera& camera, double aspect);
+
+/// The words of `text` (split at spaces), and the words joined into lines at most
+/// `max_width_px` wide at glyph `scale` (a longer word is a line of its own).
+std::vector<std::string> splitWords(const std::string& text);
+std::vector<std::string> wrapWords(const std::string& text, int max_width_px, int scale);
 
 /// Shaft (tube) and conical head from `from_m` to `to_m`; empty if they coincide. Closed.
 TriangleMesh meshArrow(const Eigen::Vector3d& from_m, const Eigen::Vector3d& to_m,
@@ -62,13 +79,15 @@ TriangleMesh meshArrow(const Eigen::Vector3d& from_m, const Eigen::Vector3d& to_
 Camera scanFigureCamera(const ScanFigure& fig, double azimuth_deg, double elevation_deg);
 
 /// The figure's layout in a width × height image: the legend panel on the left, the 3-D view in
-/// the middle, the colour bar (its ramp's pixel rectangle `bar`) on the right.
+/// the middle, the colour bar (its ramp's pixel rectangle `bar`) on the right, its panel wide
+/// enough for every word of `bar_label`.
 struct ScanFigureLayout {
   int legend_w = 0;            ///< left panel width
   int view_x = 0, view_w = 0;  ///< 3-D view columns (full height)
   int bar_x = 0, bar_y = 0, bar_w = 0, bar_h = 0;
 };
-ScanFigureLayout scanFigureLayout(int width, int height);
+ScanFigureLayout scanFigureLayout(int width, int height,
+                                  const std::string& bar_label = "beam metric weight");
 
 /// Renders the figure into a width × height image (the 3-D view off-screen with `samples` MSAA,
 /// then the legend and the colour bar with ticks at 0, ½ and the maximum and its label). The
