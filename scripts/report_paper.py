@@ -474,20 +474,26 @@ def plot_lidar_rate(root, path):
             ax.plot(x, y, ls if len(pts) > 1 else "none", marker="o" if len(pts) > 1 else "s", ms=5,
                     label=f"{dev.upper()} {name}: {mode}")
             drawn += 1
+    # The scan-rate lines are labelled at their left end, the sensors' beam counts above the axes
+    # (a top axis with a tick each): no label meets another or the data.
     for hz, lab in ((20, "20 Hz: OS-1 64 scan rate"), (10, "10 Hz: OS-0 128 scan rate")):
         ax.axhline(hz, color="red", lw=1.0, ls="-" if hz == 20 else ":")
-        ax.text(0.99, hz, lab, color="red", ha="right", va="bottom", fontsize=7,
-                transform=ax.get_yaxis_transform())
-    for beams, lab in ((OS1_BEAMS, "OS-1 64"), (OS0_BEAMS, "OS-0 128")):
+        ax.text(0.01, hz, lab, color="red", ha="left", va="bottom" if hz == 20 else "top",
+                fontsize=7, transform=ax.get_yaxis_transform())
+    for beams in (OS1_BEAMS, OS0_BEAMS):
         ax.axvline(beams, color="0.5", lw=0.8, ls=":")
-        ax.text(beams, 0.02, lab, rotation=90, fontsize=7, color="0.35", ha="right", va="bottom",
-                transform=ax.get_xaxis_transform())
     ax.set_xscale("log", base=2)
+    top = ax.secondary_xaxis("top")
+    top.set_xticks([OS1_BEAMS, OS0_BEAMS],
+                   [f"OS-1 64\n({OS1_BEAMS:,} beams)", f"OS-0 128\n({OS0_BEAMS:,} beams)"], fontsize=7,
+                   color="0.3")
+    top.xaxis.set_minor_locator(matplotlib.ticker.NullLocator())
+    ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{int(round(v)):,}"))
     ax.set_yscale("log")
     ax.set_xlabel("beams (one obstacle RMP per returned beam)")
     ax.set_ylabel("evaluations per second [Hz]")
     ax.grid(alpha=0.3, which="both")
-    ax.set_title("LiDAR beam policy: single-query evaluation rate vs beams (median)", fontsize=9)
+    ax.set_title("LiDAR beam policy: single-query evaluation rate vs beams (median)", fontsize=9, pad=24)
     fig.tight_layout()
     if drawn:
         ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
