@@ -2,7 +2,8 @@
 """Test of scripts/plot_results.py: 12 planners on a synthetic run, GPU batch trials without a
 per-trial latency; the figures exist and are not blank, the table says "median", and a bad --out
 is one line with exit 2 (not a traceback); throughput.png shows the batched planners only
-and is not written for a run without batches; trials.jsonl.gz is read like trials.jsonl. Usage: check_plots.py PLOT_RESULTS_PY"""
+and is not written for a run without batches; trials.jsonl.gz is read like trials.jsonl; and the figure checks of
+FIGURE_CHECKS (each says what it checks). Usage: check_plots.py PLOT_RESULTS_PY"""
 import json
 import os
 import random
@@ -60,9 +61,170 @@ def make_run(d, gpu=True):
             f.write(json.dumps(t) + "\n")
 
 
+def load_module(script):
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("plot_results_fig", script)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def captured(script, fn, *args):
+    """Run mod.<fn>(*args) with save() replaced: the figures it would have written."""
+    mod = load_module(script)
+    figs = []
+    mod.save = lambda fig, path: figs.append(fig)
+    args = list(args)
+    if "STYLE" in args:  # styles: the script's own for this summary (planner types, sweep points)
+        summary, planners = args[0], args[args.index("STYLE") - 1]
+        try:
+            args[args.index("STYLE")] = mod.style(planners, summary)
+        except TypeError:
+            args[args.index("STYLE")] = mod.style(planners)
+    getattr(mod, fn)(*args)
+    for f in figs:
+        f.canvas.draw()
+    return mod, figs
+
+
+def cell(planner, obst, k, n, point=None):
+    c = {"planner": planner, "obstacles": obst, "trials": n, "successes": k, "success_rate": k / n,
+         "ci95": wilson(k, n), "outcomes": {"success": k},
+         "smoothness": {"n": k, "median": 0.97, "p10": 0.95, "p90": 0.99},
+         "planning_time_s": {"median": 0.01, "p10": 0.001, "p90": 0.1}}
+    if point:
+        c["point"] = point
+    return c
+
+
+def sweep_summary():
+    """A sweep: 3 x 2 points of rmp-ray, 2 of esdf, one obstacle count."""
+    cells = []
+    for vs in (0.2, 0.4):
+        for eta in (44, 88, 176):
+            cells.append(cell("rmp-ray", 50, 2, 3, {"map.voxel_size": vs, "rmp-ray.eta_rep": eta}))
+        cells.append(cell("esdf", 50, 3, 3, {"map.voxel_size": vs}))
+    return {"cells": cells, "planner_order": ["rmp-ray", "esdf"], "complete": True,
+            "planners": [{"name": "rmp-ray", "type": "rmp-ray"}, {"name": "esdf", "type": "esdf"}]}
+
+
+def titles(fig):
+    """The figure's title and its axes' titles, one string."""
+    return "\n".join(([fig._suptitle.get_text()] if fig._suptitle else []) + [a.get_title() for a in fig.axes])
+
+
+def check_sweep_points(script, failures):
+    """A sweep's table has a point column and its rows differ; success_rate.png one legend
+    entry per planner and sweep point."""
+    summary = sweep_summary()
+    with tempfile.TemporaryDirectory() as d:
+        load_module(script).write_table(summary, ["rmp-ray", "esdf"], os.path.join(d, "t.md"))
+        rows = [ln for ln in open(os.path.join(d, "t.md")).read().splitlines() if ln.startswith("| rmp-ray")]
+        header = open(os.path.join(d, "t.md")).read().splitlines()[0]
+    if "| point |" not in header:
+        failures.append(f"sweep table: no point column: {header}")
+    if len(set(rows)) != 6 or not any("rmp-ray.eta_rep=176" in r and "map.voxel_size=0.4" in r for r in rows):
+        failures.append(f"sweep table: rows not told apart by their point: {rows}")
+    _, figs = captured(script, "plot_success", summary, ["rmp-ray", "esdf"], "STYLE", "x.png")
+    ax = figs[0].axes[0]
+    leg = [t.get_text() for lg in figs[0].legends + ([ax.get_legend()] if ax.get_legend() else [])
+           for t in lg.get_texts()]
+    if len(set(leg)) != 8 or "rmp-ray[map.voxel_size=0.4, eta_rep=176]" not in leg:
+        failures.append(f"sweep success_rate.png: legend {leg}, expected one entry per sweep point")
+
+
+def check_one_count(script, failures):
+    """One obstacle count: the dodged markers stay near the tick (within a quarter of the axis)."""
+    cells = [cell(p, 50, k, 12) for p, k in (("a", 3), ("b", 6), ("c", 9), ("d", 12))]
+    _, figs = captured(script, "plot_success", {"cells": cells, "planner_order": list("abcd")},
+                       list("abcd"), "STYLE", "x.png")
+    ax = figs[0].axes[0]
+    lo, hi = ax.get_xlim()
+    xs = [x for ln in ax.get_lines() for x in ln.get_xdata()]
+    far = max(abs(x - 50) for x in xs) / (hi - lo)
+    if far > 0.25:
+        failures.append(f"one obstacle count: markers up to {far:.0%} of the axis width from the tick")
+    if len({round(x, 9) for x in xs}) < 4:
+        failures.append("one obstacle count: the planners' markers are not dodged apart")
+
+
+def check_incomplete(script, failures):
+    """An incomplete run says so in the figures' titles and the table."""
+    inc = dict(sweep_summary(), complete=False, interrupted=True, trials_total=120, trials_saved=24)
+    _, figs = captured(script, "plot_success", inc, ["rmp-ray", "esdf"], "STYLE", "x.png")
+    if "incomplete: 24 of 120 trials" not in titles(figs[0]):
+        failures.append("incomplete run: success_rate.png title does not say 'incomplete: 24 of 120 trials'")
+    _, figs = captured(script, "plot_smoothness", inc, None, ["rmp-ray", "esdf"], "STYLE", "x.png")
+    if "incomplete: 24 of 120 trials" not in titles(figs[0]):
+        failures.append("incomplete run: smoothness_vs_time.png title does not say it")
+    with tempfile.TemporaryDirectory() as d:
+        load_module(script).write_table(inc, ["rmp-ray", "esdf"], os.path.join(d, "t.md"))
+        if "incomplete: 24 of 120 trials" not in open(os.path.join(d, "t.md")).read():
+            failures.append("incomplete run: summary.md does not say 'incomplete: 24 of 120 trials'")
+
+
+def check_panel_ticks(script, failures):
+    """Five smoothness panels (pooled + 4 counts) in a 2 x 3 grid: each labels its x ticks."""
+    cells = [cell(p, o, 5, 10) for p in ("a", "b") for o in (25, 50, 100, 200)]
+    _, figs = captured(script, "plot_smoothness", {"cells": cells, "planner_order": ["a", "b"]}, None,
+                       ["a", "b"], "STYLE", "x.png")
+    for ax in figs[0].axes:
+        if not ax.axison:
+            continue
+        shown = [t.get_text() for t in ax.get_xticklabels(which="both") if t.get_visible() and t.get_text()]
+        if not shown:
+            failures.append(f"smoothness panel '{ax.get_title()}': no x tick labels")
+
+
+def check_many_planners(script, failures):
+    """18 planners of 4 types: one panel per type, legends outside every axes, the planners of a
+    type share a hue (family), any two planners differ in colour, marker or line style."""
+    import matplotlib.colors as mcolors
+    names = ([(f"rmp-{n}", "rmp-ray") for n in (4, 8, 16, 32, 64, 128, 256, "p8", "p32", "p256")]
+             + [(f"esdf-{v}", "esdf") for v in ("reference", "paper", "metres")]
+             + [(f"chomp-{v}", "chomp") for v in ("d10", "d100", "b10", "b100")] + [("rrtconnect", "ompl")])
+    cells = [cell(n, o, 5, 10) for n, _ in names for o in (0, 50, 100)]
+    summ = {"cells": cells, "planner_order": [n for n, _ in names],
+            "planners": [{"name": n, "type": t} for n, t in names]}
+    mod, figs = captured(script, "plot_success", summ, summ["planner_order"], "STYLE", "x.png")
+    fig = figs[0]
+    axes = [a for a in fig.axes if a.axison]
+    if len(axes) != 4:
+        failures.append(f"18 planners of 4 types: {len(axes)} panels, expected one per type")
+    r = fig.canvas.get_renderer()
+    legends = list(fig.legends) + [a.get_legend() for a in axes if a.get_legend()]
+    for lg in legends:
+        lb = lg.get_window_extent(r)
+        for a in axes:
+            if lb.overlaps(a.get_window_extent(r)):
+                failures.append("18 planners: a legend overlaps an axes")
+    try:
+        st = mod.style([n for n, _ in names], summ)
+    except TypeError:
+        st = mod.style([n for n, _ in names])
+    hue = {n: mcolors.rgb_to_hsv(mcolors.to_rgb(st[n][0]))[0] for n, _ in names}
+    for t in ("rmp-ray", "esdf", "chomp"):
+        hs = [hue[n] for n, tt in names if tt == t]
+        if max(hs) - min(hs) > 0.08:
+            failures.append(f"planners of type {t}: hues {['%.2f' % h for h in hs]} not one family")
+    keys = [(tuple(round(v, 2) for v in mcolors.to_rgb(st[n][0])),) + tuple(st[n][1:]) for n, _ in names]
+    if len(set(keys)) != len(keys):
+        failures.append("18 planners: two planners with the same colour, marker and line style")
+
+
+FIGURE_CHECKS = (check_panel_ticks, check_incomplete, check_one_count, check_sweep_points,
+                 check_many_planners)
+
+
+def figure_checks(script, failures):
+    for check in FIGURE_CHECKS:
+        check(script, failures)
+
+
 def main():
     script = sys.argv[1]
     failures = []
+    figure_checks(script, failures)
     with tempfile.TemporaryDirectory() as d:
         make_run(d)
         out = os.path.join(d, "figs")
