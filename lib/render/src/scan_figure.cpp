@@ -309,6 +309,8 @@ Image renderScanFigure(const ScanFigure& fig, const Camera& camera, int width, i
   legend.push_back({"arrows: 1 m = " + fmt3(1.0 / scale) + " m/s^2", Eigen::Vector3f(1, 1, 1)});
   legend.push_back({"point, weight 0 (beyond r)", kZeroWeightColor});
   legend.push_back({"point, weight > 0 (bar)", scanWeightColor(0.6f, 1.f)});
+  // Points beyond the view sphere are left out (above): say where the figure stops.
+  legend.push_back({"points within " + fmt3(view_r) + " m shown", Eigen::Vector3f(1, 1, 1)});
   if (!rings.empty()) {
     std::string radii;
     for (double r : rings) radii += (radii.empty() ? "" : ", ") + fmt3(r);
