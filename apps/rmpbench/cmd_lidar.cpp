@@ -507,8 +507,20 @@ int renderScan(const LidarArgs& a) {
 
 void addLidarCommand(CLI::App& sub, Action& action) {
   auto a = std::make_shared<LidarArgs>();
+  // Checked as the line is read, in the option's name: "--scenario: unknown scenario 'moon'
+  // (expected garage|office|...)", not the library's "scenario: ..." after the preflight.
   sub.add_option("--scenario", a->scenario,
-                 "built-in scenario: garage | office | moving-obstacle | crossing");
+                 "built-in scenario: garage | office | moving-obstacle | crossing")
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            std::string list;
+            for (const auto& n : builtinScenarioNames()) {
+              if (n == s) return {};
+              list += (list.empty() ? "" : "|") + n;
+            }
+            return "unknown scenario '" + s + "' (expected " + list + ")";
+          },
+          "NAME"));
   CLI::Option* world =
       sub.add_option("--world", a->world_file, "a world file instead of a scenario");
   sub.add_option("--sensor", a->sensor, "LiDAR model: os1-64 | os0-128 | generic");

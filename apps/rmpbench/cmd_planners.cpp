@@ -5,6 +5,7 @@
 #include <string>
 
 #include "commands.h"
+#include "rmpbench/core/error.h"
 #include "rmpbench/core/param_archive.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/planners/planner.h"
@@ -144,7 +145,15 @@ void addPlannersCommand(CLI::App& sub, Action& action) {
         sections.push_back({t.type, &t.schema});
       sections.push_back({"sim", &sim});
       sections.push_back({"map", &map_schema});
-      const ParamRef ref = findParam(sections, *param);
+      // In the option's name, a command-line error: "--param nope.x: unknown section 'nope'
+      // (known: ...)", not "nope.x: ..." alone.
+      const ParamRef ref = [&] {
+        try {
+          return findParam(sections, *param);
+        } catch (const InputError& e) {
+          throw UsageError("--param " + std::string(e.what()));
+        }
+      }();
       ParamSchema one;
       one.add(*ref.decl);
       if (*json)

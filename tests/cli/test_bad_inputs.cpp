@@ -937,6 +937,20 @@ std::vector<Case> cases() {
                },
                2,
                {"out/trials.jsonl: exists", "--resume"}});
+  // --- wording: each error in the option's name and our words (a new user's walkthrough) ---
+  c.push_back({"LidarUnknownScenario",  // once "scenario: unknown scenario 'moon' (known: ...)"
+               [](auto&) {
+                 return Args{"lidar", "--scenario", "moon"};
+               },
+               2,
+               {"--scenario: unknown scenario 'moon' (expected garage|office|moving-obstacle|"
+                "crossing)"}});
+  c.push_back({"PlannersParamUnknownSection",  // once "nope.x: unknown section 'nope' ..."
+               [](auto&) {
+                 return Args{"planners", "--param", "nope.x"};
+               },
+               2,
+               {"--param nope.x: unknown section 'nope' (known: rmp-ray, "}});
   return c;
 }
 
