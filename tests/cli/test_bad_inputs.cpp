@@ -951,6 +951,19 @@ std::vector<Case> cases() {
                },
                2,
                {"--param nope.x: unknown section 'nope' (known: rmp-ray, "}});
+  c.push_back({"PolicyOverrideNotANumber",  // once "cannot parse value 'abc' as double (malformed
+                                            // JSON at line 1, column 1: ...)"
+               [](auto& d) {
+                 return Args{"policy", W(d), "--position", "1", "1", "1", "--set", "eta_rep=abc"};
+               },
+               2,
+               {"--set eta_rep: expected a number, got 'abc' (see"}});
+  c.push_back({"PolicyOverrideMisspelt",  // once "--set eta_rpe: unknown parameter", no list
+               [](auto& d) {
+                 return Args{"policy", W(d), "--position", "1", "1", "1", "--set", "eta_rpe=1"};
+               },
+               2,
+               {"--set eta_rpe: unknown parameter (did you mean 'eta_rep'? known: ", "alpha"}});
   return c;
 }
 

@@ -108,6 +108,40 @@ TEST(ParamSchema, ErrorsNameThePath) {
   EXPECT_NE(e.find("dt_s: must be in [1e-05, 10], got 20"), std::string::npos) << e;
 }
 
+// An override's value in the parameter's words, not the JSON parser's (once "cannot parse value
+// 'abc' as double (malformed JSON at line 1, column 1: ...)"), and an unknown name with the list
+// of known ones and the nearest (once "unknown parameter" alone).
+TEST(ParamSchema, OverrideErrorsInTheParametersWords) {
+  const ParamSchema& rmp = PlannerRegistry::instance().get("rmp-ray").schema;
+  const ParamValues base = rmp.parse(JsonIn(json::object(), "p"));
+  auto over = [&](const std::string& a) { return errorOf([&] { rmp.override(base, {a}); }); };
+  EXPECT_EQ(over("eta_rep=abc"), "eta_rep: expected a number, got 'abc'");
+  EXPECT_EQ(over("eta_rep=true"), "eta_rep: expected a number, got 'true'");
+  EXPECT_EQ(over("eta_rep="), "eta_rep: expected a number, got ''");
+  EXPECT_EQ(over("eta_rep=1e400"), "eta_rep: 1e400 is out of range (beyond +-1.8e308)");
+  EXPECT_EQ(over("rays=x"), "rays: expected an integer, got 'x'");
+  EXPECT_NE(over("rays=1.5").find("rays: expected an integer, got 1.5"), std::string::npos);
+  std::string e = over("eta_rpe=1");
+  EXPECT_EQ(e.rfind("eta_rpe: unknown parameter (did you mean 'eta_rep'? known: ", 0), 0u) << e;
+  EXPECT_NE(e.find("eta_rep, "), std::string::npos) << e;
+  e = over("zzzzzzzz=1");
+  EXPECT_EQ(e.rfind("zzzzzzzz: unknown parameter (known: ", 0), 0u) << e;
+  // The file path gives the same hint.
+  e = errorOf([&] { rmp.parse(JsonIn(json{{"alhpa", 1}}, "planners[0]")); });
+  EXPECT_NE(e.find("planners[0].alhpa: unknown parameter (did you mean 'alpha'? known: "),
+            std::string::npos)
+      << e;
+}
+
+TEST(ParamSchema, NearestNameIsTheOneLikelyTypo) {
+  EXPECT_EQ(nearestName("alhpa", {"alpha", "beta"}), "alpha");
+  EXPECT_EQ(nearestName("eta_rpe", {"eta_rep", "eta_damp"}), "eta_rep");
+  EXPECT_EQ(nearestName("xyz", {"alpha", "beta"}), "");
+  EXPECT_EQ(nearestName("ab", {"ac", "ad"}), "");  // two as near: no guess
+  EXPECT_EQ(nearestName("rays", {"rays2"}), "rays2");
+  EXPECT_EQ(nearestName("x", {}), "");
+}
+
 TEST(ParamSchema, ExperimentErrorsNameThePath) {
   const json base = {{"world", {{"obstacles", 10}, {"seeds", 1}}},
                      {"planners", {{{"type", "rmp-ray"}}}}};

@@ -1,5 +1,6 @@
 #include "rmpbench/core/params.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -228,9 +229,7 @@ ParamValues ParamSchema::parse(const JsonIn& obj, const std::vector<std::string>
       bool skip = false;
       for (const auto& e : extra) skip = skip || e == it.key();
       if (skip) continue;
-      std::string list;
-      for (const auto& dd : decls_) list += (list.empty() ? "" : ", ") + dd.name;
-      throw InputError(joinKey(obj.path(), it.key()) + ": unknown parameter (known: " + list + ")");
+      throw InputError(joinKey(obj.path(), it.key()) + ": " + unknownParameter(it.key(), *this));
     }
     given[d->name] = check(*d, obj.at(it.key().c_str()));
   }
@@ -245,15 +244,25 @@ ParamValues ParamSchema::override(const ParamValues& base,
     if (eq == std::string::npos || eq == 0) throw InputError("'" + a + "': expected name=value");
     const std::string name = a.substr(0, eq), text = a.substr(eq + 1);
     const ParamDecl* d = find(name);
-    if (d == nullptr) throw InputError(name + ": unknown parameter");
+    // The list of known names, as an experiment file's unknown key gets (once no list).
+    if (d == nullptr) throw InputError(name + ": " + unknownParameter(name, *this));
     nlohmann::json raw;
     if (d->type == ParamType::String || d->type == ParamType::Choice) {
       raw = text;
-    } else {
-      std::string why;
-      if (!tryParseJson(text, raw, &why))  // syntax, or a number beyond double such as 1e400
-        throw InputError(name + ": cannot parse value '" + text + "' as " + typeName(d->type) +
-                         " (" + why.substr(why.find(": ") + 2) + ")");
+    } else if (!tryParseJson(text, raw, nullptr) || raw.is_string() || raw.is_null() ||
+               raw.is_object() || raw.is_array() ||
+               (d->type != ParamType::Bool && raw.is_boolean())) {
+      // In the parameter's words, not the JSON parser's ("cannot parse value 'abc' as double
+      // (malformed JSON at line 1, column 1: ...)" once): what it takes and what was typed.
+      const char* what = d->type == ParamType::Bool  ? "true or false"
+                         : d->type == ParamType::Int ? "an integer"
+                                                     : "a number";
+      char* end = nullptr;
+      const double x = std::strtod(text.c_str(), &end);
+      if (d->type != ParamType::Bool && !text.empty() && *end == '\0' && std::isinf(x) &&
+          text.find_first_of("iI") == std::string::npos)  // 1e400: a number, beyond double
+        throw InputError(name + ": " + text + " is out of range (beyond +-1.8e308)");
+      throw InputError(name + ": expected " + what + ", got '" + text + "'");
     }
     given[name] = check(*d, JsonIn(raw, name));
   }
@@ -311,6 +320,49 @@ ParamSchema ParamSchema::fromDescription(const nlohmann::json& description) {
     s.add(std::move(d));
   }
   return s;
+}
+
+std::string nearestName(const std::string& name, const std::vector<std::string>& names) {
+  const size_t limit = name.size() <= 4 ? 1 : name.size() / 3;
+  std::string best;
+  size_t best_d = limit + 1;
+  bool tie = false;
+  for (const auto& n : names) {
+    // Edit distance with a swap of two neighbours as one edit (optimal string alignment): the
+    // usual typos, "alhpa", are one edit away.
+    const size_t a = name.size(), b = n.size();
+    std::vector<std::vector<size_t>> m(a + 1, std::vector<size_t>(b + 1));
+    for (size_t i = 0; i <= a; ++i) m[i][0] = i;
+    for (size_t j = 0; j <= b; ++j) m[0][j] = j;
+    for (size_t i = 1; i <= a; ++i)
+      for (size_t j = 1; j <= b; ++j) {
+        m[i][j] = std::min({m[i - 1][j] + 1, m[i][j - 1] + 1,
+                            m[i - 1][j - 1] + (name[i - 1] == n[j - 1] ? 0 : 1)});
+        if (i > 1 && j > 1 && name[i - 1] == n[j - 2] && name[i - 2] == n[j - 1])
+          m[i][j] = std::min(m[i][j], m[i - 2][j - 2] + 1);
+      }
+    const size_t d = m[a][b];
+    if (d < best_d) {
+      best = n;
+      best_d = d;
+      tie = false;
+    } else if (d == best_d && n != best) {
+      tie = true;
+    }
+  }
+  return best_d <= limit && !tie ? best : std::string{};
+}
+
+std::string unknownParameter(const std::string& name, const ParamSchema& schema) {
+  std::vector<std::string> names;
+  std::string list;
+  for (const auto& d : schema.decls()) {
+    names.push_back(d.name);
+    list += (list.empty() ? "" : ", ") + d.name;
+  }
+  const std::string near = nearestName(name, names);
+  return "unknown parameter (" + (near.empty() ? "" : "did you mean '" + near + "'? ") +
+         "known: " + list + ")";
 }
 
 ParamRef findParam(const std::vector<ParamSection>& sections, const std::string& dotted) {

@@ -117,6 +117,15 @@ struct ParamRef {
   const ParamSchema* schema = nullptr;
   const ParamDecl* decl = nullptr;
 };
+/// The one of `names` nearest to `name` by edit distance (a swap of neighbours is one edit), if it
+/// is near enough to be the likely typo (at most 1 edit for names of up to 4 characters, else at
+/// most a third of the name's length, and the only name that near); "" otherwise. For "did you
+/// mean" hints.
+std::string nearestName(const std::string& name, const std::vector<std::string>& names);
+
+/// "unknown parameter (did you mean 'alpha'? known: a, b, ...)" for `name` among `schema`'s.
+std::string unknownParameter(const std::string& name, const ParamSchema& schema);
+
 /// Finds the declaration of `dotted` (split at its last '.', so section names may contain dots);
 /// InputError naming the unknown section or parameter and what is known.
 ParamRef findParam(const std::vector<ParamSection>& sections, const std::string& dotted);
