@@ -1,12 +1,17 @@
 // rmpbench: batch simulation and benchmarking of RMP raycasting obstacle avoidance.
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <exception>
 #include <new>
+#include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "commands.h"
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/params.h"
 #include "rmpbench/core/system.h"
 
 namespace {
@@ -43,6 +48,130 @@ std::string oneLine(std::string s) {
   while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
   for (size_t i; (i = s.find('\n')) != std::string::npos;) s.replace(i, 1, "; ");
   return s;
+}
+
+/// "numbers" for an option of CLI11 type FLOAT ("FLOAT:finite" with a validator), "integers"
+/// for INT/UINT, "values" otherwise.
+std::string valuesWord(const CLI::Option* opt) {
+  const std::string type =
+      opt ? opt->get_type_name().substr(0, opt->get_type_name().find(':')) : "";
+  if (type == "FLOAT" || type == "NUMBER") return "numbers";
+  if (type == "INT" || type == "UINT") return "integers";
+  return "values";
+}
+
+/// "expected 3 numbers", "expected at least 1 number", "expected 1 to 16 numbers".
+std::string expectedCount(const CLI::Option* opt, int fallback) {
+  const int lo = opt ? opt->get_expected_min() : fallback;
+  const int hi = opt ? opt->get_expected_max() : fallback;
+  std::string word = valuesWord(opt);
+  if (hi <= 1 && word.back() == 's') word.pop_back();
+  if (lo == hi) return "expected " + std::to_string(lo) + " " + word;
+  if (hi >= (1 << 20)) return "expected at least " + std::to_string(lo) + " " + word;
+  return "expected " + std::to_string(lo) + " to " + std::to_string(hi) + " " + word;
+}
+
+/// The items of a CLI11 list of arguments it did not expect, in the order typed: options
+/// ("--frobnicate") apart from positional arguments.
+std::string unexpected(const std::vector<std::string>& items, const CLI::App* sub) {
+  std::vector<std::string> options, args;
+  for (const auto& x : items) {
+    const bool number =
+        !x.empty() && (std::isdigit(static_cast<unsigned char>(x[0])) ||
+                       (x.size() > 1 && x[0] == '-' &&
+                        (std::isdigit(static_cast<unsigned char>(x[1])) || x[1] == '.')));
+    (x.size() > 1 && x[0] == '-' && !number ? options : args).push_back(x);
+  }
+  auto quoted = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "'" : ", '") + x + "'";
+    return s;
+  };
+  if (!options.empty()) {
+    std::string m = (options.size() > 1 ? "unknown options " : "unknown option ") + quoted(options);
+    if (options.size() == 1 && sub) {  // "did you mean --esdf-npy?"
+      std::vector<std::string> names;
+      for (const CLI::Option* o : sub->get_options())
+        for (const auto& l : o->get_lnames()) names.push_back("--" + l);
+      const std::string typed = options[0].substr(0, options[0].find('='));
+      const std::string near = rmpbench::nearestName(typed, names);
+      if (!near.empty()) m += " (did you mean " + near + "?)";
+    }
+    return m;
+  }
+  return (args.size() > 1 ? "unexpected arguments " : "unexpected argument ") + quoted(args);
+}
+
+/// CLI11's parse errors in our words (docs/architecture.md "Errors"): "unknown option
+/// '--frobnicate'", not "The following argument was not expected: --frobnicate"; "--position:
+/// expected 3 numbers, got 2", not "At least 3 required but received 2"; "--gate: missing its
+/// value", not "1 required TEXT missing"; "run: missing argument 'experiment'", not "experiment is
+/// required". Our validators' words (cli_checks.h) are kept; CLI::IsMember's are ours too.
+/// Anything else stays as CLI11 wrote it.
+std::string inOurWords(const CLI::ParseError& e, const CLI::App* sub, const char* sub_name) {
+  const std::string m = e.what();
+  auto option = [&](const std::string& name) -> const CLI::Option* {
+    if (!sub) return nullptr;
+    for (const CLI::Option* o : sub->get_options())
+      if (o->get_name() == name || o->check_name(name)) return o;
+    return nullptr;
+  };
+  std::smatch g;
+  // Unknown options are the likelier cause of any other error (a required option missing
+  // because it was misspelt): named first, as the extras error would.
+  if (sub && !sub->remaining().empty()) return unexpected(sub->remaining(), sub);
+  if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
+    const auto colon = m.find(": ");
+    std::vector<std::string> items;
+    std::istringstream in(colon == std::string::npos ? "" : m.substr(colon + 2));
+    for (std::string x; in >> x;) items.insert(items.begin(), x);  // CLI11 lists them reversed
+    if (!items.empty()) return unexpected(items, sub);
+  }
+  if (dynamic_cast<const CLI::ArgumentMismatch*>(&e)) {
+    static const std::regex received(
+        "^(\\S+): At (least|Most) (\\d+) required but received (\\d+)$");
+    static const std::regex missing("^(\\S+): (\\d+) required .* missing$");
+    if (std::regex_match(m, g, received)) {
+      const CLI::Option* o = option(g[1]);
+      return g[1].str() + ": " + expectedCount(o, std::stoi(g[3])) + ", got " + g[4].str();
+    }
+    if (std::regex_match(m, g, missing)) {
+      const CLI::Option* o = option(g[1]);
+      if (o == nullptr || o->get_expected_max() <= 1) return g[1].str() + ": missing its value";
+      return g[1].str() + ": " + expectedCount(o, std::stoi(g[2])) + ", got none";
+    }
+  }
+  if (dynamic_cast<const CLI::RequiredError*>(&e)) {
+    static const std::regex required("^(\\S+) is required$");
+    if (std::regex_match(m, g, required)) {
+      const std::string name = g[1];
+      if (name.rfind("-", 0) == 0) return name + ": required, not given";
+      if (sub_name) return std::string(sub_name) + ": missing argument '" + name + "'";
+    }
+  }
+  if (dynamic_cast<const CLI::ValidationError*>(&e)) {  // CLI::IsMember: "tpu not in {cpu,gpu}"
+    static const std::regex member("^(\\S+): (.*) not in \\{(.*)\\}$");
+    if (std::regex_match(m, g, member)) {
+      std::string list = g[3];
+      std::replace(list.begin(), list.end(), ',', '|');
+      return g[1].str() + ": unknown value '" + g[2].str() + "' (expected " + list + ")";
+    }
+  }
+  if (dynamic_cast<const CLI::ConversionError*>(&e)) {
+    static const std::regex convert("^Could not convert: (\\S+) = (.*)$");
+    static const std::regex flag("^(\\S+): too many inputs for a flag$");
+    static const std::regex boolean("^(\\S+): Should be true/false or a number$");
+    if (std::regex_match(m, g, convert)) {
+      const CLI::Option* o = option(g[1]);
+      std::string word = valuesWord(o);
+      word = word == "numbers" ? "a number" : word == "integers" ? "an integer" : "a value";
+      return g[1].str() + ": expected " + word + ", got '" + g[2].str() + "'";
+    }
+    if (std::regex_match(m, g, flag)) return g[1].str() + ": a flag, takes no value";
+    if (std::regex_match(m, g, boolean))
+      return g[1].str() + ": expected true or false (or a number)";
+  }
+  return m;
 }
 
 int fail(int code, const std::string& message) {
@@ -89,7 +218,7 @@ int main(int argc, char** argv) {
     if (sub == nullptr)  // an option before any command: CLI11 would say a command is required
       return usageError(std::string("unknown option '") + argv[1] + "' (commands: " + list + ")",
                         nullptr);
-    return usageError(e.what(), sub);
+    return usageError(inOurWords(e, app.get_subcommand(sub), sub), sub);
   }
   try {
     for (size_t i = 0; i < subs.size(); ++i)

@@ -964,6 +964,63 @@ std::vector<Case> cases() {
                },
                2,
                {"--set eta_rpe: unknown parameter (did you mean 'eta_rep'? known: ", "alpha"}});
+  // CLI11's own errors in our words (main.cpp inOurWords), each once CLI11's sentence.
+  c.push_back({"UnknownOptionInOurWords",  // "The following argument was not expected: ..."
+               [](auto& d) {
+                 return Args{"run", E(d, experiment()), "-o", d + "/out", "-q", "--frobnicate"};
+               },
+               2,
+               {"error: unknown option '--frobnicate' (see 'rmpbench run --help')"}});
+  c.push_back({"UnknownOptionBeforeAMissingOne",  // once "experiment is required"
+               [](auto&) {
+                 return Args{"run", "--frobnicate"};
+               },
+               2,
+               {"error: unknown option '--frobnicate' (see 'rmpbench run --help')"}});
+  c.push_back({"MisspeltOptionGetsAHint",
+               [](auto& d) {
+                 return Args{"map", W(d), "--voxel-size", "0.5", "--esdf-npyy", d + "/e.npy"};
+               },
+               2,
+               {"unknown option '--esdf-npyy' (did you mean --esdf-npy?)"}});
+  c.push_back({"UnexpectedArguments",
+               [](auto& d) {
+                 return Args{"run", E(d, experiment()), "-o", d + "/out", "-q", "extra1", "extra2"};
+               },
+               2,
+               {"error: unexpected arguments 'extra1', 'extra2' (see 'rmpbench run --help')"}});
+  c.push_back({"PositionTwoNumbersInOurWords",  // "--position: At least 3 required but received 2"
+               [](auto& d) {
+                 return Args{"policy", W(d), "--position", "1", "2"};
+               },
+               2,
+               {"--position: expected 3 numbers, got 2"}});
+  c.push_back({"PositionFourNumbers",  // "--position: At Most 3 required but received 4"
+               [](auto& d) { return Args{"policy", W(d), "--position", "1", "2", "3", "4"}; },
+               2,
+               {"--position: expected 3 numbers, got 4"}});
+  c.push_back({"GateMissingItsValue",  // "--gate: 1 required TEXT missing"
+               [](auto&) {
+                 return Args{"compare", "a", "b", "--gate"};
+               },
+               2,
+               {"--gate: missing its value"}});
+  c.push_back({"MissingPositionalArgument",  // "experiment is required"
+               [](auto& d) {
+                 return Args{"run", "-o", d + "/out"};
+               },
+               2,
+               {"run: missing argument 'experiment'"}});
+  c.push_back({"MissingRequiredOptionInOurWords",  // "--output is required"
+               [](auto&) { return Args{"world"}; },
+               2,
+               {"--output: required, not given"}});
+  c.push_back({"UnknownDeviceInOurWords",  // "--device: tpu not in {cpu,gpu,auto}"
+               [](auto& d) {
+                 return Args{"run", E(d, experiment()), "-o", d + "/out", "-q", "--device", "tpu"};
+               },
+               2,
+               {"--device: unknown value 'tpu' (expected cpu|gpu|auto)"}});
   return c;
 }
 
