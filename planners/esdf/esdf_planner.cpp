@@ -54,6 +54,25 @@ void registerEsdfPlanner(PlannerRegistry& registry) {
                       "trilinear, central differences): gives every field below");
   declareParams(t.schema, def.policy);
   declareParams(t.schema, def.options);
+  // The policy table's words are the ray planner's (rays, metres); here there is one pair per
+  // step and its distance is in `units` (docs/method.md §1.8).
+  t.schema
+      .redescribe("radius_m",
+                  "policy radius r, in `units` (voxels: 2.4 = 2.4 voxels): a distance d >= r "
+                  "gives no obstacle policy",
+                  "")
+      .redescribe("nu_rep_m",
+                  "obstacle repulsive length scale ν_rep, in `units` (voxels by default; the _m "
+                  "is the shared name's, not the unit)",
+                  "")
+      .redescribe("nu_damp_m",
+                  "obstacle damping length scale ν_damp, in `units` (voxels by default; the _m "
+                  "is the shared name's, not the unit)",
+                  "")
+      .redescribe("normalize_by_rays",
+                  "no effect here: the one pair per step has scale 1 (kept so the policy presets "
+                  "apply unchanged)",
+                  "");
   t.make = [](const ParamValues& v) { return std::make_unique<EsdfPlanner>(v); };
   registry.add(std::move(t));
 }

@@ -110,6 +110,14 @@ void registerLidarPlanner(PlannerRegistry& registry) {
   declareParams(t.schema, LidarPlannerOptions{});
   declareLidarSensorParams(t.schema);
   declarePolicyParams(t.schema, "lidar-paper");
+  // The policy table's words are the map ray planner's; here the rays are the sensor's beams.
+  t.schema
+      .redescribe("radius_m",
+                  "policy radius r: a beam's return at r or beyond gives no obstacle policy (the "
+                  "beams reach max_range_m)",
+                  "m")
+      .redescribe("normalize_by_rays", "divide each A_obs by the beam count (channels × columns)",
+                  "");
   t.make = [](const ParamValues& v) { return std::make_unique<LidarPlanner>(v); };
   t.make_batch = lidarBatchFactory();  // whole trials on the GPU (lidar_gpu.cpp)
   registry.add(std::move(t));

@@ -142,6 +142,27 @@ TEST(ParamSchema, NearestNameIsTheOneLikelyTypo) {
   EXPECT_EQ(nearestName("x", {}), "");
 }
 
+// Each planner's parameter text says what the parameter does for that planner: esdf shares the
+// policy table but has no rays and its lengths act in `units` (voxels by default), once "also
+// the max ray length", "divide each A_obs by N" and "1.2 m"; lidar's rays are beams.
+TEST(ParamSchema, PlannerDocsAreThePlannersOwn) {
+  auto decl = [](const std::string& type, const std::string& name) {
+    const ParamDecl* d = PlannerRegistry::instance().get(type).schema.find(name);
+    EXPECT_NE(d, nullptr) << type << "." << name;
+    return d ? *d : ParamDecl{};
+  };
+  for (const char* n : {"radius_m", "nu_rep_m", "nu_damp_m"}) {
+    EXPECT_EQ(decl("esdf", n).unit, "") << n << ": in `units`, not metres";
+    EXPECT_NE(decl("esdf", n).doc.find("`units`"), std::string::npos) << n;
+    EXPECT_EQ(decl("esdf", n).doc.find("ray"), std::string::npos) << n;
+  }
+  EXPECT_NE(decl("esdf", "normalize_by_rays").doc.find("no effect"), std::string::npos);
+  EXPECT_EQ(decl("lidar", "radius_m").doc.find("ray length"), std::string::npos);
+  EXPECT_NE(decl("lidar", "normalize_by_rays").doc.find("beam count"), std::string::npos);
+  EXPECT_EQ(decl("rmp-ray", "radius_m").unit, "m");
+  EXPECT_NE(decl("rmp-ray", "radius_m").doc.find("max ray length"), std::string::npos);
+}
+
 TEST(ParamSchema, ExperimentErrorsNameThePath) {
   const json base = {{"world", {{"obstacles", 10}, {"seeds", 1}}},
                      {"planners", {{{"type", "rmp-ray"}}}}};

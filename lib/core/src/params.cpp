@@ -177,6 +177,17 @@ const ParamDecl* ParamSchema::find(const std::string& name) const {
   return nullptr;
 }
 
+ParamSchema& ParamSchema::redescribe(const std::string& name, std::string doc, std::string unit) {
+  for (auto& d : decls_)
+    if (d.name == name) {
+      d.doc = std::move(doc);
+      d.unit = std::move(unit);
+      return *this;
+    }
+  RMPB_CHECK(false && "redescribe: no such parameter");
+  return *this;
+}
+
 nlohmann::json ParamSchema::check(const ParamDecl& d, const JsonIn& value) const {
   switch (d.type) {
     case ParamType::Bool:

@@ -85,6 +85,10 @@ class ParamSchema {
 
   const std::vector<ParamDecl>& decls() const { return decls_; }
   const ParamDecl* find(const std::string& name) const;
+  /// Replaces the doc and unit of the declared `name`: for a planner that shares a declaration
+  /// (the policy table) but uses the parameter otherwise (esdf's radius_m: no rays; its lengths
+  /// act in its `units`). The name must be declared.
+  ParamSchema& redescribe(const std::string& name, std::string doc, std::string unit);
 
   /// Reads an object: every key must be declared or listed in `extra_allowed` (which are skipped);
   /// values are type- and range-checked with the JSON path in the error; the chosen presets and
