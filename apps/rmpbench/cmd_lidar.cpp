@@ -523,16 +523,21 @@ void addLidarCommand(CLI::App& sub, Action& action) {
           "NAME"));
   CLI::Option* world =
       sub.add_option("--world", a->world_file, "a world file instead of a scenario");
-  sub.add_option("--sensor", a->sensor, "LiDAR model: os1-64 | os0-128 | generic");
+  sub.add_option("--sensor", a->sensor, "LiDAR model: os1-64 | os0-128 | generic")
+      ->capture_default_str();
   sub.add_option("--preset", a->preset, "policy preset (default lidar-paper)");
   sub.add_option("--set", a->overrides,
                  "override a planner field (policy, sensor): name=value (repeatable)");
-  sub.add_option("--seed", a->seed, "noise seed")->check(seedValue());
+  sub.add_option("--seed", a->seed, "noise seed")->check(seedValue())->capture_default_str();
   sub.add_option("--dt", a->dt_s, "control period (s); 0.01 = 100 Hz")
-      ->check(numberIn(1e-5, 10.0, "s"));
-  sub.add_option("--max-time", a->max_time_s, "time budget (s)")->check(numberIn(1e-3, 1e5, "s"));
-  sub.add_option("--robot-radius", a->robot_radius_m, "robot sphere radius (m)")
-      ->check(numberIn(0.0, 10.0, "m"));
+      ->check(numberIn(1e-5, 10.0, "s"))
+      ->capture_default_str();
+  sub.add_option("--max-time", a->max_time_s, "time budget (s)")
+      ->check(numberIn(1e-3, 1e5, "s"))
+      ->capture_default_str();
+  sub.add_option("--robot-radius", a->robot_radius_m, "robot sphere radius (m; 0 = a point)")
+      ->check(numberIn(0.0, 10.0, "m"))
+      ->capture_default_str();
   sub.add_option("--stuck-time", a->stuck_s,
                  "stuck when the best goal distance improves less than 5 cm in this long (s; "
                  "default 5)")

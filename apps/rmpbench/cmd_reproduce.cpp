@@ -769,8 +769,11 @@ void addReproduceCommand(CLI::App& sub, Action& action) {
       ->check(integerIn(1, 1000000));
   sub.add_flag("--quick", o->quick,
                "a small protocol of the same shape (minutes on 2 CPU cores; docs/reproduce.md)");
-  sub.add_option("--threads", o->threads, "worker threads (0 = all cores)")
-      ->check(integerIn(0, 4096));
+  sub.add_option("--threads", o->threads,
+                 "worker threads; 0 = all hardware threads (" + std::to_string(hardwareThreads()) +
+                     " here)")
+      ->check(integerIn(0, 4096))
+      ->capture_default_str();
   sub.add_option("--protocol", o->protocol,
                  "protocol file (default: experiments/paper/protocol.json of the source tree)");
   sub.add_option("--python", o->python, "Python with numpy and matplotlib")->capture_default_str();

@@ -8,6 +8,7 @@
 #include "cli_checks.h"
 #include "commands.h"
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/system.h"
 #include "rmpbench/experiment/runner.h"
 #include "stop_signals.h"
 
@@ -42,15 +43,20 @@ void addRunCommand(CLI::App& sub, Action& action) {
   sub.add_option("-o,--out", opt->out_dir, "output directory")
       ->required()
       ->check(cli::nonEmptyPath());
-  sub.add_option("--threads", opt->threads, "worker threads (0 = all cores)")
-      ->check(integerIn(0, 4096));
+  sub.add_option("--threads", opt->threads,
+                 "worker threads; 0 = all hardware threads (" + std::to_string(hardwareThreads()) +
+                     " here)")
+      ->check(integerIn(0, 4096))
+      ->capture_default_str();
   sub.add_flag("--resume", opt->resume,
                "continue OUTDIR: keep its finished trials and run the rest (same experiment only)");
   sub.add_flag("--force", opt->force, "start over in an OUTDIR that holds trials");
-  sub.add_option("--device", opt->device, "cpu | gpu | auto")
-      ->check(CLI::IsMember({"cpu", "gpu", "auto"}));
+  sub.add_option("--device", opt->device, "cpu | gpu | auto (auto: the GPU if one is usable)")
+      ->check(CLI::IsMember({"cpu", "gpu", "auto"}))
+      ->capture_default_str();
   sub.add_option("--limit-trials", opt->limit_trials,
-                 "stop after this many new trials (for testing interrupted runs)")
+                 "stop after this many new trials (for testing interrupted runs; default: no "
+                 "limit)")
       ->check(integerIn(0, 2147483647));
   sub.add_option("--batch-trials", opt->batch_trials,
                  "batch planners: at most N trials per planner in one device launch (default 1024)")

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -309,6 +310,39 @@ size_t column(const std::string& s, size_t pos) {
   for (size_t i = 0; i < pos && i < s.size(); ++i)
     chars += (static_cast<unsigned char>(s[i]) & 0xC0) != 0x80;
   return chars;
+}
+
+// Every option that takes a value shows its default in --help (CLI11's "=VALUE", a "default"
+// in its text, or REQUIRED), but those that have none by nature (a file to write, a filter, an
+// override list): once run's --threads and --device, reproduce's --threads and lidar's --sensor,
+// --seed, --dt, --max-time and --robot-radius showed none.
+TEST_F(Cli, EveryValueOptionShowsItsDefault) {
+  const std::set<std::string> none = {"--scenario", "--world", "--set",   "--filter", "--shard",
+                                      "--param",    "--run",   "--trial", "--sim",    "--inputs"};
+  const std::regex value_type("^ *(-\\w,)?(--[\\w-]+) (INT|UINT|FLOAT|TEXT)");
+  const std::regex shown_default(
+      "(INT|UINT|FLOAT|TEXT)[^ ]*( [^ ]+)*?=[^ ]|REQUIRED|[Dd]efault");
+  for (const char* cmd : {"world", "map", "policy", "run", "planners", "bench", "compare", "export",
+                          "reproduce", "merge", "lidar", "render"}) {
+    const Result r = run({cmd, "--help"});
+    if (std::string(cmd) == "render" && r.code != 0) continue;  // a build without the renderer
+    ASSERT_EQ(r.code, 0) << cmd << ": " << r.err;
+    std::istringstream in(r.out.substr(r.out.find("Options:")));
+    std::vector<std::string> entries;  // an option's lines, joined
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("  -", 0) == 0)
+        entries.push_back(line);
+      else if (!entries.empty() && line.rfind("     ", 0) == 0)
+        entries.back() += " " + line;
+    }
+    for (const auto& e : entries) {
+      std::smatch m;
+      if (!std::regex_search(e, m, value_type)) continue;  // a flag
+      const std::string name = m[2];
+      if (none.count(name) || e.find(":FILE") != std::string::npos) continue;
+      EXPECT_TRUE(std::regex_search(e, shown_default)) << cmd << " " << name << ": " << e;
+    }
+  }
 }
 
 }  // namespace
