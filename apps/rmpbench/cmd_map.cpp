@@ -77,10 +77,11 @@ void addMapCommand(CLI::App& sub, Action& action) {
                           {"threads", threads},
                           {"occupancy_s", t.occupancy_s},
                           {"esdf_s", t.esdf_s},
-                          {"tsdf_s", t.tsdf_s},
                           {"total_s", t.total_s},
                           {"occupancy_ns_per_voxel", 1e9 * t.occupancy_s / voxels},
                           {"edt_ns_per_voxel", 1e9 * t.esdf_s / voxels}};
+      // Only a TSDF that was built has a time (once "tsdf_s": 0.0 without one, read as measured).
+      if (mo.build_tsdf) j["tsdf_s"] = t.tsdf_s;
       std::printf("%s\n", j.dump().c_str());
       return 0;
     }
@@ -89,11 +90,13 @@ void addMapCommand(CLI::App& sub, Action& action) {
     std::printf("occupied: %.2f %% of all voxels, %.2f %% of the interior (walls excluded)\n",
                 100.0 * frac_all, 100.0 * frac_interior);
     std::printf("esdf: min %.4f m, max %.4f m\n", *lo, *hi);
+    char tsdf[64] = "TSDF not built (--tsdf-npy builds it)";
+    if (mo.build_tsdf) std::snprintf(tsdf, sizeof tsdf, "TSDF %.2f ms", 1e3 * t.tsdf_s);
     std::printf(
-        "timings: occupancy %.2f ms (%.1f ns/voxel), EDT %.2f ms (%.1f ns/voxel), TSDF %.2f ms, "
-        "total %.2f ms\n",
+        "timings: occupancy %.2f ms (%.1f ns/voxel), EDT %.2f ms (%.1f ns/voxel), %s, total %.2f "
+        "ms\n",
         1e3 * t.occupancy_s, 1e9 * t.occupancy_s / voxels, 1e3 * t.esdf_s, 1e9 * t.esdf_s / voxels,
-        1e3 * t.tsdf_s, 1e3 * t.total_s);
+        tsdf, 1e3 * t.total_s);
     for (const std::string* f : {&opt->esdf_npy, &opt->tsdf_npy, &opt->occupancy_npy})
       if (!f->empty()) std::printf("wrote %s\n", f->c_str());
     return 0;

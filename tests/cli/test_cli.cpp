@@ -320,8 +320,7 @@ TEST_F(Cli, EveryValueOptionShowsItsDefault) {
   const std::set<std::string> none = {"--scenario", "--world", "--set",   "--filter", "--shard",
                                       "--param",    "--run",   "--trial", "--sim",    "--inputs"};
   const std::regex value_type("^ *(-\\w,)?(--[\\w-]+) (INT|UINT|FLOAT|TEXT)");
-  const std::regex shown_default(
-      "(INT|UINT|FLOAT|TEXT)[^ ]*( [^ ]+)*?=[^ ]|REQUIRED|[Dd]efault");
+  const std::regex shown_default("(INT|UINT|FLOAT|TEXT)[^ ]*( [^ ]+)*?=[^ ]|REQUIRED|[Dd]efault");
   for (const char* cmd : {"world", "map", "policy", "run", "planners", "bench", "compare", "export",
                           "reproduce", "merge", "lidar", "render"}) {
     const Result r = run({cmd, "--help"});
@@ -343,6 +342,26 @@ TEST_F(Cli, EveryValueOptionShowsItsDefault) {
       EXPECT_TRUE(std::regex_search(e, shown_default)) << cmd << " " << name << ": " << e;
     }
   }
+}
+
+// map reports a TSDF time only for a TSDF it built: once "TSDF 0.00 ms" and "tsdf_s": 0.0
+// without one, which read as a measured zero (docs/formats.md).
+TEST_F(Cli, MapReportsNoTsdfTimeWithoutATsdf) {
+  saveWorld(dir_ + "/w.json", worldWithStartInSphere());
+  const std::string w = dir_ + "/w.json";
+  Result r = run({"map", w, "--voxel-size", "0.5", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(nlohmann::json::parse(r.out).contains("tsdf_s")) << r.out;
+  r = run({"map", w, "--voxel-size", "0.5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("TSDF not built"), std::string::npos) << r.out;
+  r = run({"map", w, "--voxel-size", "0.5", "--json", "--tsdf-npy", dir_ + "/t.npy"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out).at("tsdf_s").is_number()) << r.out;
+  r = run({"map", w, "--voxel-size", "0.5", "--tsdf-npy", dir_ + "/t.npy"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.find("TSDF not built"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" ms, total "), std::string::npos) << r.out;
 }
 
 }  // namespace
