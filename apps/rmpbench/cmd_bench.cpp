@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -78,13 +79,44 @@ struct BenchOptions {
   std::string filter;
 };
 
+/// The note in place of Google Benchmark's "Library was built as DEBUG" warning, for rmpbench
+/// built as `build_type`.
+std::string libraryDebugNote(const std::string& build_type) {
+  std::string note =
+      "rmpbench: note: the benchmark library (Debian's libbenchmark package) was built without "
+      "NDEBUG, hence its DEBUG warning; the cases are rmpbench's code, built " +
+      (build_type.empty() ? std::string("(unknown)") : build_type);
+  if (build_type != "Release" && build_type != "RelWithDebInfo")
+    note += ": build rmpbench as Release (scripts/build.sh) for timings";
+  return note + " (docs/formats.md)";
+}
+
 /// Keeps every run (each repetition and the aggregates) and shows Google Benchmark's table of
 /// the aggregates only (of the runs themselves when there is one repetition).
 class Collector : public benchmark::BenchmarkReporter {
  public:
   explicit Collector(bool aggregates_only)
       : console_(benchmark::ConsoleReporter::OO_Tabular), aggregates_only_(aggregates_only) {}
-  bool ReportContext(const Context& c) override { return console_.ReportContext(c); }
+  /// The library's context (machine, caches, load) as it prints it, but for its line
+  /// "***WARNING*** Library was built as DEBUG. Timings may be affected.": that is the build of
+  /// Debian's libbenchmark package (compiled without NDEBUG), not of rmpbench, whose cases are
+  /// timed in our own code. One note says so, with our build type (docs/formats.md "Bench JSON").
+  bool ReportContext(const Context& c) override {
+    std::ostringstream context;
+    console_.SetErrorStream(&context);
+    const bool ok = console_.ReportContext(c);
+    console_.SetErrorStream(&std::cerr);
+    std::istringstream lines(context.str());
+    for (std::string line; std::getline(lines, line);) {
+      if (line.find("Library was built as DEBUG") != std::string::npos) {
+        std::fprintf(stderr, "%s\n",
+                     libraryDebugNote(bench::buildFacts().value("build_type", "")).c_str());
+        continue;
+      }
+      std::fprintf(stderr, "%s\n", line.c_str());
+    }
+    return ok;
+  }
   void ReportRuns(const std::vector<Run>& runs) override {
     std::vector<Run> shown;
     for (const Run& r : runs) {

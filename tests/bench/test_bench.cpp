@@ -271,4 +271,21 @@ TEST_F(BenchCli, BadOptionsNameTheOption) {
   }
 }
 
+// Google Benchmark's "***WARNING*** Library was built as DEBUG" is about Debian's libbenchmark
+// build, not rmpbench's: bench shows one note saying so instead (docs/formats.md "Bench JSON").
+// Where the library is a release build there is neither line.
+TEST_F(BenchCli, LibraryDebugWarningBecomesOneNote) {
+  const Result r = run({"--device", "cpu", "--quick", "--no-maps", "--voxel-size", "0.4", "--rays",
+                        "16", "--repetitions", "1", "--min-time", "0.001"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("***WARNING*** Library was built as DEBUG"), std::string::npos) << r.err;
+  const std::string note =
+      "rmpbench: note: the benchmark library (Debian's libbenchmark package) "
+      "was built without NDEBUG";
+  const size_t at = r.err.find(note);
+  if (at == std::string::npos) return;  // a release build of the library: nothing to explain
+  EXPECT_EQ(r.err.find(note, at + 1), std::string::npos) << "one note";
+  EXPECT_NE(r.err.find("the cases are rmpbench's code, built Release"), std::string::npos) << r.err;
+}
+
 }  // namespace
