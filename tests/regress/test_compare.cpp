@@ -158,6 +158,18 @@ TEST(Compare, SuccessDropFailsWithFisherAndHolm) {
   const nlohmann::json back = compareRuns(b, a, {});
   EXPECT_EQ(back["cells"][0]["success"]["verdict"], "better");
   EXPECT_EQ(back["result"], "pass");
+  // Each verdict shows the test and p of its own direction (once "better: success" with only
+  // the p of "out worse", 1.0000, in its row): 3 x 30045015 / 137846528820 = 0.000654.
+  EXPECT_NE(formatCompareTable(r).find("WORSE: success (Fisher p = 0.0007)"), std::string::npos)
+      << formatCompareTable(r);
+  EXPECT_NE(formatCompareMarkdown(r).find("**WORSE: success (Fisher p = 0.0007)**"),
+            std::string::npos)
+      << formatCompareMarkdown(r);
+  EXPECT_NE(formatCompareMarkdown(back).find("better: success (Fisher p = 0.0007)"),
+            std::string::npos)
+      << formatCompareMarkdown(back);
+  EXPECT_NE(formatCompareTable(back).find("better: success (Fisher p = 0.0007)"),
+            std::string::npos);
 }
 
 TEST(Compare, SmallDropIsNotSignificant) {
@@ -185,6 +197,13 @@ TEST(Compare, SlowerAndRougherAreWorse) {
   EXPECT_EQ(g["regressions"], 1);
   EXPECT_EQ(g["cells"][0]["planning_time_s"]["gated"], false);
   EXPECT_EQ(g["cells"][0]["planning_time_s"]["verdict"], "worse");  // still reported
+  EXPECT_NE(formatCompareTable(g).find("time (Mann-Whitney p = "), std::string::npos)
+      << formatCompareTable(g);
+  EXPECT_NE(formatCompareTable(g).find(", not gated)"), std::string::npos) << formatCompareTable(g);
+  // Faster and smoother: "better", each with its Mann-Whitney p.
+  const std::string back = formatCompareMarkdown(compareRuns(b, a, opt));
+  EXPECT_NE(back.find("better: smoothness (Mann-Whitney p = "), std::string::npos) << back;
+  EXPECT_NE(back.find("time (Mann-Whitney p = "), std::string::npos) << back;
 }
 
 TEST(Compare, DifferentExperimentsAreAnErrorUnlessAllowed) {

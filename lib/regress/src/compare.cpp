@@ -369,15 +369,29 @@ std::string rateText(const nlohmann::json& s) {
   return std::to_string(s["successes"].get<long>()) + "/" + std::to_string(s["trials"].get<long>());
 }
 
+/// The test and Holm-adjusted p that support a verdict, in its own direction: "Fisher p =
+/// 0.0007" for a better success rate (the p column holds the p of "out worse" only).
+std::string supportText(const nlohmann::json& t, const char* key, const std::string& verdict) {
+  const char* field = verdict == "worse" ? "p_worse_holm" : "p_better_holm";
+  if (!t.contains(field)) return "";
+  const double p = t[field];
+  return std::string(std::string(key) == "success" ? "Fisher" : "Mann-Whitney") +
+         " p = " + (p < 1e-4 ? fmt("%.1e", p) : fmt("%.4f", p));
+}
+
 std::string verdictText(const nlohmann::json& cell, bool markdown) {
   std::string worse, better;
   for (const auto& [key, name] : std::vector<std::pair<const char*, const char*>>{
            {"success", "success"}, {"smoothness", "smoothness"}, {"planning_time_s", "time"}}) {
     const auto& t = cell[key];
     const std::string v = t.value("verdict", "");
-    const std::string label = std::string(name) + (t.value("gated", true) ? "" : " (not gated)");
+    if (v != "worse" && v != "better") continue;
+    std::string notes = supportText(t, key, v);
+    if (v == "worse" && !t.value("gated", true))
+      notes += (notes.empty() ? "" : ", ") + std::string("not gated");
+    const std::string label = std::string(name) + (notes.empty() ? "" : " (" + notes + ")");
     if (v == "worse") worse += (worse.empty() ? "" : ", ") + label;
-    if (v == "better") better += (better.empty() ? "" : ", ") + std::string(name);
+    if (v == "better") better += (better.empty() ? "" : ", ") + label;
   }
   std::string s;
   if (!worse.empty()) s = (markdown ? "**WORSE: " : "WORSE: ") + worse + (markdown ? "**" : "");
@@ -395,7 +409,9 @@ std::string header(const nlohmann::json& r) {
   h += "tests: success rate: Fisher's exact, one-sided; smoothness (successful trials) and "
        "planning time: Mann-Whitney U, one-sided; Holm over " +
        std::to_string(r["family_size"].get<size_t>()) + " tests at alpha " +
-       fmt("%g", r["alpha"].get<double>()) + "; p = Holm-adjusted p of \"OUT worse\"\n";
+       fmt("%g", r["alpha"].get<double>()) +
+       "; p = Holm-adjusted p of \"OUT worse\"; each verdict gives the test and Holm-adjusted p "
+       "of its own direction\n";
   return h;
 }
 
@@ -489,7 +505,9 @@ std::string formatCompareMarkdown(const nlohmann::json& r) {
   s += "\nSuccess rate: Fisher's exact test, one-sided; smoothness (successful trials) and "
        "planning time: Mann-Whitney U, one-sided; p = Holm-adjusted p of \"out worse\" over " +
        std::to_string(r["family_size"].get<size_t>()) +
-       " tests; α = " + fmt("%g", r["alpha"].get<double>()) + ". Interval: Wilson 95 %.\n";
+       " tests; α = " + fmt("%g", r["alpha"].get<double>()) +
+       ". Each verdict gives the test and Holm-adjusted p of its own direction (for \"better\", "
+       "the p of \"out better\"). Interval: Wilson 95 %.\n";
   return s;
 }
 
