@@ -22,8 +22,11 @@ void addExportCommand(CLI::App& sub, Action& action) {
       sub.add_option("run", a->run,
                      "output folder of rmpbench run (summary.json + trials.jsonl[.gz])")
           ->required();
-  auto* ompl = sub.add_flag(
-      "--ompl", a->ompl, "OMPL benchmark log(s), for ompl_benchmark_statistics.py / Planner Arena");
+  auto* ompl = sub.add_flag("--ompl", a->ompl,
+                            "OMPL benchmark log(s), for ompl_benchmark_statistics.py / Planner "
+                            "Arena: one log per obstacle count, so -o FILE itself for a run of one "
+                            "count, else <stem>-o<N><ext> beside it per count N (-o run.log: "
+                            "run-o50.log, run-o150.log; each file written is printed)");
   sub.add_flag("--csv", a->csv, "CSV table of the trials (.gz: gzip-compressed)")->excludes(ompl);
   CLI::Option* out =
       sub.add_option("-o,--out", a->out, "output file (not one of the run's record files)")

@@ -364,6 +364,19 @@ TEST_F(Cli, MapReportsNoTsdfTimeWithoutATsdf) {
   EXPECT_NE(r.out.find(" ms, total "), std::string::npos) << r.out;
 }
 
+// export --ompl names its files by obstacle count only when the run has several: --help says
+// both forms (once only "OMPL benchmark log(s)", and a run.log or run-o50.log... came as a
+// surprise).
+TEST_F(Cli, ExportHelpSaysHowOmplLogsAreNamed) {
+  const Result r = run({"export", "--help"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::string text = r.out;  // CLI11 wraps long texts: one line
+  for (size_t i; (i = text.find("\n ")) != std::string::npos;) text.replace(i, 2, " ");
+  for (size_t i; (i = text.find("  ")) != std::string::npos;) text.replace(i, 2, " ");
+  EXPECT_NE(text.find("-o FILE itself for a run of one count"), std::string::npos) << r.out;
+  EXPECT_NE(text.find("<stem>-o<N><ext>"), std::string::npos) << r.out;
+}
+
 }  // namespace
 
 // Kills: the default column padded in bytes, so a unit with a non-ASCII character (m/s²) shifts
