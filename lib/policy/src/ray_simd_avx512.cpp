@@ -27,7 +27,10 @@
 // GCC 12's AVX-512 intrinsics pass _mm512_undefined_*() as the unused merge source, which
 // -Wmaybe-uninitialized reports at every call site (a false positive: the full-width forms write
 // every lane); the window buffers are written by ensureAhead before any read, which it cannot see.
+// GCC only: clang has no -Wmaybe-uninitialized ("unknown warning group" in the fuzz build).
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #pragma GCC diagnostic ignored "-Wuninitialized"
 
 #include "ray_simd.h"
