@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -309,6 +310,71 @@ size_t column(const std::string& s, size_t pos) {
   for (size_t i = 0; i < pos && i < s.size(); ++i)
     chars += (static_cast<unsigned char>(s[i]) & 0xC0) != 0x80;
   return chars;
+}
+
+// Every option that takes a value shows its default in --help (CLI11's "=VALUE", a "default"
+// in its text, or REQUIRED), but those that have none by nature (a file to write, a filter, an
+// override list): once run's --threads and --device, reproduce's --threads and lidar's --sensor,
+// --seed, --dt, --max-time and --robot-radius showed none.
+TEST_F(Cli, EveryValueOptionShowsItsDefault) {
+  const std::set<std::string> none = {"--scenario", "--world", "--set",   "--filter", "--shard",
+                                      "--param",    "--run",   "--trial", "--sim",    "--inputs"};
+  const std::regex value_type("^ *(-\\w,)?(--[\\w-]+) (INT|UINT|FLOAT|TEXT)");
+  const std::regex shown_default("(INT|UINT|FLOAT|TEXT)[^ ]*( [^ ]+)*?=[^ ]|REQUIRED|[Dd]efault");
+  for (const char* cmd : {"world", "map", "policy", "run", "planners", "bench", "compare", "export",
+                          "reproduce", "merge", "lidar", "render"}) {
+    const Result r = run({cmd, "--help"});
+    if (std::string(cmd) == "render" && r.code != 0) continue;  // a build without the renderer
+    ASSERT_EQ(r.code, 0) << cmd << ": " << r.err;
+    std::istringstream in(r.out.substr(r.out.find("Options:")));
+    std::vector<std::string> entries;  // an option's lines, joined
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("  -", 0) == 0)
+        entries.push_back(line);
+      else if (!entries.empty() && line.rfind("     ", 0) == 0)
+        entries.back() += " " + line;
+    }
+    for (const auto& e : entries) {
+      std::smatch m;
+      if (!std::regex_search(e, m, value_type)) continue;  // a flag
+      const std::string name = m[2];
+      if (none.count(name) || e.find(":FILE") != std::string::npos) continue;
+      EXPECT_TRUE(std::regex_search(e, shown_default)) << cmd << " " << name << ": " << e;
+    }
+  }
+}
+
+// map reports a TSDF time only for a TSDF it built: once "TSDF 0.00 ms" and "tsdf_s": 0.0
+// without one, which read as a measured zero (docs/formats.md).
+TEST_F(Cli, MapReportsNoTsdfTimeWithoutATsdf) {
+  saveWorld(dir_ + "/w.json", worldWithStartInSphere());
+  const std::string w = dir_ + "/w.json";
+  Result r = run({"map", w, "--voxel-size", "0.5", "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(nlohmann::json::parse(r.out).contains("tsdf_s")) << r.out;
+  r = run({"map", w, "--voxel-size", "0.5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("TSDF not built"), std::string::npos) << r.out;
+  r = run({"map", w, "--voxel-size", "0.5", "--json", "--tsdf-npy", dir_ + "/t.npy"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::parse(r.out).at("tsdf_s").is_number()) << r.out;
+  r = run({"map", w, "--voxel-size", "0.5", "--tsdf-npy", dir_ + "/t.npy"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.find("TSDF not built"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" ms, total "), std::string::npos) << r.out;
+}
+
+// export --ompl names its files by obstacle count only when the run has several: --help says
+// both forms (once only "OMPL benchmark log(s)", and a run.log or run-o50.log... came as a
+// surprise).
+TEST_F(Cli, ExportHelpSaysHowOmplLogsAreNamed) {
+  const Result r = run({"export", "--help"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::string text = r.out;  // CLI11 wraps long texts: one line
+  for (size_t i; (i = text.find("\n ")) != std::string::npos;) text.replace(i, 2, " ");
+  for (size_t i; (i = text.find("  ")) != std::string::npos;) text.replace(i, 2, " ");
+  EXPECT_NE(text.find("-o FILE itself for a run of one count"), std::string::npos) << r.out;
+  EXPECT_NE(text.find("<stem>-o<N><ext>"), std::string::npos) << r.out;
 }
 
 }  // namespace
