@@ -143,9 +143,10 @@ TEST(ScanFigure, RenderHasColourBarLegendAndView) {
   EXPECT_GT(changed, 300);
 }
 
-// Points far beyond the view (a ring of returns 6 m out, as floor and wall hits of a real scan
-// are): nothing is cut by the view's edges, its first and last columns stay background.
-TEST(ScanFigure, NothingIsCutByTheViewEdges) {
+// What the view cuts off ends at its frame (the old figure ended the far returns at a bare
+// vertical line in the white page), and the far returns are still drawn: a ring of points 6 m
+// around the robot, beyond the sphere the camera shows whole, shows inside the view.
+TEST(ScanFigure, FarPointsAreDrawnAndTheViewIsFramed) {
   ScanFigure f = sphereFigure();
   for (int i = 0; i < 2000; ++i) {
     const double a = 2 * M_PI * i / 2000;
@@ -156,18 +157,24 @@ TEST(ScanFigure, NothingIsCutByTheViewEdges) {
   const Camera cam = scanFigureCamera(f, 200, 30);
   const Image img = renderScanFigure(f, cam, W, H, 1);
   const ScanFigureLayout lay = scanFigureLayout(W, H);
-  int edge = 0;
+  int off_frame = 0;
   for (int y = 0; y < H; ++y)
-    for (int x :
-         {lay.view_x, lay.view_x + 1, lay.view_x + lay.view_w - 2, lay.view_x + lay.view_w - 1}) {
+    for (int x : {lay.view_x, lay.view_x + lay.view_w - 1}) {
       const auto p = img.pixel(x, y);
-      edge += p[0] < 250 || p[1] < 250 || p[2] < 250;
+      off_frame += p[0] != kFrameGrey || p[1] != kFrameGrey || p[2] != kFrameGrey;
     }
-  EXPECT_EQ(edge, 0) << "pixels drawn on the view's edge columns";
-  // What is drawn lies inside the sphere the camera shows whole.
+  EXPECT_EQ(off_frame, 0) << "pixels of the view's side edges not in the frame's grey";
   const double r = scanFigureViewRadius(cam, static_cast<double>(lay.view_w) / H);
   EXPECT_GT(r, 1.5);
-  EXPECT_LT(r, 6.0);
+  EXPECT_LT(r, 6.0);  // so the 6 m ring is beyond it
+  // The far ring's grey (kZeroWeightColor, shaded) appears somewhere in the view.
+  ScanFigure near = sphereFigure();
+  const Image without = renderScanFigure(near, cam, W, H, 1);
+  int differ = 0;
+  for (int y = 1; y < H - 1; ++y)
+    for (int x = lay.view_x + 1; x < lay.view_x + lay.view_w - 1; ++x)
+      differ += img.pixel(x, y) != without.pixel(x, y);
+  EXPECT_GT(differ, 200) << "the points beyond the view sphere were left out";
 }
 
 // The colour bar's label stays inside the bar panel at every size, with a margin to the image's
@@ -190,12 +197,16 @@ TEST(ScanFigure, BarLabelFitsAndRingsShowTheScale) {
       }
     EXPECT_GT(label, 30) << W << "x" << H << ": no label above the bar";
     EXPECT_EQ(margin, 0) << W << "x" << H << ": label within 6 px of the right edge";
-    int left_of_panel = 0;  // nothing of the label over the 3-D view
+    // Nothing of the label over the 3-D view: its right end is as without a label.
+    ScanFigure unlabelled = f;
+    unlabelled.weight_label.clear();
+    const Image bare = renderScanFigure(unlabelled, cam, W, H, 1);
+    const ScanFigureLayout bare_lay = scanFigureLayout(W, H, unlabelled.weight_label);
+    ASSERT_EQ(bare_lay.view_w, lay.view_w) << "the label's words fit the default panel here";
+    int left_of_panel = 0;
     for (int y = 0; y < lay.bar_y - 2; ++y)
-      for (int x = lay.view_x + lay.view_w - 60; x < lay.view_x + lay.view_w; ++x) {
-        const auto p = img.pixel(x, y);
-        left_of_panel += p[0] < 80 && p[1] < 80 && p[2] < 80;
-      }
+      for (int x = lay.view_x + lay.view_w - 60; x < lay.view_x + lay.view_w; ++x)
+        left_of_panel += img.pixel(x, y) != bare.pixel(x, y);
     EXPECT_EQ(left_of_panel, 0) << W << "x" << H;
     bool swatch = false;
     for (int y = 0; y < H && !swatch; ++y)

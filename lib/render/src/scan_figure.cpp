@@ -193,26 +193,22 @@ Image renderScanFigure(const ScanFigure& fig, const Camera& camera, int width, i
     throw InputError("scan figure: size " + std::to_string(width) + "x" + std::to_string(height) +
                      " below 320x240");
   const ScanFigureLayout lay = scanFigureLayout(width, height, fig.weight_label);
-  // What the camera sees whole: a sphere of this radius around the robot. Points beyond it are
-  // left out and the obstacles clipped to a box inside it, so that nothing is cut by the view's
-  // edges (a hard vertical line beside the legend); the crop box, if set, cuts further.
+  // What the camera sees whole: a sphere of this radius around the view centre; the scale rings
+  // stay inside it. Points and obstacles beyond it are still drawn (the room around the robot is
+  // the figure's context) and end at the view's edges, which a frame marks (below).
   const double view_r =
       scanFigureViewRadius(camera, static_cast<double>(lay.view_w) / static_cast<double>(height));
-  const V3 half_box(view_r / std::sqrt(2.0), view_r / std::sqrt(2.0), view_r / std::sqrt(2.0));
   const V3 centre = camera.target_m;
-  Aabb region{centre - half_box, centre + half_box};
-  if (!emptyBox(fig.crop)) {
-    region.min = region.min.cwiseMax(fig.crop.min);
-    region.max = region.max.cwiseMin(fig.crop.max);
-  }
   const bool crop = !emptyBox(fig.crop);
   float wmax = fig.weight_max;
   if (!(wmax > 0.f))
     for (float w : fig.weights) wmax = std::max(wmax, w);
   Scene scene;
   scene.background = Eigen::Vector3f(1, 1, 1);
-  scene.use_clip_box = true;
-  scene.clip_box = region;
+  if (!emptyBox(fig.crop)) {
+    scene.use_clip_box = true;
+    scene.clip_box = fig.crop;
+  }
   // Obstacles (inset so the points on them show), height-tinted like the world renders.
   const Eigen::Vector3f obstacle_color(0.62f, 0.66f, 0.74f);
   DrawItem obstacles;
@@ -230,7 +226,6 @@ Image renderScanFigure(const ScanFigure& fig, const Camera& camera, int width, i
   const V3 cube(fig.point_size_m, fig.point_size_m, fig.point_size_m);
   for (size_t i = 0; i < fig.points_m.size(); ++i) {
     if (crop && !fig.crop.contains(fig.points_m[i])) continue;
-    if ((fig.points_m[i] - centre).norm() > view_r) continue;
     const float w = i < fig.weights.size() ? fig.weights[i] : 0.f;
     const int b =
         w > 0.f && wmax > 0.f ? 1 + std::min(kBins - 1, static_cast<int>(w / wmax * kBins)) : 0;
@@ -298,6 +293,20 @@ Image renderScanFigure(const ScanFigure& fig, const Camera& camera, int width, i
     std::copy(view.rgba.begin() + static_cast<size_t>(y) * view.width * 4,
               view.rgba.begin() + static_cast<size_t>(y + 1) * view.width * 4,
               img.rgba.begin() + (static_cast<size_t>(y) * width + lay.view_x) * 4);
+  // The view's frame: what the view cuts off ends at a drawn border, not at a bare line in the
+  // white page.
+  const auto frame = [&](int x, int y) {
+    uint8_t* p = &img.rgba[(static_cast<size_t>(y) * width + x) * 4];
+    p[0] = p[1] = p[2] = kFrameGrey;
+  };
+  for (int y = 0; y < height; ++y) {
+    frame(lay.view_x, y);
+    frame(lay.view_x + lay.view_w - 1, y);
+  }
+  for (int x = lay.view_x; x < lay.view_x + lay.view_w; ++x) {
+    frame(x, 0);
+    frame(x, height - 1);
+  }
 
   // Legend: title lines, robot, goal, obstacles, arrows, zero-weight points.
   std::vector<LegendEntry> legend;
@@ -309,8 +318,6 @@ Image renderScanFigure(const ScanFigure& fig, const Camera& camera, int width, i
   legend.push_back({"arrows: 1 m = " + fmt3(1.0 / scale) + " m/s^2", Eigen::Vector3f(1, 1, 1)});
   legend.push_back({"point, weight 0 (beyond r)", kZeroWeightColor});
   legend.push_back({"point, weight > 0 (bar)", scanWeightColor(0.6f, 1.f)});
-  // Points beyond the view sphere are left out (above): say where the figure stops.
-  legend.push_back({"points within " + fmt3(view_r) + " m shown", Eigen::Vector3f(1, 1, 1)});
   if (!rings.empty()) {
     std::string radii;
     for (double r : rings) radii += (radii.empty() ? "" : ", ") + fmt3(r);

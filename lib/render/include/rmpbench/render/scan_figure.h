@@ -6,6 +6,7 @@
 /// legend. The caller computes the weights and accelerations (lib/policy); this file only draws.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,8 @@ Eigen::Vector3f scanWeightColor(float w, float w_max);
 inline const Eigen::Vector3f kZeroWeightColor{0.72f, 0.72f, 0.72f};
 /// The colour of the scale rings.
 inline const Eigen::Vector3f kRingColor{0.30f, 0.30f, 0.34f};
+/// Grey of the frame drawn around the 3D view (0-255).
+inline constexpr uint8_t kFrameGrey = 150;
 
 /// Horizontal closed ring (torus) of `radius_m` around `center_m`, tube `tube_radius_m`.
 TriangleMesh meshRing(const Eigen::Vector3d& center_m, double radius_m, double tube_radius_m,
