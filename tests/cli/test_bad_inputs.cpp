@@ -937,6 +937,35 @@ std::vector<Case> cases() {
                },
                2,
                {"out/trials.jsonl: exists", "--resume"}});
+  // Planner names that break what labels results (once run with exit 0: an empty name printed a
+  // blank planner, and export --ompl wrote an empty planner line).
+  const std::vector<std::tuple<std::string, std::string, std::string>> planner_names = {
+      {"PlannerNameEmpty", "", "e.json: planners[0].name: must not be empty"},
+      {"PlannerNameNewline", "esdf\nx",
+       "e.json: planners[0].name: holds the control character 0x0a"},
+      {"PlannerNameTab", "a\tb", "e.json: planners[0].name: holds the control character 0x09"},
+      {"PlannerNameSlash", "a/b", "e.json: planners[0].name: 'a/b' holds '/'"},
+      {"PlannerNameBar", "a|b", "e.json: planners[0].name: 'a|b' holds '|'"},
+      {"PlannerNameTrailingSpace", "esdf ", "e.json: planners[0].name: 'esdf ' begins or ends"},
+      {"PlannerNameReserved", "map", "e.json: planners[0].name: 'map' is reserved"}};
+  for (const auto& [row, name, message] : planner_names)
+    c.push_back({row,
+                 [name = name](auto& d) {
+                   auto e = experiment();
+                   e["planners"] = {{{"name", name}, {"type", "esdf"}}};
+                   return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+                 },
+                 2,
+                 {message}});
+  c.push_back(
+      {"PlannerNameDuplicateByDefault",  // both named by their type
+       [](auto& d) {
+         auto e = experiment();
+         e["planners"] = {{{"type", "esdf"}}, {{"type", "esdf"}, {"units", "metres"}}};
+         return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+       },
+       2,
+       {"e.json: planners[1]: duplicate planner name 'esdf' (the type, as no name is given)"}});
   return c;
 }
 

@@ -1,5 +1,6 @@
 #include "rmpbench/experiment/experiment.h"
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -109,6 +110,30 @@ void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig&
     }
 }
 
+/// A planner's name labels its results: trial keys ("planner|world"), summary cells, one line of
+/// an OMPL log (export --ompl), file names of figures, sweep keys ("<name>.<param>"). So it must
+/// not be empty, hold a control character (a newline ends the OMPL line), '/' (a folder in a
+/// figure's file name) or '|' (the trial key's separator), begin or end with a space, or be
+/// "map" or "sim" (the sweep's sections). docs/formats.md "Planners".
+void checkPlannerName(const JsonIn& where, const std::string& name) {
+  if (name.empty()) where.fail("must not be empty (leave \"name\" out to use the type)");
+  for (unsigned char c : name)
+    if (c < 0x20 || c == 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof code, "0x%02x", c);
+      where.fail(std::string("holds the control character ") + code +
+                 " (a name is one line of printable text)");
+    }
+  if (name.find_first_of("/|") != std::string::npos)
+    where.fail("'" + name + "' holds '" + name[name.find_first_of("/|")] +
+               "' (names label trial keys and file names: no '/' or '|')");
+  if (name.front() == ' ' || name.back() == ' ')
+    where.fail("'" + name + "' begins or ends with a space");
+  if (name == "map" || name == "sim")
+    where.fail("'" + name + "' is reserved (sweep keys " + name + ".* name the " + name +
+               " block)");
+}
+
 }  // namespace
 
 ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& source,
@@ -166,7 +191,12 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
         p.at("type").fail(e.what());
       }
       pc.name = p.has("name") ? p.at("name").string() : pc.type;
-      if (!names.insert(pc.name).second) p.fail("duplicate planner name '" + pc.name + "'");
+      if (p.has("name")) checkPlannerName(p.at("name"), pc.name);
+      if (!names.insert(pc.name).second)
+        (p.has("name") ? p.at("name") : p)
+            .fail("duplicate planner name '" + pc.name + "'" +
+                  (p.has("name") ? "" : " (the type, as no name is given)") +
+                  "; give each planner its own \"name\"");
       pc.params = type->schema.parse(p, {"name", "type"});
       cfg.planners.push_back(std::move(pc));
     }
