@@ -966,6 +966,42 @@ std::vector<Case> cases() {
        },
        2,
        {"e.json: planners[1]: duplicate planner name 'esdf' (the type, as no name is given)"}});
+  // Start and goal: the experiment, the world, the field, a point in one number form with its
+  // unit (once "./w.json: start (2.000000, ...) is inside" without the experiment, and
+  // "e.json: ./w.json: start: [20.0, 1.0, 1.0] is outside ..." with it, in another form).
+  c.push_back({"ExperimentStartInsideAnObstacle",
+               [](auto& d) {
+                 saveInsideWorld(d, "start");
+                 auto e = experiment();
+                 e["world"] = {{"files", {"inside.json"}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"/e.json: ", "/inside.json: start: (2, 2, 2) m is inside an obstacle"}});
+  c.push_back({"ExperimentStartOutsideTheBounds",
+               [](auto& d) {
+                 writeText(d + "/far.json",
+                           R"({"bounds": {"min": [0, 0, 0], "max": [4, 4, 4]}, "start": [20, 1, 1],
+ "goal": [3, 3, 3], "geometry": {"type": "union", "children": []}})");
+                 auto e = experiment();
+                 e["world"] = {{"files", {"far.json"}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"/e.json: ",
+                "/far.json: start: (20, 1, 1) m is outside the bounds (0, 0, 0) .. (4, "
+                "4, 4) m"}});
+  // Clear of the walls by 0.8 m, but not by the robot radius: once "start (1.000000, 1.000000,
+  // 1.000000) is inside an obstacle", naming neither the experiment nor the radius.
+  c.push_back({"ExperimentStartWithinTheRobotRadius",
+               [](auto& d) {
+                 auto e = experiment();
+                 e["sim"]["robot_radius_m"] = 5;
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"/e.json: world o5-s0: start: (1, 1, 1) m is within sim.robot_radius_m 5 m of an "
+                "obstacle (clearance 0.8 m)"}});
   return c;
 }
 

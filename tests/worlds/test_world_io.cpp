@@ -206,9 +206,8 @@ TEST(WorldIoErrors, WallsNonPositiveOrTooThick) {
 TEST(WorldIoErrors, StartOrGoalOutsideBounds) {
   json doc = spec();
   doc["goal"] = {9, 9, 11};
-  EXPECT_EQ(
-      errorOf(doc),
-      "w.json: goal: [9.0, 9.0, 11.0] is outside the bounds [0.0, 0.0, 0.0] .. [10.4, 10.4, 10.4]");
+  EXPECT_EQ(errorOf(doc),
+            "w.json: goal: (9, 9, 11) m is outside the bounds (0, 0, 0) .. (10.4, 10.4, 10.4) m");
 }
 
 TEST(WorldIoErrors, MissingKeyAndUnknownType) {

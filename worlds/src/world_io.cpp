@@ -1,6 +1,7 @@
 #include "rmpbench/worlds/world_io.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include "rmpbench/core/atomic_file.h"
 #include "rmpbench/core/error.h"
@@ -22,6 +23,20 @@ constexpr int kWorldFormatVersionMotion = 2;
 std::string axisName(int i) { return std::string(1, "xyz"[i]); }
 
 std::string num(double x) { return json(x).dump(); }
+
+/// %g: the number form of the start/goal messages (pointText).
+std::string gText(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+/// "(x0, y0, z0) .. (x1, y1, z1) m".
+std::string boxText(const Aabb& b) {
+  std::string lo = pointText(b.min);
+  lo.resize(lo.size() - 2);  // the unit once, at the end
+  return lo + " .. " + pointText(b.max);
+}
 
 /// Largest magnitude of a length (m), coordinate or speed (m/s) in a world file (our choice,
 /// docs/formats.md): far beyond any arena, and small enough that boxes, bounding volumes and
@@ -189,12 +204,8 @@ World parseWorld(const JsonIn& root) {
   for (const char* key : {"start", "goal"}) {
     const JsonIn in = root.at(key);
     const Eigen::Vector3d p = boundedVec3(in);
-    if (!w.bounds.contains(p)) {
-      auto v3 = [](const Eigen::Vector3d& v) {
-        return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]";
-      };
-      in.fail(v3(p) + " is outside the bounds " + v3(w.bounds.min) + " .. " + v3(w.bounds.max));
-    }
+    if (!w.bounds.contains(p))
+      in.fail(pointText(p) + " is outside the bounds " + boxText(w.bounds));
     (std::string(key) == "start" ? w.start_m : w.goal_m) = p;
   }
   w.geometry = parseNode(root.at("geometry"), motion_allowed, true, 1);
@@ -309,17 +320,24 @@ nlohmann::json movingGeneratorToJson(const GeneratorConfig& g) {
 
 World loadWorld(const std::string& path) { return worldFromJson(readJsonFile(path), path); }
 
-void checkEndpoints(const World& world, double robot_radius_m, const std::string& label) {
-  auto point = [](const Eigen::Vector3d& p) {
-    return "(" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ", " +
-           std::to_string(p.z()) + ")";
-  };
+std::string pointText(const Eigen::Vector3d& p) {
+  return "(" + gText(p.x()) + ", " + gText(p.y()) + ", " + gText(p.z()) + ") m";
+}
+
+void checkEndpoints(const World& world, double robot_radius_m, const std::string& label,
+                    const std::string& radius_name) {
   for (const auto& [what, p] :
        {std::make_pair("start", world.start_m), std::make_pair("goal", world.goal_m)}) {
+    const std::string head = label + ": " + what + ": " + pointText(p);
     if (!world.interior().contains(p))
-      throw InputError(label + ": " + what + " " + point(p) + " is outside the arena");
-    if (world.signedDistance(p) <= robot_radius_m)
-      throw InputError(label + ": " + what + " " + point(p) + " is inside an obstacle");
+      throw InputError(head + " is outside the arena " + boxText(world.interior()));
+    const double clearance = world.signedDistance(p);
+    if (clearance <= 0) throw InputError(head + " is inside an obstacle");
+    // Clear of every obstacle, but the robot's sphere would touch one: the map inflates the
+    // obstacles by the radius, so the trial would start (or end) in collision.
+    if (clearance <= robot_radius_m)
+      throw InputError(head + " is within " + radius_name + " " + gText(robot_radius_m) +
+                       " m of an obstacle (clearance " + gText(clearance) + " m)");
   }
 }
 

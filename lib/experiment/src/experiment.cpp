@@ -141,6 +141,7 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
   ExperimentConfig cfg;
   cfg.document = doc;
   cfg.base_dir = base_dir;
+  cfg.source = source;
   cfg.registry = registry != nullptr ? registry : &PlannerRegistry::instance();
   try {
     const JsonIn root(doc, "");
@@ -227,7 +228,8 @@ World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {
     world = generateWorld(g);
     label = "world " + spec.id;
   }
-  checkEndpoints(world, simFor(cfg, spec).robot_radius_m, label);
+  checkEndpoints(world, simFor(cfg, spec).robot_radius_m,
+                 cfg.source.empty() ? label : cfg.source + ": " + label, "sim.robot_radius_m");
   return world;
 }
 

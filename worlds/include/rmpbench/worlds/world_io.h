@@ -27,10 +27,15 @@ World worldFromJson(const nlohmann::json& doc, const std::string& source = "worl
 /// with `"format_version": 1`.
 nlohmann::json worldToJson(const World& world);
 World loadWorld(const std::string& path);
-/// InputError "LABEL: start (x, y, z) is outside the arena" / "... is inside an obstacle" unless
-/// start and goal lie in the free interior with more than `robot_radius_m` clearance at t = 0
-/// (what every command that plans a trial in a world requires; docs/architecture.md "Errors").
-void checkEndpoints(const World& world, double robot_radius_m, const std::string& label);
+/// InputError unless start and goal lie in the free interior with more than `robot_radius_m`
+/// clearance at t = 0 (what every command that plans a trial in a world requires;
+/// docs/architecture.md "Errors"): "LABEL: start: (x, y, z) m is outside the arena (..) .. (..) m",
+/// "... is inside an obstacle", or, clear of every obstacle but not by the radius, "... is within
+/// RADIUS_NAME r m of an obstacle (clearance c m)". Numbers as %g (pointText).
+void checkEndpoints(const World& world, double robot_radius_m, const std::string& label,
+                    const std::string& radius_name = "the robot radius");
+/// "(x, y, z) m", each coordinate as %g: the one form of a point in the world's messages.
+std::string pointText(const Eigen::Vector3d& p);
 /// Writes atomically (temp file + rename), 2-space indented, trailing newline.
 void saveWorld(const std::string& path, const World& world);
 

@@ -78,6 +78,9 @@ struct ExperimentConfig {
   std::vector<SweepEnv> envs;      ///< distinct map/sim variants; empty unless map./sim. swept
   nlohmann::json document;         ///< the experiment file as read
   std::string base_dir = ".";      ///< relative world files are read from here
+  /// The experiment file as named: the first part of the errors found after parsing (a world's
+  /// start or goal, its map), as of those found while parsing. Not part of the resolved experiment.
+  std::string source;
   /// The planner types the planners were parsed against (never null after parsing).
   const PlannerRegistry* registry = nullptr;
 };
@@ -110,8 +113,9 @@ std::vector<ParamSection> sweepSections(const ExperimentConfig& config,
 void expandSweep(const JsonIn& sweep, const nlohmann::json& map_doc, const nlohmann::json& sim_doc,
                  ExperimentConfig& config);
 
-/// The world of a spec (generated deterministically, or loaded); InputError naming the world if
-/// start or goal lies outside the arena or inside an obstacle.
+/// The world of a spec (generated deterministically, or loaded); InputError "SOURCE: WORLD: start:
+/// ..." (config.source, then "world o50-s0" or the world file) if start or goal lies outside the
+/// arena, inside an obstacle or within sim.robot_radius_m of one (checkEndpoints).
 World materializeWorld(const ExperimentConfig& config, const WorldSpec& spec);
 
 /// The experiment as it will run: every world, map, sim and planner value resolved (no file
