@@ -1002,6 +1002,33 @@ std::vector<Case> cases() {
                2,
                {"/e.json: world o5-s0: start: (1, 1, 1) m is within sim.robot_radius_m 5 m of an "
                 "obstacle (clearance 0.8 m)"}});
+  // The map's voxel size, named: a map too large for the memory (exit 3, once naming no file or
+  // field), a map too coarse to hold the arena (once every trial an instant "collision", exit 0).
+  c.push_back({"ExperimentImpossibleGridNamesTheField",
+               [](auto& d) {
+                 auto e = experiment();
+                 e["map"]["voxel_size"] = 1e-5;
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               3,
+               {"/e.json: map.voxel_size: map of ", "voxels at 1e-05 m"}});
+  c.push_back({"ExperimentVoxelSizeTooCoarse",
+               [](auto& d) {
+                 auto e = experiment();
+                 e["map"]["voxel_size"] = 20;
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"/e.json: map.voxel_size: 20 m leaves 1 voxel across the arena of world o5-s0 "
+                "(10.4 m on its shortest axis); at least 4 are needed, a voxel size <= 2.6 m"}});
+  c.push_back({"SweptVoxelSizeTooCoarse",
+               [](auto& d) {
+                 auto e = experiment();
+                 e["sweep"] = {{"map.voxel_size", {0.5, 5}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"/e.json: sweep.map.voxel_size: 5 m leaves 3 voxels across the arena"}});
   return c;
 }
 

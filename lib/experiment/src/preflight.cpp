@@ -1,5 +1,8 @@
 // Preflight: the device, every world (generated or loaded, start and goal checked) and every
 // planner's factory, before anything is written, so a bad experiment fails at once.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <thread>
 
 #include "rmpbench/core/error.h"
@@ -27,6 +30,40 @@ bool gpuRequested(const std::string& device) {
         "RMPBENCH_CUDA=ON)");
   return false;
 #endif
+}
+
+/// "SOURCE: map.voxel_size" (or "sweep.map.voxel_size" where a sweep sets it for this world copy):
+/// how the map errors of the preflight name the value.
+std::string voxelField(const ExperimentConfig& cfg, const WorldSpec& spec) {
+  const bool swept =
+      spec.env >= 0 && cfg.envs[static_cast<size_t>(spec.env)].values.contains("map.voxel_size");
+  return (cfg.source.empty() ? "" : cfg.source + ": ") + (swept ? "sweep." : "") + "map.voxel_size";
+}
+
+std::string gText(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+
+/// The map of a world: at least kMinVoxelsAcross voxels across every axis of the arena
+/// (InputError), and memory for it (ResourceError), both naming the voxel size's field.
+void checkWorldMap(const ExperimentConfig& cfg, const WorldSpec& spec, const World& world) {
+  const MapOptions& map = mapFor(cfg, spec);
+  const double extent = world.bounds.extent().minCoeff();
+  const double across = std::max(1.0, std::ceil(extent / map.voxel_size_m - 1e-9));
+  if (across < kMinVoxelsAcross)
+    throw InputError(voxelField(cfg, spec) + ": " + gText(map.voxel_size_m) + " m leaves " +
+                     gText(across) + " voxel" + (across == 1 ? "" : "s") +
+                     " across the arena of world " + spec.id + " (" + gText(extent) +
+                     " m on its shortest axis); at least " + std::to_string(kMinVoxelsAcross) +
+                     " are needed, a voxel size <= " + gText(extent / kMinVoxelsAcross) +
+                     " m (docs/formats.md)");
+  try {
+    checkMapFits(world, map);
+  } catch (const ResourceError& e) {
+    throw ResourceError(voxelField(cfg, spec) + ": " + e.what());
+  }
 }
 
 }  // namespace
@@ -84,7 +121,7 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt, RunTimin
     try {
       pre.worlds[i] = materializeWorld(cfg, cfg.worlds[i]);
       // An absurd voxel size (of the world's sweep variant) fails here, not per trial.
-      checkMapFits(pre.worlds[i], mapFor(cfg, cfg.worlds[i]));
+      checkWorldMap(cfg, cfg.worlds[i], pre.worlds[i]);
     } catch (const std::exception& e) {
       errors[i] = e.what();
       is_input[i] = dynamic_cast<const InputError*>(&e) != nullptr;

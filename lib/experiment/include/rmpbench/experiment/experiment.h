@@ -32,6 +32,12 @@ struct PlannerConfig {
 /// docs/formats.md).
 constexpr size_t kMaxWorlds = 1000000;
 
+/// Fewest voxels a map may have across each axis of the arena (our choice, docs/formats.md): a
+/// floor against plainly unusable values, not a quality bar (20 m voxels in the 10.4 m arena once
+/// ran every trial into an instant "collision"); the committed experiments' coarsest axis has 6
+/// (the office world's 3 m height at 0.5 m), the paper's sizes give 52 to 208.
+constexpr int kMinVoxelsAcross = 4;
+
 /// One world of an experiment: generated (obstacles, seed) or loaded from a file.
 struct WorldSpec {
   std::string id;         ///< "o100-s7" or the file path as written; part of every trial key
