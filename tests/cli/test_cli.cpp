@@ -376,3 +376,21 @@ TEST_F(Cli, BenchFilterAnchoredAtTheEndOfTheCaseName) {
   ASSERT_EQ(n.at("cpu").at("single_query").size(), 1u) << n.dump(2);
   EXPECT_EQ(n["cpu"]["single_query"][0].at("name"), "cpu/single_query/voxel_m:0.4/rays:16384");
 }
+
+// --resume of an OUT that holds no run (a typo, or a preempted array task that never began): one
+// note on stderr, then every trial runs, exit 0 (once silent: a typo re-ran everything).
+TEST_F(Cli, ResumeOfNoRunNotesIt) {
+  const Result r =
+      run({"run", write("e.json", experiment(2)), "-o", dir_ + "/nodir/out", "-q", "--resume"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  expectOneLine(r, "rmpbench: note: --resume: " + dir_ +
+                       "/nodir/out holds no run (no such folder); running all 2 trials\n");
+  EXPECT_EQ(lineCount(dir_ + "/nodir/out/trials.jsonl"), 2u);
+  fs::create_directories(dir_ + "/empty");
+  const Result e =
+      run({"run", write("e.json", experiment(1)), "-o", dir_ + "/empty", "-q", "--resume"});
+  EXPECT_EQ(e.code, 0) << e.err;
+  expectOneLine(e, "--resume: " + dir_ +
+                       "/empty holds no run (no trials.jsonl); running all 1 "
+                       "trials\n");
+}

@@ -99,6 +99,11 @@ OutputPlan planOutput(const ExperimentConfig& cfg, const RunOptions& opt,
   OutputPlan plan;
   plan.trials_path = opt.out_dir + "/trials.jsonl";
   plan.hash = experimentHash(resolved);
+  if (opt.resume && !std::filesystem::exists(plan.trials_path)) {
+    std::error_code ec;
+    plan.nothing_to_resume =
+        std::filesystem::exists(opt.out_dir, ec) ? "no trials.jsonl" : "no such folder";
+  }
   if (!std::filesystem::exists(plan.trials_path) || opt.force) return plan;
   if (!opt.resume)
     throw InputError(plan.trials_path +

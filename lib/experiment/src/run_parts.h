@@ -95,6 +95,9 @@ struct OutputPlan {
   std::vector<nlohmann::json> kept;  ///< finished records kept from a previous run
   std::set<std::string> done;        ///< their keys
   std::vector<std::string> notes;    ///< what resume dropped (printed once)
+  /// --resume of an OUT without trials.jsonl (a missing folder too): every trial runs, and the
+  /// runner says so (a typo in OUT would otherwise re-run everything silently).
+  std::string nothing_to_resume;  ///< why ("no such folder", "no trials.jsonl"); "" otherwise
 };
 OutputPlan planOutput(const ExperimentConfig& cfg, const RunOptions& opt,
                       const nlohmann::json& resolved);

@@ -26,6 +26,9 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
     todo += plan.done.count(t.key) ? 0 : 1;
   // Resume notes (dropped or redone lines) are warnings: printed even with --quiet.
   for (const auto& note : plan.notes) std::fprintf(stderr, "[run] resume: %s\n", note.c_str());
+  if (!plan.nothing_to_resume.empty())  // a note, not an error: a preempted job may not have begun
+    std::fprintf(stderr, "rmpbench: note: --resume: %s holds no run (%s); running all %zu trials\n",
+                 opt.out_dir.c_str(), plan.nothing_to_resume.c_str(), todo);
   if (opt.progress) {
     std::fprintf(
         stderr, "[run] %s: %zu worlds x %zu planners, %zu trials to run (%zu done), %d threads%s\n",
