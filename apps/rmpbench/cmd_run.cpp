@@ -51,7 +51,10 @@ void addRunCommand(CLI::App& sub, Action& action) {
       ->check(CLI::IsMember({"cpu", "gpu", "auto"}));
   sub.add_option("--limit-trials", opt->limit_trials,
                  "stop after this many new trials (for testing interrupted runs)")
-      ->check(integerIn(0, 2147483647));
+      ->check(integerIn(1, 2147483647));
+  sub.add_flag("--check", opt->check_only,
+               "check the experiment, its worlds, maps and planners and OUTDIR as a run would, "
+               "then stop: no trial runs, nothing is written");
   sub.add_option("--batch-trials", opt->batch_trials,
                  "batch planners: at most N trials per planner in one device launch (default 1024)")
       ->check(integerIn(1, 1 << 20));
@@ -76,6 +79,11 @@ void addRunCommand(CLI::App& sub, Action& action) {
     // From here on the runner stops cleanly and writes its summary.
     if (stoppedBeforeAny("trial")) return 130;
     const nlohmann::json summary = runExperiment(cfg, *opt);
+    if (opt->check_only) {
+      std::printf("check: %s would run %zu of %zu trials; nothing written\n", file->c_str(),
+                  summary["trials_todo"].get<size_t>(), summary["trials_total"].get<size_t>());
+      return 0;
+    }
     std::printf("%s", formatSummaryTable(summary).c_str());
     std::printf("results: %s/trials.jsonl, %s/summary.json%s\n", opt->out_dir.c_str(),
                 opt->out_dir.c_str(), summary["complete"].get<bool>() ? "" : " (incomplete)");

@@ -16,8 +16,7 @@ EXPERIMENT="$(realpath "$1")"; OUT="$(realpath -m "$2")"; N="$3"; shift 3
 RMPBENCH="$(realpath "${RMPBENCH:-$here/../../build/apps/rmpbench}")"
 [ -x "$RMPBENCH" ] || { echo "$0: $RMPBENCH: not an executable (set RMPBENCH)" >&2; exit 2; }
 # Fails now (exit 2) rather than in N tasks if the experiment does not parse.
-"$RMPBENCH" run "$EXPERIMENT" --shard "1/$N" -o "$OUT/.check" --limit-trials 0 --quiet >/dev/null
-rm -rf "$OUT/.check"
+"$RMPBENCH" run "$EXPERIMENT" --shard "1/$N" -o "$OUT/.check" --check --quiet >/dev/null
 mkdir -p "$OUT/logs"
 export RMPBENCH EXPERIMENT OUT SHARDS="$N"
 command -v sbatch >/dev/null || { echo "$0: sbatch not found: run this where Slurm is installed" >&2; exit 3; }

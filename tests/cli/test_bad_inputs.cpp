@@ -200,7 +200,7 @@ std::vector<Case> cases() {
                              "-q",  "--limit-trials",   "-5"};
                },
                2,
-               {"--limit-trials: -5 is outside [0, 2147483647]"}});
+               {"--limit-trials: -5 is outside [1, 2147483647]"}});
   c.push_back({"LimitTrialsNotANumber",  // once CLI11's raw "Could not convert: ..."
                [](auto& d) {
                  return Args{"run", E(d, experiment()), "-o", d + "/out",
@@ -1029,6 +1029,13 @@ std::vector<Case> cases() {
                },
                2,
                {"/e.json: sweep.map.voxel_size: 5 m leaves 3 voxels across the arena"}});
+  c.push_back({"LimitTrialsZero",  // once ran nothing, "(incomplete)", exit 0 (--check does that)
+               [](auto& d) {
+                 return Args{"run", E(d, experiment()), "-o", d + "/out",
+                             "-q",  "--limit-trials",   "0"};
+               },
+               2,
+               {"--limit-trials: 0 is outside [1, 2147483647]", "(see 'rmpbench run --help')"}});
   return c;
 }
 

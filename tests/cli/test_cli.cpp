@@ -394,3 +394,20 @@ TEST_F(Cli, ResumeOfNoRunNotesIt) {
                        "/empty holds no run (no trials.jsonl); running all 1 "
                        "trials\n");
 }
+
+// --check: everything a run checks, nothing written (submit.sh's check; once --limit-trials 0,
+// which wrote OUT and reported an incomplete run).
+TEST_F(Cli, CheckWritesNothing) {
+  const std::string exp = write("e.json", experiment(2));
+  const Result r = run({"run", exp, "-o", dir_ + "/out", "-q", "--check"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "check: " + exp + " would run 2 of 2 trials; nothing written\n");
+  EXPECT_EQ(r.err, "");
+  EXPECT_FALSE(fs::exists(dir_ + "/out"));
+  nlohmann::json bad = experiment(1);
+  bad["map"]["voxel_size"] = 20;
+  const Result b = run({"run", write("bad.json", bad), "-o", dir_ + "/out", "-q", "--check"});
+  EXPECT_EQ(b.code, 2);
+  expectOneLine(b, "map.voxel_size: 20 m leaves 1 voxel");
+  EXPECT_FALSE(fs::exists(dir_ + "/out"));
+}

@@ -16,6 +16,12 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   // Nothing is written until every world, planner and the output directory have been checked.
   const run::Preflight pre = run::preflight(cfg, opt, &timing);
   const run::OutputPlan plan = run::planOutput(cfg, opt, pre.resolved);
+  if (opt.check_only) {
+    const auto planned = run::plannedTrials(cfg, pre.shard, pre.shards);
+    size_t todo = 0;
+    for (const auto& t : planned) todo += plan.done.count(t.key) ? 0 : 1;
+    return {{"checked", true}, {"trials_total", planned.size()}, {"trials_todo", todo}};
+  }
   {
     const run::RunTiming::Clock clock(&timing, run::RunTiming::kOutput);
     run::createOutput(cfg, opt, plan, pre.resolved);

@@ -28,6 +28,10 @@ struct RunOptions {
   /// in one batch launch (docs/architecture.md "Runner"; our choice: 1024, above 7 trials per
   /// SM of an H100). Also bounded by the chunk's map memory.
   int batch_trials = 1024;
+  /// --check: everything a run checks before its first trial (experiment, worlds, maps, planners,
+  /// OUT and --resume), then return without writing anything; the summary returned is
+  /// {"checked": true, "trials_total", "trials_todo"}.
+  bool check_only = false;
   /// Set (e.g. by a signal handler) to stop taking new trials; null = never.
   const std::atomic<bool>* stop = nullptr;
 };
