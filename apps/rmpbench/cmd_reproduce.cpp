@@ -292,6 +292,15 @@ int reproduce(const Options& o) {
                          ", which reproduce writes (keep the protocol elsewhere)");
     }
   }
+  // A run's output folder is no reproduce folder: its runs/, figures/ and logs/ would be mixed
+  // into the run's records (docs/reproduce.md).
+  if (std::error_code e; !fs::exists(fs::path(o.out_dir) / "reproduce.json", e))
+    for (const std::string& name : runRecordFiles())
+      if (fs::exists(fs::path(o.out_dir) / name, e))
+        throw UsageError("-o " + o.out_dir + " holds " + name +
+                         ", the output of rmpbench run, and no reproduce.json: reproduce would "
+                         "mix its runs/, figures/ and logs/ into it (give a new folder or one of "
+                         "reproduce's)");
   // The plots and the report need it last, after the runs: check it before anything runs.
   std::error_code ec;
   if (!fs::is_regular_file(o.python, ec) || access(o.python.c_str(), X_OK) != 0)

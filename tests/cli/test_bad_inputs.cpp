@@ -1036,6 +1036,14 @@ std::vector<Case> cases() {
                },
                2,
                {"--limit-trials: 0 is outside [1, 2147483647]", "(see 'rmpbench run --help')"}});
+  c.push_back(
+      {"ReproduceIntoARunFolder",  // once mixed runs/, figures/, logs/ into the run
+       [](auto& d) {
+         return Args{"reproduce", "-o", R(d), "--quick"};
+       },
+       2,
+       {"-o ", "/R holds experiment.json, the output of rmpbench run, and no reproduce.json",
+        "(see 'rmpbench reproduce --help')"}});
   return c;
 }
 
