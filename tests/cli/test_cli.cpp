@@ -411,3 +411,35 @@ TEST_F(Cli, CheckWritesNothing) {
   expectOneLine(b, "map.voxel_size: 20 m leaves 1 voxel");
   EXPECT_FALSE(fs::exists(dir_ + "/out"));
 }
+
+// A stop while the first world's map is built (OUT made, no trial finished): the run removes the
+// OUT it made and writes nothing (once exit 130 with "0 of 1 trials saved", leaving OUT with
+// experiment.json, summary.json and an empty trials.jsonl). The map (0.04 m voxels, 260³) takes
+// far longer than the signal's way here, so no trial can finish in between.
+TEST_F(Cli, StopDuringTheFirstMapWritesNothing) {
+  nlohmann::json doc = experiment(1);
+  doc["map"]["voxel_size"] = 0.04;
+  const std::string exp = write("e.json", doc);
+  const std::string out = dir_ + "/made/out";
+  const pid_t pid = start({"run", exp, "-o", out, "-q", "--threads", "1"});
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(out + "/experiment.json") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ::kill(pid, SIGINT);
+  const Result r = wait(pid);
+  EXPECT_EQ(r.code, 130) << r.err;
+  expectOneLine(r, "rmpbench: interrupted before any trial ran; nothing written\n");
+  EXPECT_FALSE(fs::exists(dir_ + "/made")) << "the folders the run made are gone";
+
+  // An OUT that existed is kept, with the run's records of 0 trials.
+  fs::create_directories(dir_ + "/given");
+  const pid_t given = start({"run", exp, "-o", dir_ + "/given", "-q", "--threads", "1"});
+  while (!fs::exists(dir_ + "/given/experiment.json") &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ::kill(given, SIGINT);
+  const Result g = wait(given);
+  EXPECT_EQ(g.code, 130) << g.err;
+  expectOneLine(g, "0 of 1 trials saved");
+  EXPECT_TRUE(fs::exists(dir_ + "/given/summary.json"));
+}

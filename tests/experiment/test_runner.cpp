@@ -224,3 +224,30 @@ TEST(Runner, SummaryTimingBlockCoversEveryStageOnce) {
   EXPECT_EQ(again["trials_saved"], s["trials_saved"]);
   EXPECT_NE(formatRunTiming(again["timing"]).find("for 0 trials run"), std::string::npos);
 }
+
+// A stop that comes before the output is made (while the worlds are checked) touches nothing:
+// no OUT, and a --force run keeps the trials it would have started over.
+TEST(Runner, StopBeforeTheOutputWritesNothing) {
+  const ExperimentConfig cfg = parseExperiment(smallExperiment(), "test");
+  const std::atomic<bool> stop{true};
+  RunOptions opt;
+  opt.out_dir = tempDir("stop_before") + "/out";
+  opt.threads = 1;
+  opt.progress = false;
+  opt.stop = &stop;
+  const nlohmann::json s = runExperiment(cfg, opt);
+  EXPECT_TRUE(s.value("nothing_written", false)) << s.dump();
+  EXPECT_EQ(s["trials_saved"], 0);
+  EXPECT_EQ(s["trials_total"], 12);
+  EXPECT_FALSE(fs::exists(fs::path(opt.out_dir).parent_path()));
+
+  fs::create_directories(opt.out_dir);
+  { std::ofstream(opt.out_dir + "/trials.jsonl") << "{\"kept\": 1}\n"; }
+  opt.force = true;
+  EXPECT_TRUE(runExperiment(cfg, opt).value("nothing_written", false));
+  std::ifstream in(opt.out_dir + "/trials.jsonl");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "{\"kept\": 1}");
+  fs::remove_all(fs::path(opt.out_dir).parent_path());
+}

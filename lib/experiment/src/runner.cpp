@@ -3,6 +3,7 @@
 #include "rmpbench/experiment/runner.h"
 
 #include <cstdio>
+#include <filesystem>
 
 #include "rmpbench/core/atomic_file.h"
 #include "rmpbench/core/system.h"
@@ -10,16 +11,57 @@
 
 namespace rmpbench {
 
+namespace {
+
+/// The topmost folder of `out` that does not exist yet (what makeDirectories will create); empty
+/// if `out` exists.
+std::filesystem::path firstMissingFolder(const std::string& out) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path p = fs::absolute(out, ec).lexically_normal(), made;
+  if (ec) return {};
+  if (!p.has_filename()) p = p.parent_path();  // "OUT/" as "OUT"
+  for (; !fs::exists(p, ec) && !ec && p != p.parent_path(); p = p.parent_path()) made = p;
+  return made;
+}
+
+/// Removes the run's record files of `out` and then the folders from `out` up to `made` (each
+/// only if it is empty: nothing that is not the run's goes).
+void removeWhatWasMade(const std::string& out, const std::filesystem::path& made) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const char* name : {"trials.jsonl", "experiment.json", "summary.json"})
+    fs::remove(fs::path(out) / name, ec);
+  std::error_code dir_ec;
+  fs::path p = fs::absolute(out, dir_ec).lexically_normal();
+  if (!p.has_filename()) p = p.parent_path();
+  for (; !dir_ec; p = p.parent_path()) {
+    if (!fs::remove(p, dir_ec) || p == made) break;  // refused for a folder that is not empty
+  }
+}
+
+}  // namespace
+
 nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt) {
   const double t0 = monotonicSeconds();
   run::RunTiming timing(cfg.planners.size());
   // Nothing is written until every world, planner and the output directory have been checked.
   const run::Preflight pre = run::preflight(cfg, opt, &timing);
   const run::OutputPlan plan = run::planOutput(cfg, opt, pre.resolved);
+  const auto stopped = [&opt] { return opt.stop != nullptr && opt.stop->load(); };
+  // A stop before any trial finished writes nothing (docs/formats.md): stopped before the output
+  // is made, nothing is touched; stopped later, a run that made OUT (it did not exist) removes
+  // what it made. An OUT that existed (resumed, forced or just given) keeps what the run wrote.
+  const std::vector<run::PlannedTrial> planned = run::plannedTrials(cfg, pre.shard, pre.shards);
+  size_t todo = 0;
+  for (const auto& t : planned) todo += plan.done.count(t.key) ? 0 : 1;
+  const nlohmann::json nothing_written = {{"interrupted", true},
+                                          {"nothing_written", true},
+                                          {"trials_saved", 0},
+                                          {"trials_total", planned.size()}};
+  if (stopped()) return nothing_written;
+  const std::filesystem::path made = firstMissingFolder(opt.out_dir);
   if (opt.check_only) {
-    const auto planned = run::plannedTrials(cfg, pre.shard, pre.shards);
-    size_t todo = 0;
-    for (const auto& t : planned) todo += plan.done.count(t.key) ? 0 : 1;
     return {{"checked", true}, {"trials_total", planned.size()}, {"trials_todo", todo}};
   }
   {
@@ -27,9 +69,6 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
     run::createOutput(cfg, opt, plan, pre.resolved);
   }
 
-  size_t todo = 0;
-  for (const auto& t : run::plannedTrials(cfg, pre.shard, pre.shards))
-    todo += plan.done.count(t.key) ? 0 : 1;
   // Resume notes (dropped or redone lines) are warnings: printed even with --quiet.
   for (const auto& note : plan.notes) std::fprintf(stderr, "[run] resume: %s\n", note.c_str());
   if (!plan.nothing_to_resume.empty())  // a note, not an error: a preempted job may not have begun
@@ -49,7 +88,11 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
     recorder.sync();  // every trial line on disk before the summary that counts it
   }
 
-  const bool interrupted = opt.stop != nullptr && opt.stop->load();
+  const bool interrupted = stopped();
+  if (interrupted && recorder.added() == 0 && plan.kept.empty() && !made.empty()) {
+    removeWhatWasMade(opt.out_dir, made);
+    return nothing_written;
+  }
   nlohmann::json summary;
   {
     const run::RunTiming::Clock clock(&timing, run::RunTiming::kOutput);
