@@ -167,6 +167,22 @@ TEST(BuildMap, ThreadsGiveBitwiseIdenticalMaps) {
   EXPECT_EQ(std::memcmp(a.esdf_m.data(), b.esdf_m.data(), a.esdf_m.size() * sizeof(float)), 0);
 }
 
+// A run's stop ends the map being built: a set flag throws MapCancelled (before, a Ctrl-C waited
+// for the whole build: 7.7 s at 0.025 m voxels); an unset one changes no bit.
+TEST(BuildMap, CancelFlagStopsTheBuildAndOtherwiseChangesNothing) {
+  MapOptions o;
+  o.voxel_size_m = 0.1;
+  const VoxelMap plain = buildMap(unionWorld(), o);
+  std::atomic<bool> cancel{false};
+  o.cancel = &cancel;
+  const VoxelMap with_flag = buildMap(unionWorld(), o);
+  EXPECT_EQ(plain.occupied, with_flag.occupied);
+  EXPECT_EQ(0, std::memcmp(plain.esdf_m.data(), with_flag.esdf_m.data(),
+                           plain.esdf_m.size() * sizeof(float)));
+  cancel = true;
+  EXPECT_THROW(buildMap(unionWorld(), o), MapCancelled);
+}
+
 TEST(BuildMap, TsdfIsClampedEsdf) {
   const World w = unionWorld();
   MapOptions o;

@@ -106,8 +106,10 @@ class Scheduler {
   std::unique_ptr<TrialWorld> build(const WorldJob& job, std::string& error) {
     try {
       const RunTiming::Clock clock(timing_, RunTiming::kMaps);
-      return buildTrialWorld(pre_.worlds[job.world], mapFor(cfg_, cfg_.worlds[job.world]),
-                             cfg_.checker);
+      // A stop ends the map being built (MapCancelled, no trial of it is claimed after a stop).
+      MapOptions map = mapFor(cfg_, cfg_.worlds[job.world]);
+      map.cancel = opt_.stop;
+      return buildTrialWorld(pre_.worlds[job.world], map, cfg_.checker);
     } catch (const std::exception& e) {
       error = e.what();
     }

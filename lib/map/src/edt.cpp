@@ -350,9 +350,14 @@ void checkEdtSize(int nx, int ny, int nz, size_t occupied_size) {
 namespace {
 
 /// The whole transform, written into `out` (count() values of 4 bytes) as convert(signed d²).
+/// `cancel` (may be null) is read before each plane of either pass: once set, the transform stops
+/// within a plane's work and `out` is unspecified.
 template <class Out, class Convert>
 void runEdt(int nx, int ny, int nz, const std::vector<uint8_t>& occupied, int threads, Out* out,
-            Convert convert) {
+            Convert convert, const std::atomic<bool>* cancel = nullptr) {
+  const auto cancelled = [cancel] {
+    return cancel != nullptr && cancel->load(std::memory_order_relaxed);
+  };
   if (threads <= 0) threads = static_cast<int>(hardwareThreads());
   const size_t plane = static_cast<size_t>(ny) * nz;
   const int max_len = std::max({nx, ny, nz});
@@ -364,7 +369,7 @@ void runEdt(int nx, int ny, int nz, const std::vector<uint8_t>& occupied, int th
     s.slab.resize(plane);
     std::vector<int32_t> F(static_cast<size_t>(ny) * stride, 0), O(F.size(), 0);
     int32_t* slab = s.slab.data();
-    for (int i = i0; i < i1; ++i) {
+    for (int i = i0; i < i1 && !cancelled(); ++i) {
       const uint8_t* occ = occupied.data() + i * plane;
       for (int j = 0; j < ny; ++j)
         firstPass(occ + static_cast<size_t>(j) * nz, F.data() + static_cast<size_t>(j) * stride,
@@ -374,11 +379,12 @@ void runEdt(int nx, int ny, int nz, const std::vector<uint8_t>& occupied, int th
       std::memcpy(out + i * plane, slab, plane * sizeof(int32_t));
     }
   });
+  if (cancelled()) return;
   // x pass per y-row j: the (i, k) plane of row j has nx rows of nz contiguous values.
   parallelFor(ny, threads, [&](int j0, int j1) {
     Scratch s = makeScratch(max_len);
     std::vector<int32_t> row(nz), F(static_cast<size_t>(nx) * stride, 0), O(F.size(), 0);
-    for (int j = j0; j < j1; ++j) {
+    for (int j = j0; j < j1 && !cancelled(); ++j) {
       Out* base = out + static_cast<size_t>(j) * nz;
       for (int i = 0; i < nx; ++i) {
         std::memcpy(row.data(), base + i * plane, nz * sizeof(int32_t));
@@ -405,7 +411,7 @@ void signedEdtSquaredVox(int nx, int ny, int nz, const std::vector<uint8_t>& occ
 }
 
 void signedEdt(const GridSpec& grid, const std::vector<uint8_t>& occupied, int threads,
-               std::vector<float>& esdf_m) {
+               std::vector<float>& esdf_m, const std::atomic<bool>* cancel) {
   checkEdtSize(grid.nx, grid.ny, grid.nz, occupied.size());
   esdf_m.resize(occupied.size());
   const double voxel = grid.voxel_size_m;
@@ -424,14 +430,17 @@ void signedEdt(const GridSpec& grid, const std::vector<uint8_t>& occupied, int t
     metres[m] = static_cast<float>(std::sqrt(static_cast<double>(m)) * voxel);
   const float* table = metres.data();
   const int32_t table_size = static_cast<int32_t>(metres.size());
-  runEdt(grid.nx, grid.ny, grid.nz, occupied, threads, esdf_m.data(), [=](int32_t a) {
-    const int32_t m = a < 0 ? -a : a;
-    const float d = m < table_size ? table[m]
-                    : m == kEdtNoSite
-                        ? diag_m
-                        : static_cast<float>(std::sqrt(static_cast<double>(m)) * voxel);
-    return a < 0 ? -d : d;
-  });
+  runEdt(
+      grid.nx, grid.ny, grid.nz, occupied, threads, esdf_m.data(),
+      [=](int32_t a) {
+        const int32_t m = a < 0 ? -a : a;
+        const float d = m < table_size ? table[m]
+                        : m == kEdtNoSite
+                            ? diag_m
+                            : static_cast<float>(std::sqrt(static_cast<double>(m)) * voxel);
+        return a < 0 ? -d : d;
+      },
+      cancel);
 }
 
 }  // namespace rmpbench

@@ -95,9 +95,14 @@ VoxelMap buildMap(const World& world, const MapOptions& options, MapTimings* tim
   computeOccupancy(world, map.grid, options.robot_radius_m, options.threads, map.occupied);
   t.occupancy_s = monotonicSeconds() - s;
 
+  const auto cancelled = [&options] {
+    return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed);
+  };
+  if (cancelled()) throw MapCancelled();
   s = monotonicSeconds();
-  signedEdt(map.grid, map.occupied, options.threads, map.esdf_m);
+  signedEdt(map.grid, map.occupied, options.threads, map.esdf_m, options.cancel);
   t.esdf_s = monotonicSeconds() - s;
+  if (cancelled()) throw MapCancelled();
 
   map.tsdf_truncation_m = static_cast<float>(options.tsdf_truncation_vox * options.voxel_size_m);
   if (options.build_tsdf) {

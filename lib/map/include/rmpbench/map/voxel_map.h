@@ -1,6 +1,8 @@
 #pragma once
 /// Voxel maps of a world: occupancy at voxel centres, exact signed ESDF and TSDF (metres).
+#include <atomic>
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,15 @@ struct MapOptions {
   double tsdf_truncation_vox = 1.0;  ///< TSDF = clamp(ESDF, ±truncation·voxel), >= 0
   int threads = 0;                   ///< 0 = all hardware threads
   bool build_tsdf = true;            ///< false leaves VoxelMap::tsdf_m empty
+  /// Set (e.g. by a run's stop request): buildMap stops within a plane of the EDT (nearly all of
+  /// a build's time) and throws MapCancelled. Null = never. Not a map parameter.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+/// buildMap stopped by MapOptions::cancel: no map.
+class MapCancelled : public std::runtime_error {
+ public:
+  MapCancelled() : std::runtime_error("map build cancelled") {}
 };
 
 /// The declaration of the map options an experiment sets (its "map" block; the robot radius
@@ -59,7 +70,8 @@ struct VoxelMap {
 FieldView makeFieldView(const GridSpec& grid, const float* data);
 
 /// Builds occupancy, ESDF and (optionally) TSDF. Checks memory before allocating
-/// (ResourceError if the grid does not fit), validates options (InputError naming the field).
+/// (ResourceError if the grid does not fit), validates options (InputError naming the field);
+/// MapCancelled once options.cancel is set (checked per EDT plane and between the stages).
 VoxelMap buildMap(const World& world, const MapOptions& options, MapTimings* timings = nullptr);
 /// ResourceError if the map of `world` at options.voxel_size_m would not fit in the memory
 /// available now (what buildMap checks first; the runner checks it before the first trial).
@@ -79,8 +91,10 @@ void computeOccupancyReference(const World& world, const GridSpec& grid, double 
 /// between voxel centres. With no occupied voxel at all every value is +diagonal (the grid's
 /// diagonal length, nx·ny·nz box, metres: larger than any real distance); with no free voxel
 /// every value is −diagonal. Deterministic: identical for any thread count.
+/// `cancel` (may be null) is read per plane: once set, the transform stops soon and esdf_m is
+/// unspecified (the caller, e.g. buildMap, checks the flag).
 void signedEdt(const GridSpec& grid, const std::vector<uint8_t>& occupied, int threads,
-               std::vector<float>& esdf_m);
+               std::vector<float>& esdf_m, const std::atomic<bool>* cancel = nullptr);
 /// The same transform in exact integers: +d² (free) / −d² (occupied), squared voxel units;
 /// ±kEdtNoSite where the other class is absent from the grid. InputError if nx²+ny²+nz² >= 2^30.
 void signedEdtSquaredVox(int nx, int ny, int nz, const std::vector<uint8_t>& occupied, int threads,
