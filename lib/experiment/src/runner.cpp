@@ -59,7 +59,7 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
                                           {"nothing_written", true},
                                           {"trials_saved", 0},
                                           {"trials_total", planned.size()}};
-  if (stopped()) return nothing_written;
+  if (stopped() && todo > 0) return nothing_written;  // (with none left it is no interruption)
   const std::filesystem::path made = firstMissingFolder(opt.out_dir);
   if (opt.check_only) {
     return {{"checked", true}, {"trials_total", planned.size()}, {"trials_todo", todo}};
@@ -89,7 +89,7 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   }
 
   const bool interrupted = stopped();
-  if (interrupted && recorder.added() == 0 && plan.kept.empty() && !made.empty()) {
+  if (interrupted && todo > 0 && recorder.added() == 0 && plan.kept.empty() && !made.empty()) {
     removeWhatWasMade(opt.out_dir, made);
     return nothing_written;
   }
