@@ -200,7 +200,7 @@ std::vector<Case> cases() {
                              "-q",  "--limit-trials",   "-5"};
                },
                2,
-               {"--limit-trials: -5 is outside [0, 2147483647]"}});
+               {"--limit-trials: -5 is outside [1, 2147483647]"}});
   c.push_back({"LimitTrialsNotANumber",  // once CLI11's raw "Could not convert: ..."
                [](auto& d) {
                  return Args{"run", E(d, experiment()), "-o", d + "/out",
@@ -1021,6 +1021,113 @@ std::vector<Case> cases() {
                },
                2,
                {"--device: unknown value 'tpu' (expected cpu|gpu|auto)"}});
+  // Planner names that break what labels results (once run with exit 0: an empty name printed a
+  // blank planner, and export --ompl wrote an empty planner line).
+  const std::vector<std::tuple<std::string, std::string, std::string>> planner_names = {
+      {"PlannerNameEmpty", "", "e.json: planners[0].name: must not be empty"},
+      {"PlannerNameNewline", "esdf\nx",
+       "e.json: planners[0].name: holds the control character 0x0a"},
+      {"PlannerNameTab", "a\tb", "e.json: planners[0].name: holds the control character 0x09"},
+      {"PlannerNameSlash", "a/b", "e.json: planners[0].name: 'a/b' holds '/'"},
+      {"PlannerNameBar", "a|b", "e.json: planners[0].name: 'a|b' holds '|'"},
+      {"PlannerNameTrailingSpace", "esdf ", "e.json: planners[0].name: 'esdf ' begins or ends"},
+      {"PlannerNameReserved", "map", "e.json: planners[0].name: 'map' is reserved"}};
+  for (const auto& [row, name, message] : planner_names)
+    c.push_back({row,
+                 [name = name](auto& d) {
+                   auto e = experiment();
+                   e["planners"] = {{{"name", name}, {"type", "esdf"}}};
+                   return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+                 },
+                 2,
+                 {message}});
+  c.push_back(
+      {"PlannerNameDuplicateByDefault",  // both named by their type
+       [](auto& d) {
+         auto e = experiment();
+         e["planners"] = {{{"type", "esdf"}}, {{"type", "esdf"}, {"units", "metres"}}};
+         return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+       },
+       2,
+       {"e.json: planners[1]: duplicate planner name 'esdf' (the type, as no name is given)"}});
+  // Start and goal: the experiment, the world, the field, a point in one number form with its
+  // unit (once "./w.json: start (2.000000, ...) is inside" without the experiment, and
+  // "e.json: ./w.json: start: [20.0, 1.0, 1.0] is outside ..." with it, in another form).
+  c.push_back({"ExperimentStartInsideAnObstacle",
+               [](auto& d) {
+                 saveInsideWorld(d, "start");
+                 auto e = experiment();
+                 e["world"] = {{"files", {"inside.json"}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"/e.json: ", "/inside.json: start: (2, 2, 2) m is inside an obstacle"}});
+  c.push_back({"ExperimentStartOutsideTheBounds",
+               [](auto& d) {
+                 writeText(d + "/far.json",
+                           R"({"bounds": {"min": [0, 0, 0], "max": [4, 4, 4]}, "start": [20, 1, 1],
+ "goal": [3, 3, 3], "geometry": {"type": "union", "children": []}})");
+                 auto e = experiment();
+                 e["world"] = {{"files", {"far.json"}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"/e.json: ",
+                "/far.json: start: (20, 1, 1) m is outside the bounds (0, 0, 0) .. (4, "
+                "4, 4) m"}});
+  // Clear of the walls by 0.8 m, but not by the robot radius: once "start (1.000000, 1.000000,
+  // 1.000000) is inside an obstacle", naming neither the experiment nor the radius.
+  c.push_back({"ExperimentStartWithinTheRobotRadius",
+               [](auto& d) {
+                 auto e = experiment();
+                 e["sim"]["robot_radius_m"] = 5;
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"/e.json: world o5-s0: start: (1, 1, 1) m is within sim.robot_radius_m 5 m of an "
+                "obstacle (clearance 0.8 m)"}});
+  // The map's voxel size, named: a map too large for the memory (exit 3, once naming no file or
+  // field), a map too coarse to hold the arena (once every trial an instant "collision", exit 0).
+  c.push_back({"ExperimentImpossibleGridNamesTheField",
+               [](auto& d) {
+                 auto e = experiment();
+                 e["map"]["voxel_size"] = 1e-5;
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               3,
+               {"/e.json: map.voxel_size: map of ", "voxels at 1e-05 m"}});
+  c.push_back({"ExperimentVoxelSizeTooCoarse",
+               [](auto& d) {
+                 auto e = experiment();
+                 e["map"]["voxel_size"] = 20;
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"/e.json: map.voxel_size: 20 m leaves 1 voxel across the arena of world o5-s0 "
+                "(10.4 m on its shortest axis); at least 4 are needed, a voxel size <= 2.6 m"}});
+  c.push_back({"SweptVoxelSizeTooCoarse",
+               [](auto& d) {
+                 auto e = experiment();
+                 e["sweep"] = {{"map.voxel_size", {0.5, 5}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"/e.json: sweep.map.voxel_size: 5 m leaves 3 voxels across the arena"}});
+  c.push_back({"LimitTrialsZero",  // once ran nothing, "(incomplete)", exit 0 (--check does that)
+               [](auto& d) {
+                 return Args{"run", E(d, experiment()), "-o", d + "/out",
+                             "-q",  "--limit-trials",   "0"};
+               },
+               2,
+               {"--limit-trials: 0 is outside [1, 2147483647]", "(see 'rmpbench run --help')"}});
+  c.push_back(
+      {"ReproduceIntoARunFolder",  // once mixed runs/, figures/, logs/ into the run
+       [](auto& d) {
+         return Args{"reproduce", "-o", R(d), "--quick"};
+       },
+       2,
+       {"-o ", "/R holds experiment.json, the output of rmpbench run, and no reproduce.json",
+        "(see 'rmpbench reproduce --help')"}});
   return c;
 }
 

@@ -442,3 +442,70 @@ TEST_F(Cli, BenchFilterAnchoredAtTheEndOfTheCaseName) {
   ASSERT_EQ(n.at("cpu").at("single_query").size(), 1u) << n.dump(2);
   EXPECT_EQ(n["cpu"]["single_query"][0].at("name"), "cpu/single_query/voxel_m:0.4/rays:16384");
 }
+
+// --resume of an OUT that holds no run (a typo, or a preempted array task that never began): one
+// note on stderr, then every trial runs, exit 0 (once silent: a typo re-ran everything).
+TEST_F(Cli, ResumeOfNoRunNotesIt) {
+  const Result r =
+      run({"run", write("e.json", experiment(2)), "-o", dir_ + "/nodir/out", "-q", "--resume"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  expectOneLine(r, "rmpbench: note: --resume: " + dir_ +
+                       "/nodir/out holds no run (no such folder); running all 2 trials\n");
+  EXPECT_EQ(lineCount(dir_ + "/nodir/out/trials.jsonl"), 2u);
+  fs::create_directories(dir_ + "/empty");
+  const Result e =
+      run({"run", write("e.json", experiment(1)), "-o", dir_ + "/empty", "-q", "--resume"});
+  EXPECT_EQ(e.code, 0) << e.err;
+  expectOneLine(e, "--resume: " + dir_ +
+                       "/empty holds no run (no trials.jsonl); running all 1 "
+                       "trials\n");
+}
+
+// --check: everything a run checks, nothing written (submit.sh's check; once --limit-trials 0,
+// which wrote OUT and reported an incomplete run).
+TEST_F(Cli, CheckWritesNothing) {
+  const std::string exp = write("e.json", experiment(2));
+  const Result r = run({"run", exp, "-o", dir_ + "/out", "-q", "--check"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "check: " + exp + " would run 2 of 2 trials; nothing written\n");
+  EXPECT_EQ(r.err, "");
+  EXPECT_FALSE(fs::exists(dir_ + "/out"));
+  nlohmann::json bad = experiment(1);
+  bad["map"]["voxel_size"] = 20;
+  const Result b = run({"run", write("bad.json", bad), "-o", dir_ + "/out", "-q", "--check"});
+  EXPECT_EQ(b.code, 2);
+  expectOneLine(b, "map.voxel_size: 20 m leaves 1 voxel");
+  EXPECT_FALSE(fs::exists(dir_ + "/out"));
+}
+
+// A stop while the first world's map is built (OUT made, no trial finished): the run removes the
+// OUT it made and writes nothing (once exit 130 with "0 of 1 trials saved", leaving OUT with
+// experiment.json, summary.json and an empty trials.jsonl). The map (0.04 m voxels, 260³) takes
+// far longer than the signal's way here, so no trial can finish in between.
+TEST_F(Cli, StopDuringTheFirstMapWritesNothing) {
+  nlohmann::json doc = experiment(1);
+  doc["map"]["voxel_size"] = 0.04;
+  const std::string exp = write("e.json", doc);
+  const std::string out = dir_ + "/made/out";
+  const pid_t pid = start({"run", exp, "-o", out, "-q", "--threads", "1"});
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(out + "/experiment.json") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ::kill(pid, SIGINT);
+  const Result r = wait(pid);
+  EXPECT_EQ(r.code, 130) << r.err;
+  expectOneLine(r, "rmpbench: interrupted before any trial ran; nothing written\n");
+  EXPECT_FALSE(fs::exists(dir_ + "/made")) << "the folders the run made are gone";
+
+  // An OUT that existed is kept, with the run's records of 0 trials.
+  fs::create_directories(dir_ + "/given");
+  const pid_t given = start({"run", exp, "-o", dir_ + "/given", "-q", "--threads", "1"});
+  while (!fs::exists(dir_ + "/given/experiment.json") &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ::kill(given, SIGINT);
+  const Result g = wait(given);
+  EXPECT_EQ(g.code, 130) << g.err;
+  expectOneLine(g, "0 of 1 trials saved");
+  EXPECT_TRUE(fs::exists(dir_ + "/given/summary.json"));
+}

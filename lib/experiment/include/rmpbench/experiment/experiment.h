@@ -32,6 +32,12 @@ struct PlannerConfig {
 /// docs/formats.md).
 constexpr size_t kMaxWorlds = 1000000;
 
+/// Fewest voxels a map may have across each axis of the arena (our choice, docs/formats.md): a
+/// floor against plainly unusable values, not a quality bar (20 m voxels in the 10.4 m arena once
+/// ran every trial into an instant "collision"); the committed experiments' coarsest axis has 6
+/// (the office world's 3 m height at 0.5 m), the paper's sizes give 52 to 208.
+constexpr int kMinVoxelsAcross = 4;
+
 /// One world of an experiment: generated (obstacles, seed) or loaded from a file.
 struct WorldSpec {
   std::string id;         ///< "o100-s7" or the file path as written; part of every trial key
@@ -78,6 +84,9 @@ struct ExperimentConfig {
   std::vector<SweepEnv> envs;      ///< distinct map/sim variants; empty unless map./sim. swept
   nlohmann::json document;         ///< the experiment file as read
   std::string base_dir = ".";      ///< relative world files are read from here
+  /// The experiment file as named: the first part of the errors found after parsing (a world's
+  /// start or goal, its map), as of those found while parsing. Not part of the resolved experiment.
+  std::string source;
   /// The planner types the planners were parsed against (never null after parsing).
   const PlannerRegistry* registry = nullptr;
 };
@@ -110,8 +119,9 @@ std::vector<ParamSection> sweepSections(const ExperimentConfig& config,
 void expandSweep(const JsonIn& sweep, const nlohmann::json& map_doc, const nlohmann::json& sim_doc,
                  ExperimentConfig& config);
 
-/// The world of a spec (generated deterministically, or loaded); InputError naming the world if
-/// start or goal lies outside the arena or inside an obstacle.
+/// The world of a spec (generated deterministically, or loaded); InputError "SOURCE: WORLD: start:
+/// ..." (config.source, then "world o50-s0" or the world file) if start or goal lies outside the
+/// arena, inside an obstacle or within sim.robot_radius_m of one (checkEndpoints).
 World materializeWorld(const ExperimentConfig& config, const WorldSpec& spec);
 
 /// The experiment as it will run: every world, map, sim and planner value resolved (no file
