@@ -11,6 +11,8 @@ import matplotlib
 import matplotlib.figure
 
 matplotlib.use("Agg")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_common import finish  # noqa: E402
 
 
 def main():
@@ -59,10 +61,7 @@ def main():
                     failures.append(f"label {name!r} covers a data point of {ln.get_label()}")
         if not any("OS-0 128" in n for n, _ in boxes) or not any("OS-1 64" in n for n, _ in boxes):
             failures.append("the sensors' beam counts are not labelled")
-    for f in failures:
-        print("FAIL:", f)
-    print("ok" if not failures else f"{len(failures)} failure(s)")
-    return 1 if failures else 0
+    return finish(failures)
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_common import finish  # noqa: E402
 from png_check import png_problem  # noqa: E402
 
 
@@ -280,10 +281,7 @@ def main():
             shutil.copyfileobj(src, dst)
         if not plain or mod.load_trials(gz) != plain:
             failures.append("trials.jsonl.gz alone: load_trials does not give the plain file's records")
-    for f in failures:
-        print("FAIL:", f)
-    print("ok" if not failures else f"{len(failures)} failure(s)")
-    return 1 if failures else 0
+    return finish(failures)
 
 
 if __name__ == "__main__":

@@ -17,6 +17,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_common import finish  # noqa: E402
 from png_check import png_problem  # noqa: E402
 
 VERDICTS = {"holds", "fails", "inconclusive"}
@@ -213,10 +214,7 @@ def main():
             if json.load(open(meta_path)).get("command") != meta.get("command"):
                 failures.append("--lidar-only rewrote the reproduction's command")
         failures += check_stop_passed_on(exe, env, out, d)
-    for f in failures:
-        print("FAIL:", f)
-    print("ok" if not failures else f"{len(failures)} failure(s)")
-    return 1 if failures else 0
+    return finish(failures)
 
 
 if __name__ == "__main__":

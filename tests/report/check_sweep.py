@@ -14,6 +14,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.figure  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from check_common import finish  # noqa: E402
 
 
 def make_run(d):
@@ -75,10 +77,7 @@ def main():
         ims = [im for f in figs for a in f.axes for im in a.get_images()]
         if not ims or ims[0].get_clim()[1] != 100:
             failures.append("heat map: colour scale not 0..100 %")
-    for f in failures:
-        print("FAIL:", f)
-    print("ok" if not failures else f"{len(failures)} failure(s)")
-    return 1 if failures else 0
+    return finish(failures)
 
 
 if __name__ == "__main__":
