@@ -1,6 +1,7 @@
 // rmpbench map: voxelize a world into occupancy / signed ESDF / TSDF (docs/method.md §3), report
 // statistics and timings, optionally export the grids as .npy.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -10,6 +11,7 @@
 #include "commands.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
+#include "rmpbench/experiment/experiment.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/worlds/world_io.h"
 
@@ -51,6 +53,14 @@ void addMapCommand(CLI::App& sub, Action& action) {
   sub.add_flag("--json", opt->json, "print one JSON line instead of the text report");
   action = [opt]() -> int {
     const World world = loadWorld(opt->world);
+    // A map this command may build, but no run would plan on (docs/formats.md "map").
+    const double extent = world.bounds.extent().minCoeff();
+    const double across = std::ceil(extent / opt->map.voxel_size_m - 1e-9);
+    if (across < kMinVoxelsAcross)
+      std::fprintf(stderr,
+                   "rmpbench: warning: --voxel-size %g m leaves %g voxel%s across the arena's "
+                   "shortest axis (%g m); rmpbench run refuses fewer than %d\n",
+                   opt->map.voxel_size_m, across, across == 1 ? "" : "s", extent, kMinVoxelsAcross);
     MapOptions mo = opt->map;
     mo.build_tsdf = !opt->tsdf_npy.empty();
     MapTimings t;

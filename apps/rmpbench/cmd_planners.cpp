@@ -93,8 +93,9 @@ void addPlannersCommand(CLI::App& sub, Action& action) {
   auto param = std::make_shared<std::string>();
   auto markdown = std::make_shared<bool>(false);
   auto sweepable = std::make_shared<bool>(false);
-  sub.add_flag("--json", *json, "print the declarations as JSON");
-  sub.add_flag("--markdown", *markdown, "print the declarations as Markdown tables (docs)");
+  auto* json_flag = sub.add_flag("--json", *json, "print the declarations as JSON");
+  sub.add_flag("--markdown", *markdown, "print the declarations as Markdown tables (docs)")
+      ->excludes(json_flag);  // once --json won silently
   sub.add_option(
       "--param", *param,
       "print one declaration by dotted name (rmp-ray.eta_rep, sim.dt_s, map.voxel_size)");

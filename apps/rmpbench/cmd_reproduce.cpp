@@ -78,7 +78,12 @@ std::string selfExe() {
 }
 
 std::string commandLine(const Options& o) {
-  std::string s = "rmpbench reproduce -o " + o.out_dir + " --device " + o.device;
+  // The tests' tiny protocol is part of the settings a DIR was made with: say it, or the line
+  // printed would be refused.
+  const char* tiny = std::getenv("RMPBENCH_REPRODUCE_TINY");
+  std::string s =
+      std::string(tiny && std::string(tiny) == "1" ? "RMPBENCH_REPRODUCE_TINY=1 " : "") +
+      "rmpbench reproduce -o " + o.out_dir + " --device " + o.device;
   if (o.seeds > 0) s += " --seeds " + std::to_string(o.seeds);
   if (o.quick) s += " --quick";
   if (o.lidar_only) s += " --lidar-only";

@@ -1128,6 +1128,12 @@ std::vector<Case> cases() {
        2,
        {"-o ", "/R holds experiment.json, the output of rmpbench run, and no reproduce.json",
         "(see 'rmpbench reproduce --help')"}});
+  c.push_back({"PlannersJsonAndMarkdown",  // once --json won silently
+               [](auto&) {
+                 return Args{"planners", "--json", "--markdown"};
+               },
+               2,
+               {"--markdown", "--json", "(see 'rmpbench planners --help')"}});
   return c;
 }
 

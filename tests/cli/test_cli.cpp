@@ -364,6 +364,20 @@ TEST_F(Cli, MapReportsNoTsdfTimeWithoutATsdf) {
   EXPECT_NE(r.out.find(" ms, total "), std::string::npos) << r.out;
 }
 
+// A map no run would plan on (fewer than 4 voxels across an axis of the arena): map builds it,
+// with one warning saying so (once silent while run refused the same voxel size).
+TEST_F(Cli, MapWarnsOfAGridNoRunAccepts) {
+  saveWorld(dir_ + "/w.json", worldWithStartInSphere());
+  const std::string w = dir_ + "/w.json";
+  Result r = run({"map", w, "--voxel-size", "5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("rmpbench: warning: --voxel-size 5 m leaves "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("rmpbench run refuses fewer than 4"), std::string::npos) << r.err;
+  r = run({"map", w, "--voxel-size", "0.5"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+}
+
 // export --ompl names its files by obstacle count only when the run has several: --help says
 // both forms (once only "OMPL benchmark log(s)", and a run.log or run-o50.log... came as a
 // surprise).

@@ -85,7 +85,7 @@ def check_stop_passed_on(exe, env, out, d):
         os.kill(child, signal.SIGKILL)
         return ["SIGTERM to reproduce alone: still waiting for its child after 120 s"]
     bad = []
-    if p.returncode != 130 or "Continue with: rmpbench reproduce" not in err:
+    if p.returncode != 130 or "Continue with: RMPBENCH_REPRODUCE_TINY=1 rmpbench reproduce -o " not in err:
         bad.append(f"SIGTERM to reproduce alone: exit {p.returncode}, stderr tail {err[-400:]!r}")
     if os.path.exists(f"/proc/{child}") and "sleep" in open(f"/proc/{child}/cmdline").read():
         os.kill(child, signal.SIGKILL)
@@ -109,7 +109,7 @@ def main():
             time.sleep(0.02)
         p.send_signal(signal.SIGINT)
         _, err = p.communicate()
-        if p.returncode != 130 or "Continue with: rmpbench reproduce" not in err:
+        if p.returncode != 130 or "Continue with: RMPBENCH_REPRODUCE_TINY=1 rmpbench reproduce -o " not in err:
             failures.append(f"Ctrl-C: exit {p.returncode}, stderr tail {err[-400:]!r}")
         # Ctrl-C again while LiDAR trials run (their *.json.tmp exist), sent as a terminal does, to
         # reproduce's process group (the child trials, in groups of their own, get it passed on

@@ -65,11 +65,13 @@ std::string formatRunTiming(const nlohmann::json& timing) {
   };
   char buf[256];
   std::snprintf(buf, sizeof buf,
-                "timing: wall %.2f s on %d threads for %lld trials run; thread-seconds: worlds "
+                "timing: wall %.2f s on %d thread%s for %lld trial%s run; thread-seconds: worlds "
                 "%.2f, maps %.2f, GPU batches %.2f, CPU planners",
                 num("wall_s"), timing.value("threads", 0),
-                static_cast<long long>(timing.value("trials_run", 0)), num("worlds_s"),
-                num("maps_s"), num("gpu_batches_s"));
+                timing.value("threads", 0) == 1 ? "" : "s",
+                static_cast<long long>(timing.value("trials_run", 0)),
+                timing.value("trials_run", 0) == 1 ? "" : "s", num("worlds_s"), num("maps_s"),
+                num("gpu_batches_s"));
   std::string line = buf;
   const auto& types = timing.value("cpu_planners_s", nlohmann::json::object());
   double cpu = 0;

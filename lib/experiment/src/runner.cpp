@@ -75,10 +75,13 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
     std::fprintf(stderr, "rmpbench: note: --resume: %s holds no run (%s); running all %zu trials\n",
                  opt.out_dir.c_str(), plan.nothing_to_resume.c_str(), todo);
   if (opt.progress) {
+    // Not "worlds x planners": a sweep's planner points run on their own map variants only.
     std::fprintf(
-        stderr, "[run] %s: %zu worlds x %zu planners, %zu trials to run (%zu done), %d threads%s\n",
-        cfg.name.c_str(), cfg.worlds.size(), cfg.planners.size(), todo, plan.done.size(),
-        pre.threads, pre.use_gpu ? ", batch planners on the GPU" : "");
+        stderr,
+        "[run] %s: %zu trials to run (%zu done) of %zu planner%s on %zu world%s, %d thread%s%s\n",
+        cfg.name.c_str(), todo, plan.done.size(), cfg.planners.size(),
+        cfg.planners.size() == 1 ? "" : "s", cfg.worlds.size(), cfg.worlds.size() == 1 ? "" : "s",
+        pre.threads, pre.threads == 1 ? "" : "s", pre.use_gpu ? ", batch planners on the GPU" : "");
   }
 
   run::Recorder recorder(plan.trials_path, plan.hash, plan.kept, todo, opt.progress);

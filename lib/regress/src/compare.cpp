@@ -441,7 +441,7 @@ std::string formatCompareTable(const nlohmann::json& r) {
   const bool points = anyPoint(r["cells"]);
   char buf[512];
   std::snprintf(buf, sizeof(buf), "%-18s %5s %9s %9s %7s %8s  %15s %8s  %17s %8s  %s", "planner",
-                "obst", "succ base", "succ out", "diff %", "p", "smooth base/out", "p",
+                "obst", "succ base", "succ out", "diff pp", "p", "smooth base/out", "p",
                 "time ms base/out", "p", "verdict");
   // Sweeps: a last column with the cell's point, as in the summary table.
   s += std::string(buf) + (points ? "  point" : "") + "\n";
