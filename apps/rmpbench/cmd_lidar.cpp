@@ -20,6 +20,7 @@
 #include "commands.h"
 #include "rmpbench/core/atomic_file.h"
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/params.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/lidar/sensor.h"
 #include "rmpbench/map/voxel_map.h"
@@ -514,11 +515,15 @@ void addLidarCommand(CLI::App& sub, Action& action) {
       ->check(CLI::Validator(
           [](std::string& s) -> std::string {
             std::string list;
+            std::vector<std::string> names;
             for (const auto& n : builtinScenarioNames()) {
               if (n == s) return {};
               list += (list.empty() ? "" : "|") + n;
+              names.push_back(n);
             }
-            return "unknown scenario '" + s + "' (expected " + list + ")";
+            const std::string near = nearestName(s, names);
+            return "unknown scenario '" + s + "' (" +
+                   (near.empty() ? "" : "did you mean '" + near + "'? ") + "expected " + list + ")";
           },
           "NAME"));
   CLI::Option* world =

@@ -306,6 +306,19 @@ int reproduce(const Options& o) {
                          ", the output of rmpbench run, and no reproduce.json: reproduce would "
                          "mix its runs/, figures/ and logs/ into it (give a new folder or one of "
                          "reproduce's)");
+  // Nor a folder inside another reproduction (a folder above with reproduce.json and runs/): its
+  // records would get a second reproduction among them.
+  {
+    std::error_code e;
+    const fs::path dir = fs::weakly_canonical(o.out_dir, e);
+    if (!e)
+      for (fs::path up = dir.parent_path(); !up.empty() && up != up.parent_path();
+           up = up.parent_path())
+        if (fs::is_regular_file(up / "reproduce.json", e) && fs::is_directory(up / "runs", e))
+          throw UsageError("-o " + o.out_dir + " is inside the reproduction " + up.string() +
+                           " (give a folder of its own, or " + up.string() +
+                           " itself to continue it)");
+  }
   // The plots and the report need it last, after the runs: check it before anything runs.
   std::error_code ec;
   if (!fs::is_regular_file(o.python, ec) || access(o.python.c_str(), X_OK) != 0)

@@ -153,8 +153,13 @@ std::string inOurWords(const CLI::ParseError& e, const CLI::App* sub, const char
     static const std::regex member("^(\\S+): (.*) not in \\{(.*)\\}$");
     if (std::regex_match(m, g, member)) {
       std::string list = g[3];
+      std::vector<std::string> names;
+      std::istringstream items(list);
+      for (std::string x; std::getline(items, x, ',');) names.push_back(x);
       std::replace(list.begin(), list.end(), ',', '|');
-      return g[1].str() + ": unknown value '" + g[2].str() + "' (expected " + list + ")";
+      const std::string near = rmpbench::nearestName(g[2], names);
+      return g[1].str() + ": unknown value '" + g[2].str() + "' (" +
+             (near.empty() ? "" : "did you mean '" + near + "'? ") + "expected " + list + ")";
     }
   }
   if (dynamic_cast<const CLI::ConversionError*>(&e)) {

@@ -1095,7 +1095,9 @@ std::vector<Case> cases() {
                  return Args{"run", E(d, e), "-o", d + "/out", "-q"};
                },
                3,
-               {"/e.json: map.voxel_size: map of ", "voxels at 1e-05 m"}});
+               {"/e.json: map.voxel_size: map of ", "voxels at 1e-05 m",
+                " PiB but only ",  // once "needs 1.39458e+13 MiB"
+                "iB of memory is available"}});
   c.push_back({"ExperimentVoxelSizeTooCoarse",
                [](auto& d) {
                  auto e = experiment();
@@ -1134,6 +1136,26 @@ std::vector<Case> cases() {
                },
                2,
                {"--markdown", "--json", "(see 'rmpbench planners --help')"}});
+  c.push_back({"ReproduceInsideAReproduction",  // once wrote a second one into its runs/
+               [](auto& d) {
+                 fs::create_directories(d + "/rep/runs");
+                 writeText(d + "/rep/reproduce.json", "{}");
+                 return Args{"reproduce", "-o", d + "/rep/runs", "--quick"};
+               },
+               2,
+               {"-o ", "/rep/runs is inside the reproduction ", "/rep itself to continue it)"}});
+  c.push_back({"LidarScenarioTypo",  // once no hint for a one-letter slip
+               [](auto&) {
+                 return Args{"lidar", "--scenario", "ofice"};
+               },
+               2,
+               {"--scenario: unknown scenario 'ofice' (did you mean 'office'? expected "}});
+  c.push_back({"RunDeviceTypo",
+               [](auto& d) {
+                 return Args{"run", E(d, experiment()), "-o", d + "/out", "--device", "gpuu"};
+               },
+               2,
+               {"--device: unknown value 'gpuu' (did you mean 'gpu'? expected cpu|gpu|auto)"}});
   return c;
 }
 

@@ -28,12 +28,28 @@ uint64_t availableMemoryBytes() {
   return 0;
 }
 
+namespace {
+/// "23.0 GiB", "8.99e+03 PiB": bytes in the largest binary unit that keeps the number >= 1.
+std::string binaryBytes(double bytes) {
+  static const char* const units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB"};
+  int u = 0;
+  while (u < 5 && bytes >= 1024.0) {
+    bytes /= 1024.0;
+    ++u;
+  }
+  char buf[48];
+  std::snprintf(buf, sizeof buf, bytes < 1e4 ? "%.1f %s" : "%.3g %s", bytes, units[u]);
+  return buf;
+}
+}  // namespace
+
 void checkAllocation(uint64_t bytes, const std::string& what) {
   const uint64_t avail = availableMemoryBytes();
   if (avail != 0 && static_cast<double>(bytes) > 0.8 * static_cast<double>(avail)) {
     std::ostringstream ss;
-    ss << what << ": needs " << bytes / (1024.0 * 1024.0) << " MiB but only "
-       << avail / (1024.0 * 1024.0) << " MiB of memory is available (use a larger voxel size)";
+    ss << what << ": needs " << binaryBytes(static_cast<double>(bytes)) << " but only "
+       << binaryBytes(static_cast<double>(avail))
+       << " of memory is available (use a larger voxel size)";
     throw ResourceError(ss.str());
   }
 }
