@@ -514,16 +514,9 @@ void addLidarCommand(CLI::App& sub, Action& action) {
                  "built-in scenario: garage | office | moving-obstacle | crossing")
       ->check(CLI::Validator(
           [](std::string& s) -> std::string {
-            std::string list;
-            std::vector<std::string> names;
-            for (const auto& n : builtinScenarioNames()) {
-              if (n == s) return {};
-              list += (list.empty() ? "" : "|") + n;
-              names.push_back(n);
-            }
-            const std::string near = nearestName(s, names);
-            return "unknown scenario '" + s + "' (" +
-                   (near.empty() ? "" : "did you mean '" + near + "'? ") + "expected " + list + ")";
+            const std::vector<std::string> names = builtinScenarioNames();
+            if (std::find(names.begin(), names.end(), s) != names.end()) return {};
+            return "unknown scenario '" + s + "' " + expectedOneOf(s, names);
           },
           "NAME"));
   CLI::Option* world =

@@ -1,7 +1,6 @@
 // rmpbench map: voxelize a world into occupancy / signed ESDF / TSDF (docs/method.md §3), report
 // statistics and timings, optionally export the grids as .npy.
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -55,7 +54,7 @@ void addMapCommand(CLI::App& sub, Action& action) {
     const World world = loadWorld(opt->world);
     // A map this command may build, but no run would plan on (docs/formats.md "map").
     const double extent = world.bounds.extent().minCoeff();
-    const double across = std::ceil(extent / opt->map.voxel_size_m - 1e-9);
+    const double across = voxelsAcrossArena(world, opt->map.voxel_size_m);
     if (across < kMinVoxelsAcross)
       std::fprintf(stderr,
                    "rmpbench: warning: --voxel-size %g m leaves %g voxel%s across the arena's "

@@ -285,12 +285,13 @@ int reproduce(const Options& o) {
     throw ResourceError("--device gpu: no CUDA GPU available (this build has no CUDA backend)");
 #endif
   }
+  std::error_code dir_ec;
+  const fs::path dir = fs::weakly_canonical(o.out_dir, dir_ec);  // DIR resolved, for the checks
   // reproduce writes its records, runs and figures anywhere under DIR (reproduce.json among them).
   if (!o.protocol.empty()) {
-    std::error_code ec1, ec2;
+    std::error_code ec1;
     const fs::path proto = fs::weakly_canonical(o.protocol, ec1);
-    const fs::path dir = fs::weakly_canonical(o.out_dir, ec2);
-    if (!ec1 && !ec2) {
+    if (!ec1 && !dir_ec) {
       const auto [d, p] = std::mismatch(dir.begin(), dir.end(), proto.begin(), proto.end());
       if (d == dir.end())
         throw UsageError("--protocol " + o.protocol + " is inside -o " + o.out_dir +
@@ -308,17 +309,13 @@ int reproduce(const Options& o) {
                          "reproduce's)");
   // Nor a folder inside another reproduction (a folder above with reproduce.json and runs/): its
   // records would get a second reproduction among them.
-  {
-    std::error_code e;
-    const fs::path dir = fs::weakly_canonical(o.out_dir, e);
-    if (!e)
-      for (fs::path up = dir.parent_path(); !up.empty() && up != up.parent_path();
-           up = up.parent_path())
-        if (fs::is_regular_file(up / "reproduce.json", e) && fs::is_directory(up / "runs", e))
-          throw UsageError("-o " + o.out_dir + " is inside the reproduction " + up.string() +
-                           " (give a folder of its own, or " + up.string() +
-                           " itself to continue it)");
-  }
+  if (std::error_code e; !dir_ec)
+    for (fs::path up = dir.parent_path(); !up.empty() && up != up.parent_path();
+         up = up.parent_path())
+      if (fs::is_regular_file(up / "reproduce.json", e) && fs::is_directory(up / "runs", e))
+        throw UsageError("-o " + o.out_dir + " is inside the reproduction " + up.string() +
+                         " (give a folder of its own, or " + up.string() +
+                         " itself to continue it)");
   // The plots and the report need it last, after the runs: check it before anything runs.
   std::error_code ec;
   if (!fs::is_regular_file(o.python, ec) || access(o.python.c_str(), X_OK) != 0)

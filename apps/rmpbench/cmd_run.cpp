@@ -85,10 +85,8 @@ void addRunCommand(CLI::App& sub, Action& action) {
     // From here on the runner stops cleanly and writes its summary.
     if (stoppedBeforeAny("trial")) return 130;
     const nlohmann::json summary = runExperiment(cfg, *opt);
-    if (summary.value("nothing_written", false)) {  // stopped before any trial finished
-      std::fprintf(stderr, "rmpbench: interrupted before any trial ran; nothing written\n");
-      return 130;
-    }
+    // Stopped before any trial finished: the same line as a stop before the run began.
+    if (summary.value("nothing_written", false) && stoppedBeforeAny("trial")) return 130;
     if (opt->check_only) {
       std::printf("check: %s would run %zu of %zu trials; nothing written\n", file->c_str(),
                   summary["trials_todo"].get<size_t>(), summary["trials_total"].get<size_t>());

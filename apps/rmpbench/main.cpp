@@ -1,5 +1,4 @@
 // rmpbench: batch simulation and benchmarking of RMP raycasting obstacle avoidance.
-#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <exception>
@@ -152,14 +151,11 @@ std::string inOurWords(const CLI::ParseError& e, const CLI::App* sub, const char
   if (dynamic_cast<const CLI::ValidationError*>(&e)) {  // CLI::IsMember: "tpu not in {cpu,gpu}"
     static const std::regex member("^(\\S+): (.*) not in \\{(.*)\\}$");
     if (std::regex_match(m, g, member)) {
-      std::string list = g[3];
       std::vector<std::string> names;
-      std::istringstream items(list);
+      std::istringstream items(g[3].str());
       for (std::string x; std::getline(items, x, ',');) names.push_back(x);
-      std::replace(list.begin(), list.end(), ',', '|');
-      const std::string near = rmpbench::nearestName(g[2], names);
-      return g[1].str() + ": unknown value '" + g[2].str() + "' (" +
-             (near.empty() ? "" : "did you mean '" + near + "'? ") + "expected " + list + ")";
+      return g[1].str() + ": unknown value '" + g[2].str() + "' " +
+             rmpbench::expectedOneOf(g[2], names);
     }
   }
   if (dynamic_cast<const CLI::ConversionError*>(&e)) {

@@ -364,6 +364,13 @@ std::string nearestName(const std::string& name, const std::vector<std::string>&
   return best_d <= limit && !tie ? best : std::string{};
 }
 
+std::string expectedOneOf(const std::string& value, const std::vector<std::string>& names) {
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : "|") + n;
+  const std::string near = nearestName(value, names);
+  return "(" + (near.empty() ? "" : "did you mean '" + near + "'? ") + "expected " + list + ")";
+}
+
 std::string unknownParameter(const std::string& name, const ParamSchema& schema) {
   std::vector<std::string> names;
   std::string list;

@@ -1,5 +1,7 @@
 #include "rmpbench/experiment/experiment.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -213,6 +215,10 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
 ExperimentConfig loadExperiment(const std::string& path, const PlannerRegistry* registry) {
   const auto dir = std::filesystem::path(path).parent_path().string();
   return parseExperiment(readJsonFile(path), path, dir.empty() ? "." : dir, registry);
+}
+
+double voxelsAcrossArena(const World& world, double voxel_size_m) {
+  return std::max(1.0, std::ceil(world.bounds.extent().minCoeff() / voxel_size_m - 1e-9));
 }
 
 World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {

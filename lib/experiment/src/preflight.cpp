@@ -51,7 +51,7 @@ std::string gText(double x) {
 void checkWorldMap(const ExperimentConfig& cfg, const WorldSpec& spec, const World& world) {
   const MapOptions& map = mapFor(cfg, spec);
   const double extent = world.bounds.extent().minCoeff();
-  const double across = std::max(1.0, std::ceil(extent / map.voxel_size_m - 1e-9));
+  const double across = voxelsAcrossArena(world, map.voxel_size_m);
   if (across < kMinVoxelsAcross)
     throw InputError(voxelField(cfg, spec) + ": " + gText(map.voxel_size_m) + " m leaves " +
                      gText(across) + " voxel" + (across == 1 ? "" : "s") +

@@ -13,14 +13,19 @@ namespace rmpbench {
 
 namespace {
 
+/// `out` as an absolute, normal folder path ("OUT/" as "OUT").
+std::filesystem::path folderPath(const std::string& out, std::error_code& ec) {
+  std::filesystem::path p = std::filesystem::absolute(out, ec).lexically_normal();
+  return p.has_filename() ? p : p.parent_path();
+}
+
 /// The topmost folder of `out` that does not exist yet (what makeDirectories will create); empty
 /// if `out` exists.
 std::filesystem::path firstMissingFolder(const std::string& out) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  fs::path p = fs::absolute(out, ec).lexically_normal(), made;
+  fs::path p = folderPath(out, ec), made;
   if (ec) return {};
-  if (!p.has_filename()) p = p.parent_path();  // "OUT/" as "OUT"
   for (; !fs::exists(p, ec) && !ec && p != p.parent_path(); p = p.parent_path()) made = p;
   return made;
 }
@@ -33,9 +38,7 @@ void removeWhatWasMade(const std::string& out, const std::filesystem::path& made
   for (const char* name : {"trials.jsonl", "experiment.json", "summary.json"})
     fs::remove(fs::path(out) / name, ec);
   std::error_code dir_ec;
-  fs::path p = fs::absolute(out, dir_ec).lexically_normal();
-  if (!p.has_filename()) p = p.parent_path();
-  for (; !dir_ec; p = p.parent_path()) {
+  for (fs::path p = folderPath(out, dir_ec); !dir_ec; p = p.parent_path()) {
     if (!fs::remove(p, dir_ec) || p == made) break;  // refused for a folder that is not empty
   }
 }

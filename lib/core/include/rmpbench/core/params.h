@@ -127,6 +127,10 @@ struct ParamRef {
 /// mean" hints.
 std::string nearestName(const std::string& name, const std::vector<std::string>& names);
 
+/// "(did you mean 'gpu'? expected cpu|gpu|auto)" for a `value` not among `names` (the hint only
+/// where nearestName finds one): the tail of an unknown-value message.
+std::string expectedOneOf(const std::string& value, const std::vector<std::string>& names);
+
 /// "unknown parameter (did you mean 'alpha'? known: a, b, ...)" for `name` among `schema`'s.
 std::string unknownParameter(const std::string& name, const ParamSchema& schema);
 

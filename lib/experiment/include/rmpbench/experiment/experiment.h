@@ -37,6 +37,9 @@ constexpr size_t kMaxWorlds = 1000000;
 /// ran every trial into an instant "collision"); the committed experiments' coarsest axis has 6
 /// (the office world's 3 m height at 0.5 m), the paper's sizes give 52 to 208.
 constexpr int kMinVoxelsAcross = 4;
+/// Voxels of `voxel_size_m` across the shortest axis of `world`'s arena (the count a map of it
+/// has there, at least 1); the preflight refuses fewer than kMinVoxelsAcross, `map` warns.
+double voxelsAcrossArena(const World& world, double voxel_size_m);
 
 /// One world of an experiment: generated (obstacles, seed) or loaded from a file.
 struct WorldSpec {
