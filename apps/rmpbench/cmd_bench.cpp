@@ -42,14 +42,36 @@ UsageError noCaseMatches(const std::string& spec, const std::string& hint) {
 /// library's own names carry suffixes (/min_time:0.050/repeats:3/manual_time), so its filter
 /// would miss 'rays:1024$' and print a line of its own; it gets the selected names instead,
 /// anchored. InputError naming --filter for a spec that does not compile or selects no case.
-std::string casesFilter(const std::string& spec, const std::vector<std::string>& names) {
+/// `spec` as the regular expression it is (without a leading '-'); false if it does not compile.
+bool compileFilter(const std::string& spec, std::regex* re) {
+  const bool negative = !spec.empty() && spec[0] == '-';
+  try {
+    *re = std::regex(negative ? spec.substr(1) : spec, std::regex_constants::extended);
+  } catch (const std::regex_error&) {
+    return false;
+  }
+  return true;
+}
+
+/// --filter's check when the line is read, before any case is registered or note printed (a
+/// GPU note once came before this error): "'(' is not a valid regular expression".
+CLI::Validator filterExpression() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        std::regex re;
+        return compileFilter(s, &re) ? "" : "'" + s + "' is not a valid regular expression";
+      },
+      "REGEX");
+}
+
+/// `gpu_skipped`: why the GPU cases were not registered ("" if they were or were not asked for),
+/// named in the hint of a filter that matches nothing, as the cases it might have meant.
+std::string casesFilter(const std::string& spec, const std::vector<std::string>& names,
+                        const std::string& gpu_skipped) {
   const bool negative = !spec.empty() && spec[0] == '-';
   std::regex re;
-  try {
-    re = std::regex(negative ? spec.substr(1) : spec, std::regex_constants::extended);
-  } catch (const std::regex_error&) {
+  if (!compileFilter(spec, &re))
     throw UsageError("--filter: '" + spec + "' is not a valid regular expression");
-  }
   std::string alternatives;
   for (const std::string& n : names) {
     if (std::regex_search(n, re) == negative) continue;
@@ -61,7 +83,9 @@ std::string casesFilter(const std::string& spec, const std::vector<std::string>&
     }
   }
   if (alternatives.empty())
-    throw noCaseMatches(spec, "names like cpu/single_query/voxel_m:0.2/rays:1024");
+    throw noCaseMatches(
+        spec, "names like cpu/single_query/voxel_m:0.2/rays:1024" +
+                  (gpu_skipped.empty() ? std::string() : "; no GPU cases: " + gpu_skipped));
   return "^(" + alternatives + ")(/|$)";
 }
 
@@ -212,12 +236,15 @@ int runBench(const BenchOptions& o) {
   if (want_gpu) {
     gpu_ran = bench::registerGpuBenchmarks(c, &names, &gpu_why);
     if (!gpu_ran && o.device == "gpu") throw ResourceError("--device gpu: " + gpu_why);
-    if (!gpu_ran) noteGpuSkipped(gpu_why);
   }
   if (want_cpu) {
     const std::vector<std::string> n = bench::registerCpuBenchmarks(c);
     names.insert(names.end(), n.begin(), n.end());
   }
+  // The selection's errors come first and alone; only then the note of skipped GPU cases.
+  const std::string spec = o.filter.empty() ? std::string(".") : o.filter;
+  const std::string selected = casesFilter(spec, names, want_gpu && !gpu_ran ? gpu_why : "");
+  if (want_gpu && !gpu_ran) noteGpuSkipped(gpu_why);
 
   nlohmann::json j;
   j["format_version"] = 2;
@@ -267,12 +294,11 @@ int runBench(const BenchOptions& o) {
     ~ReleaseGpu() { bench::releaseGpuResources(); }
   } release_gpu;
   Collector rep(c.repetitions > 1);
-  const std::string spec = o.filter.empty() ? std::string(".") : o.filter;
   // What the library says of its filter (it matched nothing, it did not compile) is not shown:
   // the case selection is ours and its errors are one line naming --filter.
   std::ostringstream library_errors;
   rep.SetErrorStream(&library_errors);
-  if (benchmark::RunSpecifiedBenchmarks(&rep, casesFilter(spec, names)) == 0)  // not expected
+  if (benchmark::RunSpecifiedBenchmarks(&rep, selected) == 0)  // not expected
     throw std::runtime_error("--filter: the benchmark library ran none of the selected cases");
   std::fputs(library_errors.str().c_str(), stderr);
 
@@ -352,9 +378,9 @@ void addBenchCommand(CLI::App& sub, Action& action) {
                  "minimum seconds per repetition (default 0.2, --quick 0.05)")
       ->check(numberIn(0.001, 60, "s"));
   sub.add_flag("--no-maps", o->no_maps, "skip the map build cases");
-  sub.add_option(
-      "--filter", o->filter,
-      "regular expression over case names (cpu/single_query/voxel_m:0.2/rays:1024, ...)");
+  sub.add_option("--filter", o->filter,
+                 "regular expression over case names (cpu/single_query/voxel_m:0.2/rays:1024, ...)")
+      ->check(filterExpression());
   sub.add_option("--obstacles", o->obstacles, "obstacles of the reference world (default 100)")
       ->check(integerIn(0, 1000));
   sub.add_option("--seed", o->seed, "seed of the reference world (default 1)")->check(seedValue());

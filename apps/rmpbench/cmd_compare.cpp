@@ -1,7 +1,10 @@
 // rmpbench compare BASE OUT: did OUT get significantly worse than BASE (success rate, median
 // smoothness, median planning time per planner × sweep point × obstacle count)? Exit codes: 0
 // nothing significantly worse; 1 something is; 2 bad input. Tests and fields: docs/formats.md.
+// The positionals are named BASE and OUT as docs/formats.md and the report's fields ("base",
+// "out") call them; OUT is the run to check, read like BASE (compare writes nothing).
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 
@@ -12,6 +15,31 @@
 
 namespace rmpbench::cli {
 
+namespace {
+
+/// The summary.json that `loadRun` reads for `path` (a run folder's, or the file itself); "" if
+/// there is none (loadRun then says what is missing).
+std::filesystem::path summaryOf(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p = fs::is_directory(path, ec) ? fs::path(path) / "summary.json" : fs::path(path);
+  return fs::exists(p, ec) ? p : fs::path();
+}
+
+/// A run compared with itself (one folder twice, as A and ./A/, through a link, or a folder and
+/// its summary.json) shows no difference whatever changed: refused, naming both arguments
+/// (docs/formats.md "rmpbench compare").
+void checkTwoRuns(const std::string& base, const std::string& out) {
+  const std::filesystem::path b = summaryOf(base), o = summaryOf(out);
+  std::error_code ec;
+  if (b.empty() || o.empty() || !std::filesystem::equivalent(b, o, ec)) return;
+  throw UsageError("compare: BASE " + base + " and OUT " + out +
+                   " are the same run (a run compared with itself shows no difference; give OUT "
+                   "the run to check against BASE)");
+}
+
+}  // namespace
+
 void addCompareCommand(CLI::App& sub, Action& action) {
   struct Args {
     std::string base, out, gate = "success,smoothness";  // time: same quiet machine only
@@ -19,10 +47,13 @@ void addCompareCommand(CLI::App& sub, Action& action) {
     double alpha = 0.05;
   };
   auto a = std::make_shared<Args>();
-  sub.add_option("base", a->base,
-                 "baseline run: an output folder of rmpbench run, or its summary.json")
+  sub.add_option("BASE", a->base,
+                 "the baseline run: an output folder of rmpbench run, or its summary.json")
       ->required();
-  sub.add_option("out", a->out, "run to check, same forms")->required();
+  sub.add_option("OUT", a->out,
+                 "the run to check against BASE, same forms (read, not written; another run than "
+                 "BASE)")
+      ->required();
   auto* json = sub.add_flag("--json", a->json, "print the report as JSON");
   sub.add_flag("--markdown", a->markdown, "print a Markdown table (a pull-request comment)")
       ->excludes(json);
@@ -50,6 +81,7 @@ void addCompareCommand(CLI::App& sub, Action& action) {
     if (opt.gate.empty())  // an empty gate would pass every comparison
       throw UsageError("--gate: name at least one metric (success, smoothness, time), got '" +
                        a->gate + "'");
+    checkTwoRuns(a->base, a->out);
     const RunData base = loadRun(a->base), out = loadRun(a->out);
     const nlohmann::json report = compareRuns(base, out, opt);
     for (const auto& w : report["warnings"])

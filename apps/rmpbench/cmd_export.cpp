@@ -3,6 +3,7 @@
 // run has several), --csv the trials as one table (gzip-compressed when FILE ends in .gz).
 // Formats: docs/formats.md.
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 #include "cli_checks.h"
@@ -33,6 +34,35 @@ void addExportCommand(CLI::App& sub, Action& action) {
           ->required()
           ->check(cli::outputFile());
   cli::distinctOutputFiles(sub, {out}, {}, {run});
+  // A second positional is most likely the file to write, typed without -o (`export RUN --csv
+  // t.csv`), or the run itself after such a file (`export --csv t.csv RUN`): the hint gives the
+  // line meant, told apart by which argument is a folder (a run is one, an output file is not:
+  // outputFile() refuses a directory).
+  setExtraArgumentsHint(
+      sub,
+      [run, out, ompl,
+       csv = sub.get_option("--csv")](const std::vector<std::string>& extras) -> std::string {
+        const std::string form = "rmpbench export RUN --csv|--ompl -o FILE";
+        if (extras.size() != 1 || run->count() == 0) return "export reads one run: " + form;
+        if (out->count() > 0)
+          return "export reads one run and writes the one file of -o (" + out->as<std::string>() +
+                 "): " + form;
+        auto folder = [](const std::string& p) {
+          std::error_code ec;
+          return std::filesystem::is_directory(p, ec);
+        };
+        const std::string given = run->as<std::string>(), extra = extras[0];
+        const std::string format = ompl->count()  ? " --ompl"
+                                   : csv->count() ? " --csv"
+                                                  : " --csv|--ompl";
+        if (folder(given)) return "did you mean -o " + extra + "? the file to write follows -o";
+        if (folder(extra))
+          return "did you mean 'rmpbench export " + extra + format + " -o " + given +
+                 "'? the run comes first, the file to write after -o";
+        return "neither is a run folder; export reads one run and writes the file after -o: "
+               "rmpbench export RUN" +
+               format + " -o FILE";
+      });
   action = [a]() {
     if (!a->ompl && !a->csv) throw UsageError("export: name a format: --ompl or --csv");
     const RunData run = loadRun(a->run, /*need_trials=*/true);

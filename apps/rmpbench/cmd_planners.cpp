@@ -1,15 +1,19 @@
 // rmpbench planners: every planner type, the simulation settings and the map block, with each
 // parameter's resolved default, unit, range and doc, and a table of every preset's values.
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/param_archive.h"
+#include "rmpbench/core/params.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/sim/sim_settings.h"
+#include "text_table.h"
 
 namespace rmpbench::cli {
 
@@ -20,38 +24,46 @@ std::string show(const nlohmann::json& v) {
   return v.is_string() ? v.get<std::string>() : v.dump();
 }
 
-/// `s` padded with spaces to `width` characters, counting UTF-8 code points (units like m/s²),
-/// not bytes as printf's %-Ns does.
-std::string padded(const std::string& s, size_t width) {
-  size_t chars = 0;
-  for (const unsigned char c : s) chars += (c & 0xC0) != 0x80;
-  return chars >= width ? s : s + std::string(width - chars, ' ');
+/// A parameter's cells in the table: name, type, default with its unit, range or choices, doc.
+std::vector<std::string> paramCells(const nlohmann::json& p) {
+  std::string value = show(p["default"]);
+  if (p.contains("unit")) value += " " + p["unit"].get<std::string>();
+  std::string domain;
+  if (p.contains("range")) domain = p["range"].get<std::string>();
+  if (p.contains("choices"))
+    for (const auto& c : p["choices"]) domain += (domain.empty() ? "" : "|") + show(c);
+  return {p["name"].get<std::string>(), p["type"].get<std::string>(), value, domain,
+          p["doc"].get<std::string>()};
 }
 
-void printParams(const nlohmann::json& params) {
-  for (const auto& p : params) {
-    std::string value = show(p["default"]);
-    if (p.contains("unit")) value += " " + p["unit"].get<std::string>();
-    std::string domain;
-    if (p.contains("range")) domain = p["range"].get<std::string>();
-    if (p.contains("choices"))
-      for (const auto& c : p["choices"]) domain += (domain.empty() ? "" : "|") + show(c);
-    std::printf("    %-20s %-7s %s %-22s %s\n", p["name"].get<std::string>().c_str(),
-                p["type"].get<std::string>().c_str(), padded(value, 14).c_str(), domain.c_str(),
-                p["doc"].get<std::string>().c_str());
-  }
+const std::vector<std::string> kParamHeader = {"parameter", "type", "default", "range", "doc"};
+
+/// The column widths of one table over every parameter list in `lists` (and the header): the
+/// widest cell of each column by display width (tableRow), a range or choice list over 22
+/// columns running over onto a line of its own, so that a long list (a preset's) does not push
+/// every doc to the right.
+std::vector<size_t> paramWidths(const std::vector<const nlohmann::json*>& lists) {
+  std::vector<std::vector<std::string>> rows = {kParamHeader};
+  for (const nlohmann::json* params : lists)
+    for (const auto& p : *params) rows.push_back(paramCells(p));
+  return columnWidths(rows, {SIZE_MAX, SIZE_MAX, SIZE_MAX, 22});
+}
+
+void printParams(const nlohmann::json& params, const std::vector<size_t>& widths) {
+  for (const auto& p : params) std::printf("%s\n", tableRow(paramCells(p), widths, 4).c_str());
   for (const auto& p : params) {
     if (!p.contains("presets")) continue;
     const auto& presets = p["presets"];
-    std::printf("    values of each %s:\n      %-18s", p["name"].get<std::string>().c_str(), "");
-    for (const auto& name : p["choices"]) std::printf(" %-16s", name.get<std::string>().c_str());
-    std::printf("\n");
+    std::printf("    values of each %s:\n", p["name"].get<std::string>().c_str());
+    std::vector<std::vector<std::string>> rows(1, std::vector<std::string>{""});
+    for (const auto& name : p["choices"]) rows[0].push_back(name.get<std::string>());
     for (auto field = presets.begin()->begin(); field != presets.begin()->end(); ++field) {
-      std::printf("      %-18s", field.key().c_str());
+      rows.push_back({field.key()});
       for (const auto& name : p["choices"])
-        std::printf(" %-16s", show(presets[name.get<std::string>()][field.key()]).c_str());
-      std::printf("\n");
+        rows.back().push_back(show(presets[name.get<std::string>()][field.key()]));
     }
+    const std::vector<size_t> w = columnWidths(rows);
+    for (const auto& row : rows) std::printf("%s\n", tableRow(row, w, 6).c_str());
   }
 }
 
@@ -131,13 +143,15 @@ void addPlannersCommand(CLI::App& sub, Action& action) {
         return 0;
       }
       std::printf("# sweep keys (a planner's keys start with its name in the experiment)\n");
+      std::vector<std::vector<std::string>> rows;
       for (const auto& e : list) {
         std::string domain = e.value("range", "");
         if (e.contains("choices"))
           for (const auto& c : e["choices"]) domain += (domain.empty() ? "" : "|") + show(c);
-        std::printf("%-32s %-7s %s\n", e["name"].get<std::string>().c_str(),
-                    e["type"].get<std::string>().c_str(), domain.c_str());
+        rows.push_back({e["name"].get<std::string>(), e["type"].get<std::string>(), domain});
       }
+      const std::vector<size_t> w = columnWidths(rows);
+      for (const auto& row : rows) std::printf("%s\n", tableRow(row, w, 0).c_str());
       return 0;
     }
     if (!param->empty()) {
@@ -157,10 +171,11 @@ void addPlannersCommand(CLI::App& sub, Action& action) {
       }();
       ParamSchema one;
       one.add(*ref.decl);
+      const nlohmann::json described = one.describe();
       if (*json)
-        std::printf("%s\n", one.describe().at(0).dump(2).c_str());
+        std::printf("%s\n", described.at(0).dump(2).c_str());
       else
-        printParams(one.describe());
+        printParams(described, paramWidths({&described}));
       return 0;
     }
     if (*json) {
@@ -177,16 +192,21 @@ void addPlannersCommand(CLI::App& sub, Action& action) {
       printMarkdown("`map` (experiment \"map\" block)", map);
       return 0;
     }
-    std::printf("    %-20s %-7s %-14s %-22s %s\n", "parameter", "type", "default", "range", "doc");
+    // One table: every section's rows in the same columns as the header.
+    const nlohmann::json sim_params = sim.describe();
+    std::vector<const nlohmann::json*> lists = {&sim_params, &map};
+    for (const auto& t : all) lists.push_back(&t["params"]);
+    const std::vector<size_t> widths = paramWidths(lists);
+    std::printf("%s\n", tableRow(kParamHeader, widths, 4).c_str());
     for (const auto& t : all) {
       std::printf("%s: %s\n", t["type"].get<std::string>().c_str(),
                   t["doc"].get<std::string>().c_str());
-      printParams(t["params"]);
+      printParams(t["params"], widths);
     }
     std::printf("sim (experiment \"sim\" block):\n");
-    printParams(sim.describe());
+    printParams(sim_params, widths);
     std::printf("map (experiment \"map\" block):\n");
-    printParams(map);
+    printParams(map, widths);
     return 0;
   };
 }

@@ -36,6 +36,34 @@ namespace {
 /// --camera's largest distance and --target's largest coordinate (see addRenderCommand).
 constexpr double kMaxCameraDistanceM = 1e7, kMaxTargetM = 1e6;
 
+/// --size's bounds per side [px], our choice (docs/architecture.md "Errors"): below 64 px a
+/// world's obstacles are a few pixels each (the colour legend, 10 × 18 px glyphs, is left out
+/// below 40 × 72 px); 8192 is the renderer's own limit (OffscreenRenderer), where an image
+/// already holds 1.8 GiB (1 sample) to 9.3 GiB (16 samples; renderMemoryBytes) — more would
+/// exhaust a workstation's memory. Within the limits, checkRenderMemory asks the machine.
+constexpr int kMinSidePx = 64, kMaxSidePx = 8192;
+
+/// Bytes an image of w × h px with `samples` MSAA samples holds at once: OSMesa's RGBA buffer,
+/// the multisampled colour and 32-bit depth renderbuffers, the resolved colour, the read-back,
+/// the image and (at most) its PNG: (20 + 8 · samples) bytes per pixel.
+double renderMemoryBytes(int w, int h, int samples) {
+  return static_cast<double>(w) * h * (20.0 + 8.0 * samples);
+}
+
+/// ResourceError (exit 3) naming --size and --samples where the image would not fit in the
+/// memory available now (80 % of it, as checkAllocation allows a map), before any planning.
+void checkRenderMemory(int w, int h, int samples) {
+  const double need = renderMemoryBytes(w, h, samples);
+  const double avail = static_cast<double>(availableMemoryBytes());
+  if (avail <= 0 || need <= 0.8 * avail) return;
+  char msg[256];
+  std::snprintf(msg, sizeof msg,
+                "--size %d %d with --samples %d: the image needs %.1f GiB but only %.1f GiB of "
+                "memory is available (a smaller --size or fewer --samples)",
+                w, h, samples, need / (1u << 30), avail / (1u << 30));
+  throw ResourceError(msg);
+}
+
 /// "TYPE", "TYPE:N" (N rays) or "TYPE:key=value,key=value" → type and parameter assignments.
 std::pair<std::string, std::vector<std::string>> parsePlannerSpec(const std::string& spec) {
   const size_t colon = spec.find(':');
@@ -171,10 +199,12 @@ void addRenderCommand(CLI::App& sub, Action& action) {
   sub.add_option("--voxel-size", opt->voxel_size_m, "voxel size of the planners' map [m]")
       ->check(cli::positiveNumber("m"))
       ->capture_default_str();
-  sub.add_option("--size", opt->size, "image width and height [px]")
+  sub.add_option("--size", opt->size,
+                 "image width and height [px], each in [64, 8192] (default 1024 1024)")
       ->expected(2)
-      ->check(cli::integerIn(1, 8192))
-      ->capture_default_str();
+      ->check(cli::integerIn(kMinSidePx, kMaxSidePx, "width").application_index(0).description(""))
+      ->check(
+          cli::integerIn(kMinSidePx, kMaxSidePx, "height").application_index(1).description(""));
   // Bounds (docs/architecture.md "Errors"): world files hold coordinates within [-1e6, 1e6] m
   // (docs/formats.md), so the target is there and a distance up to 1e7 m frames any world a file
   // can hold; beyond, the float32 GL pipeline quantizes the eye to metres and, by 1e38, to inf
@@ -227,6 +257,7 @@ void addRenderCommand(CLI::App& sub, Action& action) {
       throw UsageError("--run: needs --trial PLANNER|WORLD or --trial WORLD");
     if (opt->run_dir.empty() && !opt->trials.empty())
       throw UsageError("--trial: needs --run OUTDIR");
+    checkRenderMemory(opt->size[0], opt->size[1], opt->samples);
     std::vector<Trajectory> paths;
     const World world = opt->run_dir.empty() ? loadWorld(opt->world)
                                              : storedTrials(opt->run_dir, opt->trials, paths);

@@ -4,10 +4,18 @@
 /// ResourceError escape to main, which prints one line and exits non-zero.
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace rmpbench::cli {
 
 using Action = std::function<int()>;
+
+/// A hint for positional arguments a command did not expect, given them as typed ("did you mean
+/// -o x.csv?"); "" for none. Set by a command on its `sub` (setExtraArgumentsHint), appended by
+/// main to its "unexpected argument 'x'" line.
+using ExtraArgumentsHint = std::function<std::string(const std::vector<std::string>& extras)>;
+void setExtraArgumentsHint(const CLI::App& sub, ExtraArgumentsHint hint);
 
 void addWorldCommand(CLI::App& sub, Action& action);      ///< rmpbench world
 void addMapCommand(CLI::App& sub, Action& action);        ///< rmpbench map

@@ -2,6 +2,7 @@
 #include <cctype>
 #include <cstdio>
 #include <exception>
+#include <map>
 #include <new>
 #include <regex>
 #include <sstream>
@@ -13,7 +14,27 @@
 #include "rmpbench/core/params.h"
 #include "rmpbench/core/system.h"
 
+namespace rmpbench::cli {
 namespace {
+std::map<const CLI::App*, ExtraArgumentsHint>& extraArgumentsHints() {
+  static std::map<const CLI::App*, ExtraArgumentsHint> hints;
+  return hints;
+}
+}  // namespace
+
+void setExtraArgumentsHint(const CLI::App& sub, ExtraArgumentsHint hint) {
+  extraArgumentsHints()[&sub] = std::move(hint);
+}
+}  // namespace rmpbench::cli
+
+namespace {
+
+/// The hint the command `sub` set for unexpected positional arguments, "" if none.
+std::string extraArgumentsHint(const CLI::App* sub, const std::vector<std::string>& extras) {
+  const auto& hints = rmpbench::cli::extraArgumentsHints();
+  const auto it = hints.find(sub);
+  return it == hints.end() ? std::string() : it->second(extras);
+}
 
 struct Entry {
   const char* name;
@@ -98,7 +119,9 @@ std::string unexpected(const std::vector<std::string>& items, const CLI::App* su
     }
     return m;
   }
-  return (args.size() > 1 ? "unexpected arguments " : "unexpected argument ") + quoted(args);
+  const std::string hint = extraArgumentsHint(sub, args);  // "did you mean -o x.csv?"
+  return (args.size() > 1 ? "unexpected arguments " : "unexpected argument ") + quoted(args) +
+         (hint.empty() ? "" : " (" + hint + ")");
 }
 
 /// CLI11's parse errors in our words (docs/architecture.md "Errors"): "unknown option

@@ -65,6 +65,10 @@ void registerEsdfPlanner(PlannerRegistry& registry) {
                   "obstacle repulsive length scale ν_rep, in `units` (voxels by default; the _m "
                   "is the shared name's, not the unit)",
                   "")
+      .redescribe("eta_damp",
+                  "obstacle damping gain η_damp, 1/m in either `units` (d/ν_damp has none, the "
+                  "velocity is in m/s)",
+                  "1/m")
       .redescribe("nu_damp_m",
                   "obstacle damping length scale ν_damp, in `units` (voxels by default; the _m "
                   "is the shared name's, not the unit)",

@@ -2,7 +2,8 @@
 if(TARGET rmpbench)
   add_executable(test_cli test_cli.cpp)
   target_link_libraries(test_cli PRIVATE rmpb_worlds rmpb_test_main)
-  target_compile_definitions(test_cli PRIVATE RMPBENCH_BIN="$<TARGET_FILE:rmpbench>")
+  target_compile_definitions(test_cli PRIVATE RMPBENCH_BIN="$<TARGET_FILE:rmpbench>"
+                                             RMPBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_cli rmpbench)
   gtest_discover_tests(test_cli)
 endif()

@@ -503,7 +503,7 @@ std::vector<Case> cases() {
        "--fov: 500 deg is outside (1, 170) deg"},
       {"RenderSizeBeyondTheLimit",
        {"render", "#", "-o", "@/r.png", "--size", "640", "9000"},
-       "--size: 9000 is outside [1, 8192]"},
+       "--size: height 9000 is outside [64, 8192]"},
       {"CompareAlphaAboveOne",
        {"compare", "@/base", "@/out", "--alpha", "5"},
        "--alpha: 5 is outside (0, 1)"},
@@ -581,7 +581,14 @@ std::vector<Case> cases() {
        "--position: expected a finite number, got 'x'"},
       {"LidarViewNotANumber",
        {"lidar", "--scenario", "garage", "--render", "@/s.png", "--view", "x", "5"},
-       "--view: expected a finite number, got 'x'"}};
+       "--view: expected a finite number, got 'x'"},
+      // Once accepted down to 1 px (a 10 x 10 render, its obstacles a pixel or two each).
+      {"RenderSizeBelowTheMinimum",
+       {"render", "#", "-o", "@/r.png", "--size", "10", "10"},
+       "--size: width 10 is outside [64, 8192] (see 'rmpbench render --help')"},
+      {"RenderHeightJustBelowTheMinimum",
+       {"render", "#", "-o", "@/r.png", "--size", "640", "63"},
+       "--size: height 63 is outside [64, 8192]"}};
   for (const auto& [name, args, message] : ranges)
     c.push_back({name,
                  [args = args](auto& d) {
@@ -1156,6 +1163,90 @@ std::vector<Case> cases() {
                },
                2,
                {"--device: unknown value 'gpuu' (did you mean 'gpu'? expected cpu|gpu|auto)"}});
+  // compare: one run as BASE and OUT (once compared, every cell "same", exit 0), as A and ./A/,
+  // through a link, or as a folder and its summary.json.
+  c.push_back({"CompareOneRunTwice",
+               [](auto& d) {
+                 return Args{"compare", R(d), d + "/./R/"};
+               },
+               2,
+               {"compare: BASE ", "/R and OUT ", "/./R/ are the same run",
+                "(see 'rmpbench compare --help')"}});
+  c.push_back({"CompareOneRunThroughALink",
+               [](auto& d) {
+                 fs::create_directory_symlink(R(d), d + "/link");
+                 return Args{"compare", d + "/link", R(d)};
+               },
+               2,
+               {"compare: BASE ", "/link and OUT ", "/R are the same run"}});
+  c.push_back({"CompareARunAndItsSummary",
+               [](auto& d) {
+                 return Args{"compare", R(d), R(d) + "/summary.json"};
+               },
+               2,
+               {"/R and OUT ", "/R/summary.json are the same run"}});
+  c.push_back({"CompareMissingOut",  // named as docs/formats.md names it (once 'out')
+               [](auto& d) {
+                 return Args{"compare", d + "/base"};
+               },
+               2,
+               {"compare: missing argument 'OUT'"}});
+  // planners --param: a near miss named, as a file's unknown key gets it (once the list alone).
+  c.push_back({"PlannersParamTypo",
+               [](auto&) {
+                 return Args{"planners", "--param", "rmp-ray.eta_rpe"};
+               },
+               2,
+               {"--param rmp-ray.eta_rpe: unknown parameter of rmp-ray (did you mean 'eta_rep'? "
+                "known: rays, "}});
+  c.push_back({"PlannersParamSectionTypo",
+               [](auto&) {
+                 return Args{"planners", "--param", "rmp-ary.eta_rep"};
+               },
+               2,
+               {"--param rmp-ary.eta_rep: unknown section 'rmp-ary' (did you mean 'rmp-ray'? "
+                "known: rmp-ray, "}});
+  // bench --filter with --device auto: the error alone (once after the note "GPU cases
+  // skipped" on a host without a GPU; the rows above pass --device cpu).
+  c.push_back({"BenchFilterNotARegexDeviceAuto",
+               [](auto&) {
+                 return Args{"bench", "--quick", "--no-maps", "--filter", "("};
+               },
+               2,
+               {"--filter: '(' is not a valid regular expression"}});
+  c.push_back({"BenchFilterMatchesNothingDeviceAuto",
+               [](auto&) {
+                 return Args{"bench", "--quick", "--no-maps", "--filter", "nosuchcase"};
+               },
+               2,
+               {"--filter: 'nosuchcase' matches no case"}});
+  // export: a second positional, hinted at the line meant (once "unexpected argument" alone).
+  c.push_back({"ExportFileWithoutDashO",
+               [](auto& d) {
+                 return Args{"export", R(d), "--csv", d + "/t.csv"};
+               },
+               2,
+               {"unexpected argument '", "/t.csv' (did you mean -o ",
+                "/t.csv? the file to write follows -o)", "(see 'rmpbench export --help')"}});
+  c.push_back(
+      {"ExportFileBeforeTheRun",
+       [](auto& d) {
+         return Args{"export", "--csv", d + "/t.csv", R(d)};
+       },
+       2,
+       {"(did you mean 'rmpbench export ", "/R --csv -o ", "/t.csv'? the run comes first"}});
+  c.push_back({"ExportNeitherARun",
+               [](auto& d) {
+                 return Args{"export", "--ompl", d + "/run.log", "extra"};
+               },
+               2,
+               {"unexpected argument 'extra' (neither is a run folder; ",
+                "rmpbench export RUN --ompl -o FILE)"}});
+  c.push_back(
+      {"ExportOneExtraBesideDashO",
+       [](auto& d) { return Args{"export", R(d), "--csv", "-o", d + "/t.csv", "extra"}; },
+       2,
+       {"unexpected argument 'extra' (export reads one run and writes the one file of -o"}});
   return c;
 }
 

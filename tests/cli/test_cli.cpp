@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "../../apps/rmpbench/text_table.h"
 #include "../run_child.h"
 #include "rmpbench/worlds/world_io.h"
 
@@ -393,23 +394,136 @@ TEST_F(Cli, ExportHelpSaysHowOmplLogsAreNamed) {
 
 }  // namespace
 
-// Kills: the default column padded in bytes, so a unit with a non-ASCII character (m/s²) shifts
-// the range and doc columns of its row one place left.
+// Kills: the table padded in bytes (printf's %-Ns), so a cell with a multi-byte UTF-8 character
+// (a unit once written m/s², a symbol) shifted the rest of its row left, and fixed widths, so a
+// name over 20 characters (vehicle_thrust_min_mps2) or a long preset list (of rmp-ray's preset)
+// pushed its row's doc out of line. Every parameter's default and doc start at the header's
+// "default" and "doc" columns, counted in display columns, wherever the table prints them.
 TEST_F(Cli, PlannersTableColumnsLineUp) {
   const Result r = run({"planners"});
   ASSERT_EQ(r.code, 0) << r.err;
+  const Result j = run({"planners", "--json"});
+  ASSERT_EQ(j.code, 0) << j.err;
+  const nlohmann::json d = nlohmann::json::parse(j.out);
+  std::vector<std::string> lines;
   std::istringstream in(r.out);
-  std::string alpha, beta;  // rmp-ray's first two rows: "10.0 m/s²" and "15.0 1/s"
-  for (std::string line; std::getline(in, line);) {
-    if (alpha.empty() && line.rfind("    alpha ", 0) == 0) alpha = line;
-    if (beta.empty() && line.rfind("    beta ", 0) == 0) beta = line;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_FALSE(lines.empty());
+  const std::string& header = lines[0];
+  ASSERT_EQ(header.rfind("    parameter ", 0), 0u) << header;
+  const size_t default_col = column(header, header.find(" default ") + 1);
+  const size_t doc_col = column(header, header.find(" doc") + 1);
+  // Each section's rows: from its title line ("rmp-ray: ...", "sim (experiment ...") to the next.
+  std::vector<std::pair<std::string, const nlohmann::json*>> sections;
+  for (const auto& t : d["planners"])
+    sections.emplace_back(t["type"].get<std::string>() + ": ", &t["params"]);
+  sections.emplace_back("sim (", &d["sim"]);
+  sections.emplace_back("map (", &d["map"]);
+  size_t params = 0, docs_seen = 0;
+  for (const auto& [title, list] : sections) {
+    size_t first = 0, last = lines.size();
+    for (size_t i = 1; i < lines.size(); ++i) {
+      if (first == 0 && lines[i].rfind(title, 0) == 0) {
+        first = i + 1;
+      } else if (first != 0 && !lines[i].empty() && lines[i][0] != ' ') {
+        last = i;
+        break;
+      }
+    }
+    ASSERT_NE(first, 0u) << title;
+    for (const auto& p : *list) {
+      ++params;
+      const std::string name = p.at("name"), doc = p.at("doc");
+      std::string value =
+          p.at("default").is_string() ? p.at("default").get<std::string>() : p.at("default").dump();
+      if (p.contains("unit")) value += " " + p.at("unit").get<std::string>();
+      bool found = false;
+      for (size_t i = first; i < last && !found; ++i) {
+        const std::string& line = lines[i];
+        if (line.rfind("    " + name + " ", 0) != 0) continue;  // not the parameter's row
+        found = true;
+        const size_t at = line.find(" " + value + " ");
+        ASSERT_NE(at, std::string::npos) << value << "\n" << line;
+        EXPECT_EQ(column(line, at + 1), default_col) << line;
+        // Its doc ends the row, or the row's continuation line (a range that ran over).
+        for (size_t k = i; k < std::min(i + 2, last); ++k) {
+          const std::string& l = lines[k];
+          if (l.size() > doc.size() && l.compare(l.size() - doc.size(), doc.size(), doc) == 0 &&
+              l[l.size() - doc.size() - 1] == ' ') {
+            ++docs_seen;
+            EXPECT_EQ(column(l, l.size() - doc.size()), doc_col) << l;
+            break;
+          }
+        }
+      }
+      EXPECT_TRUE(found) << title << name;
+    }
   }
-  ASSERT_NE(alpha.find("m/s²"), std::string::npos) << alpha;
-  ASSERT_NE(beta.find("1/s"), std::string::npos) << beta;
-  const size_t a = alpha.find("[0, "), b = beta.find("[0, ");
-  ASSERT_NE(a, std::string::npos) << alpha;
-  ASSERT_NE(b, std::string::npos) << beta;
-  EXPECT_EQ(column(alpha, a), column(beta, b)) << alpha << "\n" << beta;
+  ASSERT_GT(params, 50u);
+  EXPECT_EQ(docs_seen, params);
+}
+
+// The table's widths are display columns: a combining mark none, a wide (CJK) character two,
+// any other code point one, whatever its bytes; a cell over its column continues the row below.
+TEST(TextTable, AlignsByDisplayWidthNotBytes) {
+  using rmpbench::cli::displayWidth;
+  EXPECT_EQ(displayWidth("m/s^2"), 5u);
+  EXPECT_EQ(displayWidth("m/s\u00b2"), 4u);     // 5 bytes
+  EXPECT_EQ(displayWidth("-16.6 \u00b0"), 7u);  // 8 bytes
+  EXPECT_EQ(displayWidth("\u03b7_rep"), 5u);    // 6 bytes
+  EXPECT_EQ(displayWidth("e\u0301"), 1u);       // e + combining acute
+  EXPECT_EQ(displayWidth("\u65e5\u672c"), 4u);  // two wide characters, 6 bytes
+  EXPECT_EQ(displayWidth("\xff"), 1u);          // not UTF-8: one column, as shown
+  EXPECT_EQ(displayWidth("\xe6\x97"), 2u);      // a cut-off sequence: a column a byte
+  const std::vector<size_t> widths = {6, 4};
+  const std::string a = rmpbench::cli::tableRow({"m/s\u00b2", "x", "doc"}, widths, 2);
+  const std::string b = rmpbench::cli::tableRow({"m/s^2", "y", "doc"}, widths, 2);
+  EXPECT_EQ(a, "  m/s\u00b2   x    doc");
+  EXPECT_EQ(b, "  m/s^2  y    doc");
+  EXPECT_EQ(column(a, a.find("doc")), column(b, b.find("doc")));
+  EXPECT_EQ(rmpbench::cli::tableRow({"longer-than-6", "x", "doc"}, widths, 0),
+            "longer-than-6\n       x    doc");
+  EXPECT_EQ(rmpbench::cli::columnWidths({{"\u03b1", "abc"}, {"ab", "\u65e5"}}, {SIZE_MAX, 1}),
+            (std::vector<size_t>{2, 1}));
+}
+
+// The units of the table in one spelling, ASCII as the CLI's own messages write them (--fov: 500
+// deg, m/s^2 of policy and lidar): once m/s² beside m/s^2, and ° beside deg.
+TEST_F(Cli, PlannersUnitsInOneSpelling) {
+  const Result j = run({"planners", "--json"});
+  ASSERT_EQ(j.code, 0) << j.err;
+  const nlohmann::json d = nlohmann::json::parse(j.out);
+  std::set<std::string> units;
+  auto add = [&](const nlohmann::json& params) {
+    for (const auto& p : params)
+      if (p.contains("unit")) units.insert(p["unit"].get<std::string>());
+  };
+  for (const auto& t : d["planners"]) add(t["params"]);
+  add(d["sim"]);
+  add(d["map"]);
+  for (const std::string& u : units)
+    for (const char c : u) EXPECT_LT(static_cast<unsigned char>(c), 0x80) << "'" << u << "'";
+  EXPECT_EQ(units.count("m/s^2"), 1u);
+  EXPECT_EQ(units.count("deg"), 1u);
+  // esdf's η_damp stays 1/m whatever its `units`: d/ν_damp has none, the velocity is in m/s
+  // (docs/method.md §1.4).
+  for (const auto& t : d["planners"])
+    for (const auto& p : t["params"]) {
+      if (p["name"] == "eta_damp") {
+        EXPECT_EQ(p.value("unit", ""), "1/m") << t["type"];
+      }
+    }
+}
+
+// The positionals as docs/formats.md names them, "rmpbench compare BASE OUT" (once "base out":
+// a user read `out` as a file to write).
+TEST_F(Cli, CompareUsageNamesBaseAndOut) {
+  const Result r = run({"compare", "--help"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("compare [OPTIONS] BASE OUT\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  OUT TEXT REQUIRED "), std::string::npos) << r.out;
+  const std::string formats = slurp(std::string(RMPBENCH_SOURCE_DIR) + "/docs/formats.md");
+  EXPECT_NE(formats.find("`rmpbench compare BASE OUT "), std::string::npos);
 }
 
 // Kills: reproduce --device gpu without a GPU making DIR (runs/, figures/, logs/,

@@ -388,20 +388,33 @@ ParamRef findParam(const std::vector<ParamSection>& sections, const std::string&
   if (dot == std::string::npos || dot == 0 || dot + 1 == dotted.size())
     throw InputError(dotted + ": expected section.parameter (e.g. sim.dt_s)");
   const std::string section = dotted.substr(0, dot), name = dotted.substr(dot + 1);
+  // With a did-you-mean where nearestName finds one, as unknownParameter gives a file's key.
+  auto hint = [](const std::string& typed, const std::vector<std::string>& names) {
+    const std::string near = nearestName(typed, names);
+    return near.empty() ? std::string() : "did you mean '" + near + "'? ";
+  };
   std::string known;
+  std::vector<std::string> section_names;
   for (const auto& s : sections) {
     known += (known.empty() ? "" : ", ") + s.name;
+    section_names.push_back(s.name);
     if (s.name != section) continue;
     RMPB_CHECK(s.schema != nullptr);
     const ParamDecl* d = s.schema->find(name);
     if (d == nullptr) {
-      std::string names;
-      for (const auto& dd : s.schema->decls()) names += (names.empty() ? "" : ", ") + dd.name;
-      throw InputError(dotted + ": unknown parameter of " + section + " (known: " + names + ")");
+      std::string list;
+      std::vector<std::string> names;
+      for (const auto& dd : s.schema->decls()) {
+        list += (list.empty() ? "" : ", ") + dd.name;
+        names.push_back(dd.name);
+      }
+      throw InputError(dotted + ": unknown parameter of " + section + " (" + hint(name, names) +
+                       "known: " + list + ")");
     }
     return ParamRef{section, s.schema, d};
   }
-  throw InputError(dotted + ": unknown section '" + section + "' (known: " + known + ")");
+  throw InputError(dotted + ": unknown section '" + section + "' (" + hint(section, section_names) +
+                   "known: " + known + ")");
 }
 
 }  // namespace rmpbench

@@ -135,7 +135,9 @@ std::string expectedOneOf(const std::string& value, const std::vector<std::strin
 std::string unknownParameter(const std::string& name, const ParamSchema& schema);
 
 /// Finds the declaration of `dotted` (split at its last '.', so section names may contain dots);
-/// InputError naming the unknown section or parameter and what is known.
+/// InputError naming the unknown section or parameter and what is known, with a did-you-mean
+/// where nearestName finds one ("sim.dt_z: unknown parameter of sim (did you mean 'dt_s'? known:
+/// ...)").
 ParamRef findParam(const std::vector<ParamSection>& sections, const std::string& dotted);
 
 }  // namespace rmpbench

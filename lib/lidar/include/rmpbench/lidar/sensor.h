@@ -35,8 +35,8 @@ template <class V>
 void visitParams(V& v, LidarSensorParams& s) {
   v.field("channels", s.channels, Range{1, 4096}, "", "LiDAR beams per column (elevations)");
   v.field("columns", s.columns, Range{1, 1 << 16}, "", "LiDAR columns (azimuths) per revolution");
-  v.field("vertical_min_deg", s.vertical_min_deg, Range{-90, 90}, "°", "lowest beam elevation");
-  v.field("vertical_max_deg", s.vertical_max_deg, Range{-90, 90}, "°", "highest beam elevation");
+  v.field("vertical_min_deg", s.vertical_min_deg, Range{-90, 90}, "deg", "lowest beam elevation");
+  v.field("vertical_max_deg", s.vertical_max_deg, Range{-90, 90}, "deg", "highest beam elevation");
   v.field("rate_hz", s.rate_hz, Range::above(0, 1e4), "Hz", "revolutions (scans) per second");
   v.field("min_range_m", s.min_range_m, Range{0, 1e4}, "m", "returns closer than this are dropped");
   v.field("max_range_m", s.max_range_m, Range::above(0, 1e4), "m",
@@ -46,9 +46,10 @@ void visitParams(V& v, LidarSensorParams& s) {
   v.field("mount_x_m", s.mount_x_m, Range{-10, 10}, "m", "sensor origin in the body frame, x");
   v.field("mount_y_m", s.mount_y_m, Range{-10, 10}, "m", "sensor origin in the body frame, y");
   v.field("mount_z_m", s.mount_z_m, Range{-10, 10}, "m", "sensor origin in the body frame, z");
-  v.field("mount_yaw_deg", s.mount_yaw_deg, Range{-360, 360}, "°", "sensor yaw on the body");
-  v.field("mount_pitch_deg", s.mount_pitch_deg, Range{-360, 360}, "°", "sensor pitch on the body");
-  v.field("mount_roll_deg", s.mount_roll_deg, Range{-360, 360}, "°", "sensor roll on the body");
+  v.field("mount_yaw_deg", s.mount_yaw_deg, Range{-360, 360}, "deg", "sensor yaw on the body");
+  v.field("mount_pitch_deg", s.mount_pitch_deg, Range{-360, 360}, "deg",
+          "sensor pitch on the body");
+  v.field("mount_roll_deg", s.mount_roll_deg, Range{-360, 360}, "deg", "sensor roll on the body");
   v.flag("sweep_motion", s.sweep_motion,
          "each column at its own time within the revolution (else the whole scan at one instant)");
   v.field("latency_s", s.latency_s, Range{0, 10}, "s",

@@ -16,13 +16,13 @@ namespace rmpbench {
 /// The one declaration of PolicyParams (the struct stays in rmp_math.h, device-copyable).
 template <class V>
 void visitParams(V& v, PolicyParams& p) {
-  v.field("alpha", p.alpha, Range{0, 1e6}, "m/s²", "attractor gain α");
+  v.field("alpha", p.alpha, Range{0, 1e6}, "m/s^2", "attractor gain α");
   v.field("beta", p.beta, Range{0, 1e6}, "1/s", "attractor damping β");
   v.field("c_attractor", p.c_attractor, Range{1e-6, 1e3}, "",
           "soft-normalization c of the attractor");
   v.field("c_obstacle", p.c_obstacle, Range{1e-6, 1e3}, "",
           "soft-normalization c of the obstacle metric");
-  v.field("eta_rep", p.eta_rep, Range{0, 1e6}, "m/s²", "obstacle repulsive gain η_rep");
+  v.field("eta_rep", p.eta_rep, Range{0, 1e6}, "m/s^2", "obstacle repulsive gain η_rep");
   v.field("nu_rep_m", p.nu_rep_m, Range{1e-6, 1e3}, "m", "obstacle repulsive length scale ν_rep");
   v.field("eta_damp", p.eta_damp, Range{0, 1e6}, "1/m", "obstacle damping gain η_damp");
   v.field("nu_damp_m", p.nu_damp_m, Range{1e-6, 1e3}, "m", "obstacle damping length scale ν_damp");
