@@ -39,7 +39,7 @@ constexpr double kMaxCameraDistanceM = 1e7, kMaxTargetM = 1e6;
 /// --size's bounds per side [px], our choice (docs/architecture.md "Errors"): below 64 px a
 /// world's obstacles are a few pixels each (the colour legend, 10 × 18 px glyphs, is left out
 /// below 40 × 72 px); 8192 is the renderer's own limit (OffscreenRenderer), where an image
-/// already holds 1.8 GiB (1 sample) to 9.3 GiB (16 samples; renderMemoryBytes) — more would
+/// already holds 1.75 GiB (1 sample) to 9.25 GiB (16 samples; renderMemoryBytes) — more would
 /// exhaust a workstation's memory. Within the limits, checkRenderMemory asks the machine.
 constexpr int kMinSidePx = 64, kMaxSidePx = 8192;
 

@@ -414,7 +414,10 @@ std::string SweepRuns::dir_;
 
 TEST_F(SweepRuns, CompareWithItselfHasCellsPerPoint) {
   const std::string log = " > " + dir_ + "/cmp.out 2> " + dir_ + "/cmp.err";
-  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/a --json" + log), 0)
+  // A copy: compare refuses one folder as BASE and OUT (exit 2; tests/cli CompareOneRunTwice).
+  fs::remove_all(dir_ + "/a-copy");
+  fs::copy(dir_ + "/a", dir_ + "/a-copy", fs::copy_options::recursive);
+  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/a-copy --json" + log), 0)
       << slurp(dir_ + "/cmp.out") << slurp(dir_ + "/cmp.err");
   const nlohmann::json r = nlohmann::json::parse(slurp(dir_ + "/cmp.out"));
   ASSERT_EQ(r["cells"].size(), 3u) << r.dump(1);
@@ -429,11 +432,11 @@ TEST_F(SweepRuns, CompareWithItselfHasCellsPerPoint) {
     EXPECT_EQ(c["planning_time_s"]["base"]["n"], 3) << c.dump();
   }
   EXPECT_EQ(r["regressions"], 0);
-  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/a" + log), 0);
+  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/a-copy" + log), 0);
   const std::string table = slurp(dir_ + "/cmp.out");
   EXPECT_NE(table.find("rmp-8.eta_rep=88"), std::string::npos) << table;
   EXPECT_NE(table.find("result: pass"), std::string::npos) << table;
-  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/a --markdown" + log), 0);
+  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/a-copy --markdown" + log), 0);
   EXPECT_NE(slurp(dir_ + "/cmp.out").find("| planner | point | obstacles |"), std::string::npos);
 }
 
