@@ -5,6 +5,8 @@
 // summation order or a shifted centre would flip voxels).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -92,6 +94,31 @@ TEST(OccupancyRaster, EqualsReferenceWithRobotRadius) {
     const World w = generateWorld(c);
     for (double radius : {0.05, 0.25}) expectSame(w, 0.3, radius, 2, kind);
   }
+}
+
+// A run's stop ends the occupancy too (MapOptions::cancel, read per i-plane as the EDT reads it
+// per plane): a flag set before the raster leaves every plane unwritten (before, the whole
+// occupancy ran first: walls and obstacles set); an unset flag changes no bit.
+TEST(OccupancyRaster, CancelFlagStopsTheRasterAndOtherwiseChangesNothing) {
+  GeneratorConfig c;
+  c.obstacles = 60;
+  c.seed = 3;
+  const World w = generateWorld(c);
+  const GridSpec g = GridSpec::covering(w.bounds, 0.2);
+  for (double radius : {0.0, 0.15})
+    for (int threads : {1, 2}) {
+      std::vector<uint8_t> plain, with_flag, cancelled;
+      computeOccupancy(w, g, radius, threads, plain);
+      std::atomic<bool> cancel{false};
+      computeOccupancy(w, g, radius, threads, with_flag, &cancel);
+      EXPECT_EQ(plain, with_flag) << "radius " << radius << ", threads " << threads;
+      ASSERT_GT(std::count(plain.begin(), plain.end(), uint8_t{1}), 0);
+      cancel = true;
+      computeOccupancy(w, g, radius, threads, cancelled, &cancel);
+      ASSERT_EQ(cancelled.size(), g.count());
+      EXPECT_EQ(std::count(cancelled.begin(), cancelled.end(), uint8_t{1}), 0)
+          << "radius " << radius << ", threads " << threads << ": planes rastered after the cancel";
+    }
 }
 
 /// Surfaces through voxel centres: a sphere centred on a centre whose radius is a whole number of

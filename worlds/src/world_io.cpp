@@ -1,11 +1,11 @@
 #include "rmpbench/worlds/world_io.h"
 
 #include <cmath>
-#include <cstdio>
 
 #include "rmpbench/core/atomic_file.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/json_check.h"
+#include "rmpbench/core/text.h"
 #include "rmpbench/worlds/generator.h"
 
 namespace rmpbench {
@@ -23,13 +23,6 @@ constexpr int kWorldFormatVersionMotion = 2;
 std::string axisName(int i) { return std::string(1, "xyz"[i]); }
 
 std::string num(double x) { return json(x).dump(); }
-
-/// %g: the number form of the start/goal messages (pointText).
-std::string gText(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
 
 /// "(x0, y0, z0) .. (x1, y1, z1) m".
 std::string boxText(const Aabb& b) {

@@ -2,11 +2,11 @@
 // planner's factory, before anything is written, so a bad experiment fails at once.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <thread>
 
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
+#include "rmpbench/core/text.h"
 #include "run_parts.h"
 
 #ifdef RMPBENCH_WITH_CUDA
@@ -38,12 +38,6 @@ std::string voxelField(const ExperimentConfig& cfg, const WorldSpec& spec) {
   const bool swept =
       spec.env >= 0 && cfg.envs[static_cast<size_t>(spec.env)].values.contains("map.voxel_size");
   return (cfg.source.empty() ? "" : cfg.source + ": ") + (swept ? "sweep." : "") + "map.voxel_size";
-}
-
-std::string gText(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
 }
 
 /// The map of a world: at least kMinVoxelsAcross voxels across every axis of the arena

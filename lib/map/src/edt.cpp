@@ -29,6 +29,7 @@
 #include <immintrin.h>
 #endif
 
+#include "cancel.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/map/voxel_map.h"
@@ -355,9 +356,7 @@ namespace {
 template <class Out, class Convert>
 void runEdt(int nx, int ny, int nz, const std::vector<uint8_t>& occupied, int threads, Out* out,
             Convert convert, const std::atomic<bool>* cancel = nullptr) {
-  const auto cancelled = [cancel] {
-    return cancel != nullptr && cancel->load(std::memory_order_relaxed);
-  };
+  const auto cancelled = [cancel] { return detail::cancelRequested(cancel); };
   if (threads <= 0) threads = static_cast<int>(hardwareThreads());
   const size_t plane = static_cast<size_t>(ny) * nz;
   const int max_len = std::max({nx, ny, nz});

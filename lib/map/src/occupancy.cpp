@@ -18,10 +18,12 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <vector>
 
+#include "cancel.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/map/voxel_map.h"
@@ -63,6 +65,7 @@ struct Raster {
   bool degenerate = false;
   std::vector<Leaf> leaves;
   uint8_t* occ;
+  std::optional<WorldQueries> queries;  // inflation only: checked once, not per voxel or plane
 
   Raster(const World& w, const GridSpec& g, double radius, uint8_t* out)
       : world(w), grid(g), robot_radius_m(radius), occ(out) {
@@ -87,6 +90,7 @@ struct Raster {
       if (lo >= hi) degenerate = true;
     }
     flatten(w.geometry, leaves);
+    if (radius > 0.0) queries.emplace(w.queries());
   }
 
   size_t index(int i, int j, int k) const { return grid.index(i, j, k); }
@@ -219,13 +223,12 @@ struct Raster {
       bmin[a] = hi[a];
       mark(Aabb{bmin, bmax});
     }
-    const WorldQueries queries = world.queries();  // checked once, not per voxel
     for (int i = i0; i < i1; ++i)
       for (int j = 0; j < grid.ny; ++j)
         for (int k = 0; k < grid.nz; ++k) {
           uint8_t& o = occ[index(i, j, k)];
           if (o || !cand[(static_cast<size_t>(i - i0) * grid.ny + j) * grid.nz + k]) continue;
-          o = queries.signedDistance(Eigen::Vector3d(c[0][i], c[1][j], c[2][k])) <= robot_radius_m;
+          o = queries->signedDistance(Eigen::Vector3d(c[0][i], c[1][j], c[2][k])) <= robot_radius_m;
         }
   }
 
@@ -251,7 +254,7 @@ void forSlabs(int nx, int threads, Fn fn) {
 }  // namespace
 
 void computeOccupancy(const World& world, const GridSpec& grid, double robot_radius_m, int threads,
-                      std::vector<uint8_t>& occupied) {
+                      std::vector<uint8_t>& occupied, const std::atomic<bool>* cancel) {
   if (!std::isfinite(robot_radius_m) || robot_radius_m < 0.0) {
     std::ostringstream ss;
     ss << "robot_radius_m must be finite and >= 0 (got " << robot_radius_m << ")";
@@ -259,7 +262,11 @@ void computeOccupancy(const World& world, const GridSpec& grid, double robot_rad
   }
   occupied.resize(grid.count());
   const Raster r(world, grid, robot_radius_m, occupied.data());
-  forSlabs(grid.nx, threads, [&](int i0, int i1) { r.run(i0, i1); });
+  // One i-plane at a time (the same bits as whole slabs: no voxel depends on another), so that
+  // a cancel stops within a plane's work, as the EDT's passes do.
+  forSlabs(grid.nx, threads, [&](int i0, int i1) {
+    for (int i = i0; i < i1 && !detail::cancelRequested(cancel); ++i) r.run(i, i + 1);
+  });
 }
 
 void computeOccupancyReference(const World& world, const GridSpec& grid, double robot_radius_m,

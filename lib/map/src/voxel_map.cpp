@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "cancel.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
 
@@ -92,12 +93,11 @@ VoxelMap buildMap(const World& world, const MapOptions& options, MapTimings* tim
   map.grid = GridSpec::covering(world.bounds, options.voxel_size_m);
   MapTimings t;
   double s = monotonicSeconds();
-  computeOccupancy(world, map.grid, options.robot_radius_m, options.threads, map.occupied);
+  computeOccupancy(world, map.grid, options.robot_radius_m, options.threads, map.occupied,
+                   options.cancel);
   t.occupancy_s = monotonicSeconds() - s;
 
-  const auto cancelled = [&options] {
-    return options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed);
-  };
+  const auto cancelled = [&options] { return detail::cancelRequested(options.cancel); };
   if (cancelled()) throw MapCancelled();
   s = monotonicSeconds();
   signedEdt(map.grid, map.occupied, options.threads, map.esdf_m, options.cancel);

@@ -20,8 +20,9 @@ struct MapOptions {
   double tsdf_truncation_vox = 1.0;  ///< TSDF = clamp(ESDF, ±truncation·voxel), >= 0
   int threads = 0;                   ///< 0 = all hardware threads
   bool build_tsdf = true;            ///< false leaves VoxelMap::tsdf_m empty
-  /// Set (e.g. by a run's stop request): buildMap stops within a plane of the EDT (nearly all of
-  /// a build's time) and throws MapCancelled. Null = never. Not a map parameter.
+  /// Set (e.g. by a run's stop request): buildMap stops within a plane of the occupancy or of
+  /// the EDT (nearly all of a build's time) and throws MapCancelled. Null = never. Not a map
+  /// parameter.
   const std::atomic<bool>* cancel = nullptr;
 };
 
@@ -71,7 +72,8 @@ FieldView makeFieldView(const GridSpec& grid, const float* data);
 
 /// Builds occupancy, ESDF and (optionally) TSDF. Checks memory before allocating
 /// (ResourceError if the grid does not fit), validates options (InputError naming the field);
-/// MapCancelled once options.cancel is set (checked per EDT plane and between the stages).
+/// MapCancelled once options.cancel is set (checked per occupancy i-plane, per EDT plane and
+/// between the stages).
 VoxelMap buildMap(const World& world, const MapOptions& options, MapTimings* timings = nullptr);
 /// ResourceError if the map of `world` at options.voxel_size_m would not fit in the memory
 /// available now (what buildMap checks first; the runner checks it before the first trial).
@@ -79,9 +81,11 @@ void checkMapFits(const World& world, const MapOptions& options);
 
 /// Occupancy of voxel centres (exact CSG inside test, inflated by robot_radius_m), multi-threaded:
 /// World::isOccupied (or signedDistance <= robot_radius_m) at every centre, bit for bit, computed
-/// by rasterizing each obstacle over its own bounding box.
+/// by rasterizing each obstacle over its own bounding box. `cancel` (may be null) is read per
+/// i-plane: once set, the raster stops soon and `occupied` is unspecified (the caller, e.g.
+/// buildMap, checks the flag).
 void computeOccupancy(const World& world, const GridSpec& grid, double robot_radius_m, int threads,
-                      std::vector<uint8_t>& occupied);
+                      std::vector<uint8_t>& occupied, const std::atomic<bool>* cancel = nullptr);
 /// The same occupancy by the per-voxel World queries (the reference computeOccupancy is tested
 /// against; slow: every centre asks the world).
 void computeOccupancyReference(const World& world, const GridSpec& grid, double robot_radius_m,
