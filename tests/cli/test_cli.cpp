@@ -378,6 +378,35 @@ TEST_F(Cli, MapWarnsOfAGridNoRunAccepts) {
   EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
 }
 
+// A map too large for this host: `map` and `run` refuse it with one memory figure for one world
+// and voxel size (mapMemoryBytes; once 9.0 PiB from map and 13.0 PiB from run, the run counting an
+// EDT scratch that lives in the ESDF array and map leaving out the TSDF a run builds).
+TEST_F(Cli, MapAndRunPrintOneMemoryFigure) {
+  ASSERT_EQ(run({"world", "-n", "5", "-o", dir_ + "/w.json"}).code, 0);
+  nlohmann::json doc = experiment(1);
+  doc["world"] = {{"files", {"w.json"}}};
+  doc["map"]["voxel_size"] = 0.0001;
+  const std::string exp = write("e.json", doc);
+  const std::regex needs("needs ([0-9.e+]+ [KMGTP]?i?B) but only");
+  std::smatch m;
+  std::vector<std::string> figures;
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"map", dir_ + "/w.json", "--voxel-size", "0.0001"},
+        std::vector<std::string>{"map", dir_ + "/w.json", "--voxel-size", "0.0001", "--tsdf-npy",
+                                 dir_ + "/t.npy"},
+        std::vector<std::string>{"run", exp, "-o", dir_ + "/out", "-q"},
+        std::vector<std::string>{"run", exp, "-o", dir_ + "/out", "-q", "--check"}}) {
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 3) << args[0] << ": " << r.err;
+    expectOneLine(r, "voxels at 0.0001 m: needs ");
+    ASSERT_TRUE(std::regex_search(r.err, m, needs)) << r.err;
+    figures.push_back(m[1]);
+  }
+  for (const std::string& f : figures)
+    EXPECT_EQ(f, figures[0]) << "map, map --tsdf-npy, run, run --check";
+  EXPECT_FALSE(fs::exists(dir_ + "/out"));
+}
+
 // export --ompl names its files by obstacle count only when the run has several: --help says
 // both forms (once only "OMPL benchmark log(s)", and a run.log or run-o50.log... came as a
 // surprise).

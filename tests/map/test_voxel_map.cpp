@@ -183,6 +183,21 @@ TEST(BuildMap, CancelFlagStopsTheBuildAndOtherwiseChangesNothing) {
   EXPECT_THROW(buildMap(unionWorld(), o), MapCancelled);
 }
 
+// One memory estimate for every caller (buildMap, the run's preflight and chunks, `map`): 9 bytes
+// a voxel of the covering grid, TSDF counted whether or not this build makes one.
+TEST(BuildMap, MemoryEstimateIsOneFigurePerWorldAndVoxelSize) {
+  const World w = unionWorld();
+  MapOptions o;
+  o.voxel_size_m = 0.13;  // does not divide the arena: the last voxel reaches past it
+  const double voxels = static_cast<double>(GridSpec::covering(w.bounds, o.voxel_size_m).count());
+  EXPECT_EQ(mapMemoryBytes(w, o), 9.0 * voxels);
+  o.build_tsdf = false;
+  EXPECT_EQ(mapMemoryBytes(w, o), 9.0 * voxels);
+  o.voxel_size_m = 1e-9;  // beyond any integer count: capped, and refused as a resource
+  EXPECT_EQ(mapMemoryBytes(w, o), 1.8e19);
+  EXPECT_THROW(checkMapFits(w, o), ResourceError);
+}
+
 TEST(BuildMap, TsdfIsClampedEsdf) {
   const World w = unionWorld();
   MapOptions o;

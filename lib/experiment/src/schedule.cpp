@@ -27,14 +27,6 @@ struct WorldJob {
   std::vector<size_t> cpu, batch;
 };
 
-/// Host bytes of a world's map (as checkMapFits counts them), to bound a chunk's maps.
-double mapBytes(const World& world, const MapOptions& map) {
-  double voxels = 1.0;
-  for (int a = 0; a < 3; ++a)
-    voxels *= std::max(1.0, std::ceil(world.bounds.extent()[a] / map.voxel_size_m - 1e-9));
-  return voxels * (1 + 4 + 4 + (map.build_tsdf ? 4 : 0));
-}
-
 /// The results of one batch launch, judged by the workers trial by trial.
 struct BatchOut {
   size_t planner = 0;
@@ -68,8 +60,9 @@ class Scheduler {
       double bytes = 0;
       for (; c1 < jobs.size(); ++c1) {
         const bool batch = !jobs[c1].batch.empty();
+        // The one estimate of a map's memory (checkMapFits's, the preflight's).
         const double b =
-            mapBytes(pre_.worlds[jobs[c1].world], mapFor(cfg_, cfg_.worlds[jobs[c1].world]));
+            mapMemoryBytes(pre_.worlds[jobs[c1].world], mapFor(cfg_, cfg_.worlds[jobs[c1].world]));
         if (batch && batch_worlds > 0 && (batch_worlds >= max_worlds || bytes + b > kChunkMapBytes))
           break;
         batch_worlds += batch ? 1 : 0;
@@ -84,8 +77,8 @@ class Scheduler {
     }
   }
 
-  /// Map memory of one chunk with batch trials (our choice: 2 GiB, e.g. 1 300 maps of 50³ voxels
-  /// at 13 bytes a voxel).
+  /// Map memory of one chunk with batch trials (our choice: 2 GiB, e.g. 1 900 maps of 50³ voxels
+  /// at kMapBytesPerVoxel, 9 bytes a voxel).
   static constexpr double kChunkMapBytes = 2.0 * (1 << 30);
 
  private:

@@ -1,6 +1,7 @@
 #include "rmpbench/map/voxel_map.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -62,22 +63,35 @@ FieldView VoxelMap::tsdfView() const {
   return makeFieldView(grid, tsdf_m.empty() ? nullptr : tsdf_m.data());
 }
 
+namespace {
+
+/// Voxels along each axis of the map of `world` at `voxel_size_m`, as GridSpec::covering counts
+/// them, in doubles (an absurd voxel size gives counts beyond any integer type).
+std::array<double, 3> voxelsPerAxis(const World& world, double voxel_size_m) {
+  std::array<double, 3> n;
+  for (int a = 0; a < 3; ++a)
+    n[a] = std::max(1.0, std::ceil(world.bounds.extent()[a] / voxel_size_m - 1e-9));
+  return n;
+}
+
+}  // namespace
+
+double mapMemoryBytes(const World& world, const MapOptions& options) {
+  const std::array<double, 3> n = voxelsPerAxis(world, options.voxel_size_m);
+  // occupancy (1) + ESDF (4; the EDT parks its int32 squared distances in it) + TSDF (4) bytes a
+  // voxel; the EDT's per-thread plane buffers are small beside them.
+  return std::min(n[0] * n[1] * n[2] * kMapBytesPerVoxel, 1.8e19);
+}
+
 void checkMapFits(const World& world, const MapOptions& options) {
   requireFinite(options.voxel_size_m, "voxel_size_m", false);
   // Memory check before GridSpec::covering, so that an absurd voxel size is reported as the
   // resource problem it is (covering would refuse > 2^31 voxels as an InputError).
-  double n[3], voxels = 1.0;
-  for (int a = 0; a < 3; ++a) {
-    n[a] = std::max(1.0, std::ceil(world.bounds.extent()[a] / options.voxel_size_m - 1e-9));
-    voxels *= n[a];
-  }
-  // occupancy (1) + ESDF (4) + the EDT's int32 scratch (4) + TSDF (4) bytes per voxel.
-  const double per_voxel = 1 + 4 + 4 + (options.build_tsdf ? 4 : 0);
-  const double bytes = std::min(voxels * per_voxel, 1.8e19);
+  const std::array<double, 3> n = voxelsPerAxis(world, options.voxel_size_m);
   std::ostringstream what;
   what << "map of " << n[0] << "x" << n[1] << "x" << n[2] << " voxels at " << options.voxel_size_m
        << " m";
-  checkAllocation(static_cast<uint64_t>(bytes), what.str());
+  checkAllocation(static_cast<uint64_t>(mapMemoryBytes(world, options)), what.str());
 }
 
 VoxelMap buildMap(const World& world, const MapOptions& options, MapTimings* timings) {

@@ -75,8 +75,15 @@ FieldView makeFieldView(const GridSpec& grid, const float* data);
 /// MapCancelled once options.cancel is set (checked per occupancy i-plane, per EDT plane and
 /// between the stages).
 VoxelMap buildMap(const World& world, const MapOptions& options, MapTimings* timings = nullptr);
-/// ResourceError if the map of `world` at options.voxel_size_m would not fit in the memory
-/// available now (what buildMap checks first; the runner checks it before the first trial).
+/// Host bytes a voxel of a map as a run builds it: occupancy (1), signed ESDF (4), TSDF (4).
+constexpr double kMapBytesPerVoxel = 1 + 4 + 4;
+/// The one memory estimate of the map of `world` at options.voxel_size_m (bytes, capped at
+/// 1.8e19): kMapBytesPerVoxel per voxel of GridSpec::covering's grid. It counts the TSDF whether
+/// or not options.build_tsdf builds one, so `rmpbench map` (which builds it only for --tsdf-npy)
+/// and `rmpbench run` give one figure for one world and voxel size (docs/formats.md, map).
+double mapMemoryBytes(const World& world, const MapOptions& options);
+/// ResourceError if mapMemoryBytes(world, options) would not fit in the memory available now
+/// (what buildMap checks first; the runner checks it before the first trial).
 void checkMapFits(const World& world, const MapOptions& options);
 
 /// Occupancy of voxel centres (exact CSG inside test, inflated by robot_radius_m), multi-threaded:
