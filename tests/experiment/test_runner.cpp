@@ -217,12 +217,55 @@ TEST(Runner, SummaryTimingBlockCoversEveryStageOnce) {
        {"wall", "worlds", "maps", "GPU batches", "rmp-ray", "esdf", "judging", "output"})
     EXPECT_NE(line.find(word), std::string::npos) << word << ": " << line;
   EXPECT_EQ(formatRunTiming(nlohmann::json()), "");
-  // A resume of the finished run plans nothing: its timing block says so.
+  EXPECT_EQ(t["invocations"], 1);
+  // A resume of the finished run plans nothing: it keeps the timing of the trials that ran (once
+  // it wrote its own block of 0 trials over it) and counts itself in.
   opt.resume = true;
   const nlohmann::json again = runExperiment(cfg, opt);
-  EXPECT_EQ(again["timing"]["trials_run"], 0) << again["timing"].dump();
+  const nlohmann::json& a = again["timing"];
+  EXPECT_EQ(a["trials_run"], t["trials_run"]) << a.dump();
+  EXPECT_EQ(a["invocations"], 2) << a.dump();
+  EXPECT_EQ(a["threads"], 2);
   EXPECT_EQ(again["trials_saved"], s["trials_saved"]);
-  EXPECT_NE(formatRunTiming(again["timing"]).find("for 0 trials run"), std::string::npos);
+  EXPECT_GT(a["wall_s"].get<double>(), t["wall_s"].get<double>());
+  for (const char* k : {"worlds_s", "maps_s", "judging_s", "output_s"})
+    EXPECT_GE(a[k].get<double>(), t[k].get<double>()) << k;
+  for (const char* type : {"rmp-ray", "esdf"})
+    EXPECT_GE(a["cpu_planners_s"][type].get<double>(), t["cpu_planners_s"][type].get<double>());
+  const std::string resumed = formatRunTiming(a);
+  EXPECT_NE(resumed.find("for " + std::to_string(t["trials_run"].get<int>()) +
+                         " trials run in 2 invocations (--resume)"),
+            std::string::npos)
+      << resumed;
+}
+
+// A run resumed in segments: the timing block sums them (trials_run every trial of the folder,
+// invocations the segments), threads the largest; --force starts the count over.
+TEST(Runner, ResumedSegmentsSumTheirTiming) {
+  const ExperimentConfig cfg = parseExperiment(smallExperiment(), "test");
+  RunOptions opt;
+  opt.out_dir = tempDir("timing_segments");
+  opt.threads = 1;
+  opt.progress = false;
+  opt.limit_trials = 1;
+  const nlohmann::json first = runExperiment(cfg, opt);
+  ASSERT_EQ(first["trials_saved"], 1);
+  opt.resume = true;
+  opt.limit_trials = -1;
+  opt.threads = 2;
+  const nlohmann::json second = runExperiment(cfg, opt);
+  ASSERT_TRUE(second["complete"].get<bool>());
+  const nlohmann::json& t = second["timing"];
+  EXPECT_EQ(t["trials_run"], second["trials_saved"]) << t.dump();
+  EXPECT_EQ(t["invocations"], 2);
+  EXPECT_EQ(t["threads"], 2);
+  EXPECT_GT(t["wall_s"].get<double>(), first["timing"]["wall_s"].get<double>());
+  opt.resume = false;
+  opt.force = true;
+  opt.threads = 1;
+  const nlohmann::json over = runExperiment(cfg, opt);
+  EXPECT_EQ(over["timing"]["invocations"], 1);
+  EXPECT_EQ(over["timing"]["trials_run"], over["trials_saved"]);
 }
 
 // A stop that comes before the output is made (while the worlds are checked) touches nothing:

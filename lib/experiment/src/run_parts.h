@@ -73,6 +73,14 @@ class RunTiming {
   std::unique_ptr<std::atomic<int64_t>[]> planner_ns_;
 };
 
+/// The `timing` block of OUT/summary.json when it is a summary of the experiment `hash` (what a
+/// --resume of OUT continues); null otherwise (no summary, unreadable, another experiment, none).
+nlohmann::json earlierTiming(const std::string& out_dir, const std::string& hash);
+/// `now` (this invocation's block, with trials_run) summed with `earlier` (earlierTiming): every
+/// stage, wall_s, cpu_planners_s by type and trials_run added, threads the largest, invocations
+/// counted (docs/formats.md, summary.json `timing`).
+nlohmann::json accumulatedTiming(const nlohmann::json& earlier, const nlohmann::json& now);
+
 /// Everything checked before the first trial (and before the output directory is touched).
 struct Preflight {
   bool use_gpu = false;

@@ -1,10 +1,14 @@
 // Wall time per stage of a run: the `timing` block of summary.json (docs/formats.md) and its
 // one-line rendering at the end of `rmpbench run`.
+#include <algorithm>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <map>
+#include <sstream>
 
+#include "rmpbench/core/json_check.h"
 #include "rmpbench/core/system.h"
 #include "run_parts.h"
 
@@ -48,6 +52,45 @@ nlohmann::json RunTiming::json(const ExperimentConfig& cfg, double wall_s, int t
   return j;
 }
 
+nlohmann::json earlierTiming(const std::string& out_dir, const std::string& hash) {
+  std::ifstream in(out_dir + "/summary.json", std::ios::binary);
+  if (!in) return nullptr;
+  std::ostringstream text;
+  text << in.rdbuf();
+  nlohmann::json s;
+  if (!tryParseJson(text.str(), s) || !s.is_object() || s.value("experiment_hash", "") != hash)
+    return nullptr;
+  const auto it = s.find("timing");
+  if (it == s.end() || !it->is_object() || !it->contains("wall_s") || !(*it)["wall_s"].is_number())
+    return nullptr;
+  return *it;
+}
+
+nlohmann::json accumulatedTiming(const nlohmann::json& earlier, const nlohmann::json& now) {
+  if (!earlier.is_object()) return now;
+  nlohmann::json out = now;
+  const auto number = [&earlier](const char* key) {
+    const auto it = earlier.find(key);
+    return it != earlier.end() && it->is_number() ? it->get<double>() : 0.0;
+  };
+  out["wall_s"] = now.value("wall_s", 0.0) + number("wall_s");
+  for (const char* key : kStageKeys) out[key] = now.value(key, 0.0) + number(key);
+  const auto types = earlier.find("cpu_planners_s");
+  if (types != earlier.end() && types->is_object())
+    for (const auto& [type, s] : types->items())
+      if (s.is_number())
+        out["cpu_planners_s"][type] = out["cpu_planners_s"].value(type, 0.0) + s.get<double>();
+  const auto count = [&earlier](const char* key, int64_t absent) {
+    const auto it = earlier.find(key);
+    return it != earlier.end() && it->is_number_integer() ? it->get<int64_t>() : absent;
+  };
+  out["trials_run"] = now.value("trials_run", int64_t{0}) + count("trials_run", 0);
+  out["threads"] = std::max(now.value("threads", int64_t{0}), count("threads", 0));
+  // A block of before this field times one invocation.
+  out["invocations"] = now.value("invocations", int64_t{1}) + count("invocations", 1);
+  return out;
+}
+
 RunTiming::Clock::Clock(RunTiming* t, Stage s) : timing_(t), stage_(s), t0_(monotonicSeconds()) {}
 
 RunTiming::Clock::~Clock() {
@@ -63,15 +106,19 @@ std::string formatRunTiming(const nlohmann::json& timing) {
   const auto num = [&](const char* key) {
     return timing.contains(key) && timing[key].is_number() ? timing[key].get<double>() : 0.0;
   };
-  char buf[256];
+  // Summed over the invocations of a resumed run (accumulatedTiming).
+  const int64_t invocations = timing.value("invocations", int64_t{1});
+  const std::string over =
+      invocations > 1 ? " in " + std::to_string(invocations) + " invocations (--resume)" : "";
+  char buf[320];
   std::snprintf(buf, sizeof buf,
-                "timing: wall %.2f s on %d thread%s for %lld trial%s run; thread-seconds: worlds "
+                "timing: wall %.2f s on %d thread%s for %lld trial%s run%s; thread-seconds: worlds "
                 "%.2f, maps %.2f, GPU batches %.2f, CPU planners",
                 num("wall_s"), timing.value("threads", 0),
                 timing.value("threads", 0) == 1 ? "" : "s",
                 static_cast<long long>(timing.value("trials_run", 0)),
-                timing.value("trials_run", 0) == 1 ? "" : "s", num("worlds_s"), num("maps_s"),
-                num("gpu_batches_s"));
+                timing.value("trials_run", 0) == 1 ? "" : "s", over.c_str(), num("worlds_s"),
+                num("maps_s"), num("gpu_batches_s"));
   std::string line = buf;
   const auto& types = timing.value("cpu_planners_s", nlohmann::json::object());
   double cpu = 0;

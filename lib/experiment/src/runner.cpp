@@ -64,6 +64,11 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
                                           {"trials_total", planned.size()}};
   if (stopped() && todo > 0) return nothing_written;  // (with none left it is no interruption)
   const std::filesystem::path made = firstMissingFolder(opt.out_dir);
+  // A resume continues the timing of the invocations before it (read before anything is written).
+  const nlohmann::json earlier_timing =
+      opt.resume && plan.nothing_to_resume.empty() && !opt.check_only
+          ? run::earlierTiming(opt.out_dir, plan.hash)
+          : nlohmann::json();
   if (opt.check_only) {
     return {{"checked", true}, {"trials_total", planned.size()}, {"trials_todo", todo}};
   }
@@ -105,9 +110,12 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
     summary = run::runSummary(cfg, pre, recorder.records(), plan.hash, interrupted);
   }
   // Everything up to here; writing summary.json itself is the one part not counted.
-  summary["timing"] = timing.json(cfg, monotonicSeconds() - t0, pre.threads);
-  // The timing is this invocation's: after --resume the trials of earlier ones are not in it.
-  summary["timing"]["trials_run"] = recorder.added();
+  nlohmann::json now = timing.json(cfg, monotonicSeconds() - t0, pre.threads);
+  now["trials_run"] = recorder.added();
+  now["invocations"] = 1;
+  // After --resume: summed with the invocations before (a resume that ran nothing keeps their
+  // trials and times; docs/formats.md).
+  summary["timing"] = run::accumulatedTiming(earlier_timing, now);
   writeFileAtomic(opt.out_dir + "/summary.json", summary.dump(2) + "\n");
   return summary;
 }
