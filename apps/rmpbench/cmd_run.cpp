@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include "cli_checks.h"
 #include "commands.h"
@@ -88,8 +89,24 @@ void addRunCommand(CLI::App& sub, Action& action) {
     // Stopped before any trial finished: the same line as a stop before the run began.
     if (summary.value("nothing_written", false) && stoppedBeforeAny("trial")) return 130;
     if (opt->check_only) {
-      std::printf("check: %s would run %zu of %zu trials; nothing written\n", file->c_str(),
-                  summary["trials_todo"].get<size_t>(), summary["trials_total"].get<size_t>());
+      const size_t todo = summary["trials_todo"], total = summary["trials_total"];
+      std::string resume;
+      if (opt->resume) {
+        // What the resume would do, as `run --resume` says it (its notes on stderr).
+        for (const auto& note : summary["resume_notes"])
+          std::fprintf(stderr, "[check] resume would find: %s\n", note.get<std::string>().c_str());
+        const std::string none = summary["nothing_to_resume"];
+        if (!none.empty())
+          std::fprintf(stderr,
+                       "rmpbench: note: --resume: %s holds no run (%s); a run would run all %zu "
+                       "trials\n",
+                       opt->out_dir.c_str(), none.c_str(), todo);
+        const size_t done = summary["trials_done"];
+        resume = " (--resume of " + opt->out_dir + ": " + std::to_string(done) + " done, " +
+                 std::to_string(todo) + " left" + (todo == 0 ? ": nothing to run" : "") + ")";
+      }
+      std::printf("check: %s would run %zu of %zu trials%s; nothing written\n", file->c_str(), todo,
+                  total, resume.c_str());
       return 0;
     }
     std::printf("%s", formatSummaryTable(summary).c_str());

@@ -521,6 +521,35 @@ TEST_F(Cli, CheckWritesNothing) {
   EXPECT_FALSE(fs::exists(dir_ + "/out"));
 }
 
+// --check --resume says what the resume would do, as run --resume does: trials done and left,
+// the notes of what it would drop, a note for an OUT that holds no run (once only "would run N
+// of M trials", the resume not mentioned).
+TEST_F(Cli, CheckOfAResumeSaysWhatItWouldDo) {
+  const std::string exp = write("e.json", experiment(3));
+  const std::string out = dir_ + "/out";
+  ASSERT_EQ(run({"run", exp, "-o", out, "-q", "--limit-trials", "2"}).code, 0);
+  Result r = run({"run", exp, "-o", out, "-q", "--check", "--resume"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "check: " + exp + " would run 1 of 3 trials (--resume of " + out +
+                       ": 2 done, 1 left); nothing written\n");
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(lineCount(out + "/trials.jsonl"), 2u);
+  ASSERT_EQ(run({"run", exp, "-o", out, "-q", "--resume"}).code, 0);
+  std::ofstream(out + "/trials.jsonl", std::ios::app) << "{\"cut off\n";
+  r = run({"run", exp, "-o", out, "-q", "--check", "--resume"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "check: " + exp + " would run 0 of 3 trials (--resume of " + out +
+                       ": 3 done, 0 left: nothing to run); nothing written\n");
+  expectOneLine(r, "[check] resume would find: 1 unreadable line(s) in " + out +
+                       "/trials.jsonl (line 4): dropped, their trials are redone\n");
+  EXPECT_EQ(lineCount(out + "/trials.jsonl"), 4u) << "the check drops nothing";
+  r = run({"run", exp, "-o", dir_ + "/none", "-q", "--check", "--resume"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  expectOneLine(r, "rmpbench: note: --resume: " + dir_ +
+                       "/none holds no run (no such folder); a run would run all 3 trials\n");
+  EXPECT_FALSE(fs::exists(dir_ + "/none"));
+}
+
 // A stop while the first world's map is built (OUT made, no trial finished): the run removes the
 // OUT it made and writes nothing (once exit 130 with "0 of 1 trials saved", leaving OUT with
 // experiment.json, summary.json and an empty trials.jsonl). The map (0.04 m voxels, 260³) takes

@@ -70,7 +70,16 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
           ? run::earlierTiming(opt.out_dir, plan.hash)
           : nlohmann::json();
   if (opt.check_only) {
-    return {{"checked", true}, {"trials_total", planned.size()}, {"trials_todo", todo}};
+    nlohmann::json checked = {{"checked", true},
+                              {"trials_total", planned.size()},
+                              {"trials_todo", todo},
+                              {"trials_done", plan.done.size()}};
+    // What a --resume would find and do (the notes a run prints), for the command to say.
+    if (opt.resume) {
+      checked["resume_notes"] = plan.notes;
+      checked["nothing_to_resume"] = plan.nothing_to_resume;
+    }
+    return checked;
   }
   {
     const run::RunTiming::Clock clock(&timing, run::RunTiming::kOutput);
