@@ -6,8 +6,10 @@
   (b) smoothness_vs_time.png  path smoothness vs per-trial latency of the successful runs: median
                               with 10th/90th-percentile bars on both axes where a point has at
                               least MIN_N_BARS runs, one point per planner pooled over all
-                              obstacle counts (paper Fig. 6), plus a panel per obstacle count; all
-                              panels share both scales; one legend outside the axes;
+                              obstacle counts (paper Fig. 6), plus a panel per obstacle count
+                              (a run of one count: its panel only); all panels share both
+                              scales; latency ticks that never touch (set_latency_ticks); one
+                              legend outside the axes;
   (c) throughput.png          batch throughput (trials per second) of the planners that ran as
                               batches (GPU), from the summary's throughput column or the trials'
                               batch stats -- never on the latency axis of (b); only when present;
@@ -338,6 +340,38 @@ def cell_points(summary, trials, planners, count):
     return pts
 
 
+# Labelled latency ticks within a narrow range (at most 30x): the densest of these sequences (per
+# decade) that puts 2 to MAX_LATENCY_TICKS ticks in the range; wider ranges (or none fits):
+# decades only. No minor tick is labelled (matplotlib labelled the minor ticks of narrow ranges,
+# and neighbouring labels touched).
+LATENCY_TICK_SEQUENCES = ((1, 1.5, 2, 3, 5, 7), (1, 2, 5))
+MAX_LATENCY_TICKS = 5
+
+
+def latency_ticks(lo, hi):
+    """Tick values in [lo, hi] for a log axis, or None for decades only."""
+    if hi / lo > 30:
+        return None
+    decades = range(int(math.floor(math.log10(lo))), int(math.ceil(math.log10(hi))) + 1)
+    for seq in LATENCY_TICK_SEQUENCES:
+        ticks = [m * 10.0 ** e for e in decades for m in seq if lo <= m * 10.0 ** e <= hi]
+        if 2 <= len(ticks) <= MAX_LATENCY_TICKS:
+            return ticks
+    return None
+
+
+def set_latency_ticks(ax, xlim):
+    """The latency axis' ticks: chosen values with plain labels in a narrow range, decades in a
+    wide one; minor ticks unlabelled either way."""
+    ticks = latency_ticks(*xlim) if xlim else None
+    if ticks:
+        ax.xaxis.set_major_locator(matplotlib.ticker.FixedLocator(ticks))
+        ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda x, _: f"{x:g}"))
+    else:
+        ax.xaxis.set_major_locator(matplotlib.ticker.LogLocator(base=10, numticks=6))
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+
+
 def plot_smoothness(summary, trials, planners, styles, path):
     series = series_of(summary, planners)
     planners = [lab for lab, _, _ in series]  # from here on: the series labels
@@ -346,8 +380,11 @@ def plot_smoothness(summary, trials, planners, styles, path):
         styles = style(planners, summary, planner_of)
     counts = sorted({c["obstacles"] for c in summary["cells"]})
     pooled = smoothness_points(summary, trials, planners)
-    panels = [("all obstacle counts", pooled)] if pooled else []
-    panels += [(f"{count} obstacles", cell_points(summary, trials, planners, count)) for count in counts]
+    if len(counts) == 1:  # one density: its panel is the pooled one (never the same panel twice)
+        panels = [(f"{counts[0]} obstacles", pooled or cell_points(summary, trials, planners, counts[0]))]
+    else:
+        panels = [("all obstacle counts", pooled)] if pooled else []
+        panels += [(f"{count} obstacles", cell_points(summary, trials, planners, count)) for count in counts]
     cols = min(len(panels), 3)
     rows = int(math.ceil(len(panels) / cols))
     fig, axes = plt.subplots(rows, cols, figsize=(4.4 * cols, 3.4 * rows), squeeze=False,
@@ -363,6 +400,7 @@ def plot_smoothness(summary, trials, planners, styles, path):
             xs += [tm] + ([t10, t90] if n >= MIN_N_BARS else [])
             ys += [sm] + ([s10, s90] if n >= MIN_N_BARS else [])
     xs = [x for x in xs if x is not None and x > 0]
+    xlim = (min(xs) / 1.6, max(xs) * 1.6) if xs else None
     # Planners with successes but no per-trial latency (GPU batch shares): said once, not plotted.
     batch_only = sorted({trial_series(t) for t in trials or [] if t.get("success") and trial_latency(t) is None},
                         key=lambda p: planners.index(p) if p in planners else 0)
@@ -386,9 +424,7 @@ def plot_smoothness(summary, trials, planners, styles, path):
         ax.set_xscale("log")
         ax.set_title(title, fontsize=9)
         ax.grid(alpha=0.3, which="major")
-        ax.xaxis.set_major_locator(matplotlib.ticker.LogLocator(base=10, numticks=6))
-        if xs and max(xs) / min(xs) > 30:  # several decades: decade labels only
-            ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        set_latency_ticks(ax, xlim)
         ax.tick_params(axis="both", labelsize=8)
         # Shared scales, but every panel labels its x ticks (sharex would keep them only on the
         # bottom row, leaving a panel above an empty slot without any).
@@ -399,8 +435,8 @@ def plot_smoothness(summary, trials, planners, styles, path):
         if missing and len(missing) < len(planners):  # named above the panel, never over data
             ax.set_title(title + "\n" + textwrap.fill("no success: " + ", ".join(missing), 70),
                          fontsize=7)
-    if xs:
-        axes[0].set_xlim(min(xs) / 1.6, max(xs) * 1.6)
+    if xlim:
+        axes[0].set_xlim(*xlim)
     if ys:
         lo, hi = min(ys), max(ys)
         pad = max(0.002, 0.06 * (hi - lo))

@@ -276,6 +276,16 @@ std::string fmtSeconds(double s) {
   return b;
 }
 
+/// Trials of the run folder `dir` that a resume keeps (its readable records that are no error),
+/// at most n: the trials the ETA need not count again.
+size_t keptTrials(const std::string& dir, size_t n) {
+  const std::string path = dir + "/trials.jsonl";
+  if (!fs::exists(path)) return 0;
+  size_t kept = 0;
+  for (const nlohmann::json& r : readTrials(path)) kept += r.value("outcome", "") != "error";
+  return std::min(kept, n);
+}
+
 int reproduce(const Options& o) {
   if (o.device == "gpu") {  // first: before DIR is made, not after the first stage has started
 #if defined(RMPBENCH_WITH_CUDA)
@@ -395,6 +405,7 @@ int reproduce(const Options& o) {
     std::unique_ptr<ExperimentConfig> cfg;
     std::string skipped;
     std::vector<std::string> notes;
+    size_t trials = 0, kept = 0;  ///< the experiment's trials, those DIR holds already
   };
   std::vector<Planned> plan;
   size_t total = 0;
@@ -412,7 +423,9 @@ int reproduce(const Options& o) {
       for (const std::string& n : p.notes)
         std::fprintf(stderr, "rmpbench: warning: %s: %s\n", p.name.c_str(), n.c_str());
       p.cfg = std::make_unique<ExperimentConfig>(parseExperiment(doc, file, base));
-      total += p.cfg->worlds.size() * p.cfg->planners.size();
+      p.trials = p.cfg->worlds.size() * p.cfg->planners.size();
+      p.kept = keptTrials(p.dir, p.trials);
+      total += p.trials;
     } catch (const InputError& err) {  // e.g. a preset this build does not have
       p.skipped = err.what();
       std::fprintf(stderr, "rmpbench: warning: skipping %s: %s\n", p.name.c_str(), err.what());
@@ -434,17 +447,27 @@ int reproduce(const Options& o) {
       meta["experiments"].push_back(rec);
       continue;
     }
-    const size_t n = p.cfg->worlds.size() * p.cfg->planners.size();
-    std::string eta = "ETA unknown until trials have run";
-    const double el = run_time;
-    if (new_trials > 0 && el > 0) {
-      size_t left = total - std::min(total, done_before);
-      eta = "ETA about " + fmtSeconds(left * el / new_trials) + " for the runs";
-    }
+    const size_t n = p.trials;
+    // The trials left, this experiment and the ones after it, without those DIR holds (a resume
+    // keeps them): none left says so (once "ETA unknown" on a DIR whose trials were all done).
+    size_t left = 0;
+    for (size_t j = i; j < plan.size(); ++j)
+      if (plan[j].skipped.empty()) left += plan[j].trials - plan[j].kept;
+    std::string eta;
+    if (left == 0)
+      eta = "nothing left to run: every trial is in " + o.out_dir + " already";
+    else if (new_trials > 0 && run_time > 0)
+      eta = "ETA about " + fmtSeconds(left * run_time / new_trials) + " for the " +
+            std::to_string(left) + " trials left";
+    else
+      eta = "ETA unknown until trials have run; " + std::to_string(left) + " trials left";
+    const std::string before = p.kept == n  ? ", all done before"
+                               : p.kept > 0 ? ", " + std::to_string(p.kept) + " done before"
+                                            : "";
     stage(1, "runs",
-          p.name + ": " + std::to_string(n) + " trials (" + std::to_string(i + 1) + "/" +
-              std::to_string(plan.size()) + " experiments, " + std::to_string(done_before) + "/" +
-              std::to_string(total) + " trials before it; " + eta + ")");
+          p.name + ": " + std::to_string(n) + " trials" + before + " (" + std::to_string(i + 1) +
+              "/" + std::to_string(plan.size()) + " experiments, " + std::to_string(done_before) +
+              "/" + std::to_string(total) + " trials before it; " + eta + ")");
     RunOptions ro;
     ro.out_dir = p.dir;
     ro.device = o.device;

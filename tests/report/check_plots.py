@@ -177,6 +177,63 @@ def check_panel_ticks(script, failures):
             failures.append(f"smoothness panel '{ax.get_title()}': no x tick labels")
 
 
+def check_one_density(script, failures):
+    """A run of one obstacle count: one smoothness panel, titled by the count (once the pooled
+    panel and the count's panel, the same points twice)."""
+    cells = [cell(p, 50, 5, 10) for p in ("a", "b")]
+    trials = [{"planner": p, "world": f"w{s}", "obstacles": 50, "success": True, "smoothness": 0.97,
+               "planning_time_s": 0.01 * (1 + s)} for p in ("a", "b") for s in range(10)]
+    for source, tr in (("summary cells", None), ("trials", trials)):
+        _, figs = captured(script, "plot_smoothness", {"cells": cells, "planner_order": ["a", "b"]}, tr,
+                           ["a", "b"], "STYLE", "x.png")
+        shown = [a.get_title() for a in figs[0].axes if a.axison]
+        if len(shown) != 1 or not shown[0].startswith("50 obstacles"):
+            failures.append(f"one obstacle count ({source}): smoothness panels {shown}, expected one '50 obstacles'")
+
+
+def tick_label_clashes(fig, gap_px=2):
+    """Per panel: pairs of visible x tick labels (major or minor, inside the axis range) closer
+    than gap_px; and the panels without any label."""
+    r = fig.canvas.get_renderer()
+    clashes, bare = [], []
+    for ax in fig.axes:
+        if not ax.axison:
+            continue
+        lo, hi = sorted(ax.get_xlim())
+        boxes = sorted(((t.get_window_extent(r), t.get_text()) for t in ax.get_xticklabels(which="both")
+                        if t.get_visible() and t.get_text().strip() and lo <= t.get_position()[0] <= hi),
+                       key=lambda b: b[0].x0)
+        if not boxes:
+            bare.append(ax.get_title())
+        for (a, ta), (b, tb) in zip(boxes, boxes[1:]):
+            if a.x1 + gap_px > b.x0:
+                clashes.append(f"'{ax.get_title()}': {ta} / {tb}")
+    return clashes, bare
+
+
+def check_latency_ticks_apart(script, failures):
+    """Smoothness panels over latency ranges from 2.5x to 1000x (among them ranges where
+    matplotlib's minor labels touched: 1-2.5 ms, 4.5-68 ms, 7-49 ms): no two x tick labels of a
+    panel touch, and every panel has one."""
+    import matplotlib.pyplot as plt
+    for lo, span in ((1e-3, 2.5), (4.5e-3, 15), (7e-3, 7), (2.2e-3, 4), (1e-3, 29), (3e-5, 20),
+                     (1e-4, 1000), (0.5, 3)):
+        cells = []
+        for p in ("a", "b"):
+            for o in (25, 50):
+                c = cell(p, o, 5, 10)
+                c["planning_time_s"] = {"median": lo * span ** 0.5, "p10": lo, "p90": lo * span}
+                cells.append(c)
+        _, figs = captured(script, "plot_smoothness", {"cells": cells, "planner_order": ["a", "b"]}, None,
+                           ["a", "b"], "STYLE", "x.png")
+        clashes, bare = tick_label_clashes(figs[0])
+        for c in clashes[:2]:
+            failures.append(f"latency {lo:g} s x {span:g}: tick labels touch in panel {c}")
+        for t in bare:
+            failures.append(f"latency {lo:g} s x {span:g}: panel '{t}' has no x tick label")
+        plt.close("all")
+
+
 def check_many_planners(script, failures):
     """18 planners of 4 types: one panel per type, legends outside every axes, the planners of a
     type share a hue (family), any two planners differ in colour, marker or line style."""
@@ -214,7 +271,7 @@ def check_many_planners(script, failures):
 
 
 FIGURE_CHECKS = (check_panel_ticks, check_incomplete, check_one_count, check_sweep_points,
-                 check_many_planners)
+                 check_many_planners, check_one_density, check_latency_ticks_apart)
 
 
 def figure_checks(script, failures):
