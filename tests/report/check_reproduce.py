@@ -176,6 +176,10 @@ def main():
             failures.append(f"second run exited {r2.returncode}: {r2.stderr[-500:]}")
         elif "kept" not in r2.stderr:
             failures.append("second run did not keep the benchmark")
+        # ... and says its runs have nothing left (once "ETA unknown until trials have run").
+        runs = [ln for ln in r2.stderr.splitlines() if ln.startswith("[reproduce 1/6 runs]")]
+        if not runs or any("ETA unknown" in ln or "nothing left to run" not in ln for ln in runs):
+            failures.append(f"second run: the runs' lines do not say nothing is left: {runs[:2]!r}")
         # An older DIR without the LiDAR stage: the report says "not run"; --lidar-only adds it.
         old = os.path.join(d, "old")
         shutil.copytree(out, old)
