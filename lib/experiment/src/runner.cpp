@@ -73,7 +73,7 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
     nlohmann::json checked = {{"checked", true},
                               {"trials_total", planned.size()},
                               {"trials_todo", todo},
-                              {"trials_done", plan.done.size()}};
+                              {"trials_done", planned.size() - todo}};
     // What a --resume would find and do (the notes a run prints), for the command to say.
     if (opt.resume) {
       checked["resume_notes"] = plan.notes;
