@@ -61,7 +61,8 @@ void addRunCommand(CLI::App& sub, Action& action) {
       ->check(integerIn(1, 2147483647));
   sub.add_flag("--check", opt->check_only,
                "check the experiment, its worlds, maps and planners and OUTDIR as a run would, "
-               "then stop: no trial runs, nothing is written");
+               "then stop: no trial runs, nothing is written (with --resume: the trials done and "
+               "left)");
   sub.add_option("--batch-trials", opt->batch_trials,
                  "batch planners: at most N trials per planner in one device launch (default 1024)")
       ->check(integerIn(1, 1 << 20));
