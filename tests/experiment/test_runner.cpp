@@ -266,6 +266,16 @@ TEST(Runner, ResumedSegmentsSumTheirTiming) {
   const nlohmann::json over = runExperiment(cfg, opt);
   EXPECT_EQ(over["timing"]["invocations"], 1);
   EXPECT_EQ(over["timing"]["trials_run"], over["trials_saved"]);
+  // A summary.json that is not this experiment's (or no JSON at all): nothing to add to.
+  opt.force = false;
+  opt.resume = true;
+  for (const char* text : {"{\"experiment_hash\": 5, \"timing\": {\"wall_s\": 1e6}}", "{cut"}) {
+    std::ofstream(opt.out_dir + "/summary.json") << text;
+    const nlohmann::json r = runExperiment(cfg, opt);
+    EXPECT_EQ(r["timing"]["invocations"], 1) << text;
+    EXPECT_EQ(r["timing"]["trials_run"], 0) << text;
+    EXPECT_LT(r["timing"]["wall_s"].get<double>(), 1e6) << text;
+  }
 }
 
 // A stop that comes before the output is made (while the worlds are checked) touches nothing:

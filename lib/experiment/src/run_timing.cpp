@@ -58,7 +58,9 @@ nlohmann::json earlierTiming(const std::string& out_dir, const std::string& hash
   std::ostringstream text;
   text << in.rdbuf();
   nlohmann::json s;
-  if (!tryParseJson(text.str(), s) || !s.is_object() || s.value("experiment_hash", "") != hash)
+  if (!tryParseJson(text.str(), s) || !s.is_object()) return nullptr;
+  const auto stored = s.find("experiment_hash");
+  if (stored == s.end() || !stored->is_string() || stored->get<std::string>() != hash)
     return nullptr;
   const auto it = s.find("timing");
   if (it == s.end() || !it->is_object() || !it->contains("wall_s") || !(*it)["wall_s"].is_number())
