@@ -96,9 +96,9 @@ TEST(OccupancyRaster, EqualsReferenceWithRobotRadius) {
   }
 }
 
-// A run's stop ends the occupancy too (MapOptions::cancel, read per i-plane as the EDT reads it
-// per plane): a flag set before the raster leaves every plane unwritten (before, the whole
-// occupancy ran first: walls and obstacles set); an unset flag changes no bit.
+// A run's stop ends the occupancy too (MapOptions::cancel, read per i-plane and per obstacle, as
+// the EDT reads it per plane): a flag set before the raster leaves every plane unwritten (before,
+// the whole occupancy ran first: walls and obstacles set); an unset flag changes no bit.
 TEST(OccupancyRaster, CancelFlagStopsTheRasterAndOtherwiseChangesNothing) {
   GeneratorConfig c;
   c.obstacles = 60;

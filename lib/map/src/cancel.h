@@ -1,6 +1,6 @@
 #pragma once
-// The one test of MapOptions::cancel, read by every stage of buildMap (occupancy per i-plane,
-// the EDT per plane of each pass, and between the stages).
+// The one test of MapOptions::cancel, read by every stage of buildMap (occupancy per i-plane and
+// obstacle, the EDT per plane of each pass, and between the stages).
 #include <atomic>
 
 namespace rmpbench::detail {

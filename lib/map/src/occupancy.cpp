@@ -18,7 +18,6 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -65,10 +64,11 @@ struct Raster {
   bool degenerate = false;
   std::vector<Leaf> leaves;
   uint8_t* occ;
-  std::optional<WorldQueries> queries;  // inflation only: checked once, not per voxel or plane
+  const std::atomic<bool>* cancel;  // MapOptions::cancel (null = never)
 
-  Raster(const World& w, const GridSpec& g, double radius, uint8_t* out)
-      : world(w), grid(g), robot_radius_m(radius), occ(out) {
+  Raster(const World& w, const GridSpec& g, double radius, uint8_t* out,
+         const std::atomic<bool>* cancel_flag)
+      : world(w), grid(g), robot_radius_m(radius), occ(out), cancel(cancel_flag) {
     const int n[3] = {g.nx, g.ny, g.nz};
     for (int a = 0; a < 3; ++a) {
       c[a].resize(n[a]);
@@ -90,15 +90,16 @@ struct Raster {
       if (lo >= hi) degenerate = true;
     }
     flatten(w.geometry, leaves);
-    if (radius > 0.0) queries.emplace(w.queries());
   }
 
   size_t index(int i, int j, int k) const { return grid.index(i, j, k); }
+  /// The cancel test of the raster: per i-plane of the walls and the inflation, per leaf.
+  bool stopped() const { return detail::cancelRequested(cancel); }
 
   void walls(int i0, int i1) const {
     const auto [jlo, jhi] = interior[1];
     const auto [klo, khi] = interior[2];
-    for (int i = i0; i < i1; ++i) {
+    for (int i = i0; i < i1 && !stopped(); ++i) {
       const bool in_i = !degenerate && i >= interior[0].first && i < interior[0].second;
       for (int j = 0; j < grid.ny; ++j) {
         uint8_t* row = occ + index(i, j, 0);
@@ -181,6 +182,7 @@ struct Raster {
   void leavesInto(int i0, int i1) const {
     std::array<std::pair<int, int>, 3> r;
     for (const Leaf& l : leaves) {
+      if (stopped()) return;
       if (!clip(l.box, i0, i1, r)) continue;
       switch (l.node->op) {
         case CsgOp::Sphere:
@@ -223,19 +225,20 @@ struct Raster {
       bmin[a] = hi[a];
       mark(Aabb{bmin, bmax});
     }
-    for (int i = i0; i < i1; ++i)
+    const WorldQueries queries = world.queries();  // checked once, not per voxel
+    for (int i = i0; i < i1 && !stopped(); ++i)
       for (int j = 0; j < grid.ny; ++j)
         for (int k = 0; k < grid.nz; ++k) {
           uint8_t& o = occ[index(i, j, k)];
           if (o || !cand[(static_cast<size_t>(i - i0) * grid.ny + j) * grid.nz + k]) continue;
-          o = queries->signedDistance(Eigen::Vector3d(c[0][i], c[1][j], c[2][k])) <= robot_radius_m;
+          o = queries.signedDistance(Eigen::Vector3d(c[0][i], c[1][j], c[2][k])) <= robot_radius_m;
         }
   }
 
   void run(int i0, int i1) const {
     walls(i0, i1);
-    if (!degenerate) leavesInto(i0, i1);
-    if (robot_radius_m > 0.0) inflate(i0, i1);
+    if (!degenerate && !stopped()) leavesInto(i0, i1);
+    if (robot_radius_m > 0.0 && !stopped()) inflate(i0, i1);
   }
 };
 
@@ -261,12 +264,10 @@ void computeOccupancy(const World& world, const GridSpec& grid, double robot_rad
     throw InputError(ss.str());
   }
   occupied.resize(grid.count());
-  const Raster r(world, grid, robot_radius_m, occupied.data());
-  // One i-plane at a time (the same bits as whole slabs: no voxel depends on another), so that
-  // a cancel stops within a plane's work, as the EDT's passes do.
-  forSlabs(grid.nx, threads, [&](int i0, int i1) {
-    for (int i = i0; i < i1 && !detail::cancelRequested(cancel); ++i) r.run(i, i + 1);
-  });
+  // A cancel stops each thread's slab within an i-plane of the walls or the inflation, or a leaf
+  // (as the EDT stops within a plane); the bits of a run to the end do not depend on it.
+  const Raster r(world, grid, robot_radius_m, occupied.data(), cancel);
+  forSlabs(grid.nx, threads, [&](int i0, int i1) { r.run(i0, i1); });
 }
 
 void computeOccupancyReference(const World& world, const GridSpec& grid, double robot_radius_m,

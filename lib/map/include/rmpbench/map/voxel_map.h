@@ -20,9 +20,9 @@ struct MapOptions {
   double tsdf_truncation_vox = 1.0;  ///< TSDF = clamp(ESDF, ±truncation·voxel), >= 0
   int threads = 0;                   ///< 0 = all hardware threads
   bool build_tsdf = true;            ///< false leaves VoxelMap::tsdf_m empty
-  /// Set (e.g. by a run's stop request): buildMap stops within a plane of the occupancy or of
-  /// the EDT (nearly all of a build's time) and throws MapCancelled. Null = never. Not a map
-  /// parameter.
+  /// Set (e.g. by a run's stop request): buildMap stops within an i-plane or an obstacle of the
+  /// occupancy or a plane of the EDT (nearly all of a build's time) and throws MapCancelled.
+  /// Null = never. Not a map parameter.
   const std::atomic<bool>* cancel = nullptr;
 };
 
@@ -72,8 +72,8 @@ FieldView makeFieldView(const GridSpec& grid, const float* data);
 
 /// Builds occupancy, ESDF and (optionally) TSDF. Checks memory before allocating
 /// (ResourceError if the grid does not fit), validates options (InputError naming the field);
-/// MapCancelled once options.cancel is set (checked per occupancy i-plane, per EDT plane and
-/// between the stages).
+/// MapCancelled once options.cancel is set (checked per occupancy i-plane and obstacle, per EDT
+/// plane and between the stages).
 VoxelMap buildMap(const World& world, const MapOptions& options, MapTimings* timings = nullptr);
 /// Host bytes a voxel of a map as a run builds it: occupancy (1), signed ESDF (4), TSDF (4).
 constexpr double kMapBytesPerVoxel = 1 + 4 + 4;
@@ -89,8 +89,8 @@ void checkMapFits(const World& world, const MapOptions& options);
 /// Occupancy of voxel centres (exact CSG inside test, inflated by robot_radius_m), multi-threaded:
 /// World::isOccupied (or signedDistance <= robot_radius_m) at every centre, bit for bit, computed
 /// by rasterizing each obstacle over its own bounding box. `cancel` (may be null) is read per
-/// i-plane: once set, the raster stops soon and `occupied` is unspecified (the caller, e.g.
-/// buildMap, checks the flag).
+/// i-plane of the walls and the inflation and per obstacle: once set, the raster stops soon and
+/// `occupied` is unspecified (the caller, e.g. buildMap, checks the flag).
 void computeOccupancy(const World& world, const GridSpec& grid, double robot_radius_m, int threads,
                       std::vector<uint8_t>& occupied, const std::atomic<bool>* cancel = nullptr);
 /// The same occupancy by the per-voxel World queries (the reference computeOccupancy is tested
