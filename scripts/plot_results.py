@@ -444,6 +444,9 @@ def plot_smoothness(summary, trials, planners, styles, path):
     for ax in axes[len(panels):]:
         ax.axis("off")
     for ax in axes[:len(panels)]:
+        # Three decimals, so ticks 0.001 apart at least: the y range is >= 0.004 (its padding),
+        # and at most 5 bins keep every step >= 0.001 (once 0.0005 steps printed each label twice).
+        ax.yaxis.set_major_locator(matplotlib.ticker.MaxNLocator(nbins=5, steps=[1, 2, 2.5, 5, 10]))
         ax.yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%.3f"))
     fig.supylabel("smoothness", fontsize=9)
     inc = incomplete_note(summary)

@@ -214,7 +214,8 @@ def tick_label_clashes(fig, gap_px=2):
 def check_latency_ticks_apart(script, failures):
     """Smoothness panels over latency ranges from 2.5x to 1000x (among them ranges where
     matplotlib's minor labels touched: 1-2.5 ms, 4.5-68 ms, 7-49 ms): no two x tick labels of a
-    panel touch, and every panel has one."""
+    panel touch, and every panel has one; no y tick label is repeated (smoothness 0.95-0.99: once
+    0.0005 steps at three decimals)."""
     import matplotlib.pyplot as plt
     for lo, span in ((1e-3, 2.5), (4.5e-3, 15), (7e-3, 7), (2.2e-3, 4), (1e-3, 29), (3e-5, 20),
                      (1e-4, 1000), (0.5, 3)):
@@ -227,6 +228,12 @@ def check_latency_ticks_apart(script, failures):
         _, figs = captured(script, "plot_smoothness", {"cells": cells, "planner_order": ["a", "b"]}, None,
                            ["a", "b"], "STYLE", "x.png")
         clashes, bare = tick_label_clashes(figs[0])
+        for ax in figs[0].axes:
+            ys = [t.get_text() for t in ax.get_yticklabels() if t.get_visible() and t.get_text()
+                  and ax.get_ylim()[0] <= t.get_position()[1] <= ax.get_ylim()[1]]
+            if ax.axison and len(set(ys)) != len(ys):
+                failures.append(f"latency {lo:g} s x {span:g}: repeated y tick labels {ys}")
+                break
         for c in clashes[:2]:
             failures.append(f"latency {lo:g} s x {span:g}: tick labels touch in panel {c}")
         for t in bare:
