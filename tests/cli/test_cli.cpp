@@ -379,6 +379,35 @@ TEST_F(Cli, MapWarnsOfAGridNoRunAccepts) {
   EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
 }
 
+// A map too large for this host: `map` and `run` refuse it with one memory figure for one world
+// and voxel size (mapMemoryBytes; once 9.0 PiB from map and 13.0 PiB from run, the run counting an
+// EDT scratch that lives in the ESDF array and map leaving out the TSDF a run builds).
+TEST_F(Cli, MapAndRunPrintOneMemoryFigure) {
+  ASSERT_EQ(run({"world", "-n", "5", "-o", dir_ + "/w.json"}).code, 0);
+  nlohmann::json doc = experiment(1);
+  doc["world"] = {{"files", {"w.json"}}};
+  doc["map"]["voxel_size"] = 0.0001;
+  const std::string exp = write("e.json", doc);
+  const std::regex needs("needs ([0-9.e+]+ [KMGTP]?i?B) but only");
+  std::smatch m;
+  std::vector<std::string> figures;
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"map", dir_ + "/w.json", "--voxel-size", "0.0001"},
+        std::vector<std::string>{"map", dir_ + "/w.json", "--voxel-size", "0.0001", "--tsdf-npy",
+                                 dir_ + "/t.npy"},
+        std::vector<std::string>{"run", exp, "-o", dir_ + "/out", "-q"},
+        std::vector<std::string>{"run", exp, "-o", dir_ + "/out", "-q", "--check"}}) {
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 3) << args[0] << ": " << r.err;
+    expectOneLine(r, "voxels at 0.0001 m: needs ");
+    ASSERT_TRUE(std::regex_search(r.err, m, needs)) << r.err;
+    figures.push_back(m[1]);
+  }
+  for (const std::string& f : figures)
+    EXPECT_EQ(f, figures[0]) << "map, map --tsdf-npy, run, run --check";
+  EXPECT_FALSE(fs::exists(dir_ + "/out"));
+}
+
 // export --ompl names its files by obstacle count only when the run has several: --help says
 // both forms (once only "OMPL benchmark log(s)", and a run.log or run-o50.log... came as a
 // surprise).
@@ -604,6 +633,35 @@ TEST_F(Cli, CheckWritesNothing) {
   EXPECT_EQ(b.code, 2);
   expectOneLine(b, "map.voxel_size: 20 m leaves 1 voxel");
   EXPECT_FALSE(fs::exists(dir_ + "/out"));
+}
+
+// --check --resume says what the resume would do, as run --resume does: trials done and left,
+// the notes of what it would drop, a note for an OUT that holds no run (once only "would run N
+// of M trials", the resume not mentioned).
+TEST_F(Cli, CheckOfAResumeSaysWhatItWouldDo) {
+  const std::string exp = write("e.json", experiment(3));
+  const std::string out = dir_ + "/out";
+  ASSERT_EQ(run({"run", exp, "-o", out, "-q", "--limit-trials", "2"}).code, 0);
+  Result r = run({"run", exp, "-o", out, "-q", "--check", "--resume"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "check: " + exp + " would run 1 of 3 trials (--resume of " + out +
+                       ": 2 done, 1 left); nothing written\n");
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(lineCount(out + "/trials.jsonl"), 2u);
+  ASSERT_EQ(run({"run", exp, "-o", out, "-q", "--resume"}).code, 0);
+  std::ofstream(out + "/trials.jsonl", std::ios::app) << "{\"cut off\n";
+  r = run({"run", exp, "-o", out, "-q", "--check", "--resume"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "check: " + exp + " would run 0 of 3 trials (--resume of " + out +
+                       ": 3 done, 0 left: nothing to run); nothing written\n");
+  expectOneLine(r, "[check] resume would find: 1 unreadable line(s) in " + out +
+                       "/trials.jsonl (line 4): dropped, their trials are redone\n");
+  EXPECT_EQ(lineCount(out + "/trials.jsonl"), 4u) << "the check drops nothing";
+  r = run({"run", exp, "-o", dir_ + "/none", "-q", "--check", "--resume"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  expectOneLine(r, "rmpbench: note: --resume: " + dir_ +
+                       "/none holds no run (no such folder); a run would run all 3 trials\n");
+  EXPECT_FALSE(fs::exists(dir_ + "/none"));
 }
 
 // A stop while the first world's map is built (OUT made, no trial finished): the run removes the
