@@ -94,8 +94,11 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt, RunTimin
   pre.use_gpu = gpuRequested(opt.device);
   if (opt.batch_trials < 1)
     throw UsageError("--batch-trials: expected >= 1, got " + std::to_string(opt.batch_trials));
-  pre.threads = std::max(1, std::min<int>(opt.threads > 0 ? opt.threads : hardwareThreads(),
-                                          static_cast<int>(cfg.worlds.size())));
+  // At most one worker per trial: a world's trials spread over the workers (schedule.cpp).
+  const size_t trials_max = cfg.worlds.size() * cfg.planners.size();
+  pre.threads = static_cast<int>(std::max<size_t>(
+      1, std::min<size_t>(opt.threads > 0 ? static_cast<size_t>(opt.threads) : hardwareThreads(),
+                          trials_max)));
   for (const auto& pc : cfg.planners) {
     const PlannerType& type = cfg.registry->get(pc.type);
     pre.types.push_back(&type);

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <memory>
+#include <mutex>
 #include <thread>
 #include <tuple>
 
@@ -109,16 +111,49 @@ class Scheduler {
     return nullptr;
   }
 
-  /// Worlds without batch trials: map and CPU trials world by world (one map per thread alive).
+  /// Worlds without batch trials: the workers take (world, planner) trials in world-major order,
+  /// so a world's trials spread over the workers (an experiment of one world runs on every
+  /// thread). A world's map is built by the first worker that takes one of its trials (the
+  /// others on that world wait for it) and dropped when its last trial is recorded, so at most
+  /// one map per worker is alive: a map lives only while one of its trials runs.
   void runCpuChunk(const std::vector<WorldJob>& jobs) {
-    parallelFor(jobs.size(), pre_.threads, [&](size_t k, int thread) {
-      const WorldJob& job = jobs[k];
-      if (stopped()) return;
+    struct Slot {
+      std::mutex mu;  // guards built, tw, error
+      bool built = false;
+      std::shared_ptr<const TrialWorld> tw;
       std::string error;
-      const std::unique_ptr<TrialWorld> tw = build(job, error);
-      for (size_t pi : job.cpu) {
-        if (!claim()) break;
-        record(withPoint(cpuTrial(pi, job.world, tw.get(), error, thread), pi, job.world));
+      std::atomic<size_t> left{0};  // trials of this world not yet done
+    };
+    std::vector<Slot> slots(jobs.size());
+    std::vector<std::pair<size_t, size_t>> tasks;  // (job, planner), world-major
+    for (size_t k = 0; k < jobs.size(); ++k) {
+      for (size_t pi : jobs[k].cpu) tasks.emplace_back(k, pi);
+      slots[k].left = jobs[k].cpu.size();
+    }
+    std::atomic<size_t> next{0};
+    const size_t workers = std::min(tasks.size(), static_cast<size_t>(pre_.threads));
+    parallelFor(workers, pre_.threads, [&](size_t, int thread) {
+      for (size_t t; !stopped() && (t = next.fetch_add(1)) < tasks.size();) {
+        const auto [k, pi] = tasks[t];
+        Slot& slot = slots[k];
+        std::shared_ptr<const TrialWorld> tw;
+        std::string error;
+        {
+          std::lock_guard<std::mutex> lock(slot.mu);
+          if (!slot.built) {
+            slot.tw = build(jobs[k], slot.error);
+            slot.built = true;
+          }
+          tw = slot.tw;
+          error = slot.error;
+        }
+        if (claim())
+          record(
+              withPoint(cpuTrial(pi, jobs[k].world, tw.get(), error, thread), pi, jobs[k].world));
+        if (slot.left.fetch_sub(1) == 1) {
+          std::lock_guard<std::mutex> lock(slot.mu);
+          slot.tw.reset();  // the world's last trial: its map goes
+        }
       }
     });
   }
