@@ -165,6 +165,19 @@ TEST_F(Cli, DeviceGpuWithoutAGpu) {
   EXPECT_FALSE(fs::exists(dir_ + "/out"));
 }
 
+// Kills: --device auto falling back to the CPU without a word (the runner before this change).
+TEST_F(Cli, DeviceAutoWithoutAGpuSaysSo) {
+  const std::string e = write("e.json", experiment(1));
+  const Result g = run({"run", e, "-o", dir_ + "/g", "-q", "--device", "gpu", "--check"});
+  if (g.code == 0) GTEST_SKIP() << "a GPU is present";
+  const Result r = run({"run", e, "-o", dir_ + "/out", "-q", "--device", "auto"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("rmpbench: note: --device auto: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("; every trial runs on the CPU"), std::string::npos) << r.err;
+  const Result c = run({"run", e, "-o", dir_ + "/cpu", "-q", "--device", "cpu"});
+  EXPECT_EQ(c.err.find("--device auto"), std::string::npos) << c.err;
+}
+
 // Kills: a run that dies on SIGINT without its summary, exits 0, or loses or duplicates trials
 // on resume.
 TEST_F(Cli, InterruptThenResumeEqualsAnUninterruptedRun) {

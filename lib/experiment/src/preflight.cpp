@@ -17,13 +17,14 @@ namespace rmpbench::run {
 
 namespace {
 
-bool gpuRequested(const std::string& device) {
+bool gpuRequested(const std::string& device, std::string* why_not) {
   if (device != "cpu" && device != "auto" && device != "gpu")
     throw UsageError("--device: expected cpu|gpu|auto, got '" + device + "'");
 #ifdef RMPBENCH_WITH_CUDA
   if (device == "gpu") requireGpu("--device gpu");
-  return device == "gpu" || (device == "auto" && gpuAvailable());
+  return device == "gpu" || (device == "auto" && gpuAvailable(why_not));
 #else
+  if (device == "auto") *why_not = "this build has no CUDA backend";
   if (device == "gpu")
     throw ResourceError(
         "--device gpu: no CUDA GPU available (this build has no CUDA backend; configure with "
@@ -91,7 +92,8 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt, RunTimin
                      "/" + std::to_string(opt.shards));
   pre.shard = opt.shard;
   pre.shards = opt.shards;
-  pre.use_gpu = gpuRequested(opt.device);
+  std::string why_not;
+  pre.use_gpu = gpuRequested(opt.device, &why_not);
   if (opt.batch_trials < 1)
     throw UsageError("--batch-trials: expected >= 1, got " + std::to_string(opt.batch_trials));
   // At most one worker per trial: a world's trials spread over the workers (schedule.cpp).
@@ -105,6 +107,13 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt, RunTimin
     (void)type.make(pc.params);  // a factory that rejects its values fails here, not mid-run
     // The device's batches; on the CPU only a type that batches on the CPU (the runner tests'
     // toy batch planners; the built-in types batch on the GPU only).
+#ifdef RMPBENCH_WITH_CUDA
+    const bool could_batch = static_cast<bool>(type.make_batch);  // a GPU form exists
+#else
+    const bool could_batch = true;  // no CUDA backend: said for every experiment
+#endif
+    if (opt.device == "auto" && !pre.use_gpu && could_batch && pre.gpu_note.empty())
+      pre.gpu_note = "--device auto: " + why_not + "; every trial runs on the CPU";
     pre.batches.push_back(type.make_batch
                               ? type.make_batch(pc.params, pre.use_gpu ? Device::Gpu : Device::Cpu)
                               : nullptr);

@@ -84,6 +84,7 @@ nlohmann::json accumulatedTiming(const nlohmann::json& earlier, const nlohmann::
 /// Everything checked before the first trial (and before the output directory is touched).
 struct Preflight {
   bool use_gpu = false;
+  std::string gpu_note;  ///< --device auto without a usable GPU: why every trial runs on the CPU
   int threads = 1;
   int shard = 1, shards = 1;              ///< --shard K/N (1/1: every trial)
   std::vector<World> worlds;              ///< every world of the experiment, start and goal checked

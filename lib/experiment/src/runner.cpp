@@ -91,6 +91,7 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   if (!plan.nothing_to_resume.empty())  // a note, not an error: a preempted job may not have begun
     std::fprintf(stderr, "rmpbench: note: --resume: %s holds no run (%s); running all %zu trials\n",
                  opt.out_dir.c_str(), plan.nothing_to_resume.c_str(), todo);
+  if (!pre.gpu_note.empty()) std::fprintf(stderr, "rmpbench: note: %s\n", pre.gpu_note.c_str());
   if (opt.progress) {
     // Not "worlds x planners": a sweep's planner points run on their own map variants only.
     std::fprintf(
