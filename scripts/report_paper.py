@@ -676,6 +676,7 @@ def main(argv):
         L.append("Runs: " + "; ".join(
             f"`{rec['name']}` " + (f"{rec.get('trials', '?')} trials on {rec.get('device', '?')}"
                                    f"{' in %.0f s' % rec['wall_s'] if 'wall_s' in rec else ''}"
+                                   f"{' over %d invocations' % rec['invocations'] if rec.get('invocations', 1) > 1 else ''}"
                                    if not rec.get("skipped") else "not run")
             for rec in meta.get("experiments", [])) + " (`runs/<name>/`: trials.jsonl, summary.json, experiment.json).")
         if mode.get("quick") or mode.get("tiny"):

@@ -493,7 +493,11 @@ int reproduce(const Options& o) {
       new_trials += saved - kept;
       run_time += monotonicSeconds() - t_exp;
     }
-    rec["wall_s"] = monotonicSeconds() - t_exp;
+    // The run's wall time over all its invocations (summary.json `timing` sums a resume's
+    // segments, docs/formats.md), not only this one's: a resumed REPORT.md reads it.
+    const nlohmann::json timing = summary.value("timing", nlohmann::json::object());
+    rec["wall_s"] = timing.value("wall_s", monotonicSeconds() - t_exp);
+    rec["invocations"] = timing.value("invocations", 1);
     rec["trials"] = saved;
     rec["errors"] = summary["errors"];
     rec["device"] = summary["build"].value("device", "cpu");

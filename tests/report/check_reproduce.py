@@ -171,6 +171,7 @@ def main():
                 failures.append(f"REPORT.md lacks {must!r}")
         failures += check_lidar(report, out, "first run")
         # Resumable: a second run keeps every trial and finishes.
+        first_meta = json.load(open(os.path.join(out, "reproduce.json")))
         r2 = subprocess.run(cmd, env=env, capture_output=True, text=True)
         if r2.returncode != 0:
             failures.append(f"second run exited {r2.returncode}: {r2.stderr[-500:]}")
@@ -180,6 +181,17 @@ def main():
         runs = [ln for ln in r2.stderr.splitlines() if ln.startswith("[reproduce 1/6 runs]")]
         if not runs or any("ETA unknown" in ln or "nothing left to run" not in ln for ln in runs):
             failures.append(f"second run: the runs' lines do not say nothing is left: {runs[:2]!r}")
+        # ... and its runs' wall times are those of the whole runs, over every invocation (once
+        # only the second, which ran nothing).
+        second = {e["name"]: e for e in json.load(open(os.path.join(out, "reproduce.json")))
+                  .get("experiments", [])}
+        for e in first_meta.get("experiments", []):
+            e2 = second.get(e["name"], {})
+            if "wall_s" not in e:
+                continue
+            if e2.get("invocations") != e.get("invocations", 1) + 1 or e2.get("wall_s", 0) < e["wall_s"]:
+                failures.append(f"second run: {e['name']} wall_s {e2.get('wall_s')} over "
+                                f"{e2.get('invocations')} invocations, first run {e['wall_s']}")
         # An older DIR without the LiDAR stage: the report says "not run"; --lidar-only adds it.
         old = os.path.join(d, "old")
         shutil.copytree(out, old)
