@@ -8,6 +8,7 @@
 
 #include "cli_checks.h"
 #include "commands.h"
+#include "grid_warning.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/experiment/experiment.h"
@@ -52,14 +53,7 @@ void addMapCommand(CLI::App& sub, Action& action) {
   sub.add_flag("--json", opt->json, "print one JSON line instead of the text report");
   action = [opt]() -> int {
     const World world = loadWorld(opt->world);
-    // A map this command may build, but no run would plan on (docs/formats.md "map").
-    const double extent = world.bounds.extent().minCoeff();
-    const double across = voxelsAcrossArena(world, opt->map.voxel_size_m);
-    if (across < kMinVoxelsAcross)
-      std::fprintf(stderr,
-                   "rmpbench: warning: --voxel-size %g m leaves %g voxel%s across the arena's "
-                   "shortest axis (%g m); rmpbench run refuses fewer than %d\n",
-                   opt->map.voxel_size_m, across, across == 1 ? "" : "s", extent, kMinVoxelsAcross);
+    warnCoarseGrid(world, opt->map.voxel_size_m);  // a map no run would plan on
     MapOptions mo = opt->map;
     mo.build_tsdf = !opt->tsdf_npy.empty();
     MapTimings t;

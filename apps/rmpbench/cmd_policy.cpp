@@ -6,6 +6,7 @@
 
 #include "cli_checks.h"
 #include "commands.h"
+#include "grid_warning.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/policy/presets.h"
@@ -61,6 +62,7 @@ void addPolicyCommand(CLI::App& sub, Action& action) {
       throw UsageError("--position: " + v(pos) + " is outside the arena of " + a->world +
                        " (bounds " + v(world.bounds.min) + " to " + v(world.bounds.max) + ")");
     }
+    warnCoarseGrid(world, a->voxel_m);  // a map no run would plan on
     MapOptions mo;
     mo.voxel_size_m = a->voxel_m;
     const VoxelMap map = buildMap(world, mo);

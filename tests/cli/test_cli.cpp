@@ -378,8 +378,8 @@ TEST_F(Cli, MapReportsNoTsdfTimeWithoutATsdf) {
   EXPECT_NE(r.out.find(" ms, total "), std::string::npos) << r.out;
 }
 
-// A map no run would plan on (fewer than 4 voxels across an axis of the arena): map builds it,
-// with one warning saying so (once silent while run refused the same voxel size).
+// A map no run would plan on (fewer than 4 voxels across an axis of the arena): map and policy
+// build it, with one warning saying so (once silent while run refused the same voxel size).
 TEST_F(Cli, MapWarnsOfAGridNoRunAccepts) {
   saveWorld(dir_ + "/w.json", worldWithStartInSphere());
   const std::string w = dir_ + "/w.json";
@@ -390,6 +390,10 @@ TEST_F(Cli, MapWarnsOfAGridNoRunAccepts) {
   r = run({"map", w, "--voxel-size", "0.5"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  // policy builds the same one map, with the same warning (once silent).
+  r = run({"policy", w, "--voxel-size", "5", "--position", "2", "2", "2"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("rmpbench: warning: --voxel-size 5 m leaves "), std::string::npos) << r.err;
 }
 
 // A map too large for this host: `map` and `run` refuse it with one memory figure for one world
