@@ -1,6 +1,7 @@
 // rmpbench compare BASE OUT: did OUT get significantly worse than BASE (success rate, median
 // smoothness, median planning time per planner × sweep point × obstacle count)? Exit codes: 0
-// nothing significantly worse; 1 something is; 2 bad input. Tests and fields: docs/formats.md.
+// nothing significantly worse; 1 something is, or OUT is incomplete or lacks cells of BASE
+// (unless --allow-incomplete); 2 bad input. Tests and fields: docs/formats.md.
 // The positionals are named BASE and OUT as docs/formats.md and the report's fields ("base",
 // "out") call them; OUT is the run to check, read like BASE (compare writes nothing).
 #include <cstdio>
@@ -43,7 +44,7 @@ void checkTwoRuns(const std::string& base, const std::string& out) {
 void addCompareCommand(CLI::App& sub, Action& action) {
   struct Args {
     std::string base, out, gate = "success,smoothness";  // time: same quiet machine only
-    bool json = false, markdown = false, allow_different = false;
+    bool json = false, markdown = false, allow_different = false, allow_incomplete = false;
     double alpha = 0.05;
   };
   auto a = std::make_shared<Args>();
@@ -66,14 +67,19 @@ void addCompareCommand(CLI::App& sub, Action& action) {
       ->capture_default_str();
   sub.add_flag("--allow-different", a->allow_different,
                "compare runs of different resolved experiments (a warning, not an error)");
+  sub.add_flag("--allow-incomplete", a->allow_incomplete,
+               "judge only the cells OUT has: an incomplete OUT and cells of BASE missing from OUT "
+               "are warnings (by default they fail, exit 1)");
   sub.footer(
       "Success: Fisher's exact test; smoothness, planning time: Mann-Whitney U on per-trial "
       "values; one-sided, Holm-corrected (docs/formats.md).\nExit codes: 0 nothing gated got "
-      "significantly worse; 1 something did; 2 bad input or different experiments.");
+      "significantly worse; 1 something did, or OUT is incomplete or misses cells of BASE; 2 bad "
+      "input or different experiments.");
   action = [a]() {
     CompareOptions opt;
     opt.alpha = a->alpha;
     opt.allow_different = a->allow_different;
+    opt.allow_incomplete = a->allow_incomplete;
     opt.gate.clear();
     std::stringstream ss(a->gate);
     for (std::string item; std::getline(ss, item, ',');)
@@ -93,7 +99,7 @@ void addCompareCommand(CLI::App& sub, Action& action) {
     else
       std::printf("%s", formatCompareTable(report).c_str());
     std::fflush(stdout);
-    return report["regressions"].get<size_t>() == 0 ? 0 : 1;
+    return report["result"] == "pass" ? 0 : 1;
   };
 }
 

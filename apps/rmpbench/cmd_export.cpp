@@ -8,6 +8,7 @@
 
 #include "cli_checks.h"
 #include "commands.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/regress/export.h"
 
@@ -66,11 +67,22 @@ void addExportCommand(CLI::App& sub, Action& action) {
   action = [a]() {
     if (!a->ompl && !a->csv) throw UsageError("export: name a format: --ompl or --csv");
     const RunData run = loadRun(a->run, /*need_trials=*/true);
+    // What the export leaves out, said as merge and --resume say it (docs/formats.md).
+    if (!run.bad_lines.empty())
+      std::fprintf(stderr,
+                   "rmpbench: warning: %s: %zu unreadable line(s) skipped (the first: line %zu)\n",
+                   run.trials_path.c_str(), run.bad_lines.size(), run.bad_lines.front());
+    if (!run.summary.value("complete", true))
+      std::fprintf(stderr,
+                   "rmpbench: warning: %s: incomplete run (%s of %s): the export holds the trials "
+                   "saved so far\n",
+                   a->run.c_str(), std::to_string(run.summary.value("trials_saved", 0)).c_str(),
+                   counted(run.summary.value("trials_total", 0), "trial").c_str());
     if (a->ompl) {
       for (const auto& f : writeOmplLogs(run, a->out)) std::printf("wrote %s\n", f.c_str());
     } else {
       writeTrialsCsv(run, a->out);
-      std::printf("wrote %s (%zu trials)\n", a->out.c_str(), run.trials.size());
+      std::printf("wrote %s (%s)\n", a->out.c_str(), counted(run.trials.size(), "trial").c_str());
     }
     return 0;
   };

@@ -7,6 +7,7 @@
 
 #include "cli_checks.h"
 #include "commands.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/experiment/merge.h"
 #include "rmpbench/experiment/runner.h"
 
@@ -27,16 +28,18 @@ void addMergeCommand(CLI::App& sub, Action& action) {
     if (!*quiet) std::printf("%s", formatSummaryTable(r.summary).c_str());
     const size_t saved = r.summary["trials_saved"], total = r.summary["trials_total"];
     const size_t errors = r.summary["errors"];
-    std::printf("merged %zu input(s): %zu of %zu trials, %zu duplicate(s), %zu missing -> %s\n",
-                opt->inputs.size(), saved, total, r.duplicates, r.missing, opt->out_dir.c_str());
+    std::printf("merged %zu input(s): %zu of %s, %zu duplicate(s), %zu missing -> %s\n",
+                opt->inputs.size(), saved, counted(total, "trial").c_str(), r.duplicates, r.missing,
+                opt->out_dir.c_str());
     std::fflush(stdout);
     if (r.missing > 0) {
-      std::fprintf(stderr, "rmpbench: error: %zu of %zu trials missing from the inputs\n",
-                   r.missing, total);
+      std::fprintf(stderr, "rmpbench: error: %zu of %s missing from the inputs\n", r.missing,
+                   counted(total, "trial").c_str());
       return 1;
     }
     if (errors > 0) {
-      std::fprintf(stderr, "rmpbench: error: %zu of %zu trials errored\n", errors, total);
+      std::fprintf(stderr, "rmpbench: error: %zu of %s errored\n", errors,
+                   counted(total, "trial").c_str());
       return 1;
     }
     return 0;

@@ -195,7 +195,8 @@ void addRenderCommand(CLI::App& sub, Action& action) {
                  "planner whose path to draw: TYPE, TYPE:RAYS or TYPE:key=value,... (repeatable; "
                  "default rmp-ray:4096, the paper's 64² rays)")
       ->allow_extra_args(false);
-  sub.add_flag("--no-paths", opt->no_paths, "draw the world only");
+  sub.add_flag("--no-paths", opt->no_paths,
+               "draw the world only (not with --planner or --run/--trial)");
   sub.add_option("--voxel-size", opt->voxel_size_m, "voxel size of the planners' map [m]")
       ->check(cli::positiveNumber("m"))
       ->capture_default_str();
@@ -257,6 +258,12 @@ void addRenderCommand(CLI::App& sub, Action& action) {
       throw UsageError("--run: needs --trial PLANNER|WORLD or --trial WORLD");
     if (opt->run_dir.empty() && !opt->trials.empty())
       throw UsageError("--trial: needs --run OUTDIR");
+    // --no-paths draws the world only: with paths asked for too, refused rather than one ignored.
+    if (opt->no_paths && (!opt->planners.empty() || !opt->run_dir.empty()))
+      throw UsageError(std::string("--no-paths and ") +
+                       (opt->planners.empty() ? "--run/--trial" : "--planner") +
+                       " exclude each other (--no-paths draws the world only; leave it out to "
+                       "draw the paths)");
     checkRenderMemory(opt->size[0], opt->size[1], opt->samples);
     std::vector<Trajectory> paths;
     const World world = opt->run_dir.empty() ? loadWorld(opt->world)

@@ -28,6 +28,7 @@
 #include "cli_checks.h"
 #include "commands.h"
 #include "rmpbench/core/atomic_file.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/json_check.h"
 #include "rmpbench/core/system.h"
@@ -442,7 +443,7 @@ int reproduce(const Options& o) {
       eta = "ETA about " + fmtSeconds(left * el / new_trials) + " for the runs";
     }
     stage(1, "runs",
-          p.name + ": " + std::to_string(n) + " trials (" + std::to_string(i + 1) + "/" +
+          p.name + ": " + counted(n, "trial") + " (" + std::to_string(i + 1) + "/" +
               std::to_string(plan.size()) + " experiments, " + std::to_string(done_before) + "/" +
               std::to_string(total) + " trials before it; " + eta + ")");
     RunOptions ro;
@@ -625,7 +626,7 @@ int reproduce(const Options& o) {
     const int parallel = o.threads > 0 ? o.threads : static_cast<int>(hardwareThreads());
     if (!jobs.empty()) {
       stage(3, "lidar",
-            std::to_string(jobs.size()) + " closed-loop LiDAR trials (" +
+            counted(jobs.size(), "closed-loop LiDAR trial") + " (" +
                 std::to_string(trials.size() - jobs.size()) + " kept; " + std::to_string(parallel) +
                 " at a time; ETA about 2-20 s each, the OS-0 128 ones the slowest); log " +
                 lidar_log);

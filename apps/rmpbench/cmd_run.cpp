@@ -7,6 +7,7 @@
 
 #include "cli_checks.h"
 #include "commands.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/experiment/runner.h"
@@ -88,8 +89,9 @@ void addRunCommand(CLI::App& sub, Action& action) {
     // Stopped before any trial finished: the same line as a stop before the run began.
     if (summary.value("nothing_written", false) && stoppedBeforeAny("trial")) return 130;
     if (opt->check_only) {
-      std::printf("check: %s would run %zu of %zu trials; nothing written\n", file->c_str(),
-                  summary["trials_todo"].get<size_t>(), summary["trials_total"].get<size_t>());
+      std::printf("check: %s would run %zu of %s; nothing written\n", file->c_str(),
+                  summary["trials_todo"].get<size_t>(),
+                  counted(summary["trials_total"].get<size_t>(), "trial").c_str());
       return 0;
     }
     std::printf("%s", formatSummaryTable(summary).c_str());
@@ -99,17 +101,16 @@ void addRunCommand(CLI::App& sub, Action& action) {
     std::fflush(stdout);
     const size_t saved = summary["trials_saved"], total = summary["trials_total"];
     if (summary["interrupted"].get<bool>()) {
-      std::fprintf(stderr,
-                   "rmpbench: interrupted: %zu of %zu trials saved; continue with --resume\n",
-                   saved, total);
+      std::fprintf(stderr, "rmpbench: interrupted: %zu of %s saved; continue with --resume\n",
+                   saved, counted(total, "trial").c_str());
       return 130;
     }
     const size_t errors = summary["errors"];
     if (errors > 0) {
       std::fprintf(stderr,
-                   "rmpbench: error: %zu of %zu trials errored (outcome \"error\" with its message "
+                   "rmpbench: error: %zu of %s errored (outcome \"error\" with its message "
                    "in %s/trials.jsonl; --resume redoes them)\n",
-                   errors, total, opt->out_dir.c_str());
+                   errors, counted(total, "trial").c_str(), opt->out_dir.c_str());
       return 1;
     }
     return 0;

@@ -1247,6 +1247,21 @@ std::vector<Case> cases() {
        [](auto& d) { return Args{"export", R(d), "--csv", "-o", d + "/t.csv", "extra"}; },
        2,
        {"unexpected argument 'extra' (export reads one run and writes the one file of -o"}});
+  // render --no-paths ("the world only") with paths asked for: once the paths were drawn anyway.
+  c.push_back({"RenderNoPathsWithPlanner",
+               [](auto& d) {
+                 return Args{"render",     W(d),        "-o",   d + "/r.png",
+                             "--no-paths", "--planner", "chomp"};
+               },
+               2,
+               {"--no-paths and --planner exclude each other (--no-paths draws the world only"}});
+  c.push_back({"RenderNoPathsWithStoredTrials",
+               [](auto& d) {
+                 return Args{"render", "--run", R(d),         "--trial",
+                             "o5-s0",  "-o",    d + "/r.png", "--no-paths"};
+               },
+               2,
+               {"--no-paths and --run/--trial exclude each other"}});
   return c;
 }
 

@@ -584,9 +584,8 @@ TEST_F(Cli, ResumeOfNoRunNotesIt) {
   const Result e =
       run({"run", write("e.json", experiment(1)), "-o", dir_ + "/empty", "-q", "--resume"});
   EXPECT_EQ(e.code, 0) << e.err;
-  expectOneLine(e, "--resume: " + dir_ +
-                       "/empty holds no run (no trials.jsonl); running all 1 "
-                       "trials\n");
+  expectOneLine(
+      e, "--resume: " + dir_ + "/empty holds no run (no trials.jsonl); running its 1 trial\n");
 }
 
 // --check: everything a run checks, nothing written (submit.sh's check; once --limit-trials 0,
@@ -598,6 +597,10 @@ TEST_F(Cli, CheckWritesNothing) {
   EXPECT_EQ(r.out, "check: " + exp + " would run 2 of 2 trials; nothing written\n");
   EXPECT_EQ(r.err, "");
   EXPECT_FALSE(fs::exists(dir_ + "/out"));
+  // One trial is "1 trial" (once "would run 1 of 1 trials").
+  const std::string one = write("one.json", experiment(1));
+  EXPECT_EQ(run({"run", one, "-o", dir_ + "/out", "-q", "--check"}).out,
+            "check: " + one + " would run 1 of 1 trial; nothing written\n");
   nlohmann::json bad = experiment(1);
   bad["map"]["voxel_size"] = 20;
   const Result b = run({"run", write("bad.json", bad), "-o", dir_ + "/out", "-q", "--check"});
@@ -634,6 +637,6 @@ TEST_F(Cli, StopDuringTheFirstMapWritesNothing) {
   ::kill(given, SIGINT);
   const Result g = wait(given);
   EXPECT_EQ(g.code, 130) << g.err;
-  expectOneLine(g, "0 of 1 trials saved");
+  expectOneLine(g, "0 of 1 trial saved");
   EXPECT_TRUE(fs::exists(dir_ + "/given/summary.json"));
 }

@@ -133,7 +133,7 @@ TEST(Resume, CorruptedMiddleLineIsReportedAndRedone) {
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_NE(err.find("1 unreadable line(s)"), std::string::npos) << err;
   EXPECT_NE(err.find("(line 2)"), std::string::npos) << err;
-  EXPECT_NE(err.find("1 trials to run (3 done)"), std::string::npos) << err;
+  EXPECT_NE(err.find("1 trial to run (3 done)"), std::string::npos) << err;
   EXPECT_TRUE(s["complete"].get<bool>());
   const auto trials = readTrialFile(path);
   EXPECT_TRUE(trials.bad_lines.empty());

@@ -256,3 +256,52 @@ TEST(Compare, BadOptionsAndNoCommonCell) {
   twice.summary["cells"].push_back(twice.summary["cells"][0]);
   EXPECT_THROW(compareRuns(a, twice, {}), InputError);
 }
+
+TEST(Compare, IncompleteOutFailsUnlessAllowed) {
+  // OUT stopped early (a CI run that died): equal rates, nothing worse, still a failure.
+  const RunData a = makeRun("a", 40, 30, 0.95, 0.01);
+  RunData b = makeRun("b", 40, 30, 0.95, 0.01);
+  b.summary["complete"] = false;
+  b.summary["trials_saved"] = 40;
+  b.summary["trials_total"] = 320;
+  const nlohmann::json r = compareRuns(a, b, {});
+  EXPECT_EQ(r["regressions"], 0);
+  EXPECT_EQ(r["result"], "fail");
+  ASSERT_EQ(r["coverage_failures"].size(), 1u);
+  EXPECT_EQ(r["coverage_failures"][0], "OUT b: incomplete run (40 of 320 trials)");
+  const std::string table = formatCompareTable(r);
+  EXPECT_NE(table.find("result: FAIL (OUT b: incomplete run (40 of 320 trials); pass "
+                       "--allow-incomplete"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(formatCompareMarkdown(r).find("OUT does not cover BASE"), std::string::npos);
+  CompareOptions allow;
+  allow.allow_incomplete = true;
+  const nlohmann::json ra = compareRuns(a, b, allow);
+  EXPECT_EQ(ra["result"], "pass");
+  EXPECT_TRUE(ra["coverage_failures"].empty());
+  EXPECT_EQ(ra["warnings"][0], "b: incomplete run (40 of 320 trials)");
+  // An incomplete BASE is a warning only: OUT covers all it has.
+  const nlohmann::json rb = compareRuns(b, a, {});
+  EXPECT_EQ(rb["result"], "pass");
+  EXPECT_EQ(rb["warnings"][0], "b: incomplete run (40 of 320 trials)");
+}
+
+TEST(Compare, BaseCellsMissingFromOutFailUnlessAllowed) {
+  const RunData a = makeSweepRun("a", 20, 15, 15);
+  RunData b = makeSweepRun("b", 20, 15, 15);
+  b.summary["cells"].erase(1);  // point 2 missing from OUT
+  const nlohmann::json r = compareRuns(a, b, {});
+  EXPECT_EQ(r["regressions"], 0);
+  EXPECT_EQ(r["result"], "fail");
+  ASSERT_EQ(r["coverage_failures"].size(), 1u);
+  EXPECT_EQ(r["coverage_failures"][0],
+            "1 cell(s) of BASE missing from OUT (listed in only_in_base)");
+  CompareOptions allow;
+  allow.allow_incomplete = true;
+  const nlohmann::json ra = compareRuns(a, b, allow);
+  EXPECT_EQ(ra["result"], "pass");
+  EXPECT_EQ(ra["warnings"][0], "1 cell(s) only in BASE (not compared)");
+  // Cells only in OUT are no failure.
+  EXPECT_EQ(compareRuns(b, a, {})["result"], "pass");
+}

@@ -278,6 +278,18 @@ TEST_F(Runs, CompareExitCodes) {
   EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/other.json --allow-different" + log),
             0);
   EXPECT_NE(slurp(dir_ + "/cmp.err").find("warning: different experiments"), std::string::npos);
+  // OUT stopped early (--limit-trials): exit 1 naming why, exit 0 with --allow-incomplete.
+  ASSERT_EQ(
+      sh(bin() + " run " + dir_ + "/tiny.json -o " + dir_ + "/early -q --limit-trials 5" + log), 0)
+      << slurp(dir_ + "/cmp.err");
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/early" + log), 1);
+  EXPECT_NE(slurp(dir_ + "/cmp.out")
+                .find("result: FAIL (OUT " + dir_ + "/early: incomplete run (5 of 18 trials)"),
+            std::string::npos)
+      << slurp(dir_ + "/cmp.out");
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/early --allow-incomplete" + log), 0)
+      << slurp(dir_ + "/cmp.out");
+  EXPECT_NE(slurp(dir_ + "/cmp.err").find("incomplete run (5 of 18 trials)"), std::string::npos);
 }
 
 TEST_F(Runs, OmplExportIsReadByOmplsOwnScript) {
@@ -377,6 +389,36 @@ TEST_F(Runs, CsvExportHasOneRowPerTrial) {
   EXPECT_EQ(
       sh(bin() + " export --csv " + dir_ + "/only_summary -o " + dir_ + "/x.csv 2> /dev/null"), 2);
   EXPECT_FALSE(fs::exists(dir_ + "/x.csv"));
+}
+
+TEST_F(Runs, ExportSaysWhatItLeavesOut) {
+  // An unreadable line (as merge and --resume say: a count and the first line number).
+  fs::remove_all(dir_ + "/corrupt");
+  fs::copy(dir_ + "/a", dir_ + "/corrupt", fs::copy_options::recursive);
+  std::istringstream in(slurp(dir_ + "/a/trials.jsonl"));
+  std::string text, line;
+  for (int n = 1; std::getline(in, line); ++n) text += (n == 7 ? "garbage{" : line) + "\n";
+  std::ofstream(dir_ + "/corrupt/trials.jsonl") << text;
+  const std::string log = " > " + dir_ + "/exp.out 2> " + dir_ + "/exp.err";
+  ASSERT_EQ(sh(bin() + " export " + dir_ + "/corrupt --csv -o " + dir_ + "/c.csv" + log), 0);
+  EXPECT_EQ(slurp(dir_ + "/exp.err"), "rmpbench: warning: " + dir_ +
+                                          "/corrupt/trials.jsonl: 1 unreadable line(s) skipped "
+                                          "(the first: line 7)\n");
+  EXPECT_EQ(slurp(dir_ + "/exp.out"), "wrote " + dir_ + "/c.csv (17 trials)\n");
+  ASSERT_EQ(sh(bin() + " export " + dir_ + "/corrupt --ompl -o " + dir_ + "/c.log" + log), 0);
+  EXPECT_NE(slurp(dir_ + "/exp.err").find("1 unreadable line(s) skipped"), std::string::npos);
+  // An incomplete run: said, with N of M; one trial is "1 trial".
+  ASSERT_EQ(sh(bin() + " run " + dir_ + "/tiny.json -o " + dir_ + "/one -q --limit-trials 1" + log),
+            0)
+      << slurp(dir_ + "/exp.err");
+  ASSERT_EQ(sh(bin() + " export " + dir_ + "/one --csv -o " + dir_ + "/one.csv" + log), 0);
+  EXPECT_EQ(slurp(dir_ + "/exp.err"), "rmpbench: warning: " + dir_ +
+                                          "/one: incomplete run (1 of 18 trials): the export "
+                                          "holds the trials saved so far\n");
+  EXPECT_EQ(slurp(dir_ + "/exp.out"), "wrote " + dir_ + "/one.csv (1 trial)\n");
+  // A whole, clean run: nothing on stderr.
+  ASSERT_EQ(sh(bin() + " export " + dir_ + "/a --csv -o " + dir_ + "/a.csv" + log), 0);
+  EXPECT_EQ(slurp(dir_ + "/exp.err"), "");
 }
 
 // A parameter sweep through the binary: rmp-ray at two repulsion gains (few rays, 3 seeds) and

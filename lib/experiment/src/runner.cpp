@@ -1,6 +1,7 @@
 // runExperiment: preflight, output, trials, summary (each in its own file; run_parts.h), with the
 // wall time per stage (summary.json `timing`, run_timing.cpp).
 #include "rmpbench/experiment/runner.h"
+#include "rmpbench/core/counted.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -75,14 +76,15 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   // Resume notes (dropped or redone lines) are warnings: printed even with --quiet.
   for (const auto& note : plan.notes) std::fprintf(stderr, "[run] resume: %s\n", note.c_str());
   if (!plan.nothing_to_resume.empty())  // a note, not an error: a preempted job may not have begun
-    std::fprintf(stderr, "rmpbench: note: --resume: %s holds no run (%s); running all %zu trials\n",
-                 opt.out_dir.c_str(), plan.nothing_to_resume.c_str(), todo);
+    std::fprintf(
+        stderr, "rmpbench: note: --resume: %s holds no run (%s); running %s\n", opt.out_dir.c_str(),
+        plan.nothing_to_resume.c_str(),
+        (todo == 1 ? std::string("its 1 trial") : "all " + counted(todo, "trial")).c_str());
   if (opt.progress) {
     // Not "worlds x planners": a sweep's planner points run on their own map variants only.
     std::fprintf(
-        stderr,
-        "[run] %s: %zu trials to run (%zu done) of %zu planner%s on %zu world%s, %d thread%s%s\n",
-        cfg.name.c_str(), todo, plan.done.size(), cfg.planners.size(),
+        stderr, "[run] %s: %s to run (%zu done) of %zu planner%s on %zu world%s, %d thread%s%s\n",
+        cfg.name.c_str(), counted(todo, "trial").c_str(), plan.done.size(), cfg.planners.size(),
         cfg.planners.size() == 1 ? "" : "s", cfg.worlds.size(), cfg.worlds.size() == 1 ? "" : "s",
         pre.threads, pre.threads == 1 ? "" : "s", pre.use_gpu ? ", batch planners on the GPU" : "");
   }

@@ -1,6 +1,7 @@
 // rmpbench compare (compare.h): cells matched by planner, sweep point and obstacle count, three
 // tests each, one Holm family, a verdict per test.
 #include "rmpbench/regress/compare.h"
+#include "rmpbench/core/counted.h"
 
 #include <algorithm>
 #include <cmath>
@@ -165,11 +166,20 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
     warnings.push_back("runs on different devices (base " + report["base"].value("device", "?") +
                        ", out " + report["out"].value("device", "?") +
                        "): planning times are not comparable");
+  // What OUT leaves out of BASE: an incomplete OUT or BASE cells missing from OUT fail the
+  // comparison unless allowed (a run that died early must not pass a gate); BASE incomplete is a
+  // warning.
+  nlohmann::json coverage = nlohmann::json::array();
   for (const auto* r : {&base, &out})
-    if (!r->summary.value("complete", true))
-      warnings.push_back(r->path + ": incomplete run (" +
-                         std::to_string(r->summary.value("trials_saved", 0)) + " of " +
-                         std::to_string(r->summary.value("trials_total", 0)) + " trials)");
+    if (!r->summary.value("complete", true)) {
+      const std::string what = "incomplete run (" +
+                               std::to_string(r->summary.value("trials_saved", 0)) + " of " +
+                               counted(r->summary.value("trials_total", 0), "trial") + ")";
+      if (r == &out && !opt.allow_incomplete)
+        coverage.push_back("OUT " + r->path + ": " + what);
+      else
+        warnings.push_back(r->path + ": " + what);
+    }
 
   std::map<Key, const nlohmann::json*> bcells, ocells;
   // Cells are matched by planner, sweep point (absent outside sweeps) and obstacle count; a
@@ -215,8 +225,15 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
     if (ra != rb) return ra < rb;
     return a < b;
   });
-  if (!only_base.empty())
-    warnings.push_back(std::to_string(only_base.size()) + " cell(s) only in BASE (not compared)");
+  if (!only_base.empty()) {
+    const std::string what =
+        std::to_string(only_base.size()) + " cell(s) only in BASE (not compared)";
+    if (opt.allow_incomplete)
+      warnings.push_back(what);
+    else
+      coverage.push_back(std::to_string(only_base.size()) +
+                         " cell(s) of BASE missing from OUT (listed in only_in_base)");
+  }
   if (!only_out.empty())
     warnings.push_back(std::to_string(only_out.size()) + " cell(s) only in OUT (not compared)");
 
@@ -342,7 +359,9 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
   report["worse"] = worse;
   report["better"] = better;
   report["regressions"] = regressions;
-  report["result"] = regressions == 0 ? "pass" : "fail";
+  report["allow_incomplete"] = opt.allow_incomplete;
+  report["coverage_failures"] = coverage;
+  report["result"] = regressions == 0 && coverage.empty() ? "pass" : "fail";
   return report;
 }
 
@@ -402,7 +421,7 @@ std::string verdictText(const nlohmann::json& cell, bool markdown) {
 std::string header(const nlohmann::json& r) {
   auto side = [](const nlohmann::json& s) {
     return s.value("path", "") + " (" + s.value("version", "?") + ", " +
-           std::to_string(s.value("trials", 0)) + " trials" +
+           counted(s.value("trials", 0), "trial") +
            (s.value("per_trial_values", false) ? "" : ", summary only") + ")";
   };
   std::string h = "BASE " + side(r["base"]) + "\nOUT  " + side(r["out"]) + "\n";
@@ -427,10 +446,24 @@ std::string cellPointText(const nlohmann::json& c) {
   return t.empty() ? "-" : t;
 }
 
+/// "OUT o: incomplete run (5 of 320 trials); 13 cell(s) of BASE missing from OUT", or "".
+std::string coverageText(const nlohmann::json& r) {
+  std::string s;
+  for (const auto& c : r.value("coverage_failures", nlohmann::json::array()))
+    s += (s.empty() ? "" : "; ") + c.get<std::string>();
+  return s;
+}
+
 std::string resultLine(const nlohmann::json& r) {
   const size_t n = r["regressions"];
-  return n == 0 ? "result: pass (nothing significantly worse)"
-                : "result: FAIL (" + std::to_string(n) + " test(s) significantly worse)";
+  const std::string cov = coverageText(r);
+  std::string reasons;
+  if (n > 0) reasons = std::to_string(n) + " test(s) significantly worse";
+  if (!cov.empty())
+    reasons += (reasons.empty() ? "" : "; ") + cov +
+               "; pass --allow-incomplete to judge only the cells OUT has";
+  return reasons.empty() ? "result: pass (nothing significantly worse)"
+                         : "result: FAIL (" + reasons + ")";
 }
 
 }  // namespace
@@ -469,12 +502,17 @@ std::string formatCompareTable(const nlohmann::json& r) {
 
 std::string formatCompareMarkdown(const nlohmann::json& r) {
   const size_t n = r["regressions"];
+  const std::string cov = coverageText(r);
   std::string s =
-      n == 0 ? "### rmpbench compare: no significant regression\n\n"
-             : "### rmpbench compare: " + std::to_string(n) + " significant regression(s)\n\n";
+      n > 0 ? "### rmpbench compare: " + std::to_string(n) + " significant regression(s)\n\n"
+      : cov.empty() ? "### rmpbench compare: no significant regression\n\n"
+                    : "### rmpbench compare: fail, OUT does not cover BASE\n\n";
+  if (!cov.empty())
+    s += "> **FAIL: OUT does not cover BASE:** " + cov +
+         " (pass `--allow-incomplete` to judge only the cells OUT has)\n\n";
   auto side = [](const nlohmann::json& x) {
     return "`" + x.value("path", "") + "` (" + x.value("version", "?") + ", " +
-           std::to_string(x.value("trials", 0)) + " trials" +
+           counted(x.value("trials", 0), "trial") +
            (x.value("per_trial_values", false) ? "" : ", summary only") + ")";
   };
   s += "Base " + side(r["base"]) + " · out " + side(r["out"]) + "\n\n";

@@ -124,8 +124,11 @@ RunData loadRun(const std::string& path, bool need_trials) {
     auto j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
     if (j.is_discarded() || !j.is_object() || !j.contains("planner") || !j["planner"].is_string() ||
         !j.contains("world") || !j["world"].is_string() || !j.contains("obstacles") ||
-        !j["obstacles"].is_number_integer() || !j.contains("outcome") || !j["outcome"].is_string())
-      continue;  // a line cut off by a kill; the summary does not count it either
+        !j["obstacles"].is_number_integer() || !j.contains("outcome") ||
+        !j["outcome"].is_string()) {
+      run.bad_lines.push_back(n);  // a line cut off by a kill; the summary does not count it
+      continue;
+    }
     if (j.value("experiment_hash", std::string()) != hash) continue;
     if (!planners.count(j["planner"].get<std::string>())) continue;
     const auto point = j.find("point");

@@ -17,10 +17,14 @@ struct CompareOptions {
   std::set<std::string> gate = {"success", "smoothness", "time"};
   /// Compare runs of different resolved experiments (a warning instead of an InputError).
   bool allow_different = false;
+  /// An incomplete OUT, or BASE cells missing from OUT, as warnings instead of a failure.
+  bool allow_incomplete = false;
 };
 
 /// The comparison report (JSON; fields in docs/formats.md). Its "regressions" counts the gated
-/// tests that got significantly worse; "result" is "pass" or "fail". Throws InputError when the
+/// tests that got significantly worse, "coverage_failures" what OUT leaves out of BASE (an
+/// incomplete OUT, BASE cells missing from OUT; empty when allow_incomplete); "result" is "pass"
+/// (neither) or "fail". Throws InputError when the
 /// runs are of different experiments (unless allowed) or share no cell.
 nlohmann::json compareRuns(const RunData& base, const RunData& out, const CompareOptions& opt);
 

@@ -14,6 +14,9 @@ struct RunData {
   std::string trials_path;  ///< the file they came from
   std::vector<nlohmann::json>
       trials;  ///< the summary's trials: its hash, its planners, deduplicated
+  /// Line numbers (1-based) of trial lines that are not a trial record (cut off by a kill,
+  /// edited), skipped; `rmpbench export` reports them.
+  std::vector<size_t> bad_lines;
 };
 
 /// Reads a run: a directory holding summary.json (and trials.jsonl or trials.jsonl.gz, used
