@@ -1,6 +1,9 @@
 // summarizeTrials on hand-built trials: every figure computed here by hand.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
+#include "rmpbench/core/text_table.h"
 #include "rmpbench/experiment/runner.h"
 
 using namespace rmpbench;
@@ -119,4 +122,31 @@ TEST(Summary, TableRoundsAndSaysMedian) {
   EXPECT_NE(table.find(" 1.0000 "), std::string::npos) << table;  // 0.99996 rounds up (not 0.9999)
   EXPECT_NE(table.find(" 1.235 "), std::string::npos) << table;   // 1.2346 ms → 1.235 (not 1.234)
   EXPECT_NE(table.find(" 810.0"), std::string::npos) << table;    // 1 / 1.2346 ms = 809.98 /s
+}
+
+// Kills: columns padded by bytes (a planner name with a multi-byte character, rmp-8², once put
+// its row a column off) or to a fixed width a long name runs over.
+TEST(Summary, TableColumnsLineUpByDisplayWidth) {
+  std::vector<nlohmann::json> trials;
+  for (const std::string name : {"p", "rmp-8\u00b2", "a-planner-name-of-38-characters-long-x"}) {
+    nlohmann::json t = trial("success", 0.9, 0.01, 10.0, 0.001);
+    t["planner"] = name;
+    trials.push_back(t);
+  }
+  const std::string table = formatSummaryTable(summarizeTrials(trials));
+  std::istringstream in(table);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 4u) << table;
+  // The last column (trials/s) is right-aligned: every line ends at the same display column, and
+  // the column "stuck" ends where its header does.
+  for (const auto& line : lines) {
+    EXPECT_EQ(displayWidth(line), displayWidth(lines[0])) << table;
+    const size_t smooth = line.find(line == lines[0] ? "median smooth" : "0.9000");
+    ASSERT_NE(smooth, std::string::npos) << line;
+    const size_t end = smooth + (line == lines[0] ? 13 : 6);
+    EXPECT_EQ(displayWidth(line.substr(0, end)),
+              displayWidth(lines[0].substr(0, lines[0].find("median smooth") + 13)))
+        << table;
+  }
 }

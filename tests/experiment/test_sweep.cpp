@@ -114,7 +114,15 @@ TEST(Sweep, APlannerRunsOncePerValueOfItsOwnKeys) {
   EXPECT_EQ(cfg.planners[4].point_values, nlohmann::json({{"esdf.eta_rep", 40}}));
   EXPECT_EQ(cfg.planners[4].params.getDouble("eta_rep"), 40);
   EXPECT_EQ(cfg.worlds.size(), 2u);  // no map/sim key: the worlds once
-  const nlohmann::json s = runExperiment(cfg, options(tempDir("sweep_two")));
+  RunOptions o = options(tempDir("sweep_two"));
+  o.progress = true;
+  ::testing::internal::CaptureStderr();
+  const nlohmann::json s = runExperiment(cfg, o);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  // The header counts the declared planners (once "of 5 planners" for these 2).
+  EXPECT_NE(err.find("10 trials to run (0 done) of 2 planners (5 with sweep variants) on 2 worlds"),
+            std::string::npos)
+      << err;
   EXPECT_EQ(s["trials_total"], 10);
   EXPECT_EQ(s["cells"].size(), 5u);
 }

@@ -1,12 +1,13 @@
 // runExperiment: preflight, output, trials, summary (each in its own file; run_parts.h), with the
 // wall time per stage (summary.json `timing`, run_timing.cpp).
 #include "rmpbench/experiment/runner.h"
-#include "rmpbench/core/counted.h"
 
 #include <cstdio>
 #include <filesystem>
+#include <set>
 
 #include "rmpbench/core/atomic_file.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/system.h"
 #include "run_parts.h"
 
@@ -82,11 +83,17 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
         (todo == 1 ? std::string("its 1 trial") : "all " + counted(todo, "trial")).c_str());
   if (opt.progress) {
     // Not "worlds x planners": a sweep's planner points run on their own map variants only.
-    std::fprintf(
-        stderr, "[run] %s: %s to run (%zu done) of %zu planner%s on %zu world%s, %d thread%s%s\n",
-        cfg.name.c_str(), counted(todo, "trial").c_str(), plan.done.size(), cfg.planners.size(),
-        cfg.planners.size() == 1 ? "" : "s", cfg.worlds.size(), cfg.worlds.size() == 1 ? "" : "s",
-        pre.threads, pre.threads == 1 ? "" : "s", pre.use_gpu ? ", batch planners on the GPU" : "");
+    // A sweep's variants of a planner share its name: "3 planners (5 with sweep variants)".
+    std::set<std::string> declared;
+    for (const auto& p : cfg.planners) declared.insert(p.name);
+    std::string planners = counted(declared.size(), "planner");
+    if (declared.size() != cfg.planners.size())
+      planners += " (" + std::to_string(cfg.planners.size()) + " with sweep variants)";
+    std::fprintf(stderr, "[run] %s: %s to run (%zu done) of %s on %s, %s%s\n", cfg.name.c_str(),
+                 counted(todo, "trial").c_str(), plan.done.size(), planners.c_str(),
+                 counted(cfg.worlds.size(), "world").c_str(),
+                 counted(pre.threads, "thread").c_str(),
+                 pre.use_gpu ? ", batch planners on the GPU" : "");
   }
 
   run::Recorder recorder(plan.trials_path, plan.hash, plan.kept, todo, opt.progress);

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "rmpbench/core/text_table.h"
 #include "rmpbench/experiment/runner.h"
 #include "rmpbench/experiment/stats.h"
 
@@ -125,8 +126,6 @@ std::string formatSummaryTable(const nlohmann::json& summary) {
         s += (s.empty() ? "" : " ") + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
     return s.empty() ? std::string("-") : s;
   };
-  std::ostringstream ss;
-  char buf[512];
   // Medians, rounded (%.*f rounds to nearest); "-" where a cell has no value.
   auto fixed = [](const nlohmann::json& v, double scale, int digits) {
     if (!v.is_number()) return std::string("-");
@@ -134,10 +133,14 @@ std::string formatSummaryTable(const nlohmann::json& summary) {
     std::snprintf(b, sizeof(b), "%.*f", digits, scale * v.get<double>());
     return std::string(b);
   };
-  std::snprintf(buf, sizeof(buf), "%-22s %5s %6s %8s %15s %-34s %6s %14s %13s %12s\n", "planner",
-                "obst", "trials", "success", "ci95", "outcomes (col/stuck/time/none/err)", "stuck",
-                "median smooth", "median lat_ms", "trials/s");
-  ss << (points ? std::string(buf).insert(std::strlen(buf) - 1, " point") : std::string(buf));
+  // Columns (docs/formats.md "The run table"), aligned by display width (text_table.h): a long
+  // planner name or one with a multi-byte character (rmp-8²) once shifted the rest of its row.
+  std::vector<std::vector<std::string>> rows = {{"planner", "obst", "trials", "success", "ci95",
+                                                 "outcomes (col/stuck/time/none/err)", "stuck",
+                                                 "median smooth", "median lat_ms", "trials/s"}};
+  if (points) rows[0].push_back("point");
+  const std::vector<bool> left = {true,  false, false, false, false, true,
+                                  false, false, false, false, true};
   for (const auto& c : cells) {
     auto count = [&](const char* k) {
       return c["outcomes"].contains(k) ? c["outcomes"][k].get<int>() : 0;
@@ -146,17 +149,27 @@ std::string formatSummaryTable(const nlohmann::json& summary) {
     const auto& sm = c["smoothness"]["median"];
     const auto& lat = c.contains("latency_s") ? c["latency_s"]["median"] : none;
     const auto& tput = c.contains("throughput_trials_per_s") ? c["throughput_trials_per_s"] : none;
-    char outcomes[64];
+    char outcomes[64], rate[32], ci[48];
     std::snprintf(outcomes, sizeof(outcomes), "%d/%d/%d/%d/%d", count("collision"), count("stuck"),
                   count("timeout"), count("no_solution"), count("error"));
-    std::snprintf(
-        buf, sizeof(buf), "%-22s %5d %6d %7.1f%% [%5.1f,%5.1f]%% %-34s %6d %14s %13s %12s\n",
-        c["planner"].get<std::string>().c_str(), c["obstacles"].get<int>(), c["trials"].get<int>(),
-        100 * c["success_rate"].get<double>(), 100 * c["ci95"][0].get<double>(),
-        100 * c["ci95"][1].get<double>(), outcomes, c.value("stuck_labelled", 0),
-        fixed(sm, 1, 4).c_str(), fixed(lat, 1e3, 3).c_str(), fixed(tput, 1, 1).c_str());
-    ss << (points ? std::string(buf).insert(std::strlen(buf) - 1, " " + pointText(c))
-                  : std::string(buf));
+    std::snprintf(rate, sizeof(rate), "%.1f%%", 100 * c["success_rate"].get<double>());
+    std::snprintf(ci, sizeof(ci), "[%5.1f,%5.1f]%%", 100 * c["ci95"][0].get<double>(),
+                  100 * c["ci95"][1].get<double>());
+    rows.push_back({c["planner"].get<std::string>(), std::to_string(c["obstacles"].get<int>()),
+                    std::to_string(c["trials"].get<int>()), rate, ci, outcomes,
+                    std::to_string(c.value("stuck_labelled", 0)), fixed(sm, 1, 4),
+                    fixed(lat, 1e3, 3), fixed(tput, 1, 1)});
+    if (points) rows.back().push_back(pointText(c));
+  }
+  const std::vector<size_t> widths = columnWidths(rows);
+  std::ostringstream ss;
+  for (const auto& row : rows) {
+    std::string line;
+    for (size_t i = 0; i < row.size(); ++i)
+      line +=
+          (i ? " " : "") + (left[i] ? padded(row[i], widths[i]) : paddedLeft(row[i], widths[i]));
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    ss << line << "\n";
   }
   return ss.str();
 }

@@ -1,13 +1,13 @@
 // rmpbench compare (compare.h): cells matched by planner, sweep point and obstacle count, three
 // tests each, one Holm family, a verdict per test.
 #include "rmpbench/regress/compare.h"
-#include "rmpbench/core/counted.h"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <tuple>
 
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/experiment/stats.h"
 #include "rmpbench/regress/hypothesis.h"
