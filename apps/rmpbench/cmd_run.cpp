@@ -3,6 +3,7 @@
 // 3 missing resource (e.g. --device gpu without a GPU); 130 interrupted (SIGINT/SIGTERM).
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 
 #include "cli_checks.h"
@@ -33,6 +34,25 @@ void parseShard(const std::string& text, int& k, int& n) {
     throw UsageError("--shard: expected 1 <= K <= N <= 100000, got '" + text + "'");
 }
 
+/// loadExperiment, except that a protocol of `rmpbench reproduce` (experiments/paper/
+/// protocol.json lies among the experiments) is named as one, with the command that runs it,
+/// rather than refused for its unknown key "experiments".
+ExperimentConfig loadExperimentNotProtocol(const std::string& file) {
+  try {
+    return loadExperiment(file);
+  } catch (const InputError&) {
+    std::ifstream in(file);
+    const nlohmann::json doc = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (doc.is_object() && doc.contains("experiments") && doc["experiments"].is_array() &&
+        !doc.contains("planners"))
+      throw InputError(file +
+                       ": a protocol of rmpbench reproduce (\"experiments\": [...]), not an "
+                       "experiment: run it with 'rmpbench reproduce --protocol " +
+                       file + " -o DIR'");
+    throw;
+  }
+}
+
 }  // namespace
 
 void addRunCommand(CLI::App& sub, Action& action) {
@@ -41,9 +61,11 @@ void addRunCommand(CLI::App& sub, Action& action) {
   auto quiet = std::make_shared<bool>(false);
   auto shard = std::make_shared<std::string>();
   sub.add_option("experiment", *file, "experiment JSON file")->required();
+  // Named OUTDIR here as in the other options' help and docs/formats.md.
   sub.add_option("-o,--out", opt->out_dir, "output directory")
       ->required()
-      ->check(cli::nonEmptyPath());
+      ->type_name("OUTDIR")
+      ->check(cli::nonEmptyPath().description(""));
   sub.add_option("--threads", opt->threads,
                  "worker threads; 0 = all hardware threads (" + std::to_string(hardwareThreads()) +
                      " here)")
@@ -80,7 +102,7 @@ void addRunCommand(CLI::App& sub, Action& action) {
         !record.empty())
       throw UsageError("--out " + opt->out_dir + " would write " + record +
                        " over the experiment " + *file + " (keep the experiment elsewhere)");
-    const ExperimentConfig cfg = loadExperiment(*file);
+    const ExperimentConfig cfg = loadExperimentNotProtocol(*file);
     opt->progress = !*quiet;
     opt->stop = &stopRequested();
     // From here on the runner stops cleanly and writes its summary.

@@ -1,10 +1,12 @@
 // rmpbench: batch simulation and benchmarking of RMP raycasting obstacle avoidance.
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <exception>
 #include <map>
 #include <new>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -198,6 +200,49 @@ std::string inOurWords(const CLI::ParseError& e, const CLI::App* sub, const char
   return m;
 }
 
+/// Help text in which each option's description reads on its own: CLI11 writes "Needs:" and
+/// "Excludes:" into the option's left column, where a short option ran into its description
+/// ("--json Excludes: --markdown print the report as JSON"); here they end the description,
+/// "(not with --markdown)", "(needs --render)".
+class HelpFormatter : public CLI::Formatter {
+ public:
+  std::string make_option_opts(const CLI::Option* opt) const override {
+    if (!opt->get_option_text().empty()) return " " + opt->get_option_text();
+    std::string out;
+    if (opt->get_type_size() != 0) {
+      if (!opt->get_type_name().empty()) out += " " + get_label(opt->get_type_name());
+      if (!opt->get_default_str().empty()) out += "=" + opt->get_default_str();
+      if (opt->get_expected_max() == CLI::detail::expected_max_vector_size)
+        out += " ...";
+      else if (opt->get_expected_min() > 1)
+        out += " x " + std::to_string(opt->get_expected());
+      if (opt->get_required()) out += " " + get_label("REQUIRED");
+    }
+    if (!opt->get_envname().empty())
+      out += " (" + get_label("Env") + ":" + opt->get_envname() + ")";
+    return out;
+  }
+  std::string make_option_desc(const CLI::Option* opt) const override {
+    // Names sorted: CLI11 keeps them in sets of pointers, an order that varies between runs.
+    auto names = [](const std::set<CLI::Option*>& set, const char* last) {
+      std::vector<std::string> v;
+      for (const CLI::Option* o : set) v.push_back(o->get_name());
+      std::sort(v.begin(), v.end());
+      std::string s;
+      for (size_t i = 0; i < v.size(); ++i)
+        s += (i == 0 ? "" : i + 1 == v.size() ? last : ", ") + v[i];
+      return s;
+    };
+    std::string d = opt->get_description(), tail;
+    if (!opt->get_needs().empty()) tail = "needs " + names(opt->get_needs(), " and ");
+    if (!opt->get_excludes().empty())
+      tail += (tail.empty() ? "" : "; ") + std::string("not with ") +
+              names(opt->get_excludes(), " or ");
+    if (tail.empty()) return d;
+    return d.empty() ? tail : d + " (" + tail + ")";
+  }
+};
+
 int fail(int code, const std::string& message) {
   std::fprintf(stderr, "rmpbench: error: %s\n", oneLine(message).c_str());
   return code;
@@ -217,6 +262,7 @@ int main(int argc, char** argv) {
                ": reactive obstacle avoidance with raycasting RMPs"};
   app.require_subcommand(1);
   app.set_version_flag("--version", rmpbench::buildVersion());
+  app.formatter(std::make_shared<HelpFormatter>());  // before the commands: they copy it
   std::vector<rmpbench::cli::Action> actions(entries().size());
   std::vector<CLI::App*> subs;
   for (size_t i = 0; i < entries().size(); ++i) {
@@ -227,14 +273,38 @@ int main(int argc, char** argv) {
   // subcommand is required) and say which --help to read.
   const char* sub = nullptr;
   std::string list;
+  std::vector<std::string> names;
   for (const Entry& e : entries()) {
     list += std::string(list.empty() ? "" : ", ") + e.name;
+    names.push_back(e.name);
     if (argc > 1 && std::string(argv[1]) == e.name) sub = e.name;
   }
-  if (argc == 1) return usageError("no command given (commands: " + list + ")", nullptr);
-  if (argv[1][0] != '-' && sub == nullptr)
-    return usageError(std::string("unknown command '") + argv[1] + "' (commands: " + list + ")",
+  // "runn" -> did you mean 'run'? (as for options and enum values).
+  auto unknownCommand = [&](const std::string& typed) {
+    const std::string near = rmpbench::nearestName(typed, names);
+    return usageError("unknown command '" + typed + "' (" +
+                          (near.empty() ? "" : "did you mean '" + near + "'? ") +
+                          "commands: " + list + ")",
                       nullptr);
+  };
+  if (argc == 1) return usageError("no command given (commands: " + list + ")", nullptr);
+  // `rmpbench help [COMMAND]`: the same text as `rmpbench [COMMAND] --help`.
+  if (std::string(argv[1]) == "help") {
+    app.name(argv[0]);  // as the parse names it for --help
+    if (argc == 2) {
+      std::printf("%s", app.help().c_str());
+      return 0;
+    }
+    if (argc > 3)
+      return usageError("help: expected one command, got " + std::to_string(argc - 2), nullptr);
+    for (CLI::App* s : subs)
+      if (s->get_name() == argv[2]) {
+        std::printf("%s", s->help(argv[0]).c_str());
+        return 0;
+      }
+    return unknownCommand(argv[2]);
+  }
+  if (argv[1][0] != '-' && sub == nullptr) return unknownCommand(argv[1]);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

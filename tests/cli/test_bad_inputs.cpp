@@ -1262,6 +1262,27 @@ std::vector<Case> cases() {
                },
                2,
                {"--no-paths and --run/--trial exclude each other"}});
+  // A mistyped command gets a did-you-mean, as options and values do; `help` of one too.
+  c.push_back({"UnknownCommandDidYouMean",
+               [](auto&) { return Args{"runn"}; },
+               2,
+               {"unknown command 'runn' (did you mean 'run'? commands: world, map"}});
+  c.push_back({"HelpOfAnUnknownCommand",
+               [](auto&) {
+                 return Args{"help", "rnu"};
+               },
+               2,
+               {"unknown command 'rnu' (did you mean 'run'?"}});
+  // A reproduce protocol given to run (experiments/paper/protocol.json lies among the
+  // experiments): once "experiments: unknown key (allowed: ...)".
+  c.push_back({"RunAProtocolFile",
+               [](auto& d) {
+                 writeText(d + "/protocol.json", R"({"experiments": [{"file": "rmp.json"}]})");
+                 return Args{"run", d + "/protocol.json", "-o", d + "/out"};
+               },
+               2,
+               {"/protocol.json: a protocol of rmpbench reproduce",
+                "run it with 'rmpbench reproduce --protocol "}});
   return c;
 }
 

@@ -345,6 +345,37 @@ TEST_F(Cli, EveryValueOptionShowsItsDefault) {
   }
 }
 
+// Help that reads cleanly: CLI11 once glued "Excludes: --markdown" between an option and its
+// description ("--json Excludes: --markdown print the report as JSON"); run's help named OUTDIR
+// while its option read "-o,--out TEXT:PATH"; `rmpbench help run` was an unknown command.
+TEST_F(Cli, HelpReadsCleanly) {
+  for (const char* cmd : {"world", "map", "policy", "run", "planners", "bench", "compare", "export",
+                          "reproduce", "merge", "lidar", "render"}) {
+    const Result r = run({cmd, "--help"});
+    if (std::string(cmd) == "render" && r.code != 0) continue;  // a build without the renderer
+    ASSERT_EQ(r.code, 0) << cmd << ": " << r.err;
+    EXPECT_EQ(r.out.find("Excludes:"), std::string::npos) << cmd << ":\n" << r.out;
+    EXPECT_EQ(r.out.find("Needs:"), std::string::npos) << cmd << ":\n" << r.out;
+    const Result h = run({"help", cmd});
+    EXPECT_EQ(h.code, 0) << h.err;
+    EXPECT_EQ(h.out, r.out) << cmd;
+  }
+  const Result c = run({"compare", "--help"});
+  EXPECT_NE(
+      c.out.find("--json                      print the report as JSON (not with --markdown)"),
+      std::string::npos)
+      << c.out;
+  const Result l = run({"lidar", "--help"});
+  EXPECT_NE(l.out.find("(needs --render)"), std::string::npos) << l.out;
+  EXPECT_NE(l.out.find("(not with --bench, --render or --world-out)"), std::string::npos) << l.out;
+  const Result rh = run({"run", "--help"});
+  EXPECT_NE(rh.out.find("-o,--out OUTDIR REQUIRED"), std::string::npos) << rh.out;
+  EXPECT_EQ(rh.out.find("TEXT:PATH"), std::string::npos) << rh.out;
+  const Result top = run({"help"});
+  EXPECT_EQ(top.code, 0);
+  EXPECT_EQ(top.out, run({"--help"}).out);
+}
+
 // map reports a TSDF time only for a TSDF it built: once "TSDF 0.00 ms" and "tsdf_s": 0.0
 // without one, which read as a measured zero (docs/formats.md).
 TEST_F(Cli, MapReportsNoTsdfTimeWithoutATsdf) {
