@@ -15,6 +15,7 @@ void registerChompPlanner(PlannerRegistry& registry) {
     return std::make_unique<chomp::ChompPlanner>(chomp::chompOptionsFrom(values));
   };
   type.make_batch = chompBatchFactory();  // GPU trial batches (docs/method.md §6.5)
+  type.simulated_time = false;            // steps are optimizer iterations
   registry.add(std::move(type));
 }
 

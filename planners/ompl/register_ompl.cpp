@@ -322,6 +322,7 @@ void registerOmplPlanner(PlannerRegistry& registry) {
   t.make = [](const ParamValues& v) -> std::unique_ptr<Planner> {
     return std::make_unique<OmplPlanner>(v);
   };
+  t.simulated_time = false;  // steps are path vertices
   registry.add(std::move(t));
 }
 

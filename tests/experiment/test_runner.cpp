@@ -177,6 +177,35 @@ TEST(Runner, ThreadCountDoesNotChangeTrials) {
   fs::remove_all(two.out_dir);
 }
 
+// sim_time_s is simulated time: steps × dt_s for a reactive planner, null for CHOMP's iterations
+// and OMPL's vertices (once 65 iterations × dt "3.25 s", a number that meant nothing).
+TEST(Runner, SimTimeIsNullForPlannersWithoutSimulatedTime) {
+  const nlohmann::json doc = nlohmann::json::parse(R"({
+    "world": {"generator": "reference", "obstacles": [10], "seeds": {"first": 0, "count": 1}},
+    "map": {"voxel_size": 0.4},
+    "sim": {"dt_s": 0.05, "max_steps": 400},
+    "planners": [{"name": "esdf", "type": "esdf"},
+                 {"name": "chomp", "type": "chomp", "max_iterations": 20},
+                 {"name": "rrt", "type": "ompl", "algorithm": "RRTConnect", "time_limit_s": 1}]})");
+  RunOptions opt;
+  opt.out_dir = tempDir("simtime");
+  opt.progress = false;
+  runExperiment(parseExperiment(doc, "exp.json"), opt);
+  const auto trials = readTrials(opt.out_dir + "/trials.jsonl");
+  ASSERT_EQ(trials.size(), 3u);
+  for (const auto& t : trials) {
+    ASSERT_TRUE(t.contains("sim_time_s")) << t.dump();
+    if (t["planner"] == "esdf") {
+      ASSERT_TRUE(t["sim_time_s"].is_number()) << t.dump();
+      EXPECT_DOUBLE_EQ(t["sim_time_s"].get<double>(), t["steps"].get<int>() * 0.05);
+    } else {
+      EXPECT_TRUE(t["sim_time_s"].is_null()) << t.dump();
+      EXPECT_GT(t["steps"].get<int>(), 0) << t.dump();
+    }
+  }
+  fs::remove_all(opt.out_dir);
+}
+
 // The per-stage timing block: every stage present, the planners' time under their types, and no
 // stage counted twice (the stages of one thread never overlap, so their sum is at most
 // threads × wall; a nested or repeated clock would break that on a run this long).

@@ -7,6 +7,7 @@
 
 #include "rmpbench/core/system.h"
 #include "rmpbench/experiment/path_store.h"
+#include "rmpbench/planners/planner.h"
 #include "rmpbench/sim/metrics.h"
 #include "rmpbench/worlds/rng.h"
 #include "run_parts.h"
@@ -42,6 +43,19 @@ uint64_t trialSeed(const PlannerConfig& planner, const WorldSpec& world) {
                      static_cast<uint64_t>(world.obstacles + 1));
 }
 
+namespace {
+
+/// Whether the planner's type counts simulated time steps (PlannerType::simulated_time); a type
+/// not in the registry (none after parsing) counts as reactive.
+bool hasSimulatedTime(const ExperimentConfig& cfg, const PlannerConfig& pc) {
+  const PlannerRegistry& reg = cfg.registry ? *cfg.registry : PlannerRegistry::instance();
+  for (const auto& t : reg.types())
+    if (t.type == pc.type) return t.simulated_time;
+  return true;
+}
+
+}  // namespace
+
 nlohmann::json trialRecord(const ExperimentConfig& cfg, const PlannerConfig& pc,
                            const WorldSpec& spec, const TrialWorld& tw, const PlanResult& r,
                            const char* device) {
@@ -64,7 +78,10 @@ nlohmann::json trialRecord(const ExperimentConfig& cfg, const PlannerConfig& pc,
   j["min_clearance_m"] = finiteOrNull(minClearance(tw.world, path, cfg.sim.dt_s));
   j["planning_time_s"] = r.planning_time_s;
   j["time_per_step_s"] = r.steps > 0 ? r.planning_time_s / r.steps : 0.0;
-  j["sim_time_s"] = r.steps * simFor(cfg, spec).dt_s;
+  // Simulated time only where steps are dt steps (reactive planners); null for CHOMP's
+  // iterations and OMPL's vertices, where steps × dt_s would mean nothing (docs/formats.md).
+  j["sim_time_s"] = hasSimulatedTime(cfg, pc) ? nlohmann::json(r.steps * simFor(cfg, spec).dt_s)
+                                              : nlohmann::json(nullptr);
   j["checker"] = tw.checker->name();
   j["final_goal_distance_m"] = path.empty()
                                    ? nlohmann::json(nullptr)

@@ -48,6 +48,10 @@ struct PlannerType {
   std::function<std::unique_ptr<Planner>(const ParamValues&)> make;
   /// Optional. Null, or returns nullptr, when the type cannot batch on that device.
   std::function<std::unique_ptr<BatchPlanner>(const ParamValues&, Device)> make_batch;
+  /// Its steps are simulated time steps of dt_s (a reactive planner flying the robot), so a
+  /// trial's `sim_time_s` is steps × dt_s; false for planners whose steps are iterations or
+  /// vertices (CHOMP, OMPL): `sim_time_s` is null (docs/formats.md, trials.jsonl).
+  bool simulated_time = true;
 };
 
 /// Planner types by name. The built-in set is explicit (registry.cpp), one line per planner;
