@@ -9,8 +9,10 @@ OUT is a run (or merged) directory of `rmpbench run`; its trials.jsonl is read. 
 dotted name (`rmp-ray.eta_rep`, `map.voxel_size`) or a parameter name alone (`eta_rep`), which
 matches `<planner>.eta_rep` of every planner, so planners swept on their own keys share an axis.
 Trials are pooled over worlds, obstacle counts (unless --by-obstacles: one line per count) and
-over the swept keys not plotted, unless --fix selects one of their values. A planner without
-the key is drawn as a dashed line at its pooled rate (line plot) or left out (heat map). Without
+over the swept keys not plotted that the planner has (a panel's title names them: another
+planner's keys are not pooled over), unless --fix selects one of their values. A planner that no
+key sweeps is drawn as a dashed line at its pooled rate, "(not swept)"; one swept on other keys
+only (its own panel shows it) is left out of the panel, as of a heat map. Without
 --x or --y: one panel per swept key (`<planner>.K` of several planners share the panel K),
 written to OUT/sweep.png; with --x: that key, OUT/sweep_<key>.png; with --y (x default: the
 alphabetically first key) OUT/sweep_<x>_<y>.png. Success rates in %; axis labels carry the unit
@@ -119,6 +121,18 @@ def panel_keys(keys):
     return [ks[0] if len(ks) == 1 else p for p, ks in sorted(by_param.items())]
 
 
+def owns(key, planner):
+    """Whether a swept key varies the planner: `<planner>.K`, or a map/sim key (every planner)."""
+    return key.startswith(("map.", "sim.")) or key.startswith(planner + ".")
+
+
+def pooled_keys(keys, planners, plotted):
+    """The swept keys the planners' trials are pooled over in a panel of the keys `plotted`:
+    those that vary one of these planners (not another planner's own keys)."""
+    return [k for k in keys if not any(k == x or k.endswith("." + x) for x in plotted)
+            and any(owns(k, p) for p in planners)]
+
+
 def dodge(n, k):
     """Offset of series k of n, as a fraction of the spacing of the x values (8 % apart, 40 %
     of it at most), so the error bars of planners at the same x stay apart."""
@@ -151,13 +165,18 @@ def line_panel(ax, trials, x, keys, by_obstacles, order):
     series = sorted({(t["planner"], t["obstacles"] if by_obstacles else None) for t in trials},
                     key=lambda s: (order.index(s[0]) if s[0] in order else len(order), s[1] or 0))
     drawn = [s for s in series if any(k[:2] == s for k in groups)]
+    swept = {t["planner"] for t in trials if t.get("point")}  # any key varies it
     for planner, obs in series:
         name = planner + (f" ({obs} obstacles)" if obs is not None else "")
         if (planner, obs) not in drawn:
+            if planner in swept:  # swept on keys of its own, shown in their panels
+                continue
             ok, n = flat[(planner, obs)]
-            ax.axhline(100 * ok / n, ls="--", lw=1, color="0.5")
-            ax.text(0.99, 100 * ok / n, f" {name} (not swept)", va="bottom", ha="right", fontsize=8,
-                    color="0.3", transform=ax.get_yaxis_transform())
+            rate = 100 * ok / n
+            ax.axhline(rate, ls="--", lw=1, color="0.5")
+            # Below the line near the top of the frame (100 %), above it elsewhere.
+            ax.text(0.99, rate, f" {name} (not swept)", va="top" if rate > 90 else "bottom",
+                    ha="right", fontsize=8, color="0.3", transform=ax.get_yaxis_transform())
             continue
         off = dodge(len(drawn), drawn.index((planner, obs))) * step
         pts = sorted(((pos[k[2]], groups[k]) for k in groups if k[:2] == (planner, obs)), key=lambda p: p[0])
@@ -180,7 +199,7 @@ def line_panel(ax, trials, x, keys, by_obstacles, order):
     ax.set_ylim(-3, 103)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0, frameon=False)
-    pooled = [k for k in keys if not (k == x or k.endswith("." + x))]
+    pooled = pooled_keys(keys, [p for p, _ in drawn], [x])
     ax.set_title(f"vs {x}" + (("\npooled over " + ", ".join(pooled)) if pooled else ""), fontsize=9)
 
 
@@ -224,8 +243,6 @@ def main():
             s.replace(".", "-") for s in ([x] + ([a.y] if a.y else []))) + ".png")
     else:  # every swept key, a panel each
         out = a.out or os.path.join(a.out_dir, "sweep.png")
-    pooled = [k for k in keys if not (k == x or k.endswith("." + x) or (a.y and (k == a.y or k.endswith("." + a.y))))]
-    note = ("pooled over " + ", ".join(pooled)) if pooled else ""
 
     if not a.y:
         xkeys = [x] if a.x else panel_keys(keys)
@@ -252,6 +269,8 @@ def main():
         planners = [p for p in order if any(k[0] == p for k in cells)]
         if not planners:
             die(f"no planner has both {x} and {a.y} in its points")
+        pooled = pooled_keys(keys, planners, [x, a.y])
+        note = ("pooled over " + ", ".join(pooled)) if pooled else ""
         xs, _ = sort_values([json.loads(s) for s in {k[1] for k in cells}])
         ys, _ = sort_values([json.loads(s) for s in {k[2] for k in cells}])
         fig, axes = plt.subplots(1, len(planners), figsize=(1.2 + 0.9 * len(xs) * len(planners) + 1.5, 1.5 + 0.6 * len(ys)),
@@ -281,7 +300,7 @@ def main():
         fig.savefig(out, dpi=120, bbox_inches="tight")
     except (OSError, ValueError) as e:
         die(f"--out {out}: {e}")
-    print(out)
+    print(f"wrote {out}")
 
 
 if __name__ == "__main__":

@@ -1,8 +1,12 @@
 #!/usr/bin/python3
 """Test of scripts/plot_sweep.py on a synthetic two-key sweep: without --x one panel per swept
 key, success in % (y axis and label), units in the x labels (map.voxel_size [m],
-sim.goal_tolerance_m [m]), the lines of two planners at the same x dodged apart; a heat map in %.
+sim.goal_tolerance_m [m]), the lines of two planners at the same x dodged apart; a heat map in %;
+two planners swept on their own keys: no panel pooled over (or drawing as "not swept") the other
+planner, a "(not swept)" label at 100 % inside its frame, "wrote FILE" printed.
 Usage: check_sweep.py PLOT_SWEEP_PY"""
+import contextlib
+import io
 import json
 import os
 import random
@@ -32,14 +36,33 @@ def make_run(d):
         json.dump({"planner_order": ["rmp-ray", "esdf"], "cells": []}, f)
 
 
-def run(script, argv):
+def make_two_planner_run(d):
+    """rmp-16.eta_rep x chomp.w_collision (each planner swept on its own key) and rrt, not swept,
+    always successful (its dashed line at 100 %)."""
+    rng = random.Random(7)
+    with open(os.path.join(d, "trials.jsonl"), "w") as f:
+        for s in range(6):
+            for eta in (44, 88):
+                f.write(json.dumps({"planner": "rmp-16", "obstacles": 50, "seed": s, "success": rng.random() < 0.6,
+                                    "point": {"rmp-16.eta_rep": eta}}) + "\n")
+            for w in (1, 10):
+                f.write(json.dumps({"planner": "chomp", "obstacles": 50, "seed": s, "success": rng.random() < 0.4,
+                                    "point": {"chomp.w_collision": w}}) + "\n")
+            f.write(json.dumps({"planner": "rrt", "obstacles": 50, "seed": s, "success": True}) + "\n")
+    with open(os.path.join(d, "summary.json"), "w") as f:
+        json.dump({"planner_order": ["rmp-16", "chomp", "rrt"], "cells": []}, f)
+
+
+def run(script, argv, printed=None):
     figs = []
     orig = matplotlib.figure.Figure.savefig
     matplotlib.figure.Figure.savefig = lambda self, *a, **k: figs.append(self)
     old = sys.argv
     sys.argv = [script] + argv
+    out = io.StringIO()
     try:
-        runpy.run_path(script, run_name="__main__")
+        with contextlib.redirect_stdout(out):
+            runpy.run_path(script, run_name="__main__")
     except SystemExit:
         pass
     finally:
@@ -47,6 +70,8 @@ def run(script, argv):
         matplotlib.figure.Figure.savefig = orig
     for fg in figs:
         fg.canvas.draw()
+    if printed is not None:
+        printed.append(out.getvalue())
     return figs
 
 
@@ -77,6 +102,38 @@ def main():
         ims = [im for f in figs for a in f.axes for im in a.get_images()]
         if not ims or ims[0].get_clim()[1] != 100:
             failures.append("heat map: colour scale not 0..100 %")
+    # Two planners on their own keys: no panel pooled over the other planner's key, no "(not
+    # swept)" line for a planner that is swept, the label of a line at 100 % inside the frame, and
+    # "wrote FILE" printed as plot_results.py prints it.
+    with tempfile.TemporaryDirectory() as d:
+        make_two_planner_run(d)
+        printed = []
+        figs = run(script, [d], printed)
+        if printed != [f"wrote {os.path.join(d, 'sweep.png')}\n"]:
+            failures.append(f"printed {printed}, expected 'wrote {d}/sweep.png'")
+        axes = [a for f in figs for a in f.axes if a.axison and a.get_lines()]
+        if len(axes) != 2:
+            failures.append(f"{len(axes)} panels, expected 2 (rmp-16.eta_rep, chomp.w_collision)")
+        for a in axes:
+            title, x = a.get_title(), a.get_xlabel()
+            own = x.split(".")[0]
+            if "pooled" in title:
+                failures.append(f"panel {x}: title '{title}' pools over another planner's key")
+            texts = [t.get_text() for t in a.texts]
+            if any("chomp" in t or "rmp-16" in t for t in texts):
+                failures.append(f"panel {x}: {texts}: a swept planner drawn as not swept")
+            labels = [c.get_label() for c in a.containers]
+            if labels != [own]:
+                failures.append(f"panel {x}: lines {labels}, expected [{own}]")
+            rrt = [t for t in a.texts if "rrt (not swept)" in t.get_text()]
+            if len(rrt) != 1:
+                failures.append(f"panel {x}: rrt's dashed line label missing: {texts}")
+                continue
+            r = a.figure.canvas.get_renderer()
+            box, frame = rrt[0].get_window_extent(r), a.get_window_extent(r)
+            if box.y1 > frame.y1 + 0.5 or box.y0 < frame.y0 - 0.5:
+                failures.append(f"panel {x}: 'rrt (not swept)' at 100 % leaves the frame "
+                                f"({box.y0:.0f}..{box.y1:.0f} px, frame {frame.y0:.0f}..{frame.y1:.0f})")
     return finish(failures)
 
 
