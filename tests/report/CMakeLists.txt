@@ -16,6 +16,9 @@ if(RMPB_SYSTEM_PYTHON)
   add_test(NAME plot_sweep_script
            COMMAND ${RMPB_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_sweep.py
                    ${CMAKE_SOURCE_DIR}/scripts/plot_sweep.py)
+  add_test(NAME halton_figure_script
+           COMMAND ${RMPB_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_halton.py
+                   ${CMAKE_SOURCE_DIR}/scripts/plot_halton.py)
   add_test(NAME report_lidar_rate_figure
            COMMAND ${RMPB_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_lidar_rate.py
                    ${CMAKE_SOURCE_DIR}/scripts)
