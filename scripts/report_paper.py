@@ -490,6 +490,10 @@ def plot_lidar_rate(root, path):
     top.xaxis.set_minor_locator(matplotlib.ticker.NullLocator())
     ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{int(round(v)):,}"))
     ax.set_yscale("log")
+    # Room below the 10 Hz line for its label (once it touched the bottom of the axes): the
+    # axis reaches a factor 3 below it at least.
+    lo, hi = ax.get_ylim()
+    ax.set_ylim(min(lo, 10 / 3), hi)
     ax.set_xlabel("beams (one obstacle RMP per returned beam)")
     ax.set_ylabel("evaluations per second [Hz]")
     ax.grid(alpha=0.3, which="both")

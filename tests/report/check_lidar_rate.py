@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Test of report_paper.py's lidar_rate.png on synthetic CPU and GPU LiDAR benchmarks: no two
 labels of the figure (the scan-rate lines' texts, the sensors' beam-count labels, the title)
-overlap, and no label covers a data point. Usage: check_lidar_rate.py SCRIPTS_DIR"""
+overlap, no label covers a data point, and the scan-rate labels stay clear of the frame. Usage: check_lidar_rate.py SCRIPTS_DIR"""
 import json
 import os
 import sys
@@ -40,7 +40,11 @@ def main():
         texts = []
         for ax in fig.axes:
             texts += [t for t in ax.texts if t.get_text().strip()]
-            texts += [t for t in ax.get_xticklabels() + ax.get_yticklabels() if t.get_visible() and t.get_text()]
+            # Tick labels of ticks in view only (matplotlib keeps labels of ticks beyond the limits).
+            y0, y1 = sorted(ax.get_ylim())
+            texts += [t for t in ax.get_xticklabels() if t.get_visible() and t.get_text()]
+            texts += [t for t in ax.get_yticklabels()
+                      if t.get_visible() and t.get_text() and y0 <= t.get_position()[1] <= y1]
             if ax.get_title():
                 texts.append(ax.title)
             for child in ax.get_children():  # secondary axes (the sensors' labels)
@@ -59,6 +63,15 @@ def main():
             for name, b in boxes:
                 if any(b.contains(x, y) for x, y in pts):
                     failures.append(f"label {name!r} covers a data point of {ln.get_label()}")
+        # The scan-rate labels lie inside the axes, clear of the frame (once the 10 Hz one touched
+        # the bottom).
+        frame = ax.get_window_extent(r)
+        for t in ax.texts:
+            if "scan rate" in t.get_text():
+                b = t.get_window_extent(r)
+                if b.y0 < frame.y0 + 6 or b.y1 > frame.y1 - 6:
+                    failures.append(f"label {t.get_text()!r} ({b.y0:.0f}..{b.y1:.0f} px) touches the "
+                                    f"frame ({frame.y0:.0f}..{frame.y1:.0f} px)")
         if not any("OS-0 128" in n for n, _ in boxes) or not any("OS-1 64" in n for n, _ in boxes):
             failures.append("the sensors' beam counts are not labelled")
     return finish(failures)
