@@ -8,6 +8,9 @@
                               least MIN_N_BARS runs, one point per planner pooled over all
                               obstacle counts (paper Fig. 6), plus a panel per obstacle count; all
                               panels share both scales; one legend outside the axes;
+      smoothness_vs_time_zoom.png  the same with the y axis fixed to 0.95-1.0 (the paper's > 0.98
+                              claim), only when a median or bar below 0.95 stretches (b)'s axis
+                              over a series within 0.95-1.0; series off it named in the title;
   (c) throughput.png          batch throughput (trials per second) of the planners that ran as
                               batches (GPU), from the summary's throughput column or the trials'
                               batch stats -- never on the latency axis of (b); only when present;
@@ -338,7 +341,22 @@ def cell_points(summary, trials, planners, count):
     return pts
 
 
-def plot_smoothness(summary, trials, planners, styles, path):
+# The zoomed smoothness figure (smoothness_vs_time_zoom.png): the range of the paper's > 0.98
+# claim, where the RMP and CHOMP points otherwise sit on top of each other at 0.99-1.0 under an
+# axis stretched to RRTConnect's 0.55.
+SMOOTH_ZOOM = (0.95, 1.002)
+
+
+def smoothness_zoom_wanted(summary, trials, planners):
+    """Whether the full smoothness axis hides the claim's range: a median or bar below 0.95
+    stretches it while some series' median lies within 0.95-1.0."""
+    labels = [lab for lab, _, _ in series_of(summary, planners)]
+    pts = [pt for pt in smoothness_points(summary, trials, labels).values() if pt]
+    return any(pt[4] < SMOOTH_ZOOM[0] for pt in pts) and any(pt[3] >= SMOOTH_ZOOM[0] for pt in pts)
+
+
+def plot_smoothness(summary, trials, planners, styles, path, ylim=None):
+    """ylim: a fixed smoothness range (a zoom; the series off it are named in the title)."""
     series = series_of(summary, planners)
     planners = [lab for lab, _, _ in series]  # from here on: the series labels
     planner_of = {lab: p for lab, p, _ in series}.get
@@ -401,7 +419,9 @@ def plot_smoothness(summary, trials, planners, styles, path):
                          fontsize=7)
     if xs:
         axes[0].set_xlim(min(xs) / 1.6, max(xs) * 1.6)
-    if ys:
+    if ylim:
+        axes[0].set_ylim(*ylim)
+    elif ys:
         lo, hi = min(ys), max(ys)
         pad = max(0.002, 0.06 * (hi - lo))
         axes[0].set_ylim(lo - pad, min(1.0 + pad, hi + pad))
@@ -411,6 +431,10 @@ def plot_smoothness(summary, trials, planners, styles, path):
         ax.yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%.3f"))
     fig.supylabel("smoothness", fontsize=9)
     inc = incomplete_note(summary)
+    if ylim:  # say the zoom and what it leaves off
+        off = [p for p in planners if pooled.get(p) and pooled[p][3] < ylim[0]]
+        inc = (inc + "\n" if inc else "") + f"y axis zoomed to {ylim[0]:.2f}-{min(ylim[1], 1.0):.2f}" + (
+            "; pooled medians below it, off the axis: " + ", ".join(off) if off else "")
     fig.suptitle((inc + "\n" if inc else "")
                  + "Smoothness vs per-trial latency of the successful runs: median; bars 10th-90th "
                  f"percentile where n >= {MIN_N_BARS} (hollow marker: fewer runs, no bars)", fontsize=10)
@@ -540,6 +564,9 @@ def main():
         styles = style(planners, summary)
         plot_success(summary, planners, styles, os.path.join(out, "success_rate.png"))
         plot_smoothness(summary, trials, planners, styles, os.path.join(out, "smoothness_vs_time.png"))
+        if smoothness_zoom_wanted(summary, trials, planners):
+            plot_smoothness(summary, trials, planners, styles, os.path.join(out, "smoothness_vs_time_zoom.png"),
+                            ylim=SMOOTH_ZOOM)
         plot_throughput(summary, trials, planners, styles, os.path.join(out, "throughput.png"))
         write_table(summary, planners, os.path.join(out, "summary.md"))
     except UsageError as e:

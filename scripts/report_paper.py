@@ -409,6 +409,12 @@ def combined_figures(runs, figdir):
     made.append(("figures/all/success_rate.png", "success rate vs obstacles, every planner (Wilson 95 % bars)"))
     plot_results.plot_smoothness(summary, trials, order, styles, os.path.join(out, "smoothness_vs_time.png"))
     made.append(("figures/all/smoothness_vs_time.png", "smoothness vs per-trial latency, every planner"))
+    if plot_results.smoothness_zoom_wanted(summary, trials, order):  # RRTConnect stretches the axis
+        plot_results.plot_smoothness(summary, trials, order, styles, os.path.join(out, "smoothness_vs_time_zoom.png"),
+                                     ylim=plot_results.SMOOTH_ZOOM)
+        made.append(("figures/all/smoothness_vs_time_zoom.png",
+                     "the same, y axis zoomed to 0.95-1.0 (the range of the > 0.98 smoothness claim; "
+                     "planners whose median lies below are named in the title)"))
     if plot_results.plot_throughput(summary, trials, order, styles, os.path.join(out, "throughput.png")):
         made.append(("figures/all/throughput.png", "batch throughput of the planners run as device batches"))
     return made
@@ -715,6 +721,7 @@ def main(argv):
                 continue
             for f, cap in (("success_rate.png", "success rate vs obstacles (Wilson 95 % bars)"),
                            ("smoothness_vs_time.png", "smoothness vs per-trial latency"),
+                           ("smoothness_vs_time_zoom.png", "the same, y axis zoomed to 0.95-1.0"),
                            ("throughput.png", "batch throughput")):
                 p = os.path.join(figdir, run.name, f)
                 if png_ok(p) and len([r for r in runs if r.summary and r.role != "renders"]) > 1:

@@ -3,7 +3,8 @@
 per-trial latency; the figures exist and are not blank, the table says "median", and a bad --out
 is one line with exit 2 (not a traceback); throughput.png shows the batched planners only
 and is not written for a run without batches; trials.jsonl.gz is read like trials.jsonl; and the figure checks of
-FIGURE_CHECKS (each says what it checks). Usage: check_plots.py PLOT_RESULTS_PY"""
+FIGURE_CHECKS (each says what it checks); smoothness_vs_time_zoom.png only where a rough planner
+stretches the smoothness axis (smoothness_zoom). Usage: check_plots.py PLOT_RESULTS_PY"""
 import json
 import os
 import random
@@ -281,7 +282,44 @@ def main():
             shutil.copyfileobj(src, dst)
         if not plain or mod.load_trials(gz) != plain:
             failures.append("trials.jsonl.gz alone: load_trials does not give the plain file's records")
+        smoothness_zoom(script, d, out, failures)
     return finish(failures)
+
+
+def smoothness_zoom(script, d, out, failures):
+    """Every smoothness of the synthetic run lies in 0.95-1.0: no zoomed figure. With RRTConnect's
+    paths rougher (0.55-0.9, as in the paper's protocol, which once stretched the axis to 0.55 and
+    piled every other point at 0.99-1.0), smoothness_vs_time_zoom.png is written with the y axis
+    fixed to 0.95-1.0 and a title naming what is off it."""
+    if os.path.exists(os.path.join(out, "smoothness_vs_time_zoom.png")):
+        failures.append("smoothness_vs_time_zoom.png written though every point lies in 0.95-1.0")
+    rough = os.path.join(d, "rough")
+    os.makedirs(rough)
+    make_run(rough)
+    rng = random.Random(9)
+    trials = [json.loads(ln) for ln in open(os.path.join(rough, "trials.jsonl"))]
+    for t in trials:
+        if t["planner"] == "rrtconnect":
+            t["smoothness"] = rng.uniform(0.55, 0.9)
+    with open(os.path.join(rough, "trials.jsonl"), "w") as f:
+        f.writelines(json.dumps(t) + "\n" for t in trials)
+    r = subprocess.run(["/usr/bin/python3", script, rough], capture_output=True, text=True)
+    why = png_problem(os.path.join(rough, "smoothness_vs_time_zoom.png"))
+    if r.returncode != 0 or why:
+        failures.append(f"rough RRTConnect: exit {r.returncode}, smoothness_vs_time_zoom.png: {why} {r.stderr}")
+        return
+    summary = json.load(open(os.path.join(rough, "summary.json")))
+    mod = load_module(script)
+    figs = []
+    mod.save = lambda fig, path: figs.append(fig)
+    mod.plot_smoothness(summary, trials, summary["planner_order"], None, "zoom.png", ylim=mod.SMOOTH_ZOOM)
+    fig = figs[0]
+    lims = {tuple(round(v, 4) for v in a.get_ylim()) for a in fig.axes if a.get_lines()}
+    if lims != {(0.95, 1.002)}:
+        failures.append(f"zoomed smoothness figure: y limits {lims}, expected 0.95..1.002")
+    title = fig._suptitle.get_text() if fig._suptitle else ""
+    if "zoomed to 0.95-1.00" not in title or "off the axis: rrtconnect" not in title:
+        failures.append(f"zoomed smoothness figure: title {title!r} does not state the zoom and what is off it")
 
 
 if __name__ == "__main__":
