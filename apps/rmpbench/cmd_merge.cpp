@@ -19,7 +19,8 @@ void addMergeCommand(CLI::App& sub, Action& action) {
   sub.add_option("inputs", opt->inputs, "output directories of rmpbench run (shards)")->required();
   sub.add_option("-o,--out", opt->out_dir, "directory of the merged run")
       ->required()
-      ->check(cli::nonEmptyPath());
+      ->type_name("OUT")  // as --force's help names it
+      ->check(cli::nonEmptyPath().description(""));
   sub.add_flag("--force", opt->force, "replace a merged run already in OUT");
   sub.add_flag("-q,--quiet", *quiet, "no summary table");
   action = [opt, quiet]() {

@@ -785,7 +785,8 @@ int reproduce(const Options& o) {
 void addReproduceCommand(CLI::App& sub, Action& action) {
   auto o = std::make_shared<Options>();
   sub.add_option("-o,--out", o->out_dir, "output directory (resumed when it exists)")
-      ->check(cli::nonEmptyPath())
+      ->type_name("DIR")  // as the other options' help and docs/reproduce.md name it
+      ->check(cli::nonEmptyPath().description(""))
       ->capture_default_str();
   sub.add_option("--device", o->device, "cpu | gpu | auto, for the RMP runs and the benchmark")
       ->check(CLI::IsMember({"cpu", "gpu", "auto"}))

@@ -356,6 +356,8 @@ TEST_F(Cli, HelpReadsCleanly) {
     ASSERT_EQ(r.code, 0) << cmd << ": " << r.err;
     EXPECT_EQ(r.out.find("Excludes:"), std::string::npos) << cmd << ":\n" << r.out;
     EXPECT_EQ(r.out.find("Needs:"), std::string::npos) << cmd << ":\n" << r.out;
+    // The output folder is named as the help and docs name it (OUTDIR, OUT, DIR), not TEXT:PATH.
+    EXPECT_EQ(r.out.find("TEXT:PATH"), std::string::npos) << cmd << ":\n" << r.out;
     const Result h = run({"help", cmd});
     EXPECT_EQ(h.code, 0) << h.err;
     EXPECT_EQ(h.out, r.out) << cmd;
