@@ -409,6 +409,12 @@ def combined_figures(runs, figdir):
     made.append(("figures/all/success_rate.png", "success rate vs obstacles, every planner (Wilson 95 % bars)"))
     plot_results.plot_smoothness(summary, trials, order, styles, os.path.join(out, "smoothness_vs_time.png"))
     made.append(("figures/all/smoothness_vs_time.png", "smoothness vs per-trial latency, every planner"))
+    if plot_results.smoothness_zoom_wanted(summary, trials, order):  # RRTConnect stretches the axis
+        plot_results.plot_smoothness(summary, trials, order, styles, os.path.join(out, "smoothness_vs_time_zoom.png"),
+                                     ylim=plot_results.SMOOTH_ZOOM)
+        made.append(("figures/all/smoothness_vs_time_zoom.png",
+                     "the same, y axis zoomed to 0.95-1.0 (the range of the > 0.98 smoothness claim; "
+                     "planners whose median lies below are named in the title)"))
     if plot_results.plot_throughput(summary, trials, order, styles, os.path.join(out, "throughput.png")):
         made.append(("figures/all/throughput.png", "batch throughput of the planners run as device batches"))
     return made
@@ -490,6 +496,10 @@ def plot_lidar_rate(root, path):
     top.xaxis.set_minor_locator(matplotlib.ticker.NullLocator())
     ax.xaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(lambda v, _: f"{int(round(v)):,}"))
     ax.set_yscale("log")
+    # Room below the 10 Hz line for its label (once it touched the bottom of the axes): the
+    # axis reaches a factor 3 below it at least.
+    lo, hi = ax.get_ylim()
+    ax.set_ylim(min(lo, 10 / 3), hi)
     ax.set_xlabel("beams (one obstacle RMP per returned beam)")
     ax.set_ylabel("evaluations per second [Hz]")
     ax.grid(alpha=0.3, which="both")
@@ -712,6 +722,7 @@ def main(argv):
                 continue
             for f, cap in (("success_rate.png", "success rate vs obstacles (Wilson 95 % bars)"),
                            ("smoothness_vs_time.png", "smoothness vs per-trial latency"),
+                           ("smoothness_vs_time_zoom.png", "the same, y axis zoomed to 0.95-1.0"),
                            ("throughput.png", "batch throughput")):
                 p = os.path.join(figdir, run.name, f)
                 if png_ok(p) and len([r for r in runs if r.summary and r.role != "renders"]) > 1:

@@ -7,6 +7,7 @@
 
 #include "cli_checks.h"
 #include "commands.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/experiment/merge.h"
 #include "rmpbench/experiment/runner.h"
 
@@ -18,7 +19,8 @@ void addMergeCommand(CLI::App& sub, Action& action) {
   sub.add_option("inputs", opt->inputs, "output directories of rmpbench run (shards)")->required();
   sub.add_option("-o,--out", opt->out_dir, "directory of the merged run")
       ->required()
-      ->check(cli::nonEmptyPath());
+      ->type_name("OUT")  // as --force's help names it
+      ->check(cli::nonEmptyPath().description(""));
   sub.add_flag("--force", opt->force, "replace a merged run already in OUT");
   sub.add_flag("-q,--quiet", *quiet, "no summary table");
   action = [opt, quiet]() {
@@ -27,16 +29,18 @@ void addMergeCommand(CLI::App& sub, Action& action) {
     if (!*quiet) std::printf("%s", formatSummaryTable(r.summary).c_str());
     const size_t saved = r.summary["trials_saved"], total = r.summary["trials_total"];
     const size_t errors = r.summary["errors"];
-    std::printf("merged %zu input(s): %zu of %zu trials, %zu duplicate(s), %zu missing -> %s\n",
-                opt->inputs.size(), saved, total, r.duplicates, r.missing, opt->out_dir.c_str());
+    std::printf("merged %zu input(s): %zu of %s, %zu duplicate(s), %zu missing -> %s\n",
+                opt->inputs.size(), saved, counted(total, "trial").c_str(), r.duplicates, r.missing,
+                opt->out_dir.c_str());
     std::fflush(stdout);
     if (r.missing > 0) {
-      std::fprintf(stderr, "rmpbench: error: %zu of %zu trials missing from the inputs\n",
-                   r.missing, total);
+      std::fprintf(stderr, "rmpbench: error: %zu of %s missing from the inputs\n", r.missing,
+                   counted(total, "trial").c_str());
       return 1;
     }
     if (errors > 0) {
-      std::fprintf(stderr, "rmpbench: error: %zu of %zu trials errored\n", errors, total);
+      std::fprintf(stderr, "rmpbench: error: %zu of %s errored\n", errors,
+                   counted(total, "trial").c_str());
       return 1;
     }
     return 0;

@@ -28,6 +28,7 @@
 #include "cli_checks.h"
 #include "commands.h"
 #include "rmpbench/core/atomic_file.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/json_check.h"
 #include "rmpbench/core/system.h"
@@ -465,7 +466,7 @@ int reproduce(const Options& o) {
                                : p.kept > 0 ? ", " + std::to_string(p.kept) + " done before"
                                             : "";
     stage(1, "runs",
-          p.name + ": " + std::to_string(n) + " trials" + before + " (" + std::to_string(i + 1) +
+          p.name + ": " + counted(n, "trial") + before + " (" + std::to_string(i + 1) +
               "/" + std::to_string(plan.size()) + " experiments, " + std::to_string(done_before) +
               "/" + std::to_string(total) + " trials before it; " + eta + ")");
     RunOptions ro;
@@ -652,7 +653,7 @@ int reproduce(const Options& o) {
     const int parallel = o.threads > 0 ? o.threads : static_cast<int>(hardwareThreads());
     if (!jobs.empty()) {
       stage(3, "lidar",
-            std::to_string(jobs.size()) + " closed-loop LiDAR trials (" +
+            counted(jobs.size(), "closed-loop LiDAR trial") + " (" +
                 std::to_string(trials.size() - jobs.size()) + " kept; " + std::to_string(parallel) +
                 " at a time; ETA about 2-20 s each, the OS-0 128 ones the slowest); log " +
                 lidar_log);
@@ -811,7 +812,8 @@ int reproduce(const Options& o) {
 void addReproduceCommand(CLI::App& sub, Action& action) {
   auto o = std::make_shared<Options>();
   sub.add_option("-o,--out", o->out_dir, "output directory (resumed when it exists)")
-      ->check(cli::nonEmptyPath())
+      ->type_name("DIR")  // as the other options' help and docs/reproduce.md name it
+      ->check(cli::nonEmptyPath().description(""))
       ->capture_default_str();
   sub.add_option("--device", o->device, "cpu | gpu | auto, for the RMP runs and the benchmark")
       ->check(CLI::IsMember({"cpu", "gpu", "auto"}))

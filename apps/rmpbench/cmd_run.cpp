@@ -3,11 +3,13 @@
 // 3 missing resource (e.g. --device gpu without a GPU); 130 interrupted (SIGINT/SIGTERM).
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 
 #include "cli_checks.h"
 #include "commands.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/experiment/runner.h"
@@ -33,6 +35,25 @@ void parseShard(const std::string& text, int& k, int& n) {
     throw UsageError("--shard: expected 1 <= K <= N <= 100000, got '" + text + "'");
 }
 
+/// loadExperiment, except that a protocol of `rmpbench reproduce` (experiments/paper/
+/// protocol.json lies among the experiments) is named as one, with the command that runs it,
+/// rather than refused for its unknown key "experiments".
+ExperimentConfig loadExperimentNotProtocol(const std::string& file) {
+  try {
+    return loadExperiment(file);
+  } catch (const InputError&) {
+    std::ifstream in(file);
+    const nlohmann::json doc = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (doc.is_object() && doc.contains("experiments") && doc["experiments"].is_array() &&
+        !doc.contains("planners"))
+      throw InputError(file +
+                       ": a protocol of rmpbench reproduce (\"experiments\": [...]), not an "
+                       "experiment: run it with 'rmpbench reproduce --protocol " +
+                       file + " -o DIR'");
+    throw;
+  }
+}
+
 }  // namespace
 
 void addRunCommand(CLI::App& sub, Action& action) {
@@ -41,9 +62,11 @@ void addRunCommand(CLI::App& sub, Action& action) {
   auto quiet = std::make_shared<bool>(false);
   auto shard = std::make_shared<std::string>();
   sub.add_option("experiment", *file, "experiment JSON file")->required();
+  // Named OUTDIR here as in the other options' help and docs/formats.md.
   sub.add_option("-o,--out", opt->out_dir, "output directory")
       ->required()
-      ->check(cli::nonEmptyPath());
+      ->type_name("OUTDIR")
+      ->check(cli::nonEmptyPath().description(""));
   sub.add_option("--threads", opt->threads,
                  "worker threads; 0 = all hardware threads (" + std::to_string(hardwareThreads()) +
                      " here)")
@@ -81,7 +104,7 @@ void addRunCommand(CLI::App& sub, Action& action) {
         !record.empty())
       throw UsageError("--out " + opt->out_dir + " would write " + record +
                        " over the experiment " + *file + " (keep the experiment elsewhere)");
-    const ExperimentConfig cfg = loadExperiment(*file);
+    const ExperimentConfig cfg = loadExperimentNotProtocol(*file);
     opt->progress = !*quiet;
     opt->stop = &stopRequested();
     // From here on the runner stops cleanly and writes its summary.
@@ -99,15 +122,16 @@ void addRunCommand(CLI::App& sub, Action& action) {
         const std::string none = summary["nothing_to_resume"];
         if (!none.empty())
           std::fprintf(stderr,
-                       "rmpbench: note: --resume: %s holds no run (%s); a run would run all %zu "
-                       "trials\n",
-                       opt->out_dir.c_str(), none.c_str(), todo);
+                       "rmpbench: note: --resume: %s holds no run (%s); a run would run %s\n",
+                       opt->out_dir.c_str(), none.c_str(),
+                       (todo == 1 ? std::string("its 1 trial") : "all " + counted(todo, "trial"))
+                           .c_str());
         const size_t done = summary["trials_done"];
         resume = " (--resume of " + opt->out_dir + ": " + std::to_string(done) + " done, " +
                  std::to_string(todo) + " left" + (todo == 0 ? ": nothing to run" : "") + ")";
       }
-      std::printf("check: %s would run %zu of %zu trials%s; nothing written\n", file->c_str(), todo,
-                  total, resume.c_str());
+      std::printf("check: %s would run %zu of %s%s; nothing written\n", file->c_str(), todo,
+                  counted(total, "trial").c_str(), resume.c_str());
       return 0;
     }
     std::printf("%s", formatSummaryTable(summary).c_str());
@@ -117,17 +141,16 @@ void addRunCommand(CLI::App& sub, Action& action) {
     std::fflush(stdout);
     const size_t saved = summary["trials_saved"], total = summary["trials_total"];
     if (summary["interrupted"].get<bool>()) {
-      std::fprintf(stderr,
-                   "rmpbench: interrupted: %zu of %zu trials saved; continue with --resume\n",
-                   saved, total);
+      std::fprintf(stderr, "rmpbench: interrupted: %zu of %s saved; continue with --resume\n",
+                   saved, counted(total, "trial").c_str());
       return 130;
     }
     const size_t errors = summary["errors"];
     if (errors > 0) {
       std::fprintf(stderr,
-                   "rmpbench: error: %zu of %zu trials errored (outcome \"error\" with its message "
+                   "rmpbench: error: %zu of %s errored (outcome \"error\" with its message "
                    "in %s/trials.jsonl; --resume redoes them)\n",
-                   errors, total, opt->out_dir.c_str());
+                   errors, counted(total, "trial").c_str(), opt->out_dir.c_str());
       return 1;
     }
     return 0;

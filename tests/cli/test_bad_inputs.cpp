@@ -1247,6 +1247,42 @@ std::vector<Case> cases() {
        [](auto& d) { return Args{"export", R(d), "--csv", "-o", d + "/t.csv", "extra"}; },
        2,
        {"unexpected argument 'extra' (export reads one run and writes the one file of -o"}});
+  // render --no-paths ("the world only") with paths asked for: once the paths were drawn anyway.
+  c.push_back({"RenderNoPathsWithPlanner",
+               [](auto& d) {
+                 return Args{"render",     W(d),        "-o",   d + "/r.png",
+                             "--no-paths", "--planner", "chomp"};
+               },
+               2,
+               {"--no-paths and --planner exclude each other (--no-paths draws the world only"}});
+  c.push_back({"RenderNoPathsWithStoredTrials",
+               [](auto& d) {
+                 return Args{"render", "--run", R(d),         "--trial",
+                             "o5-s0",  "-o",    d + "/r.png", "--no-paths"};
+               },
+               2,
+               {"--no-paths and --run/--trial exclude each other"}});
+  // A mistyped command gets a did-you-mean, as options and values do; `help` of one too.
+  c.push_back({"UnknownCommandDidYouMean",
+               [](auto&) { return Args{"runn"}; },
+               2,
+               {"unknown command 'runn' (did you mean 'run'? commands: world, map"}});
+  c.push_back({"HelpOfAnUnknownCommand",
+               [](auto&) {
+                 return Args{"help", "rnu"};
+               },
+               2,
+               {"unknown command 'rnu' (did you mean 'run'?"}});
+  // A reproduce protocol given to run (experiments/paper/protocol.json lies among the
+  // experiments): once "experiments: unknown key (allowed: ...)".
+  c.push_back({"RunAProtocolFile",
+               [](auto& d) {
+                 writeText(d + "/protocol.json", R"({"experiments": [{"file": "rmp.json"}]})");
+                 return Args{"run", d + "/protocol.json", "-o", d + "/out"};
+               },
+               2,
+               {"/protocol.json: a protocol of rmpbench reproduce",
+                "run it with 'rmpbench reproduce --protocol "}});
   return c;
 }
 

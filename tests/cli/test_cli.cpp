@@ -358,6 +358,39 @@ TEST_F(Cli, EveryValueOptionShowsItsDefault) {
   }
 }
 
+// Help that reads cleanly: CLI11 once glued "Excludes: --markdown" between an option and its
+// description ("--json Excludes: --markdown print the report as JSON"); run's help named OUTDIR
+// while its option read "-o,--out TEXT:PATH"; `rmpbench help run` was an unknown command.
+TEST_F(Cli, HelpReadsCleanly) {
+  for (const char* cmd : {"world", "map", "policy", "run", "planners", "bench", "compare", "export",
+                          "reproduce", "merge", "lidar", "render"}) {
+    const Result r = run({cmd, "--help"});
+    if (std::string(cmd) == "render" && r.code != 0) continue;  // a build without the renderer
+    ASSERT_EQ(r.code, 0) << cmd << ": " << r.err;
+    EXPECT_EQ(r.out.find("Excludes:"), std::string::npos) << cmd << ":\n" << r.out;
+    EXPECT_EQ(r.out.find("Needs:"), std::string::npos) << cmd << ":\n" << r.out;
+    // The output folder is named as the help and docs name it (OUTDIR, OUT, DIR), not TEXT:PATH.
+    EXPECT_EQ(r.out.find("TEXT:PATH"), std::string::npos) << cmd << ":\n" << r.out;
+    const Result h = run({"help", cmd});
+    EXPECT_EQ(h.code, 0) << h.err;
+    EXPECT_EQ(h.out, r.out) << cmd;
+  }
+  const Result c = run({"compare", "--help"});
+  EXPECT_NE(
+      c.out.find("--json                      print the report as JSON (not with --markdown)"),
+      std::string::npos)
+      << c.out;
+  const Result l = run({"lidar", "--help"});
+  EXPECT_NE(l.out.find("(needs --render)"), std::string::npos) << l.out;
+  EXPECT_NE(l.out.find("(not with --bench, --render or --world-out)"), std::string::npos) << l.out;
+  const Result rh = run({"run", "--help"});
+  EXPECT_NE(rh.out.find("-o,--out OUTDIR REQUIRED"), std::string::npos) << rh.out;
+  EXPECT_EQ(rh.out.find("TEXT:PATH"), std::string::npos) << rh.out;
+  const Result top = run({"help"});
+  EXPECT_EQ(top.code, 0);
+  EXPECT_EQ(top.out, run({"--help"}).out);
+}
+
 // map reports a TSDF time only for a TSDF it built: once "TSDF 0.00 ms" and "tsdf_s": 0.0
 // without one, which read as a measured zero (docs/formats.md).
 TEST_F(Cli, MapReportsNoTsdfTimeWithoutATsdf) {
@@ -630,9 +663,8 @@ TEST_F(Cli, ResumeOfNoRunNotesIt) {
   const Result e =
       run({"run", write("e.json", experiment(1)), "-o", dir_ + "/empty", "-q", "--resume"});
   EXPECT_EQ(e.code, 0) << e.err;
-  expectOneLine(e, "--resume: " + dir_ +
-                       "/empty holds no run (no trials.jsonl); running all 1 "
-                       "trials\n");
+  expectOneLine(
+      e, "--resume: " + dir_ + "/empty holds no run (no trials.jsonl); running its 1 trial\n");
 }
 
 // --check: everything a run checks, nothing written (submit.sh's check; once --limit-trials 0,
@@ -644,6 +676,10 @@ TEST_F(Cli, CheckWritesNothing) {
   EXPECT_EQ(r.out, "check: " + exp + " would run 2 of 2 trials; nothing written\n");
   EXPECT_EQ(r.err, "");
   EXPECT_FALSE(fs::exists(dir_ + "/out"));
+  // One trial is "1 trial" (once "would run 1 of 1 trials").
+  const std::string one = write("one.json", experiment(1));
+  EXPECT_EQ(run({"run", one, "-o", dir_ + "/out", "-q", "--check"}).out,
+            "check: " + one + " would run 1 of 1 trial; nothing written\n");
   nlohmann::json bad = experiment(1);
   bad["map"]["voxel_size"] = 20;
   const Result b = run({"run", write("bad.json", bad), "-o", dir_ + "/out", "-q", "--check"});
@@ -709,6 +745,6 @@ TEST_F(Cli, StopDuringTheFirstMapWritesNothing) {
   ::kill(given, SIGINT);
   const Result g = wait(given);
   EXPECT_EQ(g.code, 130) << g.err;
-  expectOneLine(g, "0 of 1 trials saved");
+  expectOneLine(g, "0 of 1 trial saved");
   EXPECT_TRUE(fs::exists(dir_ + "/given/summary.json"));
 }
