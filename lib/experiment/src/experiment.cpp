@@ -45,11 +45,18 @@ void describeWorldFile(const JsonIn& where, WorldSpec& spec) {
   spec.obstacles = static_cast<int>(loadWorld(spec.file).geometry.primitiveCount());
 }
 
-std::vector<long long> intList(const JsonIn& j, long long min, long long max) {
+/// An integer or a list of them; a value listed twice is refused ("world.seeds[1]: duplicate seed
+/// 3"): its worlds would run twice under one trial key, and the summary would count them once.
+std::vector<long long> intList(const JsonIn& j, long long min, long long max, const char* what) {
   std::vector<long long> out;
   if (j.value().is_array()) {
     if (j.arraySize() == 0) j.fail("must not be empty");
-    for (size_t i = 0; i < j.arraySize(); ++i) out.push_back(j.at(i).integer(min, max));
+    for (size_t i = 0; i < j.arraySize(); ++i) {
+      const long long x = j.at(i).integer(min, max);
+      if (std::find(out.begin(), out.end(), x) != out.end())
+        j.at(i).fail(std::string("duplicate ") + what + " " + std::to_string(x));
+      out.push_back(x);
+    }
   } else {
     out.push_back(j.integer(min, max));
   }
@@ -61,9 +68,22 @@ void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig&
     w.requireObject({"files"});
     const JsonIn files = w.at("files");
     if (files.arraySize() == 0) files.fail("must not be empty");
+    std::vector<std::filesystem::path> seen;  // each file once, by its resolved path
     for (size_t i = 0; i < files.arraySize(); ++i) {
       std::string f = files.at(i).string();
       if (!f.empty() && f[0] != '/') f = (std::filesystem::path(base_dir) / f).string();
+      // "w2.json", "./w2.json", "sub/../w2.json" and a link to it are one world: listed twice,
+      // it would run twice and be counted once (docs/formats.md "world").
+      std::error_code ec;
+      std::filesystem::path resolved = std::filesystem::weakly_canonical(f, ec);
+      if (ec) resolved = std::filesystem::absolute(f).lexically_normal();
+      const auto dup = std::find(seen.begin(), seen.end(), resolved);
+      if (dup != seen.end()) {
+        const size_t first = static_cast<size_t>(dup - seen.begin());
+        files.at(i).fail("duplicate of " + files.at(first).path() + " (" +
+                         files.at(first).string() + ")");
+      }
+      seen.push_back(resolved);
       WorldSpec spec;
       spec.id = files.at(i).string();
       spec.file = f;
@@ -88,7 +108,7 @@ void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig&
     if (g.p_csg > 1) w.at("p_csg").fail("must be in [0, 1], got " + std::to_string(g.p_csg));
   }
   if (w.has("moving")) movingGeneratorFromJson(w.at("moving"), g);  // moving obstacles
-  const auto counts = intList(w.at("obstacles"), 0, 100000);
+  const auto counts = intList(w.at("obstacles"), 0, 100000, "obstacle count");
   std::vector<long long> seeds;
   const JsonIn s = w.at("seeds");
   if (s.value().is_object()) {
@@ -97,7 +117,7 @@ void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig&
     const long long count = s.at("count").integer(1, 1000000);
     for (long long k = 0; k < count; ++k) seeds.push_back(first + k);
   } else {
-    seeds = intList(s, 0, (1LL << 53));
+    seeds = intList(s, 0, (1LL << 53), "seed");
   }
   if (counts.size() * seeds.size() > kMaxWorlds)
     w.fail(std::to_string(counts.size() * seeds.size()) + " worlds (obstacle counts x seeds); " +

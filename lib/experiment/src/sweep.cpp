@@ -181,7 +181,12 @@ void expandSweep(const JsonIn& sweep, const nlohmann::json& map_doc, const nlohm
         r.requireObject({"values"});
         const JsonIn vals = r.at("values");
         if (vals.arraySize() == 0) vals.fail("empty list of values");
-        for (size_t i = 0; i < vals.arraySize(); ++i) checkOne(k, vals.value()[i]);
+        for (size_t i = 0; i < vals.arraySize(); ++i) {
+          checkOne(k, vals.value()[i]);
+          for (size_t j = 0; j < i; ++j)  // a repeat would weight the draw, unseen
+            if (vals.value()[j] == vals.value()[i])
+              vals.at(i).fail("duplicate value " + vals.value()[i].dump());
+        }
         d.values = vals.value();
       } else {
         r.requireObject({"min", "max", "log"});

@@ -1,0 +1,81 @@
+// Parse-time checks of an experiment file that the user's mistakes once slipped past: a world
+// listed twice (it ran twice and was summarized once), errors without the file and field path.
+// Each message is one line "e.json: PATH: ..." (docs/formats.md, docs/architecture.md "Errors").
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "helpers.h"
+#include "rmpbench/core/error.h"
+#include "rmpbench/experiment/experiment.h"
+
+using namespace rmpbench;
+using namespace rmpbench::test_support;
+
+namespace {
+
+nlohmann::json generated() {
+  return nlohmann::json::parse(R"({
+    "name": "checks",
+    "world": {"generator": "reference", "obstacles": [10], "seeds": [3]},
+    "map": {"voxel_size": 0.5},
+    "sim": {"max_steps": 50},
+    "planners": [{"type": "esdf"}]})");
+}
+
+/// The InputError's message parsing `doc` as e.json in `dir`, or "" where it parses.
+std::string parseError(const nlohmann::json& doc, const std::string& dir = ".") {
+  try {
+    (void)parseExperiment(doc, "e.json", dir);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// Kills: a seed, an obstacle count or a world file listed twice accepted (it ran its trials
+// twice under one trial key; summary.json counted them once and said complete).
+TEST(ParseChecks, AWorldListedTwiceIsRefusedNamingBothEntries) {
+  nlohmann::json d = generated();
+  d["world"]["seeds"] = {3, 4, 3};
+  EXPECT_EQ(parseError(d), "e.json: world.seeds[2]: duplicate seed 3");
+  d = generated();
+  d["world"]["obstacles"] = {10, 10};
+  EXPECT_EQ(parseError(d), "e.json: world.obstacles[1]: duplicate obstacle count 10");
+  d = generated();
+  d["world"]["obstacles"] = {10, 20};
+  d["world"]["seeds"] = {3, 4};
+  EXPECT_EQ(parseError(d), "");  // distinct values: 4 worlds
+
+  const std::string dir = tempDir("parse_dup_files");
+  std::filesystem::create_directories(dir + "/sub");
+  saveWorld(dir + "/w2.json", arena(false));
+  saveWorld(dir + "/w3.json", arena(true));
+  for (const char* again : {"w2.json", "./w2.json", "sub/../w2.json"}) {
+    nlohmann::json f = generated();
+    f["world"] = {{"files", {"w2.json", "w3.json", again}}};
+    EXPECT_EQ(parseError(f, dir), "e.json: world.files[2]: duplicate of world.files[0] (w2.json)")
+        << again;
+  }
+  nlohmann::json f = generated();
+  f["world"] = {{"files", {"w2.json", dir + "/w2.json"}}};  // absolute and relative: one file
+  EXPECT_EQ(parseError(f, dir), "e.json: world.files[1]: duplicate of world.files[0] (w2.json)");
+  f["world"] = {{"files", {"w2.json", "w3.json"}}};
+  EXPECT_EQ(parseError(f, dir), "");
+  std::filesystem::remove_all(dir);
+}
+
+// The sweep forms: a grid value listed twice is refused (test_sweep.cpp), 1 and 1.0 too; a
+// sampled "values" list likewise (its points are kept once, but a repeat weights the draw).
+TEST(ParseChecks, ASweepValueListedTwiceIsRefused) {
+  nlohmann::json d = generated();
+  d["sweep"] = {{"sim.max_steps", {50, 50.0}}};
+  EXPECT_EQ(parseError(d), "e.json: sweep.sim.max_steps[1]: duplicate value 50.0");
+  d["sweep"] = {{"sample", "random"},
+                {"count", 4},
+                {"params", {{"sim.max_steps", {{"values", {40, 50, 40}}}}}}};
+  EXPECT_EQ(parseError(d), "e.json: sweep.params.sim.max_steps.values[2]: duplicate value 40");
+}
