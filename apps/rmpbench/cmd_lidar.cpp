@@ -105,6 +105,14 @@ Trial runTrial(const LidarArgs& a) {
   v = overrideFromOption(type.schema, v, "sensor", a.sensor, "--sensor");
   v = overrideFromOption(type.schema, v, "preset", a.preset, "--preset");
   t.values = overrideNamingOption(type.schema, v, a.overrides, "--set");
+  if (type.check)  // rules across fields, named by the --set that gave the value blamed
+    if (const auto c = type.check(t.values)) {
+      std::string set;
+      for (const auto& o : a.overrides)
+        if (o.rfind(c->param + "=", 0) == 0) set = o;
+      throw UsageError(set.empty() ? "--set: " + c->param + " " + c->value + " " + c->rule
+                                   : "--set " + set + ": " + c->rule);
+    }
   if (a.scenario.empty()) checkEndpoints(world, a.robot_radius_m, a.world_file);
   SimSettings& sim = t.sim;
   sim.dt_s = a.dt_s;

@@ -119,7 +119,10 @@ void registerLidarPlanner(PlannerRegistry& registry) {
       .redescribe("normalize_by_rays", "divide each A_obs by the beam count (channels × columns)",
                   "");
   t.make = [](const ParamValues& v) { return std::make_unique<LidarPlanner>(v); };
-  t.make_batch = lidarBatchFactory();  // whole trials on the GPU (lidar_gpu.cpp)
+  t.make_batch = lidarBatchFactory();
+  t.check = [](const ParamValues& v) {
+    return lidarSensorConflict(lidarSensorParamsFrom(v), v.given());
+  };  // whole trials on the GPU (lidar_gpu.cpp)
   registry.add(std::move(t));
 }
 

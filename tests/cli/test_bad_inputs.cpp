@@ -1247,6 +1247,40 @@ std::vector<Case> cases() {
        [](auto& d) { return Args{"export", R(d), "--csv", "-o", d + "/t.csv", "extra"}; },
        2,
        {"unexpected argument 'extra' (export reads one run and writes the one file of -o"}});
+  // A world listed twice: once run twice and summarized once (trials_total 1, complete).
+  c.push_back({"RunWorldSeedListedTwice",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 e["world"]["seeds"] = {3, 3};
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"/e.json: world.seeds[1]: duplicate seed 3"}});
+  c.push_back({"RunWorldFileListedTwice",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 W(d);
+                 e["world"] = {{"files", {"w.json", "./w.json"}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/e.json: world.files[1]: duplicate of world.files[0] (w.json)"}});
+  // The LiDAR's rules across fields, with the file, planner, field and both values (once
+  // "min_range_m: must be < max_range_m" alone, in a run and under --set).
+  c.push_back({"RunLidarMinRangeAboveMax",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 e["planners"] = {{{"type", "lidar"}, {"min_range_m", 10}, {"max_range_m", 1}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/e.json: planners[0].min_range_m: 10 m must be < max_range_m 1 m"}});
+  c.push_back({"LidarSetMinRangeAboveMax",
+               [](auto&) {
+                 return Args{"lidar", "--scenario", "garage", "--set", "min_range_m=200"};
+               },
+               2,
+               {"--set min_range_m=200: must be < max_range_m 100 m", "rmpbench lidar --help"}});
   return c;
 }
 

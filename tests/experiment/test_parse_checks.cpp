@@ -79,3 +79,24 @@ TEST(ParseChecks, ASweepValueListedTwiceIsRefused) {
                 {"params", {{"sim.max_steps", {{"values", {40, 50, 40}}}}}}};
   EXPECT_EQ(parseError(d), "e.json: sweep.params.sim.max_steps.values[2]: duplicate value 40");
 }
+
+// Kills: the LiDAR's rules across fields failing at the preflight as "min_range_m: must be <
+// max_range_m" (no file, no planner, no values).
+TEST(ParseChecks, LidarRulesAcrossFieldsNameThePlannerFieldAndBothValues) {
+  nlohmann::json d = generated();
+  d["planners"] = {{{"type", "esdf"}},
+                   {{"name", "l1"}, {"type", "lidar"}},
+                   {{"name", "l2"}, {"type", "lidar"}, {"min_range_m", 10}, {"max_range_m", 1}}};
+  EXPECT_EQ(parseError(d), "e.json: planners[2].min_range_m: 10 m must be < max_range_m 1 m");
+  d["planners"][2] = {{"type", "lidar"}, {"max_range_m", 0.1}};  // min_range_m 0.2 of os1-64
+  EXPECT_EQ(parseError(d), "e.json: planners[2].max_range_m: 0.1 m must be > min_range_m 0.2 m");
+  d["planners"][2] = {{"type", "lidar"}, {"vertical_min_deg", 30}, {"vertical_max_deg", -30}};
+  EXPECT_EQ(parseError(d),
+            "e.json: planners[2].vertical_min_deg: 30 deg must be <= vertical_max_deg -30 deg");
+  d["planners"][2] = {{"type", "lidar"}, {"min_range_m", 0.5}, {"max_range_m", 1}};
+  EXPECT_EQ(parseError(d), "");
+  // A sweep that makes one point inconsistent names the swept key.
+  d["planners"][2] = {{"name", "l2"}, {"type", "lidar"}, {"max_range_m", 20}};
+  d["sweep"] = {{"l2.min_range_m", {1, 30}}};
+  EXPECT_EQ(parseError(d), "e.json: sweep.l2.min_range_m: 30 m must be < max_range_m 20 m");
+}

@@ -96,6 +96,32 @@ TEST(LidarModel, GenericFromParametersAndExplicitElevations) {
   EXPECT_THROW(LidarModel{bad}, InputError);
 }
 
+// Kills: "min_range_m: must be < max_range_m" without the values, or the other field blamed
+// where the user gave only it.
+TEST(LidarModel, RulesAcrossFieldsNameBothValues) {
+  LidarSensorParams p = small(3, 8, -10, 10);
+  p.min_range_m = 10;
+  p.max_range_m = 1;
+  try {
+    LidarModel m(p);
+    ADD_FAILURE() << "accepted min_range_m 10 > max_range_m 1";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "min_range_m: 10 m must be < max_range_m 1 m");
+  }
+  auto c = lidarSensorConflict(p, {{"max_range_m", 1}});
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->param + ": " + c->value + " " + c->rule,
+            "max_range_m: 1 m must be > min_range_m 10 m");
+  p.max_range_m = 10;  // equal: still refused (strict)
+  EXPECT_TRUE(lidarSensorConflict(p).has_value());
+  p = small(3, 8, 30, -30);
+  c = lidarSensorConflict(p);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->param + ": " + c->value + " " + c->rule,
+            "vertical_min_deg: 30 deg must be <= vertical_max_deg -30 deg");
+  EXPECT_FALSE(lidarSensorConflict(small(3, 8, 5, 5)).has_value());  // equal elevations: fine
+}
+
 TEST(LidarModel, MountYawRotatesEveryBeam) {
   LidarSensorParams p = small(3, 8, -10, 10);
   p.mount_yaw_deg = 90;

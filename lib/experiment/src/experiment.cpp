@@ -221,6 +221,9 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
                   (p.has("name") ? "" : " (the type, as no name is given)") +
                   "; give each planner its own \"name\"");
       pc.params = type->schema.parse(p, {"name", "type"});
+      if (type->check)  // rules across fields: "planners[2].min_range_m: 10 m must be < ..."
+        if (const auto c = type->check(pc.params))
+          JsonIn(p.value(), p.path() + "." + c->param).fail(c->value + " " + c->rule);
       cfg.planners.push_back(std::move(pc));
     }
     if (root.has("sweep"))

@@ -104,7 +104,12 @@ void expandSweep(const JsonIn& sweep, const nlohmann::json& map_doc, const nlohm
     const PlannerConfig& base = declared.at(name);
     nlohmann::json given = base.params.given();
     for (const auto& [k, v] : overrides.items()) given[k] = v;
-    return cfg.registry->get(base.type).schema.parse(JsonIn(given, "sweep." + name));
+    const PlannerType& type = cfg.registry->get(base.type);
+    ParamValues values = type.schema.parse(JsonIn(given, "sweep." + name));
+    if (type.check)  // rules across fields, as the planner's own block (experiment.cpp)
+      if (const auto c = type.check(values))
+        throw InputError("sweep." + name + "." + c->param + ": " + c->value + " " + c->rule);
+    return values;
   };
   auto applyBlock = [&](const ParamSchema& schema, const nlohmann::json& doc,
                         const std::string& section, const nlohmann::json& overrides) {

@@ -1,6 +1,7 @@
 #include "rmpbench/lidar/sensor.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/param_archive.h"
@@ -80,10 +81,47 @@ LidarSensorParams lidarSensorParamsFrom(const ParamValues& v) {
   return paramsFrom(v, base);
 }
 
+std::optional<ParamConflict> lidarSensorConflict(const LidarSensorParams& p,
+                                                 const nlohmann::json& given) {
+  auto num = [](double x, const char* unit) {
+    std::ostringstream s;  // %g
+    s << x << " " << unit;
+    return s.str();
+  };
+  struct Rule {
+    const char *lo, *hi, *unit;
+    double lo_value, hi_value;
+    bool strict;
+  };
+  const Rule rules[] = {{"min_range_m", "max_range_m", "m", p.min_range_m, p.max_range_m, true},
+                        {"vertical_min_deg", "vertical_max_deg", "deg", p.vertical_min_deg,
+                         p.vertical_max_deg, false}};
+  for (const Rule& r : rules) {
+    if (r.strict ? r.lo_value < r.hi_value : r.lo_value <= r.hi_value) continue;
+    const bool blame_hi = given.is_object() && !given.contains(r.lo) && given.contains(r.hi);
+    const char* op = blame_hi ? (r.strict ? ">" : ">=") : (r.strict ? "<" : "<=");
+    if (blame_hi)
+      return ParamConflict{
+          r.hi, num(r.hi_value, r.unit),
+          std::string("must be ") + op + " " + r.lo + " " + num(r.lo_value, r.unit)};
+    return ParamConflict{r.lo, num(r.lo_value, r.unit),
+                         std::string("must be ") + op + " " + r.hi + " " + num(r.hi_value, r.unit)};
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+[[noreturn]] void throwConflict(const ParamConflict& c) {
+  throw InputError(c.param + ": " + c.value + " " + c.rule);
+}
+
+}  // namespace
+
 LidarModel::LidarModel(const LidarSensorParams& params) : params_(params) {
   validateParams(params_);
   if (params_.vertical_min_deg > params_.vertical_max_deg)
-    throw InputError("vertical_min_deg: must be <= vertical_max_deg");
+    throwConflict(*lidarSensorConflict(params_));
   std::vector<double> el(params_.channels);
   for (int k = 0; k < params_.channels; ++k)
     el[k] = params_.channels == 1
@@ -104,8 +142,7 @@ LidarModel::LidarModel(const LidarSensorParams& params, const std::vector<double
 }
 
 void LidarModel::build(const std::vector<double>& el) {
-  if (!(params_.min_range_m < params_.max_range_m))
-    throw InputError("min_range_m: must be < max_range_m");
+  if (!(params_.min_range_m < params_.max_range_m)) throwConflict(*lidarSensorConflict(params_));
   const double cy = std::cos(params_.mount_yaw_deg * kDeg),
                sy = std::sin(params_.mount_yaw_deg * kDeg);
   const double cp = std::cos(params_.mount_pitch_deg * kDeg),

@@ -5,6 +5,7 @@
 /// function plus one line in registry.cpp; the runner knows no planner type.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,9 @@ struct PlannerType {
   std::function<std::unique_ptr<Planner>(const ParamValues&)> make;
   /// Optional. Null, or returns nullptr, when the type cannot batch on that device.
   std::function<std::unique_ptr<BatchPlanner>(const ParamValues&, Device)> make_batch;
+  /// Optional: the rules across the type's parameters (lidar: min_range_m < max_range_m), the
+  /// first broken one or nothing; checked as an experiment or the command line is read.
+  std::function<std::optional<ParamConflict>(const ParamValues&)> check;
 };
 
 /// Planner types by name. The built-in set is explicit (registry.cpp), one line per planner;

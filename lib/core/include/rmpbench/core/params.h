@@ -58,6 +58,15 @@ class ParamValues {
   nlohmann::json given_ = nlohmann::json::object();
 };
 
+/// A rule across parameters that their ranges cannot state, broken (lidar's min_range_m <
+/// max_range_m): the parameter blamed (of the pair, the one given explicitly), its value and the
+/// rule with the other value, as {"min_range_m", "10 m", "must be < max_range_m 1 m"}. Whoever
+/// read the values names where they came from: "e.json: planners[2].min_range_m: 10 m must be <
+/// max_range_m 1 m", "--set min_range_m=10: must be < max_range_m 1 m".
+struct ParamConflict {
+  std::string param, value, rule;
+};
+
 /// "[0, 10]", "(0, inf]", ... as printed in range errors and `rmpbench planners`.
 std::string formatRange(const Range& range);
 /// InputError "PATH: must be in RANGE, got X" unless x is finite and inside the range: the one

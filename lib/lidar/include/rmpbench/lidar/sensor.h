@@ -2,6 +2,7 @@
 /// Spinning LiDAR sensor models (docs/method.md §7.1): the parameters, declared once, their named
 /// presets (`os1-64`, `os0-128`, `generic`), the beam table they define and the CPU scan.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,13 +65,19 @@ void declareLidarSensorParams(ParamSchema& schema, const std::string& default_se
 /// The sensor named by "sensor", with every set field applied.
 LidarSensorParams lidarSensorParamsFrom(const ParamValues& values);
 
+/// The sensor's rules across fields (min_range_m < max_range_m, vertical_min_deg <=
+/// vertical_max_deg): the first one broken, blaming the field of the pair in `given` (the
+/// explicitly given values; the lower one where both or neither are), or nothing.
+std::optional<ParamConflict> lidarSensorConflict(const LidarSensorParams& params,
+                                                 const nlohmann::json& given = nullptr);
+
 /// The beams of a sensor: unit directions in the body frame (mount rotation applied), beam
 /// index i = column·channels + channel (column c at azimuth 2π·c/columns, counter-clockwise from
 /// the sensor's +x; channel k at elevation min + k·(max − min)/(channels − 1)).
 class LidarModel {
  public:
-  /// InputError naming the field for an inconsistent sensor (vertical_min_deg > max, min range
-  /// ≥ max range).
+  /// InputError naming the field and both values for an inconsistent sensor
+  /// (lidarSensorConflict: "min_range_m: 10 m must be < max_range_m 1 m").
   explicit LidarModel(const LidarSensorParams& params);
   /// With explicit elevations (degrees, one per channel, `channels` taken from their count).
   LidarModel(const LidarSensorParams& params, const std::vector<double>& elevations_deg);
