@@ -16,9 +16,10 @@ namespace rmpbench::cli {
 namespace {
 
 /// generateWorld, its errors in the options' names: the generator speaks of its fields
-/// ("generator: cannot place 5 obstacles: ... (keepout_m too large for the bounds?)"), the user
-/// typed options ("world: ... (--keepout too large for the bounds?)"). Only the fields with an
-/// underscore are renamed (no English word has one); the generator's check stays the one check.
+/// ("generator: keepout_m: cannot place 5 obstacles: ... (keepout_m must be < 10.2 m)"), the user
+/// typed options ("--keepout: cannot place ... (--keepout must be < 10.2 m)"); a field with no
+/// option of its own reads "world: FIELD: ...". Only the fields with an underscore are renamed
+/// (no English word has one); the generator's check stays the one check.
 World generatedNamingOptions(const GeneratorConfig& config, GeneratorStats* stats) {
   static const std::pair<const char*, const char*> kOptionOf[] = {
       {"keepout_m", "--keepout"},
@@ -31,10 +32,10 @@ World generatedNamingOptions(const GeneratorConfig& config, GeneratorStats* stat
       {"moving_range_m", "--moving-range"}};
   try {
     return generateWorld(config, stats);
-  } catch (const InputError& e) {
-    std::string m = e.what();
-    if (m.rfind("generator: ", 0) != 0) throw;
-    m = "world: " + m.substr(std::strlen("generator: "));
+  } catch (const GeneratorError& e) {
+    std::string m = "world: " + e.field() + ": " + e.detail();
+    for (const auto& [field, option] : kOptionOf)
+      if (e.field() == field) m = std::string(option) + ": " + e.detail();
     for (const auto& [field, option] : kOptionOf)
       for (size_t i; (i = m.find(field)) != std::string::npos;)
         m.replace(i, std::strlen(field), option);

@@ -546,8 +546,9 @@ std::vector<Case> cases() {
        "--moving-speed-max: 1 m/s is below --moving-speed-min 2 m/s (see 'rmpbench world --help')"},
       {"WorldKeepoutTooLarge",  // the generator's own check, the option named (once keepout_m)
        {"world", "-o", "@/o.json", "--keepout", "1e6", "-n", "5"},
-       "world: cannot place 5 obstacles: 0 accepted after 15000 attempts (--keepout too large for "
-       "the bounds?) (see 'rmpbench world --help')"},
+       "--keepout: cannot place 5 obstacles: 0 accepted after 15000 attempts; each must keep 1e+06 "
+       "m from start and goal, and no point of the bounds is more than 10.2 m from both (--keepout "
+       "must be < 10.2 m) (see 'rmpbench world --help')"},
       {"WorldMovingSpeedMinAboveTheDefaultMax",
        {"world", "-o", "@/o.json", "--moving-speed-min", "2"},
        "--moving-speed-min: 2 m/s is above --moving-speed-max 1 m/s (its default)"},
@@ -1281,6 +1282,25 @@ std::vector<Case> cases() {
                },
                2,
                {"--set min_range_m=200: must be < max_range_m 100 m", "rmpbench lidar --help"}});
+  // The generator's errors by the experiment's path (once "generator: cannot place 10
+  // obstacles: ... (keepout_m too large for the bounds?)", no file, no path).
+  c.push_back({"RunKeepoutTooLarge",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 e["world"]["keepout_m"] = 100;
+                 return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/e.json: world.keepout_m: cannot place 5 obstacles: ",
+                "(keepout_m must be < 10.2 m) (world o5-s0)"}});
+  c.push_back({"RunWallsTooThick",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 e["world"]["wall_thickness_m"] = 6;
+                 return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/e.json: world.wall_thickness_m: 6 m walls leave no room: must be < 5.2 m"}});
   return c;
 }
 

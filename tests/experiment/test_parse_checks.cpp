@@ -100,3 +100,29 @@ TEST(ParseChecks, LidarRulesAcrossFieldsNameThePlannerFieldAndBothValues) {
   d["sweep"] = {{"l2.min_range_m", {1, 30}}};
   EXPECT_EQ(parseError(d), "e.json: sweep.l2.min_range_m: 30 m must be < max_range_m 20 m");
 }
+
+// Kills: the generator's errors in an experiment as "generator: wall_thickness_m: walls too
+// thick for the bounds: 6" and "generator: cannot place 10 obstacles: ... (keepout_m too large
+// for the bounds?)": no file, no path, no bound.
+TEST(ParseChecks, GeneratorErrorsNameTheFileThePathAndTheBound) {
+  nlohmann::json d = generated();
+  d["world"]["wall_thickness_m"] = 6;
+  EXPECT_EQ(parseError(d),
+            "e.json: world.wall_thickness_m: 6 m walls leave no room: must be < 5.2 m (half the "
+            "shortest side of the bounds, 10.4 m)");
+  d = generated();
+  d["world"]["keepout_m"] = 100;  // found as the world is generated (the preflight)
+  const ExperimentConfig cfg = parseExperiment(d, "e.json");
+  try {
+    (void)materializeWorld(cfg, cfg.worlds[0]);
+    ADD_FAILURE() << "generated a world keeping 100 m from start and goal";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("e.json: world.keepout_m: cannot place 10 obstacles: 0 accepted after ", 0),
+              0u)
+        << m;
+    EXPECT_NE(m.find("each must keep 100 m from start and goal"), std::string::npos) << m;
+    EXPECT_NE(m.find("(keepout_m must be < 10.2 m)"), std::string::npos) << m;
+    EXPECT_NE(m.find(" (world o10-s3)"), std::string::npos) << m;
+  }
+}

@@ -211,7 +211,10 @@ TEST(GeneratorErrors, EachNamesTheField) {
   EXPECT_EQ(generatorError(c).rfind("generator: box_side_std_m: must be >= 0", 0), 0u);
   c = GeneratorConfig();
   c.wall_thickness_m = 6.0;
-  EXPECT_EQ(generatorError(c).rfind("generator: wall_thickness_m: walls too thick", 0), 0u);
+  // The value and the bound (once "walls too thick for the bounds: 6").
+  EXPECT_EQ(generatorError(c),
+            "generator: wall_thickness_m: 6 m walls leave no room: must be < 5.2 m (half the "
+            "shortest side of the bounds, 10.4 m)");
   c = GeneratorConfig();
   c.start_m = Eigen::Vector3d(-1, 1, 1);
   EXPECT_EQ(generatorError(c).rfind("generator: start_m:", 0), 0u);
@@ -224,7 +227,27 @@ TEST(GeneratorErrors, ImpossiblePlacementTerminates) {
   GeneratorConfig c;
   c.obstacles = 5;
   c.keepout_m = 50.0;  // nothing fits anywhere
-  EXPECT_EQ(generatorError(c).rfind("generator: cannot place 5 obstacles", 0), 0u);
+  // The field, the values and the bound (once "generator: cannot place 5 obstacles: ...
+  // (keepout_m too large for the bounds?)"): the point of the bounds farthest from both start
+  // (1, 1, 1) and goal (9, 9, 9) is 10.12 m from both (near (0, 4.6, 10.4)): stated as 10.2 m,
+  // an upper bound.
+  const std::string e = generatorError(c);
+  EXPECT_EQ(e.rfind("generator: keepout_m: cannot place 5 obstacles: 0 accepted after 15000 "
+                    "attempts; each must keep 50 m from start and goal, and no point of the bounds "
+                    "is more than 10.2 m from both (keepout_m must be < 10.2 m)",
+                    0),
+            0u)
+      << e;
+  try {
+    c.keepout_m = 9.0;  // below the bound, too large for 60 obstacles
+    c.obstacles = 60;
+    (void)generateWorld(c);
+    ADD_FAILURE() << "placed 60 obstacles keeping 9 m from start and goal";
+  } catch (const GeneratorError& g) {
+    EXPECT_EQ(g.field(), "keepout_m");
+    EXPECT_NE(g.detail().find("(a smaller keepout_m or fewer obstacles)"), std::string::npos)
+        << g.detail();
+  }
   c = GeneratorConfig();
   c.sphere_radius_mean_m = 0.001;  // draws essentially never reach min_size_m
   c.sphere_radius_std_m = 0.001;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -17,7 +18,7 @@ namespace {
 constexpr int kMaxSizeRedraws = 1000;
 
 [[noreturn]] void bad(const std::string& field, const std::string& what) {
-  throw InputError("generator: " + field + ": " + what);
+  throw GeneratorError(field, what);
 }
 
 std::string num(double x) {
@@ -42,6 +43,24 @@ void requireProbability(const std::string& field, double x) {
   if (!(x >= 0.0 && x <= 1.0)) bad(field, "must be in [0, 1], got " + num(x));
 }
 
+/// An upper bound on the largest distance a point of the bounds has from both start and goal: no
+/// obstacle's surface can keep a keepout at or above it from both. The distance is 1-Lipschitz,
+/// so its maximum on a grid of 101 points per axis plus half a cell's diagonal bounds it; rounded
+/// up to 0.1 m. For the message of a generation that cannot place its obstacles only.
+double farthestFromEndpoints(const GeneratorConfig& c) {
+  constexpr int kSteps = 100;
+  double best = 0;
+  const Eigen::Vector3d e = c.bounds.extent();
+  for (int i = 0; i <= kSteps; ++i)
+    for (int j = 0; j <= kSteps; ++j)
+      for (int k = 0; k <= kSteps; ++k) {
+        const Eigen::Vector3d p =
+            c.bounds.min + Eigen::Vector3d(e.x() * i, e.y() * j, e.z() * k) / kSteps;
+        best = std::max(best, std::min((p - c.start_m).norm(), (p - c.goal_m).norm()));
+      }
+  return std::ceil((best + 0.5 * e.norm() / kSteps) * 10.0) / 10.0;
+}
+
 void validate(const GeneratorConfig& c) {
   if (c.kind != "reference" && c.kind != "csg")
     bad("kind", "unknown generator \"" + c.kind + "\" (allowed: reference, csg)");
@@ -50,8 +69,13 @@ void validate(const GeneratorConfig& c) {
   for (int i = 0; i < 3; ++i)
     if (!(c.bounds.min[i] < c.bounds.max[i])) bad("bounds", "max must exceed min on every axis");
   requireNonNegative("wall_thickness_m", c.wall_thickness_m);
-  if (!(2.0 * c.wall_thickness_m < c.bounds.extent().minCoeff()))
-    bad("wall_thickness_m", "walls too thick for the bounds: " + num(c.wall_thickness_m));
+  if (!(2.0 * c.wall_thickness_m < c.bounds.extent().minCoeff())) {
+    std::ostringstream m;  // %g
+    m << c.wall_thickness_m << " m walls leave no room: must be < "
+      << c.bounds.extent().minCoeff() / 2 << " m (half the shortest side of the bounds, "
+      << c.bounds.extent().minCoeff() << " m)";
+    bad("wall_thickness_m", m.str());
+  }
   if (!c.start_m.allFinite() || !c.bounds.contains(c.start_m))
     bad("start_m", "must be finite and inside the bounds");
   if (!c.goal_m.allFinite() || !c.bounds.contains(c.goal_m))
@@ -209,6 +233,8 @@ bool looksNonEmpty(const CsgNode& n) {
 
 }  // namespace
 
+void checkGeneratorConfig(const GeneratorConfig& config) { validate(config); }
+
 World generateWorld(const GeneratorConfig& config) { return generateWorld(config, nullptr); }
 
 World generateWorld(const GeneratorConfig& config, GeneratorStats* stats) {
@@ -223,11 +249,19 @@ World generateWorld(const GeneratorConfig& config, GeneratorStats* stats) {
   // Draw order per obstacle (part of the world format's reproducibility): [csg: uniform], then
   // for a plain obstacle centre xyz, type uniform, sizes; rejected draws are simply discarded.
   while (static_cast<int>(obstacles.size()) < config.obstacles) {
-    if (++attempts > max_attempts)
-      throw InputError("generator: cannot place " + std::to_string(config.obstacles) +
-                       " obstacles: " + std::to_string(obstacles.size()) + " accepted after " +
-                       std::to_string(max_attempts) +
-                       " attempts (keepout_m too large for the bounds?)");
+    if (++attempts > max_attempts) {
+      const double room = farthestFromEndpoints(config);
+      std::ostringstream m;  // %g
+      m << "cannot place " << config.obstacles << " obstacles: " << obstacles.size()
+        << " accepted after " << max_attempts << " attempts; each must keep " << config.keepout_m
+        << " m from start and goal, and no point of the bounds is more than " << room
+        << " m from both";
+      if (config.keepout_m >= room)
+        m << " (keepout_m must be < " << room << " m)";
+      else
+        m << " (a smaller keepout_m or fewer obstacles)";
+      bad("keepout_m", m.str());
+    }
     const bool make_csg = csg && draw.rng().uniform() < config.p_csg;
     CsgNode node = make_csg ? draw.csgNode() : draw.primitive(draw.centre(), 1.0);
     // Keep-out on the whole node; for CSG nodes signedDistance is a lower bound (conservative).

@@ -63,6 +63,26 @@ std::vector<long long> intList(const JsonIn& j, long long min, long long max, co
   return out;
 }
 
+/// The JSON path of a generator field in an experiment (docs/formats.md "world"):
+/// "world.keepout_m", "world.moving.speed_max_mps"; a field the file cannot set (the bounds) is
+/// "world" itself.
+std::string generatorFieldPath(const std::string& field) {
+  static const std::pair<const char*, const char*> kPathOf[] = {
+      {"kind", "generator"},
+      {"obstacles", "obstacles"},
+      {"keepout_m", "keepout_m"},
+      {"wall_thickness_m", "wall_thickness_m"},
+      {"p_csg", "p_csg"},
+      {"moving_fraction", "moving.fraction"},
+      {"moving_motion", "moving.motion"},
+      {"moving_speed_min_mps", "moving.speed_min_mps"},
+      {"moving_speed_max_mps", "moving.speed_max_mps"},
+      {"moving_range_m", "moving.range_m"}};
+  for (const auto& [f, path] : kPathOf)
+    if (field == f) return std::string("world.") + path;
+  return "world: generator " + field;
+}
+
 void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig& cfg) {
   if (w.has("files")) {
     w.requireObject({"files"});
@@ -118,6 +138,11 @@ void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig&
     for (long long k = 0; k < count; ++k) seeds.push_back(first + k);
   } else {
     seeds = intList(s, 0, (1LL << 53), "seed");
+  }
+  try {  // the generator's checks as the file is read, named by their path (world.wall_thickness_m)
+    checkGeneratorConfig(g);
+  } catch (const GeneratorError& e) {
+    throw InputError(generatorFieldPath(e.field()) + ": " + e.detail());
   }
   if (counts.size() * seeds.size() > kMaxWorlds)
     w.fail(std::to_string(counts.size() * seeds.size()) + " worlds (obstacle counts x seeds); " +
@@ -254,7 +279,13 @@ World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {
     GeneratorConfig g = cfg.generator;
     g.obstacles = spec.obstacles;
     g.seed = spec.seed;
-    world = generateWorld(g);
+    try {
+      world = generateWorld(g);
+    } catch (const GeneratorError& e) {  // "e.json: world.keepout_m: cannot place ..."
+      throw InputError((cfg.source.empty() ? "" : cfg.source + ": ") +
+                       generatorFieldPath(e.field()) + ": " + e.detail() + " (world " + spec.id +
+                       ")");
+    }
     label = "world " + spec.id;
   }
   checkEndpoints(world, simFor(cfg, spec).robot_radius_m,

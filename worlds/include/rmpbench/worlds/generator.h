@@ -1,4 +1,8 @@
 #pragma once
+#include <string>
+#include <utility>
+
+#include "rmpbench/core/error.h"
 /// Random world generators (docs/method.md §2). `reference`: the paper protocol (spheres/boxes,
 /// union). `csg`: the same plus random intersection/difference nodes. A world is a pure function of
 /// (config, seed).
@@ -36,7 +40,27 @@ struct GeneratorConfig {
 /// Rng::derive index of the moving-obstacle stream.
 constexpr uint64_t kMovingStream = 0x6d6f76696e67ULL;
 
-/// Validates the config (InputError naming the field) and generates the world.
+/// A generator setting that cannot work: an InputError "generator: FIELD: DETAIL", with the
+/// field (GeneratorConfig's name) and the detail (values and bound) apart, so that an experiment
+/// names its JSON path ("e.json: world.keepout_m: ...") and `rmpbench world` its option.
+class GeneratorError : public InputError {
+ public:
+  GeneratorError(std::string field, std::string detail)
+      : InputError("generator: " + field + ": " + detail),
+        field_(std::move(field)),
+        detail_(std::move(detail)) {}
+  const std::string& field() const { return field_; }
+  const std::string& detail() const { return detail_; }
+
+ private:
+  std::string field_, detail_;
+};
+
+/// The checks generateWorld makes before drawing (GeneratorError naming the field): for readers
+/// of a config that check it as they read it, before any world is generated.
+void checkGeneratorConfig(const GeneratorConfig& config);
+/// Validates the config (GeneratorError naming the field) and generates the world; a config
+/// whose obstacles cannot all be placed is a GeneratorError on keepout_m.
 World generateWorld(const GeneratorConfig& config);
 /// Statistics of a generation run (for tests and reports).
 struct GeneratorStats {
