@@ -1106,15 +1106,16 @@ std::vector<Case> cases() {
                {"/e.json: map.voxel_size: map of ", "voxels at 1e-05 m",
                 " PiB but only ",  // once "needs 1.39458e+13 MiB"
                 "iB of memory is available"}});
-  c.push_back({"ExperimentVoxelSizeTooCoarse",
-               [](auto& d) {
-                 auto e = experiment();
-                 e["map"]["voxel_size"] = 20;
-                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
-               },
-               2,
-               {"/e.json: map.voxel_size: 20 m leaves 1 voxel across the arena of world o5-s0 "
-                "(10.4 m on its shortest axis); at least 4 are needed, a voxel size <= 2.6 m"}});
+  c.push_back(
+      {"ExperimentVoxelSizeTooCoarse",
+       [](auto& d) {
+         auto e = experiment();
+         e["map"]["voxel_size"] = 20;
+         return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+       },
+       2,
+       {"/e.json: map.voxel_size: 20 m leaves 1 voxel across the arena of world o5-s0 "
+        "(10.4 m on its shortest axis); at least 4 are needed, a voxel size <= 3.46666 m"}});
   c.push_back({"SweptVoxelSizeTooCoarse",
                [](auto& d) {
                  auto e = experiment();

@@ -9,6 +9,7 @@
 #include "helpers.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/experiment/experiment.h"
+#include "rmpbench/experiment/runner.h"
 
 using namespace rmpbench;
 using namespace rmpbench::test_support;
@@ -125,4 +126,39 @@ TEST(ParseChecks, GeneratorErrorsNameTheFileThePathAndTheBound) {
     EXPECT_NE(m.find("(keepout_m must be < 10.2 m)"), std::string::npos) << m;
     EXPECT_NE(m.find(" (world o10-s3)"), std::string::npos) << m;
   }
+}
+
+// Kills: the voxel-size floor stated as extent / 4 (2.6 m) while ceil(10.4 / 3.4) = 4 passes:
+// the stated size passes the check, the next size at 6 significant digits does not, and a run's
+// refusal states it.
+TEST(ParseChecks, TheVoxelSizeFloorStatesTheLargestSizeTheCheckAccepts) {
+  const World w = arena(false);  // 10 m
+  EXPECT_DOUBLE_EQ(largestVoxelSize(w, kMinVoxelsAcross), 3.33333);
+  World big = w;
+  big.bounds.max = Eigen::Vector3d(10.4, 10.4, 10.4);
+  const double x = largestVoxelSize(big, kMinVoxelsAcross);
+  EXPECT_DOUBLE_EQ(x, 3.46666);
+  EXPECT_EQ(voxelsAcrossArena(big, x), kMinVoxelsAcross);
+  EXPECT_EQ(voxelsAcrossArena(big, 3.46667), kMinVoxelsAcross - 1);
+  EXPECT_EQ(voxelsAcrossArena(big, 3.4), kMinVoxelsAcross);  // once said to be refused
+
+  const std::string dir = tempDir("parse_voxel_floor");
+  nlohmann::json d = generated();  // the reference generator's 10.4 m arena
+  RunOptions o;
+  o.out_dir = dir;
+  o.check_only = true;
+  d["map"]["voxel_size"] = 3.46666;
+  EXPECT_NO_THROW(runExperiment(parseExperiment(d, "e.json"), o));
+  d["map"]["voxel_size"] = 3.46667;
+  try {
+    runExperiment(parseExperiment(d, "e.json"), o);
+    ADD_FAILURE() << "3.46667 m voxels accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("leaves 3 voxels across the arena of world o10-s3 (10.4 m "
+                                         "on its shortest axis); at least 4 are needed, a voxel "
+                                         "size <= 3.46666 m"),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }

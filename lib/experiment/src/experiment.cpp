@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -267,6 +268,18 @@ ExperimentConfig loadExperiment(const std::string& path, const PlannerRegistry* 
 
 double voxelsAcrossArena(const World& world, double voxel_size_m) {
   return std::max(1.0, std::ceil(world.bounds.extent().minCoeff() / voxel_size_m - 1e-9));
+}
+
+double largestVoxelSize(const World& world, int voxels) {
+  // voxelsAcrossArena >= n exactly below extent / (n - 1): that bound, rounded down to 6
+  // significant digits, then stepped down while the rounding of the check itself refuses it.
+  const double extent = world.bounds.extent().minCoeff();
+  if (voxels <= 1) return std::numeric_limits<double>::infinity();
+  const double bound = extent / (voxels - 1);
+  const double unit = std::pow(10.0, std::floor(std::log10(bound)) - 5);
+  double x = std::floor(bound / unit) * unit;
+  while (x > 0 && voxelsAcrossArena(world, x) < voxels) x -= unit;
+  return x;
 }
 
 World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {

@@ -40,6 +40,10 @@ constexpr int kMinVoxelsAcross = 4;
 /// Voxels of `voxel_size_m` across the shortest axis of `world`'s arena (the count a map of it
 /// has there, at least 1); the preflight refuses fewer than kMinVoxelsAcross, `map` warns.
 double voxelsAcrossArena(const World& world, double voxel_size_m);
+/// The largest voxel size, at 6 significant digits, that leaves at least `voxels` voxels across
+/// by voxelsAcrossArena's rounding (3.46666 m for 4 in the 10.4 m arena: ceil(10.4 / 3.46666) =
+/// 4, while 3.46667 m leaves 3): the bound the preflight's refusal states.
+double largestVoxelSize(const World& world, int voxels);
 
 /// One world of an experiment: generated (obstacles, seed) or loaded from a file.
 struct WorldSpec {
