@@ -10,6 +10,7 @@
 #include "rmpbench/core/error.h"
 #include "rmpbench/experiment/experiment.h"
 #include "rmpbench/experiment/runner.h"
+#include "toy/toy_planner.h"
 
 using namespace rmpbench;
 using namespace rmpbench::test_support;
@@ -160,5 +161,50 @@ TEST(ParseChecks, TheVoxelSizeFloorStatesTheLargestSizeTheCheckAccepts) {
               std::string::npos)
         << e.what();
   }
+  std::filesystem::remove_all(dir);
+}
+
+// Kills: --resume (and merge, which reads lines the same way) taking any outcome string: an
+// edited "outcome": "banana" landed in the summary's outcome counts. An invalid line is an
+// unreadable line: reported, dropped and its trial redone (docs/formats.md, trials.jsonl).
+TEST(ParseChecks, ResumeTreatsAnInvalidTrialLineAsUnreadableAndRedoesIt) {
+  static const PlannerRegistry registry = registryWithToy();
+  const nlohmann::json doc = nlohmann::json::parse(R"({
+    "world": {"generator": "reference", "obstacles": [5], "seeds": {"first": 0, "count": 5}},
+    "map": {"voxel_size": 0.4},
+    "planners": [{"type": "toy"}]})");
+  const ExperimentConfig cfg = parseExperiment(doc, "exp.json", ".", &registry);
+  const std::string dir = tempDir("parse_invalid_lines");
+  RunOptions o;
+  o.out_dir = dir;
+  o.progress = false;
+  o.threads = 1;
+  runExperiment(cfg, o);
+  const std::string path = dir + "/trials.jsonl";
+  std::vector<nlohmann::json> t = readTrialFile(path).records;
+  ASSERT_EQ(t.size(), 5u);
+  const std::vector<nlohmann::json> original = t;
+  t[0]["outcome"] = "banana";
+  t[1]["success"] = t[1]["outcome"] != "success";  // contradicts its outcome
+  t[2]["stuck"] = "yes";
+  t[3]["stats"] = {{"batch_time_s", "1"}, {"batch_trials", 1}};
+  {
+    std::ofstream out(path);
+    for (const auto& r : t) out << r.dump() << "\n";
+  }
+  const TrialFile edited = readTrialFile(path);
+  EXPECT_EQ(edited.bad_lines, (std::vector<size_t>{1, 2, 3, 4}));
+  EXPECT_EQ(edited.records.size(), 1u);
+  o.resume = true;
+  o.progress = true;
+  ::testing::internal::CaptureStderr();
+  const nlohmann::json s = runExperiment(cfg, o);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("4 unreadable line(s)"), std::string::npos) << err;
+  EXPECT_TRUE(s["complete"].get<bool>());
+  EXPECT_EQ(s.dump().find("banana"), std::string::npos) << s.dump();
+  const TrialFile after = readTrialFile(path);
+  EXPECT_TRUE(after.bad_lines.empty());
+  EXPECT_EQ(deterministicView(after.records), deterministicView(original));  // redone, same
   std::filesystem::remove_all(dir);
 }

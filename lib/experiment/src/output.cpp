@@ -7,14 +7,26 @@
 #include "rmpbench/core/atomic_file.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/json_check.h"
+#include "rmpbench/sim/trial.h"
 #include "run_parts.h"
 
 namespace rmpbench {
 
 namespace {
 
-/// A line is a record only if it has every field that --resume and the summary read, with its
-/// type (docs/formats.md, trials.jsonl); otherwise it counts as unreadable and its trial is redone.
+/// One of the outcome names the runner writes (outcomeName; docs/formats.md "outcome").
+bool isOutcomeName(const nlohmann::json& v) {
+  if (!v.is_string()) return false;
+  for (Outcome o : {Outcome::Success, Outcome::Collision, Outcome::Stuck, Outcome::Timeout,
+                    Outcome::NoSolution, Outcome::Error})
+    if (v.get<std::string>() == outcomeName(o)) return true;
+  return false;
+}
+
+/// A line is a record only if it has every field that --resume, merge and the summary read, with
+/// its type, and an outcome the runner writes, `success` true exactly for "success" (docs/
+/// formats.md, trials.jsonl); otherwise it counts as unreadable and its trial is redone (an
+/// edited "outcome": "banana" once landed in the summary's outcome counts).
 bool isTrialRecord(const nlohmann::json& j) {
   const auto is = [&j](const char* key, bool (nlohmann::json::*test)() const) {
     const auto it = j.find(key);
@@ -26,6 +38,19 @@ bool isTrialRecord(const nlohmann::json& j) {
       !is("success", &J::is_boolean))
     return false;
   if (j.contains("experiment_hash") && !j["experiment_hash"].is_string()) return false;
+  if (!isOutcomeName(j["outcome"]) || j["success"].get<bool>() != (j["outcome"] == "success"))
+    return false;
+  // Optional fields the summary and merge read: of their type where present.
+  const auto optional = [&j](const char* key, bool (nlohmann::json::*test)() const) {
+    const auto it = j.find(key);
+    return it == j.end() || it->is_null() || ((*it).*test)();
+  };
+  if (!optional("stuck", &J::is_boolean) || !optional("point", &J::is_object) ||
+      !optional("stats", &J::is_object) || !optional("steps", &J::is_number_integer))
+    return false;
+  if (j.contains("stats") && j["stats"].is_object())
+    for (const char* key : {"batch_time_s", "batch_trials"})
+      if (j["stats"].contains(key) && !j["stats"][key].is_number()) return false;
   if (j["outcome"] == "error") return true;
   if (!is("planning_time_s", &J::is_number) || !is("time_per_step_s", &J::is_number)) return false;
   return !j["success"].get<bool>() ||
