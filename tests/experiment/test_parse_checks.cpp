@@ -208,3 +208,43 @@ TEST(ParseChecks, ResumeTreatsAnInvalidTrialLineAsUnreadableAndRedoesIt) {
   EXPECT_EQ(deterministicView(after.records), deterministicView(original));  // redone, same
   std::filesystem::remove_all(dir);
 }
+
+// Kills: a world whose goal is its start (or within the goal tolerance of it) accepted: each trial
+// a success of 0 m, counted in the success rate.
+TEST(ParseChecks, AGoalWithinTheGoalToleranceOfTheStartIsRefused) {
+  const std::string dir = tempDir("parse_start_goal");
+  std::filesystem::create_directories(dir);
+  World w = arena(false);
+  w.goal_m = w.start_m;
+  saveWorld(dir + "/same.json", w);
+  w.goal_m = w.start_m + Eigen::Vector3d(0.03, 0, 0);  // within the default 0.05 m
+  saveWorld(dir + "/near.json", w);
+  w.goal_m = w.start_m + Eigen::Vector3d(0.5, 0, 0);
+  saveWorld(dir + "/apart.json", w);
+  nlohmann::json d = generated();
+  auto firstWorldError = [&](const nlohmann::json& doc) -> std::string {
+    const ExperimentConfig cfg = parseExperiment(doc, "e.json", dir);
+    try {
+      (void)materializeWorld(cfg, cfg.worlds[0]);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  d["world"] = {{"files", {"same.json"}}};
+  EXPECT_EQ(firstWorldError(d), "e.json: " + dir +
+                                    "/same.json: goal: (1, 1, 1) m is within "
+                                    "sim.goal_tolerance_m 0.05 m of the start (1, 1, 1) m (0 m "
+                                    "apart): the trial would succeed without moving");
+  d["world"] = {{"files", {"near.json"}}};
+  EXPECT_NE(firstWorldError(d).find("/near.json: goal: (1.03, 1, 1) m is within"),
+            std::string::npos);
+  d["world"] = {{"files", {"apart.json"}}};
+  EXPECT_EQ(firstWorldError(d), "");
+  d["sim"]["goal_tolerance_m"] = 0.6;  // now the goal counts as reached at the start
+  EXPECT_NE(firstWorldError(d).find("within sim.goal_tolerance_m 0.6 m"), std::string::npos);
+  d.erase("sim");
+  d["sweep"] = {{"sim.goal_tolerance_m", {0.6}}};
+  EXPECT_NE(firstWorldError(d).find("within sweep.sim.goal_tolerance_m 0.6 m"), std::string::npos);
+  std::filesystem::remove_all(dir);
+}

@@ -301,8 +301,21 @@ World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {
     }
     label = "world " + spec.id;
   }
-  checkEndpoints(world, simFor(cfg, spec).robot_radius_m,
-                 cfg.source.empty() ? label : cfg.source + ": " + label, "sim.robot_radius_m");
+  const std::string where = cfg.source.empty() ? label : cfg.source + ": " + label;
+  checkEndpoints(world, simFor(cfg, spec).robot_radius_m, where, "sim.robot_radius_m");
+  // A goal the judge counts as reached at the start (trial_world.cpp: within goal_tolerance_m)
+  // would be a success of 0 m: refused, as the preflight's other world checks.
+  const double tolerance = simFor(cfg, spec).goal_tolerance_m;
+  const double apart = (world.goal_m - world.start_m).norm();
+  if (apart <= tolerance + 1e-9) {
+    const bool swept = spec.env >= 0 && cfg.envs[static_cast<size_t>(spec.env)].values.contains(
+                                            "sim.goal_tolerance_m");
+    std::ostringstream m;  // %g
+    m << where << ": goal: " << pointText(world.goal_m) << " is within " << (swept ? "sweep." : "")
+      << "sim.goal_tolerance_m " << tolerance << " m of the start " << pointText(world.start_m)
+      << " (" << apart << " m apart): the trial would succeed without moving";
+    throw InputError(m.str());
+  }
   return world;
 }
 
