@@ -2,11 +2,11 @@
 // planner's factory, before anything is written, so a bad experiment fails at once.
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <thread>
 
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
+#include "rmpbench/core/text.h"
 #include "run_parts.h"
 
 #ifdef RMPBENCH_WITH_CUDA
@@ -17,13 +17,14 @@ namespace rmpbench::run {
 
 namespace {
 
-bool gpuRequested(const std::string& device) {
+bool gpuRequested(const std::string& device, std::string* why_not) {
   if (device != "cpu" && device != "auto" && device != "gpu")
     throw UsageError("--device: expected cpu|gpu|auto, got '" + device + "'");
 #ifdef RMPBENCH_WITH_CUDA
   if (device == "gpu") requireGpu("--device gpu");
-  return device == "gpu" || (device == "auto" && gpuAvailable());
+  return device == "gpu" || (device == "auto" && gpuAvailable(why_not));
 #else
+  if (device == "auto") *why_not = "this build has no CUDA backend";
   if (device == "gpu")
     throw ResourceError(
         "--device gpu: no CUDA GPU available (this build has no CUDA backend; configure with "
@@ -38,12 +39,6 @@ std::string voxelField(const ExperimentConfig& cfg, const WorldSpec& spec) {
   const bool swept =
       spec.env >= 0 && cfg.envs[static_cast<size_t>(spec.env)].values.contains("map.voxel_size");
   return (cfg.source.empty() ? "" : cfg.source + ": ") + (swept ? "sweep." : "") + "map.voxel_size";
-}
-
-std::string gText(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
 }
 
 /// The map of a world: at least kMinVoxelsAcross voxels across every axis of the arena
@@ -97,17 +92,28 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt, RunTimin
                      "/" + std::to_string(opt.shards));
   pre.shard = opt.shard;
   pre.shards = opt.shards;
-  pre.use_gpu = gpuRequested(opt.device);
+  std::string why_not;
+  pre.use_gpu = gpuRequested(opt.device, &why_not);
   if (opt.batch_trials < 1)
     throw UsageError("--batch-trials: expected >= 1, got " + std::to_string(opt.batch_trials));
-  pre.threads = std::max(1, std::min<int>(opt.threads > 0 ? opt.threads : hardwareThreads(),
-                                          static_cast<int>(cfg.worlds.size())));
+  // At most one worker per trial: a world's trials spread over the workers (schedule.cpp).
+  const size_t trials_max = cfg.worlds.size() * cfg.planners.size();
+  pre.threads = static_cast<int>(std::max<size_t>(
+      1, std::min<size_t>(opt.threads > 0 ? static_cast<size_t>(opt.threads) : hardwareThreads(),
+                          trials_max)));
   for (const auto& pc : cfg.planners) {
     const PlannerType& type = cfg.registry->get(pc.type);
     pre.types.push_back(&type);
     (void)type.make(pc.params);  // a factory that rejects its values fails here, not mid-run
     // The device's batches; on the CPU only a type that batches on the CPU (the runner tests'
     // toy batch planners; the built-in types batch on the GPU only).
+#ifdef RMPBENCH_WITH_CUDA
+    const bool could_batch = static_cast<bool>(type.make_batch);  // a GPU form exists
+#else
+    const bool could_batch = true;  // no CUDA backend: said for every experiment
+#endif
+    if (opt.device == "auto" && !pre.use_gpu && could_batch && pre.gpu_note.empty())
+      pre.gpu_note = "--device auto: " + why_not + "; every trial runs on the CPU";
     pre.batches.push_back(type.make_batch
                               ? type.make_batch(pc.params, pre.use_gpu ? Device::Gpu : Device::Cpu)
                               : nullptr);

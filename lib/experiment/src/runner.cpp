@@ -64,8 +64,22 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
                                           {"trials_total", planned.size()}};
   if (stopped() && todo > 0) return nothing_written;  // (with none left it is no interruption)
   const std::filesystem::path made = firstMissingFolder(opt.out_dir);
+  // A resume continues the timing of the invocations before it (read before anything is written).
+  const nlohmann::json earlier_timing =
+      opt.resume && plan.nothing_to_resume.empty() && !opt.check_only
+          ? run::earlierTiming(opt.out_dir, plan.hash)
+          : nlohmann::json();
   if (opt.check_only) {
-    return {{"checked", true}, {"trials_total", planned.size()}, {"trials_todo", todo}};
+    nlohmann::json checked = {{"checked", true},
+                              {"trials_total", planned.size()},
+                              {"trials_todo", todo},
+                              {"trials_done", planned.size() - todo}};
+    // What a --resume would find and do (the notes a run prints), for the command to say.
+    if (opt.resume) {
+      checked["resume_notes"] = plan.notes;
+      checked["nothing_to_resume"] = plan.nothing_to_resume;
+    }
+    return checked;
   }
   {
     const run::RunTiming::Clock clock(&timing, run::RunTiming::kOutput);
@@ -77,6 +91,7 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   if (!plan.nothing_to_resume.empty())  // a note, not an error: a preempted job may not have begun
     std::fprintf(stderr, "rmpbench: note: --resume: %s holds no run (%s); running all %zu trials\n",
                  opt.out_dir.c_str(), plan.nothing_to_resume.c_str(), todo);
+  if (!pre.gpu_note.empty()) std::fprintf(stderr, "rmpbench: note: %s\n", pre.gpu_note.c_str());
   if (opt.progress) {
     // Not "worlds x planners": a sweep's planner points run on their own map variants only.
     std::fprintf(
@@ -105,9 +120,12 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
     summary = run::runSummary(cfg, pre, recorder.records(), plan.hash, interrupted);
   }
   // Everything up to here; writing summary.json itself is the one part not counted.
-  summary["timing"] = timing.json(cfg, monotonicSeconds() - t0, pre.threads);
-  // The timing is this invocation's: after --resume the trials of earlier ones are not in it.
-  summary["timing"]["trials_run"] = recorder.added();
+  nlohmann::json now = timing.json(cfg, monotonicSeconds() - t0, pre.threads);
+  now["trials_run"] = recorder.added();
+  now["invocations"] = 1;
+  // After --resume: summed with the invocations before (a resume that ran nothing keeps their
+  // trials and times; docs/formats.md).
+  summary["timing"] = run::accumulatedTiming(earlier_timing, now);
   writeFileAtomic(opt.out_dir + "/summary.json", summary.dump(2) + "\n");
   return summary;
 }

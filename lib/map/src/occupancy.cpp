@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "cancel.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/map/voxel_map.h"
@@ -63,9 +64,11 @@ struct Raster {
   bool degenerate = false;
   std::vector<Leaf> leaves;
   uint8_t* occ;
+  const std::atomic<bool>* cancel;  // MapOptions::cancel (null = never)
 
-  Raster(const World& w, const GridSpec& g, double radius, uint8_t* out)
-      : world(w), grid(g), robot_radius_m(radius), occ(out) {
+  Raster(const World& w, const GridSpec& g, double radius, uint8_t* out,
+         const std::atomic<bool>* cancel_flag)
+      : world(w), grid(g), robot_radius_m(radius), occ(out), cancel(cancel_flag) {
     const int n[3] = {g.nx, g.ny, g.nz};
     for (int a = 0; a < 3; ++a) {
       c[a].resize(n[a]);
@@ -90,11 +93,13 @@ struct Raster {
   }
 
   size_t index(int i, int j, int k) const { return grid.index(i, j, k); }
+  /// The cancel test of the raster: per i-plane of the walls and the inflation, per leaf.
+  bool stopped() const { return detail::cancelRequested(cancel); }
 
   void walls(int i0, int i1) const {
     const auto [jlo, jhi] = interior[1];
     const auto [klo, khi] = interior[2];
-    for (int i = i0; i < i1; ++i) {
+    for (int i = i0; i < i1 && !stopped(); ++i) {
       const bool in_i = !degenerate && i >= interior[0].first && i < interior[0].second;
       for (int j = 0; j < grid.ny; ++j) {
         uint8_t* row = occ + index(i, j, 0);
@@ -177,6 +182,7 @@ struct Raster {
   void leavesInto(int i0, int i1) const {
     std::array<std::pair<int, int>, 3> r;
     for (const Leaf& l : leaves) {
+      if (stopped()) return;
       if (!clip(l.box, i0, i1, r)) continue;
       switch (l.node->op) {
         case CsgOp::Sphere:
@@ -220,7 +226,7 @@ struct Raster {
       mark(Aabb{bmin, bmax});
     }
     const WorldQueries queries = world.queries();  // checked once, not per voxel
-    for (int i = i0; i < i1; ++i)
+    for (int i = i0; i < i1 && !stopped(); ++i)
       for (int j = 0; j < grid.ny; ++j)
         for (int k = 0; k < grid.nz; ++k) {
           uint8_t& o = occ[index(i, j, k)];
@@ -231,8 +237,8 @@ struct Raster {
 
   void run(int i0, int i1) const {
     walls(i0, i1);
-    if (!degenerate) leavesInto(i0, i1);
-    if (robot_radius_m > 0.0) inflate(i0, i1);
+    if (!degenerate && !stopped()) leavesInto(i0, i1);
+    if (robot_radius_m > 0.0 && !stopped()) inflate(i0, i1);
   }
 };
 
@@ -251,14 +257,16 @@ void forSlabs(int nx, int threads, Fn fn) {
 }  // namespace
 
 void computeOccupancy(const World& world, const GridSpec& grid, double robot_radius_m, int threads,
-                      std::vector<uint8_t>& occupied) {
+                      std::vector<uint8_t>& occupied, const std::atomic<bool>* cancel) {
   if (!std::isfinite(robot_radius_m) || robot_radius_m < 0.0) {
     std::ostringstream ss;
     ss << "robot_radius_m must be finite and >= 0 (got " << robot_radius_m << ")";
     throw InputError(ss.str());
   }
   occupied.resize(grid.count());
-  const Raster r(world, grid, robot_radius_m, occupied.data());
+  // A cancel stops each thread's slab within an i-plane of the walls or the inflation, or a leaf
+  // (as the EDT stops within a plane); the bits of a run to the end do not depend on it.
+  const Raster r(world, grid, robot_radius_m, occupied.data(), cancel);
   forSlabs(grid.nx, threads, [&](int i0, int i1) { r.run(i0, i1); });
 }
 
