@@ -1302,6 +1302,39 @@ std::vector<Case> cases() {
                },
                2,
                {"/e.json: world.wall_thickness_m: 6 m walls leave no room: must be < 5.2 m"}});
+  // Messages in the contract's words (once "expected auto|analytic|fcl" with no value, "an
+  // unclosed '['" for an empty file, "a raw control character" for a Latin-1 byte).
+  c.push_back({"RunCheckerTypo",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 e["checker"] = "fcl2";
+                 return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/e.json: checker: unknown checker 'fcl2' (did you mean 'fcl'? expected "
+                "auto|analytic|fcl)"}});
+  c.push_back({"RunEmptyExperimentFile",
+               [](auto& d) {
+                 writeText(d + "/empty.json", "");
+                 return Args{"run", d + "/empty.json", "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/empty.json: malformed JSON at line 1, column 1: empty file (no JSON value)"}});
+  c.push_back({"RunExperimentNotUtf8",
+               [](auto& d) {
+                 writeText(d + "/latin1.json", "{\"name\": \"caf\xe9\"}");
+                 return Args{"run", d + "/latin1.json", "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/latin1.json: ", "invalid UTF-8 at byte 14 (JSON text is UTF-8)"}});
+  c.push_back({"RunEmptyExperimentName",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 e["name"] = "";
+                 return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/e.json: name: must not be empty"}});
   return c;
 }
 

@@ -61,7 +61,13 @@ TEST(JsonStrict, SyntaxErrorsAreDescribedInOurWords) {
       "the text ends before the JSON value is complete (an unclosed '[', '{' or string?)";
   EXPECT_EQ(after(R"({"a": [1, 2)"), early);
   EXPECT_EQ(after(R"({"a": "abc)"), early);
-  EXPECT_EQ(after(""), early);
+  EXPECT_EQ(after(""), "empty file (no JSON value)");  // once "... (an unclosed '[', ...)"
+  EXPECT_EQ(after(" \n\t"), "empty file (no JSON value)");
+  // Once "a string holds a raw control character or a bad escape".
+  EXPECT_EQ(after("{\"a\": \"x\xffy\"}"), "invalid UTF-8 at byte 9 (JSON text is UTF-8)");
+  EXPECT_EQ(after("{\"a\": \"caf\xc3\"}"), "invalid UTF-8 at byte 11 (JSON text is UTF-8)");
+  EXPECT_EQ(after("\xef\xbb"), "invalid UTF-8 at byte 1 (JSON text is UTF-8)");
+  EXPECT_EQ(message("{\"a\": \"caf\xc3\xa9\"}"), "accepted");  // well-formed: fine
   EXPECT_EQ(after(R"({"a": 1 "b": 2})"), "unexpected '\"' (a missing ',' or ':' before it?)");
   EXPECT_EQ(after("{\"a\": \"x\ny\"}"), "a string holds a raw control character or a bad escape");
   for (const char* text : {R"({"seed": NaN})", R"({"a": [1, 2,]})", R"({"a": 1 "b": 2})", ""})

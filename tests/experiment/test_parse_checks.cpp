@@ -248,3 +248,120 @@ TEST(ParseChecks, AGoalWithinTheGoalToleranceOfTheStartIsRefused) {
   EXPECT_NE(firstWorldError(d).find("within sweep.sim.goal_tolerance_m 0.6 m"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
+
+// Kills: messages off the contract (docs/architecture.md "Errors"): no "got" or did-you-mean, %f
+// numbers, no bound, an empty object called "not an object", a swept value named as the block's.
+TEST(ParseChecks, MessagesGiveTheValueTheBoundAndTheSweptName) {
+  nlohmann::json d = generated();
+  d["checker"] = "fcl2";
+  EXPECT_EQ(parseError(d),
+            "e.json: checker: unknown checker 'fcl2' (did you mean 'fcl'? expected "
+            "auto|analytic|fcl)");
+  d = generated();
+  d["world"]["generator"] = "csgg";
+  EXPECT_EQ(parseError(d),
+            "e.json: world.generator: unknown generator 'csgg' (did you mean 'csg'? expected "
+            "reference|csg)");
+  d = generated();
+  d["world"]["obstacles"] = {10, 100001};
+  EXPECT_EQ(parseError(d), "e.json: world.obstacles[1]: must be in [0, 100000], got 100001");
+  d = generated();
+  d["sim"] = {
+      {"vehicle", "multirotor"}, {"vehicle_thrust_min_mps2", 30}, {"vehicle_thrust_max_mps2", 20}};
+  EXPECT_EQ(parseError(d),
+            "e.json: sim.vehicle_thrust_max_mps2: 20 m/s^2 must exceed vehicle_thrust_min_mps2 30 "
+            "m/s^2");
+  d["sim"] = {{"vehicle", "multirotor"}, {"vehicle_thrust_min_mps2", 10}};
+  EXPECT_EQ(parseError(d),
+            "e.json: sim.gravity_mps2: must lie within [vehicle_thrust_min_mps2, "
+            "vehicle_thrust_max_mps2] = [10, 20] m/s^2 (else the vehicle cannot hover), got 9.81 "
+            "m/s^2");
+  d = generated();
+  d["sweep"] = nlohmann::json::object();
+  EXPECT_EQ(parseError(d),
+            "e.json: sweep: is empty: name at least one key (\"sim.dt_s\": [0.01, 0.02]) or a "
+            "\"sample\"");
+  d = generated();
+  d["name"] = "";
+  EXPECT_EQ(parseError(d),
+            "e.json: name: must not be empty (it labels progress lines and summaries; leave "
+            "\"name\" out for \"experiment\")");
+  // A swept robot radius that puts the start within it names the swept key.
+  d = generated();
+  d["sweep"] = {{"sim.robot_radius_m", {0.1, 5}}};
+  const ExperimentConfig cfg = parseExperiment(d, "e.json");
+  ASSERT_EQ(cfg.worlds.size(), 2u);
+  (void)materializeWorld(cfg, cfg.worlds[0]);
+  try {
+    (void)materializeWorld(cfg, cfg.worlds[1]);
+    ADD_FAILURE() << "a 5 m robot fits at the start";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is within sweep.sim.robot_radius_m 5 m of an obstacle"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// World files: "an intersection", %g for a coordinate beyond the bound.
+TEST(ParseChecks, WorldFileMessagesReadRight) {
+  const auto error = [](const std::string& text) -> std::string {
+    try {
+      (void)worldFromJson(nlohmann::json::parse(text), "w.json");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string head =
+      R"({"bounds": {"min": [0, 0, 0], "max": [4, 4, 4]}, "start": [1, 1, 1], "goal": [3, 3, 3], )";
+  EXPECT_EQ(error(head + R"("geometry": {"type": "intersection", "children": []}})"),
+            "w.json: geometry.children: an intersection needs at least one child");
+  EXPECT_EQ(error(head + R"("geometry": {"type": "difference", "children": []}})"),
+            "w.json: geometry.children: a difference needs at least one child");
+  EXPECT_EQ(
+      error(head + R"("geometry": {"type": "box", "center": [2, 2, 2], "size": [1, 1, 1e7]}})"),
+      "w.json: geometry.size[2]: must be within [-1e6, 1e6], got 1e+07");
+}
+
+// Settings that cannot act are one warning line each (docs/formats.md "Warnings"); a run that
+// sets none prints none.
+TEST(ParseChecks, SettingsWithoutEffectAreWarnings) {
+  EXPECT_TRUE(parseExperiment(generated(), "e.json").warnings.empty());
+  nlohmann::json d = generated();
+  d["world"]["p_csg"] = 0.5;
+  d["sim"] = {{"max_steps", 100}, {"stuck_window_steps", 5000}, {"vehicle_tau_s", 0.2}};
+  const std::vector<std::string> w = parseExperiment(d, "e.json").warnings;
+  ASSERT_EQ(w.size(), 3u);
+  EXPECT_EQ(w[0],
+            "e.json: world.p_csg: has no effect with the reference generator (only \"generator\": "
+            "\"csg\" draws CSG nodes)");
+  EXPECT_EQ(w[1],
+            "e.json: sim.vehicle_tau_s: has no effect with sim.vehicle point-mass (the default; "
+            "only multirotor reads it)");
+  EXPECT_EQ(w[2],
+            "e.json: sim.stuck_window_steps: 5000 is more than sim.max_steps 100: no trial can end "
+            "stuck or be labelled stuck");
+  d["world"]["generator"] = "csg";
+  d["sim"] = {{"vehicle", "multirotor"}, {"vehicle_tau_s", 0.2}};
+  EXPECT_TRUE(parseExperiment(d, "e.json").warnings.empty());
+
+  // Printed by the run (also --check) after its checks; --batch-trials on the CPU, where no
+  // built-in planner batches, too.
+  const std::string dir = tempDir("parse_warnings");
+  d = generated();
+  d["world"]["p_csg"] = 0.5;
+  RunOptions o;
+  o.out_dir = dir;
+  o.check_only = true;
+  o.device = "cpu";
+  o.batch_trials = 5;
+  ::testing::internal::CaptureStderr();
+  runExperiment(parseExperiment(d, "e.json"), o);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(err,
+            "rmpbench: warning: e.json: world.p_csg: has no effect with the reference generator "
+            "(only \"generator\": \"csg\" draws CSG nodes)\n"
+            "rmpbench: warning: --batch-trials 5 has no effect: every trial runs on the CPU, where "
+            "no planner of this experiment batches\n");
+  std::filesystem::remove_all(dir);
+}

@@ -217,7 +217,8 @@ TEST(Sweep, BadSweepsAreOneInputErrorNamingTheKey) {
         {"count", 3},
         {"params", {{"sim.goal_tolerance_m", {{"min", 0.1}, {"max", 1e9}}}}}},
        "sweep.sim.goal_tolerance_m: must be in"},
-      {nlohmann::json::object(), "sweep: expected an object"},
+      {nlohmann::json::object(), "sweep: is empty: name at least one key"},
+      {nlohmann::json::array(), "sweep: expected an object"},
   };
   for (const auto& c : cases) {
     nlohmann::json d = base();

@@ -39,7 +39,7 @@ constexpr double kMaxMagnitude = 1e6;
 /// A finite number (> 0 where `positive`) of magnitude at most kMaxMagnitude.
 double bounded(const JsonIn& in, bool positive = false) {
   const double x = positive ? in.positive() : in.number();
-  if (std::abs(x) > kMaxMagnitude) in.fail("must be within [-1e6, 1e6], got " + num(x));
+  if (std::abs(x) > kMaxMagnitude) in.fail("must be within [-1e6, 1e6], got " + gText(x));
   return x;
 }
 
@@ -148,7 +148,8 @@ CsgNode parseNode(const JsonIn& in, bool motion_allowed, bool under_union, int d
   in.requireObject({"type", "children"});
   const JsonIn kids = in.at("children");
   const size_t n = kids.arraySize();
-  if (n == 0 && op != CsgOp::Union) kids.fail("a " + type + " needs at least one child");
+  if (n == 0 && op != CsgOp::Union)
+    kids.fail((type == "intersection" ? "an " : "a ") + type + " needs at least one child");
   std::vector<CsgNode> children;
   children.reserve(n);
   for (size_t i = 0; i < n; ++i)

@@ -93,7 +93,9 @@ long long JsonIn::integer(long long min, long long max) const {
   long long i = 0;
   if (v_->is_number_unsigned()) {
     const auto u = v_->get<unsigned long long>();
-    if (u > static_cast<unsigned long long>(max)) fail("too large: " + v_->dump());
+    if (u > static_cast<unsigned long long>(max))
+      fail("must be in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " +
+           v_->dump());
     i = static_cast<long long>(u);
   } else {
     i = v_->get<long long>();
@@ -224,10 +226,47 @@ bool isWordChar(char c) {
          c == '_';
 }
 
+/// The 1-based position of the first byte of `text` that is not part of well-formed UTF-8 (no
+/// overlong forms, surrogates or code points beyond U+10FFFF), or 0 where all of it is.
+size_t firstInvalidUtf8(const std::string& text) {
+  const auto* s = reinterpret_cast<const unsigned char*>(text.data());
+  const size_t n = text.size();
+  for (size_t i = 0; i < n;) {
+    const unsigned char c = s[i];
+    size_t len = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      len = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      len = 3;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      len = 4;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return i + 1;
+    }
+    if (i + 1 >= n || s[i + 1] < lo || s[i + 1] > hi) return i + 1;
+    for (size_t k = 2; k < len; ++k)
+      if (i + k >= n || s[i + k] < 0x80 || s[i + k] > 0xBF) return i + 1;
+    i += len;
+  }
+  return 0;
+}
+
 /// What is wrong at 1-based byte `byte` (where the parser stopped), in our words
 /// (docs/formats.md, Strictness): the text ended early, or the token there, with a hint for the
 /// usual mistakes (NaN / Infinity, a trailing comma, single quotes, comments).
 std::string syntaxProblem(const std::string& text, size_t byte, const std::string& what) {
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) return "empty file (no JSON value)";
+  // A byte that is no UTF-8 (a Latin-1 file, a binary) at or before where the parser stopped.
+  if (const size_t bad = firstInvalidUtf8(text); bad != 0 && bad <= std::max<size_t>(byte, 1) + 3)
+    return "invalid UTF-8 at byte " + std::to_string(bad) + " (JSON text is UTF-8)";
   const bool unclosed_string = what.find("missing closing quote") != std::string::npos;
   if (!unclosed_string && what.find("invalid string") != std::string::npos)
     return "a string holds a raw control character or a bad escape";

@@ -12,6 +12,8 @@
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/json_check.h"
 #include "rmpbench/core/param_archive.h"
+#include "rmpbench/core/params.h"
+#include "rmpbench/core/text.h"
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/worlds/world_io.h"
 
@@ -120,13 +122,15 @@ void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig&
   if (w.has("generator")) {
     g.kind = w.at("generator").string();
     if (g.kind != "reference" && g.kind != "csg")
-      w.at("generator").fail("unknown generator '" + g.kind + "' (expected reference|csg)");
+      w.at("generator")
+          .fail("unknown generator '" + g.kind + "' " +
+                expectedOneOf(g.kind, {"reference", "csg"}));
   }
   if (w.has("keepout_m")) g.keepout_m = w.at("keepout_m").nonNegative();
   if (w.has("wall_thickness_m")) g.wall_thickness_m = w.at("wall_thickness_m").nonNegative();
   if (w.has("p_csg")) {
     g.p_csg = w.at("p_csg").nonNegative();
-    if (g.p_csg > 1) w.at("p_csg").fail("must be in [0, 1], got " + std::to_string(g.p_csg));
+    if (g.p_csg > 1) w.at("p_csg").fail("must be in [0, 1], got " + gText(g.p_csg));
   }
   if (w.has("moving")) movingGeneratorFromJson(w.at("moving"), g);  // moving obstacles
   const auto counts = intList(w.at("obstacles"), 0, 100000, "obstacle count");
@@ -182,6 +186,25 @@ void checkPlannerName(const JsonIn& where, const std::string& name) {
                " block)");
 }
 
+/// Warnings for the sim block's values that cannot act (docs/formats.md "Warnings"): a vehicle
+/// field given with the point-mass model, a stuck window longer than the step budget.
+void noteSimSettingsWithoutEffect(const ParamValues& sim, ExperimentConfig& cfg) {
+  const nlohmann::json& given = sim.given();
+  if (cfg.sim.vehicle == Vehicle::PointMass)
+    for (const char* key : {"vehicle_tau_s", "vehicle_thrust_min_mps2", "vehicle_thrust_max_mps2",
+                            "vehicle_tilt_max_deg", "gravity_mps2"})
+      if (given.contains(key))
+        cfg.warnings.push_back(cfg.source + ": sim." + key +
+                               ": has no effect with sim.vehicle point-mass (the default; only "
+                               "multirotor reads it)");
+  // Only a window given: the default one (300) over a short budget is the usual quick test.
+  if (cfg.sim.stuck_window_steps > cfg.sim.max_steps && given.contains("stuck_window_steps"))
+    cfg.warnings.push_back(
+        cfg.source + ": sim.stuck_window_steps: " + std::to_string(cfg.sim.stuck_window_steps) +
+        " is more than sim.max_steps " + std::to_string(cfg.sim.max_steps) +
+        ": no trial can end stuck or be labelled stuck");
+}
+
 }  // namespace
 
 ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& source,
@@ -201,9 +224,20 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
                         "checker", "output", "sweep"});
     if (root.has("format_version") && root.at("format_version").integer(0, 1000) != 1)
       root.at("format_version").fail("unsupported (this build reads format_version 1)");
-    if (root.has("name")) cfg.name = root.at("name").string();
+    if (root.has("name")) {
+      cfg.name = root.at("name").string();
+      if (cfg.name.find_first_not_of(" \t") == std::string::npos)
+        root.at("name").fail(
+            "must not be empty (it labels progress lines and summaries; leave \"name\" out for "
+            "\"experiment\")");
+    }
     if (root.has("description")) (void)root.at("description").string();
     parseWorlds(root.at("world"), base_dir, cfg);
+    const JsonIn world = root.at("world");
+    if (world.has("p_csg") && cfg.generator.kind != "csg")  // only csg draws CSG nodes
+      cfg.warnings.push_back(source + ": world.p_csg: has no effect with the " +
+                             cfg.generator.kind + " generator (only \"generator\": \"csg\" " +
+                             "draws CSG nodes)");
     const nlohmann::json empty = nlohmann::json::object();
     const ParamSchema map_schema = schemaOf(cfg.map);  // the "map" block (voxel_map.h)
     const ParamValues map =
@@ -216,10 +250,12 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
         root.has("sim") ? sim_schema.parse(root.at("sim")) : sim_schema.parse(JsonIn(empty, "sim"));
     cfg.sim = simSettingsFrom(sim);
     cfg.sim_values = sim.json();
+    noteSimSettingsWithoutEffect(sim, cfg);
     if (root.has("checker")) {
       cfg.checker = root.at("checker").string();
       if (cfg.checker != "auto" && cfg.checker != "analytic" && cfg.checker != "fcl")
-        root.at("checker").fail("expected auto|analytic|fcl");
+        root.at("checker").fail("unknown checker '" + cfg.checker + "' " +
+                                expectedOneOf(cfg.checker, {"auto", "analytic", "fcl"}));
     }
     if (root.has("output")) {  // what trial records keep beyond the metrics (path_store.h)
       const JsonIn out = root.at("output");
@@ -302,18 +338,21 @@ World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {
     label = "world " + spec.id;
   }
   const std::string where = cfg.source.empty() ? label : cfg.source + ": " + label;
-  checkEndpoints(world, simFor(cfg, spec).robot_radius_m, where, "sim.robot_radius_m");
+  auto swept = [&](const char* key) {  // "sweep.sim.X" where a sweep sets it for this world copy
+    return spec.env >= 0 && cfg.envs[static_cast<size_t>(spec.env)].values.contains(key);
+  };
+  checkEndpoints(world, simFor(cfg, spec).robot_radius_m, where,
+                 swept("sim.robot_radius_m") ? "sweep.sim.robot_radius_m" : "sim.robot_radius_m");
   // A goal the judge counts as reached at the start (trial_world.cpp: within goal_tolerance_m)
   // would be a success of 0 m: refused, as the preflight's other world checks.
   const double tolerance = simFor(cfg, spec).goal_tolerance_m;
   const double apart = (world.goal_m - world.start_m).norm();
   if (apart <= tolerance + 1e-9) {
-    const bool swept = spec.env >= 0 && cfg.envs[static_cast<size_t>(spec.env)].values.contains(
-                                            "sim.goal_tolerance_m");
     std::ostringstream m;  // %g
-    m << where << ": goal: " << pointText(world.goal_m) << " is within " << (swept ? "sweep." : "")
-      << "sim.goal_tolerance_m " << tolerance << " m of the start " << pointText(world.start_m)
-      << " (" << apart << " m apart): the trial would succeed without moving";
+    m << where << ": goal: " << pointText(world.goal_m) << " is within "
+      << (swept("sim.goal_tolerance_m") ? "sweep." : "") << "sim.goal_tolerance_m " << tolerance
+      << " m of the start " << pointText(world.start_m) << " (" << apart
+      << " m apart): the trial would succeed without moving";
     throw InputError(m.str());
   }
   return world;

@@ -2,6 +2,7 @@
 // wall time per stage (summary.json `timing`, run_timing.cpp).
 #include "rmpbench/experiment/runner.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -51,6 +52,16 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   // Nothing is written until every world, planner and the output directory have been checked.
   const run::Preflight pre = run::preflight(cfg, opt, &timing);
   const run::OutputPlan plan = run::planOutput(cfg, opt, pre.resolved);
+  // Settings without effect (docs/formats.md "Warnings"), once every check passed: an error stays
+  // the one line on stderr. Printed with --quiet and --check too.
+  for (const auto& w : cfg.warnings) std::fprintf(stderr, "rmpbench: warning: %s\n", w.c_str());
+  if (!pre.use_gpu && opt.batch_trials != RunOptions{}.batch_trials &&
+      std::none_of(pre.batches.begin(), pre.batches.end(),
+                   [](const auto& b) { return b != nullptr; }))
+    std::fprintf(stderr,
+                 "rmpbench: warning: --batch-trials %d has no effect: every trial runs on the CPU, "
+                 "where no planner of this experiment batches\n",
+                 opt.batch_trials);
   const auto stopped = [&opt] { return opt.stop != nullptr && opt.stop->load(); };
   // A stop before any trial finished writes nothing (docs/formats.md): stopped before the output
   // is made, nothing is touched; stopped later, a run that made OUT (it did not exist) removes

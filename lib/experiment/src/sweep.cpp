@@ -76,8 +76,10 @@ void expandSweep(const JsonIn& sweep, const nlohmann::json& map_doc, const nlohm
   const std::vector<ParamSection> sections = sweepSections(cfg, storage);
   const ParamSchema& map_schema = storage[0];
   const ParamSchema& sim_schema = storage[1];
-  if (!sweep.value().is_object() || sweep.value().empty())
+  if (!sweep.value().is_object())
     sweep.fail("expected an object of swept parameters (a grid) or a sample");
+  if (sweep.value().empty())
+    sweep.fail("is empty: name at least one key (\"sim.dt_s\": [0.01, 0.02]) or a \"sample\"");
   const bool sampled = sweep.has("sample");
   std::map<std::string, PlannerConfig> declared;  // by name, as parsed
   for (const auto& p : cfg.planners) declared.emplace(p.name, p);

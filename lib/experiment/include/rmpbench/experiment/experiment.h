@@ -94,6 +94,9 @@ struct ExperimentConfig {
   /// The experiment file as named: the first part of the errors found after parsing (a world's
   /// start or goal, its map), as of those found while parsing. Not part of the resolved experiment.
   std::string source;
+  /// Settings that have no effect, one line each ("e.json: world.p_csg: ..."; docs/formats.md
+  /// "Warnings"): runExperiment prints them as "rmpbench: warning: ..." once everything is checked.
+  std::vector<std::string> warnings;
   /// The planner types the planners were parsed against (never null after parsing).
   const PlannerRegistry* registry = nullptr;
 };
