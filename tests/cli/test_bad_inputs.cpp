@@ -546,8 +546,9 @@ std::vector<Case> cases() {
        "--moving-speed-max: 1 m/s is below --moving-speed-min 2 m/s (see 'rmpbench world --help')"},
       {"WorldKeepoutTooLarge",  // the generator's own check, the option named (once keepout_m)
        {"world", "-o", "@/o.json", "--keepout", "1e6", "-n", "5"},
-       "world: cannot place 5 obstacles: 0 accepted after 15000 attempts (--keepout too large for "
-       "the bounds?) (see 'rmpbench world --help')"},
+       "--keepout: cannot place 5 obstacles: 0 accepted after 15000 attempts; each must keep 1e+06 "
+       "m from start and goal, and no point of the bounds is more than 10.2 m from both (--keepout "
+       "must be < 10.2 m) (see 'rmpbench world --help')"},
       {"WorldMovingSpeedMinAboveTheDefaultMax",
        {"world", "-o", "@/o.json", "--moving-speed-min", "2"},
        "--moving-speed-min: 2 m/s is above --moving-speed-max 1 m/s (its default)"},
@@ -1105,15 +1106,16 @@ std::vector<Case> cases() {
                {"/e.json: map.voxel_size: map of ", "voxels at 1e-05 m",
                 " PiB but only ",  // once "needs 1.39458e+13 MiB"
                 "iB of memory is available"}});
-  c.push_back({"ExperimentVoxelSizeTooCoarse",
-               [](auto& d) {
-                 auto e = experiment();
-                 e["map"]["voxel_size"] = 20;
-                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
-               },
-               2,
-               {"/e.json: map.voxel_size: 20 m leaves 1 voxel across the arena of world o5-s0 "
-                "(10.4 m on its shortest axis); at least 4 are needed, a voxel size <= 2.6 m"}});
+  c.push_back(
+      {"ExperimentVoxelSizeTooCoarse",
+       [](auto& d) {
+         auto e = experiment();
+         e["map"]["voxel_size"] = 20;
+         return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+       },
+       2,
+       {"/e.json: map.voxel_size: 20 m leaves 1 voxel across the arena of world o5-s0 "
+        "(10.4 m on its shortest axis); at least 4 are needed, a voxel size <= 3.46666 m"}});
   c.push_back({"SweptVoxelSizeTooCoarse",
                [](auto& d) {
                  auto e = experiment();
@@ -1283,6 +1285,92 @@ std::vector<Case> cases() {
                2,
                {"/protocol.json: a protocol of rmpbench reproduce",
                 "run it with 'rmpbench reproduce --protocol "}});
+  // A world listed twice: once run twice and summarized once (trials_total 1, complete).
+  c.push_back({"RunWorldSeedListedTwice",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 e["world"]["seeds"] = {3, 3};
+                 return Args{"run", E(d, e), "-o", d + "/out", "-q"};
+               },
+               2,
+               {"/e.json: world.seeds[1]: duplicate seed 3"}});
+  c.push_back({"RunWorldFileListedTwice",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 W(d);
+                 e["world"] = {{"files", {"w.json", "./w.json"}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/e.json: world.files[1]: duplicate of world.files[0] (w.json)"}});
+  // The LiDAR's rules across fields, with the file, planner, field and both values (once
+  // "min_range_m: must be < max_range_m" alone, in a run and under --set).
+  c.push_back({"RunLidarMinRangeAboveMax",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 e["planners"] = {{{"type", "lidar"}, {"min_range_m", 10}, {"max_range_m", 1}}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/e.json: planners[0].min_range_m: 10 m must be < max_range_m 1 m"}});
+  c.push_back({"LidarSetMinRangeAboveMax",
+               [](auto&) {
+                 return Args{"lidar", "--scenario", "garage", "--set", "min_range_m=200"};
+               },
+               2,
+               {"--set min_range_m=200: must be < max_range_m 100 m", "rmpbench lidar --help"}});
+  // The generator's errors by the experiment's path (once "generator: cannot place 10
+  // obstacles: ... (keepout_m too large for the bounds?)", no file, no path).
+  c.push_back({"RunKeepoutTooLarge",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 e["world"]["keepout_m"] = 100;
+                 return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/e.json: world.keepout_m: cannot place 5 obstacles: ",
+                "(keepout_m must be < 10.2 m) (world o5-s0)"}});
+  c.push_back({"RunWallsTooThick",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 e["world"]["wall_thickness_m"] = 6;
+                 return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/e.json: world.wall_thickness_m: 6 m walls leave no room: must be < 5.2 m"}});
+  // Messages in the contract's words (once "expected auto|analytic|fcl" with no value, "an
+  // unclosed '['" for an empty file, "a raw control character" for a Latin-1 byte).
+  c.push_back({"RunCheckerTypo",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 e["checker"] = "fcl2";
+                 return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/e.json: checker: unknown checker 'fcl2' (did you mean 'fcl'? expected "
+                "auto|analytic|fcl)"}});
+  c.push_back({"RunEmptyExperimentFile",
+               [](auto& d) {
+                 writeText(d + "/empty.json", "");
+                 return Args{"run", d + "/empty.json", "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/empty.json: malformed JSON at line 1, column 1: empty file (no JSON value)"}});
+  c.push_back({"RunExperimentNotUtf8",
+               [](auto& d) {
+                 writeText(d + "/latin1.json", "{\"name\": \"caf\xe9\"}");
+                 return Args{"run", d + "/latin1.json", "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/latin1.json: ", "invalid UTF-8 at byte 14 (JSON text is UTF-8)"}});
+  c.push_back({"RunEmptyExperimentName",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 e["name"] = "";
+                 return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/e.json: name: must not be empty"}});
   return c;
 }
 

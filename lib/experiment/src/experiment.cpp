@@ -5,12 +5,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/json_check.h"
 #include "rmpbench/core/param_archive.h"
+#include "rmpbench/core/params.h"
+#include "rmpbench/core/text.h"
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/worlds/world_io.h"
 
@@ -45,15 +48,42 @@ void describeWorldFile(const JsonIn& where, WorldSpec& spec) {
   spec.obstacles = static_cast<int>(loadWorld(spec.file).geometry.primitiveCount());
 }
 
-std::vector<long long> intList(const JsonIn& j, long long min, long long max) {
+/// An integer or a list of them; a value listed twice is refused ("world.seeds[1]: duplicate seed
+/// 3"): its worlds would run twice under one trial key, and the summary would count them once.
+std::vector<long long> intList(const JsonIn& j, long long min, long long max, const char* what) {
   std::vector<long long> out;
   if (j.value().is_array()) {
     if (j.arraySize() == 0) j.fail("must not be empty");
-    for (size_t i = 0; i < j.arraySize(); ++i) out.push_back(j.at(i).integer(min, max));
+    for (size_t i = 0; i < j.arraySize(); ++i) {
+      const long long x = j.at(i).integer(min, max);
+      if (std::find(out.begin(), out.end(), x) != out.end())
+        j.at(i).fail(std::string("duplicate ") + what + " " + std::to_string(x));
+      out.push_back(x);
+    }
   } else {
     out.push_back(j.integer(min, max));
   }
   return out;
+}
+
+/// The JSON path of a generator field in an experiment (docs/formats.md "world"):
+/// "world.keepout_m", "world.moving.speed_max_mps"; a field the file cannot set (the bounds) is
+/// "world" itself.
+std::string generatorFieldPath(const std::string& field) {
+  static const std::pair<const char*, const char*> kPathOf[] = {
+      {"kind", "generator"},
+      {"obstacles", "obstacles"},
+      {"keepout_m", "keepout_m"},
+      {"wall_thickness_m", "wall_thickness_m"},
+      {"p_csg", "p_csg"},
+      {"moving_fraction", "moving.fraction"},
+      {"moving_motion", "moving.motion"},
+      {"moving_speed_min_mps", "moving.speed_min_mps"},
+      {"moving_speed_max_mps", "moving.speed_max_mps"},
+      {"moving_range_m", "moving.range_m"}};
+  for (const auto& [f, path] : kPathOf)
+    if (field == f) return std::string("world.") + path;
+  return "world: generator " + field;
 }
 
 void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig& cfg) {
@@ -61,9 +91,22 @@ void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig&
     w.requireObject({"files"});
     const JsonIn files = w.at("files");
     if (files.arraySize() == 0) files.fail("must not be empty");
+    std::vector<std::filesystem::path> seen;  // each file once, by its resolved path
     for (size_t i = 0; i < files.arraySize(); ++i) {
       std::string f = files.at(i).string();
       if (!f.empty() && f[0] != '/') f = (std::filesystem::path(base_dir) / f).string();
+      // "w2.json", "./w2.json", "sub/../w2.json" and a link to it are one world: listed twice,
+      // it would run twice and be counted once (docs/formats.md "world").
+      std::error_code ec;
+      std::filesystem::path resolved = std::filesystem::weakly_canonical(f, ec);
+      if (ec) resolved = std::filesystem::absolute(f).lexically_normal();
+      const auto dup = std::find(seen.begin(), seen.end(), resolved);
+      if (dup != seen.end()) {
+        const size_t first = static_cast<size_t>(dup - seen.begin());
+        files.at(i).fail("duplicate of " + files.at(first).path() + " (" +
+                         files.at(first).string() + ")");
+      }
+      seen.push_back(resolved);
       WorldSpec spec;
       spec.id = files.at(i).string();
       spec.file = f;
@@ -79,16 +122,18 @@ void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig&
   if (w.has("generator")) {
     g.kind = w.at("generator").string();
     if (g.kind != "reference" && g.kind != "csg")
-      w.at("generator").fail("unknown generator '" + g.kind + "' (expected reference|csg)");
+      w.at("generator")
+          .fail("unknown generator '" + g.kind + "' " +
+                expectedOneOf(g.kind, {"reference", "csg"}));
   }
   if (w.has("keepout_m")) g.keepout_m = w.at("keepout_m").nonNegative();
   if (w.has("wall_thickness_m")) g.wall_thickness_m = w.at("wall_thickness_m").nonNegative();
   if (w.has("p_csg")) {
     g.p_csg = w.at("p_csg").nonNegative();
-    if (g.p_csg > 1) w.at("p_csg").fail("must be in [0, 1], got " + std::to_string(g.p_csg));
+    if (g.p_csg > 1) w.at("p_csg").fail("must be in [0, 1], got " + gText(g.p_csg));
   }
   if (w.has("moving")) movingGeneratorFromJson(w.at("moving"), g);  // moving obstacles
-  const auto counts = intList(w.at("obstacles"), 0, 100000);
+  const auto counts = intList(w.at("obstacles"), 0, 100000, "obstacle count");
   std::vector<long long> seeds;
   const JsonIn s = w.at("seeds");
   if (s.value().is_object()) {
@@ -97,7 +142,12 @@ void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig&
     const long long count = s.at("count").integer(1, 1000000);
     for (long long k = 0; k < count; ++k) seeds.push_back(first + k);
   } else {
-    seeds = intList(s, 0, (1LL << 53));
+    seeds = intList(s, 0, (1LL << 53), "seed");
+  }
+  try {  // the generator's checks as the file is read, named by their path (world.wall_thickness_m)
+    checkGeneratorConfig(g);
+  } catch (const GeneratorError& e) {
+    throw InputError(generatorFieldPath(e.field()) + ": " + e.detail());
   }
   if (counts.size() * seeds.size() > kMaxWorlds)
     w.fail(std::to_string(counts.size() * seeds.size()) + " worlds (obstacle counts x seeds); " +
@@ -136,6 +186,25 @@ void checkPlannerName(const JsonIn& where, const std::string& name) {
                " block)");
 }
 
+/// Warnings for the sim block's values that cannot act (docs/formats.md "Warnings"): a vehicle
+/// field given with the point-mass model, a stuck window longer than the step budget.
+void noteSimSettingsWithoutEffect(const ParamValues& sim, ExperimentConfig& cfg) {
+  const nlohmann::json& given = sim.given();
+  if (cfg.sim.vehicle == Vehicle::PointMass)
+    for (const char* key : {"vehicle_tau_s", "vehicle_thrust_min_mps2", "vehicle_thrust_max_mps2",
+                            "vehicle_tilt_max_deg", "gravity_mps2"})
+      if (given.contains(key))
+        cfg.warnings.push_back(cfg.source + ": sim." + key +
+                               ": has no effect with sim.vehicle point-mass (the default; only "
+                               "multirotor reads it)");
+  // Only a window given: the default one (300) over a short budget is the usual quick test.
+  if (cfg.sim.stuck_window_steps > cfg.sim.max_steps && given.contains("stuck_window_steps"))
+    cfg.warnings.push_back(
+        cfg.source + ": sim.stuck_window_steps: " + std::to_string(cfg.sim.stuck_window_steps) +
+        " is more than sim.max_steps " + std::to_string(cfg.sim.max_steps) +
+        ": no trial can end stuck or be labelled stuck");
+}
+
 }  // namespace
 
 ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& source,
@@ -155,9 +224,20 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
                         "checker", "output", "sweep"});
     if (root.has("format_version") && root.at("format_version").integer(0, 1000) != 1)
       root.at("format_version").fail("unsupported (this build reads format_version 1)");
-    if (root.has("name")) cfg.name = root.at("name").string();
+    if (root.has("name")) {
+      cfg.name = root.at("name").string();
+      if (cfg.name.find_first_not_of(" \t") == std::string::npos)
+        root.at("name").fail(
+            "must not be empty (it labels progress lines and summaries; leave \"name\" out for "
+            "\"experiment\")");
+    }
     if (root.has("description")) (void)root.at("description").string();
     parseWorlds(root.at("world"), base_dir, cfg);
+    const JsonIn world = root.at("world");
+    if (world.has("p_csg") && cfg.generator.kind != "csg")  // only csg draws CSG nodes
+      cfg.warnings.push_back(source + ": world.p_csg: has no effect with the " +
+                             cfg.generator.kind + " generator (only \"generator\": \"csg\" " +
+                             "draws CSG nodes)");
     const nlohmann::json empty = nlohmann::json::object();
     const ParamSchema map_schema = schemaOf(cfg.map);  // the "map" block (voxel_map.h)
     const ParamValues map =
@@ -170,10 +250,12 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
         root.has("sim") ? sim_schema.parse(root.at("sim")) : sim_schema.parse(JsonIn(empty, "sim"));
     cfg.sim = simSettingsFrom(sim);
     cfg.sim_values = sim.json();
+    noteSimSettingsWithoutEffect(sim, cfg);
     if (root.has("checker")) {
       cfg.checker = root.at("checker").string();
       if (cfg.checker != "auto" && cfg.checker != "analytic" && cfg.checker != "fcl")
-        root.at("checker").fail("expected auto|analytic|fcl");
+        root.at("checker").fail("unknown checker '" + cfg.checker + "' " +
+                                expectedOneOf(cfg.checker, {"auto", "analytic", "fcl"}));
     }
     if (root.has("output")) {  // what trial records keep beyond the metrics (path_store.h)
       const JsonIn out = root.at("output");
@@ -201,6 +283,9 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
                   (p.has("name") ? "" : " (the type, as no name is given)") +
                   "; give each planner its own \"name\"");
       pc.params = type->schema.parse(p, {"name", "type"});
+      if (type->check)  // rules across fields: "planners[2].min_range_m: 10 m must be < ..."
+        if (const auto c = type->check(pc.params))
+          JsonIn(p.value(), p.path() + "." + c->param).fail(c->value + " " + c->rule);
       cfg.planners.push_back(std::move(pc));
     }
     if (root.has("sweep"))
@@ -221,6 +306,18 @@ double voxelsAcrossArena(const World& world, double voxel_size_m) {
   return std::max(1.0, std::ceil(world.bounds.extent().minCoeff() / voxel_size_m - 1e-9));
 }
 
+double largestVoxelSize(const World& world, int voxels) {
+  // voxelsAcrossArena >= n exactly below extent / (n - 1): that bound, rounded down to 6
+  // significant digits, then stepped down while the rounding of the check itself refuses it.
+  const double extent = world.bounds.extent().minCoeff();
+  if (voxels <= 1) return std::numeric_limits<double>::infinity();
+  const double bound = extent / (voxels - 1);
+  const double unit = std::pow(10.0, std::floor(std::log10(bound)) - 5);
+  double x = std::floor(bound / unit) * unit;
+  while (x > 0 && voxelsAcrossArena(world, x) < voxels) x -= unit;
+  return x;
+}
+
 World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {
   World world;
   std::string label;
@@ -231,11 +328,33 @@ World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {
     GeneratorConfig g = cfg.generator;
     g.obstacles = spec.obstacles;
     g.seed = spec.seed;
-    world = generateWorld(g);
+    try {
+      world = generateWorld(g);
+    } catch (const GeneratorError& e) {  // "e.json: world.keepout_m: cannot place ..."
+      throw InputError((cfg.source.empty() ? "" : cfg.source + ": ") +
+                       generatorFieldPath(e.field()) + ": " + e.detail() + " (world " + spec.id +
+                       ")");
+    }
     label = "world " + spec.id;
   }
-  checkEndpoints(world, simFor(cfg, spec).robot_radius_m,
-                 cfg.source.empty() ? label : cfg.source + ": " + label, "sim.robot_radius_m");
+  const std::string where = cfg.source.empty() ? label : cfg.source + ": " + label;
+  auto swept = [&](const char* key) {  // "sweep.sim.X" where a sweep sets it for this world copy
+    return spec.env >= 0 && cfg.envs[static_cast<size_t>(spec.env)].values.contains(key);
+  };
+  checkEndpoints(world, simFor(cfg, spec).robot_radius_m, where,
+                 swept("sim.robot_radius_m") ? "sweep.sim.robot_radius_m" : "sim.robot_radius_m");
+  // A goal the judge counts as reached at the start (trial_world.cpp: within goal_tolerance_m)
+  // would be a success of 0 m: refused, as the preflight's other world checks.
+  const double tolerance = simFor(cfg, spec).goal_tolerance_m;
+  const double apart = (world.goal_m - world.start_m).norm();
+  if (apart <= tolerance + 1e-9) {
+    std::ostringstream m;  // %g
+    m << where << ": goal: " << pointText(world.goal_m) << " is within "
+      << (swept("sim.goal_tolerance_m") ? "sweep." : "") << "sim.goal_tolerance_m " << tolerance
+      << " m of the start " << pointText(world.start_m) << " (" << apart
+      << " m apart): the trial would succeed without moving";
+    throw InputError(m.str());
+  }
   return world;
 }
 

@@ -76,8 +76,10 @@ void expandSweep(const JsonIn& sweep, const nlohmann::json& map_doc, const nlohm
   const std::vector<ParamSection> sections = sweepSections(cfg, storage);
   const ParamSchema& map_schema = storage[0];
   const ParamSchema& sim_schema = storage[1];
-  if (!sweep.value().is_object() || sweep.value().empty())
+  if (!sweep.value().is_object())
     sweep.fail("expected an object of swept parameters (a grid) or a sample");
+  if (sweep.value().empty())
+    sweep.fail("is empty: name at least one key (\"sim.dt_s\": [0.01, 0.02]) or a \"sample\"");
   const bool sampled = sweep.has("sample");
   std::map<std::string, PlannerConfig> declared;  // by name, as parsed
   for (const auto& p : cfg.planners) declared.emplace(p.name, p);
@@ -104,7 +106,12 @@ void expandSweep(const JsonIn& sweep, const nlohmann::json& map_doc, const nlohm
     const PlannerConfig& base = declared.at(name);
     nlohmann::json given = base.params.given();
     for (const auto& [k, v] : overrides.items()) given[k] = v;
-    return cfg.registry->get(base.type).schema.parse(JsonIn(given, "sweep." + name));
+    const PlannerType& type = cfg.registry->get(base.type);
+    ParamValues values = type.schema.parse(JsonIn(given, "sweep." + name));
+    if (type.check)  // rules across fields, as the planner's own block (experiment.cpp)
+      if (const auto c = type.check(values))
+        throw InputError("sweep." + name + "." + c->param + ": " + c->value + " " + c->rule);
+    return values;
   };
   auto applyBlock = [&](const ParamSchema& schema, const nlohmann::json& doc,
                         const std::string& section, const nlohmann::json& overrides) {
@@ -181,7 +188,12 @@ void expandSweep(const JsonIn& sweep, const nlohmann::json& map_doc, const nlohm
         r.requireObject({"values"});
         const JsonIn vals = r.at("values");
         if (vals.arraySize() == 0) vals.fail("empty list of values");
-        for (size_t i = 0; i < vals.arraySize(); ++i) checkOne(k, vals.value()[i]);
+        for (size_t i = 0; i < vals.arraySize(); ++i) {
+          checkOne(k, vals.value()[i]);
+          for (size_t j = 0; j < i; ++j)  // a repeat would weight the draw, unseen
+            if (vals.value()[j] == vals.value()[i])
+              vals.at(i).fail("duplicate value " + vals.value()[i].dump());
+        }
         d.values = vals.value();
       } else {
         r.requireObject({"min", "max", "log"});

@@ -5,6 +5,7 @@
 /// function plus one line in registry.cpp; the runner knows no planner type.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,9 @@ struct PlannerType {
   /// trial's `sim_time_s` is steps × dt_s; false for planners whose steps are iterations or
   /// vertices (CHOMP, OMPL): `sim_time_s` is null (docs/formats.md, trials.jsonl).
   bool simulated_time = true;
+  /// Optional: the rules across the type's parameters (lidar: min_range_m < max_range_m), the
+  /// first broken one or nothing; checked as an experiment or the command line is read.
+  std::function<std::optional<ParamConflict>(const ParamValues&)> check;
 };
 
 /// Planner types by name. The built-in set is explicit (registry.cpp), one line per planner;

@@ -40,6 +40,10 @@ constexpr int kMinVoxelsAcross = 4;
 /// Voxels of `voxel_size_m` across the shortest axis of `world`'s arena (the count a map of it
 /// has there, at least 1); the preflight refuses fewer than kMinVoxelsAcross, `map` warns.
 double voxelsAcrossArena(const World& world, double voxel_size_m);
+/// The largest voxel size, at 6 significant digits, that leaves at least `voxels` voxels across
+/// by voxelsAcrossArena's rounding (3.46666 m for 4 in the 10.4 m arena: ceil(10.4 / 3.46666) =
+/// 4, while 3.46667 m leaves 3): the bound the preflight's refusal states.
+double largestVoxelSize(const World& world, int voxels);
 
 /// One world of an experiment: generated (obstacles, seed) or loaded from a file.
 struct WorldSpec {
@@ -90,6 +94,9 @@ struct ExperimentConfig {
   /// The experiment file as named: the first part of the errors found after parsing (a world's
   /// start or goal, its map), as of those found while parsing. Not part of the resolved experiment.
   std::string source;
+  /// Settings that have no effect, one line each ("e.json: world.p_csg: ..."; docs/formats.md
+  /// "Warnings"): runExperiment prints them as "rmpbench: warning: ..." once everything is checked.
+  std::vector<std::string> warnings;
   /// The planner types the planners were parsed against (never null after parsing).
   const PlannerRegistry* registry = nullptr;
 };
