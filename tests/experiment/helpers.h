@@ -1,14 +1,16 @@
 #pragma once
 // Shared helpers of the experiment tests: scratch directories, small worlds, the deterministic
-// part of a trial line.
+// part of a trial line, test doubles registered as planner types.
 #include <unistd.h>
 
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "rmpbench/planners/planner.h"
 #include "rmpbench/worlds/world.h"
 #include "rmpbench/worlds/world_io.h"
 
@@ -50,6 +52,21 @@ inline std::set<std::string> deterministicView(const std::vector<nlohmann::json>
   std::set<std::string> out;
   for (const auto& t : trials) out.insert(deterministicPart(t).dump());
   return out;
+}
+
+/// The type `base` of `reg` under the name `name`, each of its CPU planners wrapped in a test
+/// double `Wrapper(std::unique_ptr<Planner>)`; no batch form.
+template <class Wrapper>
+PlannerType wrappedCpuType(const PlannerRegistry& reg, const std::string& base,
+                           const std::string& name) {
+  PlannerType t = reg.get(base);
+  t.type = name;
+  const auto make = t.make;
+  t.make = [make](const ParamValues& v) -> std::unique_ptr<Planner> {
+    return std::make_unique<Wrapper>(make(v));
+  };
+  t.make_batch = nullptr;
+  return t;
 }
 
 }  // namespace rmpbench::test_support

@@ -110,14 +110,7 @@ const PlannerRegistry& registry() {
       return std::make_unique<CpuBatch>(make(v));
     };
     reg.add(b);
-    PlannerType e = reg.get("esdf");
-    e.type = "esdf-g";
-    const auto make_e = e.make;
-    e.make = [make_e](const ParamValues& v) -> std::unique_ptr<Planner> {
-      return std::make_unique<GatedPlanner>(make_e(v));
-    };
-    e.make_batch = nullptr;
-    reg.add(e);
+    reg.add(wrappedCpuType<GatedPlanner>(reg, "esdf", "esdf-g"));
     return reg;
   }();
   return r;

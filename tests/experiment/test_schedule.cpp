@@ -61,14 +61,7 @@ class MeetingPlanner final : public Planner {
 const PlannerRegistry& registry() {
   static const PlannerRegistry r = [] {
     PlannerRegistry reg = PlannerRegistry::builtins();
-    PlannerType e = reg.get("esdf");
-    e.type = "esdf-meet";
-    const auto make = e.make;
-    e.make = [make](const ParamValues& v) -> std::unique_ptr<Planner> {
-      return std::make_unique<MeetingPlanner>(make(v));
-    };
-    e.make_batch = nullptr;
-    reg.add(e);
+    reg.add(wrappedCpuType<MeetingPlanner>(reg, "esdf", "esdf-meet"));
     return reg;
   }();
   return r;

@@ -3,33 +3,21 @@
 colour has a key (a colour bar naming what the colour is, on the same -1..1 scale in every panel).
 Usage: check_halton.py PLOT_HALTON_PY"""
 import os
-import runpy
 import sys
 import tempfile
 
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.figure  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_common import finish  # noqa: E402
+from check_common import finish, run_figures  # noqa: E402
 
 
 def main():
     script = sys.argv[1]
-    failures, figs = [], []
-    orig = matplotlib.figure.Figure.savefig
+    failures = []
     with tempfile.TemporaryDirectory() as d:
-        old = sys.argv
-        sys.argv = [script, "--out", os.path.join(d, "h.png")]
-        matplotlib.figure.Figure.savefig = lambda self, *a, **k: (figs.append(self), orig(self, *a, **k))
-        try:
-            runpy.run_path(script, run_name="__main__")
-        except SystemExit:
-            pass
-        finally:
-            sys.argv = old
-            matplotlib.figure.Figure.savefig = orig
+        figs, _ = run_figures(script, ["--out", os.path.join(d, "h.png")], save=True)
     if len(figs) != 1:
         return finish([f"{len(figs)} figures saved, expected 1"])
     fig = figs[0]

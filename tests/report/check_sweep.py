@@ -5,21 +5,17 @@ sim.goal_tolerance_m [m]), the lines of two planners at the same x dodged apart;
 two planners swept on their own keys: no panel pooled over (or drawing as "not swept") the other
 planner, a "(not swept)" label at 100 % inside its frame, "wrote FILE" printed.
 Usage: check_sweep.py PLOT_SWEEP_PY"""
-import contextlib
-import io
 import json
 import os
 import random
-import runpy
 import sys
 import tempfile
 
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.figure  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from check_common import finish  # noqa: E402
+from check_common import finish, run_figures  # noqa: E402
 
 
 def make_run(d):
@@ -54,24 +50,9 @@ def make_two_planner_run(d):
 
 
 def run(script, argv, printed=None):
-    figs = []
-    orig = matplotlib.figure.Figure.savefig
-    matplotlib.figure.Figure.savefig = lambda self, *a, **k: figs.append(self)
-    old = sys.argv
-    sys.argv = [script] + argv
-    out = io.StringIO()
-    try:
-        with contextlib.redirect_stdout(out):
-            runpy.run_path(script, run_name="__main__")
-    except SystemExit:
-        pass
-    finally:
-        sys.argv = old
-        matplotlib.figure.Figure.savefig = orig
-    for fg in figs:
-        fg.canvas.draw()
+    figs, out = run_figures(script, argv)
     if printed is not None:
-        printed.append(out.getvalue())
+        printed.append(out)
     return figs
 
 
