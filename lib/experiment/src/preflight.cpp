@@ -96,7 +96,8 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt, RunTimin
   pre.use_gpu = gpuRequested(opt.device, &why_not);
   if (opt.batch_trials < 1)
     throw UsageError("--batch-trials: expected >= 1, got " + std::to_string(opt.batch_trials));
-  // At most one worker per trial: a world's trials spread over the workers (schedule.cpp).
+  // At most one worker per trial (the runner lowers it to the trials left): a world's trials
+  // spread over the workers (schedule.cpp).
   const size_t trials_max = cfg.worlds.size() * cfg.planners.size();
   pre.threads = static_cast<int>(std::max<size_t>(
       1, std::min<size_t>(opt.threads > 0 ? static_cast<size_t>(opt.threads) : hardwareThreads(),

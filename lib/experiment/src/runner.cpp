@@ -52,7 +52,7 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   const double t0 = monotonicSeconds();
   run::RunTiming timing(cfg.planners.size());
   // Nothing is written until every world, planner and the output directory have been checked.
-  const run::Preflight pre = run::preflight(cfg, opt, &timing);
+  run::Preflight pre = run::preflight(cfg, opt, &timing);
   const run::OutputPlan plan = run::planOutput(cfg, opt, pre.resolved);
   // Settings without effect (docs/formats.md "Warnings"), once every check passed: an error stays
   // the one line on stderr. Printed with --quiet and --check too.
@@ -71,6 +71,9 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   const std::vector<run::PlannedTrial> planned = run::plannedTrials(cfg, pre.shard, pre.shards);
   size_t todo = 0;
   for (const auto& t : planned) todo += plan.done.count(t.key) ? 0 : 1;
+  // At most one worker per trial left (a resume of one trial runs on one thread, and says so).
+  pre.threads =
+      std::max(1, std::min(pre.threads, static_cast<int>(std::min<size_t>(todo, 1 << 20))));
   const nlohmann::json nothing_written = {{"interrupted", true},
                                           {"nothing_written", true},
                                           {"trials_saved", 0},

@@ -1,5 +1,6 @@
 // Scheduling: worlds in chunks; per world one TrialWorld shared by every planner. A chunk without
-// batch trials runs on the worker threads, map and CPU trials world by world. A chunk with batch
+// batch trials runs on the worker threads: each builds a world's map and runs its CPU trials,
+// and workers without a world left join one with trials left. A chunk with batch
 // trials (at most RunOptions::batch_trials worlds, and a bounded map memory) builds its maps
 // first; then one batch thread plans the chunk's batches, one planner (and sweep variant) at a
 // time, while the workers run the chunk's CPU trials, so the device and the CPU overlap; each
@@ -111,42 +112,40 @@ class Scheduler {
     return nullptr;
   }
 
-  /// Worlds without batch trials: the workers take (world, planner) trials in world-major order,
-  /// so a world's trials spread over the workers (an experiment of one world runs on every
-  /// thread). A world's map is built by the first worker that takes one of its trials (the
-  /// others on that world wait for it) and dropped when its last trial is recorded, so at most
-  /// one map per worker is alive: a map lives only while one of its trials runs.
+  /// Worlds without batch trials. Each worker takes the next world, builds its map (so the map
+  /// builds of different worlds run in parallel) and runs the world's trials; a worker that
+  /// finds no world left joins the oldest world with trials left and takes its trials too, so an
+  /// experiment of one world (or the last worlds of a run) spreads over every thread. A world's
+  /// map is dropped when its last trial is recorded; at most one map per worker is alive.
   void runCpuChunk(const std::vector<WorldJob>& jobs) {
     struct Slot {
       std::mutex mu;  // guards built, tw, error
+      std::condition_variable cv;
       bool built = false;
       std::shared_ptr<const TrialWorld> tw;
       std::string error;
-      std::atomic<size_t> left{0};  // trials of this world not yet done
+      std::atomic<size_t> next{0};  // the next of the world's trials to take
+      std::atomic<size_t> left{0};  // trials of the world not yet done
     };
     std::vector<Slot> slots(jobs.size());
-    std::vector<std::pair<size_t, size_t>> tasks;  // (job, planner), world-major
-    for (size_t k = 0; k < jobs.size(); ++k) {
-      for (size_t pi : jobs[k].cpu) tasks.emplace_back(k, pi);
-      slots[k].left = jobs[k].cpu.size();
-    }
-    std::atomic<size_t> next{0};
-    const size_t workers = std::min(tasks.size(), static_cast<size_t>(pre_.threads));
-    parallelFor(workers, pre_.threads, [&](size_t, int thread) {
-      for (size_t t; !stopped() && (t = next.fetch_add(1)) < tasks.size();) {
-        const auto [k, pi] = tasks[t];
-        Slot& slot = slots[k];
-        std::shared_ptr<const TrialWorld> tw;
-        std::string error;
-        {
-          std::lock_guard<std::mutex> lock(slot.mu);
-          if (!slot.built) {
-            slot.tw = build(jobs[k], slot.error);
-            slot.built = true;
-          }
-          tw = slot.tw;
-          error = slot.error;
-        }
+    for (size_t k = 0; k < jobs.size(); ++k) slots[k].left = jobs[k].cpu.size();
+    std::atomic<size_t> next_world{0};
+    std::atomic<bool> failed{false};  // a worker threw (e.g. trials.jsonl unwritable): all stop
+    const auto halt = [&] { return failed.load() || stopped(); };
+
+    // The trials of world k this worker can take, until none is left (or the run stops).
+    const auto runTrialsOf = [&](size_t k, int thread) {
+      Slot& slot = slots[k];
+      std::shared_ptr<const TrialWorld> tw;
+      std::string error;
+      {
+        std::unique_lock<std::mutex> lock(slot.mu);
+        slot.cv.wait(lock, [&] { return slot.built; });
+        tw = slot.tw;
+        error = slot.error;
+      }
+      for (size_t t; !halt() && (t = slot.next.fetch_add(1)) < jobs[k].cpu.size();) {
+        const size_t pi = jobs[k].cpu[t];
         if (claim())
           record(
               withPoint(cpuTrial(pi, jobs[k].world, tw.get(), error, thread), pi, jobs[k].world));
@@ -154,6 +153,36 @@ class Scheduler {
           std::lock_guard<std::mutex> lock(slot.mu);
           slot.tw.reset();  // the world's last trial: its map goes
         }
+      }
+    };
+
+    parallelFor(static_cast<size_t>(pre_.threads), pre_.threads, [&](size_t, int thread) {
+      try {
+        for (size_t k; !halt() && (k = next_world.fetch_add(1)) < jobs.size();) {
+          Slot& slot = slots[k];
+          std::string error;
+          std::unique_ptr<TrialWorld> built = build(jobs[k], error);  // no lock held
+          {
+            std::lock_guard<std::mutex> lock(slot.mu);
+            slot.tw = std::move(built);
+            slot.error = error;
+            slot.built = true;
+          }
+          slot.cv.notify_all();
+          runTrialsOf(k, thread);
+        }
+        // No world left to build: help with the oldest worlds that still have trials to take
+        // (each claimed by a worker, so each is built or being built).
+        for (size_t k = 0; k < jobs.size() && !halt(); ++k)
+          if (slots[k].next.load() < jobs[k].cpu.size()) runTrialsOf(k, thread);
+      } catch (...) {
+        failed = true;
+        for (auto& slot : slots) {  // a joiner waiting for a build that will not come
+          std::lock_guard<std::mutex> lock(slot.mu);
+          slot.built = true;
+          slot.cv.notify_all();
+        }
+        throw;
       }
     });
   }
