@@ -344,6 +344,12 @@ TEST(ParseChecks, SettingsWithoutEffectAreWarnings) {
   d["world"]["generator"] = "csg";
   d["sim"] = {{"vehicle", "multirotor"}, {"vehicle_tau_s", 0.2}};
   EXPECT_TRUE(parseExperiment(d, "e.json").warnings.empty());
+  // A sweep over the key that makes the base value act at some of its points: no warning (once
+  // both warned although half the points fly the multirotor with 1000 steps).
+  d = generated();
+  d["sim"] = {{"max_steps", 300}, {"stuck_window_steps", 500}, {"vehicle_tau_s", 0.2}};
+  d["sweep"] = {{"sim.vehicle", {"point-mass", "multirotor"}}, {"sim.max_steps", {300, 1000}}};
+  EXPECT_TRUE(parseExperiment(d, "e.json").warnings.empty());
 
   // Printed by the run (also --check) after its checks; --batch-trials on the CPU, where no
   // built-in planner batches, too.

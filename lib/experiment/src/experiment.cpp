@@ -188,8 +188,19 @@ void checkPlannerName(const JsonIn& where, const std::string& name) {
 
 /// Warnings for the sim block's values that cannot act (docs/formats.md "Warnings"): a vehicle
 /// field given with the point-mass model, a stuck window longer than the step budget.
+/// Whether the document's sweep (grid or sampled) varies `key`: a warning about the base value
+/// of a swept key would be untrue at some of its points, so none is given.
+bool swept(const nlohmann::json& doc, const std::string& key) {
+  const auto sweep = doc.find("sweep");
+  if (sweep == doc.end() || !sweep->is_object()) return false;
+  const auto params = sweep->find("params");
+  const nlohmann::json& keys = params != sweep->end() && params->is_object() ? *params : *sweep;
+  return keys.contains(key);
+}
+
 void noteSimSettingsWithoutEffect(const ParamValues& sim, ExperimentConfig& cfg) {
   const nlohmann::json& given = sim.given();
+  if (swept(cfg.document, "sim.vehicle")) return;  // some points fly the multirotor
   if (cfg.sim.vehicle == Vehicle::PointMass)
     for (const char* key : {"vehicle_tau_s", "vehicle_thrust_min_mps2", "vehicle_thrust_max_mps2",
                             "vehicle_tilt_max_deg", "gravity_mps2"})
@@ -198,7 +209,8 @@ void noteSimSettingsWithoutEffect(const ParamValues& sim, ExperimentConfig& cfg)
                                ": has no effect with sim.vehicle point-mass (the default; only "
                                "multirotor reads it)");
   // Only a window given: the default one (300) over a short budget is the usual quick test.
-  if (cfg.sim.stuck_window_steps > cfg.sim.max_steps && given.contains("stuck_window_steps"))
+  if (cfg.sim.stuck_window_steps > cfg.sim.max_steps && given.contains("stuck_window_steps") &&
+      !swept(cfg.document, "sim.max_steps") && !swept(cfg.document, "sim.stuck_window_steps"))
     cfg.warnings.push_back(
         cfg.source + ": sim.stuck_window_steps: " + std::to_string(cfg.sim.stuck_window_steps) +
         " is more than sim.max_steps " + std::to_string(cfg.sim.max_steps) +
@@ -234,7 +246,8 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
     if (root.has("description")) (void)root.at("description").string();
     parseWorlds(root.at("world"), base_dir, cfg);
     const JsonIn world = root.at("world");
-    if (world.has("p_csg") && cfg.generator.kind != "csg")  // only csg draws CSG nodes
+    if (world.has("p_csg") && cfg.generator.kind != "csg" &&
+        !swept(doc, "world.generator"))  // only csg draws CSG nodes
       cfg.warnings.push_back(source + ": world.p_csg: has no effect with the " +
                              cfg.generator.kind + " generator (only \"generator\": \"csg\" " +
                              "draws CSG nodes)");
