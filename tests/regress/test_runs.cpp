@@ -397,16 +397,26 @@ TEST_F(Runs, ExportSaysWhatItLeavesOut) {
   fs::copy(dir_ + "/a", dir_ + "/corrupt", fs::copy_options::recursive);
   std::istringstream in(slurp(dir_ + "/a/trials.jsonl"));
   std::string text, line;
-  for (int n = 1; std::getline(in, line); ++n) text += (n == 7 ? "garbage{" : line) + "\n";
+  // Line 3 edited to an outcome the runner never writes: unreadable too, as --resume and merge
+  // judge it (once exported as a trial with outcome "banana").
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (n == 3) {
+      nlohmann::json j = nlohmann::json::parse(line);
+      j["outcome"] = "banana";
+      line = j.dump();
+    }
+    text += (n == 7 ? "garbage{" : line) + "\n";
+  }
   std::ofstream(dir_ + "/corrupt/trials.jsonl") << text;
   const std::string log = " > " + dir_ + "/exp.out 2> " + dir_ + "/exp.err";
   ASSERT_EQ(sh(bin() + " export " + dir_ + "/corrupt --csv -o " + dir_ + "/c.csv" + log), 0);
   EXPECT_EQ(slurp(dir_ + "/exp.err"), "rmpbench: warning: " + dir_ +
-                                          "/corrupt/trials.jsonl: 1 unreadable line(s) skipped "
-                                          "(the first: line 7)\n");
-  EXPECT_EQ(slurp(dir_ + "/exp.out"), "wrote " + dir_ + "/c.csv (17 trials)\n");
+                                          "/corrupt/trials.jsonl: 2 unreadable line(s) skipped "
+                                          "(the first: line 3)\n");
+  EXPECT_EQ(slurp(dir_ + "/exp.out"), "wrote " + dir_ + "/c.csv (16 trials)\n");
+  EXPECT_EQ(slurp(dir_ + "/c.csv").find("banana"), std::string::npos);
   ASSERT_EQ(sh(bin() + " export " + dir_ + "/corrupt --ompl -o " + dir_ + "/c.log" + log), 0);
-  EXPECT_NE(slurp(dir_ + "/exp.err").find("1 unreadable line(s) skipped"), std::string::npos);
+  EXPECT_NE(slurp(dir_ + "/exp.err").find("2 unreadable line(s) skipped"), std::string::npos);
   // An incomplete run: said, with N of M; one trial is "1 trial".
   ASSERT_EQ(sh(bin() + " run " + dir_ + "/tiny.json -o " + dir_ + "/one -q --limit-trials 1" + log),
             0)

@@ -23,6 +23,8 @@ bool isOutcomeName(const nlohmann::json& v) {
   return false;
 }
 
+}  // namespace
+
 /// A line is a record only if it has every field that --resume, merge and the summary read, with
 /// its type, and an outcome the runner writes, `success` true exactly for "success" (docs/
 /// formats.md, trials.jsonl); otherwise it counts as unreadable and its trial is redone (an
@@ -56,8 +58,6 @@ bool isTrialRecord(const nlohmann::json& j) {
   return !j["success"].get<bool>() ||
          (is("smoothness", &J::is_number) && is("path_length_m", &J::is_number));
 }
-
-}  // namespace
 
 TrialFile readTrialFile(const std::string& path) {
   TrialFile out;

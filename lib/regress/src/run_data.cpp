@@ -1,5 +1,6 @@
 // Reading finished runs (run_data.h): summary.json, trials.jsonl or trials.jsonl.gz.
 #include "rmpbench/regress/run_data.h"
+#include "rmpbench/experiment/runner.h"
 
 #include <zlib.h>
 
@@ -122,11 +123,8 @@ RunData loadRun(const std::string& path, bool need_trials) {
   for (size_t n = 1; std::getline(in, line); ++n) {
     if (line.empty()) continue;
     auto j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
-    if (j.is_discarded() || !j.is_object() || !j.contains("planner") || !j["planner"].is_string() ||
-        !j.contains("world") || !j["world"].is_string() || !j.contains("obstacles") ||
-        !j["obstacles"].is_number_integer() || !j.contains("outcome") ||
-        !j["outcome"].is_string()) {
-      run.bad_lines.push_back(n);  // a line cut off by a kill; the summary does not count it
+    if (j.is_discarded() || !isTrialRecord(j)) {  // the one rule of resume and merge
+      run.bad_lines.push_back(n);  // cut off by a kill or edited; the summary does not count it
       continue;
     }
     if (j.value("experiment_hash", std::string()) != hash) continue;

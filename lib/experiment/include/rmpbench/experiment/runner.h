@@ -46,6 +46,11 @@ std::string formatSummaryTable(const nlohmann::json& summary);
 /// One line (with its newline) of a summary's `timing` block; empty if there is none.
 std::string formatRunTiming(const nlohmann::json& timing);
 
+/// Whether a parsed trials.jsonl line is a trial record: every field resume, merge, the summary,
+/// compare and export read, of its type, an outcome the runner writes and `success` true exactly
+/// for "success" (docs/formats.md, trials.jsonl). Lines that are not count as unreadable.
+bool isTrialRecord(const nlohmann::json& j);
+
 /// A trials.jsonl as read: the records, and the 1-based numbers of lines that are not records
 /// (cut off by a kill, or corrupted).
 struct TrialFile {
