@@ -466,9 +466,9 @@ int reproduce(const Options& o) {
                                : p.kept > 0 ? ", " + std::to_string(p.kept) + " done before"
                                             : "";
     stage(1, "runs",
-          p.name + ": " + counted(n, "trial") + before + " (" + std::to_string(i + 1) +
-              "/" + std::to_string(plan.size()) + " experiments, " + std::to_string(done_before) +
-              "/" + std::to_string(total) + " trials before it; " + eta + ")");
+          p.name + ": " + counted(n, "trial") + before + " (" + std::to_string(i + 1) + "/" +
+              std::to_string(plan.size()) + " experiments, " + std::to_string(done_before) + "/" +
+              std::to_string(total) + " trials before it; " + eta + ")");
     RunOptions ro;
     ro.out_dir = p.dir;
     ro.device = o.device;

@@ -121,11 +121,10 @@ void addRunCommand(CLI::App& sub, Action& action) {
           std::fprintf(stderr, "[check] resume would find: %s\n", note.get<std::string>().c_str());
         const std::string none = summary["nothing_to_resume"];
         if (!none.empty())
-          std::fprintf(stderr,
-                       "rmpbench: note: --resume: %s holds no run (%s); a run would run %s\n",
-                       opt->out_dir.c_str(), none.c_str(),
-                       (todo == 1 ? std::string("its 1 trial") : "all " + counted(todo, "trial"))
-                           .c_str());
+          std::fprintf(
+              stderr, "rmpbench: note: --resume: %s holds no run (%s); a run would run %s\n",
+              opt->out_dir.c_str(), none.c_str(),
+              (todo == 1 ? std::string("its 1 trial") : "all " + counted(todo, "trial")).c_str());
         const size_t done = summary["trials_done"];
         resume = " (--resume of " + opt->out_dir + ": " + std::to_string(done) + " done, " +
                  std::to_string(todo) + " left" + (todo == 0 ? ": nothing to run" : "") + ")";
