@@ -167,7 +167,9 @@ TEST_F(Cli, DeviceGpuWithoutAGpu) {
 
 // Kills: --device auto falling back to the CPU without a word (the runner before this change).
 TEST_F(Cli, DeviceAutoWithoutAGpuSaysSo) {
-  const std::string e = write("e.json", experiment(1));
+  nlohmann::json doc = experiment(1);
+  doc["planners"] = {{{"name", "rmp-8"}, {"type", "rmp-ray"}, {"rays", 64}}};  // has a GPU form
+  const std::string e = write("e.json", doc);
   const Result g = run({"run", e, "-o", dir_ + "/g", "-q", "--device", "gpu", "--check"});
   if (g.code == 0) GTEST_SKIP() << "a GPU is present";
   const Result r = run({"run", e, "-o", dir_ + "/out", "-q", "--device", "auto"});
