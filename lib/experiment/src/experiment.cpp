@@ -188,19 +188,18 @@ void checkPlannerName(const JsonIn& where, const std::string& name) {
 
 /// Warnings for the sim block's values that cannot act (docs/formats.md "Warnings"): a vehicle
 /// field given with the point-mass model, a stuck window longer than the step budget.
-/// Whether the document's sweep (grid or sampled) varies `key`: a warning about the base value
-/// of a swept key would be untrue at some of its points, so none is given.
-bool swept(const nlohmann::json& doc, const std::string& key) {
-  const auto sweep = doc.find("sweep");
-  if (sweep == doc.end() || !sweep->is_object()) return false;
-  const auto params = sweep->find("params");
-  const nlohmann::json& keys = params != sweep->end() && params->is_object() ? *params : *sweep;
-  return keys.contains(key);
+/// Whether the resolved sweep (expandSweep's `keys`, grid or sampled alike) varies `key`: a
+/// warning about the base value of a swept key would be untrue at some of its points.
+bool swept(const ExperimentConfig& cfg, const std::string& key) {
+  if (!cfg.sweep.is_object()) return false;
+  for (const auto& k : cfg.sweep["keys"])
+    if (k == key) return true;
+  return false;
 }
 
 void noteSimSettingsWithoutEffect(const ParamValues& sim, ExperimentConfig& cfg) {
   const nlohmann::json& given = sim.given();
-  if (swept(cfg.document, "sim.vehicle")) return;  // some points fly the multirotor
+  if (swept(cfg, "sim.vehicle")) return;  // some points fly the multirotor
   if (cfg.sim.vehicle == Vehicle::PointMass)
     for (const char* key : {"vehicle_tau_s", "vehicle_thrust_min_mps2", "vehicle_thrust_max_mps2",
                             "vehicle_tilt_max_deg", "gravity_mps2"})
@@ -210,7 +209,7 @@ void noteSimSettingsWithoutEffect(const ParamValues& sim, ExperimentConfig& cfg)
                                "multirotor reads it)");
   // Only a window given: the default one (300) over a short budget is the usual quick test.
   if (cfg.sim.stuck_window_steps > cfg.sim.max_steps && given.contains("stuck_window_steps") &&
-      !swept(cfg.document, "sim.max_steps") && !swept(cfg.document, "sim.stuck_window_steps"))
+      !swept(cfg, "sim.max_steps") && !swept(cfg, "sim.stuck_window_steps"))
     cfg.warnings.push_back(
         cfg.source + ": sim.stuck_window_steps: " + std::to_string(cfg.sim.stuck_window_steps) +
         " is more than sim.max_steps " + std::to_string(cfg.sim.max_steps) +
@@ -245,12 +244,6 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
     }
     if (root.has("description")) (void)root.at("description").string();
     parseWorlds(root.at("world"), base_dir, cfg);
-    const JsonIn world = root.at("world");
-    if (world.has("p_csg") && cfg.generator.kind != "csg" &&
-        !swept(doc, "world.generator"))  // only csg draws CSG nodes
-      cfg.warnings.push_back(source + ": world.p_csg: has no effect with the " +
-                             cfg.generator.kind + " generator (only \"generator\": \"csg\" " +
-                             "draws CSG nodes)");
     const nlohmann::json empty = nlohmann::json::object();
     const ParamSchema map_schema = schemaOf(cfg.map);  // the "map" block (voxel_map.h)
     const ParamValues map =
@@ -263,7 +256,6 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
         root.has("sim") ? sim_schema.parse(root.at("sim")) : sim_schema.parse(JsonIn(empty, "sim"));
     cfg.sim = simSettingsFrom(sim);
     cfg.sim_values = sim.json();
-    noteSimSettingsWithoutEffect(sim, cfg);
     if (root.has("checker")) {
       cfg.checker = root.at("checker").string();
       if (cfg.checker != "auto" && cfg.checker != "analytic" && cfg.checker != "fcl")
@@ -304,6 +296,13 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
     if (root.has("sweep"))
       expandSweep(root.at("sweep"), root.has("map") ? root.at("map").value() : empty,
                   root.has("sim") ? root.at("sim").value() : empty, cfg);
+    // Settings without effect, once the sweep is known (docs/formats.md "Warnings").
+    if (root.at("world").has("p_csg") && cfg.generator.kind != "csg" &&
+        !swept(cfg, "world.generator"))  // only csg draws CSG nodes
+      cfg.warnings.push_back(source + ": world.p_csg: has no effect with the " +
+                             cfg.generator.kind + " generator (only \"generator\": \"csg\" " +
+                             "draws CSG nodes)");
+    noteSimSettingsWithoutEffect(sim, cfg);
   } catch (const InputError& e) {
     throw InputError(source + ": " + e.what());
   }
