@@ -750,3 +750,75 @@ TEST_F(Cli, StopDuringTheFirstMapWritesNothing) {
   expectOneLine(g, "0 of 1 trial saved");
   EXPECT_TRUE(fs::exists(dir_ + "/given/summary.json"));
 }
+
+// The docs name every command-line option and every declared parameter (the repository's docs
+// are the reference a cloner has): each option that `rmpbench help CMD` lists appears in the
+// command's part of docs/architecture.md "Command-line reference", and each parameter that
+// `rmpbench planners --json` declares (planner types, sim, map) in docs/method.md. Kills an
+// option or parameter added without its line in the docs.
+TEST_F(Cli, DocsNameEveryOption) {
+  const std::string arch = slurp(std::string(RMPBENCH_SOURCE_DIR) + "/docs/architecture.md");
+  const std::string method = slurp(std::string(RMPBENCH_SOURCE_DIR) + "/docs/method.md");
+  const size_t ref = arch.find("\n## Command-line reference\n");
+  ASSERT_NE(ref, std::string::npos);
+  const std::string reference = arch.substr(ref);
+  // `--name` as a whole option name: not the start of a longer one (--moving-speed-m...).
+  auto names = [](const std::string& text, const std::string& opt) {
+    const auto word = [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '-';
+    };
+    for (size_t at = text.find(opt); at != std::string::npos; at = text.find(opt, at + 1)) {
+      const size_t end = at + opt.size();
+      if ((at == 0 || !word(text[at - 1])) && (end == text.size() || !word(text[end]))) return true;
+    }
+    return false;
+  };
+  const Result top = run({"--help"});
+  ASSERT_EQ(top.code, 0) << top.err;
+  const std::regex command_line(R"(^  ([a-z]+) +\S)");
+  const std::regex option_line(R"(^  (?:-[a-zA-Z],)?--([a-z][a-z0-9-]*))");
+  std::vector<std::string> commands;
+  std::istringstream top_lines(top.out.substr(top.out.find("Subcommands:")));
+  for (std::string line; std::getline(top_lines, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, command_line)) commands.push_back(m[1]);
+  }
+  EXPECT_GE(commands.size(), 12u) << top.out;
+  for (const std::string& cmd : commands) {
+    const size_t head = reference.find("\n### `rmpbench " + cmd);
+    ASSERT_NE(head, std::string::npos) << "no '### `rmpbench " << cmd << "' in the reference";
+    const size_t next = reference.find("\n##", head + 1);
+    const std::string part = reference.substr(head, next == std::string::npos ? next : next - head);
+    const Result help = run({"help", cmd});
+    ASSERT_EQ(help.code, 0) << help.err;
+    std::istringstream lines(help.out);
+    size_t options = 0;
+    for (std::string line; std::getline(lines, line);) {
+      std::smatch m;
+      if (!std::regex_search(line, m, option_line) || m[1] == "help") continue;
+      ++options;
+      EXPECT_TRUE(names(part, "--" + m[1].str())) << "rmpbench " << cmd << " --" << m[1];
+    }
+    EXPECT_GT(options, 0u) << cmd;
+  }
+
+  const Result j = run({"planners", "--json"});
+  ASSERT_EQ(j.code, 0) << j.err;
+  const nlohmann::json d = nlohmann::json::parse(j.out);
+  auto documented = [&](const std::string& name) {
+    return method.find("`" + name + "`") != std::string::npos ||
+           method.find("." + name + "`") != std::string::npos;
+  };
+  size_t params = 0;
+  for (const auto& t : d["planners"])
+    for (const auto& p : t["params"]) {
+      ++params;
+      EXPECT_TRUE(documented(p["name"])) << t["type"] << "." << p["name"];
+    }
+  for (const char* block : {"sim", "map"})
+    for (const auto& p : d[block]) {
+      ++params;
+      EXPECT_TRUE(documented(p["name"])) << block << "." << p["name"];
+    }
+  EXPECT_GT(params, 50u);
+}
