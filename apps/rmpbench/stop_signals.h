@@ -1,7 +1,7 @@
 #pragma once
 /// The stop of the long commands (`run`, `reproduce`): the first SIGINT/SIGTERM asks them to stop
 /// taking work and finish cleanly (exit 130, the message says how to continue); a second one
-/// kills (docs/architecture.md "Exit codes"). `reproduce` runs its stages' child processes each
+/// kills (docs/architecture.md "Errors"). `reproduce` runs its stages' child processes each
 /// in its own process group and passes the stop on to them: the first signal as SIGTERM (each
 /// child stops as it would on its own), the second as SIGKILL before the process itself ends. So
 /// a signal sent to `reproduce` alone (`kill PID`, a batch scheduler) stops its children too, and

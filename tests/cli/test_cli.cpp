@@ -210,7 +210,7 @@ TEST_F(Cli, InterruptThenResumeEqualsAnUninterruptedRun) {
 
 // Kills: a second stop that only sets the flag again (SA_RESETHAND reset the first signal's
 // handler only, so a SIGTERM after a Ctrl-C waited for the trials in flight and exited 130).
-// docs/architecture.md "Exit codes": a second signal of either kind kills.
+// docs/architecture.md "Errors": a second signal of either kind kills.
 TEST_F(Cli, ASecondStopSignalKills) {
   const std::string out = dir_ + "/out";
   const pid_t pid =

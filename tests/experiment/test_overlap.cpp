@@ -1,5 +1,5 @@
-// Batch planners beside CPU planners (docs/architecture.md "Runner"): the batches of a chunk run
-// on their own thread while the workers take the CPU trials; records equal those of an all-CPU
+// Batch planners beside CPU planners (docs/architecture.md "Scheduling"): the batches of a chunk
+// run on their own thread while the workers take the CPU trials; records equal those of an all-CPU
 // run whatever the batch size; a stop during a batch finishes it and resume completes the run;
 // a batch that throws is an error record per trial. The batch planner here is a test double that
 // batches on the CPU (make_batch(Device::Cpu)), so no GPU is needed.

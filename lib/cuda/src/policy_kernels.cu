@@ -282,7 +282,7 @@ __device__ __forceinline__ unsigned long long globalTimerNs() {
   return t;
 }
 
-/// Persistent single query (docs/method.md, "GPU single query"): the grid stays resident and
+/// Persistent single query (docs/method.md §4.2): the grid stays resident and
 /// serves queries rung in mapped host memory. Block 0 polls the host doorbell and relays the
 /// state through device memory; every block traces the same 256-ray chunks as the plain kernel
 /// (chunk c = rays [256c, 256c + 256), reduced by the same blockReduce) and the last block sums

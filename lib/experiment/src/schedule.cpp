@@ -6,7 +6,7 @@
 // time, while the workers run the chunk's CPU trials, so the device and the CPU overlap; each
 // finished batch is judged and recorded by the workers, ahead of the CPU trials left. Every trial
 // is claimed first (stop request, trial limit) and any exception becomes that trial's "error"
-// record: one error capture for CPU and device. docs/architecture.md "Runner".
+// record: one error capture for CPU and device. docs/architecture.md "Scheduling".
 #include <algorithm>
 #include <cmath>
 #include <condition_variable>

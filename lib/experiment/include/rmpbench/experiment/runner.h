@@ -25,7 +25,7 @@ struct RunOptions {
   int shards = 1;         ///< N; 1 = every trial
   int limit_trials = -1;  ///< stop after this many new trials (testing interruption); -1 = all
   /// Batch planners: at most this many worlds per chunk, so at most this many trials per planner
-  /// in one batch launch (docs/architecture.md "Runner"; our choice: 1024, above 7 trials per
+  /// in one batch launch (docs/architecture.md "Scheduling"; our choice: 1024, above 7 trials per
   /// SM of an H100). Also bounded by the chunk's map memory.
   int batch_trials = 1024;
   /// --check: everything a run checks before its first trial (experiment, worlds, maps, planners,
