@@ -5,9 +5,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
@@ -821,4 +824,122 @@ TEST_F(Cli, DocsNameEveryOption) {
       EXPECT_TRUE(documented(p["name"])) << block << "." << p["name"];
     }
   EXPECT_GT(params, 50u);
+}
+
+// The defaults docs/method.md states in its parameter tables are the code's: every row of the
+// form "| `name` | ... |" in the tables below compares its value column with the default that
+// `rmpbench planners --json` declares (or a preset's value). Kills a default changed in the
+// code whose table still shows the old one (method.md §6.2 once gave CHOMP's default waypoints
+// as 200 where the default preset has 198).
+TEST_F(Cli, DocsDefaultsAreTheCodes) {
+  const std::string method = slurp(std::string(RMPBENCH_SOURCE_DIR) + "/docs/method.md");
+  const Result j = run({"planners", "--json"});
+  ASSERT_EQ(j.code, 0) << j.err;
+  const nlohmann::json d = nlohmann::json::parse(j.out);
+  auto paramsOf = [&](const std::string& type) {
+    for (const auto& t : d["planners"])
+      if (t["type"] == type) return t["params"];
+    ADD_FAILURE() << "no planner type " << type;
+    return nlohmann::json::array();
+  };
+  // name -> value: the declared defaults, or the values of one preset of parameter `preset`.
+  auto defaults = [](const nlohmann::json& params) {
+    std::map<std::string, nlohmann::json> m;
+    for (const auto& p : params) m[p["name"]] = p["default"];
+    return m;
+  };
+  auto preset = [](const nlohmann::json& params, const std::string& param, const std::string& n) {
+    std::map<std::string, nlohmann::json> m;
+    for (const auto& p : params)
+      if (p["name"] == param)
+        for (const auto& [k, v] : p.at("presets").at(n).items()) m[k] = v;
+    return m;
+  };
+  // The cells of a table row, split at '|' but not at an escaped "\|".
+  auto cells = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::string cur;
+    for (size_t i = 1; i < line.size(); ++i) {
+      if (line[i] == '|' && line[i - 1] != '\\') {
+        out.push_back(cur);
+        cur.clear();
+      } else {
+        cur += line[i];
+      }
+    }
+    for (auto& c : out) {
+      c.erase(0, c.find_first_not_of(' '));
+      c.erase(c.find_last_not_of(' ') + 1);
+    }
+    return out;
+  };
+  // A cell's value: its first word without backticks, a degree sign or a trailing ';'; the
+  // powers of ten as the tables write them (10⁻¹²).
+  auto value = [](std::string c) {
+    c.erase(std::remove(c.begin(), c.end(), '`'), c.end());
+    c = c.substr(0, c.find(' '));
+    for (const std::string tail : {"°", ";", ","})
+      if (c.size() > tail.size() && c.compare(c.size() - tail.size(), tail.size(), tail) == 0)
+        c.erase(c.size() - tail.size());
+    for (const auto& [text, num] : std::vector<std::pair<std::string, std::string>>{
+             {"10⁻¹²", "1e-12"}, {"10⁻⁴", "1e-4"}, {"10⁻³", "1e-3"}})
+      if (c == text) c = num;
+    return c;
+  };
+  auto section = [&](const std::string& from, const std::string& to) {
+    const size_t a = method.find(from);
+    EXPECT_NE(a, std::string::npos) << from;
+    const size_t b = method.find(to, a == std::string::npos ? 0 : a);
+    EXPECT_NE(b, std::string::npos) << to;
+    if (a == std::string::npos || b == std::string::npos) return std::string();
+    return method.substr(a, b - a);
+  };
+  size_t compared = 0;
+  auto check = [&](const std::string& where, const std::string& text, size_t column,
+                   const std::map<std::string, nlohmann::json>& want) {
+    std::istringstream lines(text);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind("| `", 0) != 0) continue;
+      const std::vector<std::string> c = cells(line);
+      if (c.size() <= column || c[0].size() < 3 || c[0].front() != '`' || c[0].back() != '`')
+        continue;
+      const std::string name = c[0].substr(1, c[0].size() - 2);
+      const auto it = want.find(name);
+      if (it == want.end()) continue;
+      ++compared;
+      const std::string doc = value(c[column]);
+      const nlohmann::json& code = it->second;
+      if (code.is_number()) {
+        char* end = nullptr;
+        const double x = std::strtod(doc.c_str(), &end);
+        EXPECT_TRUE(end && *end == '\0' && !doc.empty() &&
+                    std::abs(x - code.get<double>()) <=
+                        1e-9 * std::max(1.0, std::abs(code.get<double>())))
+            << where << ": " << name << " is " << code << " in the code, '" << doc
+            << "' in docs/method.md";
+      } else if (code.is_boolean()) {
+        EXPECT_EQ(doc, code.get<bool>() ? "true" : "false") << where << ": " << name;
+      } else {
+        EXPECT_EQ(doc, code.get<std::string>()) << where << ": " << name;
+      }
+    }
+  };
+  std::map<std::string, nlohmann::json> sim;
+  for (const auto& p : d["sim"]) sim[p["name"]] = p["default"];
+  const nlohmann::json rmp = paramsOf("rmp-ray"), chomp = paramsOf("chomp"),
+                       ompl = paramsOf("ompl"), lidar = paramsOf("lidar");
+  check("§5.1", section("### 5.1 State", "### 5.2 "), 1, sim);
+  check("§4", section("## 4. Raycasting", "### 4.1 "), 1, defaults(rmp));
+  const std::string table19 = section("### 1.9 Parameter table", "### 1.10 ");
+  check("§1.9 paper", table19, 3, defaults(rmp));  // paper: rmp-ray's default preset
+  check("§1.9 reference", table19, 4, preset(rmp, "preset", "reference"));
+  const std::string table62 = section("### 6.2 Settings", "### 6.3 ");
+  check("§6.2 reference", table62, 2, defaults(chomp));  // reference: chomp's default preset
+  check("§6.2 ours", table62, 3, preset(chomp, "preset", "ours"));
+  check("§6.4", section("### 6.4 Sampling", "### 6.5 "), 2, defaults(ompl));
+  const std::string table71 = section("### 7.1 Sensors", "### 7.2 ");
+  check("§7.1 os1-64", table71, 1, preset(lidar, "sensor", "os1-64"));
+  check("§7.1 os0-128", table71, 2, preset(lidar, "sensor", "os0-128"));
+  check("§7.1 generic", table71, 3, preset(lidar, "sensor", "generic"));
+  EXPECT_GE(compared, 80u);
 }
