@@ -24,6 +24,7 @@
 #include "commands.h"
 #include "rmpbench/bench/fixtures.h"
 #include "rmpbench/core/atomic_file.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/policy/presets.h"
@@ -345,7 +346,7 @@ int runBench(const BenchOptions& o) {
   if (!errors.empty()) j["errors"] = errors;
   if (!o.json_path.empty()) writeFileAtomic(o.json_path, j.dump(2) + "\n");
   if (!errors.empty())
-    throw ResourceError(std::to_string(errors.size()) + " benchmark case(s) failed, first " +
+    throw ResourceError(counted(errors.size(), "benchmark case") + " failed, first " +
                         errors[0]["name"].get<std::string>() + ": " +
                         errors[0]["error"].get<std::string>());
   return 0;

@@ -9,6 +9,7 @@
 #include "cli_checks.h"
 #include "commands.h"
 #include "grid_warning.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/experiment/experiment.h"
@@ -88,8 +89,9 @@ void addMapCommand(CLI::App& sub, Action& action) {
       std::printf("%s\n", j.dump().c_str());
       return 0;
     }
-    std::printf("map of %s: %d x %d x %d = %zu voxels at %g m, %d threads\n", opt->world.c_str(),
-                g.nx, g.ny, g.nz, g.count(), g.voxel_size_m, threads);
+    std::printf("map of %s: %d x %d x %d = %s at %g m, %s\n", opt->world.c_str(), g.nx, g.ny, g.nz,
+                counted(g.count(), "voxel").c_str(), g.voxel_size_m,
+                counted(threads, "thread").c_str());
     std::printf("occupied: %.2f %% of all voxels, %.2f %% of the interior (walls excluded)\n",
                 100.0 * frac_all, 100.0 * frac_interior);
     std::printf("esdf: min %.4f m, max %.4f m\n", *lo, *hi);

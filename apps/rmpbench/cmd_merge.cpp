@@ -29,9 +29,10 @@ void addMergeCommand(CLI::App& sub, Action& action) {
     if (!*quiet) std::printf("%s", formatSummaryTable(r.summary).c_str());
     const size_t saved = r.summary["trials_saved"], total = r.summary["trials_total"];
     const size_t errors = r.summary["errors"];
-    std::printf("merged %zu input(s): %zu of %s, %zu duplicate(s), %zu missing -> %s\n",
-                opt->inputs.size(), saved, counted(total, "trial").c_str(), r.duplicates, r.missing,
-                opt->out_dir.c_str());
+    std::printf("merged %s: %zu of %s, %s, %zu missing -> %s\n",
+                counted(opt->inputs.size(), "input").c_str(), saved,
+                counted(total, "trial").c_str(), counted(r.duplicates, "duplicate").c_str(),
+                r.missing, opt->out_dir.c_str());
     std::fflush(stdout);
     if (r.missing > 0) {
       std::fprintf(stderr, "rmpbench: error: %zu of %s missing from the inputs\n", r.missing,

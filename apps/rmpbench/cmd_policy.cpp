@@ -8,6 +8,7 @@
 #include "commands.h"
 #include "grid_warning.h"
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/text.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/policy/presets.h"
 #include "rmpbench/policy/ray_policy.h"
@@ -25,6 +26,25 @@ struct PolicyArgs {
   std::vector<std::string> overrides;
   bool json = false;
 };
+
+/// Why an occupied position (within the bounds) is occupied, for the warning: inside a wall, on
+/// the bounds' surface of a world without walls (it counts as occupied: docs/method.md §2.1), or
+/// inside an obstacle (once "inside an obstacle" for (0, 0, 0) of a world without walls).
+std::string occupiedBecause(const World& world, const Eigen::Vector3d& p) {
+  static const char* const kAxis[] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    const double lo = world.bounds.min[i], hi = world.bounds.max[i];
+    const double w = world.wall_thickness_m;
+    const std::string at = std::string(kAxis[i]) + " = " + gText(p[i]) + " m";
+    if (world.hasWalls() && (p[i] <= lo + w || p[i] >= hi - w))
+      return "is inside a wall (" + at + "; the walls are " + gText(w) + " m thick inside " +
+             "the bounds " + gText(lo) + " to " + gText(hi) + " m)";
+    if (p[i] <= lo || p[i] >= hi)
+      return "is on the arena's boundary (" + at + "), which counts as occupied (a world " +
+             "without walls is closed at its bounds)";
+  }
+  return "is inside an obstacle";
+}
 
 nlohmann::json rmpJson(const double f[3], const double A[6]) {
   return {{"f", {f[0], f[1], f[2]}},
@@ -80,7 +100,8 @@ void addPolicyCommand(CLI::App& sub, Action& action) {
     const Vec3f v{static_cast<float>(a->velocity[0]), static_cast<float>(a->velocity[1]),
                   static_cast<float>(a->velocity[2])};
     if (world.isOccupied(pos))
-      std::fprintf(stderr, "rmpbench: warning: the position is inside an obstacle\n");
+      std::fprintf(stderr, "rmpbench: warning: the position %s\n",
+                   occupiedBecause(world, pos).c_str());
     const RayPolicyEval e = rays.evaluate(map.esdfView(), x, v);
     double f_obs[3];
     combine(e.obstacles, p.zero_threshold, f_obs);

@@ -12,6 +12,7 @@
 #include "cli_checks.h"
 #include "commands.h"
 #include "rmpbench/core/atomic_file.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/json_check.h"
 #include "rmpbench/core/system.h"
@@ -20,6 +21,7 @@
 #include "rmpbench/experiment/runner.h"
 #include "rmpbench/map/voxel_map.h"
 #include "rmpbench/planners/planner.h"
+#include "rmpbench/regress/export.h"
 #include "rmpbench/render/image.h"
 #include "rmpbench/render/legend.h"
 #include "rmpbench/render/renderer.h"
@@ -118,6 +120,7 @@ World storedTrials(const std::string& run_dir, const std::vector<std::string>& k
                      " (ids look like o100-s7)");
   const std::string trials_path = run_dir + "/trials.jsonl";
   size_t without_path = 0;
+  std::vector<std::string> drawn;  // the planner of each path drawn
   for (const nlohmann::json& r : readTrials(trials_path)) {
     if (r["world"] != world_id) continue;
     const std::string planner = r["planner"].get<std::string>();
@@ -128,22 +131,27 @@ World storedTrials(const std::string& run_dir, const std::vector<std::string>& k
       ++without_path;
       continue;
     }
+    // A sweep's trial is named with its point, as export names it (rmp-16[eta_rep=44]): a
+    // planner's paths at several points once read alike.
+    const std::string name = omplPlannerName(planner, r.value("point", nlohmann::json()));
     Trajectory t;
-    t.label = planner + " (" + r.value("outcome", std::string("?")) + ")";
+    t.label = name + " (" + r.value("outcome", std::string("?")) + ")";
     t.path_m = decodePath(r["path"], trials_path + ": " + planner + "|" + world_id + ".path");
     t.color = trajectoryColor(paths.size());
     char smooth[32] = "-";  // as the re-planning branch prints it (%.4f); null when undefined
     if (r.contains("smoothness") && r["smoothness"].is_number())
       std::snprintf(smooth, sizeof smooth, "%.4f", r["smoothness"].get<double>());
-    std::printf("%-24s %s, %zu points, smoothness %s, colour rgb(%d,%d,%d)\n", planner.c_str(),
-                r.value("outcome", std::string("?")).c_str(), t.path_m.size(), smooth,
+    std::printf("%-24s %s, %s, smoothness %s, colour rgb(%d,%d,%d)\n", name.c_str(),
+                r.value("outcome", std::string("?")).c_str(),
+                counted(t.path_m.size(), "point").c_str(), smooth,
                 static_cast<int>(255 * t.color.x()), static_cast<int>(255 * t.color.y()),
                 static_cast<int>(255 * t.color.z()));
     paths.push_back(std::move(t));
+    drawn.push_back(planner);
   }
   for (const auto& [p, w] : wanted) {
     bool found = false;
-    for (const Trajectory& t : paths) found = found || p.empty() || t.label.rfind(p + " (", 0) == 0;
+    for (const std::string& d : drawn) found = found || p.empty() || d == p;
     if (!found)
       throw UsageError("--trial " + (p.empty() ? w : p + "|" + w) + ": no stored path in " +
                        trials_path +
@@ -331,10 +339,11 @@ void addRenderCommand(CLI::App& sub, Action& action) {
         t.path_m = r.path_m;
         t.color = trajectoryColor(paths.size());
         std::printf(
-            "%-24s %s%s, %d steps, %zu points, length %.2f m, smoothness %.4f, "
+            "%-24s %s%s, %s, %s, length %.2f m, smoothness %.4f, "
             "planning %.3f s, colour rgb(%d,%d,%d)\n",
-            spec.c_str(), outcomeName(r.outcome), bad >= 0 ? " (path collides)" : "", r.steps,
-            r.path_m.size(), pathLength(r.path_m), smoothness(r.path_m), r.planning_time_s,
+            spec.c_str(), outcomeName(r.outcome), bad >= 0 ? " (path collides)" : "",
+            counted(r.steps, "step").c_str(), counted(r.path_m.size(), "point").c_str(),
+            pathLength(r.path_m), smoothness(r.path_m), r.planning_time_s,
             static_cast<int>(255 * t.color.x()), static_cast<int>(255 * t.color.y()),
             static_cast<int>(255 * t.color.z()));
         paths.push_back(std::move(t));
@@ -360,12 +369,12 @@ void addRenderCommand(CLI::App& sub, Action& action) {
     }
     const std::string png = encodePng(img);
     writeFileAtomic(opt->output, png);
-    std::printf(
-        "wrote %s: %dx%d, %.0f KB, %zu triangles (%d CGAL booleans, %d grid fallbacks), "
-        "%s, %d samples, %.2f s\n",
-        opt->output.c_str(), img.width, img.height, png.size() / 1024.0, triangles,
-        report.cgal_nodes, report.fallback_nodes, renderer.glRenderer().c_str(), renderer.samples(),
-        monotonicSeconds() - t0);
+    std::printf("wrote %s: %dx%d, %.0f KB, %s (%s, %s), %s, %s, %.2f s\n", opt->output.c_str(),
+                img.width, img.height, png.size() / 1024.0, counted(triangles, "triangle").c_str(),
+                counted(report.cgal_nodes, "CGAL boolean").c_str(),
+                counted(report.fallback_nodes, "grid fallback").c_str(),
+                renderer.glRenderer().c_str(), counted(renderer.samples(), "sample").c_str(),
+                monotonicSeconds() - t0);
     return 0;
   };
 }

@@ -800,8 +800,8 @@ int reproduce(const Options& o) {
   std::printf("wrote %s/REPORT.md (%s)\n", o.out_dir.c_str(),
               fmtSeconds(monotonicSeconds() - t_all).c_str());
   if (failed > 0) {
-    std::fprintf(stderr, "rmpbench: error: %d stage(s) failed (logs in %s/logs)\n", failed,
-                 o.out_dir.c_str());
+    std::fprintf(stderr, "rmpbench: error: %s failed (logs in %s/logs)\n",
+                 counted(failed, "stage").c_str(), o.out_dir.c_str());
     return 1;
   }
   return 0;

@@ -6,6 +6,7 @@
 
 #include "cli_checks.h"
 #include "commands.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/worlds/generator.h"
@@ -119,12 +120,13 @@ void addWorldCommand(CLI::App& sub, Action& action) {
     const double gen_ms = 1e3 * (monotonicSeconds() - t0);
     saveWorld(opt->output, world);
     std::printf(
-        "wrote %s: %s world, seed %llu, %d obstacles (%d spheres, %d boxes, %d csg nodes), "
-        "%zu primitives, %d moving, %d rejected draws, walls %s, generated in %.2f ms\n",
+        "wrote %s: %s world, seed %llu, %s (%s, %s, %s), %s, %d moving, %s, walls %s, "
+        "generated in %.2f ms\n",
         opt->output.c_str(), config.kind.c_str(), static_cast<unsigned long long>(config.seed),
-        config.obstacles, stats.spheres, stats.boxes, stats.csg_nodes,
-        world.geometry.primitiveCount(), stats.moving, stats.rejected,
-        world.hasWalls() ? "on" : "off", gen_ms);
+        counted(config.obstacles, "obstacle").c_str(), counted(stats.spheres, "sphere").c_str(),
+        counted(stats.boxes, "box", "boxes").c_str(), counted(stats.csg_nodes, "csg node").c_str(),
+        counted(world.geometry.primitiveCount(), "primitive").c_str(), stats.moving,
+        counted(stats.rejected, "rejected draw").c_str(), world.hasWalls() ? "on" : "off", gen_ms);
     return 0;
   };
 }

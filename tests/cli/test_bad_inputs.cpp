@@ -1355,7 +1355,7 @@ std::vector<Case> cases() {
                  return Args{"run", d + "/empty.json", "-o", d + "/out", "--check"};
                },
                2,
-               {"/empty.json: malformed JSON at line 1, column 1: empty file (no JSON value)"}});
+               {"/empty.json: empty file (no JSON value)"}});
   c.push_back({"RunExperimentNotUtf8",
                [](auto& d) {
                  writeText(d + "/latin1.json", "{\"name\": \"caf\xe9\"}");
@@ -1371,6 +1371,53 @@ std::vector<Case> cases() {
                },
                2,
                {"/e.json: name: must not be empty"}});
+  // A blank file is empty, with no position (once "at line 2, column 1" for one blank line); a
+  // file that lost its final '}' ends early, said at its end without a path (once "planners: ",
+  // a member that was complete).
+  c.push_back({"RunBlankExperimentFile",
+               [](auto& d) {
+                 writeText(d + "/blank.json", " \n");
+                 return Args{"run", d + "/blank.json", "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/blank.json: empty file (no JSON value)"}});
+  c.push_back(
+      {"RunTruncatedExperimentFile",
+       [](auto& d) {
+         const std::string text = experiment().dump(2);  // ends with "\n}"
+         writeText(d + "/trunc.json", text.substr(0, text.size() - 1));
+         return Args{"run", d + "/trunc.json", "-o", d + "/out", "--check"};
+       },
+       2,
+       {"/trunc.json: malformed JSON at line ", ": unexpected end of file (an unclosed '{')"}});
+  // Moving-obstacle speeds with both values (once "world.moving: speed_max_mps must be >=
+  // speed_min_mps").
+  c.push_back(
+      {"RunMovingSpeedMaxBelowMin",
+       [](auto& d) {
+         nlohmann::json e = experiment();
+         e["world"]["moving"] = {{"fraction", 0.5}, {"speed_min_mps", 2}, {"speed_max_mps", 1}};
+         return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+       },
+       2,
+       {"/e.json: world.moving.speed_max_mps: 1 m/s is below speed_min_mps 2 m/s"}});
+  c.push_back({"RunMovingSpeedMinAboveTheDefaultMax",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 e["world"]["moving"] = {{"fraction", 0.5}, {"speed_min_mps", 3}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/e.json: world.moving.speed_min_mps: 3 m/s is above speed_max_mps 1 m/s (its "
+                "default)"}});
+  c.push_back({"RunMovingFractionAboveOne",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 e["world"]["moving"] = {{"fraction", 1.5}};
+                 return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/e.json: world.moving.fraction: must be in [0, 1], got 1.5"}});
   return c;
 }
 

@@ -709,8 +709,8 @@ TEST_F(Cli, CheckOfAResumeSaysWhatItWouldDo) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, "check: " + exp + " would run 0 of 3 trials (--resume of " + out +
                        ": 3 done, 0 left: nothing to run); nothing written\n");
-  expectOneLine(r, "[check] resume would find: 1 unreadable line(s) in " + out +
-                       "/trials.jsonl (line 4): dropped, their trials are redone\n");
+  expectOneLine(r, "[check] resume would find: 1 unreadable line in " + out +
+                       "/trials.jsonl (line 4): dropped, its trial is redone\n");
   EXPECT_EQ(lineCount(out + "/trials.jsonl"), 4u) << "the check drops nothing";
   r = run({"run", exp, "-o", dir_ + "/none", "-q", "--check", "--resume"});
   EXPECT_EQ(r.code, 0) << r.err;
@@ -749,4 +749,78 @@ TEST_F(Cli, StopDuringTheFirstMapWritesNothing) {
   EXPECT_EQ(g.code, 130) << g.err;
   expectOneLine(g, "0 of 1 trial saved");
   EXPECT_TRUE(fs::exists(dir_ + "/given/summary.json"));
+}
+
+// Counts with the noun in the right number (once "1 obstacles (0 spheres, 1 boxes, ...)").
+TEST_F(Cli, WorldCountsReadInTheRightNumber) {
+  const Result r = run({"world", "-n", "1", "-s", "3", "-o", dir_ + "/w.json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find(": reference world, seed 3, 1 obstacle (0 spheres, 1 box, 0 csg nodes), "
+                       "1 primitive, 0 moving, 0 rejected draws, walls on"),
+            std::string::npos)
+      << r.out;
+}
+
+// The largest voxel size the run's check accepts, from the same function (once only "refuses
+// fewer than 4": the 10 m arena takes <= 3.33333 m, which no message said).
+TEST_F(Cli, CoarseGridWarningGivesTheLargestAcceptedSize) {
+  saveWorld(dir_ + "/w.json", worldWithStartInSphere());
+  for (const char* cmd : {"map", "policy"}) {
+    std::vector<std::string> args = {cmd, dir_ + "/w.json", "--voxel-size", "5"};
+    if (std::string(cmd) == "policy") args.insert(args.end(), {"--position", "5", "5", "5"});
+    const Result r = run(args);
+    ASSERT_EQ(r.code, 0) << r.err;
+    expectOneLine(r,
+                  "rmpbench: warning: --voxel-size 5 m leaves 2 voxels across the arena's "
+                  "shortest axis (10 m); rmpbench run refuses fewer than 4 (it accepts a voxel "
+                  "size <= 3.33333 m here)\n");
+  }
+}
+
+// Why a position is occupied (once "inside an obstacle" for (0, 0, 0) of a world without walls,
+// with 0 rays hit and no obstacle force): the bounds' surface counts as occupied.
+TEST_F(Cli, PolicySaysWhyThePositionIsOccupied) {
+  World w = worldWithStartInSphere();  // no walls, a sphere at (2, 2, 2)
+  saveWorld(dir_ + "/w.json", w);
+  w.wall_thickness_m = 0.2;
+  saveWorld(dir_ + "/walls.json", w);
+  const auto warning = [&](const std::string& world, const std::vector<std::string>& at) {
+    std::vector<std::string> args = {"policy", dir_ + "/" + world, "--voxel-size", "0.5",
+                                     "--position"};
+    args.insert(args.end(), at.begin(), at.end());
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return r.err;
+  };
+  EXPECT_EQ(warning("w.json", {"0", "0", "0"}),
+            "rmpbench: warning: the position is on the arena's boundary (x = 0 m), which counts "
+            "as occupied (a world without walls is closed at its bounds)\n");
+  EXPECT_EQ(warning("w.json", {"5", "10", "5"}),
+            "rmpbench: warning: the position is on the arena's boundary (y = 10 m), which counts "
+            "as occupied (a world without walls is closed at its bounds)\n");
+  EXPECT_EQ(warning("walls.json", {"5", "5", "0.1"}),
+            "rmpbench: warning: the position is inside a wall (z = 0.1 m; the walls are 0.2 m "
+            "thick inside the bounds 0 to 10 m)\n");
+  EXPECT_EQ(warning("w.json", {"2", "2", "2.2"}),
+            "rmpbench: warning: the position is inside an obstacle\n");
+  EXPECT_EQ(warning("w.json", {"5", "5", "5"}), "");
+}
+
+// A stored path of a sweep is named with its point, as export names it (once "esdf (success)"
+// for each of the two points alike).
+TEST_F(Cli, RenderOfASweepRunNamesEachPathsPoint) {
+  nlohmann::json doc = experiment(1);
+  doc["output"] = {{"paths", true}};
+  doc["sweep"] = {{"esdf.alpha", {5, 10}}};
+  const std::string out = dir_ + "/out";
+  ASSERT_EQ(run({"run", write("e.json", doc), "-o", out, "-q"}).code, 0);
+  const Result r = run({"render", "--run", out, "--trial", "esdf|o20-s0", "-o", dir_ + "/r.png",
+                        "--size", "64", "64", "--samples", "1"});
+  if (r.err.find("unknown command 'render'") != std::string::npos) GTEST_SKIP() << r.err;
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const std::string name : {"esdf[alpha=5] ", "esdf[alpha=10] "})  // each a line's start
+    EXPECT_TRUE(r.out.rfind(name, 0) == 0 || r.out.find("\n" + name) != std::string::npos)
+        << name << "\n"
+        << r.out;
+  EXPECT_NE(r.out.find(", 1 sample, "), std::string::npos) << r.out;
 }

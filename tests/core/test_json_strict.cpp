@@ -37,7 +37,25 @@ TEST(JsonStrict, SyntaxErrorNamesPathLineAndColumn) {
                 .rfind("f.json: a.b: malformed JSON at line 2, column 5: ", 0),
             0u)
       << message("{\"a\": {\"b\": [1,\n  2]]}");
-  EXPECT_EQ(message("").rfind("f.json: malformed JSON at line 1, column 1", 0), 0u) << message("");
+}
+
+// A text that ends early is said at its end with what is left open and that value's path: once
+// "planners: " for a file that lost its final '}' (planners was complete), and "line 2" for a
+// file of one blank line.
+TEST(JsonStrict, TextEndingEarlyIsSaidAtItsEnd) {
+  EXPECT_EQ(
+      message("{\"a\": 1,\n \"planners\": [{\"t\": 1}]\n"),
+      "f.json: malformed JSON at line 2, column 24: unexpected end of file (an unclosed '{')");
+  EXPECT_EQ(
+      message("{\"a\": [1, 2"),
+      "f.json: a: malformed JSON at line 1, column 12: unexpected end of file (an unclosed '[')");
+  EXPECT_EQ(message("{\"a\": \"abc"),
+            "f.json: malformed JSON at line 1, column 11: unexpected end of file (an unclosed "
+            "string)");
+  EXPECT_EQ(message("-"), "f.json: malformed JSON at line 1, column 2: unexpected end of file");
+  EXPECT_EQ(message(""), "f.json: empty file (no JSON value)");
+  EXPECT_EQ(message(" \n"), "f.json: empty file (no JSON value)");
+  EXPECT_EQ(message("\n\t \r\n"), "f.json: empty file (no JSON value)");
 }
 
 TEST(JsonStrict, SyntaxErrorsAreDescribedInOurWords) {
@@ -57,12 +75,10 @@ TEST(JsonStrict, SyntaxErrorsAreDescribedInOurWords) {
   EXPECT_EQ(after(R"({'a': 1})"), "unexpected ''' (JSON strings take double quotes)");
   EXPECT_EQ(after("{\"a\": 1 // seconds\n}"), "unexpected '/' (JSON has no comments)");
   EXPECT_EQ(after(R"({"a": tru})"), "'tru' is not a JSON value");
-  const std::string early =
-      "the text ends before the JSON value is complete (an unclosed '[', '{' or string?)";
-  EXPECT_EQ(after(R"({"a": [1, 2)"), early);
-  EXPECT_EQ(after(R"({"a": "abc)"), early);
-  EXPECT_EQ(after(""), "empty file (no JSON value)");  // once "... (an unclosed '[', ...)"
-  EXPECT_EQ(after(" \n\t"), "empty file (no JSON value)");
+  EXPECT_EQ(after(R"({"a": [1, 2)"), "unexpected end of file (an unclosed '[')");
+  EXPECT_EQ(after(R"({"a": "abc)"), "unexpected end of file (an unclosed string)");
+  EXPECT_EQ(after(""), "f.json: empty file (no JSON value)");  // once "... (an unclosed '[', ...)"
+  EXPECT_EQ(after(" \n\t"), "f.json: empty file (no JSON value)");
   // Once "a string holds a raw control character or a bad escape".
   EXPECT_EQ(after("{\"a\": \"x\xffy\"}"), "invalid UTF-8 at byte 9 (JSON text is UTF-8)");
   EXPECT_EQ(after("{\"a\": \"caf\xc3\"}"), "invalid UTF-8 at byte 11 (JSON text is UTF-8)");

@@ -200,7 +200,10 @@ TEST(ParseChecks, ResumeTreatsAnInvalidTrialLineAsUnreadableAndRedoesIt) {
   ::testing::internal::CaptureStderr();
   const nlohmann::json s = runExperiment(cfg, o);
   const std::string err = ::testing::internal::GetCapturedStderr();
-  EXPECT_NE(err.find("4 unreadable line(s)"), std::string::npos) << err;
+  EXPECT_NE(
+      err.find("4 unreadable lines in " + path + " (lines 1, 2, 3, 4): dropped, their trials"),
+      std::string::npos)
+      << err;
   EXPECT_TRUE(s["complete"].get<bool>());
   EXPECT_EQ(s.dump().find("banana"), std::string::npos) << s.dump();
   const TrialFile after = readTrialFile(path);

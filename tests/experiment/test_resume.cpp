@@ -131,7 +131,7 @@ TEST(Resume, CorruptedMiddleLineIsReportedAndRedone) {
   ::testing::internal::CaptureStderr();
   const nlohmann::json s = runExperiment(cfg, o);
   const std::string err = ::testing::internal::GetCapturedStderr();
-  EXPECT_NE(err.find("1 unreadable line(s)"), std::string::npos) << err;
+  EXPECT_NE(err.find("1 unreadable line in "), std::string::npos) << err;
   EXPECT_NE(err.find("(line 2)"), std::string::npos) << err;
   EXPECT_NE(err.find("1 trial to run (3 done)"), std::string::npos) << err;
   EXPECT_TRUE(s["complete"].get<bool>());

@@ -295,13 +295,12 @@ TEST(Compare, BaseCellsMissingFromOutFailUnlessAllowed) {
   EXPECT_EQ(r["regressions"], 0);
   EXPECT_EQ(r["result"], "fail");
   ASSERT_EQ(r["coverage_failures"].size(), 1u);
-  EXPECT_EQ(r["coverage_failures"][0],
-            "1 cell(s) of BASE missing from OUT (listed in only_in_base)");
+  EXPECT_EQ(r["coverage_failures"][0], "1 cell of BASE missing from OUT (listed in only_in_base)");
   CompareOptions allow;
   allow.allow_incomplete = true;
   const nlohmann::json ra = compareRuns(a, b, allow);
   EXPECT_EQ(ra["result"], "pass");
-  EXPECT_EQ(ra["warnings"][0], "1 cell(s) only in BASE (not compared)");
+  EXPECT_EQ(ra["warnings"][0], "1 cell only in BASE (not compared)");
   // Cells only in OUT are no failure.
   EXPECT_EQ(compareRuns(b, a, {})["result"], "pass");
 }

@@ -258,7 +258,8 @@ TEST_F(Runs, CompareExitCodes) {
   std::ofstream(dir_ + "/big.json") << big.dump();
   std::ofstream(dir_ + "/big_worse.json") << big_worse.dump();
   EXPECT_EQ(sh(bin() + " compare " + dir_ + "/big.json " + dir_ + "/big_worse.json" + log), 1);
-  EXPECT_NE(slurp(dir_ + "/cmp.out").find("result: FAIL (6 test(s)"), std::string::npos)
+  EXPECT_NE(slurp(dir_ + "/cmp.out").find("result: FAIL (6 tests significantly worse"),
+            std::string::npos)
       << slurp(dir_ + "/cmp.out");
   // Bad input: exit 2, one line naming the file.
   EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/missing" + log), 2);
@@ -411,12 +412,12 @@ TEST_F(Runs, ExportSaysWhatItLeavesOut) {
   const std::string log = " > " + dir_ + "/exp.out 2> " + dir_ + "/exp.err";
   ASSERT_EQ(sh(bin() + " export " + dir_ + "/corrupt --csv -o " + dir_ + "/c.csv" + log), 0);
   EXPECT_EQ(slurp(dir_ + "/exp.err"), "rmpbench: warning: " + dir_ +
-                                          "/corrupt/trials.jsonl: 2 unreadable line(s) skipped "
+                                          "/corrupt/trials.jsonl: 2 unreadable lines skipped "
                                           "(the first: line 3)\n");
   EXPECT_EQ(slurp(dir_ + "/exp.out"), "wrote " + dir_ + "/c.csv (16 trials)\n");
   EXPECT_EQ(slurp(dir_ + "/c.csv").find("banana"), std::string::npos);
   ASSERT_EQ(sh(bin() + " export " + dir_ + "/corrupt --ompl -o " + dir_ + "/c.log" + log), 0);
-  EXPECT_NE(slurp(dir_ + "/exp.err").find("2 unreadable line(s) skipped"), std::string::npos);
+  EXPECT_NE(slurp(dir_ + "/exp.err").find("2 unreadable lines skipped"), std::string::npos);
   // An incomplete run: said, with N of M; one trial is "1 trial".
   ASSERT_EQ(sh(bin() + " run " + dir_ + "/tiny.json -o " + dir_ + "/one -q --limit-trials 1" + log),
             0)

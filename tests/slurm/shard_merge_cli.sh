@@ -15,7 +15,7 @@ for k in 1 2 3 4; do "$BIN" run "$EXP" --shard "$k/4" -o "$T/s$k" --threads 1 -q
 set +e
 "$BIN" merge "$T/s1" "$T/s2" "$T/s3" -o "$T/partial" -q 2>"$T/err"; rc=$?
 set -e
-[ $rc = 1 ] && grep -q "trial(s) missing" "$T/err" || { echo "missing shard: rc $rc"; cat "$T/err"; exit 1; }
+[ $rc = 1 ] && grep -qE "[0-9]+ of [0-9]+ trials? missing" "$T/err" || { echo "missing shard: rc $rc"; cat "$T/err"; exit 1; }
 /usr/bin/python3 - "$EXP" "$T/other.json" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1])); d["sim"]["max_steps"] = d["sim"].get("max_steps", 2000) - 1

@@ -223,6 +223,28 @@ TEST(GeneratorErrors, EachNamesTheField) {
   EXPECT_EQ(generatorError(c).rfind("generator: bounds:", 0), 0u);
 }
 
+// Values in the %g style of the other messages, exact (once %.17g: "got -0.10000000000000001"),
+// and the moving speeds with both values (once "must be >= moving_speed_min_mps" alone).
+TEST(GeneratorErrors, ValuesReadAsTheOtherMessages) {
+  GeneratorConfig c;
+  c.box_side_std_m = -0.1;
+  EXPECT_EQ(generatorError(c), "generator: box_side_std_m: must be >= 0, got -0.1");
+  c = GeneratorConfig();
+  c.moving_range_m = 1000000.5;  // next to its bound: not "got 1e+06"
+  EXPECT_EQ(generatorError(c), "generator: moving_range_m: must be <= 1e6, got 1000000.5");
+  c = GeneratorConfig();
+  c.moving_speed_min_mps = 2.5;
+  c.moving_speed_max_mps = 0.3;
+  EXPECT_EQ(generatorError(c),
+            "generator: moving_speed_max_mps: 0.3 m/s is below moving_speed_min_mps 2.5 m/s");
+  c = GeneratorConfig();
+  c.obstacles = 1;
+  c.keepout_m = 50.0;
+  EXPECT_EQ(generatorError(c).rfind("generator: keepout_m: cannot place 1 obstacle: 0 accepted", 0),
+            0u)
+      << generatorError(c);
+}
+
 TEST(GeneratorErrors, ImpossiblePlacementTerminates) {
   GeneratorConfig c;
   c.obstacles = 5;

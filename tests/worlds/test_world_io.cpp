@@ -229,7 +229,7 @@ TEST(WorldIoErrors, MalformedJsonText) {
     loadWorld(path);
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_STARTS_WITH(std::string(e.what()), path + ": bounds.min[2]: malformed JSON at line 1");
+    EXPECT_STARTS_WITH(std::string(e.what()), path + ": bounds.min: malformed JSON at line 1");
   }
 }
 

@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/text.h"
 #include "rmpbench/worlds/rng.h"
 
 namespace rmpbench {
@@ -21,11 +23,9 @@ constexpr int kMaxSizeRedraws = 1000;
   throw GeneratorError(field, what);
 }
 
-std::string num(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
+/// A value in a message: the %g style of the other messages, exact (a value next to its bound
+/// never prints as the bound: 1000000.5, not 1e+06).
+std::string num(double x) { return gTextExact(x); }
 
 void requireFinite(const std::string& field, double x) {
   if (!std::isfinite(x)) bad(field, "must be finite, got " + num(x));
@@ -95,7 +95,9 @@ void validate(const GeneratorConfig& c) {
   requirePositive("moving_speed_min_mps", c.moving_speed_min_mps);
   requirePositive("moving_speed_max_mps", c.moving_speed_max_mps);
   if (!(c.moving_speed_max_mps >= c.moving_speed_min_mps))
-    bad("moving_speed_max_mps", "must be >= moving_speed_min_mps");
+    bad("moving_speed_max_mps", num(c.moving_speed_max_mps) +
+                                    " m/s is below moving_speed_min_mps " +
+                                    num(c.moving_speed_min_mps) + " m/s");
   requirePositive("moving_range_m", c.moving_range_m);
   // The world-file bound on speeds and lengths (docs/formats.md): a world written here reads back.
   for (const auto& [field, x] : {std::make_pair("moving_speed_max_mps", c.moving_speed_max_mps),
@@ -252,7 +254,7 @@ World generateWorld(const GeneratorConfig& config, GeneratorStats* stats) {
     if (++attempts > max_attempts) {
       const double room = farthestFromEndpoints(config);
       std::ostringstream m;  // %g
-      m << "cannot place " << config.obstacles << " obstacles: " << obstacles.size()
+      m << "cannot place " << counted(config.obstacles, "obstacle") << ": " << obstacles.size()
         << " accepted after " << max_attempts << " attempts; each must keep " << config.keepout_m
         << " m from start and goal, and no point of the bounds is more than " << room
         << " m from both";

@@ -289,7 +289,8 @@ void movingGeneratorFromJson(const JsonIn& in, GeneratorConfig& g) {
   in.requireObject({"fraction", "motion", "speed_min_mps", "speed_max_mps", "range_m"});
   if (in.has("fraction")) {
     g.moving_fraction = in.at("fraction").nonNegative();
-    if (g.moving_fraction > 1.0) in.at("fraction").fail("must be in [0, 1]");
+    if (g.moving_fraction > 1.0)
+      in.at("fraction").fail("must be in [0, 1], got " + gTextExact(g.moving_fraction));
   }
   if (in.has("motion")) {
     g.moving_motion = in.at("motion").string();
@@ -299,8 +300,15 @@ void movingGeneratorFromJson(const JsonIn& in, GeneratorConfig& g) {
   }
   if (in.has("speed_min_mps")) g.moving_speed_min_mps = in.at("speed_min_mps").positive();
   if (in.has("speed_max_mps")) g.moving_speed_max_mps = in.at("speed_max_mps").positive();
-  if (!(g.moving_speed_max_mps >= g.moving_speed_min_mps))
-    in.fail("speed_max_mps must be >= speed_min_mps");
+  if (!(g.moving_speed_max_mps >= g.moving_speed_min_mps)) {  // both values, the given one first
+    const std::string lo = gTextExact(g.moving_speed_min_mps),
+                      hi = gTextExact(g.moving_speed_max_mps);
+    if (in.has("speed_max_mps"))
+      in.at("speed_max_mps")
+          .fail(hi + " m/s is below speed_min_mps " + lo + " m/s" +
+                (in.has("speed_min_mps") ? "" : " (its default)"));
+    in.at("speed_min_mps").fail(lo + " m/s is above speed_max_mps " + hi + " m/s (its default)");
+  }
   if (in.has("range_m")) g.moving_range_m = in.at("range_m").positive();
 }
 

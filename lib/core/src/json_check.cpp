@@ -158,9 +158,18 @@ class ParseWatch {
   }
 
   /// "PATH: " of the value being read ("" at the root); long paths keep both ends.
-  std::string where() const {
+  std::string where() const { return pathOf(stack_.size()); }
+  /// "PATH: " of the innermost array or object not yet closed ("" for the root or none).
+  std::string openWhere() const { return pathOf(stack_.empty() ? 0 : stack_.size() - 1); }
+  /// '[' or '{' of the innermost array or object not yet closed; 0 at the top level.
+  char innermostOpen() const { return stack_.empty() ? 0 : stack_.back().array ? '[' : '{'; }
+
+ private:
+  /// "PATH: " through the first `frames` levels.
+  std::string pathOf(size_t frames) const {
     std::vector<std::string> parts;  // ".key" or "[i]" per level
-    for (const Frame& f : stack_) {
+    for (size_t k = 0; k < frames; ++k) {
+      const Frame& f = stack_[k];
       if (f.array) {
         parts.push_back("[" + std::to_string(f.index) + "]");
       } else if (!f.keys.empty()) {
@@ -182,7 +191,6 @@ class ParseWatch {
     return s.empty() ? s : s + ": ";
   }
 
- private:
   struct Frame {
     bool array;
     size_t index;
@@ -260,10 +268,10 @@ size_t firstInvalidUtf8(const std::string& text) {
 }
 
 /// What is wrong at 1-based byte `byte` (where the parser stopped), in our words
-/// (docs/formats.md, Strictness): the text ended early, or the token there, with a hint for the
-/// usual mistakes (NaN / Infinity, a trailing comma, single quotes, comments).
+/// (docs/formats.md, Strictness): the token there, with a hint for the usual mistakes (NaN /
+/// Infinity, a trailing comma, single quotes, comments); "" where the text ends before the value
+/// is complete (the caller says so).
 std::string syntaxProblem(const std::string& text, size_t byte, const std::string& what) {
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos) return "empty file (no JSON value)";
   // A byte that is no UTF-8 (a Latin-1 file, a binary) at or before where the parser stopped.
   if (const size_t bad = firstInvalidUtf8(text); bad != 0 && bad <= std::max<size_t>(byte, 1) + 3)
     return "invalid UTF-8 at byte " + std::to_string(bad) + " (JSON text is UTF-8)";
@@ -276,8 +284,7 @@ std::string syntaxProblem(const std::string& text, size_t byte, const std::strin
       !isWordChar(text[at]) && isWordChar(text[at - 1]))
     --at;
   while (at < text.size() && std::isspace(static_cast<unsigned char>(text[at])) != 0) ++at;
-  if (at >= text.size())
-    return "the text ends before the JSON value is complete (an unclosed '[', '{' or string?)";
+  if (at >= text.size()) return "";
   size_t begin = at, end = at + 1;
   if (isWordChar(text[at])) {
     while (begin > 0 && isWordChar(text[begin - 1])) --begin;
@@ -311,8 +318,24 @@ nlohmann::json parseWatched(const std::string& text, const std::string& source) 
   } catch (const InputError& e) {
     throw InputError(source + ": " + e.what());
   } catch (const nlohmann::json::parse_error& e) {
+    const size_t last = text.find_last_not_of(" \t\r\n");
+    if (last == std::string::npos) throw InputError(source + ": empty file (no JSON value)");
+    const std::string problem = syntaxProblem(text, e.byte, e.what());
+    if (problem.empty()) {
+      // The text ends early: said at its end (just past its last character), with the path of
+      // what is left open (once "planners: " for a file that lost its final '}', a member that
+      // was complete).
+      const bool in_string =
+          std::string(e.what()).find("missing closing quote") != std::string::npos;
+      const char open = watch.innermostOpen();
+      const std::string unclosed = in_string   ? " (an unclosed string)"
+                                   : open != 0 ? std::string(" (an unclosed '") + open + "')"
+                                               : "";
+      throw InputError(source + ": " + watch.openWhere() + "malformed JSON at " +
+                       lineColumn(text, last + 2) + ": unexpected end of file" + unclosed);
+    }
     throw InputError(source + ": " + watch.where() + "malformed JSON at " +
-                     lineColumn(text, e.byte) + ": " + syntaxProblem(text, e.byte, e.what()));
+                     lineColumn(text, e.byte) + ": " + problem);
   } catch (const nlohmann::json::out_of_range& e) {
     // 406: a number beyond the range of double (e.g. 1e999).
     throw InputError(source + ": " + watch.where() +

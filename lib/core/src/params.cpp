@@ -8,6 +8,7 @@
 
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/param_archive.h"
+#include "rmpbench/core/text.h"
 
 namespace rmpbench {
 
@@ -38,15 +39,7 @@ ParamType typeFromName(const std::string& s) {
     if (s == typeName(t)) return t;
   throw InputError("type: unknown parameter type '" + s + "'");
 }
-std::string number(double x) {
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[32];
-  for (int precision = 6; precision <= 17; ++precision) {  // the shortest exact form
-    std::snprintf(buf, sizeof buf, "%.*g", precision, x);
-    if (std::strtod(buf, nullptr) == x) break;
-  }
-  return buf;
-}
+std::string number(double x) { return gTextExact(x); }  // the shortest exact form
 std::string joinKey(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }

@@ -8,6 +8,7 @@
 #include <map>
 
 #include "rmpbench/core/atomic_file.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/json_check.h"
 #include "run_parts.h"
@@ -118,8 +119,8 @@ MergeResult mergeRuns(const MergeOptions& opt) {
   for (const auto& in : inputs) {
     const TrialFile file = readTrialFile(in.dir + "/trials.jsonl");
     if (!file.bad_lines.empty())
-      result.notes.push_back(in.dir + "/trials.jsonl: " + std::to_string(file.bad_lines.size()) +
-                             " unreadable line(s) skipped");
+      result.notes.push_back(in.dir + "/trials.jsonl: " +
+                             counted(file.bad_lines.size(), "unreadable line") + " skipped");
     for (const auto& r : file.records) {
       if (r.value("experiment_hash", std::string()) != hash) {
         ++foreign;
@@ -145,17 +146,17 @@ MergeResult mergeRuns(const MergeOptions& opt) {
     }
   }
   if (!conflicts.empty())
-    throw InputError("merge: " + std::to_string(conflicts.size()) +
-                     " trial(s) differ between inputs (" + firstFew(conflicts) +
-                     "): not runs of one deterministic experiment");
+    throw InputError("merge: " + counted(conflicts.size(), "trial") +
+                     (conflicts.size() == 1 ? " differs" : " differ") + " between inputs (" +
+                     firstFew(conflicts) + "): not runs of one deterministic experiment");
   if (foreign > 0)
-    result.notes.push_back(std::to_string(foreign) + " line(s) of another experiment skipped");
+    result.notes.push_back(counted(foreign, "line") + " of another experiment skipped");
   if (unplanned > 0)
-    result.notes.push_back(std::to_string(unplanned) +
-                           " line(s) of trials the experiment no longer has skipped");
+    result.notes.push_back(counted(unplanned, "line") +
+                           " of trials the experiment no longer has skipped");
   if (result.duplicates > 0)
-    result.notes.push_back(std::to_string(result.duplicates) +
-                           " duplicate trial(s) (in more than one input) kept once");
+    result.notes.push_back(counted(result.duplicates, "duplicate trial") +
+                           " (in more than one input) kept once");
   std::vector<nlohmann::json> records;
   std::vector<std::string> missing;
   std::string text;
@@ -170,8 +171,8 @@ MergeResult mergeRuns(const MergeOptions& opt) {
   result.missing = missing.size();
   if (!missing.empty())
     result.notes.push_back(std::to_string(missing.size()) + " of " +
-                           std::to_string(planned.size()) + " trial(s) missing (" +
-                           firstFew(missing) + "): the merged run is incomplete");
+                           counted(planned.size(), "trial") + " missing (" + firstFew(missing) +
+                           "): the merged run is incomplete");
 
   result.summary = run::runSummary(cfg, pre, records, hash, /*interrupted=*/false);
   // The shards' build (version checked equal above), device and GPU, not the merging machine's.

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "rmpbench/core/atomic_file.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/json_check.h"
 #include "rmpbench/sim/trial.h"
@@ -136,10 +137,13 @@ OutputPlan planOutput(const ExperimentConfig& cfg, const RunOptions& opt,
   plan.hash = storedHash(opt.out_dir, opt, resolved);
   plan.write_experiment = false;
   const TrialFile file = readTrialFile(plan.trials_path);
-  if (!file.bad_lines.empty())
-    plan.notes.push_back(std::to_string(file.bad_lines.size()) + " unreadable line(s) in " +
-                         plan.trials_path + " (line " + lineList(file.bad_lines) +
-                         "): dropped, their trials are redone");
+  if (!file.bad_lines.empty()) {
+    const bool one = file.bad_lines.size() == 1;
+    plan.notes.push_back(
+        counted(file.bad_lines.size(), "unreadable line") + " in " + plan.trials_path +
+        (one ? " (line " : " (lines ") + lineList(file.bad_lines) +
+        (one ? "): dropped, its trial is redone" : "): dropped, their trials are redone"));
+  }
   size_t errored = 0, foreign = 0;
   for (const auto& r : file.records) {
     const std::string key = recordKey(r);
@@ -151,10 +155,10 @@ OutputPlan planOutput(const ExperimentConfig& cfg, const RunOptions& opt,
       plan.kept.push_back(r);
     }
   }
-  if (errored > 0) plan.notes.push_back(std::to_string(errored) + " errored trial(s) are redone");
+  if (errored > 0) plan.notes.push_back(counted(errored, "errored trial") + " redone");
   if (foreign > 0)
-    plan.notes.push_back(std::to_string(foreign) +
-                         " line(s) of another experiment (hash) dropped and redone");
+    plan.notes.push_back(counted(foreign, "line") +
+                         " of another experiment (hash) dropped and redone");
   return plan;
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <thread>
 
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/core/text.h"
@@ -48,12 +49,12 @@ void checkWorldMap(const ExperimentConfig& cfg, const WorldSpec& spec, const Wor
   const double extent = world.bounds.extent().minCoeff();
   const double across = voxelsAcrossArena(world, map.voxel_size_m);
   if (across < kMinVoxelsAcross)
-    throw InputError(
-        voxelField(cfg, spec) + ": " + gText(map.voxel_size_m) + " m leaves " + gText(across) +
-        " voxel" + (across == 1 ? "" : "s") + " across the arena of world " + spec.id + " (" +
-        gText(extent) + " m on its shortest axis); at least " + std::to_string(kMinVoxelsAcross) +
-        " are needed, a voxel size <= " + gText(largestVoxelSize(world, kMinVoxelsAcross)) +
-        " m (docs/formats.md)");
+    throw InputError(voxelField(cfg, spec) + ": " + gText(map.voxel_size_m) + " m leaves " +
+                     counted(static_cast<long long>(across), "voxel") +
+                     " across the arena of world " + spec.id + " (" + gText(extent) +
+                     " m on its shortest axis); at least " + std::to_string(kMinVoxelsAcross) +
+                     " are needed, a voxel size <= " +
+                     gText(largestVoxelSize(world, kMinVoxelsAcross)) + " m (docs/formats.md)");
   try {
     checkMapFits(world, map);
   } catch (const ResourceError& e) {

@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/json_check.h"
 #include "rmpbench/core/system.h"
 #include "run_parts.h"
@@ -114,13 +115,11 @@ std::string formatRunTiming(const nlohmann::json& timing) {
       invocations > 1 ? " in " + std::to_string(invocations) + " invocations (--resume)" : "";
   char buf[320];
   std::snprintf(buf, sizeof buf,
-                "timing: wall %.2f s on %d thread%s for %lld trial%s run%s; thread-seconds: worlds "
+                "timing: wall %.2f s on %s for %s run%s; thread-seconds: worlds "
                 "%.2f, maps %.2f, GPU batches %.2f, CPU planners",
-                num("wall_s"), timing.value("threads", 0),
-                timing.value("threads", 0) == 1 ? "" : "s",
-                static_cast<long long>(timing.value("trials_run", 0)),
-                timing.value("trials_run", 0) == 1 ? "" : "s", over.c_str(), num("worlds_s"),
-                num("maps_s"), num("gpu_batches_s"));
+                num("wall_s"), counted(timing.value("threads", 0), "thread").c_str(),
+                counted(timing.value("trials_run", int64_t{0}), "trial").c_str(), over.c_str(),
+                num("worlds_s"), num("maps_s"), num("gpu_batches_s"));
   std::string line = buf;
   const auto& types = timing.value("cpu_planners_s", nlohmann::json::object());
   double cpu = 0;

@@ -226,16 +226,15 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
     return a < b;
   });
   if (!only_base.empty()) {
-    const std::string what =
-        std::to_string(only_base.size()) + " cell(s) only in BASE (not compared)";
+    const std::string what = counted(only_base.size(), "cell") + " only in BASE (not compared)";
     if (opt.allow_incomplete)
       warnings.push_back(what);
     else
-      coverage.push_back(std::to_string(only_base.size()) +
-                         " cell(s) of BASE missing from OUT (listed in only_in_base)");
+      coverage.push_back(counted(only_base.size(), "cell") +
+                         " of BASE missing from OUT (listed in only_in_base)");
   }
   if (!only_out.empty())
-    warnings.push_back(std::to_string(only_out.size()) + " cell(s) only in OUT (not compared)");
+    warnings.push_back(counted(only_out.size(), "cell") + " only in OUT (not compared)");
 
   nlohmann::json cells = nlohmann::json::array();
   for (const Key& k : keys) {
@@ -458,7 +457,7 @@ std::string resultLine(const nlohmann::json& r) {
   const size_t n = r["regressions"];
   const std::string cov = coverageText(r);
   std::string reasons;
-  if (n > 0) reasons = std::to_string(n) + " test(s) significantly worse";
+  if (n > 0) reasons = counted(n, "test") + " significantly worse";
   if (!cov.empty())
     reasons += (reasons.empty() ? "" : "; ") + cov +
                "; pass --allow-incomplete to judge only the cells OUT has";
@@ -503,10 +502,9 @@ std::string formatCompareTable(const nlohmann::json& r) {
 std::string formatCompareMarkdown(const nlohmann::json& r) {
   const size_t n = r["regressions"];
   const std::string cov = coverageText(r);
-  std::string s =
-      n > 0 ? "### rmpbench compare: " + std::to_string(n) + " significant regression(s)\n\n"
-      : cov.empty() ? "### rmpbench compare: no significant regression\n\n"
-                    : "### rmpbench compare: fail, OUT does not cover BASE\n\n";
+  std::string s = n > 0 ? "### rmpbench compare: " + counted(n, "significant regression") + "\n\n"
+                  : cov.empty() ? "### rmpbench compare: no significant regression\n\n"
+                                : "### rmpbench compare: fail, OUT does not cover BASE\n\n";
   if (!cov.empty())
     s += "> **FAIL: OUT does not cover BASE:** " + cov +
          " (pass `--allow-incomplete` to judge only the cells OUT has)\n\n";
