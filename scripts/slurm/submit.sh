@@ -6,7 +6,9 @@
 #   scripts/slurm/submit.sh EXPERIMENT.json OUT N [extra sbatch options, e.g. -p batch -c 4]
 #
 # RMPBENCH names the binary (default: build/apps/rmpbench of this checkout). OUT must be on a
-# file system every node sees. Prints "ARRAY_JOB_ID MERGE_JOB_ID".
+# file system every node sees. Prints "ARRAY_JOB_ID MERGE_JOB_ID". A refused submission exits 3
+# with one line (after sbatch's own) and leaves no folder it made; if only the merge job is
+# refused, the shard array is cancelled (tests/slurm/submit_cli.sh).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 [ $# -ge 3 ] || { echo "usage: $0 EXPERIMENT.json OUT N [sbatch options]" >&2; exit 2; }
@@ -17,14 +19,29 @@ RMPBENCH="$(realpath "${RMPBENCH:-$here/../../build/apps/rmpbench}")"
 [ -x "$RMPBENCH" ] || { echo "$0: $RMPBENCH: not an executable (set RMPBENCH)" >&2; exit 2; }
 # Fails now (exit 2) rather than in N tasks if the experiment does not parse.
 "$RMPBENCH" run "$EXPERIMENT" --shard "1/$N" -o "$OUT/.check" --check --quiet >/dev/null
-mkdir -p "$OUT/logs"
-export RMPBENCH EXPERIMENT OUT SHARDS="$N"
 command -v sbatch >/dev/null || { echo "$0: sbatch not found: run this where Slurm is installed" >&2; exit 3; }
+# The folders made here, so a refused submission leaves none of them behind (an OUT or OUT/logs
+# that was already there stays, and rmdir keeps any folder something has written into).
+made=()
+for d in "$OUT" "$OUT/logs"; do [ -d "$d" ] || made+=("$d"); done
+mkdir -p "$OUT/logs"
+unmake() { for ((i = ${#made[@]} - 1; i >= 0; i--)); do rmdir "${made[i]}" 2>/dev/null || true; done; }
+export RMPBENCH EXPERIMENT OUT SHARDS="$N"
 array=$(sbatch --parsable --export=ALL --array="1-$N" --output="$OUT/logs/shard-%a.log" \
   --chdir="$OUT" "$@" "$here/run_shard.sbatch") ||
-  { echo "$0: sbatch failed (its message above): no Slurm controller reachable from here?" >&2; exit 3; }
+  { unmake; echo "$0: sbatch failed (its message above): no Slurm controller reachable from here?" >&2; exit 3; }
 array=${array%%;*}
 merge=$(sbatch --parsable --export=ALL --dependency="afterok:$array" --kill-on-invalid-dep=yes \
-  --output="$OUT/logs/merge.log" --chdir="$OUT" "$@" "$here/merge.sbatch")
+  --output="$OUT/logs/merge.log" --chdir="$OUT" "$@" "$here/merge.sbatch") || {
+  # The array is queued and would run without its merge: cancelled, then nothing is left here.
+  if scancel "$array" 2>/dev/null; then
+    unmake
+    echo "$0: sbatch of the merge job failed (its message above); shard array $array cancelled" >&2
+  else
+    echo "$0: sbatch of the merge job failed (its message above); cancel shard array $array" \
+      "(scancel $array)" >&2
+  fi
+  exit 3
+}
 merge=${merge%%;*}
 echo "$array $merge"

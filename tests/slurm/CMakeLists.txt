@@ -13,3 +13,9 @@ if(TARGET rmpbench)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shard_merge_cli.sh $<TARGET_FILE:rmpbench>
             ${PROJECT_SOURCE_DIR}/experiments/sweep_small.json)
 endif()
+# submit.sh with a fake sbatch (runs everywhere): a refused submission leaves nothing it made.
+if(TARGET rmpbench)
+  add_test(NAME slurm_submit_cli
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/submit_cli.sh $<TARGET_FILE:rmpbench>
+            ${PROJECT_SOURCE_DIR}/experiments/sweep_small.json)
+endif()
