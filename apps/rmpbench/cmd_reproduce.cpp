@@ -459,9 +459,9 @@ int reproduce(const Options& o) {
       eta = "nothing left to run: every trial is in " + o.out_dir + " already";
     else if (new_trials > 0 && run_time > 0)
       eta = "ETA about " + fmtSeconds(left * run_time / new_trials) + " for the " +
-            std::to_string(left) + " trials left";
+            counted(left, "trial") + " left";
     else
-      eta = "ETA unknown until trials have run; " + std::to_string(left) + " trials left";
+      eta = "ETA unknown until trials have run; " + counted(left, "trial") + " left";
     const std::string before = p.kept == n  ? ", all done before"
                                : p.kept > 0 ? ", " + std::to_string(p.kept) + " done before"
                                             : "";

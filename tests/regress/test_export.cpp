@@ -69,6 +69,9 @@ TEST(Ompl, LogFileNames) {
   EXPECT_NE(log.find("Experiment x_y-o5\n"), std::string::npos) << log;
   // The error trial: outcome index 5, no time (empty), solved 0.
   EXPECT_NE(log.find("; 0; 5; "), std::string::npos) << log;
+  // The setup's counts in the right number (once "1 worlds (seeds)").
+  EXPECT_NE(log.find("\"one run = one world: 1 world (seeds) at 5 obstacles\""), std::string::npos)
+      << log;
 }
 
 /// twoTrials as a sweep: planner "b" at two points of its own key and the swept voxel size,

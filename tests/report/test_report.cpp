@@ -60,6 +60,17 @@ TEST(PathStore, MalformedFieldsAreInputErrorsNamingThePlace) {
   j = good;
   j["data"] = "not*base64";
   expectError(j, "t.path.data");
+  for (const int n : {1, 3}) {  // the count in the right number (once "1 points")
+    j = good;
+    j["points"] = n;
+    try {
+      decodePath(j, "t.path");
+      ADD_FAILURE() << "no error for " << j.dump();
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                "t.path.data: does not inflate to " + std::string(n == 1 ? "1 point" : "3 points"));
+    }
+  }
 }
 
 std::string scratch(const std::string& name) {

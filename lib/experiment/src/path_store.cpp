@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 
 namespace rmpbench {
@@ -105,7 +106,7 @@ std::vector<Eigen::Vector3d> decodePath(const nlohmann::json& field, const std::
   if (uncompress(reinterpret_cast<Bytef*>(raw.data()), &size,
                  reinterpret_cast<const Bytef*>(packed.data()), packed.size()) != Z_OK ||
       size != raw.size())
-    throw InputError(where + ".data: does not inflate to " + std::to_string(n) + " points");
+    throw InputError(where + ".data: does not inflate to " + counted(n, "point"));
   std::vector<Eigen::Vector3d> out(n);
   const auto* p = reinterpret_cast<const unsigned char*>(raw.data());
   for (size_t i = 0; i < n; ++i)

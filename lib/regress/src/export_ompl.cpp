@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "rmpbench/core/atomic_file.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/regress/export.h"
 
@@ -202,8 +203,8 @@ std::string omplLog(const RunData& run, int obstacles) {
       {"sim", resolved.value("sim", nlohmann::json())},
       {"checker", resolved.value("checker", nlohmann::json())},
       {"experiment_hash", s.value("experiment_hash", std::string())},
-      {"worlds", "one run = one world: " + std::to_string(runs) + " worlds (seeds) at " +
-                     std::to_string(obstacles) + " obstacles"}};
+      {"worlds", "one run = one world: " + counted(runs, "world") + " (seeds) at " +
+                     counted(obstacles, "obstacle")}};
   o << "<<<|\n" << setup.dump(1) << "\n|>>>\n";
   o << std::max(0L, first_seed) << " is the random seed\n";
   o << num(time_limit) << " seconds per run\n";
