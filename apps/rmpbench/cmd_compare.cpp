@@ -1,7 +1,8 @@
 // rmpbench compare BASE OUT: did OUT get significantly worse than BASE (success rate, median
 // smoothness, median planning time per planner × sweep point × obstacle count)? Exit codes: 0
 // nothing significantly worse; 1 something is, or OUT is incomplete or lacks cells of BASE
-// (unless --allow-incomplete); 2 bad input. Tests and fields: docs/formats.md.
+// (unless --allow-incomplete), or a gated metric could be tested in no cell (no per-trial
+// values: leave it out of --gate); 2 bad input. Tests and fields: docs/formats.md.
 // The positionals are named BASE and OUT as docs/formats.md and the report's fields ("base",
 // "out") call them; OUT is the run to check, read like BASE (compare writes nothing).
 #include <cstdio>
@@ -58,12 +59,12 @@ void addCompareCommand(CLI::App& sub, Action& action) {
   auto* json = sub.add_flag("--json", a->json, "print the report as JSON");
   sub.add_flag("--markdown", a->markdown, "print a Markdown table (a pull-request comment)")
       ->excludes(json);
-  sub.add_option("--alpha", a->alpha, "family-wise error rate (Holm)")
+  sub.add_option("--alpha", a->alpha, "family-wise error rate of the gated tests (Holm)")
       ->check(cli::numberIn(cli::openInterval(0, 1)))
       ->capture_default_str();
   sub.add_option("--gate", a->gate,
-                 "metrics whose significant worsening fails (exit 1): comma list of success, "
-                 "smoothness, time")
+                 "metrics whose significant worsening fails (exit 1), and which must be "
+                 "testable: comma list of success, smoothness, time")
       ->capture_default_str();
   sub.add_flag("--allow-different", a->allow_different,
                "compare runs of different resolved experiments (a warning, not an error)");
@@ -71,10 +72,12 @@ void addCompareCommand(CLI::App& sub, Action& action) {
                "judge only the cells OUT has: an incomplete OUT and cells of BASE missing from OUT "
                "are warnings (by default they fail, exit 1)");
   sub.footer(
-      "Success: Fisher's exact test; smoothness, planning time: Mann-Whitney U on per-trial "
-      "values; one-sided, Holm-corrected (docs/formats.md).\nExit codes: 0 nothing gated got "
-      "significantly worse; 1 something did, or OUT is incomplete or misses cells of BASE; 2 bad "
-      "input or different experiments.");
+      "Success: McNemar's exact test where the trials pair by world, else Fisher's exact test; "
+      "smoothness, planning time: Mann-Whitney U on successful trials (paired: the worlds "
+      "successful in both runs); one-sided, Holm-corrected over the gated tests "
+      "(docs/formats.md).\nExit codes: 0 nothing gated got significantly worse; 1 something did, "
+      "OUT is incomplete or misses cells of BASE, or a gated metric could be tested in no cell; 2 "
+      "bad input or different experiments.");
   action = [a]() {
     CompareOptions opt;
     opt.alpha = a->alpha;

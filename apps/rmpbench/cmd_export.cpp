@@ -69,9 +69,7 @@ void addExportCommand(CLI::App& sub, Action& action) {
     const RunData run = loadRun(a->run, /*need_trials=*/true);
     // What the export leaves out, said as merge and --resume say it (docs/formats.md).
     if (!run.bad_lines.empty())
-      std::fprintf(stderr, "rmpbench: warning: %s: %s skipped (the first: line %zu)\n",
-                   run.trials_path.c_str(),
-                   counted(run.bad_lines.size(), "unreadable line").c_str(), run.bad_lines.front());
+      std::fprintf(stderr, "rmpbench: warning: %s\n", unreadableLinesNote(run).c_str());
     if (!run.summary.value("complete", true))
       std::fprintf(stderr,
                    "rmpbench: warning: %s: incomplete run (%s of %s): the export holds the trials "

@@ -1418,6 +1418,23 @@ std::vector<Case> cases() {
                },
                2,
                {"/e.json: world.moving.fraction: must be in [0, 1], got 1.5"}});
+  // compare given a run's trials.jsonl (or another file that is no summary): the hint a folder
+  // without summary.json gets (once "not valid JSON").
+  c.push_back({"CompareATrialsFile",
+               [](auto& d) {
+                 return Args{"compare", R(d) + "/trials.jsonl", R(d)};
+               },
+               2,
+               {"/R/trials.jsonl: expected a run's output folder (or its summary.json), got a file "
+                "(is ",
+                "/R the output folder of rmpbench run?)"}});
+  c.push_back({"CompareAnExperimentFile",
+               [](auto& d) {
+                 return Args{"compare", R(d), R(d) + "/experiment.json"};
+               },
+               2,
+               {"/R/experiment.json: expected a run's output folder (or its summary.json), got a "
+                "file (is "}});
   return c;
 }
 

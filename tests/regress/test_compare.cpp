@@ -55,6 +55,13 @@ RunData makeRun(const std::string& path, int n, int ok, double smooth0, double t
   return r;
 }
 
+/// The run with its trials on other worlds than makeRun's ("o50-u<i>"), so that its trials do
+/// not pair with another run's by world (success is then tested with Fisher's exact test).
+RunData onOtherWorlds(RunData r) {
+  for (auto& t : r.trials) t["world"] = "o50-u" + std::to_string(t["seed"].get<int>());
+  return r;
+}
+
 /// A sweep of planner p over two points {"p.k": 1} and {"p.k": 2}: per point a makeRun (n
 /// trials, ok[i] successes; point 2's values shifted by `shift2`), cells and trials carrying
 /// their point.
@@ -83,8 +90,10 @@ TEST(Compare, SweepCellsAreMatchedPerPoint) {
   ASSERT_EQ(r["cells"].size(), 2u);
   EXPECT_EQ(r["cells"][0]["point"], (nlohmann::json{{"p.k", 1}}));
   EXPECT_EQ(r["cells"][1]["point"], (nlohmann::json{{"p.k", 2}}));
-  // Per-trial values are split by point: 20 per cell, not 40.
-  EXPECT_EQ(r["cells"][0]["planning_time_s"]["base"]["n"], 20);
+  // Per-trial values are split by point: 20 per cell, not 40 (of which the 15 worlds
+  // successful in both runs are tested for time and smoothness).
+  EXPECT_EQ(r["cells"][0]["success"]["discordant"]["base_only"], 0);
+  EXPECT_EQ(r["cells"][0]["planning_time_s"]["base"]["n"], 15);
   EXPECT_EQ(r["cells"][1]["smoothness"]["out"]["n"], 15);
   EXPECT_EQ(r["family_size"], 6);
   EXPECT_NE(formatCompareTable(r).find("point"), std::string::npos);
@@ -133,8 +142,9 @@ TEST(Compare, IdenticalRunsPass) {
   EXPECT_DOUBLE_EQ(c["success"]["difference"].get<double>(), 0);
   EXPECT_EQ(c["smoothness"]["verdict"], "same");
   EXPECT_EQ(c["planning_time_s"]["verdict"], "same");
-  // Identical samples: U = n²/2, the one-sided p is above one half.
-  EXPECT_DOUBLE_EQ(c["planning_time_s"]["u"].get<double>(), 200);
+  // Identical samples (the 15 worlds successful in both): U = n²/2, the one-sided p is above
+  // one half.
+  EXPECT_DOUBLE_EQ(c["planning_time_s"]["u"].get<double>(), 112.5);
   EXPECT_FALSE(formatCompareTable(r).empty());
   EXPECT_NE(formatCompareMarkdown(r).find("no significant regression"), std::string::npos);
 }
@@ -143,8 +153,9 @@ TEST(Compare, SuccessDropFailsWithFisherAndHolm) {
   // 20/20 -> 10/20: out's successes A >= 20 + 30 - 40 = 10, so the one-sided p is
   // P(A = 10) = C(30,10) C(10,10) / C(40,20) = 30045015 / 137846528820 (by hand; scipy's
   // fisher_exact([[10, 10], [20, 0]], 'less') = 0.000217959895379); Holm over the 3 tests
-  // multiplies the smallest p by 3.
-  const RunData a = makeRun("a", 20, 20, 0.95, 0.01), b = makeRun("b", 20, 10, 0.95, 0.01);
+  // multiplies the smallest p by 3. OUT's trials on other worlds: not paired, so Fisher.
+  const RunData a = makeRun("a", 20, 20, 0.95, 0.01),
+                b = onOtherWorlds(makeRun("b", 20, 10, 0.95, 0.01));
   const nlohmann::json r = compareRuns(a, b, {});
   const auto& s = r["cells"][0]["success"];
   EXPECT_NEAR(s["p_worse"].get<double>(), 30045015.0 / 137846528820.0, 1e-15);
@@ -174,8 +185,9 @@ TEST(Compare, SuccessDropFailsWithFisherAndHolm) {
 
 TEST(Compare, SmallDropIsNotSignificant) {
   // 20/20 -> 18/20: Fisher one-sided p = 0.2436 (scipy: fisher_exact([[18, 2], [20, 0]], 'less')).
-  const nlohmann::json r =
-      compareRuns(makeRun("a", 20, 20, 0.95, 0.01), makeRun("b", 20, 18, 0.95, 0.01), {});
+  const nlohmann::json r = compareRuns(makeRun("a", 20, 20, 0.95, 0.01),
+                                       onOtherWorlds(makeRun("b", 20, 18, 0.95, 0.01)), {});
+  EXPECT_EQ(r["cells"][0]["success"]["test"], "fisher");
   EXPECT_NEAR(r["cells"][0]["success"]["p_worse"].get<double>(), 0.243589743590, 1e-9);
   EXPECT_EQ(r["result"], "pass");
 }
@@ -303,4 +315,201 @@ TEST(Compare, BaseCellsMissingFromOutFailUnlessAllowed) {
   EXPECT_EQ(ra["warnings"][0], "1 cell only in BASE (not compared)");
   // Cells only in OUT are no failure.
   EXPECT_EQ(compareRuns(b, a, {})["result"], "pass");
+}
+
+namespace {
+
+/// makeRun with the successful worlds chosen: trial i succeeds where ok[i] is 'S' (else it
+/// collides); times and smoothness as makeRun's, a failed trial's time `fail_time` when > 0.
+RunData patternRun(const std::string& path, const std::string& ok, double time0 = 0.01,
+                   double fail_time = 0) {
+  RunData r = makeRun(path, static_cast<int>(ok.size()), 0, 0.95, time0);
+  long k = 0;
+  for (size_t i = 0; i < ok.size(); ++i) {
+    auto& t = r.trials[i];
+    const bool s = ok[i] == 'S';
+    t["success"] = s;
+    t["outcome"] = s ? "success" : "collision";
+    if (!s && fail_time > 0) t["planning_time_s"] = fail_time;
+    k += s ? 1 : 0;
+  }
+  r.summary["cells"][0]["successes"] = k;
+  return r;
+}
+
+bool hasWarning(const nlohmann::json& r, const std::string& text) {
+  for (const auto& w : r["warnings"])
+    if (w.get<std::string>().find(text) != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST(Compare, PairedWorldsUseMcNemar) {
+  // BASE and OUT on the same 20 worlds: 12 -> 6 successes, OUT's a subset of BASE's. Discordant
+  // worlds: 6 successful in BASE only, 0 in OUT only: McNemar p = P(X >= 6 | n = 6) = 2^-6
+  // (hand; scipy.stats.binomtest(6, 6, 0.5, alternative='greater') = 0.015625), where Fisher's
+  // test on the same counts, unpaired, gives 0.0555 (scipy fisher_exact([[6, 14], [12, 8]],
+  // 'less')).
+  const RunData a = patternRun("a", "SSSSSSSSSSSSFFFFFFFF"),
+                b = patternRun("b", "SSSSSSFFFFFFFFFFFFFF");
+  CompareOptions opt;
+  opt.gate = {"success"};
+  const nlohmann::json r = compareRuns(a, b, opt);
+  const auto& s = r["cells"][0]["success"];
+  EXPECT_EQ(s["test"], "mcnemar");
+  EXPECT_EQ(s["paired"], true);
+  EXPECT_EQ(s["discordant"]["base_only"], 6);
+  EXPECT_EQ(s["discordant"]["out_only"], 0);
+  EXPECT_DOUBLE_EQ(s["p_worse"].get<double>(), 1.0 / 64);
+  EXPECT_DOUBLE_EQ(s["p_worse_holm"].get<double>(), 1.0 / 64);  // the gated family: 1 test
+  EXPECT_DOUBLE_EQ(s["p_two_sided"].get<double>(), 2.0 / 64);
+  EXPECT_EQ(s["verdict"], "worse");
+  EXPECT_EQ(r["paired_cells"], 1);
+  const std::string table = formatCompareTable(r);
+  EXPECT_NE(table.find("WORSE: success (McNemar p = 0.0156)"), std::string::npos) << table;
+  EXPECT_NE(table.find("McNemar's exact test on the worlds' pairs (1 cell)"), std::string::npos)
+      << table;
+  // The same counts on worlds that do not pair: Fisher, and the output says why.
+  const nlohmann::json u = compareRuns(a, onOtherWorlds(b), opt);
+  EXPECT_EQ(u["cells"][0]["success"]["test"], "fisher");
+  EXPECT_EQ(u["cells"][0]["success"]["unpaired_reason"], "the runs' worlds differ");
+  EXPECT_NEAR(u["cells"][0]["success"]["p_worse"].get<double>(), 0.0554847685137379, 1e-9);
+  EXPECT_EQ(u["cells"][0]["success"]["verdict"], "same");
+  EXPECT_NE(formatCompareTable(u).find("Fisher's exact test, not paired (1 cell: the runs' "
+                                       "worlds differ)"),
+            std::string::npos)
+      << formatCompareTable(u);
+  // Records that are not the summary's (a success edited in the summary): not paired either.
+  RunData edited = b;
+  edited.summary["cells"][0]["successes"] = 7;
+  EXPECT_EQ(compareRuns(a, edited, opt)["cells"][0]["success"]["unpaired_reason"],
+            "OUT's trial records differ from its summary");
+  // Summary only: Fisher.
+  RunData summary_only = b;
+  summary_only.has_trials = false;
+  summary_only.trials.clear();
+  EXPECT_EQ(compareRuns(a, summary_only, opt)["cells"][0]["success"]["unpaired_reason"],
+            "summary only");
+  // Discordant both ways, 3 and 3: no evidence (P(X >= 3 | n = 6) = 42/64).
+  const nlohmann::json even = compareRuns(patternRun("a", "SSSSSSSSSSSSSSSFFFFF"),
+                                          patternRun("b", "FFFSSSSSSSSSSSSSSSFF"), opt);
+  EXPECT_DOUBLE_EQ(even["cells"][0]["success"]["p_worse"].get<double>(), 42.0 / 64);
+  EXPECT_EQ(even["cells"][0]["success"]["verdict"], "same");
+}
+
+TEST(Compare, HolmFamilyIsTheGatedTests) {
+  // 8 worlds successful in BASE only, 1 in OUT only: McNemar p_worse = P(X >= 8 | n = 9) =
+  // 10/512 = 0.01953 (scipy binomtest(8, 9, 0.5, alternative='greater')). Gated success and
+  // smoothness: Holm over 2 tests, 0.039 < 0.05, worse; with time in the same family (3 tests,
+  // as once with every test) 0.0586, not significant. Time not gated: its own family of 1.
+  const RunData a = patternRun("a", "SSSSSSSSSSSSSSSSSSFF"),
+                b = patternRun("b", "SSSSSSSSSSFFFFFFFFSF");
+  CompareOptions opt;
+  opt.gate = {"success", "smoothness"};
+  const nlohmann::json r = compareRuns(a, b, opt);
+  EXPECT_EQ(r["family_size"], 2);
+  EXPECT_EQ(r["ungated_family_size"], 1);
+  const auto& s = r["cells"][0]["success"];
+  EXPECT_NEAR(s["p_worse"].get<double>(), 10.0 / 512, 1e-12);
+  EXPECT_NEAR(s["p_worse_holm"].get<double>(), 2 * 10.0 / 512, 1e-12);
+  EXPECT_EQ(s["verdict"], "worse");
+  EXPECT_EQ(r["result"], "fail");
+  const auto& t = r["cells"][0]["planning_time_s"];
+  EXPECT_DOUBLE_EQ(t["p_worse_holm"].get<double>(), t["p_worse"].get<double>());
+  EXPECT_NE(formatCompareTable(r).find("Holm over the 2 gated tests (the 1 not gated: Holm among "
+                                       "themselves, marked not gated)"),
+            std::string::npos)
+      << formatCompareTable(r);
+  // Every metric gated: one family of 3, and the drop is not significant.
+  const nlohmann::json all = compareRuns(a, b, {});
+  EXPECT_EQ(all["family_size"], 3);
+  EXPECT_EQ(all["ungated_family_size"], 0);
+  EXPECT_NEAR(all["cells"][0]["success"]["p_worse_holm"].get<double>(), 3 * 10.0 / 512, 1e-12);
+  EXPECT_EQ(all["cells"][0]["success"]["verdict"], "same");
+}
+
+TEST(Compare, TimeIsTestedOnWorldsSuccessfulInBoth) {
+  // A planner that now collides at once on 15 of 20 worlds (OUT's failed trials take 1 ms, its
+  // successes as long as BASE's): once "better: time" over every non-error trial. Now time is
+  // tested on the 5 worlds successful in both (equal values: same), and success is worse.
+  const RunData a = patternRun("a", "SSSSSSSSSSSSSSSSSSSS");
+  const RunData b = patternRun("b", "SSSSSFFFFFFFFFFFFFFF", 0.01, 0.001);
+  CompareOptions opt;
+  opt.gate = {"success", "smoothness"};
+  const nlohmann::json r = compareRuns(a, b, opt);
+  const auto& c = r["cells"][0];
+  EXPECT_EQ(c["success"]["verdict"], "worse");
+  EXPECT_EQ(c["planning_time_s"]["out"]["n"], 5);
+  EXPECT_EQ(c["planning_time_s"]["values"], "successful in both runs (paired by world)");
+  EXPECT_EQ(c["planning_time_s"]["verdict"], "same");
+  EXPECT_EQ(formatCompareTable(r).find("better"), std::string::npos) << formatCompareTable(r);
+  // Faster on those 5 worlds too (5 ms against 10 ms: exact U p = 1/252, scipy mannwhitneyu
+  // 0.00397): the test says better, the verdict is withheld while success is worse.
+  const RunData fast = patternRun("b", "SSSSSFFFFFFFFFFFFFFF", 0.005, 0.001);
+  const nlohmann::json f = compareRuns(a, fast, opt);
+  const auto& ft = f["cells"][0]["planning_time_s"];
+  EXPECT_NEAR(ft["p_better"].get<double>(), 1.0 / 252, 1e-12);
+  EXPECT_EQ(ft["verdict"], "withheld");
+  EXPECT_EQ(f["better"], 0);
+  EXPECT_EQ(formatCompareTable(f).find("better"), std::string::npos) << formatCompareTable(f);
+  EXPECT_EQ(formatCompareMarkdown(f).find("better:"), std::string::npos);
+  // Without the success drop the same times are "better".
+  const nlohmann::json g = compareRuns(patternRun("a", "SSSSSFFFFFFFFFFFFFFF"), fast, opt);
+  EXPECT_EQ(g["cells"][0]["planning_time_s"]["verdict"], "better");
+  EXPECT_NE(formatCompareTable(g).find("better: time (Mann-Whitney p = "), std::string::npos);
+  // Not paired: each run's successful trials.
+  const nlohmann::json u = compareRuns(a, onOtherWorlds(b), opt);
+  EXPECT_EQ(u["cells"][0]["planning_time_s"]["out"]["n"], 5);
+  EXPECT_EQ(u["cells"][0]["planning_time_s"]["base"]["n"], 20);
+  EXPECT_EQ(u["cells"][0]["planning_time_s"]["values"], "successful trials");
+}
+
+TEST(Compare, GatedMetricWithoutPerTrialValuesFails) {
+  // OUT's trials.jsonl empty or unreadable (one 100 MB line of "a"): once every metric but
+  // success silently "-", and "result: pass".
+  const RunData a = makeRun("a", 20, 15, 0.95, 0.01);
+  RunData b = makeRun("b", 20, 15, 0.95, 0.01);
+  b.trials.clear();
+  b.trials_path = "b/trials.jsonl";
+  b.bad_lines = {1};
+  CompareOptions opt;
+  opt.gate = {"success", "smoothness"};
+  const nlohmann::json r = compareRuns(a, b, opt);
+  EXPECT_EQ(r["result"], "fail");
+  EXPECT_EQ(r["regressions"], 0);
+  ASSERT_EQ(r["untested_gates"].size(), 1u);
+  EXPECT_EQ(r["untested_gates"][0]["metric"], "smoothness");
+  EXPECT_TRUE(hasWarning(r, "b/trials.jsonl: 1 unreadable line skipped (the first: line 1)"))
+      << r["warnings"].dump();
+  EXPECT_TRUE(hasWarning(r, "b/trials.jsonl holds 0 of the 20 trials its summary counts"))
+      << r["warnings"].dump();
+  EXPECT_TRUE(hasWarning(r, "gated smoothness untested in 1 of 1 cell (no trial records in OUT)"))
+      << r["warnings"].dump();
+  EXPECT_FALSE(hasWarning(r, "gated time"));  // not gated
+  const std::string table = formatCompareTable(r);
+  EXPECT_NE(table.find("result: FAIL (gated smoothness untested in every cell (no trial records "
+                       "in OUT); leave it out of --gate to judge without it)"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(formatCompareMarkdown(r).find("fail, a gated metric is untested"), std::string::npos);
+  // The gate without smoothness judges success alone: pass, the warnings stay.
+  opt.gate = {"success"};
+  const nlohmann::json s = compareRuns(a, b, opt);
+  EXPECT_EQ(s["result"], "pass");
+  EXPECT_TRUE(hasWarning(s, "holds 0 of the 20 trials"));
+  // Summary-only runs: smoothness untested everywhere, a failure while it is gated.
+  const nlohmann::json so = compareRuns(makeRun("a", 20, 15, 0.95, 0.01, false),
+                                        makeRun("b", 20, 15, 0.95, 0.01, false), {});
+  EXPECT_EQ(so["result"], "fail");
+  EXPECT_EQ(so["untested_gates"].size(), 2u);  // smoothness and time (the default gates all)
+  // Untested in some cells only: a warning, no failure.
+  RunData sw = makeSweepRun("b", 20, 15, 15);
+  sw.trials.resize(20);  // point 2's records missing
+  const nlohmann::json part = compareRuns(makeSweepRun("a", 20, 15, 15), sw,
+                                          CompareOptions{0.05, {"success", "smoothness"}});
+  EXPECT_EQ(part["result"], "pass");
+  EXPECT_TRUE(
+      hasWarning(part, "gated smoothness untested in 1 of 2 cells (no trial records in OUT)"))
+      << part["warnings"].dump();
 }

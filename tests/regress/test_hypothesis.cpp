@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "rmpbench/regress/hypothesis.h"
 
@@ -165,4 +166,44 @@ TEST(Normal, Cdf) {
   expectRel(normalCdf(0), 0.5, "0");
   // Phi(1.959963984540054) = 0.975 (the z of a 95 % interval).
   EXPECT_NEAR(normalCdf(1.959963984540054), 0.975, 1e-12);
+}
+
+TEST(Binomial, McNemarByHand) {
+  // 3 of 12 discordant pairs: P(X <= 3) = (C(12,0) + C(12,1) + C(12,2) + C(12,3)) / 2^12
+  // = (1 + 12 + 66 + 220) / 4096 = 299 / 4096; P(X >= 3) = 1 - (1 + 12 + 66) / 4096.
+  const BinomialResult r = binomialHalf(3, 12);
+  expectRel(r.less, 299.0 / 4096, "less");
+  expectRel(r.greater, 1 - 79.0 / 4096, "greater");
+  expectRel(r.two_sided, 598.0 / 4096, "two-sided");
+  // Every discordant pair one way: 10 of 10 has P = 2^-10.
+  expectRel(binomialHalf(10, 10).greater, 1.0 / 1024, "10 of 10");
+  expectRel(binomialHalf(10, 10).less, 1, "10 of 10 less");
+  // No discordant pair: no evidence.
+  const BinomialResult none = binomialHalf(0, 0);
+  EXPECT_EQ(none.less, 1);
+  EXPECT_EQ(none.greater, 1);
+  EXPECT_EQ(none.two_sided, 1);
+}
+
+TEST(Binomial, MatchesScipy) {
+  // scipy.stats.binomtest(k, n, 0.5, alternative=...).pvalue (SciPy 1.10.1).
+  struct Case {
+    long k, n;
+    double greater, less, two;
+  };
+  const Case cases[] = {
+      {42, 111, 0.9962075941122842, 0.006616803879413146, 0.013233607758826291},
+      {69, 111, 0.006616803879413146, 0.9962075941122842, 0.013233607758826291},
+      {20, 25, 0.0020386576652526855, 0.9995447397232056, 0.004077315330505371},
+      {1, 1, 0.5, 1.0, 1.0},
+      {500, 1000, 0.5126125090891801, 0.5126125090891801, 1.0},
+      {510, 1000, 0.2739863729617383, 0.7466699786877735, 0.5479727459234766},
+  };
+  for (const auto& c : cases) {
+    const BinomialResult r = binomialHalf(c.k, c.n);
+    const std::string at = std::to_string(c.k) + " of " + std::to_string(c.n);
+    expectRel(r.greater, c.greater, (at + " greater").c_str());
+    expectRel(r.less, c.less, (at + " less").c_str());
+    expectRel(r.two_sided, c.two, (at + " two-sided").c_str());
+  }
 }

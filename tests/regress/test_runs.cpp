@@ -233,10 +233,16 @@ TEST_F(Runs, CompareExitCodes) {
       << slurp(dir_ + "/cmp.out") << slurp(dir_ + "/cmp.err");
   EXPECT_NE(slurp(dir_ + "/cmp.out").find("result: pass"), std::string::npos);
   // JSON and Markdown.
-  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/b/summary.json --json" + log), 0);
+  // A summary.json alone: smoothness, gated by default, cannot be tested (exit 1) ...
+  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/b/summary.json --json" + log), 1);
   const nlohmann::json r = nlohmann::json::parse(slurp(dir_ + "/cmp.out"));
   EXPECT_EQ(r["cells"].size(), 6u);
-  EXPECT_EQ(r["out"]["per_trial_values"], false);  // a summary.json alone
+  EXPECT_EQ(r["out"]["per_trial_values"], false);
+  EXPECT_EQ(r["untested_gates"][0]["metric"], "smoothness");
+  // ... so a comparison of summaries gates on success alone.
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/b/summary.json --gate success" + log),
+            0)
+      << slurp(dir_ + "/cmp.out");
   EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/b --markdown" + log), 0);
   EXPECT_NE(slurp(dir_ + "/cmp.out").find("| planner | obstacles |"), std::string::npos);
   // A made-up regression: every success of b turned into a collision.
@@ -245,7 +251,7 @@ TEST_F(Runs, CompareExitCodes) {
   for (auto& c : s["cells"]) c["successes"] = 0;
   std::ofstream(dir_ + "/worse/summary.json") << s.dump();
   // 3 seeds per cell cannot show a significant drop...
-  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/worse" + log), 0);
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/worse --gate success" + log), 0);
   // ...but the pooled counts of a bigger made-up run can.
   nlohmann::json big = nlohmann::json::parse(slurp(dir_ + "/a/summary.json"));
   nlohmann::json big_worse = big;
@@ -276,7 +282,8 @@ TEST_F(Runs, CompareExitCodes) {
   EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/other.json" + log), 2);
   EXPECT_NE(slurp(dir_ + "/cmp.err").find("map.voxel_size: base 0.2, out 0.1"), std::string::npos)
       << slurp(dir_ + "/cmp.err");
-  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/other.json --allow-different" + log),
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ +
+               "/other.json --allow-different --gate success" + log),
             0);
   EXPECT_NE(slurp(dir_ + "/cmp.err").find("warning: different experiments"), std::string::npos);
   // OUT stopped early (--limit-trials): exit 1 naming why, exit 0 with --allow-incomplete.
@@ -571,4 +578,68 @@ TEST_F(SweepRuns, ExportHasOnePlannerPerPoint) {
   EXPECT_EQ(q, nlohmann::json::parse(R"([["esdf", 3], ["rmp-8[eta_rep=44]", 3],
                                           ["rmp-8[eta_rep=88]", 3]])"))
       << q.dump();
+}
+
+// An unreadable or empty OUT/trials.jsonl: once no warning, smoothness silently untested and
+// "result: pass". Now the unreadable-line warning export gives, the records missing, the gated
+// metric untested, and exit 1 (--gate success judges without it).
+TEST_F(Runs, CompareWithoutOutsTrialRecordsFails) {
+  const std::string log = " > " + dir_ + "/cmp.out 2> " + dir_ + "/cmp.err";
+  fs::remove_all(dir_ + "/x");
+  fs::copy(dir_ + "/b", dir_ + "/x", fs::copy_options::recursive);
+  // One long line of "a" (the walkthrough's 100 MB; 1 MB here).
+  std::ofstream(dir_ + "/x/trials.jsonl") << std::string(1 << 20, 'a');
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/x" + log), 1)
+      << slurp(dir_ + "/cmp.out");
+  const std::string err = slurp(dir_ + "/cmp.err"), out = slurp(dir_ + "/cmp.out");
+  EXPECT_NE(err.find("rmpbench: warning: " + dir_ +
+                     "/x/trials.jsonl: 1 unreadable line skipped (the first: line 1)\n"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("rmpbench: warning: " + dir_ +
+                     "/x/trials.jsonl holds 0 of the 18 trials its summary counts"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("rmpbench: warning: gated smoothness untested in 6 of 6 cells (no trial "
+                     "records in OUT)"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(out.find("result: FAIL (gated smoothness untested in every cell"), std::string::npos)
+      << out;
+  // Empty: the same failure, without the unreadable-line warning.
+  std::ofstream(dir_ + "/x/trials.jsonl", std::ios::trunc).flush();
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/x" + log), 1);
+  EXPECT_EQ(slurp(dir_ + "/cmp.err").find("unreadable"), std::string::npos);
+  EXPECT_NE(slurp(dir_ + "/cmp.err").find("holds 0 of the 18 trials"), std::string::npos);
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/x --gate success" + log), 0)
+      << slurp(dir_ + "/cmp.out");
+  // One edited line (line 5's smoothness a string): the warning export gives, its cell falls
+  // back to Fisher's test (its records are not its summary's), the others still paired.
+  std::istringstream lines(slurp(dir_ + "/b/trials.jsonl"));
+  std::ofstream edited(dir_ + "/x/trials.jsonl", std::ios::trunc);
+  std::string line;
+  for (int n = 1; std::getline(lines, line); ++n) {
+    if (n == 5) {
+      nlohmann::json t = nlohmann::json::parse(line);
+      t["smoothness"] = "a";
+      line = t.dump();
+    }
+    edited << line << "\n";
+  }
+  edited.close();
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/x --json" + log), 0)
+      << slurp(dir_ + "/cmp.out") << slurp(dir_ + "/cmp.err");
+  EXPECT_NE(slurp(dir_ + "/cmp.err")
+                .find(dir_ + "/x/trials.jsonl: 1 unreadable line skipped (the first: line 5)"),
+            std::string::npos)
+      << slurp(dir_ + "/cmp.err");
+  const nlohmann::json r = nlohmann::json::parse(slurp(dir_ + "/cmp.out"));
+  EXPECT_EQ(r["paired_cells"], 5);
+  EXPECT_EQ(r["unpaired_cells"]["OUT's trial records differ from its summary"], 1);
+  // export says the same of the same file.
+  EXPECT_EQ(sh(bin() + " export " + dir_ + "/x --csv -o " + dir_ + "/x.csv" + log), 0);
+  EXPECT_NE(slurp(dir_ + "/cmp.err")
+                .find(dir_ + "/x/trials.jsonl: 1 unreadable line skipped (the first: line 5)"),
+            std::string::npos)
+      << slurp(dir_ + "/cmp.err");
 }

@@ -1,5 +1,6 @@
 // rmpbench compare (compare.h): cells matched by planner, sweep point and obstacle count, three
-// tests each, one Holm family, a verdict per test.
+// tests each (success paired by world where the trials pair), a Holm family of the gated tests
+// and one of the others, a verdict per test.
 #include "rmpbench/regress/compare.h"
 
 #include <algorithm>
@@ -66,21 +67,27 @@ void diff(const nlohmann::json& a, const nlohmann::json& b, const std::string& p
   out.push_back(path + ": base " + shortDump(a) + ", out " + shortDump(b));
 }
 
-struct Values {
-  std::vector<double> smooth, time;  // successful trials' smoothness; non-error trials' time
+/// A run's trial records of one cell, by world (loadRun keeps one per planner, world and point).
+struct CellRecords {
+  std::map<std::string, const nlohmann::json*> by_world;
+  long successes = 0;
 };
 
-std::map<Key, Values> perTrialValues(const RunData& run) {
-  std::map<Key, Values> out;
+std::map<Key, CellRecords> recordsByCell(const RunData& run) {
+  std::map<Key, CellRecords> out;
   for (const auto& t : run.trials) {
-    Values& v = out[{t["planner"].get<std::string>(), pointOf(t), t["obstacles"].get<int>()}];
-    if (t["outcome"] == "error") continue;
-    if (t.contains("planning_time_s") && t["planning_time_s"].is_number())
-      v.time.push_back(t["planning_time_s"].get<double>());
-    if (t.value("success", false) && t.contains("smoothness") && t["smoothness"].is_number())
-      v.smooth.push_back(t["smoothness"].get<double>());
+    CellRecords& c = out[{t["planner"].get<std::string>(), pointOf(t), t["obstacles"].get<int>()}];
+    c.by_world[t["world"].get<std::string>()] = &t;
+    c.successes += t.value("success", false) ? 1 : 0;
   }
   return out;
+}
+
+/// A successful trial's value of `key`, or null (not a number, or not a successful trial).
+const nlohmann::json* successValue(const nlohmann::json& t, const char* key) {
+  if (!t.value("success", false) || t.value("outcome", "") == "error") return nullptr;
+  const auto it = t.find(key);
+  return it != t.end() && it->is_number() ? &*it : nullptr;
 }
 
 nlohmann::json summaryMedian(const nlohmann::json& cell, const char* key) {
@@ -108,7 +115,12 @@ struct Pending {
 
 const char* kSuccessTest =
     "Fisher's exact test on the 2x2 table of successes and failures, one-sided for each "
-    "direction (p_worse: OUT's success rate lower)";
+    "direction (p_worse: OUT's success rate lower), where the trials do not pair by world";
+const char* kPairedSuccessTest =
+    "McNemar's exact test: the two-sided binomial test (p = 1/2) on the discordant worlds "
+    "(success in one run only), one-sided for each direction (p_worse: more worlds succeed in "
+    "BASE only than in OUT only), where every trial of the cell pairs with one of the other run "
+    "by world";
 const char* kRankTest =
     "Mann-Whitney U rank test on the per-trial values (exact permutation distribution without "
     "ties and with a sample of <= 8, else the normal approximation with tie and continuity "
@@ -192,8 +204,10 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
                          std::to_string(c["obstacles"].get<int>()) + " obstacles" +
                          (c.contains("point") ? " and point " + c["point"].dump() : "") +
                          " (compare matches cells by planner, sweep point and obstacle count)");
-  const auto bvals = perTrialValues(base), ovals = perTrialValues(out);
+  const auto brec = recordsByCell(base), orec = recordsByCell(out);
   const bool ranks = base.has_trials && out.has_trials;
+  for (const RunData* r : {&base, &out})
+    if (!r->bad_lines.empty()) warnings.push_back(unreadableLinesNote(*r));
 
   // Cells in the planner order of OUT's experiment, then obstacles.
   std::vector<std::string> order;
@@ -236,9 +250,36 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
   if (!only_out.empty())
     warnings.push_back(counted(only_out.size(), "cell") + " only in OUT (not compared)");
 
+  // Per cell: success (McNemar where the trials pair by world, else Fisher), smoothness and
+  // planning time (Mann-Whitney U on successful trials: where paired, the worlds successful in
+  // both runs).
+  static const CellRecords kNoRecords;
+  auto recordsOf = [](const std::map<Key, CellRecords>& m, const Key& k) -> const CellRecords& {
+    const auto it = m.find(k);
+    return it == m.end() ? kNoRecords : it->second;
+  };
+  // Records against the summaries' counts of the compared cells: a trials file cut short, empty
+  // or unreadable leaves the rank tests fewer values (or none) without changing the summary.
+  for (const auto& [run, rec] : {std::pair{&base, &brec}, std::pair{&out, &orec}}) {
+    if (!run->has_trials) continue;
+    const auto& cells_of = run == &base ? bcells : ocells;
+    long held = 0, counted_trials = 0;
+    for (const Key& k : keys) {
+      held += static_cast<long>(recordsOf(*rec, k).by_world.size());
+      counted_trials += (*cells_of.at(k))["trials"].get<long>();
+    }
+    if (held < counted_trials)
+      warnings.push_back(run->trials_path + " holds " + std::to_string(held) + " of the " +
+                         counted(counted_trials, "trial") +
+                         " its summary counts in the compared cells: smoothness and planning "
+                         "time are tested on the trials it holds");
+  }
   nlohmann::json cells = nlohmann::json::array();
+  size_t paired_cells = 0;
+  std::map<std::string, size_t> unpaired_reasons;
   for (const Key& k : keys) {
     const nlohmann::json &bc = *bcells[k], &oc = *ocells[k];
+    const CellRecords &br = recordsOf(brec, k), &orr = recordsOf(orec, k);
     nlohmann::json cell = keyJson(k);
     const long b_n = bc["trials"], b_k = bc["successes"], o_n = oc["trials"], o_k = oc["successes"];
     auto rate = [](long kk, long n) {
@@ -248,76 +289,144 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
                             {"rate", n ? static_cast<double>(kk) / n : 0.0},
                             {"ci95", {ci.first, ci.second}}};
     };
+    // Paired when every trial of the cell in either run has one of the other run on its world,
+    // and the records are the ones the summaries count (so the test is on the rates shown).
+    std::string unpaired;
+    if (!ranks)
+      unpaired = "summary only";
+    else if (static_cast<long>(br.by_world.size()) != b_n || br.successes != b_k)
+      unpaired = "BASE's trial records differ from its summary";
+    else if (static_cast<long>(orr.by_world.size()) != o_n || orr.successes != o_k)
+      unpaired = "OUT's trial records differ from its summary";
+    else if (b_n != o_n ||
+             !std::equal(br.by_world.begin(), br.by_world.end(), orr.by_world.begin(),
+                         [](const auto& x, const auto& y) { return x.first == y.first; }))
+      unpaired = "the runs' worlds differ";
+    const bool paired = unpaired.empty();
     nlohmann::json s = {{"base", rate(b_k, b_n)}, {"out", rate(o_k, o_n)}};
     s["difference"] = s["out"]["rate"].get<double>() - s["base"]["rate"].get<double>();
-    if (b_n > 0 && o_n > 0) {
-      // Rows: OUT, BASE; columns: successes, failures. less = OUT's share lower.
-      const FisherResult f = fisherExact(o_k, o_n - o_k, b_k, b_n - b_k);
-      s["p_worse"] = f.less;
-      s["p_better"] = f.greater;
-      s["p_two_sided"] = f.two_sided;
+    s["paired"] = paired;
+    if (paired) {
+      ++paired_cells;
+      long base_only = 0, out_only = 0;
+      for (const auto& [world, bt] : br.by_world) {
+        const bool bs = bt->value("success", false);
+        const bool os = orr.by_world.at(world)->value("success", false);
+        base_only += bs && !os ? 1 : 0;
+        out_only += os && !bs ? 1 : 0;
+      }
+      s["test"] = "mcnemar";
+      s["discordant"] = {{"base_only", base_only}, {"out_only", out_only}};
+      const BinomialResult m = binomialHalf(base_only, base_only + out_only);
+      s["p_worse"] = m.greater;
+      s["p_better"] = m.less;
+      s["p_two_sided"] = m.two_sided;
+    } else {
+      ++unpaired_reasons[unpaired];
+      s["test"] = "fisher";
+      s["unpaired_reason"] = unpaired;
+      if (b_n > 0 && o_n > 0) {
+        // Rows: OUT, BASE; columns: successes, failures. less = OUT's share lower.
+        const FisherResult f = fisherExact(o_k, o_n - o_k, b_k, b_n - b_k);
+        s["p_worse"] = f.less;
+        s["p_better"] = f.greater;
+        s["p_two_sided"] = f.two_sided;
+      } else {
+        s["untested_reason"] = "no trials in " + std::string(b_n > 0 ? "OUT" : "BASE");
+      }
     }
     cell["success"] = s;
-    auto rankMetric = [&](const char* summary_key, const std::vector<double>* bv,
-                          const std::vector<double>* ov, bool higher_is_worse) {
+    // The rank tests' samples: successful trials' values; where paired, those of the worlds
+    // successful in both runs (a planner that now fails on hard worlds is not "faster").
+    auto rankMetric = [&](const char* key, const char* summary_key, bool higher_is_worse) {
       nlohmann::json m;
+      std::vector<double> bv, ov;
+      if (paired) {
+        for (const auto& [world, bt] : br.by_world) {
+          const nlohmann::json *x = successValue(*bt, key),
+                               *y = successValue(*orr.by_world.at(world), key);
+          if (!x || !y) continue;
+          bv.push_back(x->get<double>());
+          ov.push_back(y->get<double>());
+        }
+      } else if (ranks) {
+        for (const auto& [rec, v] : {std::pair{&br, &bv}, std::pair{&orr, &ov}})
+          for (const auto& [world, t] : rec->by_world) {
+            (void)world;
+            if (const nlohmann::json* x = successValue(*t, key)) v->push_back(x->get<double>());
+          }
+      }
       if (ranks) {
-        m["base"] = sampleMedian(*bv);
-        m["out"] = sampleMedian(*ov);
+        m["base"] = sampleMedian(bv);
+        m["out"] = sampleMedian(ov);
+        m["values"] = paired ? "successful in both runs (paired by world)" : "successful trials";
       } else {
         m["base"] = summaryMedian(bc, summary_key);
         m["out"] = summaryMedian(oc, summary_key);
+        m["values"] = "summaries' medians of successful trials";
       }
       m["difference"] = difference(m["base"], m["out"]);
-      if (ranks && !bv->empty() && !ov->empty()) {
-        const MannWhitneyResult r = mannWhitneyU(*ov, *bv);
+      if (!bv.empty() && !ov.empty()) {
+        const MannWhitneyResult r = mannWhitneyU(ov, bv);
         m["u"] = r.u;
         m["exact"] = r.exact;
         m["p_worse"] = higher_is_worse ? r.greater : r.less;
         m["p_better"] = higher_is_worse ? r.less : r.greater;
         m["p_two_sided"] = r.two_sided;
+      } else if (!ranks) {
+        m["untested_reason"] = "summary only";
+      } else if (br.by_world.empty() || orr.by_world.empty()) {
+        m["untested_reason"] =
+            "no trial records in " + std::string(br.by_world.empty() ? "BASE" : "OUT");
+      } else {
+        m["untested_reason"] = paired       ? "no world successful in both runs"
+                               : bv.empty() ? "no successful trial in BASE"
+                                            : "no successful trial in OUT";
       }
       return m;
     };
-    static const std::vector<double> kEmpty;
-    const auto bi = bvals.find(k), oi = ovals.find(k);
-    const Values* bvv = bi == bvals.end() ? nullptr : &bi->second;
-    const Values* ovv = oi == ovals.end() ? nullptr : &oi->second;
-    cell["smoothness"] = rankMetric("smoothness", bvv ? &bvv->smooth : &kEmpty,
-                                    ovv ? &ovv->smooth : &kEmpty, /*higher_is_worse=*/false);
-    cell["planning_time_s"] = rankMetric("planning_time_s", bvv ? &bvv->time : &kEmpty,
-                                         ovv ? &ovv->time : &kEmpty, /*higher_is_worse=*/true);
+    cell["smoothness"] = rankMetric("smoothness", "smoothness", /*higher_is_worse=*/false);
+    cell["planning_time_s"] =
+        rankMetric("planning_time_s", "planning_time_success_s", /*higher_is_worse=*/true);
     cells.push_back(cell);
   }
 
-  // One Holm family over every test performed (all metrics, all cells), for each direction.
+  // Two Holm families, each for each direction: the gated tests (they decide the exit code) and
+  // the tests not gated (shown, corrected among themselves), so that ungated metrics do not
+  // weaken the gate (docs/formats.md).
   const std::pair<const char*, const char*> metrics[] = {
       {"success", "success"}, {"smoothness", "smoothness"}, {"planning_time_s", "time"}};
-  std::vector<Pending> pending;
-  for (auto& cell : cells)
-    for (const auto& [key, gate_name] : metrics) {
-      (void)gate_name;
-      nlohmann::json& t = cell[key];
-      if (t.contains("p_worse")) pending.push_back({&t, t["p_worse"], t["p_better"]});
-    }
-  std::vector<double> pw, pb;
-  for (const auto& p : pending) {
-    pw.push_back(p.p_worse);
-    pb.push_back(p.p_better);
-  }
-  const auto hw = holmAdjust(pw), hb = holmAdjust(pb);
-  for (size_t i = 0; i < pending.size(); ++i) {
-    (*pending[i].test)["p_worse_holm"] = hw[i];
-    (*pending[i].test)["p_better_holm"] = hb[i];
-  }
-  size_t regressions = 0, worse = 0, better = 0;
+  std::vector<Pending> pending[2];  // [0] gated, [1] not gated
   for (auto& cell : cells)
     for (const auto& [key, gate_name] : metrics) {
       nlohmann::json& t = cell[key];
       const bool gated = opt.gate.count(gate_name) > 0;
       t["gated"] = gated;
+      if (t.contains("p_worse"))
+        pending[gated ? 0 : 1].push_back({&t, t["p_worse"], t["p_better"]});
+    }
+  for (const auto& family : pending) {
+    std::vector<double> pw, pb;
+    for (const auto& p : family) {
+      pw.push_back(p.p_worse);
+      pb.push_back(p.p_better);
+    }
+    const auto hw = holmAdjust(pw), hb = holmAdjust(pb);
+    for (size_t i = 0; i < family.size(); ++i) {
+      (*family[i].test)["p_worse_holm"] = hw[i];
+      (*family[i].test)["p_better_holm"] = hb[i];
+    }
+  }
+  size_t regressions = 0, worse = 0, better = 0;
+  // Per gated metric: the cells it went untested in, by reason.
+  std::map<std::string, std::map<std::string, size_t>> untested;
+  for (auto& cell : cells) {
+    for (const auto& [key, gate_name] : metrics) {
+      nlohmann::json& t = cell[key];
+      const bool gated = t["gated"].get<bool>();
       if (!t.contains("p_worse_holm")) {
         t["verdict"] = "untested";
+        if (gated) ++untested[gate_name][t.value("untested_reason", "untested")];
         continue;
       }
       if (t["p_worse_holm"].get<double>() < opt.alpha) {
@@ -326,31 +435,74 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
         regressions += gated ? 1 : 0;
       } else if (t["p_better_holm"].get<double>() < opt.alpha) {
         t["verdict"] = "better";
-        ++better;
       } else {
         t["verdict"] = "same";
       }
     }
+    // No "better" for a cell whose success rate got significantly worse: a planner that now
+    // fails early is not an improvement in time or smoothness.
+    const bool success_worse = cell["success"]["verdict"] == "worse";
+    for (const auto& [key, gate_name] : metrics) {
+      (void)gate_name;
+      nlohmann::json& t = cell[key];
+      if (t["verdict"] != "better") continue;
+      if (success_worse) {
+        t["verdict"] = "withheld";
+        t["withheld_because"] = "success significantly worse in this cell";
+      } else {
+        ++better;
+      }
+    }
+  }
   if (!ranks)
     warnings.push_back("per-trial values missing in " +
                        std::string(base.has_trials  ? "OUT"
                                    : out.has_trials ? "BASE"
                                                     : "BASE and OUT") +
                        ": smoothness and planning time show the summaries' medians, untested");
+  // A gated metric untested in some cells is a warning; untested in every cell, the gate could
+  // not judge it at all: a failure (--gate without it judges the others).
+  nlohmann::json untested_gates = nlohmann::json::array();
+  for (const auto& [key, gate_name] : metrics) {
+    (void)key;
+    const auto it = untested.find(gate_name);
+    if (it == untested.end()) continue;
+    size_t n = 0;
+    std::string why;
+    for (const auto& [reason, count] : it->second) {
+      n += count;
+      why += (why.empty() ? "" : ", ") + reason +
+             (it->second.size() > 1 ? ": " + std::to_string(count) : std::string());
+    }
+    warnings.push_back("gated " + std::string(gate_name) + " untested in " + std::to_string(n) +
+                       " of " + counted(cells.size(), "cell") + " (" + why + ")");
+    if (n == cells.size()) untested_gates.push_back({{"metric", gate_name}, {"reason", why}});
+  }
 
   report["alpha"] = opt.alpha;
   report["correction"] = "holm";
-  report["family_size"] = pending.size();
+  report["family_size"] = pending[0].size();
+  report["ungated_family_size"] = pending[1].size();
+  report["paired_cells"] = paired_cells;
+  nlohmann::json unpaired_json = nlohmann::json::object();
+  for (const auto& [reason, n] : unpaired_reasons) unpaired_json[reason] = n;
+  report["unpaired_cells"] = unpaired_json;
   report["gate"] = opt.gate;
   report["tests"] = {
+      {"success_paired", kPairedSuccessTest},
       {"success", kSuccessTest},
-      {"smoothness", std::string(kRankTest) + " (successful trials; p_worse: OUT's values lower)"},
+      {"smoothness",
+       std::string(kRankTest) +
+           " (successful trials; where paired, the worlds successful in both runs; p_worse: "
+           "OUT's values lower)"},
       {"planning_time_s",
-       std::string(kRankTest) + " (non-error trials; p_worse: OUT's values higher)"},
+       std::string(kRankTest) +
+           " (successful trials; where paired, the worlds successful in both runs; p_worse: "
+           "OUT's values higher)"},
       {"correction",
-       "Holm step-down over every test of this comparison (all metrics and "
-       "cells), separately for each direction; a test is worse or better when "
-       "its adjusted p < alpha"}};
+       "Holm step-down over the gated tests of this comparison (all cells), and apart over the "
+       "tests not gated, separately for each direction; a test is worse or better when its "
+       "adjusted p < alpha; no better verdict in a cell whose success is worse (withheld)"}};
   report["cells"] = cells;
   report["only_in_base"] = only_base;
   report["only_in_out"] = only_out;
@@ -360,7 +512,9 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
   report["regressions"] = regressions;
   report["allow_incomplete"] = opt.allow_incomplete;
   report["coverage_failures"] = coverage;
-  report["result"] = regressions == 0 && coverage.empty() ? "pass" : "fail";
+  report["untested_gates"] = untested_gates;
+  report["result"] =
+      regressions == 0 && coverage.empty() && untested_gates.empty() ? "pass" : "fail";
   return report;
 }
 
@@ -393,8 +547,10 @@ std::string supportText(const nlohmann::json& t, const char* key, const std::str
   const char* field = verdict == "worse" ? "p_worse_holm" : "p_better_holm";
   if (!t.contains(field)) return "";
   const double p = t[field];
-  return std::string(std::string(key) == "success" ? "Fisher" : "Mann-Whitney") +
-         " p = " + (p < 1e-4 ? fmt("%.1e", p) : fmt("%.4f", p));
+  const std::string test = std::string(key) != "success"      ? "Mann-Whitney"
+                           : t.value("test", "") == "mcnemar" ? "McNemar"
+                                                              : "Fisher";
+  return test + " p = " + (p < 1e-4 ? fmt("%.1e", p) : fmt("%.4f", p));
 }
 
 std::string verdictText(const nlohmann::json& cell, bool markdown) {
@@ -405,8 +561,7 @@ std::string verdictText(const nlohmann::json& cell, bool markdown) {
     const std::string v = t.value("verdict", "");
     if (v != "worse" && v != "better") continue;
     std::string notes = supportText(t, key, v);
-    if (v == "worse" && !t.value("gated", true))
-      notes += (notes.empty() ? "" : ", ") + std::string("not gated");
+    if (!t.value("gated", true)) notes += (notes.empty() ? "" : ", ") + std::string("not gated");
     const std::string label = std::string(name) + (notes.empty() ? "" : " (" + notes + ")");
     if (v == "worse") worse += (worse.empty() ? "" : ", ") + label;
     if (v == "better") better += (better.empty() ? "" : ", ") + label;
@@ -417,6 +572,37 @@ std::string verdictText(const nlohmann::json& cell, bool markdown) {
   return s.empty() ? "ok" : s;
 }
 
+/// What was tested, in words, for the table's header and the Markdown footer: the success
+/// test per cell (McNemar where paired, Fisher otherwise, with why), the rank tests' samples and
+/// the two Holm families.
+std::string testsText(const nlohmann::json& r) {
+  const size_t paired = r.value("paired_cells", size_t(0));
+  std::string unpaired;
+  size_t n_unpaired = 0;
+  const nlohmann::json reasons =
+      r.contains("unpaired_cells") ? r["unpaired_cells"] : nlohmann::json::object();
+  for (const auto& [reason, n] : reasons.items()) {
+    n_unpaired += n.get<size_t>();
+    unpaired += (unpaired.empty() ? "" : ", ") + reason +
+                (reasons.size() > 1 ? ": " + std::to_string(n.get<size_t>()) : "");
+  }
+  std::string success;
+  if (paired > 0)
+    success = "McNemar's exact test on the worlds' pairs (" + counted(paired, "cell") + ")";
+  if (n_unpaired > 0)
+    success += (success.empty() ? "" : "; ") + std::string("Fisher's exact test, not paired (") +
+               counted(n_unpaired, "cell") + ": " + unpaired + ")";
+  const size_t gated = r["family_size"], ungated = r.value("ungated_family_size", size_t(0));
+  return "success rate: " + success +
+         "; smoothness and planning time: Mann-Whitney U on successful trials (paired cells: the "
+         "worlds successful in both runs); all one-sided; Holm over the " +
+         counted(gated, "gated test") +
+         (ungated > 0 ? " (the " + std::to_string(ungated) +
+                            " not gated: Holm among themselves, marked not gated)"
+                      : std::string()) +
+         " at alpha " + fmt("%g", r["alpha"].get<double>());
+}
+
 std::string header(const nlohmann::json& r) {
   auto side = [](const nlohmann::json& s) {
     return s.value("path", "") + " (" + s.value("version", "?") + ", " +
@@ -424,10 +610,7 @@ std::string header(const nlohmann::json& r) {
            (s.value("per_trial_values", false) ? "" : ", summary only") + ")";
   };
   std::string h = "BASE " + side(r["base"]) + "\nOUT  " + side(r["out"]) + "\n";
-  h += "tests: success rate: Fisher's exact, one-sided; smoothness (successful trials) and "
-       "planning time: Mann-Whitney U, one-sided; Holm over " +
-       std::to_string(r["family_size"].get<size_t>()) + " tests at alpha " +
-       fmt("%g", r["alpha"].get<double>()) +
+  h += "tests: " + testsText(r) +
        "; p = Holm-adjusted p of \"OUT worse\"; each verdict gives the test and Holm-adjusted p "
        "of its own direction\n";
   return h;
@@ -453,14 +636,25 @@ std::string coverageText(const nlohmann::json& r) {
   return s;
 }
 
+/// "gated smoothness untested in every cell (no trial records in OUT); name the gate without
+/// it (--gate) to judge the others", or "".
+std::string untestedText(const nlohmann::json& r) {
+  std::string s;
+  for (const auto& u : r.value("untested_gates", nlohmann::json::array()))
+    s += (s.empty() ? "" : "; ") + std::string("gated ") + u["metric"].get<std::string>() +
+         " untested in every cell (" + u["reason"].get<std::string>() + ")";
+  return s.empty() ? s : s + "; leave it out of --gate to judge without it";
+}
+
 std::string resultLine(const nlohmann::json& r) {
   const size_t n = r["regressions"];
-  const std::string cov = coverageText(r);
+  const std::string cov = coverageText(r), untested = untestedText(r);
   std::string reasons;
   if (n > 0) reasons = counted(n, "test") + " significantly worse";
   if (!cov.empty())
     reasons += (reasons.empty() ? "" : "; ") + cov +
                "; pass --allow-incomplete to judge only the cells OUT has";
+  if (!untested.empty()) reasons += (reasons.empty() ? "" : "; ") + untested;
   return reasons.empty() ? "result: pass (nothing significantly worse)"
                          : "result: FAIL (" + reasons + ")";
 }
@@ -501,13 +695,15 @@ std::string formatCompareTable(const nlohmann::json& r) {
 
 std::string formatCompareMarkdown(const nlohmann::json& r) {
   const size_t n = r["regressions"];
-  const std::string cov = coverageText(r);
+  const std::string cov = coverageText(r), untested = untestedText(r);
   std::string s = n > 0 ? "### rmpbench compare: " + counted(n, "significant regression") + "\n\n"
-                  : cov.empty() ? "### rmpbench compare: no significant regression\n\n"
-                                : "### rmpbench compare: fail, OUT does not cover BASE\n\n";
+                  : !cov.empty()      ? "### rmpbench compare: fail, OUT does not cover BASE\n\n"
+                  : !untested.empty() ? "### rmpbench compare: fail, a gated metric is untested\n\n"
+                                      : "### rmpbench compare: no significant regression\n\n";
   if (!cov.empty())
     s += "> **FAIL: OUT does not cover BASE:** " + cov +
          " (pass `--allow-incomplete` to judge only the cells OUT has)\n\n";
+  if (!untested.empty()) s += "> **FAIL:** " + untested + "\n\n";
   auto side = [](const nlohmann::json& x) {
     return "`" + x.value("path", "") + "` (" + x.value("version", "?") + ", " +
            counted(x.value("trials", 0), "trial") +
@@ -538,12 +734,9 @@ std::string formatCompareMarkdown(const nlohmann::json& r) {
          medianText(tm["out"], 1e3, "%.3g") + " | " + pText(tm) + " | " + verdictText(c, true) +
          " |\n";
   }
-  s += "\nSuccess rate: Fisher's exact test, one-sided; smoothness (successful trials) and "
-       "planning time: Mann-Whitney U, one-sided; p = Holm-adjusted p of \"out worse\" over " +
-       std::to_string(r["family_size"].get<size_t>()) +
-       " tests; α = " + fmt("%g", r["alpha"].get<double>()) +
-       ". Each verdict gives the test and Holm-adjusted p of its own direction (for \"better\", "
-       "the p of \"out better\"). Interval: Wilson 95 %.\n";
+  s += "\nTests: " + testsText(r) +
+       ". p = Holm-adjusted p of \"out worse\". Each verdict gives the test and Holm-adjusted p "
+       "of its own direction (for \"better\", the p of \"out better\"). Interval: Wilson 95 %.\n";
   return s;
 }
 

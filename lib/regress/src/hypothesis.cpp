@@ -1,4 +1,5 @@
-// Fisher's exact test, the Mann-Whitney U test and Holm's correction (hypothesis.h).
+// Fisher's exact test, the binomial (McNemar) test, the Mann-Whitney U test and Holm's correction
+// (hypothesis.h).
 #include "rmpbench/regress/hypothesis.h"
 
 #include <algorithm>
@@ -42,6 +43,22 @@ FisherResult fisherExact(long a, long b, long c, long d) {
   r.less = std::min(1.0, r.less);
   r.greater = std::min(1.0, r.greater);
   r.two_sided = std::min(1.0, r.two_sided);
+  return r;
+}
+
+BinomialResult binomialHalf(long k, long n) {
+  RMPB_CHECK(n >= 0 && k >= 0 && k <= n);
+  BinomialResult r;
+  if (n == 0) return r;
+  // P(X = x) = C(n, x) / 2^n from lgamma, summed from the small end of each tail.
+  const double log_half_n = static_cast<double>(n) * std::log(0.5);
+  auto pmf = [&](long x) { return std::exp(logChoose(n, x) + log_half_n); };
+  double le = 0, ge = 0;
+  for (long x = 0; x <= k; ++x) le += pmf(x);
+  for (long x = n; x >= k; --x) ge += pmf(x);
+  r.less = std::min(1.0, le);
+  r.greater = std::min(1.0, ge);
+  r.two_sided = std::min(1.0, 2 * std::min(r.less, r.greater));
   return r;
 }
 

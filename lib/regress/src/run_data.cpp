@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 
 namespace fs = std::filesystem;
@@ -105,6 +106,14 @@ RunData loadRun(const std::string& path, bool need_trials) {
                      " an output folder of rmpbench run?)");
   const nlohmann::json s =
       nlohmann::json::parse(readMaybeGzipFile(summary_path), nullptr, /*allow_exceptions=*/false);
+  // A file given for a run that is no summary (its trials.jsonl, one trial record, another
+  // JSON): the hint a folder without summary.json gets, not a JSON verdict on it.
+  if (summary_path == path && (s.is_discarded() || !s.is_object() || !s.contains("cells")))
+    throw InputError(path +
+                     ": expected a run's output folder (or its summary.json), got a file (is " +
+                     (fs::path(path).has_parent_path() ? fs::path(path).parent_path().string()
+                                                       : std::string(".")) +
+                     " the output folder of rmpbench run?)");
   if (s.is_discarded()) throw InputError(summary_path + ": not valid JSON");
   checkSummary(s, summary_path);
   run.summary = s;
@@ -138,6 +147,12 @@ RunData loadRun(const std::string& path, bool need_trials) {
   }
   run.has_trials = true;
   return run;
+}
+
+std::string unreadableLinesNote(const RunData& run) {
+  if (run.bad_lines.empty()) return "";
+  return run.trials_path + ": " + counted(run.bad_lines.size(), "unreadable line") +
+         " skipped (the first: line " + std::to_string(run.bad_lines.front()) + ")";
 }
 
 namespace {

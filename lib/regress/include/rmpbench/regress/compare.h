@@ -1,8 +1,10 @@
 #pragma once
-/// `rmpbench compare BASE OUT`: per planner × sweep point × obstacle count, success rate (Fisher's
-/// exact test), median smoothness and median planning time (Mann-Whitney U on per-trial values),
-/// one-sided tests for "OUT is worse", Holm-corrected over every test of the comparison
-/// (docs/formats.md, "rmpbench compare").
+/// `rmpbench compare BASE OUT`: per planner × sweep point × obstacle count, success rate
+/// (McNemar's exact test where the trials pair by world, else Fisher's exact test), median
+/// smoothness and median planning time (Mann-Whitney U on successful trials' values; where
+/// paired, the worlds successful in both runs), one-sided tests for "OUT is worse" and "better",
+/// Holm-corrected over the gated tests (and apart over the others) (docs/formats.md, "rmpbench
+/// compare").
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -23,8 +25,9 @@ struct CompareOptions {
 
 /// The comparison report (JSON; fields in docs/formats.md). Its "regressions" counts the gated
 /// tests that got significantly worse, "coverage_failures" what OUT leaves out of BASE (an
-/// incomplete OUT, BASE cells missing from OUT; empty when allow_incomplete); "result" is "pass"
-/// (neither) or "fail". Throws InputError when the
+/// incomplete OUT, BASE cells missing from OUT; empty when allow_incomplete), "untested_gates"
+/// the gated metrics tested in no cell (no per-trial values); "result" is "pass" (none of the
+/// three) or "fail". Throws InputError when the
 /// runs are of different experiments (unless allowed) or share no cell.
 nlohmann::json compareRuns(const RunData& base, const RunData& out, const CompareOptions& opt);
 

@@ -1,6 +1,7 @@
 #pragma once
 /// Hypothesis tests used by `rmpbench compare` (docs/formats.md, "rmpbench compare"): Fisher's
-/// exact test on a 2×2 table, the Mann-Whitney U rank test and Holm's step-down correction.
+/// exact test on a 2×2 table, McNemar's exact test (the binomial test on the discordant pairs),
+/// the Mann-Whitney U rank test and Holm's step-down correction.
 /// Reference values of each are in tests/regress/test_hypothesis.cpp.
 #include <string>
 #include <vector>
@@ -16,6 +17,16 @@ struct FisherResult {
   double less = 1, greater = 1, two_sided = 1;
 };
 FisherResult fisherExact(long a, long b, long c, long d);
+
+/// The exact binomial test of k successes in n draws against p = 1/2 (scipy.stats.binomtest(k, n,
+/// 0.5)): `less` P(X <= k), `greater` P(X >= k), `two_sided` min(1, 2 min(less, greater)) (for
+/// p = 1/2 the same as summing every outcome no more probable than k). n = 0 gives 1, 1, 1.
+/// McNemar's exact test of paired binary outcomes is this test on the discordant pairs: k pairs
+/// with only the first member successful of n discordant pairs.
+struct BinomialResult {
+  double less = 1, greater = 1, two_sided = 1;
+};
+BinomialResult binomialHalf(long k, long n);
 
 /// Mann-Whitney U test of sample x against sample y. u = U of x: the number of pairs (xi, yj)
 /// with xi > yj, ties counting ½ (so U_x + U_y = nx·ny). `less`: p for the alternative that x

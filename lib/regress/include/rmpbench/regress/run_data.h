@@ -20,9 +20,14 @@ struct RunData {
 };
 
 /// Reads a run: a directory holding summary.json (and trials.jsonl or trials.jsonl.gz, used
-/// when present), or a summary.json file (summary only). `need_trials` makes missing trials an
+/// when present), or a summary.json file (summary only; another file is refused as "expected a
+/// run's output folder (or its summary.json), got a file"). `need_trials` makes missing trials an
 /// error. Throws InputError naming the file and field on bad input.
 RunData loadRun(const std::string& path, bool need_trials = false);
+
+/// The note on the run's unreadable trial lines, as `export`, `compare`, `merge` and `--resume`
+/// give it: "PATH: 2 unreadable lines skipped (the first: line 7)"; "" when there are none.
+std::string unreadableLinesNote(const RunData& run);
 
 /// Reads a whole file, gunzipping it when it is gzip-compressed. Throws InputError naming it.
 std::string readMaybeGzipFile(const std::string& path);
