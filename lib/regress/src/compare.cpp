@@ -117,10 +117,10 @@ const char* kSuccessTest =
     "Fisher's exact test on the 2x2 table of successes and failures, one-sided for each "
     "direction (p_worse: OUT's success rate lower), where the trials do not pair by world";
 const char* kPairedSuccessTest =
-    "McNemar's exact test: the two-sided binomial test (p = 1/2) on the discordant worlds "
-    "(success in one run only), one-sided for each direction (p_worse: more worlds succeed in "
-    "BASE only than in OUT only), where every trial of the cell pairs with one of the other run "
-    "by world";
+    "McNemar's exact test: the exact binomial test (p = 1/2) on the discordant worlds (success "
+    "in one run only), one-sided for each direction (p_worse: more worlds succeed in BASE only "
+    "than in OUT only) and two-sided, where every trial of the cell pairs with one of the other "
+    "run by world";
 const char* kRankTest =
     "Mann-Whitney U rank test on the per-trial values (exact permutation distribution without "
     "ties and with a sample of <= 8, else the normal approximation with tie and continuity "
