@@ -10,8 +10,9 @@ DIR/figures/lidar_scan_*.{png,json}, and the figures under DIR/figures; writes
 DIR/figures/eval_rate.png, DIR/figures/lidar_rate.png and DIR/REPORT.md (atomically). A stage
 whose output is missing (e.g. a DIR made before the LiDAR stage existed) is reported as "not run". Statistics (stated in the report):
   proportions        Wilson score interval (z = 1.96);
-  differences of     Newcombe's hybrid score interval (method 10) from the two Wilson intervals;
-  proportions
+  differences of     Newcombe's hybrid score interval from the two Wilson intervals: the paired
+  proportions        form (Newcombe 1998, paired data, method 10) where both planners flew the
+                     same worlds, else the form for independent samples (his 1998 method 10);
   medians, ratios    percentile bootstrap, 2000 resamples, fixed seed (numpy default_rng(1)).
 Needs Debian's python3-numpy and python3-matplotlib, hence /usr/bin/python3.
 """
@@ -62,7 +63,90 @@ def newcombe(k1, n1, k2, n2):
     return d, lo, hi
 
 
-MIN_N_VERDICT = 10  # a bootstrap interval of fewer runs is no basis for a verdict (inconclusive)
+def newcombe_paired(a, b, c, d):
+    """95 % interval of p1 - p2 for paired trials (Newcombe 1998, "Improved confidence intervals
+    for the difference between binomial proportions based on paired data", method 10): the Wilson
+    intervals of the two marginal rates combined with the correlation phi of the pairs. a = both
+    succeed, b = only the first, c = only the second, d = neither; n = a + b + c + d. phi is
+    (ad - bc) / sqrt of the product of the four margins, with Newcombe's correction (ad - bc
+    reduced by n/2 when above n/2, 0 between 0 and n/2) and 0 when a margin is 0."""
+    n = a + b + c + d
+    p1, p2 = (a + b) / n, (a + c) / n
+    l1, u1 = wilson(a + b, n)
+    l2, u2 = wilson(a + c, n)
+    margins = (a + b) * (c + d) * (a + c) * (b + d)
+    num = a * d - b * c
+    if margins == 0 or 0 <= num <= n / 2:
+        phi = 0.0
+    else:
+        phi = (num - n / 2 if num > n / 2 else num) / math.sqrt(margins)
+    dl1, du1, dl2, du2 = p1 - l1, u1 - p1, p2 - l2, u2 - p2
+    diff = p1 - p2
+    lo = diff - math.sqrt(max(0.0, dl1 ** 2 - 2 * phi * dl1 * du2 + du2 ** 2))
+    hi = diff + math.sqrt(max(0.0, du1 ** 2 - 2 * phi * du1 * dl2 + dl2 ** 2))
+    return diff, max(-1.0, lo), min(1.0, hi)
+
+
+def world_generator(run):
+    """The run's world generator settings (experiment.json, resolved), or None: trials of two runs
+    pair by world name only where the generators agree."""
+    e = read_json(os.path.join(run.dir, "experiment.json")) or {}
+    return json.dumps(((e.get("resolved") or {}).get("world") or {}).get("generator"), sort_keys=True)
+
+
+def paired_table(run1, name1, run2, name2):
+    """(a, b, c, d) of two planners' successes paired by world, or None where the trials do not
+    pair: another world generator, a world flown by one planner only, or a world flown twice."""
+    if run1 is not run2 and (world_generator(run1) != world_generator(run2) or world_generator(run1) == "null"):
+        return None
+    w1, w2 = {}, {}
+    for run, name, w in ((run1, name1, w1), (run2, name2, w2)):
+        for t in run.of(name):
+            key = t.get("world")
+            if key is None or key in w:
+                return None
+            w[key] = bool(t.get("success"))
+    if not w1 or set(w1) != set(w2):
+        return None
+    a = sum(1 for k in w1 if w1[k] and w2[k])
+    b = sum(1 for k in w1 if w1[k] and not w2[k])
+    c = sum(1 for k in w1 if not w1[k] and w2[k])
+    return a, b, c, len(w1) - a - b - c
+
+
+def difference(run1, name1, run2, name2):
+    """(rate1 - rate2, lo, hi, label) over the trials with obstacles: Newcombe's paired interval
+    where the two planners flew the same worlds, else his interval for independent samples."""
+    k1, n1 = pooled(run1.of(name1))
+    k2, n2 = pooled(run2.of(name2))
+    tab = paired_table(run1, name1, run2, name2)
+    if tab:
+        d, lo, hi = newcombe_paired(*tab)
+        return d, lo, hi, f"Newcombe, paired by world: {tab[1]} vs {tab[2]} discordant of {sum(tab)}"
+    d, lo, hi = newcombe(k1, n1, k2, n2)
+    return d, lo, hi, "Newcombe, independent samples: the trials do not pair by world"
+
+
+MIN_N_VERDICT = 10
+PROTOCOL_SEEDS = 100  # seeds per obstacle count of experiments/paper/*.json (docs/reproduce.md)
+
+
+def seeds_per_density(runs):
+    """The fewest worlds any planner of the runs (renders excepted) flew at an obstacle count, or
+    None without trials: below PROTOCOL_SEEDS the report carries the quick-run banner."""
+    fewest = None
+    for run in runs:
+        if run.role == "renders" or not run.summary:
+            continue
+        worlds = {}
+        for t in run.trials:
+            if t.get("outcome") != "error":
+                worlds.setdefault((t.get("planner"), t.get("obstacles")), set()).add(t.get("world", t.get("seed")))
+        for planner in run.planners:
+            counts = [len(w) for (p, _), w in worlds.items() if p == planner]
+            m = min(counts) if counts else 0
+            fewest = m if fewest is None else min(fewest, m)
+    return fewest  # a bootstrap interval of fewer runs is no basis for a verdict (inconclusive)
 
 
 def boot_median(x, rng):
@@ -182,11 +266,11 @@ def claims(runs, rng):
             k2, n2 = pooled(chomp.of(c_name))
             if n1 == 0 or n2 == 0:
                 continue
-            d, lo, hi = newcombe(k1, n1, k2, n2)
+            d, lo, hi, how = difference(rmp, r_name, chomp, c_name)
             rows.append(("C1", "RMP succeeds about as often as a well-tuned CHOMP",
                          f"{r_name} {PRESET_LABEL.get(preset, preset)} vs best cap {c_name} ({solver} solve)",
-                         "similar", f"{pct(k1 / n1)} vs {pct(k2 / n2)}: difference {100 * d:+.1f} points",
-                         f"[{100 * lo:+.1f}, {100 * hi:+.1f}] points (Newcombe)",
+                         "similar", f"{pct(k1 / n1)} vs {pct(k2 / n2)}: difference {100 * d:+.2f} points",
+                         f"[{100 * lo:+.2f}, {100 * hi:+.2f}] points ({how})",
                          verdict_band(100 * lo, 100 * hi, -EQUAL_PP, EQUAL_PP)))
     if not groups or not chomp_by_solver:
         rows.append(("C1", "RMP succeeds about as often as a well-tuned CHOMP", "-", "similar", missing,
@@ -198,18 +282,18 @@ def claims(runs, rng):
             for name in run.planners:
                 k, n = pooled(run.of(name))
                 if n:
-                    others.append((k / n, k, n, name))
+                    others.append((k / n, k, n, name, run))
     if esdf and others:
         for name, p in esdf.planners.items():
             k, n = pooled(esdf.of(name))
             if n == 0:
                 continue
-            worst = min(others)
-            d, lo, hi = newcombe(worst[1], worst[2], k, n)
+            worst = min(others, key=lambda o: (o[0], o[3]))
+            d, lo, hi, how = difference(worst[4], worst[3], esdf, name)
             preset = p.get("params", {}).get("preset", name)
             rows.append(("C2", "The ESDF policy is the worst", f"{name} (preset {preset}) vs the worst other planner, {worst[3]}",
-                         "worst", f"{pct(k / n)} vs {pct(worst[0])}: margin {100 * d:+.1f} points",
-                         f"[{100 * lo:+.1f}, {100 * hi:+.1f}] points (Newcombe)",
+                         "worst", f"{pct(k / n)} vs {pct(worst[0])}: margin {100 * d:+.2f} points",
+                         f"[{100 * lo:+.2f}, {100 * hi:+.2f}] points ({how})",
                          "holds" if lo > 0 else ("fails" if hi < 0 else "inconclusive")))
     else:
         rows.append(("C2", "The ESDF policy is the worst", "-", "worst", missing, "-", "not judged"))
@@ -223,13 +307,13 @@ def claims(runs, rng):
         k2, n2 = pooled(rmp.of(names[1024]))
         if n1 == 0 or n2 == 0:
             continue
-        d, lo, hi = newcombe(k1, n1, k2, n2)
+        d, lo, hi, how = difference(rmp, names[top], rmp, names[1024])
         low = names[min(names)]
         kl, nl = pooled(rmp.of(low))
         rows.append(("C3", "Success saturates at about 32² rays", f"{PRESET_LABEL.get(preset, preset)}: {names[top]} − {names[1024]}",
                      "saturates near 32²",
-                     f"{pct(k1 / n1)} vs {pct(k2 / n2)} ({low}: {pct(kl / max(1, nl))}): {100 * d:+.1f} points",
-                     f"[{100 * lo:+.1f}, {100 * hi:+.1f}] points (Newcombe)",
+                     f"{pct(k1 / n1)} vs {pct(k2 / n2)} ({low}: {pct(kl / max(1, nl))}): {100 * d:+.2f} points",
+                     f"[{100 * lo:+.2f}, {100 * hi:+.2f}] points ({how})",
                      verdict_band(100 * lo, 100 * hi, -SATURATION_PP, SATURATION_PP)))
     if not any(r[0] == "C3" for r in rows):
         rows.append(("C3", "Success saturates at about 32² rays", "-", "saturates near 32²", missing, "-", "not judged"))
@@ -248,7 +332,7 @@ def claims(runs, rng):
         (m, lo, hi), name, n = worst
         ok = all(c[0][1] > 0.98 for c in cells)
         bad = any(c[0][2] < 0.98 for c in cells)
-        rows.append(("C4", "Smoothness > 0.98 from 8² rays on", f"{PRESET_LABEL.get(preset, preset)}, lowest of {len(cells)} ray counts ≥ 8²: {name} (n={n})",
+        rows.append(("C4", "Smoothness > 0.98 from 8² rays on", f"{PRESET_LABEL.get(preset, preset)}, lowest median over the {len(cells)} ray counts ≥ 8²: {name} (n={n})",
                      "> 0.98", f"median {m:.4f}", f"[{lo:.4f}, {hi:.4f}] (bootstrap)",
                      "inconclusive (n < %d)" % MIN_N_VERDICT if min(c[2] for c in cells) < MIN_N_VERDICT
                      else "holds" if ok else ("fails" if bad else "inconclusive")))
@@ -282,12 +366,34 @@ def claims(runs, rng):
                          "much faster (we ask ≥ 10×)",
                          f"medians {np.median(a) * 1e3:.3g} ms vs {np.median(b) * 1e3:.3g} ms: "
                          + (f"RMP {q:.3g}× faster" if q >= 1 else f"RMP {1 / q:.3g}× slower"),
-                         f"CHOMP/RMP latency ratio [{lo:.3g}, {hi:.3g}] (bootstrap)",
+                         f"CHOMP/RMP latency ratio [{lo:#.4g}, {hi:#.4g}] (bootstrap)",
                          "inconclusive (n < %d)" % MIN_N_VERDICT if min(len(a), len(b)) < MIN_N_VERDICT
                          else "holds" if lo >= FASTER else ("fails" if hi < FASTER else "inconclusive")))
     if not any(r[0] == "C5" for r in rows):
         rows.append(("C5", "RMP plans much faster than CHOMP", "-", "much faster", missing, "-", "not judged"))
     return rows
+
+
+def host_load(runs):
+    """The header's note on the host of the timed runs: each run's load average (summary.json
+    build.load_average, the 1/5/15-minute values at the end of the run, os.getloadavg's) and
+    hardware threads (build.hardware_threads), or that the summary does not record them."""
+    parts, unknown = [], []
+    for run in runs:
+        if not run.summary or run.role == "renders":
+            continue
+        b = run.summary.get("build", {})
+        la, hw = b.get("load_average"), b.get("hardware_threads")
+        if isinstance(la, list) and la:
+            parts.append(f"`{run.name}` load average {' / '.join(f'{v:.2f}' for v in la)} (1/5/15 min, at the "
+                         f"end of the run) on {hw if hw else 'unknown'} hardware threads, {b.get('threads', '?')} used")
+        else:
+            unknown.append(run.name)
+    if unknown:
+        parts.append(("`" + "`, `".join(unknown) + "`: load average and cores unknown (the run's summary.json "
+                      "does not record them; an older build)"))
+    return ("Host load (planning time is wall clock: a loaded host inflates every latency and can move C5's "
+            "verdict): " + "; ".join(parts) + ".") if parts else ""
 
 
 def plot_eval_rate(root, path):
@@ -682,6 +788,9 @@ def main(argv):
                  f"({meta.get('threads')} threads) · trials on: {', '.join(devices) or '–'}"
                  f"{' (' + ', '.join(gpus) + ')' if gpus else ''} · started {meta.get('started')}, finished "
                  f"{meta.get('finished')} · wall {meta.get('wall_s', 0):.0f} s (the last invocation).")
+        load = host_load(runs)
+        if load:
+            L += ["", load]
         L.append("")
         L.append("Runs: " + "; ".join(
             f"`{rec['name']}` " + (f"{rec.get('trials', '?')} trials on {rec.get('device', '?')}"
@@ -689,12 +798,20 @@ def main(argv):
                                    f"{' over %d invocations' % rec['invocations'] if rec.get('invocations', 1) > 1 else ''}"
                                    if not rec.get("skipped") else "not run")
             for rec in meta.get("experiments", [])) + " (`runs/<name>/`: trials.jsonl, summary.json, experiment.json).")
-        if mode.get("quick") or mode.get("tiny"):
+        seeds = seeds_per_density(runs)
+        if mode.get("quick") or mode.get("tiny") or (seeds is not None and seeds < PROTOCOL_SEEDS):
             L.append("")
-            L.append("**This is a `--quick` run** (few seeds and densities): the intervals are wide and most "
-                     "verdicts are expected to be *inconclusive*; the shape of the report is that of the full run.")
+            what = "a `--quick` run" if mode.get("quick") or mode.get("tiny") else "a quick run"
+            L.append(f"**This is {what}**: {seeds if seeds is not None else 'no'} seed{'' if seeds == 1 else 's'} "
+                     f"per obstacle count (the protocol has {PROTOCOL_SEEDS}"
+                     f"{'; fewer densities and planners' if mode.get('quick') or mode.get('tiny') else ''}): "
+                     "the intervals are wide and most verdicts are expected to be *inconclusive*; a verdict "
+                     "here is no result of the paper's protocol. The shape of the report is that of the full run.")
         L += ["", "How to read it: docs/reproduce.md. Statistics: proportions with Wilson 95 % intervals; "
-              "differences of proportions with Newcombe's hybrid score interval; medians and ratios of medians "
+              "differences of proportions with Newcombe's hybrid score interval, in its paired form (Newcombe "
+              "1998, method 10 for paired data) where the two planners flew the same worlds (each interval says "
+              "which form, and for the paired one the discordant worlds: only the first planner succeeded vs "
+              "only the second), else for independent samples; medians and ratios of medians "
               f"with a percentile bootstrap ({BOOT} resamples, fixed seed). Success is pooled over all obstacle "
               "counts > 0. Verdict *holds* when the whole interval lies inside the claim's band, *fails* when it "
               "lies wholly outside, else *inconclusive* (always when a median rests on fewer than "

@@ -1,6 +1,7 @@
 // summary.json of a run: the cells of the experiment's current planners, how the run ended, and
 // every resolved parameter, so a reader of this file alone can rebuild the parameter table.
 #include <algorithm>
+#include <cstdlib>
 
 #include "rmpbench/core/system.h"
 #include "run_parts.h"
@@ -58,6 +59,11 @@ nlohmann::json runSummary(const ExperimentConfig& cfg, const Preflight& pre,
                       {"date", utcNowIso8601()},
                       {"threads", pre.threads},
                       {"device", pre.use_gpu ? "gpu" : "cpu"}};
+  // What the host was doing: planning time is wall clock, so a loaded host inflates every latency
+  // (the report prints both beside its timing claim; docs/formats.md).
+  summary["build"]["hardware_threads"] = hardwareThreads();
+  if (double la[3]; getloadavg(la, 3) == 3)
+    summary["build"]["load_average"] = {la[0], la[1], la[2]};
 #ifdef RMPBENCH_WITH_CUDA
   if (pre.use_gpu) {
     const GpuInfo info = gpuInfo();
