@@ -165,25 +165,82 @@ def planner_types(summary):
 
 # One hue family per planner type (a sequential colour map); the planners of one type get
 # distinct shades, markers and line styles of it, so a figure of many planners reads by type.
-FAMILIES = ("Blues", "Oranges", "Greens", "Purples", "Reds", "Greys", "YlOrBr", "PuRd")
+# One hue per planner type in every figure (docs/formats.md "Figures"): a planner keeps its colour
+# whether it is drawn alone, with its run or with every planner of a report.
+TYPE_FAMILY = {"rmp-ray": "Blues", "esdf": "Oranges", "chomp": "Greens", "ompl": "Purples"}
+SPARE_FAMILIES = ("Reds", "Greys", "YlOrBr", "PuRd")
+FAMILIES = tuple(TYPE_FAMILY.values()) + SPARE_FAMILIES
 MARKERS = "osD^v<>pPhX*"
+OPEN_MARKERS = "x+12348|"  # the second variant of a type (printed metric, banded solve): drawn over a
+# filled marker of the first it stays visible where the two coincide
 LINESTYLES = ("-", "--", "-.", ":")
+# The parameter that orders a type's planners from light to dark, and the one whose values get
+# their own line and marker style.
+SHADE_PARAMS = ("rays", "max_iterations")
+VARIANT_PARAM = {"rmp-ray": "preset", "chomp": "solver"}
+
+
+def family(typ):
+    """The colour map of a planner type: fixed for the known types, else one of the spares chosen
+    by the name (stable across figures)."""
+    if typ in TYPE_FAMILY:
+        return TYPE_FAMILY[typ]
+    return SPARE_FAMILIES[sum(str(typ).encode()) % len(SPARE_FAMILIES)]
 
 
 def style(names, summary=None, planner_of=None):
     """name -> (colour, marker, linestyle). names: planner or series labels; planner_of maps a
-    name to its planner (default: itself); the type comes from summary's `planners`."""
+    name to its planner (default: itself); the type comes from summary's `planners`.
+    Hue: the planner's type (TYPE_FAMILY). Shade: its rank by rays / iteration cap among the
+    type's planners of the summary (the same planner gets the same shade in every figure drawn from
+    the same planners). Line and marker: the variant (rmp-ray preset, chomp solver): the first
+    variant solid with filled markers, the second dashed with open ones. Several series of one
+    planner (sweep points) get a shade each instead."""
     planner_of = planner_of or (lambda n: n)
     type_of = planner_types(summary or {})
+    listed = [p for p in (summary or {}).get("planners") or [] if isinstance(p, dict)]
+    params = {p.get("name"): p.get("params") or {} for p in listed}
     groups = {}
     for n in names:
         groups.setdefault(type_of(planner_of(n)), []).append(n)
     out = {}
-    for g, (t, members) in enumerate(groups.items()):
-        cmap = plt.get_cmap(FAMILIES[g % len(FAMILIES)])
-        shades = np.linspace(0.95, 0.45, len(members)) if len(members) > 1 else [0.75]
-        for j, n in enumerate(members):
-            out[n] = (cmap(shades[j]), MARKERS[j % len(MARKERS)], LINESTYLES[(j // 2) % len(LINESTYLES)])
+    for t, members in groups.items():
+        cmap = plt.get_cmap(family(t))
+        owners = [planner_of(n) for n in members]
+        if len(set(owners)) < len(owners):  # sweep points: a shade per series, as before
+            shades = np.linspace(0.95, 0.45, len(members)) if len(members) > 1 else [0.75]
+            for j, n in enumerate(members):
+                out[n] = (cmap(shades[j]), MARKERS[j % len(MARKERS)], LINESTYLES[(j // 2) % len(LINESTYLES)])
+            continue
+        pool = [p.get("name") for p in listed if type_of(p.get("name")) == t]
+        pool += [o for o in owners if o not in pool]
+
+        def shade_key(p):
+            prm = params.get(p, {})
+            for k in SHADE_PARAMS:
+                if isinstance(prm.get(k), (int, float)) and not isinstance(prm.get(k), bool):
+                    return prm[k]
+            return None
+
+        keys = [shade_key(p) for p in pool]
+        if all(k is not None for k in keys):
+            levels = sorted(set(keys))
+            rank = {p: levels.index(shade_key(p)) for p in pool}
+        else:
+            levels = pool
+            rank = {p: i for i, p in enumerate(pool)}
+        shades = np.linspace(0.45, 0.95, len(levels)) if len(levels) > 1 else [0.75]
+        vparam = VARIANT_PARAM.get(t)
+        variants = []
+        for p in pool:
+            v = params.get(p, {}).get(vparam) if vparam else None
+            if v not in variants:
+                variants.append(v)
+        for n, o in zip(members, owners):
+            vi = variants.index(params.get(o, {}).get(vparam) if vparam else None)
+            r = rank[o]
+            marks = MARKERS if vi % 2 == 0 else OPEN_MARKERS
+            out[n] = (cmap(shades[r]), marks[r % len(marks)], LINESTYLES[vi % len(LINESTYLES)])
     return out
 
 
@@ -559,17 +616,20 @@ def write_table(summary, planners, path):
         lines += [f"**{note}** (the rows count the trials present)", ""]
     lines += ["| planner |" + (" point |" if sweep else "") + " obstacles | trials | success | Wilson 95 % "
               "| smoothness (successful runs): median [p10, p90] "
-              "| planning time (all runs): median [p10, p90] (s) | outcomes |",
-              "|---|" + ("---|" if sweep else "") + "---:|---:|---:|---|---|---|---|"]
+              "| planning time (all trials): median [p10, p90] (s) "
+              "| planning time (successful trials, as the figures): median (s) | outcomes |",
+              "|---|" + ("---|" if sweep else "") + "---:|---:|---:|---|---|---|---|---|"]
     for c in cells:
         sm = c.get("smoothness") or {}
         tm = c.get("planning_time_s") or {}
+        ts = c.get("planning_time_success_s") or {}
         outcomes = ", ".join(f"{k} {v}" for k, v in sorted((c.get("outcomes") or {}).items()))
         lines.append(
             f"| {c['planner']} | " + (f"{point_text(c.get('point'))} | " if sweep else "") + f"{c['obstacles']} | {c['trials']} | {100 * c['success_rate']:.1f} % "
             f"| [{100 * c['ci95'][0]:.1f}, {100 * c['ci95'][1]:.1f}] % "
             f"| {fmt(sm.get('median'), '.4f')} [{fmt(sm.get('p10'), '.4f')}, {fmt(sm.get('p90'), '.4f')}] "
             f"| {fmt(tm.get('median'), '.3g')} [{fmt(tm.get('p10'), '.3g')}, {fmt(tm.get('p90'), '.3g')}] "
+            f"| {fmt(ts.get('median'), '.3g')} "
             f"| {outcomes} |")
     text = "\n".join(lines) + "\n"
     tmp = path + ".tmp"

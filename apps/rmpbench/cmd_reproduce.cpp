@@ -789,12 +789,27 @@ int reproduce(const Options& o) {
   }
   saveMeta();
   stage(6, "report", o.out_dir + "/REPORT.md");
+  // "wrote REPORT.md" only where the script wrote it: a Python that exits 0 for anything passes
+  // the import check, so the file must exist and be newer than before (docs/reproduce.md).
+  const fs::path report_md = fs::path(o.out_dir) / "REPORT.md";
+  std::error_code report_ec;
+  const auto report_before = fs::last_write_time(report_md, report_ec);
+  const bool report_existed = !report_ec;
   const int rc =
       runChild({o.python, scripts + "/report_paper.py", o.out_dir}, o.out_dir + "/logs/report.txt");
   if (g_stop.load()) interrupted(o, "the report");
   if (rc != 0) {
     std::fprintf(stderr, "rmpbench: error: report_paper.py exited %d (see %s/logs/report.txt)\n",
                  rc, o.out_dir.c_str());
+    return 1;
+  }
+  const auto report_after = fs::last_write_time(report_md, report_ec);
+  if (report_ec || (report_existed && report_after == report_before)) {
+    std::fprintf(stderr,
+                 "rmpbench: error: %s exited 0 but wrote no %s (is --python %s the Python of the "
+                 "report? see %s/logs/report.txt)\n",
+                 (scripts + "/report_paper.py").c_str(), report_md.string().c_str(),
+                 o.python.c_str(), o.out_dir.c_str());
     return 1;
   }
   std::printf("wrote %s/REPORT.md (%s)\n", o.out_dir.c_str(),

@@ -117,8 +117,11 @@ TEST(Summary, TableRoundsAndSaysMedian) {
   nlohmann::json t = trial("success", 0.99996, 0.0012346, 1, 0);  // 1.2346 ms
   const std::string table = formatSummaryTable(summarizeTrials({t}));
   EXPECT_NE(table.find("median smooth"), std::string::npos) << table;
-  EXPECT_NE(table.find("median lat_ms"), std::string::npos) << table;
-  EXPECT_NE(table.find("trials/s"), std::string::npos) << table;
+  // Latency over all trials (the figures use the successful ones), and the reciprocal of the mean
+  // compute time, never named "trials/s" like the progress line's wall-clock rate.
+  EXPECT_NE(table.find("median lat_ms (all)"), std::string::npos) << table;
+  EXPECT_NE(table.find("1/mean time"), std::string::npos) << table;
+  EXPECT_EQ(table.find("trials/s"), std::string::npos) << table;
   EXPECT_NE(table.find(" 1.0000 "), std::string::npos) << table;  // 0.99996 rounds up (not 0.9999)
   EXPECT_NE(table.find(" 1.235 "), std::string::npos) << table;   // 1.2346 ms → 1.235 (not 1.234)
   EXPECT_NE(table.find(" 810.0"), std::string::npos) << table;    // 1 / 1.2346 ms = 809.98 /s
@@ -138,7 +141,7 @@ TEST(Summary, TableColumnsLineUpByDisplayWidth) {
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) lines.push_back(line);
   ASSERT_EQ(lines.size(), 4u) << table;
-  // The last column (trials/s) is right-aligned: every line ends at the same display column, and
+  // The last column (1/mean time) is right-aligned: every line ends at the same display column, and
   // the column "stuck" ends where its header does.
   for (const auto& line : lines) {
     EXPECT_EQ(displayWidth(line), displayWidth(lines[0])) << table;

@@ -3,7 +3,8 @@
 0 and writes REPORT.md whose every claim row (C1-C5) has a number and a verdict, and every
 figure it links exists and is a non-blank PNG; a second run resumes (runs nothing again). The LiDAR
 section: a row per scenario with an outcome (moving-obstacle `held`), the rate figure and the scan
-figures linked; with the LiDAR stage's outputs removed the report still builds and says "not run",
+figures linked; the quick-run banner; a report script that exits 0 without writing REPORT.md
+is an error (exit 1), not "wrote REPORT.md"; with the LiDAR stage's outputs removed the report still builds and says "not run",
 and `--lidar-only` adds them again. A SIGTERM sent to reproduce alone stops a running child too.
 Usage: check_reproduce.py RMPBENCH_BINARY"""
 import json
@@ -192,6 +193,18 @@ def main():
             if e2.get("invocations") != e.get("invocations", 1) + 1 or e2.get("wall_s", 0) < e["wall_s"]:
                 failures.append(f"second run: {e['name']} wall_s {e2.get('wall_s')} over "
                                 f"{e2.get('invocations')} invocations, first run {e['wall_s']}")
+        if "**This is a `--quick` run**" not in open(os.path.join(out, "REPORT.md")).read():
+            failures.append("the --quick report has no quick-run banner")
+        # A Python that exits 0 without writing the report: reproduce says so (exit 1) instead of
+        # "wrote REPORT.md" (the REPORT.md of the run before stays as it was).
+        fake = os.path.join(d, "python_noreport.sh")
+        with open(fake, "w") as f:
+            f.write("#!/bin/sh\ncase \"$1\" in *report_paper.py) exit 0;; esac\nexec /usr/bin/python3 \"$@\"\n")
+        os.chmod(fake, 0o755)
+        r5 = subprocess.run(cmd + ["--python", fake], env=env, capture_output=True, text=True)
+        if r5.returncode != 1 or "wrote no" not in r5.stderr or "wrote " + out + "/REPORT.md" in r5.stdout:
+            failures.append(f"report script writing nothing: exit {r5.returncode}, stdout {r5.stdout[-200:]!r}, "
+                            f"stderr {r5.stderr[-300:]!r}")
         # An older DIR without the LiDAR stage: the report says "not run"; --lidar-only adds it.
         old = os.path.join(d, "old")
         shutil.copytree(out, old)

@@ -135,9 +135,9 @@ std::string formatSummaryTable(const nlohmann::json& summary) {
   };
   // Columns (docs/formats.md "The run table"), aligned by display width (text_table.h): a long
   // planner name or one with a multi-byte character (rmp-8²) once shifted the rest of its row.
-  std::vector<std::vector<std::string>> rows = {{"planner", "obst", "trials", "success", "ci95",
-                                                 "outcomes (col/stuck/time/none/err)", "stuck",
-                                                 "median smooth", "median lat_ms", "trials/s"}};
+  std::vector<std::vector<std::string>> rows = {
+      {"planner", "obst", "trials", "success", "ci95", "outcomes (col/stuck/time/none/err)",
+       "stuck", "median smooth", "median lat_ms (all)", "1/mean time"}};
   if (points) rows[0].push_back("point");
   const std::vector<bool> left = {true,  false, false, false, false, true,
                                   false, false, false, false, true};
