@@ -278,7 +278,65 @@ def check_many_planners(script, failures):
         failures.append("18 planners: two planners with the same colour, marker and line style")
 
 
-FIGURE_CHECKS = (check_panel_ticks, check_incomplete, check_one_count, check_sweep_points,
+def check_fixed_styles(script, failures):
+    """One hue per planner type in every figure: CHOMP drawn alone and with the RMP planners gets
+    the same colour (it once took the first family, blue, when alone); a planner's shade follows its
+    rays / cap, so rmp-32 is the same in a run of its preset and in one with both presets; the
+    variants (preset, solver) differ in line style and marker."""
+    mod = load_module(script)
+
+    def planner(name, typ, **params):
+        return {"name": name, "type": typ, "params": params}
+
+    chomp = [planner(f"chomp-{s}-{c}", "chomp", solver=s, max_iterations=c)
+             for s in ("dense", "banded") for c in (10, 100, 1000)]
+    coded = [planner(f"rmp-{r}", "rmp-ray", preset="paper", rays=r * r) for r in (4, 8, 32, 256)]
+    printed = [planner(f"rmp-printed-{r}", "rmp-ray", preset="paper-printed", rays=r * r) for r in (8, 32, 256)]
+    esdf = [planner("esdf-reference", "esdf", preset="reference")]
+    names = lambda ps: [p["name"] for p in ps]  # noqa: E731
+    alone = mod.style(names(chomp), {"planners": chomp})
+    every = mod.style(names(coded + printed + esdf + chomp), {"planners": coded + printed + esdf + chomp})
+    coded_only = mod.style(names(coded), {"planners": coded})
+    for n in names(chomp):
+        if alone[n][0] != every[n][0]:
+            failures.append(f"fixed styles: {n} is {alone[n][0]} alone, {every[n][0]} with every planner")
+    if every["rmp-32"][0] != coded_only["rmp-32"][0]:
+        failures.append("fixed styles: rmp-32 changes colour when the printed planners join")
+    if every["rmp-32"][0] != every["rmp-printed-32"][0] or every["rmp-32"][2] == every["rmp-printed-32"][2] \
+            or every["rmp-32"][1] == every["rmp-printed-32"][1]:
+        failures.append(f"fixed styles: rmp-32 {every['rmp-32']} vs rmp-printed-32 {every['rmp-printed-32']}: "
+                        "want the same shade, another line style and marker")
+    d, b = every["chomp-dense-1000"], every["chomp-banded-1000"]
+    if d[0] != b[0] or d[1] == b[1] or d[2] == b[2]:
+        failures.append(f"fixed styles: chomp-dense-1000 {d} vs chomp-banded-1000 {b}")
+    hues = {t: every[n][0] for t, n in (("rmp", "rmp-256"), ("esdf", "esdf-reference"), ("chomp", "chomp-dense-1000"))}
+    if len(set(hues.values())) != 3:
+        failures.append(f"fixed styles: types share a colour {hues}")
+    shades = [every[n][0] for n in names(coded)]
+    if len(set(shades)) != len(shades):
+        failures.append("fixed styles: two ray counts share a shade")
+
+
+def check_summary_md_all_trials(script, failures):
+    """summary.md's planning time says it is over all trials, and gives the successful trials'
+    median (what the smoothness figure plots) beside it."""
+    mod = load_module(script)
+    with tempfile.TemporaryDirectory() as d:
+        s = sweep_summary()
+        for c in s["cells"]:
+            c["planning_time_s"] = {"median": 0.001}
+            c["planning_time_success_s"] = {"median": 0.004}
+        path = os.path.join(d, "t.md")
+        import contextlib
+        import io
+        with contextlib.redirect_stdout(io.StringIO()):
+            mod.write_table(s, ["rmp-ray", "esdf"], path)
+        text = open(path).read()
+        if "planning time (all trials)" not in text or "successful trials" not in text or "0.004" not in text:
+            failures.append(f"summary.md header/rows: {text.splitlines()[0]!r}")
+
+
+FIGURE_CHECKS = (check_fixed_styles, check_summary_md_all_trials, check_panel_ticks, check_incomplete, check_one_count, check_sweep_points,
                  check_many_planners, check_one_density, check_latency_ticks_apart)
 
 
