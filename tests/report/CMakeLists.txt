@@ -22,6 +22,9 @@ if(RMPB_SYSTEM_PYTHON)
   add_test(NAME report_lidar_rate_figure
            COMMAND ${RMPB_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_lidar_rate.py
                    ${CMAKE_SOURCE_DIR}/scripts)
+  add_test(NAME report_bench_table_script
+           COMMAND ${RMPB_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_table.py
+                   ${CMAKE_SOURCE_DIR}/scripts)
   add_test(NAME report_statistics
            COMMAND ${RMPB_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_stats.py
                    ${CMAKE_SOURCE_DIR}/scripts)
