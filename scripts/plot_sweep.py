@@ -17,7 +17,11 @@ only (its own panel shows it) is left out of the panel, as of a heat map. Withou
 written to OUT/sweep.png; with --x: that key, OUT/sweep_<key>.png; with --y (x default: the
 alphabetically first key) OUT/sweep_<x>_<y>.png. Success rates in %; axis labels carry the unit
 of the key (the unit suffix of its name, `_m`, `_s`, `_deg`, ...; `map.voxel_size` in m); the
-lines of planners at the same x are dodged apart by a fraction of the x spacing."""
+lines of planners at the same x are dodged apart by a fraction of the x spacing. A sampled sweep
+(`"sample": "random"` or `"latin_hypercube"`, read from OUT/experiment.json) draws a numeric key's
+points as a scatter without connecting lines, at their own values, with a few round tick labels
+(a log axis for a `log` range), and --x/--y as a scatter coloured by success; a title says
+"pooled over" only where a marker pools several configurations of the other keys."""
 import argparse, json, math, os, sys
 from collections import defaultdict
 
@@ -63,7 +67,50 @@ def load(out_dir):
     for t in trials:
         if t["planner"] not in order:
             order.append(t["planner"])
+    try:  # the sweep's form: a grid, or a sample (random / latin_hypercube) with its ranges
+        with open(os.path.join(out_dir, "experiment.json")) as f:
+            sw = (json.load(f).get("resolved") or {}).get("sweep") or {}
+        SWEEP["mode"] = sw.get("mode")
+        SWEEP["params"] = (sw.get("spec") or {}).get("params") or {}
+    except (OSError, ValueError, AttributeError):
+        pass
     return trials, order
+
+
+# The sweep's form (experiment.json `resolved.sweep`, docs/formats.md "Sweeps"): a sampled sweep
+# (`random`, `latin_hypercube`) has one configuration per point, so its panels are scatters.
+SWEEP = {"mode": None, "params": {}}
+
+
+def sampled():
+    return SWEEP["mode"] in ("random", "latin_hypercube")
+
+
+def log_range(key, xs):
+    """Whether the x axis of KEY is logarithmic: a `log` range of the sample, else values > 0
+    spanning 20x or more."""
+    specs = [v for k, v in SWEEP["params"].items() if k == key or k.endswith("." + key)]
+    if any(isinstance(v, dict) and v.get("log") for v in specs):
+        return True
+    return bool(xs) and min(xs) > 0 and max(xs) / min(xs) >= 20
+
+
+def others_of(point, keys):
+    """The point's values of every key but `keys` (a plotted key matches as lookup() does)."""
+    return json.dumps(sorted((k, v) for k, v in (point or {}).items()
+                             if not any(k == x or k.endswith("." + x) for x in keys)))
+
+
+def round_ticks(ax, axis, logscale):
+    """A few round tick labels (a sample's values are no ticks: 12 of them at 6 digits overprint)."""
+    import matplotlib.ticker as mt
+    ax_ = ax.xaxis if axis == "x" else ax.yaxis
+    if logscale:
+        ax_.set_major_locator(mt.LogLocator(base=10, subs=(1.0, 2.0, 5.0), numticks=8))
+        ax_.set_major_formatter(mt.FuncFormatter(lambda v, _: f"{v:g}"))
+        ax_.set_minor_locator(mt.NullLocator())
+    else:
+        ax_.set_major_locator(mt.MaxNLocator(nbins=6, steps=[1, 2, 2.5, 5, 10]))
 
 
 def lookup(point, key, planner):
@@ -146,14 +193,18 @@ def line_panel(ax, trials, x, keys, by_obstacles, order):
     the other swept keys."""
     groups = defaultdict(lambda: [0, 0])  # (planner, obstacles|None, x) -> [ok, n]
     flat = defaultdict(lambda: [0, 0])    # planners without the key
+    configs = defaultdict(set)  # (planner, obstacles|None, x) -> the other keys' assignments
     for t in trials:
         obs = t["obstacles"] if by_obstacles else None
         xv = lookup(t.get("point"), x, t["planner"])
         g = flat[(t["planner"], obs)] if xv is None else groups[(t["planner"], obs, json.dumps(xv))]
         g[0] += 1 if t["success"] else 0
         g[1] += 1
+        if xv is not None:
+            configs[(t["planner"], obs, json.dumps(xv))].add(others_of(t.get("point"), [x]))
     xs, numeric = sort_values([json.loads(s) for s in {k[2] for k in groups}])
-    logx = numeric and min(xs) > 0 and max(xs) / min(xs) >= 20
+    logx = numeric and log_range(x, xs)
+    scatter = numeric and sampled()  # a sample: one configuration per marker, no line through them
     if logx:
         ax.set_xscale("log")
     pos = {json.dumps(v): (v if numeric else i) for i, v in enumerate(xs)}
@@ -178,15 +229,18 @@ def line_panel(ax, trials, x, keys, by_obstacles, order):
             ax.text(0.99, rate, f" {name} (not swept)", va="top" if rate > 90 else "bottom",
                     ha="right", fontsize=8, color="0.3", transform=ax.get_yaxis_transform())
             continue
-        off = dodge(len(drawn), drawn.index((planner, obs))) * step
+        off = 0.0 if scatter else dodge(len(drawn), drawn.index((planner, obs))) * step
         pts = sorted(((pos[k[2]], groups[k]) for k in groups if k[:2] == (planner, obs)), key=lambda p: p[0])
         px = [p * math.exp(off) if logx else p + off for p, _ in pts]
         rate = [100 * g[0] / g[1] for _, g in pts]
         ci = [wilson(g[0], g[1]) for _, g in pts]
         err = [[r - 100 * lo for r, (lo, hi) in zip(rate, ci)], [100 * hi - r for r, (lo, hi) in zip(rate, ci)]]
         ci_ = series.index((planner, obs))  # one colour per planner (and count) in every panel
-        ax.errorbar(px, rate, yerr=err, marker="o", ms=5, capsize=3, label=name, color=f"C{ci_ % 10}")
-    if numeric:
+        ax.errorbar(px, rate, yerr=err, marker="o", ms=5, capsize=3, label=name, color=f"C{ci_ % 10}",
+                    ls="none" if scatter else "-")
+    if scatter:
+        round_ticks(ax, "x", logx)
+    elif numeric:
         ax.set_xticks(xs, [label(v) for v in xs])
         ax.xaxis.set_minor_locator(__import__("matplotlib").ticker.NullLocator())
     else:
@@ -200,7 +254,16 @@ def line_panel(ax, trials, x, keys, by_obstacles, order):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0, frameon=False)
     pooled = pooled_keys(keys, [p for p, _ in drawn], [x])
-    ax.set_title(f"vs {x}" + (("\npooled over " + ", ".join(pooled)) if pooled else ""), fontsize=9)
+    # "pooled over" only where a marker does pool several configurations (in a sample each x is
+    # mostly one point, the other keys differing from point to point).
+    pools = any(len(configs[k]) > 1 for k in groups)
+    if pooled and pools:
+        note = ("\npooled over the sampled values of " if sampled() else "\npooled over ") + ", ".join(pooled)
+    elif pooled and sampled():
+        note = "\none sampled point per marker (" + ", ".join(pooled) + " differ between points)"
+    else:
+        note = ""
+    ax.set_title(f"vs {x}" + note, fontsize=9)
 
 
 def main():
@@ -256,7 +319,7 @@ def main():
         fig.suptitle("Sweep: success rate, error bars Wilson 95 % interval" +
                      (" (one panel per swept key)" if len(xkeys) > 1 else ""), fontsize=10)
         fig.tight_layout()
-    else:
+    if a.y:
         cells = defaultdict(lambda: [0, 0])  # (planner, x, y) -> [ok, n]
         for t in trials:
             xv = lookup(t.get("point"), x, t["planner"])
@@ -270,9 +333,41 @@ def main():
         if not planners:
             die(f"no planner has both {x} and {a.y} in its points")
         pooled = pooled_keys(keys, planners, [x, a.y])
-        note = ("pooled over " + ", ".join(pooled)) if pooled else ""
-        xs, _ = sort_values([json.loads(s) for s in {k[1] for k in cells}])
-        ys, _ = sort_values([json.loads(s) for s in {k[2] for k in cells}])
+        configs = defaultdict(set)
+        for t in trials:
+            xv = lookup(t.get("point"), x, t["planner"])
+            yv = lookup(t.get("point"), a.y, t["planner"])
+            if xv is not None and yv is not None:
+                configs[(t["planner"], json.dumps(xv), json.dumps(yv))].add(others_of(t.get("point"), [x, a.y]))
+        pools = any(len(v) > 1 for v in configs.values())
+        note = ("pooled over " + ", ".join(pooled)) if pooled and pools else \
+            (", ".join(pooled) + " differ between points") if pooled and sampled() else ""
+        xs, xnum = sort_values([json.loads(s) for s in {k[1] for k in cells}])
+        ys, ynum = sort_values([json.loads(s) for s in {k[2] for k in cells}])
+    if a.y and sampled() and xnum and ynum:
+        # A sample: a scatter at the points' own values, coloured by success (a grid of every
+        # distinct value would be a mostly empty table with equal spacing for a log range).
+        fig, axes = plt.subplots(1, len(planners), figsize=(1.5 + 4.6 * len(planners), 4.4), squeeze=False)
+        sc = None
+        for ax, planner in zip(axes[0], planners):
+            pts = [(json.loads(k[1]), json.loads(k[2]), c) for k, c in cells.items() if k[0] == planner]
+            sc = ax.scatter([p[0] for p in pts], [p[1] for p in pts], c=[100 * p[2][0] / p[2][1] for p in pts],
+                            vmin=0, vmax=100, cmap="viridis", s=70, edgecolors="black", linewidths=0.5)
+            lx, ly = log_range(x, xs), log_range(a.y, ys)
+            if lx:
+                ax.set_xscale("log")
+            if ly:
+                ax.set_yscale("log")
+            round_ticks(ax, "x", lx)
+            round_ticks(ax, "y", ly)
+            ax.grid(alpha=0.3)
+            ax.set_xlabel(axis_label(x))
+            ax.set_ylabel(axis_label(a.y))
+            n = len(pts)
+            ax.set_title(f"{planner}: success rate [%] of each of {n} sampled point{'s' if n != 1 else ''}"
+                         + (f"\n{note}" if note else ""), fontsize=9)
+        fig.colorbar(sc, ax=list(axes[0]), label="success rate [%]")
+    elif a.y:
         fig, axes = plt.subplots(1, len(planners), figsize=(1.2 + 0.9 * len(xs) * len(planners) + 1.5, 1.5 + 0.6 * len(ys)),
                                  squeeze=False)
         im = None
@@ -292,10 +387,9 @@ def main():
             ax.set_yticks(range(len(ys)), [label(v) for v in ys])
             ax.set_xlabel(axis_label(x))
             ax.set_ylabel(axis_label(a.y))
-            ax.set_title(f"{planner}: success rate [%], [Wilson 95 %]", fontsize=9)
+            ax.set_title(f"{planner}: success rate [%], [Wilson 95 %]" + (f"\n{note}" if note else ""),
+                         fontsize=9)
         fig.colorbar(im, ax=list(axes[0]), label="success rate [%]")
-        if note:
-            fig.suptitle(note, fontsize=9)
     try:
         fig.savefig(out, dpi=120, bbox_inches="tight")
     except (OSError, ValueError) as e:

@@ -3,7 +3,8 @@
 key, success in % (y axis and label), units in the x labels (map.voxel_size [m],
 sim.goal_tolerance_m [m]), the lines of two planners at the same x dodged apart; a heat map in %;
 two planners swept on their own keys: no panel pooled over (or drawing as "not swept") the other
-planner, a "(not swept)" label at 100 % inside its frame, "wrote FILE" printed.
+planner, a "(not swept)" label at 100 % inside its frame, "wrote FILE" printed; a sampled (latin_hypercube) sweep as scatters with round ticks, no
+"pooled over" claim where nothing pools.
 Usage: check_sweep.py PLOT_SWEEP_PY"""
 import json
 import os
@@ -47,6 +48,67 @@ def make_two_planner_run(d):
             f.write(json.dumps({"planner": "rrt", "obstacles": 50, "seed": s, "success": True}) + "\n")
     with open(os.path.join(d, "summary.json"), "w") as f:
         json.dump({"planner_order": ["rmp-16", "chomp", "rrt"], "cells": []}, f)
+
+
+def make_sampled_run(d):
+    """A latin_hypercube sample of 12 points: rmp-8.eta_rep (log 10..400), sim.goal_tolerance_m
+    (0.05..0.5), rmp-8.preset; every point one configuration."""
+    rng = random.Random(11)
+    etas = [10 * 40 ** ((i + rng.random()) / 12) for i in range(12)]
+    tols = [0.05 + 0.45 * (i + rng.random()) / 12 for i in range(12)]
+    rng.shuffle(tols)
+    with open(os.path.join(d, "trials.jsonl"), "w") as f:
+        for i in range(12):
+            pt = {"rmp-8.eta_rep": float(f"{etas[i]:.6g}"), "sim.goal_tolerance_m": float(f"{tols[i]:.6g}"),
+                  "rmp-8.preset": ["paper", "reference"][i % 2]}
+            for s in range(5):
+                f.write(json.dumps({"planner": "rmp-8", "obstacles": 50, "seed": s,
+                                    "success": rng.random() < 0.6, "point": pt}) + "\n")
+    with open(os.path.join(d, "summary.json"), "w") as f:
+        json.dump({"planner_order": ["rmp-8"], "cells": []}, f)
+    spec = {"sample": "latin_hypercube", "count": 12, "seed": 3,
+            "params": {"rmp-8.eta_rep": {"min": 10, "max": 400, "log": True},
+                       "sim.goal_tolerance_m": {"min": 0.05, "max": 0.5},
+                       "rmp-8.preset": {"values": ["paper", "reference"]}}}
+    with open(os.path.join(d, "experiment.json"), "w") as f:
+        json.dump({"resolved": {"sweep": {"mode": "latin_hypercube", "spec": spec}}}, f)
+
+
+def check_sampled(script, failures):
+    """A sample: the numeric panels are scatters (no line joins unrelated points), with at most 8
+    round tick labels that do not touch, a log axis for the log range, no "pooled over" where
+    nothing pools; --x/--y is a scatter at the points' values, not a grid of 12 x 12 cells."""
+    with tempfile.TemporaryDirectory() as d:
+        make_sampled_run(d)
+        figs = run(script, [d])
+        axes = {a.get_xlabel(): a for f in figs for a in f.axes if a.axison and a.get_lines()}
+        for key in ("rmp-8.eta_rep", "sim.goal_tolerance_m [m]"):
+            a = axes.get(key)
+            if a is None:
+                failures.append(f"sampled sweep: no panel {key} (panels {list(axes)})")
+                continue
+            joined = [c.lines[0].get_linestyle() for c in a.containers if c.lines[0] is not None]
+            if any(ls not in ("None", "none", " ", "") for ls in joined):
+                failures.append(f"sampled sweep, {key}: points joined by a line ({joined})")
+            if "pooled" in a.get_title():
+                failures.append(f"sampled sweep, {key}: title {a.get_title()!r} claims pooling")
+            r = a.figure.canvas.get_renderer()
+            lo, hi = a.get_xlim()
+            ticks = [t for t in a.get_xticklabels() if t.get_text() and lo <= t.get_position()[0] <= hi]
+            if not 2 <= len(ticks) <= 8 or any(len(t.get_text()) > 5 for t in ticks):
+                failures.append(f"sampled sweep, {key}: tick labels {[t.get_text() for t in ticks]}")
+            boxes = sorted((t.get_window_extent(r) for t in ticks), key=lambda b: b.x0)
+            if any(b.x0 < a_.x1 for a_, b in zip(boxes, boxes[1:])):
+                failures.append(f"sampled sweep, {key}: tick labels overlap")
+        if "rmp-8.eta_rep" in axes and axes["rmp-8.eta_rep"].get_xscale() != "log":
+            failures.append("sampled sweep: the log range rmp-8.eta_rep on a linear axis")
+        figs = run(script, [d, "--x", "rmp-8.eta_rep", "--y", "sim.goal_tolerance_m"])
+        ax = [a for f in figs for a in f.axes if a.get_xlabel() == "rmp-8.eta_rep"]
+        if not ax or ax[0].get_images() or not ax[0].collections or ax[0].get_xscale() != "log":
+            failures.append("sampled sweep --x --y: not a scatter on a log x axis")
+        elif "pooled" in ax[0].get_title() or "pooled" in " ".join(
+                f._suptitle.get_text() for f in figs if f._suptitle):
+            failures.append(f"sampled sweep --x --y: claims pooling: {ax[0].get_title()!r}")
 
 
 def run(script, argv, printed=None):
@@ -115,6 +177,7 @@ def main():
             if box.y1 > frame.y1 + 0.5 or box.y0 < frame.y0 - 0.5:
                 failures.append(f"panel {x}: 'rrt (not swept)' at 100 % leaves the frame "
                                 f"({box.y0:.0f}..{box.y1:.0f} px, frame {frame.y0:.0f}..{frame.y1:.0f})")
+    check_sampled(script, failures)
     return finish(failures)
 
 
