@@ -579,19 +579,75 @@ def throughput_points(summary, trials, planners):
     return out
 
 
+def batches_of(trials, planner):
+    """The distinct (batch time, batch trials) pairs of a planner's trials."""
+    out = set()
+    for t in trials or []:
+        if t.get("planner") != planner:
+            continue
+        st = t.get("stats") or {}
+        for tk, nk in (("batch_time_s", "batch_trials"), ("gpu_batch_time_s", "gpu_batch_trials")):
+            if st.get(tk) and st.get(nk):
+                out.add((st[tk], st[nk]))
+    return out
+
+
+def shared_batch_groups(trials, planners):
+    """Planners whose trials carry the same (batch time, batch trials) pairs ran in one batch
+    together (older GPU runs launched several planners at once): groups of 2 or more such
+    planners, in planner order. Their per-planner rate would be the shared batch's, repeated."""
+    sets = {p: batches_of(trials, p) for p in planners}
+    group = {p: {p} for p in planners}
+    for i, a in enumerate(planners):
+        for b in planners[i + 1:]:
+            if sets[a] and sets[a] & sets[b] and group[a] is not group[b]:
+                merged = group[a] | group[b]
+                for p in merged:
+                    group[p] = merged
+    seen, out = set(), []
+    for p in planners:
+        g = group[p]
+        if len(g) > 1 and id(g) not in seen:
+            seen.add(id(g))
+            out.append([q for q in planners if q in g])
+    return out
+
+
 def plot_throughput(summary, trials, planners, styles, path):
     pts = throughput_points(summary, trials, planners)
     if not pts:
         return False
     names = [p for p in planners if p in pts]
-    fig, ax = plt.subplots(figsize=(max(4.5, 0.6 * len(names) + 2), 3.8))
-    ax.bar(range(len(names)), [pts[p] for p in names], color=[styles[p][0] for p in names])
-    ax.set_xticks(range(len(names)))
-    ax.set_xticklabels(names, rotation=45, ha="right", fontsize=8)
+    # Planners that shared batches: one bar per group (the batches' rate), not one per planner.
+    bars, labels, colours = [], [], []
+    groups = shared_batch_groups(trials, names)
+    grouped = {p: g for g in groups for p in g}
+    for p in names:
+        g = grouped.get(p)
+        if g is None:
+            bars.append(pts[p])
+            labels.append(p)
+            colours.append(styles[p][0])
+        elif p == g[0]:
+            union = set().union(*(batches_of(trials, q) for q in g))
+            bars.append(sum(n for _, n in union) / sum(tm for tm, _ in union))
+            labels.append((f"{g[0]} … {g[-1]}" if len(g) > 2 else " + ".join(g)) + f"\n({len(g)} planners, shared)")
+            colours.append(styles[p][0])
+    fig, ax = plt.subplots(figsize=(max(4.5, 0.6 * len(labels) + 2), 3.8 + (0.4 if groups else 0)))
+    ax.bar(range(len(labels)), bars, color=colours)
+    ax.set_xticks(range(len(labels)))
+    ax.set_xticklabels(labels, rotation=45, ha="right", fontsize=8)
     ax.set_yscale("log")
     ax.set_ylabel("batch throughput [trials/s]")
-    ax.set_title("Batch throughput of planners run as device batches\n(trials per second of batch "
-                 "time; not a per-trial latency)", fontsize=9)
+    note = ""
+    if groups:
+        note = "\n" + "; ".join(
+            f"{len(g)} planners ({', '.join(g) if len(g) <= 4 else g[0] + ' … ' + g[-1]}) ran in shared batches: "
+            f"one bar, the rate of their {len(set().union(*(batches_of(trials, q) for q in g)))} batches"
+            for g in groups)
+    ax.set_title(textwrap.fill("Batch throughput of planners run as device batches (trials per second of batch "
+                               "time; not a per-trial latency)", 70) + textwrap.fill(note, 90, replace_whitespace=False),
+                 fontsize=9)
     ax.grid(alpha=0.3, axis="y")
     fig.tight_layout()
     save(fig, path)

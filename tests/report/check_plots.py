@@ -336,7 +336,33 @@ def check_summary_md_all_trials(script, failures):
             failures.append(f"summary.md header/rows: {text.splitlines()[0]!r}")
 
 
-FIGURE_CHECKS = (check_fixed_styles, check_summary_md_all_trials, check_panel_ticks, check_incomplete, check_one_count, check_sweep_points,
+def check_shared_batches(script, failures):
+    """Older GPU runs launched several planners in one batch: their trials carry the same (batch
+    time, batch trials) pairs. throughput.png draws one bar for such a group, labelled shared and
+    said in the title, not the batch's rate repeated once per planner."""
+    trials = []
+    for b in range(3):  # rmp-4, rmp-8, rmp-16 share 3 batches of 30 trials; rmp-32 has its own
+        for p in ("rmp-4", "rmp-8", "rmp-16"):
+            trials += [{"planner": p, "success": True, "stats": {"gpu_batch_time_s": 0.1 + b, "gpu_batch_trials": 30}}] * 10
+        trials += [{"planner": "rmp-32", "success": True, "stats": {"gpu_batch_time_s": 0.5, "gpu_batch_trials": 10}}] * 10
+    planners = ["rmp-4", "rmp-8", "rmp-16", "rmp-32"]
+    summary = {"cells": [], "planners": [{"name": p, "type": "rmp-ray"} for p in planners]}
+    _, figs = captured(script, "plot_throughput", summary, trials, planners, "STYLE", "t.png")
+    if len(figs) != 1:
+        failures.append(f"shared batches: {len(figs)} figures")
+        return
+    ax = figs[0].axes[0]
+    bars = [pt.get_height() for pt in ax.patches]
+    labels = [t.get_text() for t in ax.get_xticklabels()]
+    if len(bars) != 2 or "shared" not in labels[0] or labels[1] != "rmp-32":
+        failures.append(f"shared batches: bars {bars} labelled {labels}, want one shared bar and rmp-32")
+    elif abs(bars[0] - 90 / (0.1 + 1.1 + 2.1)) > 1e-9 or abs(bars[1] - 20.0) > 1e-9:
+        failures.append(f"shared batches: rates {bars}, want {90 / 3.3:.4g} and 20")
+    if "shared batches" not in ax.get_title():
+        failures.append(f"shared batches: title {ax.get_title()!r} does not say so")
+
+
+FIGURE_CHECKS = (check_shared_batches, check_fixed_styles, check_summary_md_all_trials, check_panel_ticks, check_incomplete, check_one_count, check_sweep_points,
                  check_many_planners, check_one_density, check_latency_ticks_apart)
 
 
