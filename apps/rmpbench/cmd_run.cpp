@@ -75,6 +75,9 @@ void addRunCommand(CLI::App& sub, Action& action) {
   sub.add_flag("--resume", opt->resume,
                "continue OUTDIR: keep its finished trials and run the rest (same experiment only)");
   sub.add_flag("--force", opt->force, "start over in an OUTDIR that holds trials");
+  sub.add_flag("--allow-other-build", opt->allow_other_build,
+               "with --resume: continue an OUTDIR whose trials another build wrote (summary.json "
+               "then lists every build in \"builds\")");
   sub.add_option("--device", opt->device, "cpu | gpu | auto (auto: the GPU if one is usable)")
       ->check(CLI::IsMember({"cpu", "gpu", "auto"}))
       ->capture_default_str();

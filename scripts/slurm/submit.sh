@@ -17,8 +17,14 @@ EXPERIMENT="$(realpath "$1")"; OUT="$(realpath -m "$2")"; N="$3"; shift 3
 [ -f "$EXPERIMENT" ] || { echo "$0: $EXPERIMENT: no such file" >&2; exit 2; }
 RMPBENCH="$(realpath "${RMPBENCH:-$here/../../build/apps/rmpbench}")"
 [ -x "$RMPBENCH" ] || { echo "$0: $RMPBENCH: not an executable (set RMPBENCH)" >&2; exit 2; }
-# Fails now (exit 2) rather than in N tasks if the experiment does not parse.
-"$RMPBENCH" run "$EXPERIMENT" --shard "1/$N" -o "$OUT/.check" --check --quiet >/dev/null
+# Fails now (exit 2) rather than in N tasks if the experiment does not parse, or if OUT holds
+# shards the tasks would refuse to resume (another experiment, build or shard count): the first
+# shard folder with trials is checked as its task will resume it (run_shard.sbatch).
+check=(--shard "1/$N" -o "$OUT/.check")
+for ((k = 1; k <= N; k++)); do
+  if [ -s "$OUT/shard-$k/trials.jsonl" ]; then check=(--shard "$k/$N" -o "$OUT/shard-$k" --resume); break; fi
+done
+"$RMPBENCH" run "$EXPERIMENT" "${check[@]}" --check --quiet >/dev/null
 command -v sbatch >/dev/null || { echo "$0: sbatch not found: run this where Slurm is installed" >&2; exit 3; }
 # The folders made here, so a refused submission leaves none of them behind (an OUT or OUT/logs
 # that was already there stays, and rmdir keeps any folder something has written into).

@@ -1092,7 +1092,7 @@ std::vector<Case> cases() {
                  return Args{"run", E(d, e), "-o", d + "/out", "-q"};
                },
                2,
-               {"/e.json: world o5-s0: start: (1, 1, 1) m is within sim.robot_radius_m 5 m of an "
+               {"/e.json: sim.robot_radius_m: world o5-s0: start: (1, 1, 1) m is within 5 m of an "
                 "obstacle (clearance 0.8 m)"}});
   // The map's voxel size, named: a map too large for the memory (exit 3, once naming no file or
   // field), a map too coarse to hold the arena (once every trial an instant "collision", exit 0).

@@ -235,20 +235,22 @@ TEST(ParseChecks, AGoalWithinTheGoalToleranceOfTheStartIsRefused) {
     return "";
   };
   d["world"] = {{"files", {"same.json"}}};
-  EXPECT_EQ(firstWorldError(d), "e.json: " + dir +
-                                    "/same.json: goal: (1, 1, 1) m is within "
-                                    "sim.goal_tolerance_m 0.05 m of the start (1, 1, 1) m (0 m "
-                                    "apart): the trial would succeed without moving");
+  EXPECT_EQ(firstWorldError(d), "e.json: sim.goal_tolerance_m: " + dir +
+                                    "/same.json: goal: (1, 1, 1) m is within 0.05 m of the start "
+                                    "(1, 1, 1) m (0 m apart): the trial would succeed without "
+                                    "moving");
   d["world"] = {{"files", {"near.json"}}};
   EXPECT_NE(firstWorldError(d).find("/near.json: goal: (1.03, 1, 1) m is within"),
             std::string::npos);
   d["world"] = {{"files", {"apart.json"}}};
   EXPECT_EQ(firstWorldError(d), "");
   d["sim"]["goal_tolerance_m"] = 0.6;  // now the goal counts as reached at the start
-  EXPECT_NE(firstWorldError(d).find("within sim.goal_tolerance_m 0.6 m"), std::string::npos);
+  EXPECT_NE(firstWorldError(d).find("e.json: sim.goal_tolerance_m: "), std::string::npos);
+  EXPECT_NE(firstWorldError(d).find("within 0.6 m"), std::string::npos);
   d.erase("sim");
   d["sweep"] = {{"sim.goal_tolerance_m", {0.6}}};
-  EXPECT_NE(firstWorldError(d).find("within sweep.sim.goal_tolerance_m 0.6 m"), std::string::npos);
+  EXPECT_NE(firstWorldError(d).find("e.json: sweep.sim.goal_tolerance_m: "), std::string::npos);
+  EXPECT_NE(firstWorldError(d).find("within 0.6 m"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 
@@ -299,9 +301,9 @@ TEST(ParseChecks, MessagesGiveTheValueTheBoundAndTheSweptName) {
     (void)materializeWorld(cfg, cfg.worlds[1]);
     ADD_FAILURE() << "a 5 m robot fits at the start";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("is within sweep.sim.robot_radius_m 5 m of an obstacle"),
-              std::string::npos)
-        << e.what();
+    EXPECT_EQ(std::string(e.what()),
+              "e.json: sweep.sim.robot_radius_m: world o10-s3: start: (1, 1, 1) m is within 5 m of "
+              "an obstacle (clearance 0.8 m)");
   }
 }
 

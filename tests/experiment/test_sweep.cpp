@@ -120,7 +120,7 @@ TEST(Sweep, APlannerRunsOncePerValueOfItsOwnKeys) {
   const nlohmann::json s = runExperiment(cfg, o);
   const std::string err = ::testing::internal::GetCapturedStderr();
   // The header counts the declared planners (once "of 5 planners" for these 2).
-  EXPECT_NE(err.find("10 trials to run (0 done) of 2 planners (5 with sweep variants) on 2 worlds"),
+  EXPECT_NE(err.find("10 trials to run (0 done) of 2 planners (5 with sweep points) on 2 worlds,"),
             std::string::npos)
       << err;
   EXPECT_EQ(s["trials_total"], 10);

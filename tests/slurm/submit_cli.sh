@@ -67,4 +67,15 @@ set -e
 submit "$T/o6" || fail "submission: exit $?"
 [ "$(cat "$T/out")" = "101 102" ] || fail "submission printed '$(cat "$T/out")'"
 [ -d "$T/o6/logs" ] || fail "submission: no OUT/logs"
-echo "PASS: refused submissions exit 3 leaving nothing they made; the merge's refusal cancels the array"
+# OUT holding another experiment's shards: refused now (exit 2, the task's own refusal), before
+# any sbatch, not in every task (once each task's log said "holds a different experiment").
+sed '0,/"name": *"[^"]*"/s//"name": "another"/' "$EXP" >"$T/other.json"
+"$BIN" run "$T/other.json" --shard 1/2 -o "$T/o7/shard-1" --quiet >/dev/null 2>&1 || fail "other shard run"
+rc=0; submit "$T/o7" || rc=$?
+[ $rc = 2 ] || fail "another experiment's shards: exit $rc, expected 2"
+grep -q "shard-1 holds a different experiment" "$T/err" || fail "another experiment's shards: message"
+[ ! -e "$T/calls" ] || fail "another experiment's shards: sbatch was called"
+# The same experiment's shard folder (a resubmission after a preemption) is accepted.
+"$BIN" run "$EXP" --shard 1/2 -o "$T/o8/shard-1" --quiet >/dev/null 2>&1 || fail "own shard run"
+submit "$T/o8" || fail "own shards: exit $?"
+echo "PASS: refused submissions exit 3 leaving nothing they made; the merge's refusal cancels the array; another experiment's shards are refused before any sbatch"

@@ -327,7 +327,7 @@ std::string pointText(const Eigen::Vector3d& p) {
 }
 
 void checkEndpoints(const World& world, double robot_radius_m, const std::string& label,
-                    const std::string& radius_name) {
+                    const std::string& radius_name, bool radius_first) {
   for (const auto& [what, p] :
        {std::make_pair("start", world.start_m), std::make_pair("goal", world.goal_m)}) {
     const std::string head = label + ": " + what + ": " + pointText(p);
@@ -335,11 +335,13 @@ void checkEndpoints(const World& world, double robot_radius_m, const std::string
       throw InputError(head + " is outside the arena " + boxText(world.interior()));
     const double clearance = world.signedDistance(p);
     if (clearance <= 0) throw InputError(head + " is inside an obstacle");
-    // Clear of every obstacle, but the robot's sphere would touch one: the map inflates the
-    // obstacles by the radius, so the trial would start (or end) in collision.
+    // Clear of every obstacle, but the robot's sphere would touch one: the judge sweeps the
+    // sphere, so the trial would start (or end) in collision.
     if (clearance <= robot_radius_m)
-      throw InputError(head + " is within " + radius_name + " " + gText(robot_radius_m) +
-                       " m of an obstacle (clearance " + gText(clearance) + " m)");
+      throw InputError((radius_first ? radius_name + ": " + head + " is within "
+                                     : head + " is within " + radius_name + " ") +
+                       gText(robot_radius_m) + " m of an obstacle (clearance " + gText(clearance) +
+                       " m)");
   }
 }
 

@@ -216,6 +216,83 @@ void noteSimSettingsWithoutEffect(const ParamValues& sim, ExperimentConfig& cfg)
         ": no trial can end stuck or be labelled stuck");
 }
 
+/// The simulation settings the trials run with: each map/sim variant's of a sweep, or the
+/// experiment's own.
+std::vector<const SimSettings*> simVariants(const ExperimentConfig& cfg) {
+  std::vector<const SimSettings*> out;
+  for (const auto& e : cfg.envs) out.push_back(&e.sim);
+  if (out.empty()) out.push_back(&cfg.sim);
+  return out;
+}
+
+/// The planner names (each once, in experiment order, ", "-joined) whose type steps in simulated
+/// time (PlannerType::simulated_time: the reactive planners, flown through the closed loop of
+/// docs/method.md §5.2) when `reactive`, or whose type does not (CHOMP, OMPL: paths as planned).
+std::string plannerNames(const ExperimentConfig& cfg, bool reactive) {
+  std::vector<std::string> names;
+  for (const auto& pc : cfg.planners)
+    if (cfg.registry->get(pc.type).simulated_time == reactive &&
+        std::find(names.begin(), names.end(), pc.name) == names.end())
+      names.push_back(pc.name);
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+/// Settings that act on some planners only (docs/method.md §5.1, §5.1a; docs/formats.md
+/// "Warnings"): a robot radius > 0, which the reactive planners do not plan with (they plan for
+/// a point; the judge, CHOMP and OMPL use it), and the multirotor vehicle, which only the
+/// reactive planners fly (CHOMP's and OMPL's paths are judged as planned). One warning each,
+/// naming the planners it does not act on; given for the largest swept value too.
+void noteSettingsSomePlannersIgnore(ExperimentConfig& cfg) {
+  double radius = 0;
+  bool multirotor = false;
+  for (const SimSettings* sim : simVariants(cfg)) {
+    radius = std::max(radius, sim->robot_radius_m);
+    multirotor = multirotor || sim->vehicle == Vehicle::Multirotor;
+  }
+  const std::string point_planners = plannerNames(cfg, true);
+  if (radius > 0 && !point_planners.empty()) {
+    const bool sw = swept(cfg, "sim.robot_radius_m");
+    cfg.warnings.push_back(cfg.source + ": " + (sw ? "sweep." : "") +
+                           "sim.robot_radius_m: " + (sw ? "up to " : "") + gText(radius) +
+                           " m is not planned for by " + point_planners +
+                           ": the reactive planners plan for a point (their paths are judged "
+                           "with the radius; CHOMP and OMPL plan with it; docs/method.md §5.1)");
+  }
+  const std::string path_planners = plannerNames(cfg, false);
+  if (multirotor && !path_planners.empty())
+    cfg.warnings.push_back(cfg.source + ": " + (swept(cfg, "sim.vehicle") ? "sweep." : "") +
+                           "sim.vehicle: multirotor has no effect on " + path_planners +
+                           ": only the reactive planners fly the vehicle model (CHOMP's and "
+                           "OMPL's paths are judged as planned; docs/method.md §5.1a)");
+}
+
+/// Swept keys that cannot change a trial (docs/formats.md "Warnings"), one warning per key: the
+/// TSDF truncation (no planner reads the TSDF; only `rmpbench map --tsdf-npy` writes that layer),
+/// a multirotor field where no point flies the multirotor. The TSDF truncation given in the map
+/// block is warned of too. (`gpu_math` swept on a CPU run: the preflight, which knows the device.)
+void noteSweptKeysWithoutEffect(const nlohmann::json& map_doc, ExperimentConfig& cfg) {
+  const std::string same = "; its sweep points run the same trials";
+  const std::string tsdf =
+      ": has no effect: no planner reads the TSDF (only rmpbench map --tsdf-npy writes it)";
+  if (swept(cfg, "map.tsdf_truncation_vox"))
+    cfg.warnings.push_back(cfg.source + ": sweep.map.tsdf_truncation_vox" + tsdf + same);
+  else if (map_doc.is_object() && map_doc.contains("tsdf_truncation_vox"))
+    cfg.warnings.push_back(cfg.source + ": map.tsdf_truncation_vox" + tsdf);
+  bool multirotor = false;
+  for (const SimSettings* sim : simVariants(cfg))
+    multirotor = multirotor || sim->vehicle == Vehicle::Multirotor;
+  if (!multirotor)
+    for (const char* key : {"vehicle_tau_s", "vehicle_thrust_min_mps2", "vehicle_thrust_max_mps2",
+                            "vehicle_tilt_max_deg", "gravity_mps2"})
+      if (swept(cfg, std::string("sim.") + key))
+        cfg.warnings.push_back(cfg.source + ": sweep.sim." + key +
+                               ": has no effect with sim.vehicle point-mass (only multirotor "
+                               "reads it)" +
+                               same);
+}
+
 }  // namespace
 
 ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& source,
@@ -303,6 +380,8 @@ ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& s
                              cfg.generator.kind + " generator (only \"generator\": \"csg\" " +
                              "draws CSG nodes)");
     noteSimSettingsWithoutEffect(sim, cfg);
+    noteSweptKeysWithoutEffect(root.has("map") ? root.at("map").value() : empty, cfg);
+    noteSettingsSomePlannersIgnore(cfg);
   } catch (const InputError& e) {
     throw InputError(source + ": " + e.what());
   }
@@ -349,21 +428,28 @@ World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {
     }
     label = "world " + spec.id;
   }
-  const std::string where = cfg.source.empty() ? label : cfg.source + ": " + label;
+  // "e.json: FIELD: world o10-s0: start: ...": the file, then the field where a sim value is
+  // what the world breaks (as every experiment error), else the world.
+  const std::string file = cfg.source.empty() ? "" : cfg.source + ": ";
   auto swept = [&](const char* key) {  // "sweep.sim.X" where a sweep sets it for this world copy
     return spec.env >= 0 && cfg.envs[static_cast<size_t>(spec.env)].values.contains(key);
   };
-  checkEndpoints(world, simFor(cfg, spec).robot_radius_m, where,
-                 swept("sim.robot_radius_m") ? "sweep.sim.robot_radius_m" : "sim.robot_radius_m");
+  try {
+    checkEndpoints(world, simFor(cfg, spec).robot_radius_m, label,
+                   swept("sim.robot_radius_m") ? "sweep.sim.robot_radius_m" : "sim.robot_radius_m",
+                   /*radius_first=*/true);
+  } catch (const InputError& e) {
+    throw InputError(file + e.what());
+  }
   // A goal the judge counts as reached at the start (trial_world.cpp: within goal_tolerance_m)
   // would be a success of 0 m: refused, as the preflight's other world checks.
   const double tolerance = simFor(cfg, spec).goal_tolerance_m;
   const double apart = (world.goal_m - world.start_m).norm();
   if (apart <= tolerance + 1e-9) {
     std::ostringstream m;  // %g
-    m << where << ": goal: " << pointText(world.goal_m) << " is within "
-      << (swept("sim.goal_tolerance_m") ? "sweep." : "") << "sim.goal_tolerance_m " << tolerance
-      << " m of the start " << pointText(world.start_m) << " (" << apart
+    m << file << (swept("sim.goal_tolerance_m") ? "sweep." : "")
+      << "sim.goal_tolerance_m: " << label << ": goal: " << pointText(world.goal_m) << " is within "
+      << tolerance << " m of the start " << pointText(world.start_m) << " (" << apart
       << " m apart): the trial would succeed without moving";
     throw InputError(m.str());
   }

@@ -20,6 +20,9 @@ namespace {
 struct Input {
   std::string dir;
   nlohmann::json experiment, summary;
+  /// summary.json `builds` (a run resumed across builds with --allow-other-build), else
+  /// [build.version].
+  nlohmann::json builds;
 };
 
 Input readInput(const std::string& dir) {
@@ -39,6 +42,9 @@ Input readInput(const std::string& dir) {
   if (!in.summary.is_object() || !in.summary.contains("build") ||
       !in.summary["build"].is_object() || !in.summary["build"].contains("version"))
     throw InputError(sum + ": has no build.version");
+  in.builds = in.summary.contains("builds") && in.summary["builds"].is_array()
+                  ? in.summary["builds"]
+                  : nlohmann::json::array({in.summary["build"]["version"]});
   return in;
 }
 
@@ -92,6 +98,9 @@ MergeResult mergeRuns(const MergeOptions& opt) {
       throw InputError(in.dir + ": run by build " + in.summary["build"]["version"].dump() + ", " +
                        first.dir + " by " + version.dump() +
                        " (shards of different builds do not merge)");
+    if (in.builds != first.builds)  // a resume across builds (--allow-other-build) in one of them
+      throw InputError(in.dir + ": run by builds " + in.builds.dump() + ", " + first.dir + " by " +
+                       first.builds.dump() + " (shards of different builds do not merge)");
   }
   const std::string out_trials = opt.out_dir + "/trials.jsonl";
   if (std::filesystem::exists(out_trials) && !opt.force)
@@ -180,6 +189,7 @@ MergeResult mergeRuns(const MergeOptions& opt) {
   build["version"] = version;
   build["device"] = first.summary["build"].value("device", std::string("cpu"));
   if (first.summary["build"].contains("gpu")) build["gpu"] = first.summary["build"]["gpu"];
+  if (first.builds.size() > 1) result.summary["builds"] = first.builds;
   nlohmann::json stored = first.experiment;
   stored.erase("shard");
   makeDirectories(opt.out_dir);

@@ -1,13 +1,16 @@
 // The output directory: a fresh run, --force (start over) or --resume (same resolved experiment
 // only; unreadable lines, errored trials and lines of another experiment are redone).
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 #include "rmpbench/core/atomic_file.h"
 #include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/json_check.h"
+#include "rmpbench/core/system.h"
 #include "rmpbench/sim/trial.h"
 #include "run_parts.h"
 
@@ -105,14 +108,45 @@ std::string storedHash(const std::string& out_dir, const RunOptions& opt,
                      std::to_string(kFormatVersion) + "); use --force to start over");
   const std::string stored_shard = stored.value("shard", std::string("1/1"));
   const std::string shard = std::to_string(opt.shard) + "/" + std::to_string(opt.shards);
-  if (stored_shard != shard)
-    throw UsageError("--resume: " + out_dir + " holds shard " + stored_shard + ", not " + shard +
-                     " (resume each shard into its own directory)");
+  if (stored_shard != shard) {
+    const auto what = [](const std::string& s) {  // 1/1: a run of every trial, no shard
+      return s == "1/1" ? std::string("an unsharded run") : "shard " + s;
+    };
+    throw UsageError("--resume: " + out_dir + " holds " + what(stored_shard) + ", not " +
+                     what(shard) + " (resume each shard into its own directory)");
+  }
   const std::string why = resumeIncompatibility(stored["resolved"], resolved);
   if (!why.empty())
     throw UsageError("--resume: " + out_dir + " holds a different experiment (" + why +
                      "); run it into another directory, or use --force to start over");
   return stored["experiment_hash"].get<std::string>();
+}
+
+/// The builds that wrote the trials of OUTDIR, oldest first: summary.json's `builds` (a run
+/// resumed across builds), else its `build.version`, else (no summary yet: the first segment was
+/// killed) experiment.json's `build_version`; empty where none is recorded (a run of an older
+/// build killed before its summary).
+std::vector<std::string> storedBuilds(const std::string& out_dir, const nlohmann::json& stored) {
+  std::vector<std::string> builds;
+  const std::string summary_path = out_dir + "/summary.json";
+  nlohmann::json summary;
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(summary_path, ec)) {
+    std::ifstream in(summary_path);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (!tryParseJson(text.str(), summary)) summary = nullptr;
+  }
+  if (summary.is_object() && summary.contains("builds") && summary["builds"].is_array()) {
+    for (const auto& b : summary["builds"])
+      if (b.is_string()) builds.push_back(b.get<std::string>());
+  } else if (summary.is_object() && summary.contains("build") && summary["build"].is_object() &&
+             summary["build"].contains("version") && summary["build"]["version"].is_string()) {
+    builds.push_back(summary["build"]["version"].get<std::string>());
+  } else if (stored.contains("build_version") && stored["build_version"].is_string()) {
+    builds.push_back(stored["build_version"].get<std::string>());
+  }
+  return builds;
 }
 
 }  // namespace
@@ -136,6 +170,22 @@ OutputPlan planOutput(const ExperimentConfig& cfg, const RunOptions& opt,
                      ": exists (use --resume to continue it or --force to start over)");
   plan.hash = storedHash(opt.out_dir, opt, resolved);
   plan.write_experiment = false;
+  // Trials of another build are not this build's results (merge refuses to join them; docs/
+  // formats.md "Output folder"): refused unless --allow-other-build, which lists every build.
+  plan.builds = storedBuilds(opt.out_dir, readJsonFile(opt.out_dir + "/experiment.json"));
+  for (const auto& b : plan.builds)
+    if (b != buildVersion() && !opt.allow_other_build)
+      throw InputError("--resume: " + opt.out_dir + ": run by build " + nlohmann::json(b).dump() +
+                       ", this build is " + nlohmann::json(buildVersion()).dump() +
+                       " (runs of different builds do not resume; --allow-other-build continues "
+                       "it and lists both builds in summary.json)");
+  if (std::find(plan.builds.begin(), plan.builds.end(), buildVersion()) == plan.builds.end()) {
+    if (!plan.builds.empty())
+      plan.notes.push_back("trials of build " + nlohmann::json(plan.builds.back()).dump() +
+                           " continued by build " + nlohmann::json(buildVersion()).dump() +
+                           " (--allow-other-build; summary.json lists both in \"builds\")");
+    plan.builds.push_back(buildVersion());
+  }
   const TrialFile file = readTrialFile(plan.trials_path);
   if (!file.bad_lines.empty()) {
     const bool one = file.bad_lines.size() == 1;
@@ -157,8 +207,8 @@ OutputPlan planOutput(const ExperimentConfig& cfg, const RunOptions& opt,
   }
   if (errored > 0) plan.notes.push_back(counted(errored, "errored trial") + " redone");
   if (foreign > 0)
-    plan.notes.push_back(counted(foreign, "line") +
-                         " of another experiment (hash) dropped and redone");
+    plan.notes.push_back(counted(foreign, "line") + " of another experiment (hash) dropped (" +
+                         (foreign == 1 ? "not a trial" : "not trials") + " of this one)");
   return plan;
 }
 
@@ -174,7 +224,8 @@ void createOutput(const ExperimentConfig& cfg, const RunOptions& opt, const Outp
     nlohmann::json stored = {{"format_version", kFormatVersion},
                              {"experiment_hash", plan.hash},
                              {"resolved", resolved},
-                             {"document", cfg.document}};
+                             {"document", cfg.document},
+                             {"build_version", buildVersion()}};
     // For `rmpbench merge`, which parses the document again: which shard this directory holds,
     // and where relative world files are (only when the experiment reads world files).
     if (opt.shards > 1)

@@ -62,6 +62,41 @@ void checkWorldMap(const ExperimentConfig& cfg, const WorldSpec& spec, const Wor
   }
 }
 
+/// The judge of a world: FCL takes unions of spheres and boxes only (fcl_checker.h), so an
+/// experiment that names it for a CSG world would error in every trial of that world; refused
+/// here (InputError) once the world is built.
+void checkWorldChecker(const ExperimentConfig& cfg, const WorldSpec& spec, const World& world) {
+  if (cfg.checker != "fcl" || world.geometry.isUnionOfPrimitives()) return;
+  throw InputError((cfg.source.empty() ? "" : cfg.source + ": ") +
+                   "checker: 'fcl' needs union-only worlds; world " + spec.id +
+                   " has intersection/difference nodes (use 'analytic' or 'auto')");
+}
+
+/// Swept keys the device leaves without effect (docs/formats.md "Warnings"): a planner's
+/// `gpu_math` (the GPU's ray arithmetic, "ignored on the CPU") where none of that planner's
+/// trials runs as a GPU batch.
+void noteDeviceMakesSweptKeysInert(const ExperimentConfig& cfg, Preflight& pre) {
+  if (!cfg.sweep.is_object()) return;
+  const std::string param = ".gpu_math";
+  for (const auto& k : cfg.sweep["keys"]) {
+    const std::string key = k.get<std::string>();
+    if (key.size() <= param.size() || key.compare(key.size() - param.size(), param.size(), param))
+      continue;
+    const std::string name = key.substr(0, key.size() - param.size());
+    bool found = false, on_gpu = false;
+    for (size_t i = 0; i < cfg.planners.size(); ++i)
+      if (cfg.planners[i].name == name) {
+        found = true;
+        on_gpu = on_gpu || (pre.use_gpu && pre.batches[i] != nullptr);
+      }
+    if (found && !on_gpu)
+      pre.warnings.push_back((cfg.source.empty() ? "" : cfg.source + ": ") + "sweep." + key +
+                             ": has no effect on the CPU, where every trial of " + name +
+                             " runs (gpu_math sets the GPU's ray arithmetic); its sweep points "
+                             "run the same trials");
+  }
+}
+
 }  // namespace
 
 void parallelFor(size_t n, int threads, const std::function<void(size_t, int)>& body) {
@@ -120,6 +155,7 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt, RunTimin
                               ? type.make_batch(pc.params, pre.use_gpu ? Device::Gpu : Device::Cpu)
                               : nullptr);
   }
+  noteDeviceMakesSweptKeysInert(cfg, pre);
   // Every world, in parallel; the first failing world in experiment order is reported.
   pre.worlds.resize(cfg.worlds.size());
   std::vector<std::string> errors(cfg.worlds.size());
@@ -128,6 +164,7 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt, RunTimin
     const RunTiming::Clock clock(timing, RunTiming::kWorlds);
     try {
       pre.worlds[i] = materializeWorld(cfg, cfg.worlds[i]);
+      checkWorldChecker(cfg, cfg.worlds[i], pre.worlds[i]);
       // An absurd voxel size (of the world's sweep variant) fails here, not per trial.
       checkWorldMap(cfg, cfg.worlds[i], pre.worlds[i]);
     } catch (const std::exception& e) {

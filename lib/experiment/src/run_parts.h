@@ -91,6 +91,9 @@ struct Preflight {
   std::vector<const PlannerType*> types;  ///< per planner
   std::vector<std::unique_ptr<BatchPlanner>> batches;  ///< per planner; null = CPU trials
   nlohmann::json resolved;                             ///< resolvedExperiment(config)
+  /// Settings the device leaves without effect (a swept gpu_math on the CPU), printed after
+  /// ExperimentConfig::warnings.
+  std::vector<std::string> warnings;
 };
 /// `timing` (may be null) gets the world stage (materializing and checking every world).
 Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt,
@@ -104,6 +107,9 @@ struct OutputPlan {
   std::vector<nlohmann::json> kept;  ///< finished records kept from a previous run
   std::set<std::string> done;        ///< their keys
   std::vector<std::string> notes;    ///< what resume dropped (printed once)
+  /// --resume: the builds that wrote OUTDIR's trials and this one, oldest first (more than one
+  /// only with --allow-other-build; summary.json `builds`).
+  std::vector<std::string> builds;
   /// --resume of an OUT without trials.jsonl (a missing folder too): every trial runs, and the
   /// runner says so (a typo in OUT would otherwise re-run everything silently).
   std::string nothing_to_resume;  ///< why ("no such folder", "no trials.jsonl"); "" otherwise
@@ -164,6 +170,11 @@ void runTrials(const ExperimentConfig& cfg, const Preflight& pre, const std::set
 nlohmann::json runSummary(const ExperimentConfig& cfg, const Preflight& pre,
                           const std::vector<nlohmann::json>& records, const std::string& hash,
                           bool interrupted);
+
+/// What the run header says the trials are of: "2 planners (8 with sweep points) on 3 worlds (6
+/// with map variants)" (the planners as declared, the rows of the table: one per planner and
+/// sweep point; the worlds as listed, the copies a map/sim sweep runs), "1 planner on 3 worlds".
+std::string runShape(const ExperimentConfig& cfg);
 
 /// Runs body(i, thread) for i in [0, n) on `threads` threads; rethrows the first exception.
 void parallelFor(size_t n, int threads, const std::function<void(size_t, int)>& body);

@@ -48,6 +48,46 @@ void removeWhatWasMade(const std::string& out, const std::filesystem::path& made
 
 }  // namespace
 
+namespace run {
+
+std::string runShape(const ExperimentConfig& cfg) {
+  // The planners as declared (a sweep's configs of a planner share its name) and the points the
+  // table shows: one row per (planner, sweep point), a world's map/sim variant part of the point.
+  std::set<std::string> declared, ids;
+  for (const auto& p : cfg.planners) declared.insert(p.name);
+  std::vector<const WorldSpec*> variant_of;  // one world copy per map/sim variant (-1: none)
+  for (const auto& w : cfg.worlds) {
+    ids.insert(w.id);
+    const size_t v = static_cast<size_t>(w.env + 1);
+    if (variant_of.size() <= v) variant_of.resize(v + 1, nullptr);
+    if (variant_of[v] == nullptr) variant_of[v] = &w;
+  }
+  std::set<std::string> rows;
+  for (const auto& p : cfg.planners)
+    for (const WorldSpec* w : variant_of)
+      if (w != nullptr && runsOn(cfg, p, *w))
+        rows.insert(p.name + "|" + trialPoint(cfg, p, *w).dump());
+  std::string out = counted(declared.size(), "planner");
+  if (rows.size() != declared.size())
+    out += " (" + std::to_string(rows.size()) + " with sweep points)";
+  out += " on " + counted(ids.size(), "world");
+  if (ids.size() != cfg.worlds.size()) {
+    bool map = false, sim = false;
+    for (const auto& k : cfg.sweep["keys"]) {
+      map = map || k.get<std::string>().rfind("map.", 0) == 0;
+      sim = sim || k.get<std::string>().rfind("sim.", 0) == 0;
+    }
+    out += " (" + std::to_string(cfg.worlds.size()) + " with " +
+           (map && sim ? "map/sim"
+            : map      ? "map"
+                       : "sim") +
+           " variants)";
+  }
+  return out;
+}
+
+}  // namespace run
+
 nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt) {
   const double t0 = monotonicSeconds();
   run::RunTiming timing(cfg.planners.size());
@@ -57,6 +97,7 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   // Settings without effect (docs/formats.md "Warnings"), once every check passed: an error stays
   // the one line on stderr. Printed with --quiet and --check too.
   for (const auto& w : cfg.warnings) std::fprintf(stderr, "rmpbench: warning: %s\n", w.c_str());
+  for (const auto& w : pre.warnings) std::fprintf(stderr, "rmpbench: warning: %s\n", w.c_str());
   if (!pre.use_gpu && opt.batch_trials != RunOptions{}.batch_trials &&
       std::none_of(pre.batches.begin(), pre.batches.end(),
                    [](const auto& b) { return b != nullptr; }))
@@ -111,16 +152,8 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
         (todo == 1 ? std::string("its 1 trial") : "all " + counted(todo, "trial")).c_str());
   if (!pre.gpu_note.empty()) std::fprintf(stderr, "rmpbench: note: %s\n", pre.gpu_note.c_str());
   if (opt.progress) {
-    // Not "worlds x planners": a sweep's planner points run on their own map variants only.
-    // A sweep's variants of a planner share its name: "3 planners (5 with sweep variants)".
-    std::set<std::string> declared;
-    for (const auto& p : cfg.planners) declared.insert(p.name);
-    std::string planners = counted(declared.size(), "planner");
-    if (declared.size() != cfg.planners.size())
-      planners += " (" + std::to_string(cfg.planners.size()) + " with sweep variants)";
-    std::fprintf(stderr, "[run] %s: %s to run (%zu done) of %s on %s, %s%s\n", cfg.name.c_str(),
-                 counted(todo, "trial").c_str(), plan.done.size(), planners.c_str(),
-                 counted(cfg.worlds.size(), "world").c_str(),
+    std::fprintf(stderr, "[run] %s: %s to run (%zu done) of %s, %s%s\n", cfg.name.c_str(),
+                 counted(todo, "trial").c_str(), plan.done.size(), run::runShape(cfg).c_str(),
                  counted(pre.threads, "thread").c_str(),
                  pre.use_gpu ? ", batch planners on the GPU" : "");
   }
@@ -141,6 +174,7 @@ nlohmann::json runExperiment(const ExperimentConfig& cfg, const RunOptions& opt)
   {
     const run::RunTiming::Clock clock(&timing, run::RunTiming::kOutput);
     summary = run::runSummary(cfg, pre, recorder.records(), plan.hash, interrupted);
+    if (plan.builds.size() > 1) summary["builds"] = plan.builds;  // resumed across builds
   }
   // Everything up to here; writing summary.json itself is the one part not counted.
   nlohmann::json now = timing.json(cfg, monotonicSeconds() - t0, pre.threads);

@@ -31,9 +31,12 @@ World loadWorld(const std::string& path);
 /// clearance at t = 0 (what every command that plans a trial in a world requires;
 /// docs/architecture.md "Errors"): "LABEL: start: (x, y, z) m is outside the arena (..) .. (..) m",
 /// "... is inside an obstacle", or, clear of every obstacle but not by the radius, "... is within
-/// RADIUS_NAME r m of an obstacle (clearance c m)". Numbers as %g (pointText).
+/// RADIUS_NAME r m of an obstacle (clearance c m)". Numbers as %g (pointText). `radius_first`
+/// (an experiment, where RADIUS_NAME is a field: "sim.robot_radius_m"): the field leads, as in
+/// every experiment error, "RADIUS_NAME: LABEL: start: (x, y, z) m is within r m of an obstacle
+/// (clearance c m)".
 void checkEndpoints(const World& world, double robot_radius_m, const std::string& label,
-                    const std::string& radius_name = "the robot radius");
+                    const std::string& radius_name = "the robot radius", bool radius_first = false);
 /// "(x, y, z) m", each coordinate as %g: the one form of a point in the world's messages.
 std::string pointText(const Eigen::Vector3d& p);
 /// Writes atomically (temp file + rename), 2-space indented, trailing newline.

@@ -16,9 +16,12 @@ namespace rmpbench {
 
 struct RunOptions {
   std::string out_dir;
-  int threads = 0;             ///< 0 = all hardware threads
-  bool resume = false;         ///< keep finished trials of OUTDIR/trials.jsonl and run the rest
-  bool force = false;          ///< start over in an OUTDIR that holds trials
+  int threads = 0;      ///< 0 = all hardware threads
+  bool resume = false;  ///< keep finished trials of OUTDIR/trials.jsonl and run the rest
+  bool force = false;   ///< start over in an OUTDIR that holds trials
+  /// --resume of an OUTDIR whose trials another build wrote: continue it (summary.json then lists
+  /// every build in `builds`) instead of refusing.
+  bool allow_other_build = false;
   std::string device = "cpu";  ///< cpu | gpu | auto
   bool progress = true;        ///< progress line on stderr
   int shard = 1;          ///< --shard K/N: run the K-th of N disjoint parts of the trials (1-based)
