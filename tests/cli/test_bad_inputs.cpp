@@ -1418,6 +1418,41 @@ std::vector<Case> cases() {
                },
                2,
                {"/e.json: world.moving.fraction: must be in [0, 1], got 1.5"}});
+  // A judge that cannot take the worlds, refused before any trial (once --check passed and
+  // every trial errored, exit 1).
+  c.push_back({"RunFclCheckerWithCsgWorlds",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 e["world"] = {{"generator", "csg"}, {"obstacles", 50}, {"seeds", {0}}};
+                 e["checker"] = "fcl";
+                 return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/e.json: checker: 'fcl' needs union-only worlds; world o50-s0 has "
+                "intersection/difference nodes (use 'analytic' or 'auto')"}});
+  // A world against sim names the file, then the field (once the world first, no field lead).
+  c.push_back(
+      {"RunGoalWithinTheToleranceNamesTheFieldFirst",
+       [](auto& d) {
+         nlohmann::json e = experiment();
+         e["sim"]["goal_tolerance_m"] = 30;
+         return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+       },
+       2,
+       {"/e.json: sim.goal_tolerance_m: world o5-s0: goal: ", " is within 30 m of the start"}});
+  // --resume of another build's run: refused as merge refuses it (once continued silently and
+  // filed under this build alone).
+  c.push_back({"RunResumeOfAnotherBuildsRun",
+               [](auto& d) {
+                 const std::string run = R(d);
+                 nlohmann::json s = nlohmann::json::parse(slurp(run + "/summary.json"));
+                 s["build"]["version"] = "0.0.9+deadbeef0000";
+                 writeText(run + "/summary.json", s.dump(2));
+                 return Args{"run", d + "/run.json", "-o", run, "--resume", "--check"};
+               },
+               2,
+               {"/R: run by build \"0.0.9+deadbeef0000\", this build is ",
+                "(runs of different builds do not resume; --allow-other-build continues it"}});
   return c;
 }
 

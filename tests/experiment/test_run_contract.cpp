@@ -92,8 +92,7 @@ TEST(RunContract, ResumeOfAnotherBuildsRunIsRefusedUnlessAllowed) {
   setBuild(dir, "0.0.9+deadbeef0000");
   o.limit_trials = -1;
   o.resume = true;
-  const std::string refusal = "--resume: " + dir +
-                              ": run by build \"0.0.9+deadbeef0000\", this build is \"" +
+  const std::string refusal = dir + ": run by build \"0.0.9+deadbeef0000\", this build is \"" +
                               buildVersion() +
                               "\" (runs of different builds do not resume; --allow-other-build "
                               "continues it and lists both builds in summary.json)";

@@ -175,7 +175,7 @@ OutputPlan planOutput(const ExperimentConfig& cfg, const RunOptions& opt,
   plan.builds = storedBuilds(opt.out_dir, readJsonFile(opt.out_dir + "/experiment.json"));
   for (const auto& b : plan.builds)
     if (b != buildVersion() && !opt.allow_other_build)
-      throw InputError("--resume: " + opt.out_dir + ": run by build " + nlohmann::json(b).dump() +
+      throw InputError(opt.out_dir + ": run by build " + nlohmann::json(b).dump() +
                        ", this build is " + nlohmann::json(buildVersion()).dump() +
                        " (runs of different builds do not resume; --allow-other-build continues "
                        "it and lists both builds in summary.json)");
