@@ -11,6 +11,7 @@
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/json_check.h"
 #include "rmpbench/core/system.h"
+#include "rmpbench/experiment/merge.h"
 #include "rmpbench/experiment/runner.h"
 
 using namespace rmpbench;
@@ -136,6 +137,20 @@ TEST(RunContract, ResumeOfAnotherBuildsRunIsRefusedUnlessAllowed) {
   const std::string one = tempDir("contract_build_one");
   runExperiment(cfg, options(one));
   EXPECT_EQ(readJsonFile(one + "/summary.json").count("builds"), 0u);  // one build: no list
+  MergeOptions m;
+  m.inputs = {dir, one};
+  m.out_dir = tempDir("contract_build_merged");
+  try {
+    mergeRuns(m);
+    ADD_FAILURE() << "merged a run of two builds with a run of one";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(" by [\"0.0.9+deadbeef0000\",\""), std::string::npos) << msg;
+    EXPECT_NE(msg.find("(shards of different builds do not merge)"), std::string::npos) << msg;
+  }
+  m.inputs = {dir};  // alone it merges, and keeps its list
+  EXPECT_EQ(mergeRuns(m).summary["builds"], s["builds"]);
+  fs::remove_all(m.out_dir);
   fs::remove_all(dir);
   fs::remove_all(one);
 }

@@ -23,7 +23,8 @@ struct MergeResult {
 
 /// Refuses an input given twice (the same directory by std::filesystem::equivalent: A and ./A/,
 /// a symlink) with an InputError naming both spellings. Checks that every input holds the same
-/// experiment (experiment hash) run by the same build (build.version of its summary.json):
+/// experiment (experiment hash) run by the same build (build.version of its summary.json, and its
+/// `builds` list where a run was resumed across builds, which the merged summary keeps):
 /// InputError naming the first that differs. Trials found twice with different outcomes or step
 /// counts are an InputError too (a deterministic run never disagrees with itself); equal duplicates
 /// are kept once and counted; missing trials are counted and the merged summary is incomplete.
