@@ -1,5 +1,6 @@
 // The output directory: a fresh run, --force (start over) or --resume (same resolved experiment
-// only; unreadable lines, errored trials and lines of another experiment are redone).
+// and build only, unless --allow-other-build; unreadable lines and errored trials are redone,
+// lines of another experiment dropped).
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
