@@ -1092,7 +1092,7 @@ std::vector<Case> cases() {
                  return Args{"run", E(d, e), "-o", d + "/out", "-q"};
                },
                2,
-               {"/e.json: world o5-s0: start: (1, 1, 1) m is within sim.robot_radius_m 5 m of an "
+               {"/e.json: sim.robot_radius_m: world o5-s0: start: (1, 1, 1) m is within 5 m of an "
                 "obstacle (clearance 0.8 m)"}});
   // The map's voxel size, named: a map too large for the memory (exit 3, once naming no file or
   // field), a map too coarse to hold the arena (once every trial an instant "collision", exit 0).
@@ -1435,6 +1435,41 @@ std::vector<Case> cases() {
                2,
                {"/R/experiment.json: expected a run's output folder (or its summary.json), got a "
                 "file (is "}});
+  // A judge that cannot take the worlds, refused before any trial (once --check passed and
+  // every trial errored, exit 1).
+  c.push_back({"RunFclCheckerWithCsgWorlds",
+               [](auto& d) {
+                 nlohmann::json e = experiment();
+                 e["world"] = {{"generator", "csg"}, {"obstacles", 50}, {"seeds", {0}}};
+                 e["checker"] = "fcl";
+                 return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/e.json: checker: 'fcl' needs union-only worlds; world o50-s0 has "
+                "intersection/difference nodes (use 'analytic' or 'auto')"}});
+  // A world against sim names the file, then the field (once the world first, no field lead).
+  c.push_back(
+      {"RunGoalWithinTheToleranceNamesTheFieldFirst",
+       [](auto& d) {
+         nlohmann::json e = experiment();
+         e["sim"]["goal_tolerance_m"] = 30;
+         return Args{"run", E(d, e), "-o", d + "/out", "--check"};
+       },
+       2,
+       {"/e.json: sim.goal_tolerance_m: world o5-s0: goal: ", " is within 30 m of the start"}});
+  // --resume of another build's run: refused as merge refuses it (once continued silently and
+  // filed under this build alone).
+  c.push_back({"RunResumeOfAnotherBuildsRun",
+               [](auto& d) {
+                 const std::string run = R(d);
+                 nlohmann::json s = nlohmann::json::parse(slurp(run + "/summary.json"));
+                 s["build"]["version"] = "0.0.9+deadbeef0000";
+                 writeText(run + "/summary.json", s.dump(2));
+                 return Args{"run", d + "/run.json", "-o", run, "--resume", "--check"};
+               },
+               2,
+               {"/R: run by build \"0.0.9+deadbeef0000\", this build is ",
+                "(runs of different builds do not resume; --allow-other-build continues it"}});
   return c;
 }
 
