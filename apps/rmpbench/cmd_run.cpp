@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/json_check.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/experiment/runner.h"
 #include "stop_signals.h"
@@ -104,12 +105,18 @@ void addRunCommand(CLI::App& sub, Action& action) {
         !record.empty())
       throw UsageError("--out " + opt->out_dir + " would write " + record +
                        " over the experiment " + *file + " (keep the experiment elsewhere)");
-    const ExperimentConfig cfg = loadExperimentNotProtocol(*file);
     opt->progress = !*quiet;
     opt->stop = &stopRequested();
-    // From here on the runner stops cleanly and writes its summary.
-    if (stoppedBeforeAny("trial")) return 130;
-    const nlohmann::json summary = runExperiment(cfg, *opt);
+    nlohmann::json summary;
+    try {
+      const ExperimentConfig cfg = loadExperimentNotProtocol(*file);
+      // From here on the runner stops cleanly and writes its summary.
+      if (stoppedBeforeAny("trial")) return 130;
+      summary = runExperiment(cfg, *opt);
+    } catch (const ReadStopped&) {  // a stop while the experiment or a world was read
+      (void)stoppedBeforeAny("trial");
+      return 130;
+    }
     // Stopped before any trial finished: the same line as a stop before the run began.
     if (summary.value("nothing_written", false) && stoppedBeforeAny("trial")) return 130;
     if (opt->check_only) {

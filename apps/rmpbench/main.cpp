@@ -13,6 +13,7 @@
 
 #include "commands.h"
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/json_check.h"
 #include "rmpbench/core/params.h"
 #include "rmpbench/core/system.h"
 
@@ -318,6 +319,10 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < subs.size(); ++i)
       if (subs[i]->parsed() && actions[i]) return actions[i]();
     return 0;
+  } catch (const rmpbench::ReadStopped&) {
+    // A stop (SIGINT/SIGTERM) while a long command read its input; `run` says it in its words.
+    std::fprintf(stderr, "rmpbench: interrupted while reading the input; nothing written\n");
+    return 130;
   } catch (const rmpbench::UsageError& e) {
     // A command-line error the command finds itself (a combination of options, a filter that
     // matches no case, --shard 0/4): it ends with the --help to read, as the parser's own errors

@@ -8,6 +8,8 @@
 #include <csignal>
 #include <cstdio>
 
+#include "rmpbench/core/json_check.h"
+
 namespace rmpbench::cli {
 
 namespace {
@@ -58,6 +60,12 @@ void installStopHandlers() {
   sigaddset(&stops, SIGINT);  // ignored: a pending one is discarded on unblocking
   sigaddset(&stops, SIGTERM);
   sigprocmask(SIG_UNBLOCK, &stops, nullptr);
+  // A stop ends the read of a large input too (ReadStopped; the command exits 130).
+  setJsonReadStop(&g_stop);
+  // A closed stdout or stderr (`| head -1`, a `less` quit early) costs the output, not the run:
+  // writes to it fail with EPIPE, which stdio drops, and the run goes on to its summary
+  // (docs/architecture.md "Errors"). Inherited by reproduce's stages.
+  signal(SIGPIPE, SIG_IGN);
 }
 
 bool stoppedBeforeAny(const char* what) {

@@ -25,7 +25,9 @@ std::atomic<bool>& stopRequested();
 /// with no message). A SIGINT ignored when rmpbench started (a background job of a
 /// non-interactive shell, `nohup`-like launchers) stays ignored, as such a job expects; SIGTERM
 /// is handled always. The handlers do not restart system calls: a `waitpid` in progress returns
-/// EINTR, so the waiting loop sees the stop.
+/// EINTR, so the waiting loop sees the stop. A JSON read in progress (a world of a million
+/// obstacles) sees it too and throws ReadStopped (setJsonReadStop). SIGPIPE is ignored: output
+/// to a closed pipe is dropped and the command goes on (its records are the files it writes).
 void installStopHandlers();
 
 /// Where a stop came before any work: prints "rmpbench: interrupted before any WHAT ran; nothing

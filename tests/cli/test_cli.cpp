@@ -1017,3 +1017,46 @@ TEST_F(Cli, RenderOfASweepRunNamesEachPathsPoint) {
         << r.out;
   EXPECT_NE(r.out.find(", 1 sample, "), std::string::npos) << r.out;
 }
+
+// Kills: a run whose output pipe closes dying of SIGPIPE (exit 141) at its first line, with no
+// summary (`rmpbench run E -o OUT | head -1`). docs/architecture.md "Errors": the output is
+// dropped, the run goes on to its summary and its usual exit code.
+TEST_F(Cli, AClosedOutputPipeCostsTheOutputNotTheRun) {
+  const std::string out = dir_ + "/out";
+  const pid_t pid = rmpbench::test::startChild(
+      RMPBENCH_BIN, {"run", write("e.json", experiment(3)), "-o", out, "--threads", "1"}, dir_, [] {
+        int fds[2];
+        if (::pipe(fds) != 0) ::_exit(126);
+        ::close(fds[0]);  // no reader: every write fails (SIGPIPE, EPIPE)
+        ::dup2(fds[1], 1);
+        ::dup2(fds[1], 2);
+        ::close(fds[1]);
+      });
+  const Result r = wait(pid);
+  EXPECT_EQ(r.code, 0);
+  ASSERT_TRUE(fs::exists(out + "/summary.json"));
+  const auto summary = nlohmann::json::parse(slurp(out + "/summary.json"));
+  EXPECT_TRUE(summary["complete"].get<bool>()) << summary.dump();
+  EXPECT_EQ(summary["trials_saved"], 3);
+  EXPECT_EQ(lineCount(out + "/trials.jsonl"), 3u);
+}
+
+// Kills: a stop that waits for the read of a large world file to end (a world of a million
+// obstacles took minutes to read and a Ctrl-C was seen only after it). The world here is cut
+// short at its end: read whole, it is a malformed file (exit 2); the pending stop ends the read
+// long before (exit 130, the run's usual line).
+TEST_F(Cli, AStopEndsTheReadOfALargeWorld) {
+  const std::string w = dir_ + "/w.json";
+  ASSERT_EQ(run({"world", "--obstacles", "3000", "--seed", "1", "-o", w}).code, 0);
+  fs::resize_file(w, fs::file_size(w) - 3);
+  nlohmann::json doc = experiment(1);
+  doc["world"] = {{"files", {"w.json"}}};
+  const std::string e = write("e.json", doc);
+  const Result bad = run({"run", e, "-o", dir_ + "/out", "-q"});
+  EXPECT_EQ(bad.code, 2);
+  expectOneLine(bad, "malformed JSON");
+  const Result r = wait(startInterrupted({"run", e, "-o", dir_ + "/out", "-q"}));
+  EXPECT_EQ(r.code, 130) << r.err;
+  expectOneLine(r, "rmpbench: interrupted before any trial ran; nothing written");
+  EXPECT_FALSE(fs::exists(dir_ + "/out"));
+}

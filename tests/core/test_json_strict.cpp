@@ -3,6 +3,7 @@
 // nesting beyond kMaxJsonDepth — and files that are not regular files are refused.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <string>
 
 #include "rmpbench/core/error.h"
@@ -130,6 +131,60 @@ TEST(JsonStrict, OnlyRegularFilesAreRead) {
   EXPECT_EQ(fileMessage("/"), "/: is a directory, not a JSON file");
   EXPECT_EQ(fileMessage("/nonexistent/x.json"),
             "/nonexistent/x.json: cannot open file (no such file)");
+}
+
+/// "[{"i": 0, "p": [0, 1.5]}, {"i": 1, ...}, ...]": n objects in one array, as a world file holds
+/// its obstacles.
+std::string objects(size_t n, const std::string& last_member = "") {
+  std::string s = "[";
+  for (size_t i = 0; i < n; ++i) {
+    const std::string k = std::to_string(i);
+    s += (i ? ", " : "") + std::string("{\"i\": ") + k + ", \"p\": [" + k + ", 1.5]" +
+         (i + 1 == n ? last_member : "") + "}";
+  }
+  return s + "]";
+}
+
+// The parse is linear in the element count: the handler's events (each constant work but for a
+// key's look-up in its own object) grow with the elements, 4 times the elements 4 times the
+// events. (nlohmann's callback parser, used before, scanned the whole parent array at the end
+// of every object: 300 000 obstacles took half a minute.)
+TEST(JsonStrict, ParseWorkIsLinearInTheElementCount) {
+  JsonParseStats small, large;
+  (void)parseJson(objects(1000), "f", &small);
+  (void)parseJson(objects(4000), "f", &large);
+  // 2 events for the outer array, 9 per object ({, key, value, key, [, value, value, ], }).
+  EXPECT_EQ(small.events, 2u + 9u * 1000u);
+  EXPECT_EQ(large.events - 2, 4 * (small.events - 2));
+}
+
+// A document of a million objects (the largest world `rmpbench world` writes) is read whole, and
+// its checks hold to the last element: a repeated key there is named with its index.
+TEST(JsonStrict, AMillionObjectsAreReadAndChecked) {
+  const size_t n = 1000000;
+  const nlohmann::json doc = parseJson(objects(n), "big.json");
+  ASSERT_TRUE(doc.is_array());
+  ASSERT_EQ(doc.size(), n);
+  EXPECT_EQ(doc[0]["i"], 0);
+  EXPECT_EQ(doc[n - 1]["i"], n - 1);
+  EXPECT_EQ(doc[n - 1]["p"][1], 1.5);
+  EXPECT_EQ(message(objects(n, ", \"i\": 2")), "f.json: [999999].i: duplicate key");
+}
+
+// Once the stop flag is set (a run's Ctrl-C), a long read ends with ReadStopped, no InputError,
+// within a few thousand values; a short document still reads.
+TEST(JsonStrict, StopFlagEndsALongRead) {
+  std::atomic<bool> stop{false};
+  setJsonReadStop(&stop);
+  EXPECT_EQ(parseJson(objects(10000), "f").size(), 10000u);  // not set: read whole
+  stop.store(true);
+  EXPECT_THROW((void)parseJson(objects(10000), "f"), ReadStopped);
+  EXPECT_EQ(parseJson(objects(10), "f").size(), 10u);  // fewer values than between two looks
+  std::string why;
+  nlohmann::json j;
+  EXPECT_THROW((void)tryParseJson(objects(10000), j, &why), ReadStopped);
+  setJsonReadStop(nullptr);
+  EXPECT_EQ(parseJson(objects(10000), "f").size(), 10000u);
 }
 
 }  // namespace

@@ -152,9 +152,11 @@ CsgNode parseNode(const JsonIn& in, bool motion_allowed, bool under_union, int d
     kids.fail((type == "intersection" ? "an " : "a ") + type + " needs at least one child");
   std::vector<CsgNode> children;
   children.reserve(n);
-  for (size_t i = 0; i < n; ++i)
+  for (size_t i = 0; i < n; ++i) {
+    if (i % 4096 == 4095) pollReadStop();  // a stop ends the read of a million obstacles too
     children.push_back(
         parseNode(kids.at(i), motion_allowed, under_union && op == CsgOp::Union, depth + 1));
+  }
   return CsgNode::combine(op, std::move(children));
 }
 

@@ -1,12 +1,12 @@
 #include "rmpbench/core/json_check.h"
 
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <functional>
-#include <set>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "rmpbench/core/error.h"
@@ -123,38 +123,48 @@ Eigen::Vector3d JsonIn::vec3() const {
 
 namespace {
 
-/// Watches the parser's events to reject what nlohmann::json accepts but our formats do not: a
-/// key repeated within one object (the library keeps the last) and nesting deeper than
+/// The stop flag of long reads (setJsonReadStop); null: none.
+std::atomic<const std::atomic<bool>*> g_read_stop{nullptr};
+/// Events between two reads of the stop flag (a few microseconds of parsing).
+constexpr size_t kStopCheckEvery = 4096;
+
+/// The parser's SAX handler: builds the document (as nlohmann's own DOM parser does, in time
+/// linear in its size) and rejects what nlohmann::json accepts but our formats do not: a key
+/// repeated within one object (the library keeps the last) and nesting deeper than
 /// kMaxJsonDepth (which bounds every recursive reader and writer downstream). It also knows the
-/// JSON path of the value being read, for error messages.
-class ParseWatch {
+/// JSON path of the value being read, for error messages, and stops the read (ReadStopped) once
+/// the flag of setJsonReadStop is set. (nlohmann's callback parser did the checks once: it
+/// scans a parent array at every end of an object, quadratic in the number of elements.)
+class StrictDom {
  public:
-  bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
-    using E = nlohmann::json::parse_event_t;
-    switch (event) {
-      case E::object_start:
-      case E::array_start:
-        if (stack_.size() >= static_cast<size_t>(kMaxJsonDepth))
-          throw InputError(where() + "nested deeper than " + std::to_string(kMaxJsonDepth) +
-                           " levels");
-        stack_.push_back(Frame{event == E::array_start, 0, {}, {}});
-        break;
-      case E::key: {
-        Frame& f = stack_.back();
-        f.key = parsed.get<std::string>();
-        if (!f.keys.insert(f.key).second) throw InputError(where() + "duplicate key");
-        break;
-      }
-      case E::object_end:
-      case E::array_end:
-        stack_.pop_back();
-        advance();
-        break;
-      case E::value:
-        advance();
-        break;
-    }
+  using json = nlohmann::json;
+  StrictDom(json& root, const std::atomic<bool>* stop) : root_(root), stop_(stop) {}
+
+  bool null() { return value(nullptr); }
+  bool boolean(bool b) { return value(b); }
+  bool number_integer(json::number_integer_t x) { return value(x); }
+  bool number_unsigned(json::number_unsigned_t x) { return value(x); }
+  bool number_float(json::number_float_t x, const json::string_t& /*text*/) { return value(x); }
+  bool string(json::string_t& s) { return value(std::move(s)); }
+  bool binary(json::binary_t& b) { return value(std::move(b)); }
+  bool start_object(size_t /*elements*/) { return open(false); }
+  bool start_array(size_t /*elements*/) { return open(true); }
+  bool key(json::string_t& k) {
+    tick();
+    Frame& f = stack_.back();
+    f.key = k;
+    f.has_key = true;
+    auto& object = f.node->get_ref<json::object_t&>();
+    const auto [it, inserted] = object.emplace(std::move(k), json());
+    if (!inserted) throw InputError(where() + "duplicate key");
+    slot_ = &it->second;
     return true;
+  }
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+  template <class Exception>
+  bool parse_error(size_t /*byte*/, const std::string& /*token*/, const Exception& e) {
+    throw e;  // as nlohmann's own parsers do: handled by parseWatched
   }
 
   /// "PATH: " of the value being read ("" at the root); long paths keep both ends.
@@ -163,8 +173,62 @@ class ParseWatch {
   std::string openWhere() const { return pathOf(stack_.empty() ? 0 : stack_.size() - 1); }
   /// '[' or '{' of the innermost array or object not yet closed; 0 at the top level.
   char innermostOpen() const { return stack_.empty() ? 0 : stack_.back().array ? '[' : '{'; }
+  /// Events handled so far (values, keys, starts and ends of arrays and objects).
+  size_t events() const { return events_; }
 
  private:
+  struct Frame {
+    json* node;
+    bool array;
+    size_t index;     // arrays: elements so far
+    bool has_key;     // objects: a key was read
+    std::string key;  // objects: the last key read
+  };
+
+  void tick() {
+    if (++events_ % kStopCheckEvery == 0 && stop_ != nullptr &&
+        stop_->load(std::memory_order_relaxed))
+      throw ReadStopped();
+  }
+  /// Where the next value goes: the root, the end of the open array or the last key's slot.
+  json* place(json&& v) {
+    if (stack_.empty()) {
+      root_ = std::move(v);
+      return &root_;
+    }
+    Frame& f = stack_.back();
+    if (f.array) {
+      auto& array = f.node->get_ref<json::array_t&>();
+      array.push_back(std::move(v));
+      return &array.back();
+    }
+    *slot_ = std::move(v);
+    return slot_;
+  }
+  template <class T>
+  bool value(T&& v) {
+    tick();
+    place(json(std::forward<T>(v)));
+    advance();
+    return true;
+  }
+  bool open(bool array) {
+    tick();
+    if (stack_.size() >= static_cast<size_t>(kMaxJsonDepth))
+      throw InputError(where() + "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    json* node = place(array ? json::array() : json::object());
+    stack_.push_back(Frame{node, array, 0, false, {}});
+    return true;
+  }
+  bool close() {
+    tick();
+    stack_.pop_back();
+    advance();
+    return true;
+  }
+  void advance() {
+    if (!stack_.empty() && stack_.back().array) ++stack_.back().index;
+  }
   /// "PATH: " through the first `frames` levels.
   std::string pathOf(size_t frames) const {
     std::vector<std::string> parts;  // ".key" or "[i]" per level
@@ -172,7 +236,7 @@ class ParseWatch {
       const Frame& f = stack_[k];
       if (f.array) {
         parts.push_back("[" + std::to_string(f.index) + "]");
-      } else if (!f.keys.empty()) {
+      } else if (f.has_key) {
         parts.push_back("." + f.key);
       }
     }
@@ -191,16 +255,11 @@ class ParseWatch {
     return s.empty() ? s : s + ": ";
   }
 
-  struct Frame {
-    bool array;
-    size_t index;
-    std::string key;
-    std::set<std::string> keys;
-  };
-  void advance() {
-    if (!stack_.empty() && stack_.back().array) ++stack_.back().index;
-  }
+  json& root_;
+  const std::atomic<bool>* stop_;
   std::vector<Frame> stack_;
+  json* slot_ = nullptr;  // the value of the last key read
+  size_t events_ = 0;
 };
 
 /// Line and column (1-based) of byte offset `byte` (1-based, as nlohmann reports it).
@@ -311,10 +370,15 @@ std::string syntaxProblem(const std::string& text, size_t byte, const std::strin
   return "'" + token + "' is not a JSON value" + hint;
 }
 
-nlohmann::json parseWatched(const std::string& text, const std::string& source) {
-  ParseWatch watch;
+nlohmann::json parseWatched(const std::string& text, const std::string& source,
+                            JsonParseStats* stats) {
+  nlohmann::json root;
+  StrictDom watch(root, g_read_stop.load());
   try {
-    return nlohmann::json::parse(text, std::ref(watch));
+    nlohmann::json::sax_parse(text, &watch, nlohmann::json::input_format_t::json,
+                              /*strict=*/true, /*ignore_comments=*/false);
+    if (stats) stats->events = watch.events();
+    return root;
   } catch (const InputError& e) {
     throw InputError(source + ": " + e.what());
   } catch (const nlohmann::json::parse_error& e) {
@@ -347,13 +411,21 @@ nlohmann::json parseWatched(const std::string& text, const std::string& source) 
 
 }  // namespace
 
-nlohmann::json parseJson(const std::string& text, const std::string& source) {
-  return parseWatched(text, source);
+void setJsonReadStop(const std::atomic<bool>* flag) { g_read_stop.store(flag); }
+
+void pollReadStop() {
+  const std::atomic<bool>* stop = g_read_stop.load();
+  if (stop != nullptr && stop->load(std::memory_order_relaxed)) throw ReadStopped();
+}
+
+nlohmann::json parseJson(const std::string& text, const std::string& source,
+                         JsonParseStats* stats) {
+  return parseWatched(text, source, stats);
 }
 
 bool tryParseJson(const std::string& text, nlohmann::json& out, std::string* why) {
   try {
-    out = parseWatched(text, "JSON");
+    out = parseWatched(text, "JSON", nullptr);
     return true;
   } catch (const InputError& e) {
     if (why) *why = e.what();
@@ -375,9 +447,16 @@ nlohmann::json readJsonFile(const std::string& path) {
                      " bytes; the limit is " + std::to_string(kMaxJsonFileBytes) + ")");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parseJson(ss.str(), path);
+  // In pieces, so that a stop ends the read of a large file too.
+  std::string text;
+  if (!ec) text.reserve(static_cast<size_t>(size));
+  std::vector<char> piece(size_t{1} << 22);
+  while (in.read(piece.data(), static_cast<std::streamsize>(piece.size())) || in.gcount() > 0) {
+    text.append(piece.data(), static_cast<size_t>(in.gcount()));
+    pollReadStop();
+  }
+  if (in.bad()) throw InputError(path + ": cannot read file");
+  return parseJson(text, path);
 }
 
 }  // namespace rmpbench

@@ -6,6 +6,7 @@
 
 #include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/json_check.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/core/text.h"
 #include "run_parts.h"
@@ -130,6 +131,8 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt, RunTimin
       pre.worlds[i] = materializeWorld(cfg, cfg.worlds[i]);
       // An absurd voxel size (of the world's sweep variant) fails here, not per trial.
       checkWorldMap(cfg, cfg.worlds[i], pre.worlds[i]);
+    } catch (const ReadStopped&) {
+      throw;  // a stop while the world file was read: no error of the world's
     } catch (const std::exception& e) {
       errors[i] = e.what();
       is_input[i] = dynamic_cast<const InputError*>(&e) != nullptr;

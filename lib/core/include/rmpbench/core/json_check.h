@@ -2,8 +2,11 @@
 /// Strict JSON readers: every accessor names the JSON path (e.g. "geometry.children[2].radius")
 /// in its InputError, rejects wrong types, non-finite numbers and unknown keys.
 #include <Eigen/Core>
+#include <atomic>
+#include <cstddef>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 
 namespace rmpbench {
@@ -45,10 +48,33 @@ constexpr int kMaxJsonDepth = 256;
 /// Largest JSON input file read (our choice; docs/formats.md).
 constexpr unsigned long long kMaxJsonFileBytes = 1ull << 30;
 
-/// Parses text as JSON. Every problem is an InputError "SOURCE: PATH: message": a syntax error
-/// (with line and column), a number beyond the range of double, a key repeated within one
-/// object, nesting deeper than kMaxJsonDepth.
-nlohmann::json parseJson(const std::string& text, const std::string& source);
+/// A read stopped by the flag of setJsonReadStop (SIGINT/SIGTERM of `run`, `reproduce`): no
+/// InputError, so no reader takes it for bad input; the command ends with exit 130.
+class ReadStopped : public std::runtime_error {
+ public:
+  ReadStopped() : std::runtime_error("interrupted while reading a JSON input") {}
+};
+
+/// From now on every parse reads `flag` (null: none) every few thousand values and throws
+/// ReadStopped once it is set, so a stop interrupts the read of a large file within
+/// milliseconds. The flag must outlive every parse (the CLI passes its static stop flag).
+void setJsonReadStop(const std::atomic<bool>* flag);
+/// Throws ReadStopped once the flag of setJsonReadStop is set: for the readers of a large parsed
+/// document (a world's obstacles), called every few thousand elements.
+void pollReadStop();
+
+/// What a parse did, for tests of its cost: the parser's events (each value, key, start and end
+/// of an array or object), each handled in constant time but for the key's look-up in its object.
+struct JsonParseStats {
+  size_t events = 0;
+};
+
+/// Parses text as JSON, in time linear in its length. Every problem is an InputError "SOURCE:
+/// PATH: message": a syntax error (with line and column), a number beyond the range of double, a
+/// key repeated within one object, nesting deeper than kMaxJsonDepth. `stats` (may be null) is
+/// filled on success.
+nlohmann::json parseJson(const std::string& text, const std::string& source,
+                         JsonParseStats* stats = nullptr);
 /// parseJson without exceptions: false (and the message in *why) where parseJson throws.
 bool tryParseJson(const std::string& text, nlohmann::json& out, std::string* why = nullptr);
 /// Reads and parses a JSON file; a missing file, a directory, a device or FIFO and a file over
