@@ -9,6 +9,7 @@
 /// with the option named (overrideNamingOption, overrideFromOption) and the shared GPU note
 /// (noteGpuSkipped).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -216,10 +217,30 @@ inline std::string replacedRunRecord(const std::string& out, const std::string& 
   return {};
 }
 
+/// The record file of a run that writing `out` replaces, "" if none: `out` is named as one of
+/// runRecordFiles() (through linked folders too) in a folder that holds a run, i.e. at least two
+/// of them (a run writes experiment.json and trials.jsonl at once; a committed run keeps
+/// experiment.json, summary.json and trials.jsonl.gz). Once `world -o RUN/trials.jsonl` replaced
+/// a run's trials with a world file and exited 0. A folder with one such file (a world written as
+/// experiment.json) holds no run.
+inline std::string recordOfARun(const std::string& out) {
+  namespace fs = std::filesystem;
+  const fs::path entry = check_detail::writtenEntry(out);
+  const auto& names = runRecordFiles();
+  if (std::find(names.begin(), names.end(), entry.filename().string()) == names.end()) return {};
+  int held = 0;
+  std::error_code ec;
+  for (const std::string& name : names) held += fs::exists(entry.parent_path() / name, ec) ? 1 : 0;
+  return held >= 2 ? out : std::string();
+}
+
 /// The output-file options of one command name distinct files, none of them an input file of
 /// the command nor a record file of a run folder it reads: two outputs naming one file once
 /// wrote one over the other and exited 0, an output naming the input world wrote over it,
-/// `export RUN --csv -o RUN/trials.jsonl` replaced the run's trials with a CSV table. Checked
+/// `export RUN --csv -o RUN/trials.jsonl` replaced the run's trials with a CSV table, and no
+/// output replaces a record file of any run folder (recordOfARun: "--output R/summary.json would
+/// replace a record file of the run in R (write the output elsewhere)"). Every command that
+/// writes a file calls this, with its outputs at least. Checked
 /// once the line is read (CLI11's final callback of `sub`, so at most one call per command),
 /// after outputFile() has checked each: "--esdf-npy e.npy and --tsdf-npy ./e.npy are the same
 /// file (give each output its own)", "--esdf-npy w.json is the input world w.json (write the
@@ -251,6 +272,12 @@ inline void distinctOutputFiles(CLI::App& sub, std::vector<CLI::Option*> outputs
                    : " would replace " + record + ", a record file of the input run " + named) +
               " (write the output elsewhere)");
         }
+      if (!recordOfARun(a).empty()) {
+        const std::string folder = std::filesystem::path(a).parent_path().string();
+        throw CLI::ValidationError(
+            outs[i].first->get_name() + " " + a + " would replace a record file of the run in " +
+            (folder.empty() ? "." : folder) + " (write the output elsewhere)");
+      }
       for (const auto& [in_option, in] : ins)
         if (overwritesInput(a, in))
           throw CLI::ValidationError(outs[i].first->get_name() + " " + a + " is the input " +

@@ -359,8 +359,9 @@ void addBenchCommand(CLI::App& sub, Action& action) {
   sub.add_option("--device", o->device,
                  "cpu | gpu | auto (default: the CPU, and the GPU if one is usable)")
       ->check(CLI::IsMember({"cpu", "gpu", "auto"}));
-  sub.add_option("--json", o->json_path, "write the results as JSON to this file")
-      ->check(outputFile());
+  distinctOutputFiles(
+      sub, {sub.add_option("--json", o->json_path, "write the results as JSON to this file")
+                ->check(outputFile())});
   sub.add_flag("--quick", o->quick, "fewer ray counts, repetitions and shorter runs");
   sub.add_option("--voxel-size", o->voxel_sizes_m,
                  "voxel sizes of the maps [m], one or more (default 0.2 0.05)")

@@ -3,7 +3,6 @@
 // 3 missing resource (e.g. --device gpu without a GPU); 130 interrupted (SIGINT/SIGTERM).
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 
@@ -36,6 +35,20 @@ void parseShard(const std::string& text, int& k, int& n) {
     throw UsageError("--shard: expected 1 <= K <= N <= 100000, got '" + text + "'");
 }
 
+/// Whether `file` reads as a protocol of `rmpbench reproduce`: by the strict reader, so a
+/// directory, FIFO or device is no protocol (an ifstream here once threw "basic_filebuf::underflow"
+/// for a directory, exit 4, and waited forever on a FIFO).
+bool isProtocol(const std::string& file) {
+  nlohmann::json doc;
+  try {
+    doc = readJsonFile(file);
+  } catch (const InputError&) {
+    return false;
+  }
+  return doc.is_object() && doc.contains("experiments") && doc["experiments"].is_array() &&
+         !doc.contains("planners");
+}
+
 /// loadExperiment, except that a protocol of `rmpbench reproduce` (experiments/paper/
 /// protocol.json lies among the experiments) is named as one, with the command that runs it,
 /// rather than refused for its unknown key "experiments".
@@ -43,10 +56,7 @@ ExperimentConfig loadExperimentNotProtocol(const std::string& file) {
   try {
     return loadExperiment(file);
   } catch (const InputError&) {
-    std::ifstream in(file);
-    const nlohmann::json doc = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-    if (doc.is_object() && doc.contains("experiments") && doc["experiments"].is_array() &&
-        !doc.contains("planners"))
+    if (isProtocol(file))
       throw InputError(file +
                        ": a protocol of rmpbench reproduce (\"experiments\": [...]), not an "
                        "experiment: run it with 'rmpbench reproduce --protocol " +

@@ -92,9 +92,9 @@ void addWorldCommand(CLI::App& sub, Action& action) {
       ->check(numberIn(aboveUpTo(0, 1e6), "m"))
       ->capture_default_str();
   sub.add_flag("--no-walls", opt->no_walls, "no floor, ceiling or walls");
-  sub.add_option("--output,-o", opt->output, "world file to write (JSON)")
-      ->required()
-      ->check(outputFile());
+  distinctOutputFiles(sub, {sub.add_option("--output,-o", opt->output, "world file to write (JSON)")
+                                ->required()
+                                ->check(outputFile())});
   action = [opt, speed_min, speed_max]() -> int {
     GeneratorConfig config = opt->config;
     // The generator checks this too, in its own field names (moving_speed_max_mps): the options

@@ -1418,6 +1418,58 @@ std::vector<Case> cases() {
                },
                2,
                {"/e.json: world.moving.fraction: must be in [0, 1], got 1.5"}});
+  // An experiment that is a directory or a FIFO: once "basic_filebuf::underflow error reading the
+  // file: Is a directory" (exit 4), and for a FIFO the right line and then a wait forever (the
+  // protocol check re-opened the file with an ifstream).
+  c.push_back({"RunOfADirectory",
+               [](auto& d) {
+                 fs::create_directories(d + "/exp.d");
+                 return Args{"run", d + "/exp.d", "-o", d + "/out"};
+               },
+               2,
+               {"/exp.d: is a directory, not a JSON file"}});
+  c.push_back({"RunCheckOfAFifo",
+               [](auto& d) {
+                 if (::mkfifo((d + "/ff").c_str(), 0644) != 0) ADD_FAILURE() << "mkfifo";
+                 return Args{"run", d + "/ff", "-o", d + "/out", "--check"};
+               },
+               2,
+               {"/ff: not a regular file"}});
+  // Any writer's output over a record file of a folder holding a run (not only export's over its
+  // input run): `world -o RUN/trials.jsonl` once replaced the trials with a world file, exit 0;
+  // bench --json, map --esdf-npy/--tsdf-npy and render -o likewise.
+  const std::vector<std::pair<std::string, std::function<Args(const std::string&)>>> over_records =
+      {
+          {"WorldOverARunsTrials",
+           [](auto& d) {
+             return Args{"world", "-n", "5", "-o", R(d) + "/trials.jsonl"};
+           }},
+          {"BenchJsonOverARunsSummary",
+           [](auto& d) {
+             return Args{"bench", "--quick", "--no-maps",           "--rays",
+                         "16",    "--json",  R(d) + "/summary.json"};
+           }},
+          {"MapEsdfNpyOverARunsExperiment",
+           [](auto& d) {
+             return Args{"map", W(d),         "--voxel-size",
+                         "0.5", "--esdf-npy", R(d) + "/experiment.json"};
+           }},
+          {"MapTsdfNpyOverARunsGzName",
+           [](auto& d) {
+             return Args{"map", W(d),         "--voxel-size",
+                         "0.5", "--tsdf-npy", R(d) + "/trials.jsonl.gz"};
+           }},
+          {"RenderOfAWorldOverARunsSummary",
+           [](auto& d) {
+             return Args{"render", W(d), "-o", R(d) + "/summary.json", "--size", "64", "64"};
+           }},
+      };
+  for (const auto& [name, args] : over_records)
+    c.push_back({name,
+                 args,
+                 2,
+                 {"/R/", " would replace a record file of the run in ",
+                  "/R (write the output elsewhere)"}});
   return c;
 }
 
