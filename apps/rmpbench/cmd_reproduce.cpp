@@ -60,6 +60,7 @@ struct Options {
   std::string python = "/usr/bin/python3";
   bool quiet = false;
   bool lidar_only = false;  // only the LiDAR stage and the report, on a DIR that holds the rest
+  bool force = false;       // plan a stage again whose trials.jsonl.gz stands alone
 };
 
 /// The repository root: $RMPBENCH_SOURCE_DIR, else the one this binary was configured from.
@@ -327,6 +328,20 @@ int reproduce(const Options& o) {
         throw UsageError("-o " + o.out_dir + " is inside the reproduction " + up.string() +
                          " (give a folder of its own, or " + up.string() +
                          " itself to continue it)");
+  // A stage whose trials are only gzipped (a committed reproduction, results/paper): a resume
+  // reads trials.jsonl, so it would plan every trial again and write its summaries over the
+  // committed ones, without a word (docs/reproduce.md).
+  if (std::error_code e; !o.force && !o.lidar_only && fs::is_directory(o.out_dir + "/runs", e)) {
+    std::vector<fs::path> stages;
+    for (const auto& entry : fs::directory_iterator(o.out_dir + "/runs", e))
+      if (entry.is_directory(e)) stages.push_back(entry.path());
+    std::sort(stages.begin(), stages.end());
+    for (const fs::path& s : stages)
+      if (fs::exists(s / "trials.jsonl.gz", e) && !fs::exists(s / "trials.jsonl", e))
+        throw InputError(s.string() +
+                         " holds trials.jsonl.gz: gunzip it to continue, or use --force to plan "
+                         "again");
+  }
   // The plots and the report need it last, after the runs: check it before anything runs.
   std::error_code ec;
   if (!fs::is_regular_file(o.python, ec) || access(o.python.c_str(), X_OK) != 0)
@@ -834,6 +849,9 @@ void addReproduceCommand(CLI::App& sub, Action& action) {
   sub.add_flag("--lidar-only", o->lidar_only,
                "run only the LiDAR stage and the report, in a DIR whose other stages are done "
                "(e.g. made by an older build)");
+  sub.add_flag("--force", o->force,
+               "run a stage whose DIR/runs/NAME holds trials.jsonl.gz but no trials.jsonl from "
+               "the start (its summaries are replaced; without it reproduce refuses)");
   sub.preparse_callback([](size_t) { installStopHandlers(); });
   action = [o]() { return reproduce(*o); };
 }

@@ -115,6 +115,13 @@ void addRunCommand(CLI::App& sub, Action& action) {
         !record.empty())
       throw UsageError("--out " + opt->out_dir + " would write " + record +
                        " over the experiment " + *file + " (keep the experiment elsewhere)");
+    // Trials kept only gzipped (a committed run): the resume reads trials.jsonl, so it would run
+    // every trial again and write its summary over the committed one.
+    if (opt->resume && std::filesystem::exists(opt->out_dir + "/trials.jsonl.gz", ec) &&
+        !std::filesystem::exists(opt->out_dir + "/trials.jsonl", ec))
+      throw InputError(opt->out_dir +
+                       " holds trials.jsonl.gz: gunzip it to continue, or use --force to plan "
+                       "again");
     opt->progress = !*quiet;
     opt->stop = &stopRequested();
     nlohmann::json summary;

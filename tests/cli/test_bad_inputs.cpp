@@ -1470,6 +1470,27 @@ std::vector<Case> cases() {
                  2,
                  {"/R/", " would replace a record file of the run in ",
                   "/R (write the output elsewhere)"}});
+  // Trials kept only as trials.jsonl.gz (committed results): `reproduce -o results/paper` and
+  // `run --resume` once planned every trial again without a word and wrote their summaries over
+  // the committed ones.
+  c.push_back({"RunResumeOfGzippedTrials",
+               [](auto& d) {
+                 const std::string run = R(d);
+                 fs::rename(run + "/trials.jsonl", run + "/trials.jsonl.gz");
+                 return Args{"run", d + "/run.json", "-o", run, "-q", "--resume"};
+               },
+               2,
+               {"/R holds trials.jsonl.gz: gunzip it to continue, or use --force to plan again"}});
+  c.push_back({"ReproduceOverAGzippedStage",
+               [](auto& d) {
+                 fs::create_directories(d + "/rep/runs/rmp");
+                 writeText(d + "/rep/reproduce.json", "{}");
+                 writeText(d + "/rep/runs/rmp/trials.jsonl.gz", "");
+                 return Args{"reproduce", "-o", d + "/rep", "--quick"};
+               },
+               2,
+               {"/rep/runs/rmp holds trials.jsonl.gz: gunzip it to continue, or use --force to "
+                "plan again"}});
   return c;
 }
 
