@@ -35,6 +35,13 @@ namespace rmpbench::cli {
 
 namespace {
 
+/// The primitives of `n` that move (each drawn at its written centre, t = 0).
+size_t movingPrimitives(const CsgNode& n) {
+  size_t k = n.isPrimitive() && n.motion ? 1 : 0;
+  for (const CsgNode& c : n.children) k += movingPrimitives(c);
+  return k;
+}
+
 /// --camera's largest distance and --target's largest coordinate (see addRenderCommand).
 constexpr double kMaxCameraDistanceM = 1e7, kMaxTargetM = 1e6;
 
@@ -350,6 +357,13 @@ void addRenderCommand(CLI::App& sub, Action& action) {
       }
     }
 
+    // Moving obstacles are drawn where the file writes them, at t = 0 (no motion is drawn): said
+    // on stdout and in the legend, or a path stopping in free space next to them reads wrongly.
+    const size_t moving = movingPrimitives(world.geometry);
+    const std::string moving_note =
+        moving == 0 ? std::string()
+                    : "obstacles at t = 0 s; " + std::to_string(moving) + " of them move";
+    if (!moving_note.empty()) std::printf("%s\n", moving_note.c_str());
     WorldSceneOptions so;
     so.mesh.sphere_subdivisions = opt->sphere_level;
     so.mesh.fallback_voxel_m = opt->fallback_voxel_m;
@@ -365,6 +379,7 @@ void addRenderCommand(CLI::App& sub, Action& action) {
     if (!opt->no_legend) {
       std::vector<LegendEntry> legend = {{"start", kStartColor}, {"goal", kGoalColor}};
       for (const Trajectory& t : paths) legend.push_back({t.label, t.color});
+      if (!moving_note.empty()) legend.push_back({moving_note, so.obstacle_bottom});
       drawLegend(img, legend);
     }
     const std::string png = encodePng(img);

@@ -1060,3 +1060,31 @@ TEST_F(Cli, AStopEndsTheReadOfALargeWorld) {
   expectOneLine(r, "rmpbench: interrupted before any trial ran; nothing written");
   EXPECT_FALSE(fs::exists(dir_ + "/out"));
 }
+
+// Kills: a render of a world with moving obstacles that draws them at t = 0 without saying so
+// (a path then stops in free space next to the static ones): the line "obstacles at t = 0 s; N
+// of them move" on stdout (and in the legend); none for a static world.
+TEST_F(Cli, RenderOfMovingObstaclesSaysTheyAreDrawnAtTimeZero) {
+  const std::string m = dir_ + "/m.json", s = dir_ + "/s.json";
+  const Result made =
+      run({"world", "--obstacles", "30", "--seed", "7", "--moving-fraction", "0.2", "-o", m});
+  ASSERT_EQ(made.code, 0) << made.err;
+  std::smatch g;
+  ASSERT_TRUE(std::regex_search(made.out, g, std::regex(", (\\d+) moving,"))) << made.out;
+  ASSERT_NE(g[1].str(), "0") << made.out;
+  ASSERT_EQ(run({"world", "--obstacles", "30", "--seed", "7", "-o", s}).code, 0);
+  const std::vector<std::string> small = {"--no-paths", "--size", "64", "64", "--samples", "1"};
+  std::vector<std::string> args = {"render", m, "-o", dir_ + "/m.png"};
+  args.insert(args.end(), small.begin(), small.end());
+  const Result r = run(args);
+  if (r.err.find("unknown command 'render'") != std::string::npos) GTEST_SKIP() << r.err;
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("obstacles at t = 0 s; " + g[1].str() + " of them move\n"),
+            std::string::npos)
+      << r.out;
+  args = {"render", s, "-o", dir_ + "/s.png"};
+  args.insert(args.end(), small.begin(), small.end());
+  const Result st = run(args);
+  ASSERT_EQ(st.code, 0) << st.err;
+  EXPECT_EQ(st.out.find("of them move"), std::string::npos) << st.out;
+}
