@@ -389,6 +389,13 @@ int renderScan(const LidarArgs& a) {
     throw UsageError("--render: " + factsPath(a.render_png) +
                      " (the facts beside the PNG) is the input --world " + a.world_file +
                      " (write the figure elsewhere)");
+  if (const std::string facts = factsPath(a.render_png); !recordOfARun(facts).empty()) {
+    const std::string folder = std::filesystem::path(facts).parent_path().string();
+    throw UsageError("--render: " + facts +
+                     " (the facts beside the PNG) would replace a record file of the run in " +
+                     (folder.empty() ? std::string(".") : folder) +
+                     " (write the figure elsewhere)");
+  }
   const Trial t = runTrial(a);
   const World& world = t.sc.world;
   const auto& path = t.r.path_m;

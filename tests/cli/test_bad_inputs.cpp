@@ -1491,6 +1491,17 @@ std::vector<Case> cases() {
                2,
                {"/rep/runs/rmp holds trials.jsonl.gz: gunzip it to continue, or use --force to "
                 "plan again"}});
+  c.push_back({"LidarRenderFactsOverARunsSummary",  // R/summary.png writes R/summary.json
+               [](auto& d) {
+                 return Args{"lidar",    "--scenario",          "office",
+                             "--render", R(d) + "/summary.png", "--max-time",
+                             "0.01"};
+               },
+               2,
+               {"--render: ",
+                "/R/summary.json (the facts beside the PNG) would replace a record "
+                "file of the run in ",
+                "/R (write the figure elsewhere)"}});
   return c;
 }
 

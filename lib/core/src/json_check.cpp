@@ -447,13 +447,14 @@ nlohmann::json readJsonFile(const std::string& path) {
                      " bytes; the limit is " + std::to_string(kMaxJsonFileBytes) + ")");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open file");
-  // In pieces, so that a stop ends the read of a large file too.
+  // In pieces of 4 MiB, so that a stop ends the read of a large file too (a file of one piece is
+  // read whole: the small files read after a stop, to finish cleanly, are not cut short).
   std::string text;
   if (!ec) text.reserve(static_cast<size_t>(size));
   std::vector<char> piece(size_t{1} << 22);
   while (in.read(piece.data(), static_cast<std::streamsize>(piece.size())) || in.gcount() > 0) {
+    if (!text.empty()) pollReadStop();
     text.append(piece.data(), static_cast<size_t>(in.gcount()));
-    pollReadStop();
   }
   if (in.bad()) throw InputError(path + ": cannot read file");
   return parseJson(text, path);

@@ -55,9 +55,10 @@ class ReadStopped : public std::runtime_error {
   ReadStopped() : std::runtime_error("interrupted while reading a JSON input") {}
 };
 
-/// From now on every parse reads `flag` (null: none) every few thousand values and throws
-/// ReadStopped once it is set, so a stop interrupts the read of a large file within
-/// milliseconds. The flag must outlive every parse (the CLI passes its static stop flag).
+/// From now on every parse reads `flag` (null: none) every 4096 values, and readJsonFile every
+/// 4 MiB, and throws ReadStopped once it is set, so a stop interrupts the read of a large file
+/// within milliseconds; smaller documents are read whole. The flag must outlive every parse (the
+/// CLI passes its static stop flag).
 void setJsonReadStop(const std::atomic<bool>* flag);
 /// Throws ReadStopped once the flag of setJsonReadStop is set: for the readers of a large parsed
 /// document (a world's obstacles), called every few thousand elements.
