@@ -3,7 +3,6 @@
 // 3 missing resource (e.g. --device gpu without a GPU); 130 interrupted (SIGINT/SIGTERM).
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <string>
 
@@ -11,6 +10,7 @@
 #include "commands.h"
 #include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/json_check.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/experiment/runner.h"
 #include "stop_signals.h"
@@ -35,6 +35,20 @@ void parseShard(const std::string& text, int& k, int& n) {
     throw UsageError("--shard: expected 1 <= K <= N <= 100000, got '" + text + "'");
 }
 
+/// Whether `file` reads as a protocol of `rmpbench reproduce`: by the strict reader, so a
+/// directory, FIFO or device is no protocol (an ifstream here once threw "basic_filebuf::underflow"
+/// for a directory, exit 4, and waited forever on a FIFO).
+bool isProtocol(const std::string& file) {
+  nlohmann::json doc;
+  try {
+    doc = readJsonFile(file);
+  } catch (const InputError&) {
+    return false;
+  }
+  return doc.is_object() && doc.contains("experiments") && doc["experiments"].is_array() &&
+         !doc.contains("planners");
+}
+
 /// loadExperiment, except that a protocol of `rmpbench reproduce` (experiments/paper/
 /// protocol.json lies among the experiments) is named as one, with the command that runs it,
 /// rather than refused for its unknown key "experiments".
@@ -42,10 +56,7 @@ ExperimentConfig loadExperimentNotProtocol(const std::string& file) {
   try {
     return loadExperiment(file);
   } catch (const InputError&) {
-    std::ifstream in(file);
-    const nlohmann::json doc = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-    if (doc.is_object() && doc.contains("experiments") && doc["experiments"].is_array() &&
-        !doc.contains("planners"))
+    if (isProtocol(file))
       throw InputError(file +
                        ": a protocol of rmpbench reproduce (\"experiments\": [...]), not an "
                        "experiment: run it with 'rmpbench reproduce --protocol " +
@@ -107,12 +118,25 @@ void addRunCommand(CLI::App& sub, Action& action) {
         !record.empty())
       throw UsageError("--out " + opt->out_dir + " would write " + record +
                        " over the experiment " + *file + " (keep the experiment elsewhere)");
-    const ExperimentConfig cfg = loadExperimentNotProtocol(*file);
+    // Trials kept only gzipped (a committed run): the resume reads trials.jsonl, so it would run
+    // every trial again and write its summary over the committed one.
+    if (opt->resume && std::filesystem::exists(opt->out_dir + "/trials.jsonl.gz", ec) &&
+        !std::filesystem::exists(opt->out_dir + "/trials.jsonl", ec))
+      throw InputError(opt->out_dir +
+                       " holds trials.jsonl.gz: gunzip it to continue, or use --force to plan "
+                       "again");
     opt->progress = !*quiet;
     opt->stop = &stopRequested();
-    // From here on the runner stops cleanly and writes its summary.
-    if (stoppedBeforeAny("trial")) return 130;
-    const nlohmann::json summary = runExperiment(cfg, *opt);
+    nlohmann::json summary;
+    try {
+      const ExperimentConfig cfg = loadExperimentNotProtocol(*file);
+      // From here on the runner stops cleanly and writes its summary.
+      if (stoppedBeforeAny("trial")) return 130;
+      summary = runExperiment(cfg, *opt);
+    } catch (const ReadStopped&) {  // a stop while the experiment or a world was read
+      (void)stoppedBeforeAny("trial");
+      return 130;
+    }
     // Stopped before any trial finished: the same line as a stop before the run began.
     if (summary.value("nothing_written", false) && stoppedBeforeAny("trial")) return 130;
     if (opt->check_only) {
