@@ -61,6 +61,7 @@ struct Options {
   bool quiet = false;
   bool lidar_only = false;  // only the LiDAR stage and the report, on a DIR that holds the rest
   bool force = false;       // plan a stage again whose trials.jsonl.gz stands alone
+  bool allow_other_build = false;  // resume stage runs another build wrote (run's flag)
 };
 
 /// The repository root: $RMPBENCH_SOURCE_DIR, else the one this binary was configured from.
@@ -490,6 +491,7 @@ int reproduce(const Options& o) {
     ro.threads = o.threads;
     ro.progress = !o.quiet;
     ro.stop = &g_stop;
+    ro.allow_other_build = o.allow_other_build;
     ro.resume = fs::exists(p.dir + "/trials.jsonl");
     const size_t kept = ro.resume ? readTrials(p.dir + "/trials.jsonl").size() : 0;
     const double t_exp = monotonicSeconds();
@@ -867,6 +869,9 @@ void addReproduceCommand(CLI::App& sub, Action& action) {
   sub.add_flag("--force", o->force,
                "run a stage whose DIR/runs/NAME holds trials.jsonl.gz but no trials.jsonl from "
                "the start (its summaries are replaced; without it reproduce refuses)");
+  sub.add_flag("--allow-other-build", o->allow_other_build,
+               "continue stage runs in DIR whose trials another build wrote (as run --resume "
+               "--allow-other-build; their summary.json lists every build)");
   sub.preparse_callback([](size_t) { installStopHandlers(); });
   action = [o]() { return reproduce(*o); };
 }
