@@ -205,6 +205,30 @@ def main():
         if r5.returncode != 1 or "wrote no" not in r5.stderr or "wrote " + out + "/REPORT.md" in r5.stdout:
             failures.append(f"report script writing nothing: exit {r5.returncode}, stdout {r5.stdout[-200:]!r}, "
                             f"stderr {r5.stderr[-300:]!r}")
+        # A DIR whose stage runs another build wrote: refused as run --resume refuses it (exit 2,
+        # naming the flag), continued with --allow-other-build (once refused with a flag reproduce
+        # did not take).
+        ob = os.path.join(d, "otherbuild")
+        shutil.copytree(out, ob)
+        stage = os.path.join(ob, "runs", sorted(os.listdir(os.path.join(ob, "runs")))[0])
+        for name in ("summary.json", "experiment.json"):
+            path = os.path.join(stage, name)
+            doc = json.load(open(path))
+            if name == "summary.json":
+                doc["build"]["version"] = "0.0.9+deadbeef0000"
+            elif "build_version" in doc:
+                doc["build_version"] = "0.0.9+deadbeef0000"
+            json.dump(doc, open(path, "w"), indent=2)
+        cmd_ob = [a if a != out else ob for a in cmd]
+        r6 = subprocess.run(cmd_ob, env=env, capture_output=True, text=True)
+        if r6.returncode != 2 or "--allow-other-build" not in r6.stderr:
+            failures.append(f"another build's stage: exit {r6.returncode}, stderr {r6.stderr[-300:]!r}")
+        r7 = subprocess.run(cmd_ob + ["--allow-other-build"], env=env, capture_output=True, text=True)
+        builds = json.load(open(os.path.join(stage, "summary.json"))).get("builds", [])
+        if r7.returncode != 0 or "0.0.9+deadbeef0000" not in builds:
+            failures.append(f"--allow-other-build: exit {r7.returncode}, builds {builds!r}, "
+                            f"stderr {r7.stderr[-300:]!r}")
+        shutil.rmtree(ob)
         # An older DIR without the LiDAR stage: the report says "not run"; --lidar-only adds it.
         old = os.path.join(d, "old")
         shutil.copytree(out, old)
