@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "rmpbench/experiment/runner.h"
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/worlds/world.h"
 #include "rmpbench/worlds/world_io.h"
@@ -25,6 +26,15 @@ inline std::string tempDir(const std::string& name) {
 
 /// A walled 10 m arena from (1,1,1) to (9,9,9), optionally with a sphere of radius 1 m at its
 /// centre (on the straight line between start and goal).
+/// Run options of a quiet two-thread run into `dir` (the runner tests' default).
+inline RunOptions runOptions(const std::string& dir) {
+  RunOptions o;
+  o.out_dir = dir;
+  o.progress = false;
+  o.threads = 2;
+  return o;
+}
+
 inline World arena(bool sphere) {
   World w;
   w.bounds = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(10, 10, 10)};

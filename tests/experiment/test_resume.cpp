@@ -26,17 +26,9 @@ nlohmann::json experiment() {
                  {"name": "esdf", "type": "esdf"}]})");
 }
 
-RunOptions options(const std::string& dir) {
-  RunOptions o;
-  o.out_dir = dir;
-  o.progress = false;
-  o.threads = 2;
-  return o;
-}
-
 /// The InputError message of resuming `dir` with `doc` ("" if it ran).
 std::string resumeError(const nlohmann::json& doc, const std::string& dir) {
-  RunOptions o = options(dir);
+  RunOptions o = runOptions(dir);
   o.resume = true;
   try {
     runExperiment(parseExperiment(doc, "exp.json"), o);
@@ -59,7 +51,7 @@ std::vector<std::string> lines(const std::string& path) {
 // trials), and a comparison so strict that removing a planner is refused.
 TEST(Resume, RefusesAnEditedExperimentAndAcceptsARemovedPlanner) {
   const std::string dir = tempDir("resume_edit");
-  RunOptions o = options(dir);
+  RunOptions o = runOptions(dir);
   o.limit_trials = 2;  // an unfinished run
   runExperiment(parseExperiment(experiment(), "exp.json"), o);
   ASSERT_TRUE(fs::exists(dir + "/experiment.json"));
@@ -81,14 +73,14 @@ TEST(Resume, RefusesAnEditedExperimentAndAcceptsARemovedPlanner) {
   EXPECT_NE(e3.find("planner 'esdf-2' added"), std::string::npos) << e3;
   EXPECT_NE(e3.find("world.worlds: 2 entries stored, 3 now"), std::string::npos) << e3;
 
-  RunOptions both = options(dir);
+  RunOptions both = runOptions(dir);
   both.resume = both.force = true;
   EXPECT_THROW(runExperiment(parseExperiment(experiment(), "exp.json"), both), InputError);
 
   // A refused resume leaves the stored experiment as it was.
   nlohmann::json removed = experiment();
   removed["planners"].erase(1);  // esdf gone
-  RunOptions r = options(dir);
+  RunOptions r = runOptions(dir);
   r.resume = true;
   const nlohmann::json s = runExperiment(parseExperiment(removed, "exp.json"), r);
   EXPECT_TRUE(s["complete"].get<bool>());
@@ -112,7 +104,7 @@ TEST(Resume, CorruptedMiddleLineIsReportedAndRedone) {
     "planners": [{"type": "toy"}]})");
   const ExperimentConfig cfg = parseExperiment(doc, "exp.json", ".", &registry);
   const std::string dir = tempDir("resume_corrupt");
-  RunOptions o = options(dir);
+  RunOptions o = runOptions(dir);
   o.threads = 1;
   runExperiment(cfg, o);
   const std::string path = dir + "/trials.jsonl";

@@ -29,17 +29,9 @@ nlohmann::json small() {
     "planners": [{"name": "rmp-8", "type": "rmp-ray", "rays": 64}, {"type": "esdf"}]})");
 }
 
-RunOptions options(const std::string& dir) {
-  RunOptions o;
-  o.out_dir = dir;
-  o.progress = false;
-  o.threads = 2;
-  return o;
-}
-
 /// The warnings (stderr) of `run --check` of `doc` as e.json.
 std::string checkWarnings(const nlohmann::json& doc) {
-  RunOptions o = options(tempDir("contract_warn"));
+  RunOptions o = runOptions(tempDir("contract_warn"));
   o.check_only = true;
   ::testing::internal::CaptureStderr();
   runExperiment(parseExperiment(doc, "e.json"), o);
@@ -61,7 +53,7 @@ TEST(RunContract, FclWithCsgWorldsIsRefusedBeforeAnyTrial) {
   d["checker"] = "fcl";
   const std::string dir = tempDir("contract_fcl");
   for (bool check : {true, false}) {
-    RunOptions o = options(dir);
+    RunOptions o = runOptions(dir);
     o.check_only = check;
     try {
       runExperiment(parseExperiment(d, "e.json"), o);
@@ -74,7 +66,7 @@ TEST(RunContract, FclWithCsgWorldsIsRefusedBeforeAnyTrial) {
     EXPECT_FALSE(fs::exists(dir));  // before anything is written
   }
   d["checker"] = "auto";  // FCL where it can, analytic for CSG
-  RunOptions o = options(dir);
+  RunOptions o = runOptions(dir);
   o.check_only = true;
   EXPECT_EQ(runExperiment(parseExperiment(d, "e.json"), o)["trials_todo"], 2);
   d["checker"] = "fcl";
@@ -87,7 +79,7 @@ TEST(RunContract, FclWithCsgWorldsIsRefusedBeforeAnyTrial) {
 TEST(RunContract, ResumeOfAnotherBuildsRunIsRefusedUnlessAllowed) {
   const ExperimentConfig cfg = parseExperiment(small(), "e.json");
   const std::string dir = tempDir("contract_build");
-  RunOptions o = options(dir);
+  RunOptions o = runOptions(dir);
   o.limit_trials = 2;
   runExperiment(cfg, o);
   setBuild(dir, "0.0.9+deadbeef0000");
@@ -135,7 +127,7 @@ TEST(RunContract, ResumeOfAnotherBuildsRunIsRefusedUnlessAllowed) {
   o.allow_other_build = true;
   EXPECT_EQ(runExperiment(cfg, o)["builds"], s["builds"]);
   const std::string one = tempDir("contract_build_one");
-  runExperiment(cfg, options(one));
+  runExperiment(cfg, runOptions(one));
   EXPECT_EQ(readJsonFile(one + "/summary.json").count("builds"), 0u);  // one build: no list
   MergeOptions m;
   m.inputs = {dir, one};
@@ -231,7 +223,7 @@ TEST(RunContract, TheHeaderCountsTheTableRowsAndTheWorldsAsListed) {
   nlohmann::json d = small();
   d["world"]["seeds"] = {0, 1, 2};
   d["sweep"] = {{"rmp-8.eta_rep", {22, 44, 88}}, {"map.voxel_size", {0.5, 0.25}}};
-  RunOptions o = options(tempDir("contract_header"));
+  RunOptions o = runOptions(tempDir("contract_header"));
   o.check_only = true;
   o.progress = true;
   const ExperimentConfig cfg = parseExperiment(d, "e.json");
@@ -254,7 +246,7 @@ TEST(RunContract, TheHeaderCountsTheTableRowsAndTheWorldsAsListed) {
 TEST(RunContract, ResumeMessagesSayWhatTheFolderHoldsAndWhatIsDone) {
   const ExperimentConfig cfg = parseExperiment(small(), "e.json");
   const std::string dir = tempDir("contract_notes");
-  RunOptions o = options(dir);
+  RunOptions o = runOptions(dir);
   runExperiment(cfg, o);
   o.resume = true;
   o.shard = 1;

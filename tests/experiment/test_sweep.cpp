@@ -35,14 +35,6 @@ nlohmann::json gridDoc() {
   return d;
 }
 
-RunOptions options(const std::string& dir) {
-  RunOptions o;
-  o.out_dir = dir;
-  o.progress = false;
-  o.threads = 2;
-  return o;
-}
-
 std::string inputError(const nlohmann::json& doc) {
   try {
     parseExperiment(doc, "exp.json");
@@ -114,7 +106,7 @@ TEST(Sweep, APlannerRunsOncePerValueOfItsOwnKeys) {
   EXPECT_EQ(cfg.planners[4].point_values, nlohmann::json({{"esdf.eta_rep", 40}}));
   EXPECT_EQ(cfg.planners[4].params.getDouble("eta_rep"), 40);
   EXPECT_EQ(cfg.worlds.size(), 2u);  // no map/sim key: the worlds once
-  RunOptions o = options(tempDir("sweep_two"));
+  RunOptions o = runOptions(tempDir("sweep_two"));
   o.progress = true;
   ::testing::internal::CaptureStderr();
   const nlohmann::json s = runExperiment(cfg, o);
@@ -132,7 +124,7 @@ TEST(Sweep, APlannerRunsOncePerValueOfItsOwnKeys) {
 TEST(Sweep, EveryTrialEqualsThePlainExperimentAtItsPoint) {
   const std::string dir = tempDir("sweep_grid");
   const nlohmann::json summary =
-      runExperiment(parseExperiment(gridDoc(), "exp.json"), options(dir));
+      runExperiment(parseExperiment(gridDoc(), "exp.json"), runOptions(dir));
   EXPECT_TRUE(summary["complete"].get<bool>());
   EXPECT_EQ(summary["trials_total"], 12);  // rmp-8: 4 points x 2 worlds; esdf: 2 maps x 2 worlds
   EXPECT_EQ(summary["cells"].size(), 6u);
@@ -144,7 +136,7 @@ TEST(Sweep, EveryTrialEqualsThePlainExperimentAtItsPoint) {
   plain["map"]["voxel_size"] = 0.4;
   plain["planners"][0]["eta_rep"] = 88;
   const std::string dir2 = tempDir("sweep_plain");
-  runExperiment(parseExperiment(plain, "exp.json"), options(dir2));
+  runExperiment(parseExperiment(plain, "exp.json"), runOptions(dir2));
   const auto one = byKey(readTrials(dir2 + "/trials.jsonl"));
   const auto all = byKey(swept);
   const std::string rmp_point = R"({"map.voxel_size":0.4,"rmp-8.eta_rep":88})";
@@ -250,12 +242,12 @@ TEST(Shard, ShardsAreDisjointCompleteAndMergeLikeTheUnshardedRun) {
   const std::string root = tempDir("shard");
   const nlohmann::json doc = gridDoc();
   const nlohmann::json whole =
-      runExperiment(parseExperiment(doc, "exp.json"), options(root + "/whole"));
+      runExperiment(parseExperiment(doc, "exp.json"), runOptions(root + "/whole"));
   std::set<std::string> seen;
   size_t total = 0;
   std::vector<std::string> dirs;
   for (int k = 1; k <= 3; ++k) {
-    RunOptions o = options(root + "/shard-" + std::to_string(k));
+    RunOptions o = runOptions(root + "/shard-" + std::to_string(k));
     o.shard = k;
     o.shards = 3;
     const nlohmann::json s = runExperiment(parseExperiment(doc, "exp.json"), o);
@@ -312,7 +304,7 @@ TEST(Shard, ShardsAreDisjointCompleteAndMergeLikeTheUnshardedRun) {
   // A shard of another experiment: refused, naming it.
   nlohmann::json other = doc;
   other["sim"]["max_steps"] = 299;
-  RunOptions o = options(root + "/other");
+  RunOptions o = runOptions(root + "/other");
   o.shard = 1;
   o.shards = 3;
   runExperiment(parseExperiment(other, "exp.json"), o);
@@ -335,7 +327,7 @@ TEST(Shard, ShardsAreDisjointCompleteAndMergeLikeTheUnshardedRun) {
   m.inputs = {dirs[0], fake};
   EXPECT_THROW(mergeRuns(m), InputError);
   // Resuming a shard directory as another shard: refused.
-  RunOptions wrong = options(dirs[0]);
+  RunOptions wrong = runOptions(dirs[0]);
   wrong.resume = true;
   wrong.shard = 2;
   wrong.shards = 3;
@@ -348,7 +340,7 @@ TEST(Shard, AssignmentIsAFunctionOfTheTrialKeyAlone) {
   nlohmann::json doc = base();
   nlohmann::json reversed = base();
   std::swap(reversed["planners"][0], reversed["planners"][1]);
-  RunOptions a = options(root + "/a"), b = options(root + "/b");
+  RunOptions a = runOptions(root + "/a"), b = runOptions(root + "/b");
   a.shard = b.shard = 2;
   a.shards = b.shards = 2;
   b.threads = 1;
@@ -364,10 +356,10 @@ TEST(Shard, AssignmentIsAFunctionOfTheTrialKeyAlone) {
 // one that continues an edited sweep.
 TEST(Sweep, ResumeContinuesTheSameSweepOnlyAndNamesAnEditedOne) {
   const std::string dir = tempDir("sweep_resume");
-  RunOptions o = options(dir);
+  RunOptions o = runOptions(dir);
   o.limit_trials = 5;
   runExperiment(parseExperiment(gridDoc(), "exp.json"), o);
-  RunOptions r = options(dir);
+  RunOptions r = runOptions(dir);
   r.resume = true;
   const nlohmann::json s = runExperiment(parseExperiment(gridDoc(), "exp.json"), r);
   EXPECT_TRUE(s["complete"].get<bool>());
