@@ -217,6 +217,25 @@ TEST(RunContract, SweptKeysWithoutEffectAreWarnedOnce) {
                                      "reads the TSDF (only rmpbench map --tsdf-npy writes it)"});
 }
 
+// Kills: a declared non-exact gpu_math on a CPU run (experiments/gpu_math.json run with
+// --device cpu) without a word; exact (the default) and a swept key (warned above) say nothing.
+TEST(RunContract, DeclaredGpuMathOnTheCpuIsWarned) {
+  nlohmann::json d = small();
+  d["planners"][0]["gpu_math"] = "fast_half";
+  EXPECT_EQ(checkWarnings(d),
+            "rmpbench: warning: e.json: rmp-8.gpu_math: 'fast_half' has no effect on the CPU, "
+            "where every trial of rmp-8 runs with the exact arithmetic (gpu_math sets the "
+            "GPU's)\n");
+  d["planners"][0]["gpu_math"] = "exact";
+  EXPECT_EQ(checkWarnings(d), "");
+  d["planners"][0]["gpu_math"] = "fast";
+  d["sweep"] = {{"rmp-8.eta_rep", {22, 44}}};  // derived configs keep the declared value
+  const std::string w = checkWarnings(d);
+  EXPECT_NE(w.find("e.json: rmp-8.gpu_math: 'fast' has no effect on the CPU"), std::string::npos)
+      << w;
+  EXPECT_EQ(w.find("rmp-8.gpu_math", w.find("rmp-8.gpu_math") + 1), std::string::npos) << w;
+}
+
 // Kills: the header counting internal lists ("7 with sweep variants" for 8 table rows, "6
 // worlds" for 3 worlds at 2 voxel sizes).
 TEST(RunContract, TheHeaderCountsTheTableRowsAndTheWorldsAsListed) {

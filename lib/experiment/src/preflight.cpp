@@ -2,6 +2,7 @@
 // planner's factory, before anything is written, so a bad experiment fails at once.
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <thread>
 
 #include "rmpbench/core/counted.h"
@@ -98,6 +99,33 @@ void noteDeviceMakesSweptKeysInert(const ExperimentConfig& cfg, Preflight& pre) 
   }
 }
 
+/// A declared (not swept) non-exact `gpu_math` where none of that planner's trials runs as a
+/// GPU batch (docs/formats.md "Warnings"): the CPU ray policy has one arithmetic, the exact one.
+void noteCpuIgnoresGpuMath(const ExperimentConfig& cfg, Preflight& pre) {
+  std::set<std::string> noted;
+  for (size_t i = 0; i < cfg.planners.size(); ++i) {
+    const PlannerConfig& p = cfg.planners[i];
+    const nlohmann::json& given = p.point < 0 ? p.params.given() : p.declared;
+    if (!given.is_object() || !given.contains("gpu_math") || !given["gpu_math"].is_string() ||
+        given["gpu_math"] == "exact" || noted.count(p.name))
+      continue;
+    if (cfg.sweep.is_object() && cfg.sweep.contains("keys") &&
+        std::find(cfg.sweep["keys"].begin(), cfg.sweep["keys"].end(), p.name + ".gpu_math") !=
+            cfg.sweep["keys"].end())
+      continue;  // the swept key's own warning above
+    bool on_gpu = false;
+    for (size_t j = 0; j < cfg.planners.size(); ++j)
+      if (cfg.planners[j].name == p.name)
+        on_gpu = on_gpu || (pre.use_gpu && pre.batches[j] != nullptr);
+    if (on_gpu) continue;
+    noted.insert(p.name);
+    pre.warnings.push_back((cfg.source.empty() ? "" : cfg.source + ": ") + p.name + ".gpu_math: '" +
+                           given["gpu_math"].get<std::string>() +
+                           "' has no effect on the CPU, where every trial of " + p.name +
+                           " runs with the exact arithmetic (gpu_math sets the GPU's)");
+  }
+}
+
 }  // namespace
 
 void parallelFor(size_t n, int threads, const std::function<void(size_t, int)>& body) {
@@ -157,6 +185,7 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt, RunTimin
                               : nullptr);
   }
   noteDeviceMakesSweptKeysInert(cfg, pre);
+  noteCpuIgnoresGpuMath(cfg, pre);
   // Every world, in parallel; the first failing world in experiment order is reported.
   pre.worlds.resize(cfg.worlds.size());
   std::vector<std::string> errors(cfg.worlds.size());
