@@ -20,6 +20,11 @@ namespace rmpbench::run {
 
 namespace {
 
+/// "SOURCE: ", how the preflight's errors and warnings name the experiment file ("" without one).
+std::string inFile(const ExperimentConfig& cfg) {
+  return cfg.source.empty() ? "" : cfg.source + ": ";
+}
+
 bool gpuRequested(const std::string& device, std::string* why_not) {
   if (device != "cpu" && device != "auto" && device != "gpu")
     throw UsageError("--device: expected cpu|gpu|auto, got '" + device + "'");
@@ -41,7 +46,7 @@ bool gpuRequested(const std::string& device, std::string* why_not) {
 std::string voxelField(const ExperimentConfig& cfg, const WorldSpec& spec) {
   const bool swept =
       spec.env >= 0 && cfg.envs[static_cast<size_t>(spec.env)].values.contains("map.voxel_size");
-  return (cfg.source.empty() ? "" : cfg.source + ": ") + (swept ? "sweep." : "") + "map.voxel_size";
+  return inFile(cfg) + (swept ? "sweep." : "") + "map.voxel_size";
 }
 
 /// The map of a world: at least kMinVoxelsAcross voxels across every axis of the arena
@@ -69,57 +74,45 @@ void checkWorldMap(const ExperimentConfig& cfg, const WorldSpec& spec, const Wor
 /// here (InputError) once the world is built.
 void checkWorldChecker(const ExperimentConfig& cfg, const WorldSpec& spec, const World& world) {
   if (cfg.checker != "fcl" || world.geometry.isUnionOfPrimitives()) return;
-  throw InputError((cfg.source.empty() ? "" : cfg.source + ": ") +
-                   "checker: 'fcl' needs union-only worlds; world " + spec.id +
+  throw InputError(inFile(cfg) + "checker: 'fcl' needs union-only worlds; world " + spec.id +
                    " has intersection/difference nodes (use 'analytic' or 'auto')");
 }
 
-/// Swept keys the device leaves without effect (docs/formats.md "Warnings"): a planner's
-/// `gpu_math` (the GPU's ray arithmetic, "ignored on the CPU") where none of that planner's
-/// trials runs as a GPU batch.
-void noteDeviceMakesSweptKeysInert(const ExperimentConfig& cfg, Preflight& pre) {
-  if (!cfg.sweep.is_object()) return;
+/// A planner's `gpu_math` (the GPU's ray arithmetic) where none of that planner's trials runs as
+/// a GPU batch (docs/formats.md "Warnings"), once per planner: swept (its points run the same
+/// trials), else declared other than `exact` (the CPU ray policy has the exact arithmetic only).
+void noteGpuMathWithoutEffect(const ExperimentConfig& cfg, Preflight& pre) {
   const std::string param = ".gpu_math";
-  for (const auto& k : cfg.sweep["keys"]) {
-    const std::string key = k.get<std::string>();
-    if (key.size() <= param.size() || key.compare(key.size() - param.size(), param.size(), param))
-      continue;
-    const std::string name = key.substr(0, key.size() - param.size());
-    bool found = false, on_gpu = false;
+  auto declared = [&](const std::string& name) {
+    return std::any_of(cfg.planners.begin(), cfg.planners.end(),
+                       [&](const PlannerConfig& p) { return p.name == name; });
+  };
+  auto onGpu = [&](const std::string& name) {
     for (size_t i = 0; i < cfg.planners.size(); ++i)
-      if (cfg.planners[i].name == name) {
-        found = true;
-        on_gpu = on_gpu || (pre.use_gpu && pre.batches[i] != nullptr);
-      }
-    if (found && !on_gpu)
-      pre.warnings.push_back((cfg.source.empty() ? "" : cfg.source + ": ") + "sweep." + key +
-                             ": has no effect on the CPU, where every trial of " + name +
-                             " runs (gpu_math sets the GPU's ray arithmetic); its sweep points "
-                             "run the same trials");
-  }
-}
-
-/// A declared (not swept) non-exact `gpu_math` where none of that planner's trials runs as a
-/// GPU batch (docs/formats.md "Warnings"): the CPU ray policy has one arithmetic, the exact one.
-void noteCpuIgnoresGpuMath(const ExperimentConfig& cfg, Preflight& pre) {
-  std::set<std::string> noted;
-  for (size_t i = 0; i < cfg.planners.size(); ++i) {
-    const PlannerConfig& p = cfg.planners[i];
+      if (cfg.planners[i].name == name && pre.use_gpu && pre.batches[i] != nullptr) return true;
+    return false;
+  };
+  std::set<std::string> noted;  // planners warned of, or whose gpu_math is swept
+  if (cfg.sweep.is_object())
+    for (const auto& k : cfg.sweep["keys"]) {
+      const std::string key = k.get<std::string>();
+      if (key.size() <= param.size() || key.compare(key.size() - param.size(), param.size(), param))
+        continue;
+      const std::string name = key.substr(0, key.size() - param.size());
+      noted.insert(name);
+      if (declared(name) && !onGpu(name))
+        pre.warnings.push_back(inFile(cfg) + "sweep." + key +
+                               ": has no effect on the CPU, where every trial of " + name +
+                               " runs (gpu_math sets the GPU's ray arithmetic); its sweep points "
+                               "run the same trials");
+    }
+  for (const PlannerConfig& p : cfg.planners) {
     const nlohmann::json& given = p.point < 0 ? p.params.given() : p.declared;
-    if (!given.is_object() || !given.contains("gpu_math") || !given["gpu_math"].is_string() ||
-        given["gpu_math"] == "exact" || noted.count(p.name))
+    if (noted.count(p.name) || !given.is_object() || !given.contains("gpu_math") ||
+        !given["gpu_math"].is_string() || given["gpu_math"] == "exact" || onGpu(p.name))
       continue;
-    if (cfg.sweep.is_object() && cfg.sweep.contains("keys") &&
-        std::find(cfg.sweep["keys"].begin(), cfg.sweep["keys"].end(), p.name + ".gpu_math") !=
-            cfg.sweep["keys"].end())
-      continue;  // the swept key's own warning above
-    bool on_gpu = false;
-    for (size_t j = 0; j < cfg.planners.size(); ++j)
-      if (cfg.planners[j].name == p.name)
-        on_gpu = on_gpu || (pre.use_gpu && pre.batches[j] != nullptr);
-    if (on_gpu) continue;
     noted.insert(p.name);
-    pre.warnings.push_back((cfg.source.empty() ? "" : cfg.source + ": ") + p.name + ".gpu_math: '" +
+    pre.warnings.push_back(inFile(cfg) + p.name + ".gpu_math: '" +
                            given["gpu_math"].get<std::string>() +
                            "' has no effect on the CPU, where every trial of " + p.name +
                            " runs with the exact arithmetic (gpu_math sets the GPU's)");
@@ -184,8 +177,7 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt, RunTimin
                               ? type.make_batch(pc.params, pre.use_gpu ? Device::Gpu : Device::Cpu)
                               : nullptr);
   }
-  noteDeviceMakesSweptKeysInert(cfg, pre);
-  noteCpuIgnoresGpuMath(cfg, pre);
+  noteGpuMathWithoutEffect(cfg, pre);
   // Every world, in parallel; the first failing world in experiment order is reported.
   pre.worlds.resize(cfg.worlds.size());
   std::vector<std::string> errors(cfg.worlds.size());
