@@ -42,9 +42,7 @@ Input readInput(const std::string& dir) {
   if (!in.summary.is_object() || !in.summary.contains("build") ||
       !in.summary["build"].is_object() || !in.summary["build"].contains("version"))
     throw InputError(sum + ": has no build.version");
-  in.builds = in.summary.contains("builds") && in.summary["builds"].is_array()
-                  ? in.summary["builds"]
-                  : nlohmann::json::array({in.summary["build"]["version"]});
+  in.builds = run::summaryBuilds(in.summary);
   return in;
 }
 

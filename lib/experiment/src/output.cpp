@@ -128,25 +128,9 @@ std::string storedHash(const std::string& out_dir, const RunOptions& opt,
 /// killed) experiment.json's `build_version`; empty where none is recorded (a run of an older
 /// build killed before its summary).
 std::vector<std::string> storedBuilds(const std::string& out_dir, const nlohmann::json& stored) {
-  std::vector<std::string> builds;
-  const std::string summary_path = out_dir + "/summary.json";
-  nlohmann::json summary;
-  std::error_code ec;
-  if (std::filesystem::is_regular_file(summary_path, ec)) {
-    std::ifstream in(summary_path);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (!tryParseJson(text.str(), summary)) summary = nullptr;
-  }
-  if (summary.is_object() && summary.contains("builds") && summary["builds"].is_array()) {
-    for (const auto& b : summary["builds"])
-      if (b.is_string()) builds.push_back(b.get<std::string>());
-  } else if (summary.is_object() && summary.contains("build") && summary["build"].is_object() &&
-             summary["build"].contains("version") && summary["build"]["version"].is_string()) {
-    builds.push_back(summary["build"]["version"].get<std::string>());
-  } else if (stored.contains("build_version") && stored["build_version"].is_string()) {
+  std::vector<std::string> builds = summaryBuilds(storedSummary(out_dir));
+  if (builds.empty() && stored.contains("build_version") && stored["build_version"].is_string())
     builds.push_back(stored["build_version"].get<std::string>());
-  }
   return builds;
 }
 

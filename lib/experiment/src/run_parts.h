@@ -73,6 +73,12 @@ class RunTiming {
   std::unique_ptr<std::atomic<int64_t>[]> planner_ns_;
 };
 
+/// OUT/summary.json as an object, or null where it is absent or unreadable (a run killed before
+/// its summary, or one cut off while writing it).
+nlohmann::json storedSummary(const std::string& out_dir);
+/// The builds a run summary names, oldest first: `builds` (a run resumed across builds with
+/// --allow-other-build), else [build.version]; empty where it names none.
+std::vector<std::string> summaryBuilds(const nlohmann::json& summary);
 /// The `timing` block of OUT/summary.json when it is a summary of the experiment `hash` (what a
 /// --resume of OUT continues); null otherwise (no summary, unreadable, another experiment, none).
 nlohmann::json earlierTiming(const std::string& out_dir, const std::string& hash);

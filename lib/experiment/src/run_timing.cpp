@@ -4,6 +4,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -53,13 +54,34 @@ nlohmann::json RunTiming::json(const ExperimentConfig& cfg, double wall_s, int t
   return j;
 }
 
-nlohmann::json earlierTiming(const std::string& out_dir, const std::string& hash) {
+nlohmann::json storedSummary(const std::string& out_dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(out_dir + "/summary.json", ec)) return nullptr;
   std::ifstream in(out_dir + "/summary.json", std::ios::binary);
   if (!in) return nullptr;
   std::ostringstream text;
   text << in.rdbuf();
   nlohmann::json s;
   if (!tryParseJson(text.str(), s) || !s.is_object()) return nullptr;
+  return s;
+}
+
+std::vector<std::string> summaryBuilds(const nlohmann::json& summary) {
+  std::vector<std::string> builds;
+  if (!summary.is_object()) return builds;
+  if (summary.contains("builds") && summary["builds"].is_array()) {
+    for (const auto& b : summary["builds"])
+      if (b.is_string()) builds.push_back(b.get<std::string>());
+  } else if (summary.contains("build") && summary["build"].is_object() &&
+             summary["build"].contains("version") && summary["build"]["version"].is_string()) {
+    builds.push_back(summary["build"]["version"].get<std::string>());
+  }
+  return builds;
+}
+
+nlohmann::json earlierTiming(const std::string& out_dir, const std::string& hash) {
+  const nlohmann::json s = storedSummary(out_dir);
+  if (s.is_null()) return nullptr;
   const auto stored = s.find("experiment_hash");
   if (stored == s.end() || !stored->is_string() || stored->get<std::string>() != hash)
     return nullptr;
