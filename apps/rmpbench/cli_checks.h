@@ -23,6 +23,7 @@
 
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/params.h"
+#include "rmpbench/experiment/runner.h"
 
 namespace rmpbench::cli {
 
@@ -192,15 +193,10 @@ inline bool overwritesInput(const std::string& out, const std::string& in) {
   return entry == check_detail::writtenEntry(in) || (!ec && entry == target);
 }
 
-/// The record files of a run folder (docs/formats.md "Output folder of rmpbench run"): what `run`
-/// and `merge` write there and `export`, `render --run`, `compare`, `merge` and `run --resume`
-/// read. Reserved whether or not the folder holds each yet (a trials.jsonl.gz beside a
-/// trials.jsonl would be read in its place where the other is gone).
-inline const std::vector<std::string>& runRecordFiles() {
-  static const std::vector<std::string> names = {"experiment.json", "summary.json", "trials.jsonl",
-                                                 "trials.jsonl.gz"};
-  return names;
-}
+// The record files of a run folder are the runner's runRecordFiles() (runner.h): what `run` and
+// `merge` write there and `export`, `render --run`, `compare`, `merge` and `run --resume` read.
+// Reserved here whether or not the folder holds each yet (a trials.jsonl.gz beside a
+// trials.jsonl would be read in its place where the other is gone).
 
 /// The record file of the run `run` that writing `out` replaces, "" if none: of a run folder,
 /// one of its runRecordFiles() (named alike, through linked folders, or a link to one); of a

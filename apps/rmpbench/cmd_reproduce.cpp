@@ -493,6 +493,17 @@ int reproduce(const Options& o) {
     ro.stop = &g_stop;
     ro.allow_other_build = o.allow_other_build;
     ro.resume = fs::exists(p.dir + "/trials.jsonl");
+    // --force: a stage kept only gzipped starts over as `run --force` does (its trials.jsonl.gz
+    // and summary removed), and so do the figures drawn from its trials before: the plots of
+    // figures/NAME (a throughput.png is not redrawn for a run without batches) and, for the
+    // renders, the figures/render_WORLD.png that would be kept.
+    if (o.force && !ro.resume && fs::exists(p.dir + "/trials.jsonl.gz")) {
+      ro.force = true;
+      fs::remove_all(o.out_dir + "/figures/" + p.name);
+      if (p.name == "renders")
+        for (const WorldSpec& w : p.cfg->worlds)
+          fs::remove(o.out_dir + "/figures/render_" + w.id + ".png");
+    }
     const size_t kept = ro.resume ? readTrials(p.dir + "/trials.jsonl").size() : 0;
     const double t_exp = monotonicSeconds();
     nlohmann::json summary;

@@ -1533,6 +1533,16 @@ std::vector<Case> cases() {
                },
                2,
                {"/R holds trials.jsonl.gz: gunzip it to continue, or use --force to plan again"}});
+  // A plain run there (no --resume) once wrote its trials.jsonl beside the committed .gz: the
+  // folder then held two experiments' trials.
+  c.push_back({"RunOverGzippedTrials",
+               [](auto& d) {
+                 const std::string run = R(d);
+                 fs::rename(run + "/trials.jsonl", run + "/trials.jsonl.gz");
+                 return Args{"run", d + "/run.json", "-o", run, "-q"};
+               },
+               2,
+               {"/R holds trials.jsonl.gz: gunzip it to continue, or use --force to plan again"}});
   c.push_back({"ReproduceOverAGzippedStage",
                [](auto& d) {
                  fs::create_directories(d + "/rep/runs/rmp");

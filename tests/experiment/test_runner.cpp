@@ -10,6 +10,7 @@
 
 #include "helpers.h"
 #include "rmpbench/core/error.h"
+#include "rmpbench/experiment/merge.h"
 #include "rmpbench/experiment/runner.h"
 #include "rmpbench/worlds/world_io.h"
 
@@ -305,6 +306,73 @@ TEST(Runner, ResumedSegmentsSumTheirTiming) {
     EXPECT_EQ(r["timing"]["trials_run"], 0) << text;
     EXPECT_LT(r["timing"]["wall_s"].get<double>(), 1e6) << text;
   }
+}
+
+// --force leaves no record file of the run it replaces (once a trials.jsonl.gz stayed beside the
+// new trials.jsonl: the folder held two experiments' trials, and readers that take the .gz read
+// the old one); a folder holding only trials.jsonl.gz (a committed run) is refused without it,
+// by a run as by --resume; merge --force replaces such an OUT whole too.
+TEST(Runner, ForceLeavesNoRecordOfTheRunItReplaces) {
+  const ExperimentConfig cfg = parseExperiment(smallExperiment(), "test");
+  const std::string dir = tempDir("force_records");
+  RunOptions opt = runOptions(dir);
+  opt.limit_trials = 2;
+  (void)runExperiment(cfg, opt);
+  const auto stale = [&dir](const std::string& name) {
+    std::ofstream(dir + "/" + name) << "{\"stale\": true}\n";
+  };
+  stale("trials.jsonl.gz");
+  opt.force = true;
+  opt.limit_trials = 3;
+  nlohmann::json s = runExperiment(cfg, opt);
+  EXPECT_FALSE(fs::exists(dir + "/trials.jsonl.gz"));
+  EXPECT_EQ(s["trials_saved"], 3);
+  EXPECT_EQ(readTrials(dir + "/trials.jsonl").size(), 3u);
+  EXPECT_TRUE(fs::exists(dir + "/experiment.json"));
+
+  // Kept only gzipped: refused without --force (a plain run and a resume alike), nothing touched.
+  fs::rename(dir + "/trials.jsonl", dir + "/trials.jsonl.gz");
+  for (const bool resume : {false, true}) {
+    RunOptions plain = runOptions(dir);
+    plain.resume = resume;
+    try {
+      (void)runExperiment(cfg, plain);
+      ADD_FAILURE() << "ran beside a trials.jsonl.gz (resume " << resume << ")";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(dir + " holds trials.jsonl.gz: gunzip it to continue, "
+                                                 "or use --force to plan again"),
+                std::string::npos)
+          << e.what();
+    }
+    EXPECT_FALSE(fs::exists(dir + "/trials.jsonl"));
+  }
+  opt.limit_trials = 1;
+  s = runExperiment(cfg, opt);
+  EXPECT_FALSE(fs::exists(dir + "/trials.jsonl.gz"));
+  EXPECT_EQ(s["trials_saved"], 1);
+
+  // merge into an OUT that holds a run kept gzipped: refused, then replaced whole with --force.
+  const std::string out = tempDir("force_records_merged");
+  fs::create_directories(out);
+  std::ofstream(out + "/trials.jsonl.gz") << "{\"stale\": true}\n";
+  MergeOptions m;
+  m.inputs = {dir};
+  m.out_dir = out;
+  try {
+    (void)mergeRuns(m);
+    ADD_FAILURE() << "merged beside a trials.jsonl.gz";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(out + "/trials.jsonl.gz: exists (use --force to replace "
+                                               "it)"),
+              std::string::npos)
+        << e.what();
+  }
+  m.force = true;
+  (void)mergeRuns(m);
+  EXPECT_FALSE(fs::exists(out + "/trials.jsonl.gz"));
+  EXPECT_EQ(readTrials(out + "/trials.jsonl").size(), 1u);
+  fs::remove_all(dir);
+  fs::remove_all(out);
 }
 
 // A stop that comes before the output is made (while the worlds are checked) touches nothing:

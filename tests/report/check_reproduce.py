@@ -6,6 +6,8 @@ section: a row per scenario with an outcome (moving-obstacle `held`), the rate f
 figures linked; the quick-run banner; a report script that exits 0 without writing REPORT.md
 is an error (exit 1), not "wrote REPORT.md"; with the LiDAR stage's outputs removed the report still builds and says "not run",
 and `--lidar-only` adds them again. A SIGTERM sent to reproduce alone stops a running child too.
+`--force` over a stage kept only as trials.jsonl.gz starts it over and leaves no .gz beside the new
+trials; a LiDAR trial run alone prints its progress line in the singular.
 Usage: check_reproduce.py RMPBENCH_BINARY"""
 import json
 import os
@@ -228,6 +230,16 @@ def main():
         if r7.returncode != 0 or "0.0.9+deadbeef0000" not in builds:
             failures.append(f"--allow-other-build: exit {r7.returncode}, builds {builds!r}, "
                             f"stderr {r7.stderr[-300:]!r}")
+        # --force over a stage kept only gzipped (a committed reproduction): the stage starts over
+        # and no trials.jsonl.gz is left beside its new trials.jsonl (once the old one stayed: the
+        # folder held two runs' trials).
+        os.rename(os.path.join(stage, "trials.jsonl"), os.path.join(stage, "trials.jsonl.gz"))
+        r8 = subprocess.run(cmd_ob + ["--force"], env=env, capture_output=True, text=True)
+        left = sorted(os.listdir(stage))
+        if r8.returncode != 0 or "trials.jsonl.gz" in left or "trials.jsonl" not in left \
+                or os.path.getsize(os.path.join(stage, "trials.jsonl")) == 0:
+            failures.append(f"--force over a gzipped stage: exit {r8.returncode}, {stage} holds {left}, "
+                            f"stderr {r8.stderr[-300:]!r}")
         shutil.rmtree(ob)
         # An older DIR without the LiDAR stage: the report says "not run"; --lidar-only adds it.
         old = os.path.join(d, "old")

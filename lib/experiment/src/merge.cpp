@@ -11,6 +11,7 @@
 #include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/json_check.h"
+#include "rmpbench/experiment/runner.h"
 #include "run_parts.h"
 
 namespace rmpbench {
@@ -101,8 +102,11 @@ MergeResult mergeRuns(const MergeOptions& opt) {
                        first.builds.dump() + " (shards of different builds do not merge)");
   }
   const std::string out_trials = opt.out_dir + "/trials.jsonl";
-  if (std::filesystem::exists(out_trials) && !opt.force)
-    throw InputError(out_trials + ": exists (use --force to replace it)");
+  // A run kept gzipped in OUT (a committed one) is a run there too: the merged trials.jsonl beside
+  // it would leave OUT holding two runs' trials. --force replaces it (removed below).
+  for (const std::string& name : {std::string("trials.jsonl"), std::string("trials.jsonl.gz")})
+    if (std::filesystem::exists(opt.out_dir + "/" + name) && !opt.force)
+      throw InputError(opt.out_dir + "/" + name + ": exists (use --force to replace it)");
 
   // The experiment, parsed again from the stored document: it must still resolve to the hash.
   const std::string base_dir = first.experiment.value("base_dir", std::string("."));
@@ -194,6 +198,8 @@ MergeResult mergeRuns(const MergeOptions& opt) {
   writeFileAtomic(opt.out_dir + "/experiment.json", stored.dump(2) + "\n");
   writeFileAtomic(out_trials, text);
   writeFileAtomic(opt.out_dir + "/summary.json", result.summary.dump(2) + "\n");
+  // Every record file of the run replaced is gone or written anew (runRecordFiles()).
+  std::filesystem::remove(opt.out_dir + "/trials.jsonl.gz");
   return result;
 }
 

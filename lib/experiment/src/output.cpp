@@ -84,6 +84,12 @@ std::vector<nlohmann::json> readTrials(const std::string& path) {
   return readTrialFile(path).records;
 }
 
+const std::vector<std::string>& runRecordFiles() {
+  static const std::vector<std::string> names = {"experiment.json", "summary.json", "trials.jsonl",
+                                                 "trials.jsonl.gz"};
+  return names;
+}
+
 namespace run {
 
 namespace {
@@ -149,6 +155,14 @@ OutputPlan planOutput(const ExperimentConfig& cfg, const RunOptions& opt,
     plan.nothing_to_resume =
         std::filesystem::exists(opt.out_dir, ec) ? "no trials.jsonl" : "no such folder";
   }
+  // Trials kept only gzipped (a committed run): a run beside them would leave the folder holding
+  // two runs' trials (readers take trials.jsonl, plot_results.py the .gz where it is alone), and
+  // a resume, which reads trials.jsonl, would run every trial again. --force removes them.
+  if (!opt.force && std::filesystem::exists(opt.out_dir + "/trials.jsonl.gz") &&
+      !std::filesystem::exists(plan.trials_path))
+    throw InputError(opt.out_dir +
+                     " holds trials.jsonl.gz: gunzip it to continue, or use --force to plan "
+                     "again");
   if (!std::filesystem::exists(plan.trials_path) || opt.force) return plan;
   if (!opt.resume)
     throw InputError(plan.trials_path +
@@ -200,7 +214,13 @@ OutputPlan planOutput(const ExperimentConfig& cfg, const RunOptions& opt,
 void createOutput(const ExperimentConfig& cfg, const RunOptions& opt, const OutputPlan& plan,
                   const nlohmann::json& resolved) {
   makeDirectories(opt.out_dir);
-  if (opt.force) std::filesystem::remove(opt.out_dir + "/summary.json");
+  // --force: no record file of the run it replaces stays (a trials.jsonl.gz once stayed beside
+  // the new trials.jsonl, the folder holding two experiments' trials); trials.jsonl and
+  // experiment.json are written anew below.
+  if (opt.force)
+    for (const std::string& name : runRecordFiles())
+      if (name != "trials.jsonl" && name != "experiment.json")
+        std::filesystem::remove(opt.out_dir + "/" + name);
   // The file as kept: dropped lines go now, so appends never follow a cut-off line.
   std::string text;
   for (const auto& r : plan.kept) text += r.dump() + "\n";

@@ -39,6 +39,12 @@ struct RunOptions {
   const std::atomic<bool>* stop = nullptr;
 };
 
+/// The record files of a run folder (docs/formats.md "Output folder of rmpbench run"): what `run`
+/// and `merge` write there (experiment.json, summary.json, trials.jsonl) and the gzipped trials
+/// a committed run keeps (trials.jsonl.gz), which readers take where trials.jsonl is gone. A
+/// `--force` run or merge removes those it does not write anew: none of an earlier run is left.
+const std::vector<std::string>& runRecordFiles();
+
 /// Runs the experiment; returns the summary document (also written to OUTDIR/summary.json). Its
 /// "trials_total", "trials_saved", "errors" and "interrupted" tell the caller how it ended.
 nlohmann::json runExperiment(const ExperimentConfig& config, const RunOptions& options);
