@@ -19,6 +19,7 @@
 #include "cli_checks.h"
 #include "commands.h"
 #include "rmpbench/core/atomic_file.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/core/params.h"
 #include "rmpbench/core/system.h"
@@ -469,7 +470,8 @@ int renderScan(const LidarArgs& a) {
   fig.title.push_back(line);
   std::snprintf(line, sizeof line, "%s, t = %.2f s", a.preset.c_str(), t_s);
   fig.title.push_back(line);
-  std::snprintf(line, sizeof line, "%d/%d beams weighted", weighted, model.beams());
+  std::snprintf(line, sizeof line, "%d/%s weighted", weighted,
+                counted(model.beams(), "beam").c_str());
   fig.title.push_back(line);
   double arrow_scale = 0;
   // Default view: the camera behind the robot as the obstacles push it (so the weighted faces
@@ -512,10 +514,10 @@ int renderScan(const LidarArgs& a) {
     std::printf("%s\n", facts.dump().c_str());
   else
     std::printf(
-        "wrote %s: %s at t = %.2f s, %d of %d beams weighted; goal %.2f, obstacle %.2f, combined "
+        "wrote %s: %s at t = %.2f s, %d of %s weighted; goal %.2f, obstacle %.2f, combined "
         "%.2f m/s^2\n",
-        a.render_png.c_str(), t.sc.name.c_str(), t_s, weighted, model.beams(), acc_goal.norm(),
-        acc_obs.norm(), acc_comb.norm());
+        a.render_png.c_str(), t.sc.name.c_str(), t_s, weighted,
+        counted(model.beams(), "beam").c_str(), acc_goal.norm(), acc_obs.norm(), acc_comb.norm());
   return 0;
 }
 #endif
@@ -643,17 +645,17 @@ void addLidarCommand(CLI::App& sub, Action& action) {
       std::printf("%s\n", out.dump().c_str());
     } else if (t.sc.hold_s > 0) {
       std::printf(
-          "%s, %s (%d beams): %s — hold %.0f s: pushed %.2f m away at most, %.3f m from the held "
+          "%s, %s (%s): %s — hold %.0f s: pushed %.2f m away at most, %.3f m from the held "
           "point at the end (held = no collision and back within %.1f m), min clearance %.3f m\n",
-          t.sc.name.c_str(), a->sensor.c_str(), out["beams"].get<int>(),
+          t.sc.name.c_str(), a->sensor.c_str(), counted(out["beams"].get<int>(), "beam").c_str(),
           out["outcome"].get<std::string>().c_str(), t.sc.hold_s,
           out["max_displacement_m"].get<double>(), t.final_goal_m, kHoldReturnM,
           out["min_clearance_m"].get<double>());
     } else {
-      std::printf("%s, %s (%d beams): %s after %d steps (%.2f s), min clearance %.3f m\n",
-                  t.sc.name.c_str(), a->sensor.c_str(), out["beams"].get<int>(),
-                  out["outcome"].get<std::string>().c_str(), t.r.steps, t.r.steps * t.sim.dt_s,
-                  out["min_clearance_m"].get<double>());
+      std::printf("%s, %s (%s): %s after %s (%.2f s), min clearance %.3f m\n", t.sc.name.c_str(),
+                  a->sensor.c_str(), counted(out["beams"].get<int>(), "beam").c_str(),
+                  out["outcome"].get<std::string>().c_str(), counted(t.r.steps, "step").c_str(),
+                  t.r.steps * t.sim.dt_s, out["min_clearance_m"].get<double>());
     }
     if (!a->json)
       std::printf("scans %d, policy evaluation median %.1f us, p90 %.1f us\n",

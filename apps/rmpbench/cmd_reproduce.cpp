@@ -483,8 +483,8 @@ int reproduce(const Options& o) {
                                             : "";
     stage(1, "runs",
           p.name + ": " + counted(n, "trial") + before + " (" + std::to_string(i + 1) + "/" +
-              std::to_string(plan.size()) + " experiments, " + std::to_string(done_before) + "/" +
-              std::to_string(total) + " trials before it; " + eta + ")");
+              counted(plan.size(), "experiment") + ", " + std::to_string(done_before) + "/" +
+              counted(total, "trial") + " before it; " + eta + ")");
     RunOptions ro;
     ro.out_dir = p.dir;
     ro.device = o.device;
@@ -689,7 +689,8 @@ int reproduce(const Options& o) {
       runChildren(jobs, parallel, lidar_log, [&](size_t done) {
         if (o.quiet || done % std::max<size_t>(1, jobs.size() / 4) != 0) return;
         const double el = monotonicSeconds() - t0;
-        std::fprintf(stderr, "[reproduce 3/6 lidar] %zu/%zu trials, ETA %s\n", done, jobs.size(),
+        std::fprintf(stderr, "[reproduce 3/6 lidar] %zu/%s, ETA %s\n", done,
+                     counted(jobs.size(), "trial").c_str(),
                      fmtSeconds(el / done * (jobs.size() - done)).c_str());
       });
       for (ChildJob& j : jobs) {

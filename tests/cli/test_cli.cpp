@@ -1018,6 +1018,15 @@ TEST_F(Cli, RenderOfASweepRunNamesEachPathsPoint) {
   EXPECT_NE(r.out.find(", 1 sample, "), std::string::npos) << r.out;
 }
 
+// A count meets its noun in the right number: the progress line of a run of one trial (once
+// "[run] 1/1 trials").
+TEST_F(Cli, TheProgressLineOfOneTrialSaysTrial) {
+  const Result r = run({"run", write("e.json", experiment(1)), "-o", dir_ + "/out"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("[run] 1/1 trial  "), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("1/1 trials"), std::string::npos) << r.err;
+}
+
 // Kills: a run whose output pipe closes dying of SIGPIPE (exit 141) at its first line, with no
 // summary (`rmpbench run E -o OUT | head -1`). docs/architecture.md "Errors": the output is
 // dropped, the run goes on to its summary and its usual exit code.

@@ -175,7 +175,13 @@ def main():
         failures += check_lidar(report, out, "first run")
         # Resumable: a second run keeps every trial and finishes.
         first_meta = json.load(open(os.path.join(out, "reproduce.json")))
+        # ... and runs a LiDAR trial whose file is gone again, its progress line in the singular
+        # (once "1/1 trials").
+        lidar_files = sorted(f for f in os.listdir(os.path.join(out, "lidar")) if f.endswith(".json"))
+        os.remove(os.path.join(out, "lidar", lidar_files[0]))
         r2 = subprocess.run(cmd, env=env, capture_output=True, text=True)
+        if "[reproduce 3/6 lidar] 1/1 trial, ETA" not in r2.stderr or "1/1 trials" in r2.stderr:
+            failures.append(f"second run: no singular LiDAR progress line: {r2.stderr[-800:]!r}")
         if r2.returncode != 0:
             failures.append(f"second run exited {r2.returncode}: {r2.stderr[-500:]}")
         elif "kept" not in r2.stderr:

@@ -10,6 +10,7 @@
 
 #include "chomp_kernels.h"
 #include "cuda_util.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/cuda/gpu.h"
 #include "rmpbench/cuda/gpu_map.h"
@@ -102,8 +103,8 @@ std::vector<GpuChompResult> runChompGpu(const std::vector<const VoxelMap*>& maps
   CUDA_CHECK(cudaMemGetInfo(&free_b, &total_b));
   if (static_cast<double>(need) > 0.8 * static_cast<double>(free_b)) {
     std::ostringstream ss;
-    ss << "runChompGpu: " << nt << " trials need " << (need >> 20) << " MiB, " << (free_b >> 20)
-       << " MiB free on the device";
+    ss << "runChompGpu: " << counted(nt, "trial") << " need " << (need >> 20) << " MiB, "
+       << (free_b >> 20) << " MiB free on the device";
     throw ResourceError(ss.str());
   }
   if (use_shared) chompAllowSharedBytes(ws_bytes);

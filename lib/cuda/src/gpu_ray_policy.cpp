@@ -7,6 +7,7 @@
 
 #include "cuda_util.h"
 #include "kernels.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/policy/halton.h"
 
 namespace rmpbench {
@@ -289,7 +290,8 @@ void GpuRayPolicy::uploadBatchStates(const std::vector<Vec3f>& x_m,
   if (x_m.size() != v_mps.size()) throw InputError("evaluateBatch: x and v differ in length");
   if (x_m.size() > static_cast<size_t>(m.max_batch)) {
     std::ostringstream ss;
-    ss << "evaluateBatch: " << x_m.size() << " states > max_batch_states " << m.max_batch;
+    ss << "evaluateBatch: " << counted(x_m.size(), "state") << " > max_batch_states "
+       << m.max_batch;
     throw InputError(ss.str());
   }
   float* h = m.batch_states_host.get();

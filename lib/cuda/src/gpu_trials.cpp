@@ -6,6 +6,7 @@
 
 #include "cuda_util.h"
 #include "kernels.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/cuda/gpu.h"
 #include "rmpbench/cuda/gpu_map.h"
@@ -132,8 +133,8 @@ std::vector<PlanResult> runTrialsGpuMulti(const std::vector<GpuTrialWorld>& worl
   CUDA_CHECK(cudaMemGetInfo(&free_b, &total_b));
   if (path_bytes > free_b * 0.8) {
     std::ostringstream ss;
-    ss << "runTrialsGpu: paths of " << n << " trials need " << (path_bytes >> 20) << " MiB, "
-       << (free_b >> 20) << " MiB free on the device";
+    ss << "runTrialsGpu: paths of " << counted(n, "trial") << " need " << (path_bytes >> 20)
+       << " MiB, " << (free_b >> 20) << " MiB free on the device";
     throw ResourceError(ss.str());
   }
   DeviceBuffer<TrialWorldDev> d_worlds(wdev.size());

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/experiment/path_store.h"
 #include "rmpbench/planners/planner.h"
@@ -111,8 +112,9 @@ void Progress::tick() {
   last_ = now;
   const double rate = done_ / std::max(1e-9, now - t0_);
   const double eta = rate > 0 ? (total_ - std::min(total_, done_)) / rate : 0;
-  std::fprintf(stderr, "%s[run] %zu/%zu trials  %.1f trials/s  elapsed %.0fs  ETA %.0fs%s",
-               tty_ ? "\r" : "", done_, total_, rate, now - t0_, eta, tty_ ? "  " : "\n");
+  std::fprintf(stderr, "%s[run] %zu/%s  %.1f trials/s  elapsed %.0fs  ETA %.0fs%s",
+               tty_ ? "\r" : "", done_, counted(total_, "trial").c_str(), rate, now - t0_, eta,
+               tty_ ? "  " : "\n");
   if (tty_ && done_ >= total_) std::fprintf(stderr, "\n");
 }
 

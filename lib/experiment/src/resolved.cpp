@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <map>
 
+#include "rmpbench/core/counted.h"
 #include "rmpbench/experiment/experiment.h"
 #include "rmpbench/worlds/world_io.h"
 
@@ -36,7 +37,7 @@ void diff(const nlohmann::json& a, const nlohmann::json& b, const std::string& p
   }
   if (a.is_array() && b.is_array()) {
     if (a.size() != b.size()) {
-      out.push_back(path + ": " + std::to_string(a.size()) + " entries stored, " +
+      out.push_back(path + ": " + counted(a.size(), "entry", "entries") + " stored, " +
                     std::to_string(b.size()) + " now");
       return;
     }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rmpbench/core/atomic_file.h"
+#include "rmpbench/core/counted.h"
 #include "rmpbench/core/error.h"
 #include "rmpbench/map/voxel_map.h"
 
@@ -46,8 +47,8 @@ template <class T>
 void writeNpyImpl(const std::string& path, const GridSpec& grid, const std::vector<T>& values,
                   const char* descr) {
   if (values.size() != grid.count()) {
-    throw InputError(path + ": " + std::to_string(values.size()) + " values for a grid of " +
-                     std::to_string(grid.count()) + " voxels");
+    throw InputError(path + ": " + counted(values.size(), "value") + " for a grid of " +
+                     counted(grid.count(), "voxel"));
   }
   if (sizeof(T) > 1 && !hostIsLittleEndian()) throw InputError(path + ": big-endian host");
   std::string content = npyHeader(descr, grid);
@@ -215,7 +216,7 @@ NpyArray parseNpy(const std::string& bytes, const std::string& source) {
   }
   const size_t have = bytes.size() - start - header_len;
   if (have != count)
-    fail("data: " + std::to_string(have) + " bytes, the shape needs " + std::to_string(count));
+    fail("data: " + counted(have, "byte") + ", the shape needs " + std::to_string(count));
   out.data = bytes.substr(start + header_len);
   return out;
 }
