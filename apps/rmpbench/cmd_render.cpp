@@ -4,8 +4,10 @@
 // §8.5).
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -98,8 +100,10 @@ std::pair<std::string, std::vector<std::string>> parsePlannerSpec(const std::str
   return {type, assignments};
 }
 
-/// The world and stored paths of the trials `keys` of run `run_dir`: KEY is "PLANNER|WORLD" (one
-/// trial) or "WORLD" (every stored trial of that world); all keys must name one world.
+/// The world and stored paths of the trials `keys` of run `run_dir`: KEY is "PLANNER|WORLD" (the
+/// planner's trial, at every sweep point in a sweep), "PLANNER[POINT]|WORLD" (its trial at one
+/// sweep point, named as the trial is printed and export names it: rmp-16[eta_rep=44]) or
+/// "WORLD" (every stored trial of that world); all keys must name one world.
 World storedTrials(const std::string& run_dir, const std::vector<std::string>& keys,
                    std::vector<Trajectory>& paths) {
   const std::string exp_path = run_dir + "/experiment.json";
@@ -110,7 +114,7 @@ World storedTrials(const std::string& run_dir, const std::vector<std::string>& k
   std::string world_id;
   std::vector<std::pair<std::string, std::string>> wanted;  // planner ("" = all), world
   for (const std::string& k : keys) {
-    const size_t bar = k.find('|');
+    const size_t bar = k.rfind('|');  // a point's string value may hold '|', a world id does not
     const std::string planner = bar == std::string::npos ? "" : k.substr(0, bar);
     const std::string world = bar == std::string::npos ? k : k.substr(bar + 1);
     if (!world_id.empty() && world != world_id)
@@ -127,23 +131,29 @@ World storedTrials(const std::string& run_dir, const std::vector<std::string>& k
                      " (ids look like o100-s7)");
   const std::string trials_path = run_dir + "/trials.jsonl";
   size_t without_path = 0;
-  std::vector<std::string> drawn;  // the planner of each path drawn
+  std::vector<std::string> drawn;  // the planner and the name of each path drawn
+  // A planner's trials of this world by the name of their point (one name outside sweeps).
+  std::map<std::string, std::set<std::string>> named;
+  const auto wants = [](const std::string& p, const std::string& planner, const std::string& name) {
+    return p.empty() || p == planner || p == name;
+  };
   for (const nlohmann::json& r : readTrials(trials_path)) {
     if (r["world"] != world_id) continue;
     const std::string planner = r["planner"].get<std::string>();
+    // A sweep's trial is named with its point, as export names it (rmp-16[eta_rep=44]): a
+    // planner's paths at several points once read alike, and one of them could not be picked.
+    const std::string name = omplPlannerName(planner, r.value("point", nlohmann::json()));
+    named[planner].insert(name);
     bool want = false;
-    for (const auto& [p, w] : wanted) want = want || p.empty() || p == planner;
+    for (const auto& [p, w] : wanted) want = want || wants(p, planner, name);
     if (!want) continue;
     if (!r.contains("path")) {
       ++without_path;
       continue;
     }
-    // A sweep's trial is named with its point, as export names it (rmp-16[eta_rep=44]): a
-    // planner's paths at several points once read alike.
-    const std::string name = omplPlannerName(planner, r.value("point", nlohmann::json()));
     Trajectory t;
     t.label = name + " (" + r.value("outcome", std::string("?")) + ")";
-    t.path_m = decodePath(r["path"], trials_path + ": " + planner + "|" + world_id + ".path");
+    t.path_m = decodePath(r["path"], trials_path + ": " + name + "|" + world_id + ".path");
     t.color = trajectoryColor(paths.size());
     char smooth[32] = "-";  // as the re-planning branch prints it (%.4f); null when undefined
     if (r.contains("smoothness") && r["smoothness"].is_number())
@@ -154,17 +164,32 @@ World storedTrials(const std::string& run_dir, const std::vector<std::string>& k
                 static_cast<int>(255 * t.color.x()), static_cast<int>(255 * t.color.y()),
                 static_cast<int>(255 * t.color.z()));
     paths.push_back(std::move(t));
-    drawn.push_back(planner);
+    drawn.push_back(planner + "|" + name);
   }
   for (const auto& [p, w] : wanted) {
     bool found = false;
-    for (const std::string& d : drawn) found = found || p.empty() || d == p;
-    if (!found)
-      throw UsageError("--trial " + (p.empty() ? w : p + "|" + w) + ": no stored path in " +
-                       trials_path +
-                       (without_path > 0 ? " (its trials were run without \"output\": "
-                                           "{\"paths\": true})"
-                                         : " (no such trial)"));
+    for (const std::string& d : drawn) {
+      const size_t bar = d.find('|');
+      found = found || wants(p, d.substr(0, bar), d.substr(bar + 1));
+    }
+    if (found) continue;
+    // PLANNER[POINT] of a planner of the run at a point it did not run at: the points it ran at.
+    for (const auto& [planner, names] : named) {
+      if (named.count(p) > 0 || p.rfind(planner + "[", 0) != 0 || p.back() != ']' ||
+          names.count(p) > 0)
+        continue;
+      std::string list;
+      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw UsageError("--trial " + p + "|" + w + ": planner " + planner +
+                       " has no trial at the sweep point " +
+                       p.substr(planner.size() + 1, p.size() - planner.size() - 2) + " in " +
+                       trials_path + " (its trials of " + w + ": " + list + ")");
+    }
+    throw UsageError("--trial " + (p.empty() ? w : p + "|" + w) + ": no stored path in " +
+                     trials_path +
+                     (without_path > 0 ? " (its trials were run without \"output\": "
+                                         "{\"paths\": true})"
+                                       : " (no such trial)"));
   }
   return materializeWorld(cfg, *spec);
 }
@@ -197,9 +222,11 @@ void addRenderCommand(CLI::App& sub, Action& action) {
       sub.add_option("--run", opt->run_dir,
                      "draw stored paths of this run's OUTDIR (run with \"output\": {\"paths\": "
                      "true}) instead of re-planning");
-  sub.add_option("--trial", opt->trials,
-                 "with --run: PLANNER|WORLD (one trial) or WORLD (its every stored trial), e.g. "
-                 "'rmp-64|o100-s7' (repeatable, one world)")
+  sub.add_option(
+         "--trial", opt->trials,
+         "with --run: PLANNER|WORLD (one trial; in a sweep at every point), "
+         "PLANNER[POINT]|WORLD (at one sweep point, as printed: 'rmp-16[eta_rep=44]|o100-s7') "
+         "or WORLD (its every stored trial), e.g. 'rmp-64|o100-s7' (repeatable, one world)")
       ->allow_extra_args(false);
   sub.add_flag("--no-legend", opt->no_legend, "no colour legend in the image");
   CLI::Option* output = sub.add_option("-o,--output", opt->output, "PNG file to write (atomically)")

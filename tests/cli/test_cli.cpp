@@ -1018,6 +1018,31 @@ TEST_F(Cli, RenderOfASweepRunNamesEachPathsPoint) {
   EXPECT_NE(r.out.find(", 1 sample, "), std::string::npos) << r.out;
 }
 
+// A sweep's trial at one point: --trial PLANNER[POINT]|WORLD, the name its path is printed with
+// (once only PLANNER|WORLD, every point at once); a point the planner did not run at is one line
+// naming the points it ran at.
+TEST_F(Cli, RenderPicksOneSweepPointByItsName) {
+  nlohmann::json doc = experiment(1);
+  doc["output"] = {{"paths", true}};
+  doc["sweep"] = {{"esdf.alpha", {5, 10}}};
+  const std::string out = dir_ + "/out";
+  ASSERT_EQ(run({"run", write("e.json", doc), "-o", out, "-q"}).code, 0);
+  const Result r = run({"render", "--run", out, "--trial", "esdf[alpha=10]|o20-s0", "-o",
+                        dir_ + "/r.png", "--size", "64", "64", "--samples", "1"});
+  if (r.err.find("unknown command 'render'") != std::string::npos) GTEST_SKIP() << r.err;
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("esdf[alpha=10] ", 0), 0u) << r.out;
+  EXPECT_EQ(r.out.find("esdf[alpha=5]"), std::string::npos) << r.out;
+  const Result bad = run({"render", "--run", out, "--trial", "esdf[alpha=7]|o20-s0", "-o",
+                          dir_ + "/bad.png", "--size", "64", "64", "--samples", "1"});
+  EXPECT_EQ(bad.code, 2);
+  expectOneLine(bad,
+                "--trial esdf[alpha=7]|o20-s0: planner esdf has no trial at the sweep point "
+                "alpha=7 in " +
+                    out + "/trials.jsonl (its trials of o20-s0: esdf[alpha=10], esdf[alpha=5])");
+  EXPECT_FALSE(fs::exists(dir_ + "/bad.png"));
+}
+
 // A count meets its noun in the right number: the progress line of a run of one trial (once
 // "[run] 1/1 trials").
 TEST_F(Cli, TheProgressLineOfOneTrialSaysTrial) {
