@@ -374,3 +374,41 @@ TEST(Sweep, ResumeContinuesTheSameSweepOnlyAndNamesAnEditedOne) {
     EXPECT_NE(std::string(e.what()).find("sweep."), std::string::npos) << e.what();
   }
 }
+
+// The order of a grid axis's values is no part of the experiment (docs/formats.md "sweep"): a
+// trial names its point by its values and its seed does not depend on the point, so a grid
+// written in another order hashes alike and resumes the run (once refused as "a different
+// experiment"), its trials those of the run in the first order. A sample's values list keeps its
+// order: it decides which value each draw takes.
+TEST(Sweep, AGridAxisInAnotherOrderIsTheSameExperiment) {
+  nlohmann::json reordered = gridDoc();
+  reordered["sweep"]["rmp-8.eta_rep"] = {88, 44};
+  reordered["sweep"]["map.voxel_size"] = {0.4, 0.2};
+  const ExperimentConfig a = parseExperiment(gridDoc(), "exp.json");
+  const ExperimentConfig b = parseExperiment(reordered, "exp.json");
+  EXPECT_EQ(experimentHash(resolvedExperiment(a)), experimentHash(resolvedExperiment(b)));
+  EXPECT_EQ(resumeIncompatibility(resolvedExperiment(a), resolvedExperiment(b)), "");
+
+  const std::string whole = tempDir("sweep_order_whole"), dir = tempDir("sweep_order");
+  (void)runExperiment(a, runOptions(whole));
+  RunOptions o = runOptions(dir);
+  o.limit_trials = 5;
+  (void)runExperiment(a, o);
+  RunOptions r = runOptions(dir);
+  r.resume = true;
+  const nlohmann::json s = runExperiment(b, r);
+  EXPECT_TRUE(s["complete"].get<bool>());
+  EXPECT_EQ(readTrials(dir + "/trials.jsonl").size(), 12u);  // 5 kept + 7 run, none twice
+  EXPECT_EQ(byKey(readTrials(dir + "/trials.jsonl")), byKey(readTrials(whole + "/trials.jsonl")));
+
+  nlohmann::json sample = base(), other = base();
+  sample["sweep"] = {{"sample", "random"},
+                     {"count", 4},
+                     {"params", {{"rmp-8.eta_rep", {{"values", {44, 88, 176}}}}}}};
+  other["sweep"] = sample["sweep"];
+  other["sweep"]["params"]["rmp-8.eta_rep"]["values"] = {176, 88, 44};
+  EXPECT_NE(experimentHash(resolvedExperiment(parseExperiment(sample, "exp.json"))),
+            experimentHash(resolvedExperiment(parseExperiment(other, "exp.json"))));
+  std::filesystem::remove_all(whole);
+  std::filesystem::remove_all(dir);
+}

@@ -1,5 +1,6 @@
-// The resolved form of an experiment, its canonical hash, and what makes a stored run not
-// resumable with an edited experiment.
+// The resolved form of an experiment, its canonical hash (of its identity form: a grid's value
+// order is no part of it), and what makes a stored run not resumable with an edited experiment.
+#include <algorithm>
 #include <cstdio>
 #include <map>
 
@@ -48,6 +49,27 @@ void diff(const nlohmann::json& a, const nlohmann::json& b, const std::string& p
   out.push_back(path + ": stored " + shortDump(a) + ", now " + shortDump(b));
 }
 
+/// The resolved experiment as its identity (the hash, --resume's comparison): a grid's value
+/// lists and its points sorted (JSON order, numbers numerically), so a grid axis written in
+/// another order is the same experiment. Safe because nothing of a trial depends on a point's
+/// place in the grid: a record names its point by its values (`point`, the trial key), its seed
+/// does not depend on the point, and the summary's cells are sorted by point. A sample keeps its
+/// `values` in order (the order decides which value each draw takes). A grid whose lists are
+/// sorted already is unchanged, so its hash is the one it always had (docs/formats.md "sweep").
+nlohmann::json identityForm(const nlohmann::json& resolved) {
+  if (!resolved.is_object() || !resolved.contains("sweep") || !resolved["sweep"].is_object() ||
+      resolved["sweep"].value("mode", nlohmann::json()) != "grid")
+    return resolved;
+  nlohmann::json out = resolved;
+  nlohmann::json& sweep = out["sweep"];
+  if (sweep.contains("spec") && sweep["spec"].is_object())
+    for (auto& [key, values] : sweep["spec"].items())
+      if (values.is_array()) std::sort(values.begin(), values.end());
+  if (sweep.contains("points") && sweep["points"].is_array())
+    std::sort(sweep["points"].begin(), sweep["points"].end());
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json resolvedExperiment(const ExperimentConfig& cfg) {
@@ -85,7 +107,7 @@ nlohmann::json resolvedExperiment(const ExperimentConfig& cfg) {
 
 std::string experimentHash(const nlohmann::json& resolved) {
   uint64_t h = 1469598103934665603ULL;  // FNV-1a 64; nlohmann::json sorts object keys
-  for (unsigned char c : resolved.dump()) h = (h ^ c) * 1099511628211ULL;
+  for (unsigned char c : identityForm(resolved).dump()) h = (h ^ c) * 1099511628211ULL;
   char buf[17];
   std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
   return buf;
@@ -94,7 +116,7 @@ std::string experimentHash(const nlohmann::json& resolved) {
 std::string resumeIncompatibility(const nlohmann::json& stored, const nlohmann::json& now) {
   constexpr size_t kLimit = 6;
   std::vector<std::string> out;
-  nlohmann::json a = stored, b = now;
+  nlohmann::json a = identityForm(stored), b = identityForm(now);
   const nlohmann::json pa = a.value("planners", nlohmann::json::object());
   const nlohmann::json pb = b.value("planners", nlohmann::json::object());
   a.erase("planners");

@@ -137,10 +137,13 @@ World materializeWorld(const ExperimentConfig& config, const WorldSpec& spec);
 /// The experiment as it will run: every world, map, sim and planner value resolved (no file
 /// cosmetics such as "description"); canonical (sorted keys), so equal experiments dump equal.
 nlohmann::json resolvedExperiment(const ExperimentConfig& config);
-/// Canonical hash of a resolved experiment: 16 hex digits of FNV-1a 64 over its compact dump.
+/// Canonical hash of a resolved experiment: 16 hex digits of FNV-1a 64 over the compact dump of
+/// its identity form, where a grid sweep's value lists and points are sorted (the order of a grid
+/// axis's values is no part of the experiment; docs/formats.md "sweep").
 std::string experimentHash(const nlohmann::json& resolved);
 /// Why a run stored with `stored` cannot be resumed as `now` ("" if it can): the first few
-/// differing fields ("planners[rmp-8].rays: stored 64, now 4096"). Removing planners is allowed.
+/// differing fields of their identity forms ("planners[rmp-8].rays: stored 64, now 4096"; a grid
+/// axis reordered is no difference). Removing planners is allowed.
 std::string resumeIncompatibility(const nlohmann::json& stored, const nlohmann::json& now);
 
 }  // namespace rmpbench
