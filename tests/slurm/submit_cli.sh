@@ -3,7 +3,9 @@
 # refused submission exits 3 with one line of its own and leaves none of the folders it made
 # (once OUT/logs stayed behind), while an OUT or OUT/logs that was there before stays; a merge
 # job that cannot be submitted cancels the queued shard array; a submission that goes through
-# prints "ARRAY_JOB_ID MERGE_JOB_ID".
+# prints "ARRAY_JOB_ID MERGE_JOB_ID". Shards another build began (a requeue after a rebuild) are
+# refused by the check and by their task (run_shard.sbatch, run here as Slurm would) with a line
+# naming submit.sh --allow-other-build, which the check and the tasks pass on to rmpbench run.
 set -euo pipefail
 BIN="$(realpath "$1")"; EXP="$(realpath "$2")"; ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
 SUBMIT="$ROOT/scripts/slurm/submit.sh"
@@ -16,6 +18,7 @@ mkdir "$T/bin"
 cat >"$T/bin/sbatch" <<SH
 #!/usr/bin/env bash
 k=\$(( \$(cat "$T/calls" 2>/dev/null || echo 0) + 1 )); echo \$k >"$T/calls"
+echo "ALLOW_OTHER_BUILD=\${ALLOW_OTHER_BUILD:-unset}" >>"$T/env"
 case " \${FAIL_AT:-} " in *" \$k "*) echo "sbatch: error: Unable to contact slurm controller" >&2; exit 1;; esac
 echo "10\$k;cluster"
 SH
@@ -25,10 +28,11 @@ echo "\$*" >>"$T/cancelled"
 SH
 chmod +x "$T/bin/sbatch" "$T/bin/scancel"
 # submit OUT [FAIL_AT]: runs submit.sh with the fakes; stdout to $T/out, stderr to $T/err; rc.
+# submit OUT [FAIL_AT [OPTION]]: OPTION (e.g. --allow-other-build) goes before the experiment.
 submit() {
-  rm -f "$T/calls" "$T/cancelled"
+  rm -f "$T/calls" "$T/cancelled" "$T/env"
   set +e
-  FAIL_AT="${2:-}" PATH="$T/bin:$PATH" RMPBENCH="$BIN" bash "$SUBMIT" "$EXP" "$1" 2 >"$T/out" 2>"$T/err"
+  FAIL_AT="${2:-}" PATH="$T/bin:$PATH" RMPBENCH="$BIN" bash "$SUBMIT" ${3:+"$3"} "$EXP" "$1" 2 >"$T/out" 2>"$T/err"
   local rc=$?
   set -e
   return $rc
@@ -78,4 +82,51 @@ grep -q "shard-1 holds a different experiment" "$T/err" || fail "another experim
 # The same experiment's shard folder (a resubmission after a preemption) is accepted.
 "$BIN" run "$EXP" --shard 1/2 -o "$T/o8/shard-1" --quiet >/dev/null 2>&1 || fail "own shard run"
 submit "$T/o8" || fail "own shards: exit $?"
-echo "PASS: refused submissions exit 3 leaving nothing they made; the merge's refusal cancels the array; another experiment's shards are refused before any sbatch"
+grep -qx "ALLOW_OTHER_BUILD=0" "$T/env" || fail "own shards: the jobs got $(cat "$T/env")"
+# A shard another build began (the binary rebuilt before a requeue): its task refuses it (exit 2)
+# with a line that says to submit again with --allow-other-build (once only rmpbench's own, which
+# names a flag submit.sh could not pass on), and so does the check before any sbatch.
+"$BIN" run "$EXP" --shard 1/2 -o "$T/o9/shard-1" --limit-trials 2 --quiet >/dev/null 2>&1 || fail "shard run"
+/usr/bin/python3 - "$T/o9/shard-1" <<'PY'
+import json, os, sys
+for name in ("summary.json", "experiment.json"):
+    path = os.path.join(sys.argv[1], name)
+    doc = json.load(open(path))
+    if name == "summary.json":
+        doc["build"]["version"] = "0.0.9+deadbeef0000"
+    else:
+        doc["build_version"] = "0.0.9+deadbeef0000"
+    json.dump(doc, open(path, "w"), indent=2)
+PY
+cp -r "$T/o9" "$T/o9.before"
+task() {  # run_shard.sbatch as Slurm runs task 1 of 2 of the array, with $1 as ALLOW_OTHER_BUILD
+  set +e
+  SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=2 RMPBENCH="$BIN" EXPERIMENT="$EXP" OUT="$T/o9" \
+    ALLOW_OTHER_BUILD="$1" bash "$ROOT/scripts/slurm/run_shard.sbatch" >"$T/out" 2>"$T/err"
+  local rc=$?
+  set -e
+  return $rc
+}
+rc=0; task 0 || rc=$?
+[ $rc = 2 ] || fail "another build's shard: the task exited $rc, expected 2"
+grep -q "run by build \"0.0.9+deadbeef0000\"" "$T/err" || fail "another build's shard: no refusal"
+last_line | grep -q "^run_shard.sbatch: shard 1/2: $T/o9/shard-1 holds trials of another build.*submit again with: scripts/slurm/submit.sh --allow-other-build $EXP $T/o9 2" ||
+  fail "another build's shard: the task's last line does not say how to continue"
+diff -r "$T/o9" "$T/o9.before" >/dev/null || fail "another build's shard: the refused task changed it"
+rc=0; submit "$T/o9" || rc=$?
+[ $rc = 2 ] && [ ! -e "$T/calls" ] || fail "another build's shards: submission exit $rc, expected 2 before any sbatch"
+last_line | grep -q "submit.sh: the shards in $T/o9 hold trials of another build (refused above): submit with --allow-other-build" ||
+  fail "another build's shards: the check's last line does not name --allow-other-build"
+# With --allow-other-build: submitted, the jobs get it, and the task continues the shard.
+submit "$T/o9" "" --allow-other-build || fail "--allow-other-build: exit $?"
+[ "$(cat "$T/out")" = "101 102" ] && grep -qx "ALLOW_OTHER_BUILD=1" "$T/env" ||
+  fail "--allow-other-build: printed '$(cat "$T/out")', the jobs got $(cat "$T/env" 2>/dev/null)"
+task 1 || fail "--allow-other-build: the task exited $?: $(cat "$T/err")"
+/usr/bin/python3 -c 'import json, sys; s = json.load(open(sys.argv[1])); sys.exit(not (s["complete"] and s["builds"][0] == "0.0.9+deadbeef0000"))' \
+  "$T/o9/shard-1/summary.json" || fail "--allow-other-build: the shard is not complete with both builds"
+# The option after N would reach sbatch: refused by name.
+set +e
+PATH="$T/bin:$PATH" RMPBENCH="$BIN" bash "$SUBMIT" "$EXP" "$T/o10" 2 --allow-other-build >"$T/out" 2>"$T/err"; rc=$?
+set -e
+[ $rc = 2 ] && last_line | grep -q "allow-other-build goes before EXPERIMENT.json" || fail "option after N: rc $rc"
+echo "PASS: refused submissions exit 3 leaving nothing they made; the merge's refusal cancels the array; another experiment's shards are refused before any sbatch; another build's shards are refused naming submit.sh --allow-other-build, which the tasks pass on"
