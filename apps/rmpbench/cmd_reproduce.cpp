@@ -483,8 +483,8 @@ int reproduce(const Options& o) {
                                             : "";
     stage(1, "runs",
           p.name + ": " + counted(n, "trial") + before + " (" + std::to_string(i + 1) + "/" +
-              std::to_string(plan.size()) + " experiments, " + std::to_string(done_before) + "/" +
-              std::to_string(total) + " trials before it; " + eta + ")");
+              counted(plan.size(), "experiment") + ", " + std::to_string(done_before) + "/" +
+              counted(total, "trial") + " before it; " + eta + ")");
     RunOptions ro;
     ro.out_dir = p.dir;
     ro.device = o.device;
@@ -493,6 +493,17 @@ int reproduce(const Options& o) {
     ro.stop = &g_stop;
     ro.allow_other_build = o.allow_other_build;
     ro.resume = fs::exists(p.dir + "/trials.jsonl");
+    // --force: a stage kept only gzipped starts over as `run --force` does (its trials.jsonl.gz
+    // and summary removed), and so do the figures drawn from its trials before: the plots of
+    // figures/NAME (a throughput.png is not redrawn for a run without batches) and, for the
+    // renders, the figures/render_WORLD.png that would be kept.
+    if (o.force && !ro.resume && fs::exists(p.dir + "/trials.jsonl.gz")) {
+      ro.force = true;
+      fs::remove_all(o.out_dir + "/figures/" + p.name);
+      if (p.name == "renders")
+        for (const WorldSpec& w : p.cfg->worlds)
+          fs::remove(o.out_dir + "/figures/render_" + w.id + ".png");
+    }
     const size_t kept = ro.resume ? readTrials(p.dir + "/trials.jsonl").size() : 0;
     const double t_exp = monotonicSeconds();
     nlohmann::json summary;
@@ -678,7 +689,8 @@ int reproduce(const Options& o) {
       runChildren(jobs, parallel, lidar_log, [&](size_t done) {
         if (o.quiet || done % std::max<size_t>(1, jobs.size() / 4) != 0) return;
         const double el = monotonicSeconds() - t0;
-        std::fprintf(stderr, "[reproduce 3/6 lidar] %zu/%zu trials, ETA %s\n", done, jobs.size(),
+        std::fprintf(stderr, "[reproduce 3/6 lidar] %zu/%s, ETA %s\n", done,
+                     counted(jobs.size(), "trial").c_str(),
                      fmtSeconds(el / done * (jobs.size() - done)).c_str());
       });
       for (ChildJob& j : jobs) {
