@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The regression check (ctest baseline_regression): runs experiments/baseline.json on the CPU and
 # compares it with the committed results/baseline/ (rmpbench compare: McNemar's exact test on
-# success, paired by world, Mann-Whitney U on smoothness, Holm-corrected over the gated tests). Fails (exit 1) on a significant drop
+# success and the Wilcoxon signed-rank test on smoothness, both paired by world, Holm-corrected
+# over the gated tests). Fails (exit 1) on a significant drop
 # and prints the table either way. Planning time is reported but not gated: the committed times
 # were measured on another machine under another load.
 # Usage: scripts/check_baseline.sh [path/to/rmpbench]   (default build/apps/rmpbench)

@@ -73,8 +73,9 @@ void addCompareCommand(CLI::App& sub, Action& action) {
                "are warnings (by default they fail, exit 1)");
   sub.footer(
       "Success: McNemar's exact test where the trials pair by world, else Fisher's exact test; "
-      "smoothness, planning time: Mann-Whitney U on successful trials (paired: the worlds "
-      "successful in both runs); one-sided, Holm-corrected over the gated tests "
+      "smoothness, planning time: the Wilcoxon signed-rank test on the worlds successful in both "
+      "runs where the trials pair, else Mann-Whitney U on successful trials; one-sided, "
+      "Holm-corrected over the gated tests "
       "(docs/formats.md).\nExit codes: 0 nothing gated got significantly worse; 1 something did, "
       "OUT is incomplete or misses cells of BASE, or a gated metric could be tested in no cell; 2 "
       "bad input or different experiments.");

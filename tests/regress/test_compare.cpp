@@ -142,9 +142,14 @@ TEST(Compare, IdenticalRunsPass) {
   EXPECT_DOUBLE_EQ(c["success"]["difference"].get<double>(), 0);
   EXPECT_EQ(c["smoothness"]["verdict"], "same");
   EXPECT_EQ(c["planning_time_s"]["verdict"], "same");
-  // Identical samples (the 15 worlds successful in both): U = n²/2, the one-sided p is above
-  // one half.
-  EXPECT_DOUBLE_EQ(c["planning_time_s"]["u"].get<double>(), 112.5);
+  // The 15 worlds successful in both, paired: every difference zero, dropped, so no evidence
+  // either way (p = 1; once the U test of independent samples, U = n²/2).
+  EXPECT_EQ(c["planning_time_s"]["test"], "wilcoxon");
+  EXPECT_EQ(c["planning_time_s"]["n_zero"], 15);
+  EXPECT_EQ(c["planning_time_s"]["n_nonzero"], 0);
+  EXPECT_EQ(c["planning_time_s"]["p_worse"], 1);
+  EXPECT_EQ(c["planning_time_s"]["p_better"], 1);
+  EXPECT_FALSE(c["planning_time_s"].contains("u"));
   EXPECT_FALSE(formatCompareTable(r).empty());
   EXPECT_NE(formatCompareMarkdown(r).find("no significant regression"), std::string::npos);
 }
@@ -193,14 +198,16 @@ TEST(Compare, SmallDropIsNotSignificant) {
 }
 
 TEST(Compare, SlowerAndRougherAreWorse) {
-  // Out's times all above base's (U = 0 of base vs out): exact p tiny; smoothness all lower.
+  // Out's time above base's on each of the 30 worlds (paired: W+ = 1 + ... + 30 = 465, every
+  // difference positive), smoothness below on each (W+ = 0).
   const RunData a = makeRun("a", 30, 30, 0.99, 0.010), b = makeRun("b", 30, 30, 0.90, 0.020);
   const nlohmann::json r = compareRuns(a, b, {});
   const auto& c = r["cells"][0];
   EXPECT_EQ(c["planning_time_s"]["verdict"], "worse");
-  EXPECT_DOUBLE_EQ(c["planning_time_s"]["u"].get<double>(), 900);  // every out time > base
+  EXPECT_EQ(c["planning_time_s"]["test"], "wilcoxon");
+  EXPECT_DOUBLE_EQ(c["planning_time_s"]["w_plus"].get<double>(), 465);
   EXPECT_EQ(c["smoothness"]["verdict"], "worse");
-  EXPECT_DOUBLE_EQ(c["smoothness"]["u"].get<double>(), 0);
+  EXPECT_DOUBLE_EQ(c["smoothness"]["w_plus"].get<double>(), 0);
   EXPECT_EQ(r["regressions"], 2);
   // Not gating on time: only smoothness fails.
   CompareOptions opt;
@@ -209,13 +216,21 @@ TEST(Compare, SlowerAndRougherAreWorse) {
   EXPECT_EQ(g["regressions"], 1);
   EXPECT_EQ(g["cells"][0]["planning_time_s"]["gated"], false);
   EXPECT_EQ(g["cells"][0]["planning_time_s"]["verdict"], "worse");  // still reported
-  EXPECT_NE(formatCompareTable(g).find("time (Mann-Whitney p = "), std::string::npos)
+  EXPECT_NE(formatCompareTable(g).find("time (Wilcoxon p = "), std::string::npos)
       << formatCompareTable(g);
   EXPECT_NE(formatCompareTable(g).find(", not gated)"), std::string::npos) << formatCompareTable(g);
-  // Faster and smoother: "better", each with its Mann-Whitney p.
+  // Faster and smoother: "better", each with its Wilcoxon p.
   const std::string back = formatCompareMarkdown(compareRuns(b, a, opt));
-  EXPECT_NE(back.find("better: smoothness (Mann-Whitney p = "), std::string::npos) << back;
-  EXPECT_NE(back.find("time (Mann-Whitney p = "), std::string::npos) << back;
+  EXPECT_NE(back.find("better: smoothness (Wilcoxon p = "), std::string::npos) << back;
+  EXPECT_NE(back.find("time (Wilcoxon p = "), std::string::npos) << back;
+  // On worlds that do not pair: Mann-Whitney U (U = 900 of OUT's times: each above every one
+  // of BASE's), and the verdict names it.
+  const nlohmann::json u = compareRuns(a, onOtherWorlds(b), opt);
+  EXPECT_EQ(u["cells"][0]["planning_time_s"]["test"], "mann-whitney");
+  EXPECT_DOUBLE_EQ(u["cells"][0]["planning_time_s"]["u"].get<double>(), 900);
+  EXPECT_DOUBLE_EQ(u["cells"][0]["smoothness"]["u"].get<double>(), 0);
+  EXPECT_NE(formatCompareTable(u).find("time (Mann-Whitney p = "), std::string::npos)
+      << formatCompareTable(u);
 }
 
 TEST(Compare, DifferentExperimentsAreAnErrorUnlessAllowed) {
@@ -444,12 +459,17 @@ TEST(Compare, TimeIsTestedOnWorldsSuccessfulInBoth) {
   EXPECT_EQ(c["planning_time_s"]["values"], "successful in both runs (paired by world)");
   EXPECT_EQ(c["planning_time_s"]["verdict"], "same");
   EXPECT_EQ(formatCompareTable(r).find("better"), std::string::npos) << formatCompareTable(r);
-  // Faster on those 5 worlds too (5 ms against 10 ms: exact U p = 1/252, scipy mannwhitneyu
-  // 0.00397): the test says better, the verdict is withheld while success is worse.
-  const RunData fast = patternRun("b", "SSSSSFFFFFFFFFFFFFFF", 0.005, 0.001);
+  // Faster on each of those 5 worlds too (by 5.0, 4.8, 4.6, 4.4, 4.2 ms: no tie, W+ = 0, the
+  // exact signed-rank p = 2^-5): the test says better, the verdict is withheld while success
+  // is worse.
+  RunData fast = patternRun("b", "SSSSSFFFFFFFFFFFFFFF", 0.005, 0.001);
+  for (int i = 0; i < 5; ++i)
+    fast.trials[i]["planning_time_s"] =
+        a.trials[i]["planning_time_s"].get<double>() - 0.005 + 0.0002 * i;
   const nlohmann::json f = compareRuns(a, fast, opt);
   const auto& ft = f["cells"][0]["planning_time_s"];
-  EXPECT_NEAR(ft["p_better"].get<double>(), 1.0 / 252, 1e-12);
+  EXPECT_EQ(ft["exact"], true);
+  EXPECT_DOUBLE_EQ(ft["p_better"].get<double>(), 1.0 / 32);
   EXPECT_EQ(ft["verdict"], "withheld");
   EXPECT_EQ(f["better"], 0);
   EXPECT_EQ(formatCompareTable(f).find("better"), std::string::npos) << formatCompareTable(f);
@@ -457,12 +477,86 @@ TEST(Compare, TimeIsTestedOnWorldsSuccessfulInBoth) {
   // Without the success drop the same times are "better".
   const nlohmann::json g = compareRuns(patternRun("a", "SSSSSFFFFFFFFFFFFFFF"), fast, opt);
   EXPECT_EQ(g["cells"][0]["planning_time_s"]["verdict"], "better");
-  EXPECT_NE(formatCompareTable(g).find("better: time (Mann-Whitney p = "), std::string::npos);
+  EXPECT_NE(formatCompareTable(g).find("better: time (Wilcoxon p = 0.0312)"), std::string::npos)
+      << formatCompareTable(g);
   // Not paired: each run's successful trials.
   const nlohmann::json u = compareRuns(a, onOtherWorlds(b), opt);
   EXPECT_EQ(u["cells"][0]["planning_time_s"]["out"]["n"], 5);
   EXPECT_EQ(u["cells"][0]["planning_time_s"]["base"]["n"], 20);
   EXPECT_EQ(u["cells"][0]["planning_time_s"]["values"], "successful trials");
+  EXPECT_EQ(u["cells"][0]["planning_time_s"]["test"], "mann-whitney");
+}
+
+TEST(Compare, PairedCellsUseWilcoxonSignedRank) {
+  // 12 worlds whose times spread from 10 to 120 ms, OUT 2 % slower on each. Paired by world:
+  // every difference OUT - BASE positive and no two equal (0.2 ms · (i + 1)), W+ = 1 + ... + 12
+  // = 78, exact p_worse = P(W+ >= 78) = 2^-12 (the one sign assignment of 4096 with all signs
+  // +). Once tested as independent samples by Mann-Whitney U, the spread hid the shift: U = 78
+  // of 144 pairs, p far above 0.05 (OUT's time i beats BASE's 0..i: Σ (i + 1) = 78).
+  auto spread = [](RunData r, double factor) {
+    for (int i = 0; i < 12; ++i) r.trials[i]["planning_time_s"] = 0.01 * (i + 1) * factor;
+    return r;
+  };
+  const RunData a = spread(patternRun("a", "SSSSSSSSSSSS"), 1.0),
+                b = spread(patternRun("b", "SSSSSSSSSSSS"), 1.02);
+  CompareOptions opt;
+  opt.gate = {"time"};
+  const nlohmann::json r = compareRuns(a, b, opt);
+  const auto& t = r["cells"][0]["planning_time_s"];
+  EXPECT_EQ(t["test"], "wilcoxon");
+  EXPECT_EQ(t["exact"], true);
+  EXPECT_DOUBLE_EQ(t["w_plus"].get<double>(), 78);
+  EXPECT_EQ(t["n_nonzero"], 12);
+  EXPECT_EQ(t["n_zero"], 0);
+  EXPECT_DOUBLE_EQ(t["p_worse"].get<double>(), 1.0 / 4096);
+  EXPECT_DOUBLE_EQ(t["p_better"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(t["p_worse_holm"].get<double>(), 1.0 / 4096);  // the gated family: 1 test
+  EXPECT_EQ(t["verdict"], "worse");
+  EXPECT_EQ(r["result"], "fail");
+  EXPECT_FALSE(t.contains("u"));
+  // Smoothness equal on every world: 12 zero differences dropped, no evidence (p = 1).
+  const auto& sm = r["cells"][0]["smoothness"];
+  EXPECT_EQ(sm["test"], "wilcoxon");
+  EXPECT_EQ(sm["n_zero"], 12);
+  EXPECT_EQ(sm["p_worse"], 1);
+  EXPECT_EQ(sm["verdict"], "same");
+  ASSERT_TRUE(r["tests"].contains("planning_time_s_paired"));
+  EXPECT_NE(r["tests"]["planning_time_s_paired"].get<std::string>().find("Wilcoxon signed-rank"),
+            std::string::npos);
+  const std::string table = formatCompareTable(r);
+  EXPECT_NE(table.find("WORSE: time (Wilcoxon p = 0.0002)"), std::string::npos) << table;
+  EXPECT_NE(table.find("smoothness and planning time: Wilcoxon signed-rank test on the "
+                       "differences of the worlds successful in both runs (1 cell); all "
+                       "one-sided"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(formatCompareMarkdown(r).find("**WORSE: time (Wilcoxon p = 0.0002)**"),
+            std::string::npos);
+  // The same values on worlds that do not pair: independent samples, Mann-Whitney U (U = 78,
+  // not significant), and the output says so.
+  const nlohmann::json u = compareRuns(a, onOtherWorlds(b), opt);
+  const auto& ut = u["cells"][0]["planning_time_s"];
+  EXPECT_EQ(ut["test"], "mann-whitney");
+  EXPECT_DOUBLE_EQ(ut["u"].get<double>(), 78);
+  EXPECT_GT(ut["p_worse"].get<double>(), 0.3);
+  EXPECT_EQ(ut["verdict"], "same");
+  EXPECT_FALSE(ut.contains("w_plus"));
+  EXPECT_NE(formatCompareTable(u).find("smoothness and planning time: Mann-Whitney U on "
+                                       "successful trials, not paired (1 cell: the runs' worlds "
+                                       "differ)"),
+            std::string::npos)
+      << formatCompareTable(u);
+  // Summary only: no rank test, and the tests line says so.
+  RunData summary_only = b;
+  summary_only.has_trials = false;
+  summary_only.trials.clear();
+  opt.gate = {"success"};
+  const nlohmann::json so = compareRuns(a, summary_only, opt);
+  EXPECT_FALSE(so["cells"][0]["planning_time_s"].contains("test"));
+  EXPECT_NE(formatCompareTable(so).find("smoothness and planning time: untested (1 cell: summary "
+                                        "only)"),
+            std::string::npos)
+      << formatCompareTable(so);
 }
 
 TEST(Compare, GatedMetricWithoutPerTrialValuesFails) {

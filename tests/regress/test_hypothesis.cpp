@@ -1,7 +1,10 @@
 // Reference tests of the hypothesis tests of `rmpbench compare` (lib/regress/hypothesis.h).
 // Reference values: hand-computed where stated, otherwise computed independently with SciPy
-// 1.10.1 (scipy.stats.fisher_exact, scipy.stats.mannwhitneyu; the calls are quoted). Tolerance:
-// 1e-9 relative (the values are quoted to 12 significant digits; the implementation sums
+// 1.10.1 (scipy.stats.fisher_exact, scipy.stats.mannwhitneyu; the calls are quoted). The
+// Wilcoxon signed-rank test's exact p-values are checked against an enumeration of all 2^n sign
+// assignments written here (exact p-values are sums of integer counts over 2^n, exact in doubles,
+// so compared exactly), and its approximation against z values worked out in the comments.
+// Tolerance: 1e-9 relative (the values are quoted to 12 significant digits; the implementation sums
 // hypergeometric terms from lgamma, good to ~1e-13).
 #include <gtest/gtest.h>
 
@@ -16,6 +19,21 @@ namespace {
 
 void expectRel(double got, double want, const char* what) {
   EXPECT_NEAR(got, want, 1e-9 * std::max(1.0, std::fabs(want))) << what;
+}
+
+/// P(W+ <= w) and P(W+ >= w) for ranks 1..n by enumerating the 2^n sign assignments (W+ = the
+/// sum of the ranks given a + sign): independent of the library's generating-function counts.
+std::pair<double, double> enumerateSignedRank(int n, double w) {
+  long le = 0, ge = 0;
+  for (long mask = 0; mask < (1L << n); ++mask) {
+    double s = 0;
+    for (int i = 0; i < n; ++i)
+      if (mask >> i & 1) s += i + 1;
+    le += s <= w ? 1 : 0;
+    ge += s >= w ? 1 : 0;
+  }
+  const double total = std::ldexp(1.0, n);
+  return {le / total, ge / total};
 }
 
 struct FisherCase {
@@ -206,4 +224,145 @@ TEST(Binomial, MatchesScipy) {
     expectRel(r.less, c.less, (at + " less").c_str());
     expectRel(r.two_sided, c.two, (at + " two-sided").c_str());
   }
+}
+
+TEST(Wilcoxon, TinySamplesByHand) {
+  // d = x - y = {1, -2, 3}: ranks 1, 2, 3, W+ = 1 + 3 = 4. The 8 sign assignments give W+ = 0,
+  // 1, 2, 3, 3 ({1, 2} and {3}), 4, 5, 6: P(W+ <= 4) = 6/8, P(W+ >= 4) = 3/8.
+  const WilcoxonResult r = wilcoxonSignedRank({11, 8, 13}, {10, 10, 10});
+  EXPECT_DOUBLE_EQ(r.w_plus, 4);
+  EXPECT_EQ(r.n_nonzero, 3);
+  EXPECT_EQ(r.n_zero, 0);
+  EXPECT_TRUE(r.exact);
+  EXPECT_DOUBLE_EQ(r.less, 6.0 / 8);
+  EXPECT_DOUBLE_EQ(r.greater, 3.0 / 8);
+  EXPECT_DOUBLE_EQ(r.two_sided, 6.0 / 8);
+  // One positive difference: W+ = 1, P(W+ >= 1) = 1/2, P(W+ <= 1) = 1.
+  const WilcoxonResult one = wilcoxonSignedRank({2}, {1.5});
+  EXPECT_DOUBLE_EQ(one.greater, 0.5);
+  EXPECT_DOUBLE_EQ(one.less, 1);
+  EXPECT_EQ(one.two_sided, 1);
+  // Every one of 6 differences negative: W+ = 0, P = 2^-6; swapped, W+ = 21 and greater = 2^-6.
+  const std::vector<double> lo = {1, 2, 3, 4, 5, 6}, hi = {1.5, 3, 4.5, 6, 7.5, 9};
+  const WilcoxonResult neg = wilcoxonSignedRank(lo, hi), pos = wilcoxonSignedRank(hi, lo);
+  EXPECT_DOUBLE_EQ(neg.w_plus, 0);
+  EXPECT_DOUBLE_EQ(neg.less, 1.0 / 64);
+  EXPECT_DOUBLE_EQ(neg.two_sided, 2.0 / 64);
+  EXPECT_DOUBLE_EQ(pos.w_plus, 21);
+  EXPECT_DOUBLE_EQ(pos.greater, 1.0 / 64);
+  EXPECT_DOUBLE_EQ(pos.less, 1);
+}
+
+TEST(Wilcoxon, ExactMatchesEnumeration) {
+  // Tie-free differences of n = 1..16 (|d| distinct, mixed signs: the sign of d_i from the bits
+  // of a fixed pattern): the library's p-values against all 2^n sign assignments.
+  for (int n = 1; n <= 16; ++n) {
+    std::vector<double> x, y;
+    double w = 0;
+    for (int i = 0; i < n; ++i) {
+      // |d| = 0.37 (i + 1) + 0.01 i², increasing in i, so rank i + 1; every third one negative.
+      const double mag = 0.37 * (i + 1) + 0.01 * i * i;
+      const bool negative = (i * 7 + n) % 3 == 0;
+      x.push_back(5.0 + (negative ? -mag : mag));
+      y.push_back(5.0);
+      w += negative ? 0 : i + 1;
+    }
+    const WilcoxonResult r = wilcoxonSignedRank(x, y);
+    const auto [le, ge] = enumerateSignedRank(n, w);
+    const std::string at = "n = " + std::to_string(n);
+    ASSERT_TRUE(r.exact) << at;
+    EXPECT_DOUBLE_EQ(r.w_plus, w) << at;
+    EXPECT_DOUBLE_EQ(r.less, le) << at;
+    EXPECT_DOUBLE_EQ(r.greater, ge) << at;
+    EXPECT_DOUBLE_EQ(r.two_sided, std::min(1.0, 2 * std::min(le, ge))) << at;
+  }
+}
+
+TEST(Wilcoxon, KnownValues) {
+  // R's ?wilcox.test example (Hollander & Wolfe 1973, p. 29, depression scale before and after
+  // therapy): wilcox.test(x, y, paired = TRUE, alternative = "greater") gives V = 40, p-value =
+  // 0.01953. By hand: W+ = 40 of 45, so W- = 5, and 10 of the 512 subsets of {1..9} sum to at
+  // most 5 ({}, {1}..{5}, {1,2}, {1,3}, {1,4}, {2,3}): p = 10/512.
+  const std::vector<double> x = {1.83, 0.50, 1.62, 2.48, 1.68, 1.88, 1.55, 3.06, 1.30};
+  const std::vector<double> y = {0.878, 0.647, 0.598, 2.05, 1.06, 1.29, 1.06, 3.14, 1.29};
+  const WilcoxonResult r = wilcoxonSignedRank(x, y);
+  EXPECT_TRUE(r.exact);
+  EXPECT_DOUBLE_EQ(r.w_plus, 40);
+  EXPECT_DOUBLE_EQ(r.greater, 10.0 / 512);
+  // Darwin's Zea mays height differences (cross- minus self-fertilised, eighths of an inch; the
+  // example of scipy.stats.wilcoxon's documentation): W+ = 96, W- = 10 + 14 = 24; 676 of the
+  // 2^15 sign assignments have W- <= 24 (counted by enumerateSignedRank): greater = 676/32768 =
+  // 0.0206298828125, two-sided 0.041259765625 (SciPy's documented values).
+  const std::vector<double> d = {6, 8, 14, 16, 23, 24, 28, 29, 41, -48, 49, 56, 60, -67, 75};
+  const WilcoxonResult z = wilcoxonSignedRank(d, std::vector<double>(d.size(), 0.0));
+  EXPECT_TRUE(z.exact);
+  EXPECT_DOUBLE_EQ(z.w_plus, 96);
+  EXPECT_DOUBLE_EQ(z.greater, 676.0 / 32768);
+  EXPECT_DOUBLE_EQ(z.two_sided, 0.041259765625);
+  EXPECT_DOUBLE_EQ(enumerateSignedRank(15, 96).second, 676.0 / 32768);
+}
+
+TEST(Wilcoxon, ZerosAreDroppedAndUseTheNormalApproximation) {
+  // d = {0, 0, 1, 2, -3, 4, 5}: the two zeros dropped (zero_method 'wilcox'), n = 5, W+ = 1 + 2
+  // + 4 + 5 = 12; with zeros present the normal approximation (R and SciPy): mean 5·6/4 = 7.5,
+  // variance 5·6·11/24 = 13.75, greater = Φ(−(12 − 7.5 − 0.5)/√13.75) = 0.14035633263 (Python's
+  // math.erfc), less = Φ((12 − 7.5 + 0.5)/√13.75) = 0.91123507379.
+  const WilcoxonResult r = wilcoxonSignedRank({3, 3, 4, 5, 0, 7, 8}, {3, 3, 3, 3, 3, 3, 3});
+  EXPECT_EQ(r.n_zero, 2);
+  EXPECT_EQ(r.n_nonzero, 5);
+  EXPECT_FALSE(r.exact);
+  EXPECT_DOUBLE_EQ(r.w_plus, 12);
+  expectRel(r.greater, 0.1403563326342479, "greater");
+  expectRel(r.less, 0.9112350737939232, "less");
+  expectRel(r.two_sided, 0.2807126652684958, "two-sided");
+  // Every difference zero (identical runs): no evidence.
+  const WilcoxonResult same = wilcoxonSignedRank({1, 2, 3}, {1, 2, 3});
+  EXPECT_EQ(same.n_nonzero, 0);
+  EXPECT_EQ(same.n_zero, 3);
+  EXPECT_EQ(same.less, 1);
+  EXPECT_EQ(same.greater, 1);
+  EXPECT_EQ(same.two_sided, 1);
+  const WilcoxonResult none = wilcoxonSignedRank({}, {});
+  EXPECT_EQ(none.greater, 1);
+}
+
+TEST(Wilcoxon, TiesUseTheCorrectedNormalApproximation) {
+  // d = {1, -1, 2, 2, 2, 3, -4, 5, 5, 6}: |d| ranks 1.5, 1.5, 4, 4, 4, 6, 7, 8.5, 8.5, 10, so
+  // W+ = 1.5 + 3·4 + 6 + 2·8.5 + 10 = 46.5; n = 10, mean 27.5, variance 10·11·21/24 − ((2³ − 2)
+  // + (3³ − 3) + (2³ − 2))/48 = 96.25 − 0.75 = 95.5; greater = Φ(−(46.5 − 27.5 − 0.5)/√95.5) =
+  // 0.029173304093 (Python's math.erfc), less = Φ((46.5 − 27.5 + 0.5)/√95.5) = 0.977001104994.
+  const std::vector<double> d = {1, -1, 2, 2, 2, 3, -4, 5, 5, 6};
+  const WilcoxonResult r = wilcoxonSignedRank(d, std::vector<double>(d.size(), 0.0));
+  EXPECT_FALSE(r.exact);
+  EXPECT_DOUBLE_EQ(r.w_plus, 46.5);
+  expectRel(r.greater, 0.029173304093212074, "greater");
+  expectRel(r.less, 0.9770011049943068, "less");
+  expectRel(r.two_sided, 0.05834660818642415, "two-sided");
+  // Swapping x and y mirrors the one-sided p-values.
+  const WilcoxonResult s = wilcoxonSignedRank(std::vector<double>(d.size(), 0.0), d);
+  EXPECT_DOUBLE_EQ(s.w_plus, 55 - 46.5);
+  expectRel(s.less, r.greater, "mirror");
+}
+
+TEST(Wilcoxon, ExactUpTo50Differences) {
+  // 50 positive, distinct differences: exact, P(W+ >= 1275) = 2^-50 (one assignment of 2^50);
+  // 51: the normal approximation (mean 51·52/4 = 663, variance 51·52·103/24 = 11381.5).
+  std::vector<double> x, y;
+  for (int i = 1; i <= 51; ++i) {
+    x.push_back(i);
+    y.push_back(0);
+  }
+  const WilcoxonResult big = wilcoxonSignedRank(x, y);
+  EXPECT_FALSE(big.exact);
+  const double want = normalCdf(-(1326 - 663 - 0.5) / std::sqrt(11381.5));  // about 2.6e-10
+  EXPECT_NEAR(big.greater, want, 1e-12 * want);
+  x.pop_back();
+  y.pop_back();
+  const WilcoxonResult r = wilcoxonSignedRank(x, y);
+  EXPECT_TRUE(r.exact);
+  EXPECT_DOUBLE_EQ(r.w_plus, 1275);
+  EXPECT_DOUBLE_EQ(r.greater, std::ldexp(1.0, -50));
+  // One difference negative (rank 1): W+ = 1274, P(W+ >= 1274) = 2 · 2^-50.
+  x[0] = -1;
+  EXPECT_DOUBLE_EQ(wilcoxonSignedRank(x, y).greater, std::ldexp(1.0, -49));
 }

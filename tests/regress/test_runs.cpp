@@ -636,6 +636,12 @@ TEST_F(Runs, CompareWithoutOutsTrialRecordsFails) {
   const nlohmann::json r = nlohmann::json::parse(slurp(dir_ + "/cmp.out"));
   EXPECT_EQ(r["paired_cells"], 5);
   EXPECT_EQ(r["unpaired_cells"]["OUT's trial records differ from its summary"], 1);
+  // Smoothness and time follow the pairing: Wilcoxon's signed-rank test in the paired cells,
+  // Mann-Whitney U in the other.
+  for (const auto& c : r["cells"])
+    for (const char* k : {"smoothness", "planning_time_s"})
+      EXPECT_EQ(c[k]["test"], c["success"]["paired"].get<bool>() ? "wilcoxon" : "mann-whitney")
+          << c.dump();
   // export says the same of the same file.
   EXPECT_EQ(sh(bin() + " export " + dir_ + "/x --csv -o " + dir_ + "/x.csv" + log), 0);
   EXPECT_NE(slurp(dir_ + "/cmp.err")

@@ -1,6 +1,6 @@
 // rmpbench compare (compare.h): cells matched by planner, sweep point and obstacle count, three
-// tests each (success paired by world where the trials pair), a Holm family of the gated tests
-// and one of the others, a verdict per test.
+// tests each (paired by world where the trials pair: McNemar, Wilcoxon signed-rank), a Holm
+// family of the gated tests and one of the others, a verdict per test.
 #include "rmpbench/regress/compare.h"
 
 #include <algorithm>
@@ -122,9 +122,16 @@ const char* kPairedSuccessTest =
     "than in OUT only) and two-sided, where every trial of the cell pairs with one of the other "
     "run by world";
 const char* kRankTest =
-    "Mann-Whitney U rank test on the per-trial values (exact permutation distribution without "
-    "ties and with a sample of <= 8, else the normal approximation with tie and continuity "
-    "correction), one-sided for each direction";
+    "Mann-Whitney U rank test on each run's successful trials' values, as independent samples "
+    "(exact permutation distribution without ties and with a sample of <= 8, else the normal "
+    "approximation with tie and continuity correction), one-sided for each direction, where the "
+    "trials do not pair by world";
+const char* kSignedRankTest =
+    "Wilcoxon signed-rank test on the differences OUT - BASE of the worlds successful in both "
+    "runs (zero differences dropped; exact distribution of W+ over the sign assignments when at "
+    "most 50 differences remain, none tied and none was zero, else the normal approximation "
+    "with tie and continuity correction), one-sided for each direction, where every trial of "
+    "the cell pairs with one of the other run by world";
 
 }  // namespace
 
@@ -251,8 +258,8 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
     warnings.push_back(counted(only_out.size(), "cell") + " only in OUT (not compared)");
 
   // Per cell: success (McNemar where the trials pair by world, else Fisher), smoothness and
-  // planning time (Mann-Whitney U on successful trials: where paired, the worlds successful in
-  // both runs).
+  // planning time (where paired, the Wilcoxon signed-rank test on the worlds successful in both
+  // runs, else Mann-Whitney U on each run's successful trials).
   static const CellRecords kNoRecords;
   auto recordsOf = [](const std::map<Key, CellRecords>& m, const Key& k) -> const CellRecords& {
     const auto it = m.find(k);
@@ -337,7 +344,8 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
     }
     cell["success"] = s;
     // The rank tests' samples: successful trials' values; where paired, those of the worlds
-    // successful in both runs (a planner that now fails on hard worlds is not "faster").
+    // successful in both runs (a planner that now fails on hard worlds is not "faster"), tested
+    // as pairs (Wilcoxon signed-rank), else as independent samples (Mann-Whitney U).
     auto rankMetric = [&](const char* key, const char* summary_key, bool higher_is_worse) {
       nlohmann::json m;
       std::vector<double> bv, ov;
@@ -366,7 +374,18 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
         m["values"] = "summaries' medians of successful trials";
       }
       m["difference"] = difference(m["base"], m["out"]);
-      if (!bv.empty() && !ov.empty()) {
+      if (ranks) m["test"] = paired ? "wilcoxon" : "mann-whitney";
+      if (paired && !bv.empty()) {
+        // d = OUT - BASE per world: "greater" is OUT's values higher.
+        const WilcoxonResult r = wilcoxonSignedRank(ov, bv);
+        m["w_plus"] = r.w_plus;
+        m["n_nonzero"] = r.n_nonzero;
+        m["n_zero"] = r.n_zero;
+        m["exact"] = r.exact;
+        m["p_worse"] = higher_is_worse ? r.greater : r.less;
+        m["p_better"] = higher_is_worse ? r.less : r.greater;
+        m["p_two_sided"] = r.two_sided;
+      } else if (!paired && !bv.empty() && !ov.empty()) {
         const MannWhitneyResult r = mannWhitneyU(ov, bv);
         m["u"] = r.u;
         m["exact"] = r.exact;
@@ -491,14 +510,10 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
   report["tests"] = {
       {"success_paired", kPairedSuccessTest},
       {"success", kSuccessTest},
-      {"smoothness",
-       std::string(kRankTest) +
-           " (successful trials; where paired, the worlds successful in both runs; p_worse: "
-           "OUT's values lower)"},
-      {"planning_time_s",
-       std::string(kRankTest) +
-           " (successful trials; where paired, the worlds successful in both runs; p_worse: "
-           "OUT's values higher)"},
+      {"smoothness_paired", std::string(kSignedRankTest) + " (p_worse: OUT's values lower)"},
+      {"smoothness", std::string(kRankTest) + " (p_worse: OUT's values lower)"},
+      {"planning_time_s_paired", std::string(kSignedRankTest) + " (p_worse: OUT's values higher)"},
+      {"planning_time_s", std::string(kRankTest) + " (p_worse: OUT's values higher)"},
       {"correction",
        "Holm step-down over the gated tests of this comparison (all cells), and apart over the "
        "tests not gated, separately for each direction; a test is worse or better when its "
@@ -547,9 +562,11 @@ std::string supportText(const nlohmann::json& t, const char* key, const std::str
   const char* field = verdict == "worse" ? "p_worse_holm" : "p_better_holm";
   if (!t.contains(field)) return "";
   const double p = t[field];
-  const std::string test = std::string(key) != "success"      ? "Mann-Whitney"
-                           : t.value("test", "") == "mcnemar" ? "McNemar"
-                                                              : "Fisher";
+  const std::string name = t.value("test", "");
+  const std::string test = name == "mcnemar"    ? "McNemar"
+                           : name == "fisher"   ? "Fisher"
+                           : name == "wilcoxon" ? "Wilcoxon"
+                                                : "Mann-Whitney";
   return test + " p = " + (p < 1e-4 ? fmt("%.1e", p) : fmt("%.4f", p));
 }
 
@@ -572,31 +589,49 @@ std::string verdictText(const nlohmann::json& cell, bool markdown) {
   return s.empty() ? "ok" : s;
 }
 
-/// What was tested, in words, for the table's header and the Markdown footer: the success
-/// test per cell (McNemar where paired, Fisher otherwise, with why), the rank tests' samples and
-/// the two Holm families.
+/// What was tested, in words, for the table's header and the Markdown footer: the tests per
+/// cell (where paired McNemar and Wilcoxon signed-rank, otherwise Fisher and Mann-Whitney U,
+/// with why) and the two Holm families.
 std::string testsText(const nlohmann::json& r) {
   const size_t paired = r.value("paired_cells", size_t(0));
-  std::string unpaired;
-  size_t n_unpaired = 0;
+  // Unpaired cells by reason: "2 cells: a: 1, b: 1" (the counts only for several reasons).
+  // Those with per-trial values (all but "summary only") get the U test, the others none.
   const nlohmann::json reasons =
       r.contains("unpaired_cells") ? r["unpaired_cells"] : nlohmann::json::object();
-  for (const auto& [reason, n] : reasons.items()) {
-    n_unpaired += n.get<size_t>();
-    unpaired += (unpaired.empty() ? "" : ", ") + reason +
-                (reasons.size() > 1 ? ": " + std::to_string(n.get<size_t>()) : "");
-  }
-  std::string success;
-  if (paired > 0)
+  auto listed = [&](bool ranked, size_t& total) {
+    std::vector<std::pair<std::string, size_t>> items;
+    for (const auto& [reason, n] : reasons.items())
+      if (!ranked || reason != "summary only") items.push_back({reason, n.get<size_t>()});
+    std::string text;
+    total = 0;
+    for (const auto& [reason, n] : items) {
+      total += n;
+      text += (text.empty() ? "" : ", ") + reason +
+              (items.size() > 1 ? ": " + std::to_string(n) : std::string());
+    }
+    return counted(total, "cell") + ": " + text;
+  };
+  size_t n_unpaired = 0, n_ranked = 0;
+  const std::string unpaired = listed(false, n_unpaired), ranked = listed(true, n_ranked);
+  const size_t n_summary = n_unpaired - n_ranked;
+  std::string success, ranks;
+  if (paired > 0) {
     success = "McNemar's exact test on the worlds' pairs (" + counted(paired, "cell") + ")";
+    ranks = "Wilcoxon signed-rank test on the differences of the worlds successful in both runs (" +
+            counted(paired, "cell") + ")";
+  }
   if (n_unpaired > 0)
     success += (success.empty() ? "" : "; ") + std::string("Fisher's exact test, not paired (") +
-               counted(n_unpaired, "cell") + ": " + unpaired + ")";
+               unpaired + ")";
+  if (n_ranked > 0)
+    ranks += (ranks.empty() ? "" : "; ") +
+             std::string("Mann-Whitney U on successful trials, not paired (") + ranked + ")";
+  if (n_summary > 0)
+    ranks += (ranks.empty() ? "" : "; ") + std::string("untested (") + counted(n_summary, "cell") +
+             ": summary only)";
   const size_t gated = r["family_size"], ungated = r.value("ungated_family_size", size_t(0));
-  return "success rate: " + success +
-         "; smoothness and planning time: Mann-Whitney U on successful trials (paired cells: the "
-         "worlds successful in both runs); all one-sided; Holm over the " +
-         counted(gated, "gated test") +
+  return "success rate: " + success + "; smoothness and planning time: " + ranks +
+         "; all one-sided; Holm over the " + counted(gated, "gated test") +
          (ungated > 0 ? " (the " + std::to_string(ungated) +
                             " not gated: Holm among themselves, marked not gated)"
                       : std::string()) +

@@ -1,5 +1,5 @@
-// Fisher's exact test, the binomial (McNemar) test, the Mann-Whitney U test and Holm's correction
-// (hypothesis.h).
+// Fisher's exact test, the binomial (McNemar) test, the Mann-Whitney U test, the Wilcoxon
+// signed-rank test and Holm's correction (hypothesis.h).
 #include "rmpbench/regress/hypothesis.h"
 
 #include <algorithm>
@@ -135,6 +135,76 @@ MannWhitneyResult mannWhitneyU(const std::vector<double>& x, const std::vector<d
   r.less = normalCdf((r.u - mean + 0.5) / sd);
   r.greater = normalCdf(-(r.u - mean - 0.5) / sd);
   r.two_sided = std::min(1.0, 2 * normalCdf(-(std::fabs(r.u - mean) - 0.5) / sd));
+  return r;
+}
+
+namespace {
+
+/// Counts of W+ = 0..n(n+1)/2 over the 2^n sign assignments of the ranks 1..n: the coefficients
+/// of Π_{i=1..n} (1 + q^i). Exact in doubles for n <= 50 (every count below 2^50).
+std::vector<double> signedRankCounts(size_t n) {
+  std::vector<double> c(n * (n + 1) / 2 + 1, 0.0);
+  c[0] = 1;
+  size_t top = 0;
+  for (size_t i = 1; i <= n; ++i) {
+    top += i;
+    for (size_t k = top; k >= i; --k) c[k] += c[k - i];
+  }
+  return c;
+}
+
+}  // namespace
+
+WilcoxonResult wilcoxonSignedRank(const std::vector<double>& x, const std::vector<double>& y) {
+  RMPB_CHECK(x.size() == y.size());
+  WilcoxonResult r;
+  std::vector<double> d;  // the nonzero differences
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double v = x[i] - y[i];
+    if (v == 0)
+      ++r.n_zero;
+    else
+      d.push_back(v);
+  }
+  const size_t n = d.size();
+  r.n_nonzero = static_cast<long>(n);
+  if (n == 0) return r;  // no evidence either way
+  std::sort(d.begin(), d.end(), [](double a, double b) { return std::fabs(a) < std::fabs(b); });
+  double tie_term = 0;
+  bool ties = false;
+  for (size_t i = 0; i < n;) {
+    size_t j = i;
+    while (j < n && std::fabs(d[j]) == std::fabs(d[i])) ++j;
+    const double mid = 0.5 * static_cast<double>(i + 1 + j);  // mean of ranks i+1..j
+    for (size_t k = i; k < j; ++k)
+      if (d[k] > 0) r.w_plus += mid;
+    const double t = static_cast<double>(j - i);
+    if (j - i > 1) ties = true;
+    tie_term += t * t * t - t;
+    i = j;
+  }
+  if (!ties && r.n_zero == 0 && n <= 50) {
+    r.exact = true;
+    const std::vector<double> c = signedRankCounts(n);
+    const double total = std::ldexp(1.0, static_cast<int>(n));
+    const size_t w = static_cast<size_t>(std::llround(r.w_plus));
+    double le = 0, ge = 0;
+    for (size_t k = 0; k < c.size(); ++k) {
+      if (k <= w) le += c[k];
+      if (k >= w) ge += c[k];
+    }
+    r.less = std::min(1.0, le / total);
+    r.greater = std::min(1.0, ge / total);
+    r.two_sided = std::min(1.0, 2 * std::min(r.less, r.greater));
+    return r;
+  }
+  const double dn = static_cast<double>(n);
+  const double mean = dn * (dn + 1) / 4;
+  const double var = dn * (dn + 1) * (2 * dn + 1) / 24 - tie_term / 48;
+  const double sd = std::sqrt(var);  // > 0: var >= n(n+1)(2n+1)/24 - (n³-n)/48 > 0 for n >= 1
+  r.less = normalCdf((r.w_plus - mean + 0.5) / sd);
+  r.greater = normalCdf(-(r.w_plus - mean - 0.5) / sd);
+  r.two_sided = std::min(1.0, 2 * normalCdf(-(std::fabs(r.w_plus - mean) - 0.5) / sd));
   return r;
 }
 

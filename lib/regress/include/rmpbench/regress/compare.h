@@ -1,10 +1,10 @@
 #pragma once
 /// `rmpbench compare BASE OUT`: per planner × sweep point × obstacle count, success rate
 /// (McNemar's exact test where the trials pair by world, else Fisher's exact test), median
-/// smoothness and median planning time (Mann-Whitney U on successful trials' values; where
-/// paired, the worlds successful in both runs), one-sided tests for "OUT is worse" and "better",
-/// Holm-corrected over the gated tests (and apart over the others) (docs/formats.md, "rmpbench
-/// compare").
+/// smoothness and median planning time (where paired, the Wilcoxon signed-rank test on the
+/// worlds successful in both runs, else Mann-Whitney U on successful trials), one-sided tests for
+/// "OUT is worse" and "better", Holm-corrected over the gated tests (and apart over the others)
+/// (docs/formats.md, "rmpbench compare").
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
