@@ -477,7 +477,8 @@ TEST(Compare, TimeIsTestedOnWorldsSuccessfulInBoth) {
   // Without the success drop the same times are "better".
   const nlohmann::json g = compareRuns(patternRun("a", "SSSSSFFFFFFFFFFFFFFF"), fast, opt);
   EXPECT_EQ(g["cells"][0]["planning_time_s"]["verdict"], "better");
-  EXPECT_NE(formatCompareTable(g).find("better: time (Wilcoxon p = 0.0312)"), std::string::npos)
+  EXPECT_NE(formatCompareTable(g).find("better: time (Wilcoxon p = 0.0312, not gated)"),
+            std::string::npos)
       << formatCompareTable(g);
   // Not paired: each run's successful trials.
   const nlohmann::json u = compareRuns(a, onOtherWorlds(b), opt);
@@ -538,7 +539,9 @@ TEST(Compare, PairedCellsUseWilcoxonSignedRank) {
   const auto& ut = u["cells"][0]["planning_time_s"];
   EXPECT_EQ(ut["test"], "mann-whitney");
   EXPECT_DOUBLE_EQ(ut["u"].get<double>(), 78);
-  EXPECT_GT(ut["p_worse"].get<double>(), 0.3);
+  // Normal approximation (sizes 12 and 12): mean 72, variance 144 · 25 / 12 = 300, p_worse =
+  // Φ(−(78 − 72 − 0.5)/√300) = 0.3754 (Python's math.erfc).
+  EXPECT_NEAR(ut["p_worse"].get<double>(), 0.3754159420445585, 1e-12);
   EXPECT_EQ(ut["verdict"], "same");
   EXPECT_FALSE(ut.contains("w_plus"));
   EXPECT_NE(formatCompareTable(u).find("smoothness and planning time: Mann-Whitney U on "

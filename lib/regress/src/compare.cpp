@@ -558,7 +558,7 @@ std::string rateText(const nlohmann::json& s) {
 
 /// The test and Holm-adjusted p that support a verdict, in its own direction: "Fisher p =
 /// 0.0007" for a better success rate (the p column holds the p of "out worse" only).
-std::string supportText(const nlohmann::json& t, const char* key, const std::string& verdict) {
+std::string supportText(const nlohmann::json& t, const std::string& verdict) {
   const char* field = verdict == "worse" ? "p_worse_holm" : "p_better_holm";
   if (!t.contains(field)) return "";
   const double p = t[field];
@@ -577,7 +577,7 @@ std::string verdictText(const nlohmann::json& cell, bool markdown) {
     const auto& t = cell[key];
     const std::string v = t.value("verdict", "");
     if (v != "worse" && v != "better") continue;
-    std::string notes = supportText(t, key, v);
+    std::string notes = supportText(t, v);
     if (!t.value("gated", true)) notes += (notes.empty() ? "" : ", ") + std::string("not gated");
     const std::string label = std::string(name) + (notes.empty() ? "" : " (" + notes + ")");
     if (v == "worse") worse += (worse.empty() ? "" : ", ") + label;
