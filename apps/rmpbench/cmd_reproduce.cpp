@@ -33,6 +33,7 @@
 #include "rmpbench/core/json_check.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/experiment/runner.h"
+#include "rmpbench/experiment/world_files.h"
 #include "rmpbench/map/voxel_map.h"
 #include "stop_signals.h"
 
@@ -207,16 +208,19 @@ void runChildren(std::vector<ChildJob>& jobs, int parallel, const std::string& l
 }
 
 /// The planners of `doc` that this build accepts: one whose preset it does not know runs with the
-/// type's default preset, one it rejects otherwise is left out; each case is a note.
+/// type's default preset, one it rejects otherwise is left out; each case is a note. Its parses
+/// read the world files through `world_files` (each file once for all of them).
 nlohmann::json acceptedPlanners(const nlohmann::json& doc, const std::string& file,
-                                const std::string& base, std::vector<std::string>& notes) {
+                                const std::string& base,
+                                const std::shared_ptr<WorldFileCache>& world_files,
+                                std::vector<std::string>& notes) {
   nlohmann::json kept = nlohmann::json::array();
   for (const nlohmann::json& pl : doc.at("planners")) {
     nlohmann::json one = doc;
     one["planners"] = nlohmann::json::array({pl});
     const std::string name = pl.value("name", pl.value("type", "?"));
     try {
-      (void)parseExperiment(one, file, base);
+      (void)parseExperiment(one, file, base, nullptr, world_files);
       kept.push_back(pl);
       continue;
     } catch (const InputError& e) {
@@ -225,7 +229,7 @@ nlohmann::json acceptedPlanners(const nlohmann::json& doc, const std::string& fi
         alt.erase("preset");
         one["planners"] = nlohmann::json::array({alt});
         try {
-          (void)parseExperiment(one, file, base);
+          (void)parseExperiment(one, file, base, nullptr, world_files);
           kept.push_back(alt);
           notes.push_back(name + ": this build rejects preset " + pl["preset"].dump() + " (" +
                           e.what() + "); ran with the type's default preset");
@@ -426,6 +430,8 @@ int reproduce(const Options& o) {
   };
   std::vector<Planned> plan;
   size_t total = 0;
+  // Every parse of every experiment reads a world file through this: once for the reproduction.
+  const auto world_files = std::make_shared<WorldFileCache>();
   for (const nlohmann::json& e : protocol["experiments"]) {
     if (o.lidar_only) break;
     Planned p;
@@ -436,10 +442,11 @@ int reproduce(const Options& o) {
     try {
       const std::string base = proto_dir.empty() ? "." : proto_dir.string();
       nlohmann::json doc = shrink(readJsonFile(file), e, quick, o, tiny);
-      doc["planners"] = acceptedPlanners(doc, file, base, p.notes);
+      doc["planners"] = acceptedPlanners(doc, file, base, world_files, p.notes);
       for (const std::string& n : p.notes)
         std::fprintf(stderr, "rmpbench: warning: %s: %s\n", p.name.c_str(), n.c_str());
-      p.cfg = std::make_unique<ExperimentConfig>(parseExperiment(doc, file, base));
+      p.cfg = std::make_unique<ExperimentConfig>(
+          parseExperiment(doc, file, base, nullptr, world_files));
       p.trials = p.cfg->worlds.size() * p.cfg->planners.size();
       p.kept = keptTrials(p.dir, p.trials);
       total += p.trials;

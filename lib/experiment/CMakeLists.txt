@@ -1,5 +1,6 @@
 add_library(rmpb_experiment
   src/experiment.cpp
+  src/world_files.cpp
   src/resolved.cpp
   src/trial_world.cpp
   src/preflight.cpp

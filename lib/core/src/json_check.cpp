@@ -433,7 +433,7 @@ bool tryParseJson(const std::string& text, nlohmann::json& out, std::string* why
   }
 }
 
-nlohmann::json readJsonFile(const std::string& path) {
+std::string readJsonText(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
@@ -457,7 +457,9 @@ nlohmann::json readJsonFile(const std::string& path) {
     text.append(piece.data(), static_cast<size_t>(in.gcount()));
   }
   if (in.bad()) throw InputError(path + ": cannot read file");
-  return parseJson(text, path);
+  return text;
 }
+
+nlohmann::json readJsonFile(const std::string& path) { return parseJson(readJsonText(path), path); }
 
 }  // namespace rmpbench

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -14,39 +13,13 @@
 #include "rmpbench/core/param_archive.h"
 #include "rmpbench/core/params.h"
 #include "rmpbench/core/text.h"
+#include "rmpbench/experiment/world_files.h"
 #include "rmpbench/planners/planner.h"
 #include "rmpbench/worlds/world_io.h"
 
 namespace rmpbench {
 
 namespace {
-
-uint64_t fnv1a(const std::string& bytes) {
-  uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ULL;
-  return h;
-}
-
-std::string hex16(uint64_t h) {
-  char buf[17];
-  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
-/// Reads a world file once at parse time: its primitive count is the trial's obstacle count (so
-/// file worlds of different sizes land in different summary cells) and its bytes' hash is part
-/// of the resolved experiment (an edited world file is a different experiment).
-void describeWorldFile(const JsonIn& where, WorldSpec& spec) {
-  std::error_code ec;  // not a directory, FIFO or device (/dev/zero would never end)
-  if (!std::filesystem::is_regular_file(spec.file, ec))
-    where.fail("cannot read world file '" + spec.file + "' (no such regular file)");
-  std::ifstream in(spec.file, std::ios::binary);
-  if (!in) where.fail("cannot read world file '" + spec.file + "'");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  spec.file_hash = hex16(fnv1a(bytes.str()));
-  spec.obstacles = static_cast<int>(loadWorld(spec.file).geometry.primitiveCount());
-}
 
 /// An integer or a list of them; a value listed twice is refused ("world.seeds[1]: duplicate seed
 /// 3"): its worlds would run twice under one trial key, and the summary would count them once.
@@ -111,7 +84,13 @@ void parseWorlds(const JsonIn& w, const std::string& base_dir, ExperimentConfig&
       spec.id = files.at(i).string();
       spec.file = f;
       spec.seed = i;
-      describeWorldFile(files.at(i), spec);
+      // Read once (docs/architecture.md "World files"): its primitive count is the trial's
+      // obstacle count (so file worlds of different sizes land in different summary cells), its
+      // bytes' hash part of the resolved experiment (an edited world file is another experiment),
+      // its world the one every trial of it runs in.
+      spec.loaded = cfg.world_files->load(files.at(i), f);
+      spec.file_hash = spec.loaded->hash;
+      spec.obstacles = static_cast<int>(spec.loaded->world.geometry.primitiveCount());
       cfg.worlds.push_back(spec);
     }
     return;
@@ -296,8 +275,11 @@ void noteSweptKeysWithoutEffect(const nlohmann::json& map_doc, ExperimentConfig&
 }  // namespace
 
 ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& source,
-                                 const std::string& base_dir, const PlannerRegistry* registry) {
+                                 const std::string& base_dir, const PlannerRegistry* registry,
+                                 std::shared_ptr<WorldFileCache> world_files) {
   ExperimentConfig cfg;
+  cfg.world_files =
+      world_files != nullptr ? std::move(world_files) : std::make_shared<WorldFileCache>();
   cfg.document = doc;
   cfg.base_dir = base_dir;
   cfg.source = source;
@@ -413,7 +395,8 @@ World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {
   World world;
   std::string label;
   if (!spec.file.empty()) {
-    world = loadWorld(spec.file);
+    // The world the parse read; a spec made otherwise (not by parseExperiment) reads its file.
+    world = spec.loaded != nullptr ? spec.loaded->world : loadWorld(spec.file);
     label = spec.file;
   } else {
     GeneratorConfig g = cfg.generator;

@@ -81,5 +81,9 @@ bool tryParseJson(const std::string& text, nlohmann::json& out, std::string* why
 /// Reads and parses a JSON file; a missing file, a directory, a device or FIFO and a file over
 /// kMaxJsonFileBytes are InputErrors naming it.
 nlohmann::json readJsonFile(const std::string& path);
+/// The bytes of a JSON file, read with readJsonFile's checks and errors (and its stop), not
+/// parsed: readJsonFile(path) = parseJson(readJsonText(path), path). For a reader that needs the
+/// bytes too (a world file's hash, lib/experiment world_files.h).
+std::string readJsonText(const std::string& path);
 
 }  // namespace rmpbench

@@ -1,6 +1,7 @@
 #pragma once
 /// Experiment files: which worlds (generated or from files), which map, which simulation settings
 /// and which planners (each with declared parameters). Parsed strictly (errors name the path).
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -13,6 +14,8 @@
 namespace rmpbench {
 
 class PlannerRegistry;
+class WorldFileCache;
+struct LoadedWorldFile;
 
 /// One planner of an experiment: a unique display name, a registered type, validated parameters.
 struct PlannerConfig {
@@ -52,6 +55,9 @@ struct WorldSpec {
   uint64_t seed = 0;      ///< generated: world seed; file: index in the list
   std::string file;       ///< empty for generated worlds
   std::string file_hash;  ///< file: FNV-1a of its bytes (part of the resolved experiment)
+  /// file: the world as the parse read it (the bytes of file_hash), shared by the spec's sweep
+  /// copies: what materializeWorld returns, so the file is not read again (world_files.h).
+  std::shared_ptr<const LoadedWorldFile> loaded;
   /// Sweep over map./sim. keys: the map and sim variant (index into ExperimentConfig::envs) this
   /// copy of the world runs with; -1 = the experiment's own map and sim.
   int env = -1;
@@ -99,14 +105,20 @@ struct ExperimentConfig {
   std::vector<std::string> warnings;
   /// The planner types the planners were parsed against (never null after parsing).
   const PlannerRegistry* registry = nullptr;
+  /// The world files the parse read (never null after parsing): another parse of the same files
+  /// given it reads only those changed since (world_files.h).
+  std::shared_ptr<WorldFileCache> world_files;
 };
 
-/// Parses an experiment document. Relative world files are resolved against `base_dir` and read
-/// (primitive count, content hash): a missing file is an InputError naming it. Planner types come
-/// from `registry` (the built-in registry when null).
+/// Parses an experiment document. Relative world files are resolved against `base_dir` and read,
+/// each once (the world, its primitive count, its content hash; kept in WorldSpec::loaded): a
+/// missing file is an InputError naming it. Planner types come from `registry` (the built-in
+/// registry when null). `world_files` (a new cache when null): the reads of earlier parses, for a
+/// caller that parses the same files again (docs/architecture.md "World files").
 ExperimentConfig parseExperiment(const nlohmann::json& doc, const std::string& source,
                                  const std::string& base_dir = ".",
-                                 const PlannerRegistry* registry = nullptr);
+                                 const PlannerRegistry* registry = nullptr,
+                                 std::shared_ptr<WorldFileCache> world_files = nullptr);
 ExperimentConfig loadExperiment(const std::string& path, const PlannerRegistry* registry = nullptr);
 
 /// Whether planner config `pc` runs on world `spec` (a derived config runs on the copies of the
@@ -129,7 +141,8 @@ std::vector<ParamSection> sweepSections(const ExperimentConfig& config,
 void expandSweep(const JsonIn& sweep, const nlohmann::json& map_doc, const nlohmann::json& sim_doc,
                  ExperimentConfig& config);
 
-/// The world of a spec (generated deterministically, or loaded); InputError "SOURCE: WORLD: start:
+/// The world of a spec (generated deterministically, or the file's world as the parse read it:
+/// the file is not read again); InputError "SOURCE: WORLD: start:
 /// ..." (config.source, then "world o50-s0" or the world file) if start or goal lies outside the
 /// arena, inside an obstacle or within sim.robot_radius_m of one (checkEndpoints).
 World materializeWorld(const ExperimentConfig& config, const WorldSpec& spec);
