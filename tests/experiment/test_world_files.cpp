@@ -66,7 +66,8 @@ TEST(WorldFiles, TheRunUsesTheWorldTheParseRead) {
 }
 
 // Kills: a read per copy of the world (a sweep over map./sim. keys runs one copy per variant,
-// and the old preflight read the file once for each).
+// and the old preflight read the file once for each), and a preflight that keeps a copy of the
+// parsed world per copy rather than the parse's one object (a 1 M-obstacle world held twice).
 TEST(WorldFiles, ASweepsCopiesOfAWorldShareItsOneRead) {
   const std::string dir = tempDir("world_files_sweep");
   fs::create_directories(dir);
@@ -78,6 +79,8 @@ TEST(WorldFiles, ASweepsCopiesOfAWorldShareItsOneRead) {
   EXPECT_NE(cfg.worlds[0].loaded, nullptr);
   EXPECT_EQ(cfg.worlds[0].loaded, cfg.worlds[1].loaded);
   EXPECT_EQ(cfg.worlds[1].obstacles, 1);
+  for (const WorldSpec& w : cfg.worlds)
+    EXPECT_EQ(sharedWorld(cfg, w).get(), &cfg.worlds[0].loaded->world);
   fs::remove(dir + "/w.json");
   RunOptions check = runOptions(dir + "/out");
   check.check_only = true;

@@ -391,19 +391,21 @@ double largestVoxelSize(const World& world, int voxels) {
   return x;
 }
 
-World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {
-  World world;
+std::shared_ptr<const World> sharedWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {
+  std::shared_ptr<const World> made;
   std::string label;
   if (!spec.file.empty()) {
-    // The world the parse read; a spec made otherwise (not by parseExperiment) reads its file.
-    world = spec.loaded != nullptr ? spec.loaded->world : loadWorld(spec.file);
+    // The world the parse read (no copy); a spec made otherwise (not by parseExperiment) reads
+    // its file.
+    made = spec.loaded != nullptr ? std::shared_ptr<const World>(spec.loaded, &spec.loaded->world)
+                                  : std::make_shared<const World>(loadWorld(spec.file));
     label = spec.file;
   } else {
     GeneratorConfig g = cfg.generator;
     g.obstacles = spec.obstacles;
     g.seed = spec.seed;
     try {
-      world = generateWorld(g);
+      made = std::make_shared<const World>(generateWorld(g));
     } catch (const GeneratorError& e) {  // "e.json: world.keepout_m: cannot place ..."
       throw InputError((cfg.source.empty() ? "" : cfg.source + ": ") +
                        generatorFieldPath(e.field()) + ": " + e.detail() + " (world " + spec.id +
@@ -411,6 +413,7 @@ World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {
     }
     label = "world " + spec.id;
   }
+  const World& world = *made;
   // "e.json: FIELD: world o10-s0: start: ...": the file, then the field where a sim value is
   // what the world breaks (as every experiment error), else the world.
   const std::string file = cfg.source.empty() ? "" : cfg.source + ": ";
@@ -436,7 +439,11 @@ World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {
       << " m apart): the trial would succeed without moving";
     throw InputError(m.str());
   }
-  return world;
+  return made;
+}
+
+World materializeWorld(const ExperimentConfig& cfg, const WorldSpec& spec) {
+  return *sharedWorld(cfg, spec);
 }
 
 }  // namespace rmpbench

@@ -185,10 +185,10 @@ Preflight preflight(const ExperimentConfig& cfg, const RunOptions& opt, RunTimin
   parallelFor(cfg.worlds.size(), pre.threads, [&](size_t i, int) {
     const RunTiming::Clock clock(timing, RunTiming::kWorlds);
     try {
-      pre.worlds[i] = materializeWorld(cfg, cfg.worlds[i]);
-      checkWorldChecker(cfg, cfg.worlds[i], pre.worlds[i]);
+      pre.worlds[i] = sharedWorld(cfg, cfg.worlds[i]);
+      checkWorldChecker(cfg, cfg.worlds[i], *pre.worlds[i]);
       // An absurd voxel size (of the world's sweep variant) fails here, not per trial.
-      checkWorldMap(cfg, cfg.worlds[i], pre.worlds[i]);
+      checkWorldMap(cfg, cfg.worlds[i], *pre.worlds[i]);
     } catch (const ReadStopped&) {
       throw;  // a stop while the world file was read: no error of the world's
     } catch (const std::exception& e) {

@@ -92,9 +92,11 @@ struct Preflight {
   bool use_gpu = false;
   std::string gpu_note;  ///< --device auto without a usable GPU: why every trial runs on the CPU
   int threads = 1;
-  int shard = 1, shards = 1;              ///< --shard K/N (1/1: every trial)
-  std::vector<World> worlds;              ///< every world of the experiment, start and goal checked
-  std::vector<const PlannerType*> types;  ///< per planner
+  int shard = 1, shards = 1;  ///< --shard K/N (1/1: every trial)
+  /// Every world of the experiment, start and goal checked (sharedWorld: a file world is the
+  /// parse's, not a copy of it).
+  std::vector<std::shared_ptr<const World>> worlds;
+  std::vector<const PlannerType*> types;               ///< per planner
   std::vector<std::unique_ptr<BatchPlanner>> batches;  ///< per planner; null = CPU trials
   nlohmann::json resolved;                             ///< resolvedExperiment(config)
   /// Settings the device leaves without effect (a swept gpu_math on the CPU), printed after

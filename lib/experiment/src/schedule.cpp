@@ -65,7 +65,7 @@ class Scheduler {
         const bool batch = !jobs[c1].batch.empty();
         // The one estimate of a map's memory (checkMapFits's, the preflight's).
         const double b =
-            mapMemoryBytes(pre_.worlds[jobs[c1].world], mapFor(cfg_, cfg_.worlds[jobs[c1].world]));
+            mapMemoryBytes(*pre_.worlds[jobs[c1].world], mapFor(cfg_, cfg_.worlds[jobs[c1].world]));
         if (batch && batch_worlds > 0 && (batch_worlds >= max_worlds || bytes + b > kChunkMapBytes))
           break;
         batch_worlds += batch ? 1 : 0;
@@ -105,7 +105,7 @@ class Scheduler {
       // A stop ends the map being built (MapCancelled, no trial of it is claimed after a stop).
       MapOptions map = mapFor(cfg_, cfg_.worlds[job.world]);
       map.cancel = opt_.stop;
-      return buildTrialWorld(pre_.worlds[job.world], map, cfg_.checker);
+      return buildTrialWorld(*pre_.worlds[job.world], map, cfg_.checker);
     } catch (const std::exception& e) {
       error = e.what();
     }

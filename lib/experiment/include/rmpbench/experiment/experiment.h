@@ -146,6 +146,9 @@ void expandSweep(const JsonIn& sweep, const nlohmann::json& map_doc, const nlohm
 /// ..." (config.source, then "world o50-s0" or the world file) if start or goal lies outside the
 /// arena, inside an obstacle or within sim.robot_radius_m of one (checkEndpoints).
 World materializeWorld(const ExperimentConfig& config, const WorldSpec& spec);
+/// The same world, checked the same way, shared rather than copied: a file world's is the parse's
+/// own (WorldSpec::loaded, the one object for every sweep copy of it; the preflight keeps these).
+std::shared_ptr<const World> sharedWorld(const ExperimentConfig& config, const WorldSpec& spec);
 
 /// The experiment as it will run: every world, map, sim and planner value resolved (no file
 /// cosmetics such as "description"); canonical (sorted keys), so equal experiments dump equal.
