@@ -22,6 +22,8 @@ void addMergeCommand(CLI::App& sub, Action& action) {
       ->type_name("OUT")  // as --force's help names it
       ->check(cli::nonEmptyPath().description(""));
   sub.add_flag("--force", opt->force, "replace a merged run already in OUT");
+  sub.add_flag("--allow-other-build", opt->allow_other_build,
+               "join shards of different builds (summary.json lists every build)");
   sub.add_flag("-q,--quiet", *quiet, "no summary table");
   action = [opt, quiet]() {
     const MergeResult r = mergeRuns(*opt);

@@ -138,8 +138,23 @@ TEST(RunContract, ResumeOfAnotherBuildsRunIsRefusedUnlessAllowed) {
   } catch (const InputError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find(" by [\"0.0.9+deadbeef0000\",\""), std::string::npos) << msg;
-    EXPECT_NE(msg.find("(shards of different builds do not merge)"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("(shards of different builds do not merge; --allow-other-build joins "
+                       "them)"),
+              std::string::npos)
+        << msg;
   }
+  // --allow-other-build joins them (a shard begun after a rebuild beside shards continued across
+  // it): every build named once, the first input's as build.version.
+  m.allow_other_build = true;
+  m.force = true;
+  const MergeResult joined = mergeRuns(m);
+  EXPECT_EQ(joined.summary["builds"], s["builds"]);
+  EXPECT_EQ(joined.summary["build"]["version"],
+            readJsonFile(dir + "/summary.json")["build"]["version"]);
+  EXPECT_TRUE(joined.summary["complete"].get<bool>());
+  m.inputs = {one, dir};  // in the order the inputs first name them
+  EXPECT_EQ(mergeRuns(m).summary["builds"], nlohmann::json({buildVersion(), "0.0.9+deadbeef0000"}));
+  m.allow_other_build = false;
   m.inputs = {dir};  // alone it merges, and keeps its list
   EXPECT_EQ(mergeRuns(m).summary["builds"], s["builds"]);
   fs::remove_all(m.out_dir);

@@ -124,9 +124,26 @@ submit "$T/o9" "" --allow-other-build || fail "--allow-other-build: exit $?"
 task 1 || fail "--allow-other-build: the task exited $?: $(cat "$T/err")"
 /usr/bin/python3 -c 'import json, sys; s = json.load(open(sys.argv[1])); sys.exit(not (s["complete"] and s["builds"][0] == "0.0.9+deadbeef0000"))' \
   "$T/o9/shard-1/summary.json" || fail "--allow-other-build: the shard is not complete with both builds"
+# The merge job: shard 2 begun by this build alone, shard 1 continued across the rebuild. Without
+# the option it refuses them (exit 2), with it (the jobs' ALLOW_OTHER_BUILD=1) it joins them.
+SLURM_ARRAY_TASK_ID=2 SLURM_ARRAY_TASK_COUNT=2 RMPBENCH="$BIN" EXPERIMENT="$EXP" OUT="$T/o9" \
+  ALLOW_OTHER_BUILD=1 bash "$ROOT/scripts/slurm/run_shard.sbatch" >"$T/out" 2>"$T/err" || fail "shard 2: $(cat "$T/err")"
+merge_job() {
+  set +e
+  RMPBENCH="$BIN" OUT="$T/o9" SHARDS=2 ALLOW_OTHER_BUILD="$1" bash "$ROOT/scripts/slurm/merge.sbatch" >"$T/out" 2>"$T/err"
+  local rc=$?
+  set -e
+  return $rc
+}
+rc=0; merge_job 0 || rc=$?
+[ $rc = 2 ] && grep -q "shards of different builds do not merge; --allow-other-build joins them" "$T/err" ||
+  fail "merge job of two builds' shards: exit $rc, expected 2 naming --allow-other-build: $(cat "$T/err")"
+merge_job 1 || fail "merge job with ALLOW_OTHER_BUILD=1: exit $?: $(cat "$T/err")"
+/usr/bin/python3 -c 'import json, sys; s = json.load(open(sys.argv[1])); sys.exit(not (s["complete"] and len(s["builds"]) == 2 and s["builds"][0] == "0.0.9+deadbeef0000"))' \
+  "$T/o9/merged/summary.json" || fail "merge job with ALLOW_OTHER_BUILD=1: not complete with both builds"
 # The option after N would reach sbatch: refused by name.
 set +e
 PATH="$T/bin:$PATH" RMPBENCH="$BIN" bash "$SUBMIT" "$EXP" "$T/o10" 2 --allow-other-build >"$T/out" 2>"$T/err"; rc=$?
 set -e
 [ $rc = 2 ] && last_line | grep -q "allow-other-build goes before EXPERIMENT.json" || fail "option after N: rc $rc"
-echo "PASS: refused submissions exit 3 leaving nothing they made; the merge's refusal cancels the array; another experiment's shards are refused before any sbatch; another build's shards are refused naming submit.sh --allow-other-build, which the tasks pass on"
+echo "PASS: refused submissions exit 3 leaving nothing they made; the merge's refusal cancels the array; another experiment's shards are refused before any sbatch; another build's shards are refused naming submit.sh --allow-other-build, which the tasks and the merge job pass on"

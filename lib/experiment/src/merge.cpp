@@ -4,6 +4,7 @@
 // summary and an unsharded one are built by the same code from the same records.
 #include "rmpbench/experiment/merge.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 
@@ -93,14 +94,23 @@ MergeResult mergeRuns(const MergeOptions& opt) {
       throw InputError(in.dir + ": holds experiment " +
                        in.experiment["experiment_hash"].get<std::string>() + ", " + first.dir +
                        " holds " + hash + " (only shards of one experiment merge)");
+    if (opt.allow_other_build) continue;
     if (in.summary["build"]["version"] != version)
-      throw InputError(in.dir + ": run by build " + in.summary["build"]["version"].dump() + ", " +
-                       first.dir + " by " + version.dump() +
-                       " (shards of different builds do not merge)");
+      throw InputError(
+          in.dir + ": run by build " + in.summary["build"]["version"].dump() + ", " + first.dir +
+          " by " + version.dump() +
+          " (shards of different builds do not merge; --allow-other-build joins them)");
     if (in.builds != first.builds)  // a resume across builds (--allow-other-build) in one of them
-      throw InputError(in.dir + ": run by builds " + in.builds.dump() + ", " + first.dir + " by " +
-                       first.builds.dump() + " (shards of different builds do not merge)");
+      throw InputError(
+          in.dir + ": run by builds " + in.builds.dump() + ", " + first.dir + " by " +
+          first.builds.dump() +
+          " (shards of different builds do not merge; --allow-other-build joins them)");
   }
+  // Every build that wrote a merged trial, in the order the inputs first name them.
+  nlohmann::json builds = nlohmann::json::array();
+  for (const auto& in : inputs)
+    for (const auto& b : in.builds)
+      if (std::find(builds.begin(), builds.end(), b) == builds.end()) builds.push_back(b);
   const std::string out_trials = opt.out_dir + "/trials.jsonl";
   // A run kept gzipped in OUT (a committed one) is a run there too: the merged trials.jsonl beside
   // it would leave OUT holding two runs' trials. --force replaces it (removed below).
@@ -186,12 +196,13 @@ MergeResult mergeRuns(const MergeOptions& opt) {
                            "): the merged run is incomplete");
 
   result.summary = run::runSummary(cfg, pre, records, hash, /*interrupted=*/false);
-  // The shards' build (version checked equal above), device and GPU, not the merging machine's.
+  // The shards' build (version checked equal above unless --allow-other-build: then the first
+  // input's), device and GPU, not the merging machine's.
   nlohmann::json& build = result.summary["build"];
   build["version"] = version;
   build["device"] = first.summary["build"].value("device", std::string("cpu"));
   if (first.summary["build"].contains("gpu")) build["gpu"] = first.summary["build"]["gpu"];
-  if (first.builds.size() > 1) result.summary["builds"] = first.builds;
+  if (builds.size() > 1) result.summary["builds"] = builds;
   nlohmann::json stored = first.experiment;
   stored.erase("shard");
   makeDirectories(opt.out_dir);

@@ -12,6 +12,9 @@ struct MergeOptions {
   std::vector<std::string> inputs;  ///< output directories of `rmpbench run` (shards or whole)
   std::string out_dir;              ///< where the merged run goes (must not be an input)
   bool force = false;               ///< replace a merged run already in out_dir
+  /// join inputs of different builds (shards continued after a rebuild): the merged summary's
+  /// `builds` lists every build of every input; disagreeing trials are still refused
+  bool allow_other_build = false;
 };
 
 struct MergeResult {
@@ -25,10 +28,10 @@ struct MergeResult {
 /// a symlink) with an InputError naming both spellings. Checks that every input holds the same
 /// experiment (experiment hash) run by the same build (build.version of its summary.json, and its
 /// `builds` list where a run was resumed across builds, which the merged summary keeps):
-/// InputError naming the first that differs. Trials found twice with different outcomes or step
-/// counts are an InputError too (a deterministic run never disagrees with itself); equal duplicates
-/// are kept once and counted; missing trials are counted and the merged summary is incomplete.
-/// Files are written atomically.
+/// InputError naming the first that differs (unless allow_other_build). Trials found twice with
+/// different outcomes or step counts are an InputError too (a deterministic run never disagrees
+/// with itself); equal duplicates are kept once and counted; missing trials are counted and the
+/// merged summary is incomplete. Files are written atomically.
 MergeResult mergeRuns(const MergeOptions& options);
 
 }  // namespace rmpbench
