@@ -12,16 +12,19 @@
 # refused, the shard array is cancelled (tests/slurm/submit_cli.sh).
 # --allow-other-build (before the experiment): shard folders in OUT that another build began (a
 # resubmission after a rebuild) are continued with this build, as `rmpbench run --resume
-# --allow-other-build` continues them (the check below and every task pass it on); without it
-# they are refused, here and in their tasks, with a line that names this option.
+# --allow-other-build` continues them (the check below, every task and the merge job pass it on,
+# the merge as `rmpbench merge --allow-other-build`); without it
+# they are refused, here and in their tasks, with a line that names this option. -h, --help: this.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 ALLOW_OTHER_BUILD=0
-while [ $# -gt 0 ] && [[ "$1" == --* ]]; do
+while [ $# -gt 0 ] && [[ "$1" == -* ]]; do
   case "$1" in
+    -h|--help)  # the header above, without its '# ' marks
+      sed -n '2,/^set -euo/p' "$0" | sed '$d' | sed 's/^# \{0,1\}//'; exit 0 ;;
     --allow-other-build) ALLOW_OTHER_BUILD=1; shift ;;
     *) echo "$0: unknown option '$1' (submit.sh takes --allow-other-build before EXPERIMENT.json;" \
-         "sbatch options go after N)" >&2; exit 2 ;;
+         "sbatch options go after N; --help)" >&2; exit 2 ;;
   esac
 done
 [ $# -ge 3 ] || { echo "usage: $0 [--allow-other-build] EXPERIMENT.json OUT N [sbatch options]" >&2; exit 2; }

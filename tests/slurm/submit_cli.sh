@@ -141,6 +141,10 @@ rc=0; merge_job 0 || rc=$?
 merge_job 1 || fail "merge job with ALLOW_OTHER_BUILD=1: exit $?: $(cat "$T/err")"
 /usr/bin/python3 -c 'import json, sys; s = json.load(open(sys.argv[1])); sys.exit(not (s["complete"] and len(s["builds"]) == 2 and s["builds"][0] == "0.0.9+deadbeef0000"))' \
   "$T/o9/merged/summary.json" || fail "merge job with ALLOW_OTHER_BUILD=1: not complete with both builds"
+# --help: the header's usage, exit 0 (it said "unknown option '--help'", exit 2).
+bash "$SUBMIT" --help >"$T/out" 2>"$T/err" || fail "--help: exit $?"
+grep -q "^  scripts/slurm/submit.sh \[--allow-other-build\] EXPERIMENT.json OUT N" "$T/out" && grep -q "^RMPBENCH names the binary" "$T/out" ||
+  fail "--help: no usage printed: $(head -3 "$T/out")"
 # The option after N would reach sbatch: refused by name.
 set +e
 PATH="$T/bin:$PATH" RMPBENCH="$BIN" bash "$SUBMIT" "$EXP" "$T/o10" 2 --allow-other-build >"$T/out" 2>"$T/err"; rc=$?
