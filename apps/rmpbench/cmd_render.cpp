@@ -2,6 +2,7 @@
 // the requested planners, re-planned here, or of trials stored by a run with "output": {"paths":
 // true} (--run OUTDIR --trial KEY, no re-planning), to PNG with a colour legend (docs/method.md
 // §8.5).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -100,9 +101,41 @@ std::pair<std::string, std::vector<std::string>> parsePlannerSpec(const std::str
   return {type, assignments};
 }
 
+/// Whether the --trial PLANNER part `want` names the trial of `planner` at sweep point `point`
+/// (`name`: omplPlannerName's, rmp-16[eta_rep=44]). Empty: every trial; PLANNER: every point;
+/// PLANNER[K=V,...]: the points whose value of each K prints as V, K spelled as the name prints it
+/// (eta_rep) or in full (rmp-16.eta_rep, map.voxel_size), the assignments in any order, separated
+/// by commas and/or spaces, and any subset of the point's keys (rmp-16[eta_rep=44] in a sweep over
+/// eta_rep and map.voxel_size draws both voxel sizes).
+bool trialWanted(const std::string& want, const std::string& planner, const std::string& name,
+                 const nlohmann::json& point) {
+  if (want.empty() || want == planner || want == name) return true;
+  if (want.size() < planner.size() + 3 || want.rfind(planner + "[", 0) != 0 || want.back() != ']' ||
+      !point.is_object())
+    return false;
+  const std::string inner = want.substr(planner.size() + 1, want.size() - planner.size() - 2);
+  size_t assignments = 0;
+  for (size_t b = 0; b < inner.size();) {
+    const size_t e = std::min(inner.find(',', b), inner.find(' ', b));
+    std::string a = inner.substr(b, e == std::string::npos ? std::string::npos : e - b);
+    b = e == std::string::npos ? inner.size() : e + 1;
+    if (a.empty()) continue;
+    ++assignments;
+    const size_t eq = a.find('=');
+    if (eq == std::string::npos) return false;
+    // The key as omplPlannerName prints it: without the planner's own prefix.
+    if (a.rfind(planner + ".", 0) == 0) a = a.substr(planner.size() + 1);
+    bool met = false;
+    for (const auto& [k, v] : point.items())
+      met = met || omplPlannerName(planner, nlohmann::json{{k, v}}) == planner + "[" + a + "]";
+    if (!met) return false;
+  }
+  return assignments > 0;
+}
+
 /// The world and stored paths of the trials `keys` of run `run_dir`: KEY is "PLANNER|WORLD" (the
-/// planner's trial, at every sweep point in a sweep), "PLANNER[POINT]|WORLD" (its trial at one
-/// sweep point, named as the trial is printed and export names it: rmp-16[eta_rep=44]) or
+/// planner's trial, at every sweep point in a sweep), "PLANNER[POINT]|WORLD" (its trials at the
+/// sweep points POINT picks: trialWanted) or
 /// "WORLD" (every stored trial of that world); all keys must name one world.
 World storedTrials(const std::string& run_dir, const std::vector<std::string>& keys,
                    std::vector<Trajectory>& paths) {
@@ -131,21 +164,21 @@ World storedTrials(const std::string& run_dir, const std::vector<std::string>& k
                      " (ids look like o100-s7)");
   const std::string trials_path = run_dir + "/trials.jsonl";
   size_t without_path = 0;
-  std::vector<std::string> drawn;  // the planner and the name of each path drawn
   // A planner's trials of this world by the name of their point (one name outside sweeps).
   std::map<std::string, std::set<std::string>> named;
-  const auto wants = [](const std::string& p, const std::string& planner, const std::string& name) {
-    return p.empty() || p == planner || p == name;
-  };
+  std::vector<bool> drawn_for(wanted.size(), false);  // a path drawn for each --trial
   for (const nlohmann::json& r : readTrials(trials_path)) {
     if (r["world"] != world_id) continue;
     const std::string planner = r["planner"].get<std::string>();
     // A sweep's trial is named with its point, as export names it (rmp-16[eta_rep=44]): a
     // planner's paths at several points once read alike, and one of them could not be picked.
-    const std::string name = omplPlannerName(planner, r.value("point", nlohmann::json()));
+    const nlohmann::json point = r.value("point", nlohmann::json());
+    const std::string name = omplPlannerName(planner, point);
     named[planner].insert(name);
+    std::vector<bool> match(wanted.size());
     bool want = false;
-    for (const auto& [p, w] : wanted) want = want || wants(p, planner, name);
+    for (size_t i = 0; i < wanted.size(); ++i)
+      want |= match[i] = trialWanted(wanted[i].first, planner, name, point);
     if (!want) continue;
     if (!r.contains("path")) {
       ++without_path;
@@ -164,15 +197,11 @@ World storedTrials(const std::string& run_dir, const std::vector<std::string>& k
                 static_cast<int>(255 * t.color.x()), static_cast<int>(255 * t.color.y()),
                 static_cast<int>(255 * t.color.z()));
     paths.push_back(std::move(t));
-    drawn.push_back(planner + "|" + name);
+    for (size_t i = 0; i < wanted.size(); ++i) drawn_for[i] = drawn_for[i] || match[i];
   }
-  for (const auto& [p, w] : wanted) {
-    bool found = false;
-    for (const std::string& d : drawn) {
-      const size_t bar = d.find('|');
-      found = found || wants(p, d.substr(0, bar), d.substr(bar + 1));
-    }
-    if (found) continue;
+  for (size_t i = 0; i < wanted.size(); ++i) {
+    if (drawn_for[i]) continue;
+    const auto& [p, w] = wanted[i];
     // PLANNER[POINT] of a planner of the run at a point it did not run at: the points it ran at.
     for (const auto& [planner, names] : named) {
       if (named.count(p) > 0 || p.rfind(planner + "[", 0) != 0 || p.back() != ']' ||
@@ -225,7 +254,8 @@ void addRenderCommand(CLI::App& sub, Action& action) {
   sub.add_option(
          "--trial", opt->trials,
          "with --run: PLANNER|WORLD (one trial; in a sweep at every point), "
-         "PLANNER[POINT]|WORLD (at one sweep point, as printed: 'rmp-16[eta_rep=44]|o100-s7') "
+         "PLANNER[K=V,...]|WORLD (at the sweep points with those values, keys as printed or in "
+         "full, any order or subset: 'rmp-16[eta_rep=44]|o100-s7') "
          "or WORLD (its every stored trial), e.g. 'rmp-64|o100-s7' (repeatable, one world)")
       ->allow_extra_args(false);
   sub.add_flag("--no-legend", opt->no_legend, "no colour legend in the image");

@@ -1043,6 +1043,44 @@ TEST_F(Cli, RenderPicksOneSweepPointByItsName) {
   EXPECT_FALSE(fs::exists(dir_ + "/bad.png"));
 }
 
+// A new user's spellings of a point: the experiment's full keys, another order, spaces, and a
+// subset of a two-axis point (each refused once: only 'esdf[alpha=10,map.voxel_size=0.2]' drew).
+TEST_F(Cli, RenderPicksSweepPointsByAnySpellingOfTheirValues) {
+  nlohmann::json doc = experiment(1);
+  doc["output"] = {{"paths", true}};
+  doc["sweep"] = {{"esdf.alpha", {5, 10}}, {"map.voxel_size", {0.2, 0.25}}};
+  const std::string out = dir_ + "/out";
+  ASSERT_EQ(run({"run", write("e.json", doc), "-o", out, "-q"}).code, 0);
+  const auto drawn = [&](const std::string& planner) {
+    const Result r = run({"render", "--run", out, "--trial", planner + "|o20-s0", "-o",
+                          dir_ + "/r.png", "--size", "64", "64", "--samples", "1"});
+    EXPECT_EQ(r.code, 0) << planner << ": " << r.err;
+    std::vector<std::string> names;
+    std::istringstream lines(r.out);
+    for (std::string line; std::getline(lines, line);)
+      if (line.rfind("esdf[", 0) == 0) names.push_back(line.substr(0, line.find(' ')));
+    std::sort(names.begin(), names.end());
+    return names;
+  };
+  const Result probe = run({"render", "--run", out, "--trial", "esdf|o20-s0", "-o", dir_ + "/p.png",
+                            "--size", "64", "64", "--samples", "1"});
+  if (probe.err.find("unknown command 'render'") != std::string::npos) GTEST_SKIP() << probe.err;
+  using V = std::vector<std::string>;
+  const V one = {"esdf[alpha=10,map.voxel_size=0.2]"};
+  EXPECT_EQ(drawn("esdf[alpha=10,map.voxel_size=0.2]"), one);
+  EXPECT_EQ(drawn("esdf[esdf.alpha=10,map.voxel_size=0.2]"), one);
+  EXPECT_EQ(drawn("esdf[map.voxel_size=0.2,alpha=10]"), one);
+  EXPECT_EQ(drawn("esdf[map.voxel_size=0.2 esdf.alpha=10]"), one);
+  EXPECT_EQ(drawn("esdf[alpha=10]"),
+            V({"esdf[alpha=10,map.voxel_size=0.25]", "esdf[alpha=10,map.voxel_size=0.2]"}));
+  EXPECT_EQ(drawn("esdf").size(), 4u);
+  const Result bad = run({"render", "--run", out, "--trial", "esdf[alpha=7]|o20-s0", "-o",
+                          dir_ + "/bad.png", "--size", "64", "64", "--samples", "1"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("planner esdf has no trial at the sweep point alpha=7"), std::string::npos)
+      << bad.err;
+}
+
 // A count meets its noun in the right number: the progress line of a run of one trial (once
 // "[run] 1/1 trials").
 TEST_F(Cli, TheProgressLineOfOneTrialSaysTrial) {
