@@ -501,12 +501,15 @@ int reproduce(const Options& o) {
     ro.allow_other_build = o.allow_other_build;
     ro.resume = fs::exists(p.dir + "/trials.jsonl");
     // --force: a stage kept only gzipped starts over as `run --force` does (its trials.jsonl.gz
-    // and summary removed), and so do the figures drawn from its trials before: the plots of
-    // figures/NAME (a throughput.png is not redrawn for a run without batches) and, for the
-    // renders, the figures/render_WORLD.png that would be kept.
+    // and summary removed), and so do the figures drawn from its trials before: the files
+    // plot_results.py writes in figures/NAME (a throughput.png is not redrawn for a run without
+    // batches; any other file there, a user's own, stays) and, for the renders, the
+    // figures/render_WORLD.png that would be kept.
     if (o.force && !ro.resume && fs::exists(p.dir + "/trials.jsonl.gz")) {
       ro.force = true;
-      fs::remove_all(o.out_dir + "/figures/" + p.name);
+      for (const char* plot : {"success_rate.png", "smoothness_vs_time.png",
+                               "smoothness_vs_time_zoom.png", "throughput.png", "summary.md"})
+        fs::remove(o.out_dir + "/figures/" + p.name + "/" + plot);
       if (p.name == "renders")
         for (const WorldSpec& w : p.cfg->worlds)
           fs::remove(o.out_dir + "/figures/render_" + w.id + ".png");

@@ -240,7 +240,16 @@ def main():
         # and no trials.jsonl.gz is left beside its new trials.jsonl (once the old one stayed: the
         # folder held two runs' trials).
         os.rename(os.path.join(stage, "trials.jsonl"), os.path.join(stage, "trials.jsonl.gz"))
+        # A user's own file beside the stage's plots stays (once the whole figures/NAME folder was
+        # removed); the plots are drawn again.
+        figs = os.path.join(ob, "figures", os.path.basename(stage))
+        os.makedirs(figs, exist_ok=True)
+        with open(os.path.join(figs, "my_notes.txt"), "w") as f:
+            f.write("mine\n")
         r8 = subprocess.run(cmd_ob + ["--force"], env=env, capture_output=True, text=True)
+        if not os.path.exists(os.path.join(figs, "my_notes.txt")):
+            failures.append(f"--force over a gzipped stage removed a user's file in {figs}: "
+                            f"{sorted(os.listdir(figs)) if os.path.isdir(figs) else 'no folder'}")
         left = sorted(os.listdir(stage))
         if r8.returncode != 0 or "trials.jsonl.gz" in left or "trials.jsonl" not in left \
                 or os.path.getsize(os.path.join(stage, "trials.jsonl")) == 0:
