@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Success rate of a sweep (docs/formats.md "Sweeps") against one swept parameter (a line plot,
-one line per planner, Wilson 95 % intervals as error bars) or two (a heat map per planner, each
+one line per planner, Wilson 95 % intervals as error bars, taken over the distinct worlds where
+a marker pools several trials of one world) or two (a heat map per planner, each
 cell annotated with rate and interval).
 
     plot_sweep.py OUT [--x KEY] [--y KEY] [--fix KEY=VALUE ...] [--by-obstacles] [--out FILE]
@@ -36,6 +37,19 @@ def wilson(k, n):
     c = (p + Z * Z / (2 * n)) / d
     h = Z * math.sqrt(p * (1 - p) / n + Z * Z / (4 * n * n)) / d
     return max(0.0, c - h), min(1.0, c + h)
+
+
+def world_interval(g):
+    """Wilson 95 % interval of the success rate of group g = [ok, n, worlds]. Where the group pools
+    several trials of one world (points of the keys not plotted, or obstacle counts, flown in the
+    same worlds), its trials are not independent: the interval is taken over the distinct worlds,
+    n_eff = len(worlds) with the same rate (the world is the unit that was sampled; conservative
+    where the pooled points of a world disagree)."""
+    ok, n, worlds = g
+    m = len(worlds)
+    if 0 < m < n and None not in worlds:  # records without a world id: each trial its own
+        return wilson(ok * m / n, m)
+    return wilson(ok, n)
 
 
 def die(msg):
@@ -191,7 +205,7 @@ def dodge(n, k):
 def line_panel(ax, trials, x, keys, by_obstacles, order):
     """Success rate [%] vs swept key x, one line per planner (and obstacle count), pooled over
     the other swept keys."""
-    groups = defaultdict(lambda: [0, 0])  # (planner, obstacles|None, x) -> [ok, n]
+    groups = defaultdict(lambda: [0, 0, set()])  # (planner, obstacles|None, x) -> [ok, n, worlds]
     flat = defaultdict(lambda: [0, 0])    # planners without the key
     configs = defaultdict(set)  # (planner, obstacles|None, x) -> the other keys' assignments
     for t in trials:
@@ -201,6 +215,7 @@ def line_panel(ax, trials, x, keys, by_obstacles, order):
         g[0] += 1 if t["success"] else 0
         g[1] += 1
         if xv is not None:
+            g[2].add(t.get("world"))
             configs[(t["planner"], obs, json.dumps(xv))].add(others_of(t.get("point"), [x]))
     xs, numeric = sort_values([json.loads(s) for s in {k[2] for k in groups}])
     logx = numeric and log_range(x, xs)
@@ -233,7 +248,7 @@ def line_panel(ax, trials, x, keys, by_obstacles, order):
         pts = sorted(((pos[k[2]], groups[k]) for k in groups if k[:2] == (planner, obs)), key=lambda p: p[0])
         px = [p * math.exp(off) if logx else p + off for p, _ in pts]
         rate = [100 * g[0] / g[1] for _, g in pts]
-        ci = [wilson(g[0], g[1]) for _, g in pts]
+        ci = [world_interval(g) for _, g in pts]
         err = [[r - 100 * lo for r, (lo, hi) in zip(rate, ci)], [100 * hi - r for r, (lo, hi) in zip(rate, ci)]]
         ci_ = series.index((planner, obs))  # one colour per planner (and count) in every panel
         ax.errorbar(px, rate, yerr=err, marker="o", ms=5, capsize=3, label=name, color=f"C{ci_ % 10}",
@@ -320,7 +335,7 @@ def main():
                      (" (one panel per swept key)" if len(xkeys) > 1 else ""), fontsize=10)
         fig.tight_layout()
     if a.y:
-        cells = defaultdict(lambda: [0, 0])  # (planner, x, y) -> [ok, n]
+        cells = defaultdict(lambda: [0, 0, set()])  # (planner, x, y) -> [ok, n, worlds]
         for t in trials:
             xv = lookup(t.get("point"), x, t["planner"])
             yv = lookup(t.get("point"), a.y, t["planner"])
@@ -329,6 +344,7 @@ def main():
             c = cells[(t["planner"], json.dumps(xv), json.dumps(yv))]
             c[0] += 1 if t["success"] else 0
             c[1] += 1
+            c[2].add(t.get("world"))
         planners = [p for p in order if any(k[0] == p for k in cells)]
         if not planners:
             die(f"no planner has both {x} and {a.y} in its points")
@@ -379,7 +395,7 @@ def main():
                     if not c:
                         continue
                     grid[i][j] = 100 * c[0] / c[1]
-                    lo, hi = wilson(*c)
+                    lo, hi = world_interval(c)
                     ax.text(j, i, f"{100 * c[0] / c[1]:.0f} %\n[{100 * lo:.0f}, {100 * hi:.0f}]", ha="center", va="center",
                             fontsize=7, color="black" if c[0] / c[1] > 0.5 else "white")
             im = ax.imshow(grid, vmin=0, vmax=100, cmap="viridis", origin="lower", aspect="auto")

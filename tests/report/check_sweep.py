@@ -118,9 +118,26 @@ def run(script, argv, printed=None):
     return figs
 
 
+def check_world_interval(script, failures):
+    """Markers pooling several points of the same worlds: the interval is over the distinct worlds
+    (8 trials of 4 worlds, 4 successes: Wilson of 2 in 4, wider than of 4 in 8), and where each
+    trial is its own world (or has no world id) the plain Wilson interval."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("plot_sweep", script)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    pooled = mod.world_interval([4, 8, {"w0", "w1", "w2", "w3"}])
+    if pooled != mod.wilson(2, 4) or not pooled[1] - pooled[0] > (lambda i: i[1] - i[0])(mod.wilson(4, 8)):
+        failures.append(f"world_interval of 4/8 trials over 4 worlds: {pooled}, expected Wilson 2/4 {mod.wilson(2, 4)}")
+    for g in ([4, 8, {f"w{i}" for i in range(8)}], [4, 8, {None}]):
+        if mod.world_interval(g) != mod.wilson(4, 8):
+            failures.append(f"world_interval {g}: {mod.world_interval(g)}, expected Wilson 4/8")
+
+
 def main():
     script = sys.argv[1]
     failures = []
+    check_world_interval(script, failures)
     with tempfile.TemporaryDirectory() as d:
         make_run(d)
         figs = run(script, [d])
