@@ -143,7 +143,18 @@ World storedTrials(const std::string& run_dir, const std::vector<std::string>& k
   const nlohmann::json stored = readJsonFile(exp_path);
   if (!stored.is_object() || !stored.contains("document"))
     throw InputError(exp_path + ": not an experiment record of `rmpbench run`");
-  const ExperimentConfig cfg = parseExperiment(stored["document"], exp_path, ".");
+  // World files relative to the experiment file's folder, as the run read them (merge does the
+  // same), and only the worlds the run flew: a world file edited since is refused, not drawn.
+  const ExperimentConfig cfg =
+      parseExperiment(stored["document"], exp_path, stored.value("base_dir", std::string(".")));
+  if (stored.contains("experiment_hash") && stored["experiment_hash"].is_string()) {
+    const std::string now = experimentHash(resolvedExperiment(cfg));
+    if (now != stored["experiment_hash"].get<std::string>())
+      throw InputError(exp_path + ": its document now resolves to experiment " + now + ", not " +
+                       stored["experiment_hash"].get<std::string>() +
+                       " (a world file changed since the run: its paths were planned in another "
+                       "world)");
+  }
   std::string world_id;
   std::vector<std::pair<std::string, std::string>> wanted;  // planner ("" = all), world
   for (const std::string& k : keys) {
@@ -159,9 +170,13 @@ World storedTrials(const std::string& run_dir, const std::vector<std::string>& k
   const WorldSpec* spec = nullptr;
   for (const WorldSpec& w : cfg.worlds)
     if (w.id == world_id) spec = &w;
-  if (spec == nullptr)
+  if (spec == nullptr) {
+    std::string ids;
+    for (size_t i = 0; i < cfg.worlds.size() && i < 3; ++i)
+      ids += (i ? ", " : "") + cfg.worlds[i].id;
     throw UsageError("--trial: world '" + world_id + "' is not part of the run in " + run_dir +
-                     " (ids look like o100-s7)");
+                     " (its worlds: " + ids + (cfg.worlds.size() > 3 ? ", ..." : "") + ")");
+  }
   const std::string trials_path = run_dir + "/trials.jsonl";
   size_t without_path = 0;
   // A planner's trials of this world by the name of their point (one name outside sweeps).

@@ -1081,6 +1081,35 @@ TEST_F(Cli, RenderPicksSweepPointsByAnySpellingOfTheirValues) {
       << bad.err;
 }
 
+// Kills: render --run reading a run's world files relative to the current directory (the run
+// read them beside its experiment file: "cannot read world file './w.json'") and drawing a world
+// file edited since the run; and "ids look like o100-s7" for a run of file worlds.
+TEST_F(Cli, RenderOfARunReadsItsWorldFilesAsTheRunDid) {
+  ASSERT_EQ(run({"world", "-n", "5", "--seed", "3", "-o", dir_ + "/w.json"}).code, 0);
+  nlohmann::json doc = experiment(1);
+  doc["world"] = {{"files", {"w.json"}}};
+  doc["planners"] = {{{"type", "esdf"}}};
+  doc["output"] = {{"paths", true}};
+  const std::string out = dir_ + "/out";
+  ASSERT_EQ(run({"run", write("e.json", doc), "-o", out, "-q"}).code, 0);
+  const auto render = [&](const std::string& trial) {
+    return run({"render", "--run", out, "--trial", trial, "-o", dir_ + "/r.png", "--size", "64",
+                "64", "--samples", "1"});
+  };
+  const Result ok = render("esdf|w.json");
+  if (ok.err.find("unknown command 'render'") != std::string::npos) GTEST_SKIP() << ok.err;
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  const Result other = render("esdf|o20-s0");
+  EXPECT_EQ(other.code, 2);
+  EXPECT_NE(other.err.find("(its worlds: w.json)"), std::string::npos) << other.err;
+  ASSERT_EQ(run({"world", "-n", "6", "--seed", "4", "-o", dir_ + "/w.json"}).code, 0);
+  const Result edited = render("esdf|w.json");
+  EXPECT_EQ(edited.code, 2);
+  expectOneLine(edited, out + "/experiment.json: its document now resolves to experiment ");
+  EXPECT_NE(edited.err.find("(a world file changed since the run"), std::string::npos)
+      << edited.err;
+}
+
 // A count meets its noun in the right number: the progress line of a run of one trial (once
 // "[run] 1/1 trials").
 TEST_F(Cli, TheProgressLineOfOneTrialSaysTrial) {
