@@ -19,11 +19,14 @@ ARGS+=(--resume)
 [ "${ALLOW_OTHER_BUILD:-0}" != 1 ] || exec "$RMPBENCH" "${ARGS[@]}" --allow-other-build
 rc=0
 "$RMPBENCH" "${ARGS[@]}" || rc=$?
-# Refused (exit 2) where --allow-other-build would pass: the shard holds another build's trials.
-if [ $rc = 2 ] && "$RMPBENCH" "${ARGS[@]}" --allow-other-build --check >/dev/null 2>&1; then
+# Refused (exit 2) by the check, where --allow-other-build would pass: the shard holds another
+# build's trials (a failure after the check passed, of another cause, gets no such line). Paths
+# are printed shell-quoted, so the command can be pasted as it stands.
+if [ $rc = 2 ] && ! "$RMPBENCH" "${ARGS[@]}" --check >/dev/null 2>&1 &&
+  "$RMPBENCH" "${ARGS[@]}" --allow-other-build --check >/dev/null 2>&1; then
   echo "run_shard.sbatch: shard $K/$N: $DIR holds trials of another build (refused above; the" \
     "binary was rebuilt since the shard began). To continue the shards with this build, submit" \
-    "again with: scripts/slurm/submit.sh --allow-other-build $EXPERIMENT $OUT $N [sbatch options]" \
-    "(summary.json then lists both builds); or remove $DIR to run the shard again from its start" >&2
+    "again with: scripts/slurm/submit.sh --allow-other-build $(printf '%q %q' "$EXPERIMENT" "$OUT") $N [sbatch options]" \
+    "(summary.json then lists both builds); or remove $(printf '%q' "$DIR") to run the shard again from its start" >&2
 fi
 exit $rc

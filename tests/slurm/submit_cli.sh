@@ -141,6 +141,15 @@ rc=0; merge_job 0 || rc=$?
 merge_job 1 || fail "merge job with ALLOW_OTHER_BUILD=1: exit $?: $(cat "$T/err")"
 /usr/bin/python3 -c 'import json, sys; s = json.load(open(sys.argv[1])); sys.exit(not (s["complete"] and len(s["builds"]) == 2 and s["builds"][0] == "0.0.9+deadbeef0000"))' \
   "$T/o9/merged/summary.json" || fail "merge job with ALLOW_OTHER_BUILD=1: not complete with both builds"
+# Paths with a space: the task's hint quotes them, so its command can be pasted as printed.
+mkdir -p "$T/sp ace"
+cp -r "$T/o9.before" "$T/sp ace/o"
+set +e
+SLURM_ARRAY_TASK_ID=1 SLURM_ARRAY_TASK_COUNT=2 RMPBENCH="$BIN" EXPERIMENT="$EXP" OUT="$T/sp ace/o" \
+  bash "$ROOT/scripts/slurm/run_shard.sbatch" >"$T/out" 2>"$T/err"; rc=$?
+set -e
+[ $rc = 2 ] && last_line | grep -qF "submit.sh --allow-other-build $(printf '%q %q' "$EXP" "$T/sp ace/o") 2 [sbatch options]" ||
+  fail "hint with a space in OUT: rc $rc, $(last_line)"
 # --help: the header's usage, exit 0 (it said "unknown option '--help'", exit 2).
 bash "$SUBMIT" --help >"$T/out" 2>"$T/err" || fail "--help: exit $?"
 grep -q "^  scripts/slurm/submit.sh \[--allow-other-build\] EXPERIMENT.json OUT N" "$T/out" && grep -q "^RMPBENCH names the binary" "$T/out" ||
