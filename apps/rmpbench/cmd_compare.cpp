@@ -2,9 +2,11 @@
 // smoothness, median planning time per planner × sweep point × obstacle count)? Exit codes: 0
 // nothing significantly worse; 1 something is, or OUT is incomplete or lacks cells of BASE
 // (unless --allow-incomplete), or a gated metric could be tested in no cell (no per-trial
-// values: leave it out of --gate); 2 bad input. Tests and fields: docs/formats.md.
-// The positionals are named BASE and OUT as docs/formats.md and the report's fields ("base",
-// "out") call them; OUT is the run to check, read like BASE (compare writes nothing).
+// values: leave it out of --gate), or gated success cannot show a drop in any cell at its size
+// (result inconclusive: a gate that cannot fail does not pass); 2 bad input. Tests and fields:
+// docs/formats.md. The positionals are named BASE and OUT as docs/formats.md and the report's
+// fields ("base", "out") call them; OUT is the run to check, read like BASE (compare writes
+// nothing).
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -77,8 +79,9 @@ void addCompareCommand(CLI::App& sub, Action& action) {
       "runs where the trials pair, else Mann-Whitney U on successful trials; one-sided, "
       "Holm-corrected over the gated tests "
       "(docs/formats.md).\nExit codes: 0 nothing gated got significantly worse; 1 something did, "
-      "OUT is incomplete or misses cells of BASE, or a gated metric could be tested in no cell; 2 "
-      "bad input or different experiments.");
+      "OUT is incomplete or misses cells of BASE, a gated metric could be tested in no cell, or no "
+      "cell is large enough to show a significant drop in gated success (inconclusive); 2 bad "
+      "input or different experiments.");
   action = [a]() {
     CompareOptions opt;
     opt.alpha = a->alpha;

@@ -5,6 +5,7 @@ add_library(rmpb_regress
   src/hypothesis.cpp
   src/run_data.cpp
   src/compare.cpp
+  src/success_power.cpp
   src/export_ompl.cpp
   src/export_csv.cpp)
 target_include_directories(rmpb_regress PUBLIC include)

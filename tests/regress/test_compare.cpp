@@ -2,6 +2,8 @@
 // runs, gating.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "rmpbench/core/error.h"
 #include "rmpbench/regress/compare.h"
 
@@ -609,4 +611,67 @@ TEST(Compare, GatedMetricWithoutPerTrialValuesFails) {
   EXPECT_TRUE(
       hasWarning(part, "gated smoothness untested in 1 of 2 cells (no trial records in OUT)"))
       << part["warnings"].dump();
+}
+
+// A gate that cannot fail says so (once "result: pass" with exit 0 when every success of 3
+// worlds per cell was lost): McNemar's smallest p at n paired worlds is 2^-n, 2^-3 = 0.125, not
+// below Holm's smallest threshold alpha / m = 0.05 / 1; a drop is significant from 5 worlds
+// (2^-5 = 0.031 < 0.05 < 2^-4). docs/formats.md "rmpbench compare".
+TEST(Compare, CellsTooSmallToFailAreInconclusive) {
+  CompareOptions gate_success;
+  gate_success.gate = {"success"};
+  const nlohmann::json r =
+      compareRuns(makeRun("a", 3, 3, 0.95, 0.01), makeRun("b", 3, 0, 0.95, 0.01), gate_success);
+  EXPECT_EQ(r["cells"][0]["success"]["test"], "mcnemar");
+  EXPECT_EQ(r["cells"][0]["success"]["verdict"], "same");
+  EXPECT_EQ(r["regressions"], 0);
+  EXPECT_EQ(r["result"], "inconclusive");
+  ASSERT_TRUE(r.contains("underpowered")) << r.dump(2);
+  const auto& u = r["underpowered"];
+  EXPECT_EQ(u["all"], true);
+  EXPECT_EQ(u["of"], 1);
+  EXPECT_DOUBLE_EQ(u["threshold"].get<double>(), 0.05);
+  EXPECT_DOUBLE_EQ(u["min_p_worse"].get<double>(), 0.125);
+  ASSERT_EQ(u["cells"].size(), 1u);
+  EXPECT_EQ(u["cells"][0]["planner"], "p");
+  EXPECT_DOUBLE_EQ(r["cells"][0]["success"]["min_p_worse"].get<double>(), 0.125);
+  EXPECT_TRUE(hasWarning(r,
+                         "success: 1 of 1 cell is too small to show a significant drop (3 worlds "
+                         "each: p at 50 obstacles); a drop is significant from 5 worlds at alpha "
+                         "0.05 with Holm over 1 test"))
+      << r["warnings"].dump();
+  EXPECT_NE(formatCompareTable(r).find("result: inconclusive (no cell large enough to detect a "
+                                       "drop)"),
+            std::string::npos)
+      << formatCompareTable(r);
+  EXPECT_NE(formatCompareMarkdown(r).find("inconclusive"), std::string::npos);
+  // Not paired (Fisher): BASE 3/3, OUT 0/3 gives 1 / C(6, 3) = 0.05, not below alpha 0.04 (0.05
+  // itself would sit on the boundary); 4 trials per run give 1 / C(8, 4) = 0.014.
+  gate_success.alpha = 0.04;
+  const nlohmann::json f = compareRuns(makeRun("a", 3, 3, 0.95, 0.01),
+                                       onOtherWorlds(makeRun("b", 3, 0, 0.95, 0.01)), gate_success);
+  EXPECT_EQ(f["cells"][0]["success"]["test"], "fisher");
+  EXPECT_EQ(f["result"], "inconclusive");
+  EXPECT_NEAR(f["underpowered"]["min_p_worse"].get<double>(), 0.05, 1e-12);
+  EXPECT_TRUE(hasWarning(f,
+                         "(3 trials per run, not paired: p at 50 obstacles); a drop is "
+                         "significant from 4 trials per run, not paired"))
+      << f["warnings"].dump();
+}
+
+TEST(Compare, CellsLargeEnoughToFailGiveNoPowerWarning) {
+  // 20 paired worlds: 2^-20, far below 0.05 / 3 (success, smoothness, time gated).
+  const nlohmann::json r =
+      compareRuns(makeRun("a", 20, 15, 0.95, 0.01), makeRun("b", 20, 15, 0.95, 0.01), {});
+  EXPECT_EQ(r["result"], "pass");
+  EXPECT_FALSE(r.contains("underpowered"));
+  EXPECT_FALSE(hasWarning(r, "too small")) << r["warnings"].dump();
+  EXPECT_DOUBLE_EQ(r["cells"][0]["success"]["min_p_worse"].get<double>(), std::ldexp(1.0, -20));
+  // Success not gated: nothing to warn about, whatever the size.
+  CompareOptions smooth;
+  smooth.gate = {"smoothness"};
+  const nlohmann::json s =
+      compareRuns(makeRun("a", 3, 3, 0.95, 0.01), makeRun("b", 3, 3, 0.95, 0.01), smooth);
+  EXPECT_FALSE(s.contains("underpowered"));
+  EXPECT_EQ(s["result"], "pass");
 }

@@ -228,10 +228,20 @@ TEST_F(Runs, SameSeedsGiveTheSameTrialsOnTheGpuTwice) {
 
 TEST_F(Runs, CompareExitCodes) {
   const std::string log = " > " + dir_ + "/cmp.out 2> " + dir_ + "/cmp.err";
-  // Same experiment, same seeds: nothing changes.
-  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/b --gate success,smoothness" + log), 0)
+  // Same experiment, same seeds: nothing changes, but 3 worlds per cell cannot show a drop in
+  // success (2^-3 = 0.125 against 0.05 / 12), so the gate could not have failed: inconclusive,
+  // exit 1 (docs/formats.md "Too small to fail"; the large cells below can fail and pass).
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/b --gate success,smoothness" + log), 1)
       << slurp(dir_ + "/cmp.out") << slurp(dir_ + "/cmp.err");
-  EXPECT_NE(slurp(dir_ + "/cmp.out").find("result: pass"), std::string::npos);
+  EXPECT_NE(
+      slurp(dir_ + "/cmp.out").find("result: inconclusive (no cell large enough to detect a drop)"),
+      std::string::npos)
+      << slurp(dir_ + "/cmp.out");
+  EXPECT_NE(slurp(dir_ + "/cmp.err")
+                .find("rmpbench: warning: success: 6 of 6 cells are too small to show a "
+                      "significant drop (3 worlds each: "),
+            std::string::npos)
+      << slurp(dir_ + "/cmp.err");
   // JSON and Markdown.
   // A summary.json alone: smoothness, gated by default, cannot be tested (exit 1) ...
   ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/b/summary.json --json" + log), 1);
@@ -239,19 +249,27 @@ TEST_F(Runs, CompareExitCodes) {
   EXPECT_EQ(r["cells"].size(), 6u);
   EXPECT_EQ(r["out"]["per_trial_values"], false);
   EXPECT_EQ(r["untested_gates"][0]["metric"], "smoothness");
-  // ... so a comparison of summaries gates on success alone.
+  // ... so a comparison of summaries gates on success alone (here too small: inconclusive).
   EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/b/summary.json --gate success" + log),
-            0)
+            1)
       << slurp(dir_ + "/cmp.out");
-  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/b --markdown" + log), 0);
+  EXPECT_NE(slurp(dir_ + "/cmp.out").find("result: inconclusive"), std::string::npos);
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/b --markdown" + log), 1);
   EXPECT_NE(slurp(dir_ + "/cmp.out").find("| planner | obstacles |"), std::string::npos);
   // A made-up regression: every success of b turned into a collision.
   fs::create_directories(dir_ + "/worse");
   nlohmann::json s = nlohmann::json::parse(slurp(dir_ + "/b/summary.json"));
   for (auto& c : s["cells"]) c["successes"] = 0;
   std::ofstream(dir_ + "/worse/summary.json") << s.dump();
-  // 3 seeds per cell cannot show a significant drop...
-  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/worse --gate success" + log), 0);
+  // 3 seeds per cell cannot show a significant drop: once "result: pass", exit 0; now the gate
+  // says it could not fail (exit 1, inconclusive, a warning naming the cells)...
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/worse --gate success" + log), 1);
+  EXPECT_NE(
+      slurp(dir_ + "/cmp.out").find("result: inconclusive (no cell large enough to detect a drop)"),
+      std::string::npos)
+      << slurp(dir_ + "/cmp.out");
+  EXPECT_NE(slurp(dir_ + "/cmp.err").find("too small to show a significant drop"),
+            std::string::npos);
   // ...but the pooled counts of a bigger made-up run can.
   nlohmann::json big = nlohmann::json::parse(slurp(dir_ + "/a/summary.json"));
   nlohmann::json big_worse = big;
@@ -284,7 +302,8 @@ TEST_F(Runs, CompareExitCodes) {
       << slurp(dir_ + "/cmp.err");
   EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ +
                "/other.json --allow-different --gate success" + log),
-            0);
+            1);  // compared: inconclusive (3 worlds per cell), not refused (2)
+  EXPECT_NE(slurp(dir_ + "/cmp.out").find("result: inconclusive"), std::string::npos);
   EXPECT_NE(slurp(dir_ + "/cmp.err").find("warning: different experiments"), std::string::npos);
   // OUT stopped early (--limit-trials): exit 1 naming why, exit 0 with --allow-incomplete.
   ASSERT_EQ(
@@ -295,7 +314,10 @@ TEST_F(Runs, CompareExitCodes) {
                 .find("result: FAIL (OUT " + dir_ + "/early: incomplete run (5 of 18 trials)"),
             std::string::npos)
       << slurp(dir_ + "/cmp.out");
-  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/early --allow-incomplete" + log), 0)
+  // Allowed: no coverage failure, and the cells of at most 3 worlds are inconclusive (exit 1).
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/early --allow-incomplete" + log), 1)
+      << slurp(dir_ + "/cmp.out");
+  EXPECT_NE(slurp(dir_ + "/cmp.out").find("result: inconclusive"), std::string::npos)
       << slurp(dir_ + "/cmp.out");
   EXPECT_NE(slurp(dir_ + "/cmp.err").find("incomplete run (5 of 18 trials)"), std::string::npos);
 }
@@ -477,7 +499,9 @@ TEST_F(SweepRuns, CompareWithItselfHasCellsPerPoint) {
   // A copy: compare refuses one folder as BASE and OUT (exit 2; tests/cli CompareOneRunTwice).
   fs::remove_all(dir_ + "/a-copy");
   fs::copy(dir_ + "/a", dir_ + "/a-copy", fs::copy_options::recursive);
-  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/a-copy --json" + log), 0)
+  // 3 worlds per cell: too small to show a drop in success, inconclusive (exit 1; docs/formats.md
+  // "Too small to fail"), the cells named with their points.
+  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/a-copy --json" + log), 1)
       << slurp(dir_ + "/cmp.out") << slurp(dir_ + "/cmp.err");
   const nlohmann::json r = nlohmann::json::parse(slurp(dir_ + "/cmp.out"));
   ASSERT_EQ(r["cells"].size(), 3u) << r.dump(1);
@@ -492,11 +516,19 @@ TEST_F(SweepRuns, CompareWithItselfHasCellsPerPoint) {
     EXPECT_EQ(c["planning_time_s"]["base"]["n"], 3) << c.dump();
   }
   EXPECT_EQ(r["regressions"], 0);
-  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/a-copy" + log), 0);
+  EXPECT_EQ(r["result"], "inconclusive");
+  EXPECT_EQ(r["underpowered"]["cells"].size(), 3u);
+  EXPECT_EQ(r["underpowered"]["cells"][1]["point"], (nlohmann::json{{"rmp-8.eta_rep", 88}}));
+  EXPECT_NE(slurp(dir_ + "/cmp.err")
+                .find("(3 worlds each: rmp-8 at 25 obstacles (rmp-8.eta_rep=44), rmp-8 at 25 "
+                      "obstacles (rmp-8.eta_rep=88), esdf at 25 obstacles)"),
+            std::string::npos)
+      << slurp(dir_ + "/cmp.err");
+  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/a-copy" + log), 1);
   const std::string table = slurp(dir_ + "/cmp.out");
   EXPECT_NE(table.find("rmp-8.eta_rep=88"), std::string::npos) << table;
-  EXPECT_NE(table.find("result: pass"), std::string::npos) << table;
-  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/a-copy --markdown" + log), 0);
+  EXPECT_NE(table.find("result: inconclusive"), std::string::npos) << table;
+  ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/a-copy --markdown" + log), 1);
   EXPECT_NE(slurp(dir_ + "/cmp.out").find("| planner | point | obstacles |"), std::string::npos);
 }
 
@@ -611,7 +643,10 @@ TEST_F(Runs, CompareWithoutOutsTrialRecordsFails) {
   EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/x" + log), 1);
   EXPECT_EQ(slurp(dir_ + "/cmp.err").find("unreadable"), std::string::npos);
   EXPECT_NE(slurp(dir_ + "/cmp.err").find("holds 0 of the 18 trials"), std::string::npos);
-  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/x --gate success" + log), 0)
+  // Success alone is tested (no untested gate), on 3 worlds per cell: inconclusive, exit 1.
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/x --gate success" + log), 1)
+      << slurp(dir_ + "/cmp.out");
+  EXPECT_NE(slurp(dir_ + "/cmp.out").find("result: inconclusive"), std::string::npos)
       << slurp(dir_ + "/cmp.out");
   // One edited line (line 5's smoothness a string): the warning export gives, its cell falls
   // back to Fisher's test (its records are not its summary's), the others still paired.
@@ -627,7 +662,7 @@ TEST_F(Runs, CompareWithoutOutsTrialRecordsFails) {
     edited << line << "\n";
   }
   edited.close();
-  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/x --json" + log), 0)
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/x --json" + log), 1)  // 3 worlds
       << slurp(dir_ + "/cmp.out") << slurp(dir_ + "/cmp.err");
   EXPECT_NE(slurp(dir_ + "/cmp.err")
                 .find(dir_ + "/x/trials.jsonl: 1 unreadable line skipped (the first: line 5)"),

@@ -12,6 +12,7 @@
 #include "rmpbench/core/error.h"
 #include "rmpbench/experiment/stats.h"
 #include "rmpbench/regress/hypothesis.h"
+#include "success_power.h"
 
 namespace rmpbench {
 
@@ -436,6 +437,11 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
       (*family[i].test)["p_better_holm"] = hb[i];
     }
   }
+  // Power of the gated success tests (docs/formats.md "Too small to fail"): the smallest
+  // p_worse each cell's test could give at its size, against Holm's smallest threshold.
+  const nlohmann::json underpowered =
+      opt.gate.count("success") ? successPower(cells, opt.alpha, pending[0].size(), warnings)
+                                : nlohmann::json();
   size_t regressions = 0, worse = 0, better = 0;
   // Per gated metric: the cells it went untested in, by reason.
   std::map<std::string, std::map<std::string, size_t>> untested;
@@ -528,8 +534,10 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
   report["allow_incomplete"] = opt.allow_incomplete;
   report["coverage_failures"] = coverage;
   report["untested_gates"] = untested_gates;
-  report["result"] =
-      regressions == 0 && coverage.empty() && untested_gates.empty() ? "pass" : "fail";
+  if (!underpowered.is_null()) report["underpowered"] = underpowered;
+  report["result"] = regressions > 0 || !coverage.empty() || !untested_gates.empty() ? "fail"
+                     : !underpowered.is_null() && underpowered["all"].get<bool>() ? "inconclusive"
+                                                                                  : "pass";
   return report;
 }
 
@@ -690,8 +698,10 @@ std::string resultLine(const nlohmann::json& r) {
     reasons += (reasons.empty() ? "" : "; ") + cov +
                "; pass --allow-incomplete to judge only the cells OUT has";
   if (!untested.empty()) reasons += (reasons.empty() ? "" : "; ") + untested;
-  return reasons.empty() ? "result: pass (nothing significantly worse)"
-                         : "result: FAIL (" + reasons + ")";
+  if (!reasons.empty()) return "result: FAIL (" + reasons + ")";
+  return r["result"] == "inconclusive" ? "result: inconclusive (no cell large enough to detect a "
+                                         "drop)"
+                                       : "result: pass (nothing significantly worse)";
 }
 
 }  // namespace
@@ -734,7 +744,10 @@ std::string formatCompareMarkdown(const nlohmann::json& r) {
   std::string s = n > 0 ? "### rmpbench compare: " + counted(n, "significant regression") + "\n\n"
                   : !cov.empty()      ? "### rmpbench compare: fail, OUT does not cover BASE\n\n"
                   : !untested.empty() ? "### rmpbench compare: fail, a gated metric is untested\n\n"
-                                      : "### rmpbench compare: no significant regression\n\n";
+                  : r["result"] == "inconclusive"
+                      ? "### rmpbench compare: inconclusive, no cell large enough to detect a "
+                        "drop\n\n"
+                      : "### rmpbench compare: no significant regression\n\n";
   if (!cov.empty())
     s += "> **FAIL: OUT does not cover BASE:** " + cov +
          " (pass `--allow-incomplete` to judge only the cells OUT has)\n\n";
