@@ -655,7 +655,7 @@ TEST(Compare, CellsTooSmallToFailAreInconclusive) {
   EXPECT_NEAR(f["underpowered"]["min_p_worse"].get<double>(), 0.05, 1e-12);
   EXPECT_TRUE(hasWarning(f,
                          "(3 trials per run, not paired: p at 50 obstacles); a drop is "
-                         "significant from 4 trials per run, not paired"))
+                         "significant from 4 trials per run (not paired) at alpha 0.04"))
       << f["warnings"].dump();
 }
 

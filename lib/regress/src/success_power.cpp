@@ -88,7 +88,9 @@ nlohmann::json successPower(nlohmann::json& cells, double alpha, size_t family_s
     if (!(paired ? any_paired : any_unpaired)) continue;
     const long n = sizeNeeded(paired, threshold);
     from += (from.empty() ? "" : "; ") +
-            (n > 0 ? "from " + sizeText(paired, n) : std::string("from no size up to 1000"));
+            (n > 0 ? "from " + (paired ? counted(n, "world")
+                                       : counted(n, "trial") + " per run (not paired)")
+                   : std::string("from no size up to 1000"));
   }
   char a[32];
   std::snprintf(a, sizeof(a), "%g", alpha);
