@@ -675,3 +675,38 @@ TEST(Compare, CellsLargeEnoughToFailGiveNoPowerWarning) {
   EXPECT_FALSE(s.contains("underpowered"));
   EXPECT_EQ(s["result"], "pass");
 }
+
+// Some cells too small, others large enough: the warning names the small ones, the gate still
+// judges (pass, exit 0 when nothing is worse; not inconclusive).
+TEST(Compare, SomeCellsTooSmallWarnButPass) {
+  auto twoCells = [](const std::string& path, int ok_small) {
+    RunData r = makeRun(path, 20, 20, 0.95, 0.01);
+    const RunData small = makeRun(path, 3, ok_small, 0.95, 0.01);
+    nlohmann::json c = small.summary["cells"][0];
+    c["obstacles"] = 150;
+    r.summary["cells"].push_back(c);
+    for (auto t : small.trials) {
+      t["obstacles"] = 150;
+      t["world"] = "o150-s" + std::to_string(t["seed"].get<int>());
+      r.trials.push_back(t);
+    }
+    r.summary["trials"] = 23;
+    return r;
+  };
+  CompareOptions gate_success;
+  gate_success.gate = {"success"};
+  const nlohmann::json r = compareRuns(twoCells("a", 3), twoCells("b", 0), gate_success);
+  EXPECT_EQ(r["result"], "pass");
+  ASSERT_TRUE(r.contains("underpowered")) << r.dump(2);
+  EXPECT_EQ(r["underpowered"]["all"], false);
+  EXPECT_EQ(r["underpowered"]["of"], 2);
+  ASSERT_EQ(r["underpowered"]["cells"].size(), 1u);
+  EXPECT_EQ(r["underpowered"]["cells"][0]["obstacles"], 150);
+  EXPECT_DOUBLE_EQ(r["underpowered"]["threshold"].get<double>(), 0.025);
+  EXPECT_TRUE(hasWarning(r,
+                         "success: 1 of 2 cells is too small to show a significant drop (3 "
+                         "worlds each: p at 150 obstacles); a drop is significant from 6 "
+                         "worlds at alpha 0.05 with Holm over 2 tests"))
+      << r["warnings"].dump();
+  EXPECT_NE(formatCompareTable(r).find("result: pass"), std::string::npos);
+}
