@@ -400,8 +400,17 @@ TEST(Compare, PairedWorldsUseMcNemar) {
   // Records that are not the summary's (a success edited in the summary): not paired either.
   RunData edited = b;
   edited.summary["cells"][0]["successes"] = 7;
-  EXPECT_EQ(compareRuns(a, edited, opt)["cells"][0]["success"]["unpaired_reason"],
+  const nlohmann::json er = compareRuns(a, edited, opt);
+  EXPECT_EQ(er["cells"][0]["success"]["unpaired_reason"],
             "OUT's trial records differ from its summary");
+  // ... and a warning names the cell and both counts (a user's edited trials.jsonl once changed
+  // nothing shown, with no word of it but the tests: line's count).
+  EXPECT_TRUE(hasWarning(er, "the records of 1 cell differ from its summary (")) << er["warnings"];
+  EXPECT_TRUE(hasWarning(er,
+                         ": 6 of 20 successful in the records, 7 in the summary): their "
+                         "success rates shown and tested are the summary's"))
+      << er["warnings"];
+  EXPECT_FALSE(hasWarning(r, "differ from its summary")) << r["warnings"];
   // Summary only: Fisher.
   RunData summary_only = b;
   summary_only.has_trials = false;

@@ -285,6 +285,9 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
   nlohmann::json cells = nlohmann::json::array();
   size_t paired_cells = 0;
   std::map<std::string, size_t> unpaired_reasons;
+  // Cells whose records disagree with their summary's success count, per run (BASE, OUT): their
+  // success test falls back to the summary's counts, named in one warning per run.
+  std::vector<std::string> disagree[2];
   for (const Key& k : keys) {
     const nlohmann::json &bc = *bcells[k], &oc = *ocells[k];
     const CellRecords &br = recordsOf(brec, k), &orr = recordsOf(orec, k);
@@ -310,6 +313,16 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
              !std::equal(br.by_world.begin(), br.by_world.end(), orr.by_world.begin(),
                          [](const auto& x, const auto& y) { return x.first == y.first; }))
       unpaired = "the runs' worlds differ";
+    if (ranks)
+      for (int r = 0; r < 2; ++r) {
+        const CellRecords& rec = r == 0 ? br : orr;
+        const long n = r == 0 ? b_n : o_n, kk = r == 0 ? b_k : o_k;
+        // (Records missing from a cell are warned of above, with the file's count.)
+        if (static_cast<long>(rec.by_world.size()) == n && rec.successes != kk)
+          disagree[r].push_back(cellText(cell) + ": " + std::to_string(rec.successes) + " of " +
+                                std::to_string(n) + " successful in the records, " +
+                                std::to_string(kk) + " in the summary");
+      }
     const bool paired = unpaired.empty();
     nlohmann::json s = {{"base", rate(b_k, b_n)}, {"out", rate(o_k, o_n)}};
     s["difference"] = s["out"]["rate"].get<double>() - s["base"]["rate"].get<double>();
@@ -510,6 +523,17 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
   report["ungated_family_size"] = pending[1].size();
   report["paired_cells"] = paired_cells;
   nlohmann::json unpaired_json = nlohmann::json::object();
+  for (int r = 0; r < 2; ++r) {
+    if (disagree[r].empty()) continue;
+    std::string list;
+    for (size_t i = 0; i < disagree[r].size() && i < 3; ++i)
+      list += (i ? "; " : "") + disagree[r][i];
+    warnings.push_back((r == 0 ? base : out).trials_path + ": the records of " +
+                       counted(disagree[r].size(), "cell") + " differ from its summary (" + list +
+                       (disagree[r].size() > 3 ? "; ..." : "") +
+                       "): their success rates shown and tested are the summary's (Fisher's test, "
+                       "not paired); an edited trials.jsonl, or a summary of another run?");
+  }
   for (const auto& [reason, n] : unpaired_reasons) unpaired_json[reason] = n;
   report["unpaired_cells"] = unpaired_json;
   report["gate"] = opt.gate;

@@ -27,18 +27,18 @@ long sizeNeeded(bool paired, double threshold) {
   return 0;
 }
 
+std::string sizeText(bool paired, long n) {
+  return paired ? counted(n, "world") : counted(n, "trial") + " per run, not paired";
+}
+
+}  // namespace
+
 std::string cellText(const nlohmann::json& c) {
   std::string s = c["planner"].get<std::string>() + " at " +
                   std::to_string(c["obstacles"].get<int>()) + " obstacles";
   if (c.contains("point")) s += " (" + sweepPointText(c["point"]) + ")";
   return s;
 }
-
-std::string sizeText(bool paired, long n) {
-  return paired ? counted(n, "world") : counted(n, "trial") + " per run, not paired";
-}
-
-}  // namespace
 
 nlohmann::json successPower(nlohmann::json& cells, double alpha, size_t family_size,
                             nlohmann::json& warnings) {

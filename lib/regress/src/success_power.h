@@ -3,6 +3,7 @@
 // small to fail): which cells could not show a significant drop at their size.
 #include <cstddef>
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace rmpbench {
 
@@ -10,6 +11,9 @@ namespace rmpbench {
 /// worlds, all discordant against OUT, 2^-n; Fisher's, BASE all successes and OUT all failures
 /// at the cells' trial counts.
 double smallestSuccessP(bool paired, long base_trials, long out_trials);
+
+/// A compare cell as warnings name it: "rmp-8 at 25 obstacles", with " (point)" in a sweep.
+std::string cellText(const nlohmann::json& cell);
 
 /// For the tested gated success tests of `cells` (compare's cell objects, their success tests
 /// marked gated), in a Holm family of `family_size` gated tests at `alpha`: sets each test's
