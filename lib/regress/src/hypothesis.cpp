@@ -64,6 +64,23 @@ BinomialResult binomialHalf(long k, long n) {
 
 namespace {
 
+/// One-sided and two-sided p of an exact rank statistic `stat` (an integer value) from `counts`
+/// of its values 0, 1, ... over all `total` equally likely arrangements: less = P(S <= stat),
+/// greater = P(S >= stat), two_sided = 2 min of them (each capped at 1). Mann-Whitney's U and the
+/// signed-rank W+ alike.
+template <class Result>
+void exactTails(const std::vector<double>& counts, double total, double stat, Result& r) {
+  const size_t v = static_cast<size_t>(std::llround(stat));
+  double le = 0, ge = 0;
+  for (size_t k = 0; k < counts.size(); ++k) {
+    if (k <= v) le += counts[k];
+    if (k >= v) ge += counts[k];
+  }
+  r.less = std::min(1.0, le / total);
+  r.greater = std::min(1.0, ge / total);
+  r.two_sided = std::min(1.0, 2 * std::min(r.less, r.greater));
+}
+
 /// Counts of U = 0..m·n over all C(m+n, m) orderings of two tie-free samples of sizes m and n:
 /// the coefficients of the Gaussian binomial [m+n choose m]_q = Π_{i=1..m} (1-q^{n+i})/(1-q^i).
 std::vector<double> uCounts(size_t m, size_t n) {
@@ -112,16 +129,7 @@ MannWhitneyResult mannWhitneyU(const std::vector<double>& x, const std::vector<d
     r.exact = true;
     // The distribution of U is symmetric and depends only on the sizes.
     const std::vector<double> c = uCounts(std::min(nx, ny), std::max(nx, ny));
-    const double total = std::accumulate(c.begin(), c.end(), 0.0);
-    const size_t u = static_cast<size_t>(std::llround(r.u));
-    double le = 0, ge = 0;
-    for (size_t k = 0; k < c.size(); ++k) {
-      if (k <= u) le += c[k];
-      if (k >= u) ge += c[k];
-    }
-    r.less = std::min(1.0, le / total);
-    r.greater = std::min(1.0, ge / total);
-    r.two_sided = std::min(1.0, 2 * std::min(r.less, r.greater));
+    exactTails(c, std::accumulate(c.begin(), c.end(), 0.0), r.u, r);
     return r;
   }
   const double dn = static_cast<double>(n);
@@ -185,17 +193,7 @@ WilcoxonResult wilcoxonSignedRank(const std::vector<double>& x, const std::vecto
   }
   if (!ties && r.n_zero == 0 && n <= 50) {
     r.exact = true;
-    const std::vector<double> c = signedRankCounts(n);
-    const double total = std::ldexp(1.0, static_cast<int>(n));
-    const size_t w = static_cast<size_t>(std::llround(r.w_plus));
-    double le = 0, ge = 0;
-    for (size_t k = 0; k < c.size(); ++k) {
-      if (k <= w) le += c[k];
-      if (k >= w) ge += c[k];
-    }
-    r.less = std::min(1.0, le / total);
-    r.greater = std::min(1.0, ge / total);
-    r.two_sided = std::min(1.0, 2 * std::min(r.less, r.greater));
+    exactTails(signedRankCounts(n), std::ldexp(1.0, static_cast<int>(n)), r.w_plus, r);
     return r;
   }
   const double dn = static_cast<double>(n);
