@@ -12,6 +12,9 @@
 #include <memory>
 #include <sstream>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "cli_checks.h"
 #include "commands.h"
 #include "rmpbench/core/error.h"
@@ -97,8 +100,16 @@ void addCompareCommand(CLI::App& sub, Action& action) {
     checkTwoRuns(a->base, a->out);
     const RunData base = loadRun(a->base), out = loadRun(a->out);
     const nlohmann::json report = compareRuns(base, out, opt);
-    for (const auto& w : report["warnings"])
-      std::fprintf(stderr, "rmpbench: warning: %s\n", w.get<std::string>().c_str());
+    // The report (table, Markdown or JSON) holds the warnings too: where stdout and stderr are
+    // one file (a terminal, `> f 2>&1`) they are written once, in the report (a JSON report also
+    // stays parseable).
+    struct stat so {
+    }, se{};
+    const bool one_stream = ::fstat(STDOUT_FILENO, &so) == 0 && ::fstat(STDERR_FILENO, &se) == 0 &&
+                            so.st_dev == se.st_dev && so.st_ino == se.st_ino;
+    if (!one_stream)
+      for (const auto& w : report["warnings"])
+        std::fprintf(stderr, "rmpbench: warning: %s\n", w.get<std::string>().c_str());
     if (a->json)
       std::printf("%s\n", report.dump(2).c_str());
     else if (a->markdown)

@@ -242,6 +242,17 @@ TEST_F(Runs, CompareExitCodes) {
                       "significant drop (3 worlds each: "),
             std::string::npos)
       << slurp(dir_ + "/cmp.err");
+  // stdout and stderr one file (a terminal, `> f 2>&1`): each warning once, in the report (it
+  // was printed twice); JSON so stays parseable.
+  const std::string both = dir_ + "/cmp.both";
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/b > " + both + " 2>&1"), 1);
+  const std::string text = slurp(both);
+  const std::string warned = "cells are too small to show a significant drop";
+  const size_t first = text.find(warned);
+  EXPECT_NE(first, std::string::npos) << text;
+  EXPECT_EQ(text.find(warned, first + 1), std::string::npos) << text;
+  EXPECT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/b --json > " + both + " 2>&1"), 1);
+  EXPECT_TRUE(nlohmann::json::accept(slurp(both))) << slurp(both);
   // JSON and Markdown.
   // A summary.json alone: smoothness, gated by default, cannot be tested (exit 1) ...
   ASSERT_EQ(sh(bin() + " compare " + dir_ + "/a " + dir_ + "/b/summary.json --json" + log), 1);
