@@ -488,7 +488,9 @@ TEST(Compare, TimeIsTestedOnWorldsSuccessfulInBoth) {
   // Without the success drop the same times are "better".
   const nlohmann::json g = compareRuns(patternRun("a", "SSSSSFFFFFFFFFFFFFFF"), fast, opt);
   EXPECT_EQ(g["cells"][0]["planning_time_s"]["verdict"], "better");
-  EXPECT_NE(formatCompareTable(g).find("better: time (Wilcoxon p = 0.0312, not gated)"),
+  // The verdict says what the paired test saw: the median of the 5 differences above, -4.6 ms.
+  EXPECT_NE(formatCompareTable(g).find("better: time (Wilcoxon p = 0.0312, median paired "
+                                       "difference -4.6 ms, not gated)"),
             std::string::npos)
       << formatCompareTable(g);
   // Not paired: each run's successful trials.
@@ -536,13 +538,18 @@ TEST(Compare, PairedCellsUseWilcoxonSignedRank) {
   EXPECT_NE(r["tests"]["planning_time_s_paired"].get<std::string>().find("Wilcoxon signed-rank"),
             std::string::npos);
   const std::string table = formatCompareTable(r);
-  EXPECT_NE(table.find("WORSE: time (Wilcoxon p = 0.0002)"), std::string::npos) << table;
+  // Differences 0.2, 0.4, ..., 2.4 ms: their median (1.2 + 1.4) / 2 = +1.3 ms.
+  EXPECT_DOUBLE_EQ(t["median_difference"].get<double>(), 0.0013);
+  EXPECT_NE(table.find("WORSE: time (Wilcoxon p = 0.0002, median paired difference +1.3 ms)"),
+            std::string::npos)
+      << table;
   EXPECT_NE(table.find("smoothness and planning time: Wilcoxon signed-rank test on the "
                        "differences of the worlds successful in both runs (1 cell); all "
                        "one-sided"),
             std::string::npos)
       << table;
-  EXPECT_NE(formatCompareMarkdown(r).find("**WORSE: time (Wilcoxon p = 0.0002)**"),
+  EXPECT_NE(formatCompareMarkdown(r).find(
+                "**WORSE: time (Wilcoxon p = 0.0002, median paired difference +1.3 ms)**"),
             std::string::npos);
   // The same values on worlds that do not pair: independent samples, Mann-Whitney U (U = 78,
   // not significant), and the output says so.

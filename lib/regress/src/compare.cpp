@@ -399,6 +399,11 @@ nlohmann::json compareRuns(const RunData& base, const RunData& out, const Compar
         m["p_worse"] = higher_is_worse ? r.greater : r.less;
         m["p_better"] = higher_is_worse ? r.less : r.greater;
         m["p_two_sided"] = r.two_sided;
+        // What the paired test sees, beside the medians of each run (which can order the other
+        // way: the median of the differences is not the difference of the medians).
+        std::vector<double> d(ov.size());
+        for (size_t i = 0; i < ov.size(); ++i) d[i] = ov[i] - bv[i];
+        m["median_difference"] = percentile(d, 0.5);
       } else if (!paired && !bv.empty() && !ov.empty()) {
         const MannWhitneyResult r = mannWhitneyU(ov, bv);
         m["u"] = r.u;
@@ -610,6 +615,11 @@ std::string verdictText(const nlohmann::json& cell, bool markdown) {
     const std::string v = t.value("verdict", "");
     if (v != "worse" && v != "better") continue;
     std::string notes = supportText(t, v);
+    if (t.contains("median_difference") && t["median_difference"].is_number()) {
+      const double d = t["median_difference"];
+      notes += ", median paired difference " +
+               (std::string(key) == "planning_time_s" ? fmt("%+.3g ms", 1e3 * d) : fmt("%+.3g", d));
+    }
     if (!t.value("gated", true)) notes += (notes.empty() ? "" : ", ") + std::string("not gated");
     const std::string label = std::string(name) + (notes.empty() ? "" : " (" + notes + ")");
     if (v == "worse") worse += (worse.empty() ? "" : ", ") + label;
