@@ -15,7 +15,8 @@ endif()
 if(RMPBENCH_WITH_CUDA AND TARGET rmpb_cuda)
   add_executable(rmpb_bench_cuda ${CMAKE_SOURCE_DIR}/bench/cuda/bench_main.cpp
                                  ${CMAKE_SOURCE_DIR}/apps/rmpbench/cmd_bench.cpp)
+  # rmpb_experiment: cmd_bench.cpp's writers refuse a run's record files (cli_checks.h, runner.h).
   target_link_libraries(rmpb_bench_cuda PRIVATE rmpb_bench_fixtures rmpb_cuda rmpb_policy rmpb_sim
-                        rmpb_worlds rmpb_map rmpb_core rmpb_options CLI11::CLI11)
+                        rmpb_experiment rmpb_worlds rmpb_map rmpb_core rmpb_options CLI11::CLI11)
   target_compile_definitions(rmpb_bench_cuda PRIVATE RMPBENCH_WITH_CUDA=1)
 endif()
