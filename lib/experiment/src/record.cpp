@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "rmpbench/core/counted.h"
+#include "rmpbench/core/fnv.h"
 #include "rmpbench/core/system.h"
 #include "rmpbench/experiment/path_store.h"
 #include "rmpbench/planners/planner.h"
@@ -23,9 +24,7 @@ nlohmann::json finiteOrNull(double x) {
 }
 
 uint64_t nameHash(const std::string& s) {  // FNV-1a: trial seeds independent of planner order
-  uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ULL;
-  return h;
+  return fnv1a64(s);
 }
 
 nlohmann::json identity(const PlannerConfig& pc, const WorldSpec& spec, const char* device) {

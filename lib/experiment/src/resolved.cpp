@@ -5,6 +5,7 @@
 #include <map>
 
 #include "rmpbench/core/counted.h"
+#include "rmpbench/core/fnv.h"
 #include "rmpbench/experiment/experiment.h"
 #include "rmpbench/worlds/world_io.h"
 
@@ -106,11 +107,7 @@ nlohmann::json resolvedExperiment(const ExperimentConfig& cfg) {
 }
 
 std::string experimentHash(const nlohmann::json& resolved) {
-  uint64_t h = 1469598103934665603ULL;  // FNV-1a 64; nlohmann::json sorts object keys
-  for (unsigned char c : identityForm(resolved).dump()) h = (h ^ c) * 1099511628211ULL;
-  char buf[17];
-  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return fnv1aHex(identityForm(resolved).dump());  // nlohmann::json sorts object keys
 }
 
 std::string resumeIncompatibility(const nlohmann::json& stored, const nlohmann::json& now) {

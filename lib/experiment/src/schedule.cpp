@@ -17,6 +17,7 @@
 #include <tuple>
 
 #include "rmpbench/core/error.h"
+#include "rmpbench/core/fnv.h"
 #include "rmpbench/core/system.h"
 #include "run_parts.h"
 
@@ -404,8 +405,7 @@ std::vector<PlannedTrial> plannedTrials(const ExperimentConfig& cfg, int shard, 
       if (!runsOn(cfg, cfg.planners[pi], cfg.worlds[w])) continue;
       PlannedTrial t{w, pi, trialKeyOf(cfg, cfg.planners[pi], cfg.worlds[w])};
       if (shards > 1) {
-        uint64_t h = 1469598103934665603ULL;  // FNV-1a 64 of the key
-        for (unsigned char c : t.key) h = (h ^ c) * 1099511628211ULL;
+        const uint64_t h = fnv1a64(t.key);
         if (static_cast<int>(h % static_cast<uint64_t>(shards)) != shard - 1) continue;
       }
       out.push_back(std::move(t));

@@ -5,23 +5,11 @@
 #include <cstdio>
 #include <fstream>
 
+#include "rmpbench/core/fnv.h"
 #include "rmpbench/core/json_check.h"
 #include "rmpbench/worlds/world_io.h"
 
 namespace rmpbench {
-
-namespace {
-
-/// FNV-1a 64 of `bytes`, 16 hex digits.
-std::string fnv1aHex(const std::string& bytes) {
-  uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ULL;
-  char buf[17];
-  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
-}  // namespace
 
 bool WorldFileCache::Identity::operator==(const Identity& o) const {
   return device == o.device && inode == o.inode && size == o.size && mtime_s == o.mtime_s &&
